@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.20)
+project(wmr LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+option(WMR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(WMR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+
+# Core: model maths, references, controllers, observer, scenario, metrics, runner.
+# Depends on Eigen and yaml-cpp only, so it builds and tests without MuJoCo or OSMesa.
+add_library(wmr_core STATIC
+  src/core/analytic_plant.cc
+  src/core/controller_registry.cc
+  src/core/disturbance.cc
+  src/core/hsmc.cc
+  src/core/metrics.cc
+  src/core/observer.cc
+  src/core/reference.cc
+  src/core/runner.cc
+  src/core/scenario_yaml.cc
+)
+target_include_directories(wmr_core PUBLIC src/core)
+target_link_libraries(wmr_core PUBLIC Eigen3::Eigen yaml-cpp)
+
+# Application layer: plant registry, run directories (JSON), later MuJoCo and video.
+add_library(wmr_app STATIC
+  src/app/output.cc
+  src/app/plants.cc
+)
+target_include_directories(wmr_app PUBLIC src/app)
+target_link_libraries(wmr_app PUBLIC wmr_core nlohmann_json::nlohmann_json)
+
+add_executable(wmr src/cli/main.cc)
+target_link_libraries(wmr PRIVATE wmr_app CLI11::CLI11)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,35 @@
+# Scenario 1 of the paper (section 3.1): straight line q_d = [0.25 t, 0.25 t, pi/4] with the
+# external disturbance d = [1.2, -1.2] m/s^2 on (xddot, yddot).
+#
+# Choices the paper leaves open (NOTES.md section 6), made here:
+# - robot: Pioneer 3-DX class defaults (configs/README.md).
+# - initial pose: at the path's start, at rest, heading 0 (so the heading error is pi/4 and the
+#   robot must turn onto the line while it accelerates).
+# - disturbance timing ("introduced at specific time instants"): on from t = 5 s to t = 10 s.
+# - d_theta = 0 (the paper lists only d_x, d_y).
+# - duration 20 s: the published ISE/RMSE^2 ratio for x and y is 20 s (NOTES.md section 6).
+# - constraint: exact (the wheels absorb the lateral part of d; see README "Two analytic
+#   variants"). Under as_printed this disturbance, perpendicular to the path, is pure side-slip.
+name: paper-line
+description: "Paper scenario 1: straight line, step disturbance [1.2, -1.2] m/s^2 on 5-10 s"
+reference:
+  type: line
+  x0: 0.0
+  y0: 0.0
+  vx: 0.25
+  vy: 0.25
+initial: {x: 0.0, y: 0.0, theta: 0.0, v: 0.0, omega: 0.0}
+time:
+  duration: 20.0
+  physics_step: 0.001
+  control_period: 0.001
+  log_period: 0.01
+plant:
+  type: analytic
+  constraint: exact
+disturbances:
+  - {axis: x, start: 5.0, end: 10.0, type: constant, value: 1.2}
+  - {axis: y, start: 5.0, end: 10.0, type: constant, value: -1.2}
+controller: hsmc
+metrics:
+  settling_band: {x: 0.05, y: 0.05, theta: 0.05}

@@ -1,0 +1,47 @@
+# Scenario 2 of the paper (section 3.2): sine path (47)
+#   q_d = [1 + 0.2 t, 1 + 0.25 sin(0.2 pi t), atan(0.25 pi cos(0.2 pi t))]
+# with the external disturbance (48) from t = 8 s
+#   d_x = 0.5 sin 3t + 0.8 cos 2t,  d_y = -1.2 cos 3t + 0.2 sin 5t - 0.5 cos 2t   [m/s^2]
+# (t is absolute time, not time since onset) and +30 % mass and yaw inertia in the plant.
+#
+# Choices the paper leaves open (NOTES.md section 6), made here:
+# - robot: Pioneer 3-DX class defaults (configs/README.md).
+# - initial pose: (0.8, 0.8, 0) at rest, 0.28 m from the path's start (1, 1) and 0.67 rad off
+#   its initial heading atan(0.25 pi).
+# - d_theta = 0; duration 20 s (two periods of the sine).
+name: paper-sine
+description: "Paper scenario 2: sine path, disturbance (48) from t = 8 s, +30 % mass and inertia"
+reference:
+  type: sine
+  x0: 1.0
+  y0: 1.0
+  vx: 0.2
+  amplitude: 0.25
+  omega: 0.6283185307179586   # 0.2 pi
+initial: {x: 0.8, y: 0.8, theta: 0.0, v: 0.0, omega: 0.0}
+time:
+  duration: 20.0
+  physics_step: 0.001
+  control_period: 0.001
+  log_period: 0.01
+plant:
+  type: analytic
+  constraint: exact
+uncertainty: {mass_scale: 1.3, inertia_scale: 1.3}
+disturbances:
+  - axis: x
+    start: 8.0
+    type: sines
+    terms:
+      - {amplitude: 0.5, omega: 3.0, function: sin}
+      - {amplitude: 0.8, omega: 2.0, function: cos}
+  - axis: y
+    start: 8.0
+    type: sines
+    terms:
+      - {amplitude: -1.2, omega: 3.0, function: cos}
+      - {amplitude: 0.2, omega: 5.0, function: sin}
+      - {amplitude: -0.5, omega: 2.0, function: cos}
+controller: hsmc
+metrics:
+  settling_band: {x: 0.05, y: 0.05, theta: 0.05}

@@ -1,0 +1,103 @@
+#include "output.h"
+
+#include <unistd.h>
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "scenario_yaml.h"
+
+namespace fs = std::filesystem;
+
+namespace wmr {
+
+namespace {
+void AppendDouble(std::string& out, double v) {
+  char buf[32];
+  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, res.ptr);
+}
+
+nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+void WriteFile(const fs::path& p, const std::string& text) {
+  std::ofstream f(p, std::ios::binary | std::ios::trunc);
+  f << text;
+  f.close();
+  if (!f) throw std::runtime_error("cannot write " + p.string());
+}
+}  // namespace
+
+std::string FormatCsv(const RunResult& r) {
+  std::string out;
+  out.reserve(r.rows.size() * 12 + 256);
+  for (std::size_t c = 0; c < r.columns.size(); ++c) out += (c ? "," : "") + r.columns[c];
+  out += '\n';
+  const std::size_t n = r.columns.size();
+  for (std::size_t i = 0; i < r.RowCount(); ++i) {
+    for (std::size_t c = 0; c < n; ++c) {
+      if (c) out += ',';
+      AppendDouble(out, r.rows[i * n + c]);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string FormatMetricsJson(const Scenario& s, const RunResult& r) {
+  using nlohmann::json;
+  json j;
+  j["scenario"] = s.name;
+  j["controller"] = r.controller;
+  j["plant"] = r.plant;
+  j["complete"] = r.complete;
+  j["failure"] = r.complete ? json(nullptr) : json(r.failure);
+  j["failure_time"] = r.complete ? json(nullptr) : json(r.failure_time);
+  static const char* axes[3] = {"x", "y", "theta"};
+  for (int i = 0; i < 3; ++i) {
+    const AxisMetrics& a = r.metrics.axis[i];
+    j["axes"][axes[i]] = {{"rmse", Number(a.rmse)},
+                          {"ise", Number(a.ise)},
+                          {"iae", Number(a.iae)},
+                          {"max_abs", Number(a.max_abs)},
+                          {"settling_time", a.settling_time ? json(*a.settling_time) : json(nullptr)},
+                          {"settling_band", s.metrics.band[i]}};
+  }
+  j["control_effort"] = Number(r.metrics.control_effort);
+  j["chattering"] = Number(r.metrics.chattering);
+  j["saturation_fraction"] = Number(r.metrics.saturation_fraction);
+  j["steps"] = r.metrics.steps;
+  j["simulated_time"] = r.metrics.duration;
+  j["timing"] = {{"wall_time_s", r.wall_time},
+                 {"real_time_factor", r.wall_time > 0 ? json(r.metrics.duration / r.wall_time) : json(nullptr)}};
+  return j.dump(2) + "\n";
+}
+
+void WriteRunDir(const std::string& dir, const Scenario& s, const RunResult& r, bool force) {
+  const fs::path target(dir);
+  std::error_code ec;
+  if (fs::exists(target, ec) && !force)
+    throw std::runtime_error("output directory " + dir + " exists (use --force to replace it)");
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  fs::create_directories(parent, ec);
+  if (ec) throw std::runtime_error("cannot create " + parent.string() + ": " + ec.message());
+  const fs::path stage = parent / ("." + target.filename().string() + ".partial-" + std::to_string(::getpid()));
+  fs::remove_all(stage, ec);
+  try {
+    fs::create_directory(stage);
+    WriteFile(stage / "scenario.yaml", EmitScenario(s));
+    WriteFile(stage / "timeseries.csv", FormatCsv(r));
+    WriteFile(stage / "metrics.json", FormatMetricsJson(s, r));
+    if (fs::exists(target)) fs::remove_all(target);
+    fs::rename(stage, target);
+  } catch (const std::exception& e) {
+    fs::remove_all(stage, ec);
+    throw std::runtime_error(std::string("writing ") + dir + ": " + e.what());
+  }
+}
+
+}  // namespace wmr

@@ -1,0 +1,22 @@
+// Run directories: timeseries.csv, metrics.json and scenario.yaml, written into a staging
+// folder beside the target and renamed into place, so a reader never sees a half-written run.
+#pragma once
+
+#include <string>
+
+#include "runner.h"
+#include "scenario.h"
+
+namespace wmr {
+
+// CSV with a header row; numbers in shortest round-trip form.
+std::string FormatCsv(const RunResult& r);
+// metrics.json text. The "timing" object (wall time, real-time factor) is the only part that
+// differs between two runs of the same scenario.
+std::string FormatMetricsJson(const Scenario& s, const RunResult& r);
+
+// Writes the run into `dir`. Throws std::runtime_error if `dir` exists and !force, or on I/O
+// failure (nothing is left behind then).
+void WriteRunDir(const std::string& dir, const Scenario& s, const RunResult& r, bool force);
+
+}  // namespace wmr

@@ -1,0 +1,147 @@
+// wmr: the thin command line. Parse, load, call the library, print.
+// Exit codes: 0 success, 1 a run that failed (divergence, I/O), 2 usage or configuration error.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "controller_registry.h"
+#include "output.h"
+#include "plants.h"
+#include "runner.h"
+#include "scenario_yaml.h"
+
+namespace {
+
+constexpr int kOk = 0, kRunFailed = 1, kUsage = 2;
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+bool Contains(const std::vector<std::string>& v, const std::string& x) {
+  for (const auto& y : v)
+    if (y == x) return true;
+  return false;
+}
+
+struct RunArgs {
+  std::string config, plant, controller, out;
+  std::vector<std::string> sets;
+  bool force = false, quiet = false;
+};
+
+int CmdValidate(const std::string& config, const std::vector<std::string>& sets) {
+  try {
+    const wmr::Scenario s = wmr::LoadScenarioFile(config, sets);
+    std::cout << config << ": ok (" << s.name << ", controller " << s.controller << ", plant "
+              << s.plant.type << ")\n";
+    return kOk;
+  } catch (const wmr::ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return kUsage;
+  }
+}
+
+int CmdRun(const RunArgs& a) {
+  if (!a.controller.empty() && !Contains(wmr::ControllerNames(), a.controller)) {
+    std::cerr << "wmr run: unknown controller '" << a.controller << "' (valid: "
+              << Join(wmr::ControllerNames()) << ")\n";
+    return kUsage;
+  }
+  if (!a.plant.empty() && !Contains(wmr::PlantNames(), a.plant)) {
+    std::cerr << "wmr run: unknown or unavailable plant '" << a.plant << "' (valid: "
+              << Join(wmr::PlantNames()) << ")\n";
+    return kUsage;
+  }
+  wmr::Scenario s;
+  try {
+    s = wmr::LoadScenarioFile(a.config, a.sets);
+  } catch (const wmr::ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return kUsage;
+  }
+  if (!a.controller.empty()) s.controller = a.controller;
+  if (!a.plant.empty()) s.plant.type = a.plant;
+
+  std::unique_ptr<wmr::Plant> plant;
+  std::unique_ptr<wmr::Controller> controller;
+  try {
+    plant = wmr::MakePlant(s);
+    controller = wmr::MakeController(s);
+  } catch (const std::exception& e) {
+    std::cerr << a.config << ": " << e.what() << "\n";
+    return kUsage;
+  }
+  const std::string out =
+      a.out.empty() ? "results/runs/" + s.name + "-" + s.controller + "-" + s.plant.type : a.out;
+
+  const wmr::RunResult r = wmr::Simulate(s, *plant, *controller);
+  try {
+    wmr::WriteRunDir(out, s, r, a.force);
+  } catch (const std::exception& e) {
+    std::cerr << "wmr run: " << e.what() << "\n";
+    return kRunFailed;
+  }
+  if (!a.quiet) {
+    std::printf("%s: %s on %s, %.3g s simulated in %.3g s -> %s\n", s.name.c_str(),
+                s.controller.c_str(), s.plant.type.c_str(), r.metrics.duration, r.wall_time,
+                out.c_str());
+    static const char* axes[3] = {"x", "y", "theta"};
+    for (int i = 0; i < 3; ++i) {
+      const auto& m = r.metrics.axis[i];
+      std::printf("  %-5s rmse %.4g  ise %.4g  settling %s\n", axes[i], m.rmse, m.ise,
+                  m.settling_time ? (std::to_string(*m.settling_time) + " s").c_str() : "never");
+    }
+  }
+  if (!r.complete) {
+    std::cerr << "wmr run: " << s.name << " stopped at t = " << r.failure_time << " s: " << r.failure
+              << " (results so far in " << out << ", marked incomplete)\n";
+    return kRunFailed;
+  }
+  return kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"wmr: hierarchical sliding-mode control of a three-wheeled mobile robot, on the "
+               "paper's analytic model and on MuJoCo contact physics"};
+  app.require_subcommand(1);
+
+  RunArgs run;
+  auto* cmd_run = app.add_subcommand("run", "Run one scenario and write its results directory");
+  cmd_run->add_option("config", run.config, "Scenario YAML file")->required();
+  cmd_run->add_option("--plant", run.plant, "Plant: " + Join(wmr::PlantNames()) + " (default: the scenario's)");
+  cmd_run->add_option("--controller", run.controller,
+                      "Controller: " + Join(wmr::ControllerNames()) + " (default: the scenario's)");
+  cmd_run->add_option("--out", run.out, "Output directory (default: results/runs/NAME-CONTROLLER-PLANT)");
+  cmd_run->add_option("--set", run.sets, "Override a scenario key, e.g. --set time.duration=5 (repeatable)")
+      ->allow_extra_args(false);
+  cmd_run->add_flag("--force", run.force, "Replace an existing output directory");
+  cmd_run->add_flag("--quiet", run.quiet, "Print nothing on success");
+
+  std::string vconfig;
+  std::vector<std::string> vsets;
+  auto* cmd_validate = app.add_subcommand("validate", "Check a scenario file without running it");
+  cmd_validate->add_option("config", vconfig, "Scenario YAML file")->required();
+  cmd_validate->add_option("--set", vsets, "Override a scenario key (repeatable)")->allow_extra_args(false);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kUsage;
+  }
+  if (*cmd_run) return CmdRun(run);
+  if (*cmd_validate) return CmdValidate(vconfig, vsets);
+  return kUsage;
+}

@@ -1,0 +1,55 @@
+#include "analytic_plant.h"
+
+#include <cmath>
+
+namespace wmr {
+
+AnalyticPlant::AnalyticPlant(const AnalyticPlantParams& p, const State& s0)
+    : p_(p), m_(p.robot.mass * p.mass_scale), J_(p.robot.inertia * p.inertia_scale) {
+  s_ = {s0.x, s0.y, s0.theta, s0.xdot, s0.ydot, s0.thetadot};
+}
+
+State AnalyticPlant::Measure() const { return {s_[0], s_[1], s_[2], s_[3], s_[4], s_[5]}; }
+
+AnalyticPlant::Vec6 AnalyticPlant::Derivative(const Vec6& s, const Inputs& u, const Vec3& d) const {
+  const double c = std::cos(s[2]), sn = std::sin(s[2]);
+  const double v = s[3] * c + s[4] * sn;
+  const double r = p_.robot.wheel_radius;
+  double lambda_over_m = -s[5] * v;  // corrected eq. (4)
+  if (p_.constraint == Constraint::kExact) lambda_over_m -= d[0] * sn - d[1] * c;
+  return {s[3],
+          s[4],
+          s[5],
+          lambda_over_m * sn + c * u.u1 / (r * m_) + d[0],
+          -lambda_over_m * c + sn * u.u1 / (r * m_) + d[1],
+          p_.robot.half_track * u.u2 / (r * J_) + d[2]};
+}
+
+void AnalyticPlant::Step(const WheelTorques& tau, const Vec3& d, double dt) {
+  const Inputs u = FromWheels(tau);
+  auto add = [](const Vec6& a, const Vec6& k, double h) {
+    Vec6 o;
+    for (int i = 0; i < 6; ++i) o[i] = a[i] + h * k[i];
+    return o;
+  };
+  const Vec6 k1 = Derivative(s_, u, d);
+  const Vec6 k2 = Derivative(add(s_, k1, 0.5 * dt), u, d);
+  const Vec6 k3 = Derivative(add(s_, k2, 0.5 * dt), u, d);
+  const Vec6 k4 = Derivative(add(s_, k3, dt), u, d);
+  for (int i = 0; i < 6; ++i) s_[i] += dt / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+}
+
+void AnalyticPlant::ExtraValues(const Vec3& d, double* out) const {
+  const double c = std::cos(s_[2]), sn = std::sin(s_[2]);
+  out[0] = s_[3] * sn - s_[4] * c;
+  double dx = d[0], dy = d[1];
+  if (p_.constraint == Constraint::kExact) {
+    const double d_lat = dx * sn - dy * c;
+    dx -= d_lat * sn;
+    dy += d_lat * c;
+  }
+  out[1] = dx;
+  out[2] = dy;
+}
+
+}  // namespace wmr

@@ -1,0 +1,50 @@
+// The paper's analytic model, eq. (5), integrated with fixed-step RK4.
+//
+//   xddot     =  (lambda/m) sin(theta) + cos(theta) u1/(r m) + d_x
+//   yddot     = -(lambda/m) cos(theta) + sin(theta) u1/(r m) + d_y
+//   thetaddot =  L u2/(r J) + d_theta
+//
+// with the constraint force of NOTES.md section 1 (eq. (4) as printed is a typo):
+//   as_printed: lambda = -m thetadot v                  (d_lat makes the robot side-slip:
+//               w' = d_lat for w = xdot sin - ydot cos, d_lat = d_x sin - d_y cos)
+//   exact:      lambda = -m thetadot v - m d_lat        (wheels absorb d_lat; w' = 0)
+// v = xdot cos(theta) + ydot sin(theta). Mass and inertia include the scenario's uncertainty
+// scale factors; the controller keeps the nominal values.
+#pragma once
+
+#include <array>
+
+#include "plant.h"
+
+namespace wmr {
+
+enum class Constraint { kExact, kAsPrinted };
+
+struct AnalyticPlantParams {
+  RobotParams robot;           // nominal
+  double mass_scale = 1.0;     // plant mass = scale * nominal
+  double inertia_scale = 1.0;  // plant yaw inertia = scale * nominal
+  Constraint constraint = Constraint::kExact;
+};
+
+class AnalyticPlant final : public Plant {
+ public:
+  AnalyticPlant(const AnalyticPlantParams& p, const State& initial);
+  std::string Name() const override { return "analytic"; }
+  State Measure() const override;
+  void Step(const WheelTorques& tau, const Vec3& d, double dt) override;
+  // v_lat: lateral slip speed w [m/s]; dx_eff, dy_eff: the part of the disturbance that acts
+  // on xddot, yddot after the constraint (equal to d_x, d_y under as_printed).
+  std::vector<std::string> ExtraColumns() const override { return {"v_lat", "dx_eff", "dy_eff"}; }
+  void ExtraValues(const Vec3& d, double* out) const override;
+
+  using Vec6 = std::array<double, 6>;  // x, y, theta, xdot, ydot, thetadot
+  Vec6 Derivative(const Vec6& s, const Inputs& u, const Vec3& d) const;
+
+ private:
+  AnalyticPlantParams p_;
+  double m_, J_;  // plant (perturbed) mass and inertia
+  Vec6 s_;
+};
+
+}  // namespace wmr

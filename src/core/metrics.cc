@@ -1,0 +1,44 @@
+#include "metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace wmr {
+
+void MetricsAccumulator::Add(double t, double dt, const Vec3& e, const WheelTorques& tau,
+                             bool saturated) {
+  for (int i = 0; i < 3; ++i) {
+    const double a = std::abs(e[i]);
+    ise_[i] += e[i] * e[i] * dt;
+    iae_[i] += a * dt;
+    max_[i] = std::max(max_[i], a);
+    last_outside_[i] = a > band_[i];
+    if (last_outside_[i]) leave_[i] = t + dt;
+  }
+  effort_ += (tau.right * tau.right + tau.left * tau.left) * dt;
+  if (n_ > 0) tv_ += std::abs(tau.right - last_tau_.right) + std::abs(tau.left - last_tau_.left);
+  last_tau_ = tau;
+  time_ += dt;
+  ++n_;
+  sat_ += saturated ? 1 : 0;
+}
+
+Metrics MetricsAccumulator::Finish() const {
+  Metrics m;
+  for (int i = 0; i < 3; ++i) {
+    AxisMetrics& a = m.axis[i];
+    a.ise = ise_[i];
+    a.iae = iae_[i];
+    a.max_abs = max_[i];
+    a.rmse = time_ > 0 ? std::sqrt(ise_[i] / time_) : 0.0;
+    if (n_ > 0 && !last_outside_[i]) a.settling_time = leave_[i];
+  }
+  m.control_effort = effort_;
+  m.chattering = time_ > 0 ? tv_ / time_ : 0.0;
+  m.saturation_fraction = n_ > 0 ? static_cast<double>(sat_) / n_ : 0.0;
+  m.steps = n_;
+  m.duration = time_;
+  return m;
+}
+
+}  // namespace wmr

@@ -1,0 +1,35 @@
+#include "observer.h"
+
+#include <cmath>
+
+#include "math.h"
+
+namespace wmr {
+
+void Ftdo::Reset(const State& s) {
+  y0_ = {s.xdot, s.ydot, s.thetadot};
+  y1_ = {0, 0, 0};
+  y2_ = {0, 0, 0};
+}
+
+void Ftdo::Update(const RobotParams& nominal, const State& s, const Inputs& applied, double tau) {
+  const Vec3 v{s.xdot, s.ydot, s.thetadot};
+  const Vec3 known = KnownAccel(NominalTerms(nominal, s), applied);
+  const double l13 = std::cbrt(p_.lq), l12 = std::sqrt(p_.lq);
+  const int n = p_.substeps < 1 ? 1 : p_.substeps;
+  const double h = tau / n;
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < 3; ++i) {
+      const double g0 = -p_.xi1 * l13 * SigPow(y0_[i] - v[i], 2.0 / 3.0) + y1_[i];
+      const double g1 = -p_.xi2 * l12 * SigPow(y1_[i] - g0, 0.5) + y2_[i];
+      const double g2 = -p_.xi3 * p_.lq * Sign(y2_[i] - g1);
+      double dy0 = h * (g0 + known[i]);
+      if (p_.discretization == FtdoDiscretization::kHomogeneous) dy0 += 0.5 * h * h * y2_[i];
+      y0_[i] += dy0;
+      y1_[i] += h * g1;
+      y2_[i] += h * g2;
+    }
+  }
+}
+
+}  // namespace wmr

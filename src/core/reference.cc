@@ -1,0 +1,154 @@
+#include "reference.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+
+#include "math.h"
+
+namespace wmr {
+
+Reference::Reference(const ReferenceSpec& spec) : spec_(spec) {
+  if (spec_.kind != RefKind::kWaypoints) return;
+  const auto& pts = spec_.points;
+  const int n = static_cast<int>(pts.size());
+  if (n < 2) throw std::invalid_argument("waypoints: need at least two points");
+  s_.assign(n, 0.0);
+  for (int i = 1; i < n; ++i) {
+    const double len = std::hypot(pts[i][0] - pts[i - 1][0], pts[i][1] - pts[i - 1][1]);
+    if (!(len > 0)) throw std::invalid_argument("waypoints: consecutive points coincide");
+    s_[i] = s_[i - 1] + len;
+  }
+  // natural cubic spline: tridiagonal system for the second derivatives M_i, M_0 = M_n-1 = 0
+  for (int c = 0; c < 2; ++c) {
+    m_[c].assign(n, 0.0);
+    if (n == 2) continue;
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n - 2, n - 2);
+    Eigen::VectorXd rhs(n - 2);
+    for (int i = 1; i < n - 1; ++i) {
+      const double h0 = s_[i] - s_[i - 1], h1 = s_[i + 1] - s_[i];
+      a(i - 1, i - 1) = 2.0 * (h0 + h1);
+      if (i > 1) a(i - 1, i - 2) = h0;
+      if (i < n - 2) a(i - 1, i) = h1;
+      rhs(i - 1) = 6.0 * ((pts[i + 1][c] - pts[i][c]) / h1 - (pts[i][c] - pts[i - 1][c]) / h0);
+    }
+    const Eigen::VectorXd sol = a.partialPivLu().solve(rhs);
+    for (int i = 1; i < n - 1; ++i) m_[c][i] = sol(i - 1);
+  }
+}
+
+double Reference::EndTime() const {
+  if (spec_.kind != RefKind::kWaypoints) return std::numeric_limits<double>::infinity();
+  return s_.back() / spec_.speed;
+}
+
+PathSample Reference::Path(double t) const {
+  PathSample o{};
+  const auto& r = spec_;
+  switch (r.kind) {
+    case RefKind::kLine:
+      o.p[0] = r.x0 + r.vx * t;
+      o.p[1] = r.y0 + r.vy * t;
+      o.d1[0] = r.vx;
+      o.d1[1] = r.vy;
+      break;
+    case RefKind::kSine: {
+      const double w = r.omega, sn = std::sin(w * t), cs = std::cos(w * t);
+      o.p[0] = r.x0 + r.vx * t;
+      o.d1[0] = r.vx;
+      o.p[1] = r.y0 + r.amplitude * sn;
+      o.d1[1] = r.amplitude * w * cs;
+      o.d2[1] = -r.amplitude * w * w * sn;
+      o.d3[1] = -r.amplitude * w * w * w * cs;
+      break;
+    }
+    case RefKind::kCircle: {
+      const double w = r.omega, a = r.phase + w * t, R = r.radius;
+      const double c = std::cos(a), s = std::sin(a);
+      o.p[0] = r.cx + R * c;
+      o.p[1] = r.cy + R * s;
+      o.d1[0] = -R * w * s;
+      o.d1[1] = R * w * c;
+      o.d2[0] = -R * w * w * c;
+      o.d2[1] = -R * w * w * s;
+      o.d3[0] = R * w * w * w * s;
+      o.d3[1] = -R * w * w * w * c;
+      break;
+    }
+    case RefKind::kLemniscate: {
+      const double w = r.omega, a = r.radius, ph = r.phase;
+      const double s1 = std::sin(w * t + ph), c1 = std::cos(w * t + ph);
+      const double s2 = std::sin(2 * (w * t + ph)), c2 = std::cos(2 * (w * t + ph));
+      o.p[0] = r.cx + a * s1;
+      o.d1[0] = a * w * c1;
+      o.d2[0] = -a * w * w * s1;
+      o.d3[0] = -a * w * w * w * c1;
+      o.p[1] = r.cy + 0.5 * a * s2;
+      o.d1[1] = a * w * c2;
+      o.d2[1] = -2.0 * a * w * w * s2;
+      o.d3[1] = -4.0 * a * w * w * w * c2;
+      break;
+    }
+    case RefKind::kWaypoints: {
+      // travel the spline at constant parameter speed; beyond the end, hold the last point
+      const double v = r.speed;
+      const double s = std::min(std::max(v * t, 0.0), s_.back());
+      size_t i = 0;
+      while (i + 2 < s_.size() && s > s_[i + 1]) ++i;
+      const double h = s_[i + 1] - s_[i], a = s_[i + 1] - s, b = s - s_[i];
+      const bool moving = v * t < s_.back();
+      for (int c = 0; c < 2; ++c) {
+        const double y0 = r.points[i][c], y1 = r.points[i + 1][c];
+        const double m0 = m_[c][i], m1 = m_[c][i + 1];
+        // S(s) = m0 a^3/(6h) + m1 b^3/(6h) + (y0/h - m0 h/6) a + (y1/h - m1 h/6) b
+        o.p[c] = m0 * a * a * a / (6 * h) + m1 * b * b * b / (6 * h) + (y0 / h - m0 * h / 6) * a +
+                 (y1 / h - m1 * h / 6) * b;
+        if (!moving) continue;
+        const double ds = -m0 * a * a / (2 * h) + m1 * b * b / (2 * h) - (y0 / h - m0 * h / 6) +
+                          (y1 / h - m1 * h / 6);
+        const double dds = m0 * a / h + m1 * b / h;
+        const double ddds = (m1 - m0) / h;
+        o.d1[c] = ds * v;
+        o.d2[c] = dds * v * v;
+        o.d3[c] = ddds * v * v * v;
+      }
+      break;
+    }
+  }
+  return o;
+}
+
+RefSample WithHeading(const PathSample& s) {
+  RefSample r;
+  r.x = s.p[0];
+  r.y = s.p[1];
+  r.dx = s.d1[0];
+  r.dy = s.d1[1];
+  r.ddx = s.d2[0];
+  r.ddy = s.d2[1];
+  const double n = s.d1[0] * s.d1[0] + s.d1[1] * s.d1[1];
+  if (n <= 0.0) return r;  // standing still: heading 0 and its derivatives 0
+  const double cross = s.d1[0] * s.d2[1] - s.d1[1] * s.d2[0];
+  const double dot = s.d1[0] * s.d2[0] + s.d1[1] * s.d2[1];
+  const double cross3 = s.d1[0] * s.d3[1] - s.d1[1] * s.d3[0];
+  r.theta = std::atan2(s.d1[1], s.d1[0]);
+  r.dtheta = cross / n;
+  r.ddtheta = cross3 / n - 2.0 * cross * dot / (n * n);
+  return r;
+}
+
+RefSample Reference::Sample(double t) const { return WithHeading(Path(t)); }
+
+double HeadingUnwrapper::operator()(double wrapped) {
+  if (!started_) {
+    started_ = true;
+    last_ = wrapped;
+    return wrapped;
+  }
+  last_ += WrapAngle(wrapped - last_);
+  return last_;
+}
+
+}  // namespace wmr

@@ -1,0 +1,73 @@
+// Reference trajectories: the paper's line and sine (section 3.1, eq. (47)), plus circle,
+// Gerono figure-eight and a C2 spline through waypoints. Each gives position with its first
+// three derivatives analytically; the heading and its derivatives follow from them.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "types.h"
+
+namespace wmr {
+
+enum class RefKind { kLine, kSine, kCircle, kLemniscate, kWaypoints };
+
+struct ReferenceSpec {
+  RefKind kind = RefKind::kLine;
+  // line: p(t) = p0 + v t
+  double x0 = 0, y0 = 0;   // [m] start point (line, sine)
+  double vx = 0.25, vy = 0.25;  // [m/s] velocity (line); vx also the sine's forward speed
+  // sine: x = x0 + vx t, y = y0 + amplitude sin(omega t)
+  double amplitude = 0.25;  // [m]
+  double omega = 0.2 * 3.14159265358979323846;  // [rad/s] (sine, circle, lemniscate)
+  // circle: centre + radius (cos, sin)(phase + omega t); lemniscate: x = cx + a sin(omega t),
+  // y = cy + (a/2) sin(2 omega t)
+  double cx = 0, cy = 0;   // [m]
+  double radius = 1.0;     // [m] circle radius, lemniscate half-width a
+  double phase = 0;        // [rad]
+  // waypoints: natural cubic spline through the points, parametrised by chord length,
+  // travelled at `speed` chord-metres per second
+  std::vector<std::array<double, 2>> points;  // [m]
+  double speed = 0.2;                         // [m/s]
+};
+
+// Position and derivatives of the reference point, before the heading is derived.
+struct PathSample {
+  double p[2], d1[2], d2[2], d3[2];
+};
+
+class Reference {
+ public:
+  explicit Reference(const ReferenceSpec& spec);
+  // Sample at time t. Heading is atan2(yd', xd') in (-pi, pi]; use HeadingUnwrapper for a
+  // continuous angle.
+  RefSample Sample(double t) const;
+  PathSample Path(double t) const;
+  // Time at which the path ends (infinity for unbounded references).
+  double EndTime() const;
+
+ private:
+  ReferenceSpec spec_;
+  // waypoint spline: knots s_i (chord length) and second derivatives per coordinate
+  std::vector<double> s_;
+  std::vector<double> m_[2];
+};
+
+// Heading from velocity, acceleration and jerk of the path:
+//   theta = atan2(y', x'),  theta' = (x'y'' - y'x'')/(x'^2 + y'^2),
+//   theta'' = (x'y''' - y'x''')/n - 2 (x'y'' - y'x'')(x'x'' + y'y'')/n^2,  n = x'^2 + y'^2.
+RefSample WithHeading(const PathSample& s);
+
+// Keeps a sampled heading continuous across the +-pi cut.
+class HeadingUnwrapper {
+ public:
+  double operator()(double wrapped);
+  void Reset() { started_ = false; }
+
+ private:
+  bool started_ = false;
+  double last_ = 0;
+};
+
+}  // namespace wmr

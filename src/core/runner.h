@@ -1,0 +1,44 @@
+// The headless closed loop: Simulate(scenario, plant, controller) -> RunResult, a pure
+// function of its inputs. The runner owns time:
+//   every physics step dt:       measure, check, (maybe) control, log, accumulate, step
+//   every control period:        the controller runs with the FTDO estimate from before this
+//                                step's update; torques are saturated and held (ZOH); the
+//                                observer then advances with the torques actually applied
+//   every log period:            one buffered row (no I/O in the loop)
+// The disturbance is evaluated at the start of each physics step and held over it.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "controller.h"
+#include "metrics.h"
+#include "plant.h"
+#include "scenario.h"
+
+namespace wmr {
+
+struct RunResult {
+  std::string scenario, controller, plant;
+  std::vector<std::string> columns;
+  std::vector<double> rows;  // row-major, columns.size() values per row
+  Metrics metrics;
+  bool complete = true;
+  std::string failure;       // why the run stopped early, when !complete
+  double failure_time = 0;   // [s]
+  double wall_time = 0;      // [s] spent in the loop
+  std::size_t RowCount() const { return columns.empty() ? 0 : rows.size() / columns.size(); }
+  // Column by name (empty if absent), for tests and reports.
+  std::vector<double> Column(const std::string& name) const;
+};
+
+// The base column contract of timeseries.csv (controller and plant columns follow).
+const std::vector<std::string>& BaseColumns();
+
+State InitialState(const Scenario& s);
+std::unique_ptr<Plant> MakeAnalyticPlant(const Scenario& s);
+
+RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller);
+
+}  // namespace wmr

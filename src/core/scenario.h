@@ -1,0 +1,76 @@
+// A scenario: everything one run needs, as one plain struct with in-class defaults. Parsed and
+// validated in scenario_yaml.cc only; everything else takes this struct.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "analytic_plant.h"
+#include "disturbance.h"
+#include "hsmc.h"
+#include "observer.h"
+#include "reference.h"
+#include "types.h"
+
+namespace wmr {
+
+struct TimeSpec {
+  double duration = 20.0;         // [s]
+  double physics_step = 0.001;    // [s]
+  double control_period = 0.001;  // [s], a whole multiple of physics_step
+  double log_period = 0.01;       // [s], a whole multiple of physics_step
+};
+
+// Initial pose and body-frame speeds (so the no-slip constraint holds at t = 0).
+struct InitialSpec {
+  double x = 0, y = 0, theta = 0;  // [m], [m], [rad]
+  double v = 0;                    // [m/s] forward speed
+  double omega = 0;                // [rad/s]
+};
+
+struct PlantSpec {
+  std::string type = "analytic";          // analytic | mujoco
+  Constraint constraint = Constraint::kExact;  // analytic plant only
+};
+
+// Parametric uncertainty, applied to the plant only; the controller keeps nominal values.
+struct UncertaintySpec {
+  double mass_scale = 1.0;
+  double inertia_scale = 1.0;
+};
+
+struct MetricsSpec {
+  Vec3 band{0.05, 0.05, 0.05};  // settling band per axis [m], [m], [rad]
+};
+
+// A run stops as diverged when a state is non-finite or leaves these bounds.
+struct LimitsSpec {
+  double max_position_error = 1000.0;  // [m] |(ex, ey)|
+  double max_speed = 1000.0;           // [m/s] and [rad/s]
+};
+
+struct ControllersSpec {
+  HsmcParams hsmc;
+};
+
+struct Scenario {
+  std::string name = "scenario";
+  std::string description;
+  RobotParams robot;
+  ReferenceSpec reference;
+  InitialSpec initial;
+  TimeSpec time;
+  PlantSpec plant;
+  UncertaintySpec uncertainty;
+  std::vector<DisturbanceWindow> disturbances;
+  std::string controller = "hsmc";
+  ControllersSpec controllers;
+  FtdoParams observer;
+  MetricsSpec metrics;
+  LimitsSpec limits;
+};
+
+// Integer ratio of two periods, or 0 if `period` is not a whole multiple of `step`.
+long StepRatio(double period, double step);
+
+}  // namespace wmr

@@ -1,0 +1,46 @@
+// Plain data passed between plant, observer, controller and runner. SI units, radians.
+#pragma once
+
+#include <array>
+
+namespace wmr {
+
+using Vec3 = std::array<double, 3>;  // per-axis quantities ordered (x, y, theta)
+
+// Robot parameters of eq. (5). The default is a Pioneer 3-DX class robot; see
+// configs/README.md for the derivation of each value.
+struct RobotParams {
+  double mass = 9.0;            // m [kg], total
+  double inertia = 0.30;        // J [kg m^2], yaw inertia about the rear-axle midpoint
+  double wheel_radius = 0.0975; // r [m]
+  double half_track = 0.165;    // L [m], half the distance between the driven wheels
+  double torque_limit = 5.0;    // [N m], per wheel, symmetric
+};
+
+// Measured state of the reference point (rear-axle midpoint), world frame.
+struct State {
+  double x = 0, y = 0, theta = 0;        // [m], [m], [rad] (theta unwrapped)
+  double xdot = 0, ydot = 0, thetadot = 0;  // [m/s], [m/s], [rad/s]
+};
+
+// Drive and steer inputs of eq. (5): u1 = T_right + T_left, u2 = T_right - T_left [N m]
+// (NOTES.md section 1: the paper's text swaps the two).
+struct Inputs {
+  double u1 = 0, u2 = 0;
+};
+
+struct WheelTorques {
+  double right = 0, left = 0;  // [N m]
+};
+
+inline WheelTorques ToWheels(const Inputs& u) { return {0.5 * (u.u1 + u.u2), 0.5 * (u.u1 - u.u2)}; }
+inline Inputs FromWheels(const WheelTorques& w) { return {w.right + w.left, w.right - w.left}; }
+
+// Desired trajectory sample with derivatives. Heading theta_d = atan2(yd', xd') (eq. (47)).
+struct RefSample {
+  double x = 0, y = 0, theta = 0;
+  double dx = 0, dy = 0, dtheta = 0;
+  double ddx = 0, ddy = 0, ddtheta = 0;
+};
+
+}  // namespace wmr

@@ -1,0 +1,14 @@
+include(GoogleTest)
+
+add_executable(core_tests
+  analytic_plant_test.cc
+  metrics_test.cc
+  reference_test.cc
+  runner_test.cc
+  scenario_yaml_test.cc
+)
+target_link_libraries(core_tests PRIVATE wmr_core GTest::gtest_main)
+target_compile_definitions(core_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(core_tests)
+
+add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_smoke.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})

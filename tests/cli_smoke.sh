@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# CLI smoke test: every scenario in configs/ validates and runs for a short duration; bad input
+# gives exit 2 with a message naming file, line and key, and creates no output directory.
+set -u
+wmr="$1"; src="$2"
+tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
+fail=0; n=0
+check() {  # check NAME EXPECTED_EXIT COMMAND...
+  local name="$1" want="$2"; shift 2
+  n=$((n + 1))
+  "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
+  if [ "$got" != "$want" ]; then
+    echo "FAIL $name: exit $got, want $want"; cat "$tmp/out" "$tmp/err"; fail=$((fail + 1))
+  fi
+}
+expect_err() {  # expect_err NAME PATTERN: stderr of the last check matches
+  n=$((n + 1))
+  grep -qE "$2" "$tmp/err" || { echo "FAIL $1: stderr lacks /$2/:"; cat "$tmp/err"; fail=$((fail + 1)); }
+}
+
+while IFS= read -r f; do
+  base="$(basename "$f" .yaml)"
+  check "validate $f" 0 "$wmr" validate "$f"
+  check "run $f" 0 "$wmr" run "$f" --set time.duration=1 --out "$tmp/runs/$base" --quiet
+  for file in timeseries.csv metrics.json scenario.yaml; do
+    n=$((n + 1)); [ -s "$tmp/runs/$base/$file" ] || { echo "FAIL $f: no $file"; fail=$((fail + 1)); }
+  done
+  # the resolved scenario runs back to the same time series
+  check "rerun $f" 0 "$wmr" run "$tmp/runs/$base/scenario.yaml" --out "$tmp/runs/$base-again" --quiet
+  n=$((n + 1)); cmp -s "$tmp/runs/$base/timeseries.csv" "$tmp/runs/$base-again/timeseries.csv" || {
+    echo "FAIL $f: resolved scenario did not reproduce the run"; fail=$((fail + 1)); }
+done < <(find "$src/configs" -name '*.yaml' | sort)
+
+line="$src/configs/paper/line.yaml"
+check "existing dir refused" 1 "$wmr" run "$line" --set time.duration=1 --out "$tmp/runs/line"
+expect_err "existing dir refused" "exists.*--force"
+check "existing dir forced" 0 "$wmr" run "$line" --set time.duration=1 --out "$tmp/runs/line" --force --quiet
+
+printf 'robot:\n  mass: -1\n  colour: red\n' >"$tmp/bad.yaml"
+check "bad config" 2 "$wmr" run "$tmp/bad.yaml" --out "$tmp/runs/bad"
+expect_err "bad config names line and key" "bad.yaml:2: robot.mass: must be > 0"
+expect_err "bad config reports every problem" "bad.yaml:3: robot.colour: unknown key"
+n=$((n + 1)); [ ! -e "$tmp/runs/bad" ] || { echo "FAIL bad config created its output directory"; fail=$((fail + 1)); }
+check "validate bad" 2 "$wmr" validate "$tmp/bad.yaml"
+check "unknown controller" 2 "$wmr" run "$line" --controller pid --out "$tmp/runs/pid"
+expect_err "unknown controller lists valid" "valid: .*hsmc"
+check "unknown plant" 2 "$wmr" run "$line" --plant gazebo --out "$tmp/runs/gz"
+expect_err "unknown plant lists valid" "valid: .*analytic"
+check "missing file" 2 "$wmr" validate "$tmp/nope.yaml"
+expect_err "missing file named" "nope.yaml: cannot open"
+check "bad --set" 2 "$wmr" run "$line" --set time.duration=abc --out "$tmp/runs/set"
+expect_err "bad --set named" "^--set time.duration=abc: time.duration: expected a number"
+check "no subcommand" 2 "$wmr"
+check "unknown option" 2 "$wmr" run "$line" --bogus
+check "help" 0 "$wmr" run --help
+check "diverged run" 1 "$wmr" run "$line" --set limits.max_position_error=0.01 --out "$tmp/runs/div"
+expect_err "diverged run says when and what" "stopped at t = [0-9.]+ s: position error"
+n=$((n + 1)); grep -q '"complete": false' "$tmp/runs/div/metrics.json" || { echo "FAIL diverged run not marked incomplete"; fail=$((fail + 1)); }
+
+echo "cli_smoke: $((n - fail)) passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -1,0 +1,108 @@
+// References: analytic derivatives against central finite differences, and the paper's
+// formulas reproduced.
+#include "reference.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "math.h"
+
+namespace wmr {
+namespace {
+
+struct Case {
+  const char* name;
+  ReferenceSpec spec;
+  friend void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+};
+
+ReferenceSpec Kind(RefKind k) {
+  ReferenceSpec s;
+  s.kind = k;
+  if (k == RefKind::kSine) {
+    s.x0 = 1; s.y0 = 1; s.vx = 0.2; s.amplitude = 0.25; s.omega = 0.2 * kPi;
+  }
+  if (k == RefKind::kCircle) { s.radius = 1.5; s.omega = 0.3; s.phase = 0.4; }
+  if (k == RefKind::kLemniscate) { s.radius = 2.0; s.omega = 0.25; }
+  if (k == RefKind::kWaypoints) {
+    s.points = {{0, 0}, {1, 0.5}, {2, 0}, {3, 1}, {2.5, 2}};
+    s.speed = 0.3;
+  }
+  return s;
+}
+
+class ReferenceDerivatives : public testing::TestWithParam<Case> {};
+
+TEST_P(ReferenceDerivatives, MatchFiniteDifferences) {
+  const Reference ref(GetParam().spec);
+  // h = 1e-5 s: central differences have truncation error ~h^2 * |f'''| ~ 1e-10 and rounding
+  // ~eps/h ~ 1e-11, so 1e-6 is a safe bound for every signal here.
+  const double h = 1e-5, tol = 1e-6;
+  const double end = std::min(ref.EndTime(), 30.0);
+  for (double t = 0.37; t < end - 0.01; t += 1.13) {
+    const RefSample a = ref.Sample(t - h), b = ref.Sample(t + h), c = ref.Sample(t);
+    EXPECT_NEAR((b.x - a.x) / (2 * h), c.dx, tol) << "t=" << t;
+    EXPECT_NEAR((b.y - a.y) / (2 * h), c.dy, tol) << "t=" << t;
+    EXPECT_NEAR((b.dx - a.dx) / (2 * h), c.ddx, tol) << "t=" << t;
+    EXPECT_NEAR((b.dy - a.dy) / (2 * h), c.ddy, tol) << "t=" << t;
+    EXPECT_NEAR(WrapAngle(b.theta - a.theta) / (2 * h), c.dtheta, tol) << "t=" << t;
+    EXPECT_NEAR((b.dtheta - a.dtheta) / (2 * h), c.ddtheta, tol) << "t=" << t;
+    const PathSample pa = ref.Path(t - h), pb = ref.Path(t + h), pc = ref.Path(t);
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR((pb.d2[i] - pa.d2[i]) / (2 * h), pc.d3[i], tol) << "t=" << t;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllKinds, ReferenceDerivatives,
+                         testing::Values(Case{"line", Kind(RefKind::kLine)}, Case{"sine", Kind(RefKind::kSine)},
+                                         Case{"circle", Kind(RefKind::kCircle)},
+                                         Case{"lemniscate", Kind(RefKind::kLemniscate)},
+                                         Case{"waypoints", Kind(RefKind::kWaypoints)}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Reference, PaperLine) {
+  const Reference ref(Kind(RefKind::kLine));  // defaults: 0.25 t, 0.25 t
+  for (double t : {0.0, 3.0, 17.5}) {
+    const RefSample s = ref.Sample(t);
+    EXPECT_DOUBLE_EQ(s.x, 0.25 * t);
+    EXPECT_DOUBLE_EQ(s.y, 0.25 * t);
+    EXPECT_DOUBLE_EQ(s.theta, kPi / 4);
+    EXPECT_EQ(s.dtheta, 0.0);
+  }
+}
+
+TEST(Reference, PaperSineEq47) {
+  const Reference ref(Kind(RefKind::kSine));
+  for (double t : {0.0, 1.3, 4.9, 12.0}) {
+    const RefSample s = ref.Sample(t);
+    EXPECT_NEAR(s.x, 1 + 0.2 * t, 1e-15);
+    EXPECT_NEAR(s.y, 1 + 0.25 * std::sin(0.2 * kPi * t), 1e-15);
+    EXPECT_NEAR(s.theta, std::atan(0.25 * kPi * std::cos(0.2 * kPi * t)), 1e-15);
+  }
+}
+
+TEST(Reference, WaypointSplinePassesThroughPoints) {
+  const ReferenceSpec spec = Kind(RefKind::kWaypoints);
+  const Reference ref(spec);
+  double s = 0;
+  for (std::size_t i = 0; i < spec.points.size(); ++i) {
+    if (i) s += std::hypot(spec.points[i][0] - spec.points[i - 1][0], spec.points[i][1] - spec.points[i - 1][1]);
+    const RefSample r = ref.Sample(s / spec.speed);
+    EXPECT_NEAR(r.x, spec.points[i][0], 1e-12);
+    EXPECT_NEAR(r.y, spec.points[i][1], 1e-12);
+  }
+}
+
+TEST(Reference, UnwrapperIsContinuous) {
+  // A circle turns through +-pi every lap; the unwrapped heading must grow linearly.
+  ReferenceSpec spec = Kind(RefKind::kCircle);
+  const Reference ref(spec);
+  HeadingUnwrapper u;
+  const double th0 = u(ref.Sample(0).theta);
+  for (double t = 0.01; t < 60; t += 0.01) {
+    EXPECT_NEAR(u(ref.Sample(t).theta) - th0, spec.omega * t, 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace wmr
