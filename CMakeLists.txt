@@ -24,6 +24,7 @@ find_package(GTest REQUIRED)
 # Core: model maths, references, controllers, observer, scenario, metrics, runner.
 # Depends on Eigen and yaml-cpp only, so it builds and tests without MuJoCo or OSMesa.
 add_library(wmr_core STATIC
+  src/core/ahftsmc.cc
   src/core/analytic_plant.cc
   src/core/controller_registry.cc
   src/core/disturbance.cc

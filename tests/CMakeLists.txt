@@ -2,10 +2,13 @@ include(GoogleTest)
 
 add_executable(core_tests
   analytic_plant_test.cc
+  closed_loop_test.cc
   metrics_test.cc
+  observer_test.cc
   reference_test.cc
   runner_test.cc
   scenario_yaml_test.cc
+  terminal_test.cc
 )
 target_link_libraries(core_tests PRIVATE wmr_core GTest::gtest_main)
 target_compile_definitions(core_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -33,3 +33,4 @@ disturbances:
 controller: hsmc
 metrics:
   settling_band: {x: 0.05, y: 0.05, theta: 0.05}
+  window_start: 5.0   # indices also from the disturbance onset

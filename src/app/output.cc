@@ -57,21 +57,32 @@ std::string FormatMetricsJson(const Scenario& s, const RunResult& r) {
   j["complete"] = r.complete;
   j["failure"] = r.complete ? json(nullptr) : json(r.failure);
   j["failure_time"] = r.complete ? json(nullptr) : json(r.failure_time);
-  static const char* axes[3] = {"x", "y", "theta"};
-  for (int i = 0; i < 3; ++i) {
-    const AxisMetrics& a = r.metrics.axis[i];
-    j["axes"][axes[i]] = {{"rmse", Number(a.rmse)},
-                          {"ise", Number(a.ise)},
-                          {"iae", Number(a.iae)},
-                          {"max_abs", Number(a.max_abs)},
-                          {"settling_time", a.settling_time ? json(*a.settling_time) : json(nullptr)},
-                          {"settling_band", s.metrics.band[i]}};
+  auto block = [&](const Metrics& m) {
+    static const char* axes[3] = {"x", "y", "theta"};
+    json b;
+    for (int i = 0; i < 3; ++i) {
+      const AxisMetrics& a = m.axis[i];
+      b["axes"][axes[i]] = {{"rmse", Number(a.rmse)},
+                            {"ise", Number(a.ise)},
+                            {"iae", Number(a.iae)},
+                            {"max_abs", Number(a.max_abs)},
+                            {"settling_time", a.settling_time ? json(*a.settling_time) : json(nullptr)},
+                            {"settling_band", s.metrics.band[i]}};
+    }
+    b["control_effort"] = Number(m.control_effort);
+    b["chattering"] = Number(m.chattering);
+    b["saturation_fraction"] = Number(m.saturation_fraction);
+    b["steps"] = m.steps;
+    b["simulated_time"] = m.duration;
+    return b;
+  };
+  j.update(block(r.metrics));
+  if (r.has_window) {
+    j["window"] = block(r.window);
+    j["window"]["start"] = r.window_start;
+  } else {
+    j["window"] = nullptr;
   }
-  j["control_effort"] = Number(r.metrics.control_effort);
-  j["chattering"] = Number(r.metrics.chattering);
-  j["saturation_fraction"] = Number(r.metrics.saturation_fraction);
-  j["steps"] = r.metrics.steps;
-  j["simulated_time"] = r.metrics.duration;
   j["timing"] = {{"wall_time_s", r.wall_time},
                  {"real_time_factor", r.wall_time > 0 ? json(r.metrics.duration / r.wall_time) : json(nullptr)}};
   return j.dump(2) + "\n";

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "ahftsmc.h"
 #include "hsmc.h"
 
 namespace wmr {
@@ -16,6 +17,9 @@ const std::vector<Entry>& Entries() {
   static const std::vector<Entry> entries = {
       {"hsmc", [](const Scenario& s) -> std::unique_ptr<Controller> {
          return std::make_unique<Hsmc>(s.controllers.hsmc, s.robot);
+       }},
+      {"ahftsmc", [](const Scenario& s) -> std::unique_ptr<Controller> {
+         return std::make_unique<Ahftsmc>(s.controllers.ahftsmc, s.robot);
        }},
   };
   return entries;

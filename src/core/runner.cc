@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "disturbance.h"
+#include "guidance.h"
 #include "math.h"
 #include "observer.h"
 #include "reference.h"
@@ -85,7 +86,10 @@ RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller) {
   Ftdo observer(s.observer);
   observer.Reset(plant.Measure());
   HeadingUnwrapper unwrap;
-  MetricsAccumulator metrics(s.metrics.band);
+  MetricsAccumulator metrics(s.metrics.band), window(s.metrics.band);
+  res.has_window = s.metrics.window_start > 0;
+  res.window_start = s.metrics.window_start;
+  const long window_k = std::lround(s.metrics.window_start / dt);
 
   res.columns = BaseColumns();
   const std::size_t n_base = res.columns.size();
@@ -120,7 +124,7 @@ RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller) {
       c.t = t;
       c.dt = tau;
       c.state = x;
-      c.ref = ref;
+      c.ref = LateralGuidance(ref, x, s.guidance.lateral_gain);
       dhat_used = observer.Estimate();
       if (controller.UsesObserver()) c.dhat = dhat_used;
       command = controller.Compute(c);
@@ -155,6 +159,7 @@ RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller) {
     }
     if (k == n_steps) break;
     metrics.Add(t, dt, e, applied, saturated);
+    if (res.has_window && k >= window_k) window.Add(t, dt, e, applied, saturated);
     plant.Step(applied, d, dt);
     if (std::string f = plant.Failure(); !f.empty()) {
       res.complete = false;
@@ -164,6 +169,7 @@ RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller) {
     }
   }
   res.metrics = metrics.Finish();
+  if (res.has_window) res.window = window.Finish();
   res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return res;
 }

@@ -24,6 +24,9 @@ struct RunResult {
   std::vector<std::string> columns;
   std::vector<double> rows;  // row-major, columns.size() values per row
   Metrics metrics;
+  Metrics window;            // over [metrics.window_start, end] when has_window
+  bool has_window = false;
+  double window_start = 0;   // [s]
   bool complete = true;
   std::string failure;       // why the run stopped early, when !complete
   double failure_time = 0;   // [s]

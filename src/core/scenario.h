@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "ahftsmc.h"
 #include "analytic_plant.h"
 #include "disturbance.h"
 #include "hsmc.h"
@@ -41,6 +42,9 @@ struct UncertaintySpec {
 
 struct MetricsSpec {
   Vec3 band{0.05, 0.05, 0.05};  // settling band per axis [m], [m], [rad]
+  // > 0: the indices are also computed over [window_start, end] (e.g. from the disturbance
+  // onset, to measure rejection apart from the start-up transient)
+  double window_start = 0.0;  // [s]
 };
 
 // A run stops as diverged when a state is non-finite or leaves these bounds.
@@ -49,8 +53,14 @@ struct LimitsSpec {
   double max_speed = 1000.0;           // [m/s] and [rad/s]
 };
 
+// Extensions applied to the reference every controller sees (guidance.h). 0 = the paper.
+struct GuidanceSpec {
+  double lateral_gain = 0.0;  // k [1/m]
+};
+
 struct ControllersSpec {
   HsmcParams hsmc;
+  AhftsmcParams ahftsmc;
 };
 
 struct Scenario {
@@ -63,6 +73,7 @@ struct Scenario {
   PlantSpec plant;
   UncertaintySpec uncertainty;
   std::vector<DisturbanceWindow> disturbances;
+  GuidanceSpec guidance;
   std::string controller = "hsmc";
   ControllersSpec controllers;
   FtdoParams observer;

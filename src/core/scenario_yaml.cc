@@ -72,6 +72,7 @@ Range Any() { return {}; }
 Range Positive() { return {0, kInf, true, false}; }
 Range NonNegative() { return {0, kInf, false, false}; }
 Range OpenUnit() { return {0, 1, true, true}; }
+Range AtLeastOne() { return {1, kInf, false, false}; }
 Range PositiveOrInf() { return {0, kInf, true, false, true}; }
 
 std::string Describe(const Range& r) {
@@ -508,6 +509,45 @@ void Visit(V& v, HsmcParams& p) {
   v.Bool("use_observer", p.use_observer);
 }
 
+const Names<JacobianEstimate> kJacobians = {{"difference", JacobianEstimate::kDifference},
+                                            {"model", JacobianEstimate::kModel}};
+
+template <class V>
+void Visit(V& v, AdaptationParams& p) {
+  v.Bool("enabled", p.enabled);
+  v.Num("rate", p.rate, NonNegative(), "learning rate omega");
+  v.Num("bound_ratio", p.bound_ratio, AtLeastOne(), "gains stay in [g0/ratio, g0*ratio]");
+  v.Enum("jacobian", p.jacobian, kJacobians);
+}
+
+template <class V>
+void Visit(V& v, AhftsmcParams& p) {
+  v.Num("c1", p.c1, Positive(), "1/s, initial value c1,0");
+  v.Num("c2", p.c2, Positive());
+  v.Num("c3", p.c3, Positive());
+  v.Num("c4", p.c4, Positive(), "1/s");
+  v.Num("c5", p.c5, Positive());
+  v.Num("c6", p.c6, Positive());
+  v.Num("alpha_x", p.alpha_x, AtLeastOne());
+  v.Num("beta_x", p.beta_x, OpenUnit());
+  v.Num("alpha_y", p.alpha_y, AtLeastOne());
+  v.Num("beta_y", p.beta_y, OpenUnit());
+  v.Num("kx", p.kx, Positive(), "m/s^2");
+  v.Num("ky", p.ky, Positive(), "m/s^2");
+  v.Map("second_layer", [&](auto& s) { Visit(s, p.layer); });
+  v.Num("c7", p.c7, Positive(), "1/s");
+  v.Num("c8", p.c8, Positive());
+  v.Num("c9", p.c9, Positive());
+  v.Num("alpha_theta", p.alpha_theta, AtLeastOne());
+  v.Num("beta_theta", p.beta_theta, OpenUnit());
+  v.Num("k1_s2", p.k1_s2, Positive(), "1/s");
+  v.Num("k_theta", p.k_theta, Positive(), "rad/s^2");
+  v.Num("phi", p.phi, NonNegative(), "singularity patch half-width; 0 = off");
+  v.Map("switching", [&](auto& s) { Visit(s, p.sw); });
+  v.Bool("use_observer", p.use_observer);
+  v.Map("adaptation", [&](auto& s) { Visit(s, p.adaptation); });
+}
+
 template <class V>
 void Visit(V& v, FtdoParams& p) {
   v.Num("xi1", p.xi1, Positive());
@@ -529,8 +569,14 @@ void Visit(V& v, Scenario& s) {
   v.Map("plant", [&](auto& r) { Visit(r, s.plant); });
   v.Map("uncertainty", [&](auto& r) { Visit(r, s.uncertainty); });
   v.List("disturbances", s.disturbances, [](auto& r, DisturbanceWindow& w) { Visit(r, w); });
+  v.Map("guidance", [&](auto& r) {
+    r.Num("lateral_gain", s.guidance.lateral_gain, NonNegative(), "1/m, 0 = off (the paper)");
+  });
   v.Str("controller", s.controller);
-  v.Map("controllers", [&](auto& c) { c.Map("hsmc", [&](auto& r) { Visit(r, s.controllers.hsmc); }); });
+  v.Map("controllers", [&](auto& c) {
+    c.Map("hsmc", [&](auto& r) { Visit(r, s.controllers.hsmc); });
+    c.Map("ahftsmc", [&](auto& r) { Visit(r, s.controllers.ahftsmc); });
+  });
   v.Map("observer", [&](auto& r) { Visit(r, s.observer); });
   v.Map("metrics", [&](auto& m) {
     m.Map("settling_band", [&](auto& b) {
@@ -538,6 +584,7 @@ void Visit(V& v, Scenario& s) {
       b.Num("y", s.metrics.band[1], Positive(), "m");
       b.Num("theta", s.metrics.band[2], Positive(), "rad");
     });
+    m.Num("window_start", s.metrics.window_start, NonNegative(), "s, 0 = no window");
   });
   v.Map("limits", [&](auto& r) {
     r.Num("max_position_error", s.limits.max_position_error, Positive(), "m");
@@ -571,6 +618,9 @@ void CrossCheck(const Scenario& s, Ctx& ctx) {
     if (w.kind == DisturbanceKind::kRandomSines && w.omega_max < w.omega_min)
       add(p + ".omega_max", "must be >= omega_min (" + FormatDouble(w.omega_min) + ")");
   }
+
+  if (s.metrics.window_start >= t.duration)
+    add("metrics.window_start", "must be before time.duration (" + FormatDouble(t.duration) + ")");
 
   const ReferenceSpec& r = s.reference;
   if (r.kind == RefKind::kWaypoints) {

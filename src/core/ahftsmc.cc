@@ -1,0 +1,111 @@
+#include "ahftsmc.h"
+
+#include <cmath>
+
+namespace wmr {
+
+namespace {
+// d sw / d s used by the gradient rules (see the header).
+double SwitchSlope(const Switching& sw, double s) {
+  const double b = sw.kind == SwitchKind::kTanh ? sw.boundary : 1.0;
+  const double c = std::cosh(s / b);
+  return 1.0 / (c * c * b);
+}
+
+// Regularised 1/g: g / (g^2 + delta^2), bounded by 1/(2 delta).
+double InvReg(double g, double delta) { return g / (g * g + delta * delta); }
+}  // namespace
+
+Ahftsmc::Ahftsmc(const AhftsmcParams& p, const RobotParams& nominal) : p_(p), robot_(nominal) {
+  const double init[kGains] = {p.c1, p.c2, p.c3, p.c4, p.c5, p.c6, p.c7, p.c8, p.c9, p.kx, p.ky, p.k_theta};
+  for (int i = 0; i < kGains; ++i) g_[i] = g0_[i] = init[i];
+}
+
+std::vector<std::string> Ahftsmc::LogColumns() const {
+  return {"s1", "s2", "sigma_x", "sigma_y", "c1", "c2", "c3", "c4", "c5", "c6", "c7", "c8", "c9",
+          "kx", "ky", "k_theta", "jac_x", "jac_y", "jac_theta"};
+}
+
+void Ahftsmc::LogValues(double* out) const {
+  out[0] = s1_;
+  out[1] = s2_;
+  out[2] = sx_;
+  out[3] = sy_;
+  for (int i = 0; i < kGains; ++i) out[4 + i] = g_[i];
+  for (int i = 0; i < 3; ++i) out[4 + kGains + i] = jac_[i];
+}
+
+void Ahftsmc::Adapt(int axis, double e1, double sigma, double inv_g, double dsig_dc[3], double q,
+                    double ueq, double model_sign, double tau) {
+  const AdaptationParams& a = p_.adaptation;
+  // Jacobian sign estimate J = sign(Delta q / Delta u_eq)
+  if (a.jacobian == JacobianEstimate::kModel || !have_last_) {
+    jac_[axis] = model_sign;
+  } else {
+    const double dq = q - last_q_[axis], du = ueq - last_u_[axis];
+    if (dq != 0.0 && du != 0.0) jac_[axis] = Sign(dq) * Sign(du);
+  }
+  last_q_[axis] = q;
+  last_u_[axis] = ueq;
+  if (!a.enabled) return;
+
+  const int ki = 9 + axis;
+  const double k = g_[ki];
+  const double common = a.rate * jac_[axis] * inv_g;
+  const double swp = SwitchSlope(p_.sw, sigma);
+  double next[4];
+  for (int i = 0; i < 3; ++i) next[i] = g_[3 * axis + i] + tau * common * k * swp * e1 * dsig_dc[i];  // (35)
+  next[3] = k + tau * common * e1 * p_.sw(sigma);                                                     // (35)
+  const int idx[4] = {3 * axis, 3 * axis + 1, 3 * axis + 2, ki};
+  for (int j = 0; j < 4; ++j) {
+    const int i = idx[j];
+    g_[i] = Clamp(next[j], g0_[i] / a.bound_ratio, g0_[i] * a.bound_ratio);  // projection
+  }
+}
+
+Inputs Ahftsmc::Compute(const ControlContext& c) {
+  const State& s = c.state;
+  const RefSample& r = c.ref;
+  const ModelTerms m = NominalTerms(robot_, s);
+  const double* g = g_;
+
+  // position: first layer (15), equivalent accelerations (17) times g
+  const double e1x = s.x - r.x, e2x = s.xdot - r.dx;
+  const double e1y = s.y - r.y, e2y = s.ydot - r.dy;
+  const TerminalTerm px = Power(e1x, p_.alpha_x), tx = Terminal(e1x, p_.beta_x, p_.phi);
+  const TerminalTerm py = Power(e1y, p_.alpha_y), ty = Terminal(e1y, p_.beta_y, p_.phi);
+  const double sx = e2x + g[0] * e1x + g[1] * px.value + g[2] * tx.value;
+  const double sy = e2y + g[3] * e1y + g[4] * py.value + g[5] * ty.value;
+  const double ax = r.ddx - m.f1 - c.dhat[0] - (g[0] + g[1] * px.slope + g[2] * tx.slope) * e2x -
+                    g[9] * p_.sw(sx);
+  const double ay = r.ddy - m.f2 - c.dhat[1] - (g[3] + g[4] * py.slope + g[5] * ty.slope) * e2y -
+                    g[10] * p_.sw(sy);
+  const SecondLayerOut pos = SecondLayer(p_.layer, p_.sw, m, r.theta, r.dtheta, sx, sy, ax, ay);  // (24)
+
+  // heading (29), (32)
+  const double e1t = WrapAngle(s.theta - r.theta), e2t = s.thetadot - r.dtheta;
+  const TerminalTerm pt = Power(e1t, p_.alpha_theta), tt = Terminal(e1t, p_.beta_theta, p_.phi);
+  const double s2 = e2t + g[6] * e1t + g[7] * pt.value + g[8] * tt.value;
+  const double u2 = (r.ddtheta - c.dhat[2] - (g[6] + g[7] * pt.slope + g[8] * tt.slope) * e2t -
+                     p_.k1_s2 * s2 - g[11] * p_.sw(s2)) /
+                    m.g_theta;
+
+  s1_ = pos.s1;
+  s2_ = s2;
+  sx_ = sx;
+  sy_ = sy;
+
+  // adaptation (35)-(36), applied from the next step on
+  const double delta = p_.layer.min_denominator / (robot_.wheel_radius * robot_.mass);
+  const double ig1 = InvReg(m.g1, delta), ig2 = InvReg(m.g2, delta), igt = 1.0 / m.g_theta;
+  double dx_dc[3] = {e1x, px.value, tx.value};
+  double dy_dc[3] = {e1y, py.value, ty.value};
+  double dt_dc[3] = {e1t, pt.value, tt.value};
+  Adapt(0, e1x, sx, ig1, dx_dc, s.x, ax * ig1, Sign(m.g1), c.dt);
+  Adapt(1, e1y, sy, ig2, dy_dc, s.y, ay * ig2, Sign(m.g2), c.dt);
+  Adapt(2, e1t, s2, igt, dt_dc, s.theta, u2, 1.0, c.dt);
+  have_last_ = true;
+  return {pos.u1, u2};
+}
+
+}  // namespace wmr

@@ -1,0 +1,120 @@
+// Closed loop on the analytic plant, both paper scenarios, every controller: finite
+// everywhere, adaptive gains positive and bounded, errors enter the settling band and stay.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ahftsmc.h"
+#include "controller_registry.h"
+#include "runner.h"
+#include "scenario_yaml.h"
+
+namespace wmr {
+namespace {
+
+Scenario Paper(const std::string& name, const std::string& controller, std::vector<std::string> sets = {}) {
+  sets.push_back("controller=" + controller);
+  return LoadScenarioFile(std::string(WMR_SOURCE_DIR) + "/configs/paper/" + name + ".yaml", sets);
+}
+
+// The documented extension (NOTES.md section 3): heading-aligned second layer + lateral guidance.
+std::vector<std::string> Extension(const std::string& controller) {
+  return {"controllers." + controller + ".second_layer.heading_aligned=true", "guidance.lateral_gain=2"};
+}
+
+RunResult RunIt(const Scenario& s) {
+  auto p = MakeAnalyticPlant(s);
+  auto c = MakeController(s);
+  return Simulate(s, *p, *c);
+}
+
+struct Case {
+  std::string scenario, controller;
+  friend void PrintTo(const Case& c, std::ostream* os) { *os << c.scenario << "/" << c.controller; }
+};
+
+class ClosedLoop : public testing::TestWithParam<Case> {};
+
+TEST_P(ClosedLoop, PaperStructureStaysFiniteAndHeadingSettles) {
+  const RunResult r = RunIt(Paper(GetParam().scenario, GetParam().controller));
+  ASSERT_TRUE(r.complete) << r.failure;
+  for (double v : r.rows) ASSERT_TRUE(std::isfinite(v));
+  ASSERT_TRUE(r.metrics.axis[2].settling_time.has_value());
+  EXPECT_LT(*r.metrics.axis[2].settling_time, 3.0);
+  // The paper's constant weights leave the position error along (1, -1), the null direction of
+  // s1 = sigma_x + sigma_y, uncorrected (README, results/ahftsmc.md): bounded, not settled.
+  EXPECT_LT(r.metrics.axis[0].max_abs, 0.3);
+  EXPECT_LT(r.metrics.axis[1].max_abs, 0.3);
+}
+
+TEST_P(ClosedLoop, WithGuidanceEveryAxisSettles) {
+  const RunResult r = RunIt(Paper(GetParam().scenario, GetParam().controller, Extension(GetParam().controller)));
+  ASSERT_TRUE(r.complete) << r.failure;
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(r.metrics.axis[i].settling_time.has_value()) << "axis " << i;
+    EXPECT_LT(*r.metrics.axis[i].settling_time, 16.0) << "axis " << i;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, ClosedLoop,
+                         testing::Values(Case{"line", "hsmc"}, Case{"sine", "hsmc"}, Case{"line", "ahftsmc"},
+                                         Case{"sine", "ahftsmc"}),
+                         [](const auto& info) { return info.param.scenario + "_" + info.param.controller; });
+
+TEST(Ahftsmc, AdaptiveGainsStayPositiveAndBounded) {
+  // A high learning rate pushes gains to their projection bounds; they must stay inside.
+  for (const char* sc : {"line", "sine"}) {
+    const Scenario s = Paper(sc, "ahftsmc", {"controllers.ahftsmc.adaptation.rate=500"});
+    const RunResult r = RunIt(s);
+    ASSERT_TRUE(r.complete) << r.failure;
+    const AhftsmcParams& p = s.controllers.ahftsmc;
+    const double g0[12] = {p.c1, p.c2, p.c3, p.c4, p.c5, p.c6, p.c7, p.c8, p.c9, p.kx, p.ky, p.k_theta};
+    const char* names[12] = {"c1", "c2", "c3", "c4", "c5", "c6", "c7", "c8", "c9", "kx", "ky", "k_theta"};
+    bool moved = false;
+    for (int i = 0; i < 12; ++i) {
+      const auto col = r.Column(names[i]);
+      ASSERT_FALSE(col.empty()) << names[i];
+      for (double v : col) {
+        ASSERT_GT(v, 0.0) << names[i];
+        ASSERT_GE(v, g0[i] / p.adaptation.bound_ratio - 1e-12) << names[i];
+        ASSERT_LE(v, g0[i] * p.adaptation.bound_ratio + 1e-12) << names[i];
+      }
+      moved |= col.back() != g0[i];
+    }
+    EXPECT_TRUE(moved) << "adaptation changed no gain";
+  }
+}
+
+TEST(Ahftsmc, AdaptationOffKeepsGains) {
+  const RunResult r = RunIt(Paper("sine", "ahftsmc", {"controllers.ahftsmc.adaptation.enabled=false"}));
+  for (double v : r.Column("c1")) ASSERT_EQ(v, 2.0);
+}
+
+TEST(Ahftsmc, ObserverImprovesRejectionOfThePaperDisturbance) {
+  // Ablation, sine scenario (48) with +30 % mass and inertia: RMSE from the disturbance onset
+  // (metrics.window_start = 8 s) with the FTDO must be below that without it on x and y.
+  // Measured: 0.0008 / 0.0011 m with, 0.0066 / 0.0043 m without. The paper's constant-weight
+  // structure is not used here: its uncorrected offset (see above) dominates the window RMSE.
+  auto ext = Extension("ahftsmc");
+  const RunResult on = RunIt(Paper("sine", "ahftsmc", ext));
+  ext.push_back("controllers.ahftsmc.use_observer=false");
+  const RunResult off = RunIt(Paper("sine", "ahftsmc", ext));
+  ASSERT_TRUE(on.has_window && off.has_window);
+  for (int i = 0; i < 2; ++i) EXPECT_LT(on.window.axis[i].rmse, 0.5 * off.window.axis[i].rmse) << "axis " << i;
+}
+
+TEST(Ftdo, EstimateFollowsTheInjectedDisturbanceInClosedLoop) {
+  // Sine scenario without parametric error: after the onset transient the lumped disturbance
+  // is the acting part d_eff only, and d-hat must follow it. Measured worst 1.3e-3 m/s^2 after
+  // t = 9 s; 0.01 m/s^2 is 0.5 % of the disturbance's peak.
+  const RunResult r = RunIt(Paper("sine", "ahftsmc", {"uncertainty.mass_scale=1", "uncertainty.inertia_scale=1"}));
+  const auto t = r.Column("t"), dh = r.Column("dhat_x"), de = r.Column("dx_eff");
+  const auto dhy = r.Column("dhat_y"), dey = r.Column("dy_eff");
+  double worst = 0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] > 9.0) worst = std::max({worst, std::abs(dh[i] - de[i]), std::abs(dhy[i] - dey[i])});
+  EXPECT_LT(worst, 0.01);
+}
+
+}  // namespace
+}  // namespace wmr
