@@ -87,7 +87,7 @@ RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller) {
   observer.Reset(plant.Measure());
   HeadingUnwrapper unwrap;
   MetricsAccumulator metrics(s.metrics.band), window(s.metrics.band);
-  res.has_window = s.metrics.window_start > 0;
+  res.has_window = s.metrics.window_start > 0 && s.metrics.window_start < s.time.duration;
   res.window_start = s.metrics.window_start;
   const long window_k = std::lround(s.metrics.window_start / dt);
 

@@ -584,7 +584,7 @@ void Visit(V& v, Scenario& s) {
       b.Num("y", s.metrics.band[1], Positive(), "m");
       b.Num("theta", s.metrics.band[2], Positive(), "rad");
     });
-    m.Num("window_start", s.metrics.window_start, NonNegative(), "s, 0 = no window");
+    m.Num("window_start", s.metrics.window_start, NonNegative(), "s, 0 = no window; none if the run ends first");
   });
   v.Map("limits", [&](auto& r) {
     r.Num("max_position_error", s.limits.max_position_error, Positive(), "m");
@@ -618,9 +618,6 @@ void CrossCheck(const Scenario& s, Ctx& ctx) {
     if (w.kind == DisturbanceKind::kRandomSines && w.omega_max < w.omega_min)
       add(p + ".omega_max", "must be >= omega_min (" + FormatDouble(w.omega_min) + ")");
   }
-
-  if (s.metrics.window_start >= t.duration)
-    add("metrics.window_start", "must be before time.duration (" + FormatDouble(t.duration) + ")");
 
   const ReferenceSpec& r = s.reference;
   if (r.kind == RefKind::kWaypoints) {
