@@ -20,6 +20,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
+# Debian's mujoco target lists /usr/include/libqhull_r/, which only libqhull-dev provides
+# (tools/setup.sh installs it).
+find_package(mujoco REQUIRED)
 
 # Core: model maths, references, controllers, observer, scenario, metrics, runner.
 # Depends on Eigen and yaml-cpp only, so it builds and tests without MuJoCo or OSMesa.
@@ -38,13 +41,21 @@ add_library(wmr_core STATIC
 target_include_directories(wmr_core PUBLIC src/core)
 target_link_libraries(wmr_core PUBLIC Eigen3::Eigen yaml-cpp)
 
-# Application layer: plant registry, run directories (JSON), later MuJoCo and video.
+# MuJoCo-facing parts: the contact-physics plant (and, later, rendering).
+add_library(wmr_mujoco STATIC
+  src/mujoco/mujoco_plant.cc
+)
+target_include_directories(wmr_mujoco PUBLIC src/mujoco)
+target_link_libraries(wmr_mujoco PUBLIC wmr_core mujoco::mujoco)
+target_compile_definitions(wmr_mujoco PRIVATE WMR_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
+
+# Application layer: plant registry, run directories (JSON).
 add_library(wmr_app STATIC
   src/app/output.cc
   src/app/plants.cc
 )
 target_include_directories(wmr_app PUBLIC src/app)
-target_link_libraries(wmr_app PUBLIC wmr_core nlohmann_json::nlohmann_json)
+target_link_libraries(wmr_app PUBLIC wmr_core wmr_mujoco nlohmann_json::nlohmann_json)
 
 add_executable(wmr src/cli/main.cc)
 target_link_libraries(wmr PRIVATE wmr_app CLI11::CLI11)

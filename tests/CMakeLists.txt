@@ -15,3 +15,10 @@ target_compile_definitions(core_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_D
 gtest_discover_tests(core_tests)
 
 add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_smoke.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+
+add_executable(mujoco_tests mujoco_plant_test.cc)
+target_link_libraries(mujoco_tests PRIVATE wmr_mujoco GTest::gtest_main)
+target_compile_definitions(mujoco_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(mujoco_tests)
+
+add_test(NAME mujoco_testxml COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testxml.sh ${PROJECT_SOURCE_DIR})

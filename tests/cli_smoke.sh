@@ -25,6 +25,7 @@ while IFS= read -r f; do
   for file in timeseries.csv metrics.json scenario.yaml; do
     n=$((n + 1)); [ -s "$tmp/runs/$base/$file" ] || { echo "FAIL $f: no $file"; fail=$((fail + 1)); }
   done
+  check "run $f on mujoco" 0 "$wmr" run "$f" --plant mujoco --set time.duration=1 --out "$tmp/runs/$base-mj" --quiet
   # the resolved scenario runs back to the same time series
   check "rerun $f" 0 "$wmr" run "$tmp/runs/$base/scenario.yaml" --out "$tmp/runs/$base-again" --quiet
   n=$((n + 1)); cmp -s "$tmp/runs/$base/timeseries.csv" "$tmp/runs/$base-again/timeseries.csv" || {
@@ -50,6 +51,10 @@ check "missing file" 2 "$wmr" validate "$tmp/nope.yaml"
 expect_err "missing file named" "nope.yaml: cannot open"
 check "bad --set" 2 "$wmr" run "$line" --set time.duration=abc --out "$tmp/runs/set"
 expect_err "bad --set named" "^--set time.duration=abc: time.duration: expected a number"
+check "geometry mismatch" 2 "$wmr" run "$line" --plant mujoco --set robot.half_track=0.2 --out "$tmp/runs/geo"
+expect_err "geometry mismatch named" "robot.half_track = 0.2 m does not match"
+check "missing model" 2 "$wmr" run "$line" --plant mujoco --set plant.model=/nope.xml --out "$tmp/runs/nomodel"
+expect_err "missing model named" "/nope.xml"
 check "no subcommand" 2 "$wmr"
 check "unknown option" 2 "$wmr" run "$line" --bogus
 check "help" 0 "$wmr" run --help

@@ -32,6 +32,7 @@ struct InitialSpec {
 struct PlantSpec {
   std::string type = "analytic";          // analytic | mujoco
   Constraint constraint = Constraint::kExact;  // analytic plant only
+  std::string model;                           // mujoco plant: MJCF path; empty = models/scene.xml
 };
 
 // Parametric uncertainty, applied to the plant only; the controller keeps nominal values.

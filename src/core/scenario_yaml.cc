@@ -440,6 +440,7 @@ template <class V>
 void Visit(V& v, PlantSpec& p) {
   v.Str("type", p.type);
   v.Enum("constraint", p.constraint, kConstraints);
+  v.Str("model", p.model);
 }
 
 template <class V>

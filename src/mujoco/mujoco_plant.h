@@ -1,0 +1,99 @@
+// The MuJoCo plant: the same scenario on contact physics (models/scene.xml).
+//
+// Stepping: mj_step at the scenario's physics step (Euler, the integrator of the model; the
+// plant overrides opt.timestep). Wheel torques and the disturbance wrench are applied from
+// mjcb_control, which MuJoCo calls inside mj_step once per step with Euler. mjcb_control is one
+// process-wide pointer with no user data, so it dispatches through a thread_local pointer to
+// the plant stepping on this thread and returns unless the mjData is that plant's: several
+// runs in one process (threads of `wmr compare`) never see each other's state.
+//
+// Robot: the scenario's robot section is the source of truth. At load the chassis mass and
+// yaw inertia are set so that the compiled model's total mass and yaw inertia about the axle
+// midpoint (wheels included) equal robot.mass and robot.inertia; wheel radius and half track
+// are geometry and must match the model (a configuration error otherwise). Uncertainty: every
+// body's mass and inertia (chassis and both wheels) is scaled by mass_scale, then the chassis
+// Izz is set so the total yaw inertia is inertia_scale * robot.inertia; mj_setConst on a
+// scratch mjData. The controller keeps the nominal values.
+//
+// Disturbances: d_x, d_y, d_theta (accelerations of eq. (5)) become the world-frame force
+// m d_x, m d_y and torque J d_theta on the chassis through xfrc_applied (at its centre of mass),
+// with the plant's (perturbed) m and J, rebuilt every step.
+//
+// Failures: MuJoCo errors (mju_user_error) and warnings (mju_user_warning, d->warning) end the
+// run: Failure() names the time and the warning.
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "plant.h"
+#include "scenario.h"
+
+struct mjModel_;
+struct mjData_;
+
+namespace wmr {
+
+// A model that cannot be used for this scenario (missing file, XML error, geometry mismatch).
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The model path the plant loads: plant.model, or the built-in models/scene.xml.
+std::string MujocoModelPath(const Scenario& s);
+
+// Totals of a compiled model as the analytic model sees them.
+struct ModelTotals {
+  double mass;          // [kg] all bodies
+  double yaw_inertia;   // [kg m^2] about the vertical through the axle midpoint
+  double wheel_radius;  // [m]
+  double half_track;    // [m]
+};
+
+class MujocoPlant final : public Plant {
+ public:
+  // Throws ModelError.
+  explicit MujocoPlant(const Scenario& s);
+  ~MujocoPlant() override;
+  MujocoPlant(const MujocoPlant&) = delete;
+  MujocoPlant& operator=(const MujocoPlant&) = delete;
+
+  std::string Name() const override { return "mujoco"; }
+  State Measure() const override;
+  void Step(const WheelTorques& tau, const Vec3& d, double dt) override;
+  // v_lat: lateral slip speed of the axle midpoint [m/s]; slip_r, slip_l: longitudinal slip
+  // speed of each wheel, centre speed along the heading minus r * wheel rate [m/s]; ncon:
+  // contact count; dx_eff, dy_eff: the along-heading projection of d (what acts if the
+  // wheels hold laterally, as under the analytic `exact` constraint).
+  std::vector<std::string> ExtraColumns() const override {
+    return {"v_lat", "slip_r", "slip_l", "ncon", "dx_eff", "dy_eff"};
+  }
+  void ExtraValues(const Vec3& d, double* out) const override;
+  std::string Failure() const override { return failure_; }
+
+  ModelTotals Totals() const;  // of the per-run (perturbed) model
+  const mjModel_* model() const { return m_; }
+  const mjData_* data() const { return d_; }
+
+  // Called from the global control callback for this plant's data.
+  void ApplyControl(const mjModel_* m, mjData_* d);
+
+ private:
+  double Heading() const;  // wrapped yaw of the chassis
+
+  mjModel_* m_ = nullptr;
+  mjData_* d_ = nullptr;
+  int chassis_ = -1, site_ = -1, wheel_r_ = -1, wheel_l_ = -1;  // body, site, joint ids
+  int qvel_r_ = -1, qvel_l_ = -1;
+  double mass_ = 0, inertia_ = 0;  // plant (perturbed) totals for the disturbance wrench
+  double radius_ = 0, half_track_ = 0;  // [m] model geometry
+  WheelTorques tau_;
+  Vec3 dist_{0, 0, 0};
+  double theta_unwrapped_ = 0, theta_last_ = 0;
+  int warnings_seen_[8] = {0};
+  std::string failure_;
+};
+
+}  // namespace wmr
