@@ -27,10 +27,12 @@ find_package(mujoco REQUIRED)
 # Core: model maths, references, controllers, observer, scenario, metrics, runner.
 # Depends on Eigen and yaml-cpp only, so it builds and tests without MuJoCo or OSMesa.
 add_library(wmr_core STATIC
+  src/core/abhsmc.cc
   src/core/ahftsmc.cc
   src/core/analytic_plant.cc
   src/core/controller_registry.cc
   src/core/disturbance.cc
+  src/core/hfsmac.cc
   src/core/hsmc.cc
   src/core/metrics.cc
   src/core/observer.cc

@@ -9,8 +9,11 @@
      those totals:
        wheel (0.3 kg disc, r = 0.0975 m, width 0.04 m): I_diametral = m (3 r^2 + w^2)/12
          = 0.00075296875, I_spin = m r^2 / 2 = 0.0014259375
-       chassis 8.4 kg, centre of mass 0.03 m ahead of the axle:
-         Izz = 0.30 - 8.4 * 0.03^2 - 2 (0.00075296875 + 0.3 * 0.165^2) = 0.2745990625
+       chassis 8.4 kg, centre of mass 0.08 m ahead of the axle at axle height:
+         Izz = 0.30 - 8.4 * 0.08^2 - 2 (0.00075296875 + 0.3 * 0.165^2) = 0.2283990625
+       The caster then carries 26 N of the 88 N weight; pitch balance about the axle,
+       N_caster 0.25 = m_c g 0.08 - (T_r + T_l), keeps it on the floor up to 6.6 N m of total
+       drive torque: above the 2 x 3 N m torque limit.
      The MuJoCo plant sets the chassis mass and Izz again at load so that the totals equal the
      scenario's robot.mass and robot.inertia (a test checks both to 1e-9).
 
@@ -35,7 +38,7 @@
     <body name="chassis" pos="0 0 0.0975">
       <freejoint name="root"/>
       <site name="axle_mid" pos="0 0 0" size="0.012" rgba="1 0.2 0.2 1"/>
-      <inertial pos="0.03 0 0.04" mass="8.4" diaginertia="0.11 0.18 0.2745990625"/>
+      <inertial pos="0.08 0 0" mass="8.4" diaginertia="0.1 0.16 0.2283990625"/>
       <geom name="deck" class="visual" type="box" pos="0.1 0 0.05" size="0.22 0.13 0.035" rgba="0.25 0.45 0.75 1"/>
       <geom name="mast" class="visual" type="box" pos="0.0 0 0.11" size="0.03 0.1 0.025" rgba="0.9 0.9 0.9 1"/>
       <geom name="caster" type="sphere" pos="0.25 0 -0.0725" size="0.025" condim="1" priority="1"
@@ -59,7 +62,7 @@
 
   <actuator>
     <!-- torque motors; ctrlrange = robot.torque_limit (the plant sets it from the scenario) -->
-    <motor name="tau_r" joint="wheel_r" gear="1" ctrlrange="-5 5"/>
-    <motor name="tau_l" joint="wheel_l" gear="1" ctrlrange="-5 5"/>
+    <motor name="tau_r" joint="wheel_r" gear="1" ctrlrange="-3 3"/>
+    <motor name="tau_l" joint="wheel_l" gear="1" ctrlrange="-3 3"/>
   </actuator>
 </mujoco>

@@ -119,12 +119,13 @@ TEST(MujocoVsAnalytic, TurnInPlaceHeadingAgrees) {
 }
 
 TEST(MujocoVsAnalytic, DrivingWhileTurningFollowsTheCentreOfMassCoupling) {
-  // Eq. (5) puts the centre of mass at the axle midpoint. The model's is d = 0.03 m ahead of
-  // it, which adds the coupling of a differential-drive robot with offset centre of mass
-  // (Fierro and Lewis 1997):  m_e v' = u1/r + m d omega^2,  J_e omega' = L u2/r - m d v omega
-  // (m_e, J_e include the wheel spin inertia). While driving at 0.9 m/s the yaw coupling
-  // exceeds the steer torque, so MuJoCo's yaw rate falls far below eq. (5)'s; it must follow
-  // the extended model within the 5 % of the neglected effects.
+  // Eq. (5) puts the centre of mass at the axle midpoint. The model's is ahead of it, which
+  // adds the coupling of a differential-drive robot with offset centre of mass (Fierro and
+  // Lewis 1997):  m_e v' = u1/r + (m d) omega^2,  J_e omega' = L u2/r - (m d) v omega
+  // (m_e, J_e include the wheel spin inertia; m d is the mass moment about the axle). While
+  // driving at 0.9 m/s the yaw coupling exceeds the steer torque, so MuJoCo's yaw rate falls
+  // far below eq. (5)'s; it must follow the extended model within the 5 % of the neglected
+  // effects.
   const Scenario s = Paper("line", {"disturbances=[]"});
   MujocoPlant mj(s);
   auto an = MakeAnalyticPlant(s);
@@ -132,7 +133,14 @@ TEST(MujocoVsAnalytic, DrivingWhileTurningFollowsTheCentreOfMassCoupling) {
   const double spin = 2 * (0.0014259375 + 0.0001);  // 2 (I_s + armature), models/wmr3.xml
   const double me = p.mass + spin / (p.wheel_radius * p.wheel_radius);
   const double Je = p.inertia + spin * p.half_track * p.half_track / (p.wheel_radius * p.wheel_radius);
-  const double d = 0.03;
+  // mass moment about the axle from the compiled model, at its reference pose
+  const mjModel* mm = mj.model();
+  mjData* scratch = mj_makeData(mm);
+  mj_kinematics(mm, scratch);
+  double md = 0;
+  for (int b = 1; b < mm->nbody; ++b) md += mm->body_mass[b] * scratch->xipos[3 * b];
+  mj_deleteData(scratch);
+  EXPECT_GT(md, 0.5);  // the coupling this test is about is there
   double v = 0, w = 0;
   const double dt = 1e-3;
   for (int k = 0; k < 4000; ++k) {
@@ -140,8 +148,8 @@ TEST(MujocoVsAnalytic, DrivingWhileTurningFollowsTheCentreOfMassCoupling) {
     const Inputs u = FromWheels(tau);
     mj.Step(tau, {0, 0, 0}, dt);
     an->Step(tau, {0, 0, 0}, dt);
-    const double dv = (u.u1 / p.wheel_radius + p.mass * d * w * w) / me;
-    const double dw = (p.half_track * u.u2 / p.wheel_radius - p.mass * d * v * w) / Je;
+    const double dv = (u.u1 / p.wheel_radius + md * w * w) / me;
+    const double dw = (p.half_track * u.u2 / p.wheel_radius - md * v * w) / Je;
     v += dt * dv;
     w += dt * dw;
   }

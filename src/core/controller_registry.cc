@@ -2,7 +2,9 @@
 
 #include <stdexcept>
 
+#include "abhsmc.h"
 #include "ahftsmc.h"
+#include "hfsmac.h"
 #include "hsmc.h"
 
 namespace wmr {
@@ -20,6 +22,12 @@ const std::vector<Entry>& Entries() {
        }},
       {"ahftsmc", [](const Scenario& s) -> std::unique_ptr<Controller> {
          return std::make_unique<Ahftsmc>(s.controllers.ahftsmc, s.robot);
+       }},
+      {"hfsmac", [](const Scenario& s) -> std::unique_ptr<Controller> {
+         return std::make_unique<Hfsmac>(s.controllers.hfsmac, s.robot);
+       }},
+      {"abhsmc", [](const Scenario& s) -> std::unique_ptr<Controller> {
+         return std::make_unique<Abhsmc>(s.controllers.abhsmc, s.robot);
        }},
   };
   return entries;

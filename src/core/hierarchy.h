@@ -31,11 +31,14 @@ struct SecondLayerParams {
 };
 
 struct SecondLayerOut {
-  double u1;  // [N m]
-  double s1;  // second-layer surface
+  double u1;          // [N m]
+  double s1;          // second-layer surface
+  double eta1, eta2;  // weights used (heading-aligned ones vary)
 };
 
-inline SecondLayerOut SecondLayer(const SecondLayerParams& p, const Switching& sw,
+// sw: the switching function of the reaching law (Switching, or any callable double -> double).
+template <class Sw>
+inline SecondLayerOut SecondLayer(const SecondLayerParams& p, const Sw& sw,
                                   const ModelTerms& m, double theta_d, double dtheta_d,
                                   double sigma_x, double sigma_y, double a_x, double a_y) {
   double e1 = p.eta1, e2 = p.eta2, de1 = 0.0, de2 = 0.0;
@@ -53,7 +56,7 @@ inline SecondLayerOut SecondLayer(const SecondLayerParams& p, const Switching& s
   const double scale = std::hypot(m.g1, m.g2);
   const double floor = p.min_denominator * std::hypot(e1, e2) * scale;
   if (std::abs(den) < floor) den = den < 0 ? -floor : floor;
-  return {num / den, s1};                                                          // (24)
+  return {num / den, s1, e1, e2};                                                  // (24)
 }
 
 }  // namespace wmr

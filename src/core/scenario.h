@@ -5,9 +5,11 @@
 #include <string>
 #include <vector>
 
+#include "abhsmc.h"
 #include "ahftsmc.h"
 #include "analytic_plant.h"
 #include "disturbance.h"
+#include "hfsmac.h"
 #include "hsmc.h"
 #include "observer.h"
 #include "reference.h"
@@ -62,6 +64,8 @@ struct GuidanceSpec {
 struct ControllersSpec {
   HsmcParams hsmc;
   AhftsmcParams ahftsmc;
+  HfsmacParams hfsmac;
+  AbhsmcParams abhsmc;
 };
 
 struct Scenario {

@@ -550,6 +550,50 @@ void Visit(V& v, AhftsmcParams& p) {
 }
 
 template <class V>
+void Visit(V& v, HfsmacParams& p) {
+  v.Num("lp_x", p.lp_x, Positive(), "1/s");
+  v.Num("li_x", p.li_x, NonNegative(), "1/s^2");
+  v.Num("lp_y", p.lp_y, Positive(), "1/s");
+  v.Num("li_y", p.li_y, NonNegative(), "1/s^2");
+  v.Map("second_layer", [&](auto& s) { Visit(s, p.layer); });
+  v.Num("phi_s1", p.phi_s1, Positive(), "fuzzy input scale of s1");
+  v.Num("lp_t", p.lp_t, Positive(), "1/s");
+  v.Num("li_t", p.li_t, NonNegative(), "1/s^2");
+  v.Num("k1_s2", p.k1_s2, Positive(), "1/s");
+  v.Num("k2_s2", p.k2_s2, NonNegative(), "rad/s^2");
+  v.Num("phi_s2", p.phi_s2, Positive());
+  v.Int("harmonics", p.harmonics, 0, 100);
+  v.Num("base_omega", p.base_omega, Positive(), "rad/s");
+  v.Num("gamma", p.gamma, NonNegative());
+  v.Num("leak", p.leak, NonNegative());
+  v.Num("w_max", p.w_max, Positive());
+  v.Num("integral_limit", p.integral_limit, Positive());
+}
+
+template <class V>
+void Visit(V& v, AbhsmcParams& p) {
+  v.Num("c1", p.c1, Positive(), "1/s");
+  v.Num("c4", p.c4, Positive(), "1/s");
+  v.Map("second_layer", [&](auto& s) { Visit(s, p.layer); });
+  v.Num("cb1", p.cb1, Positive(), "1/s");
+  v.Num("cb2", p.cb2, Positive(), "1/s");
+  v.Num("ks", p.ks, NonNegative(), "rad/s^2");
+  v.Map("switching", [&](auto& s) { Visit(s, p.sw); });
+  v.Int("grid", p.grid, 1, 8);
+  v.Num("e_scale", p.e_scale, Positive(), "m");
+  v.Num("v_scale", p.v_scale, Positive(), "m/s");
+  v.Num("theta_scale", p.theta_scale, Positive(), "rad");
+  v.Num("omega_scale", p.omega_scale, Positive(), "rad/s");
+  v.Num("width", p.width, Positive());
+  v.Num("gamma", p.gamma, NonNegative());
+  v.Num("gamma_b", p.gamma_b, NonNegative());
+  v.Num("leak", p.leak, NonNegative());
+  v.Num("w_max", p.w_max, Positive());
+  v.Num("b_min", p.b_min, Positive());
+  v.Num("b_max", p.b_max, Positive());
+}
+
+template <class V>
 void Visit(V& v, FtdoParams& p) {
   v.Num("xi1", p.xi1, Positive());
   v.Num("xi2", p.xi2, Positive());
@@ -577,6 +621,8 @@ void Visit(V& v, Scenario& s) {
   v.Map("controllers", [&](auto& c) {
     c.Map("hsmc", [&](auto& r) { Visit(r, s.controllers.hsmc); });
     c.Map("ahftsmc", [&](auto& r) { Visit(r, s.controllers.ahftsmc); });
+    c.Map("hfsmac", [&](auto& r) { Visit(r, s.controllers.hfsmac); });
+    c.Map("abhsmc", [&](auto& r) { Visit(r, s.controllers.abhsmc); });
   });
   v.Map("observer", [&](auto& r) { Visit(r, s.observer); });
   v.Map("metrics", [&](auto& m) {
@@ -643,6 +689,8 @@ void CrossCheck(const Scenario& s, Ctx& ctx) {
     for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
     add("controller", "unknown controller '" + s.controller + "' (valid: " + valid + ")");
   }
+  if (s.controllers.abhsmc.b_max < s.controllers.abhsmc.b_min)
+    add("controllers.abhsmc.b_max", "must be >= b_min");
   if (s.plant.type != "analytic" && s.plant.type != "mujoco")
     add("plant.type", "unknown plant '" + s.plant.type + "' (valid: analytic, mujoco)");
 }

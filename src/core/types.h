@@ -14,7 +14,7 @@ struct RobotParams {
   double inertia = 0.30;        // J [kg m^2], yaw inertia about the rear-axle midpoint
   double wheel_radius = 0.0975; // r [m]
   double half_track = 0.165;    // L [m], half the distance between the driven wheels
-  double torque_limit = 5.0;    // [N m], per wheel, symmetric
+  double torque_limit = 3.0;    // [N m], per wheel, symmetric
 };
 
 // Measured state of the reference point (rear-axle midpoint), world frame.

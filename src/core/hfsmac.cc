@@ -1,0 +1,78 @@
+#include "hfsmac.h"
+
+#include <cmath>
+
+namespace wmr {
+
+double FuzzySwitch(double s) {
+  static const double centre[5] = {-1.0, -0.5, 0.0, 0.5, 1.0};
+  static const double out[5] = {-1.0, -0.8, 0.0, 0.8, 1.0};
+  const double x = Clamp(s, -1.0, 1.0);  // the outer sets are flat beyond +-1
+  double num = 0, den = 0;
+  for (int i = 0; i < 5; ++i) {
+    const double mu = std::max(0.0, 1.0 - std::abs(x - centre[i]) / 0.5);  // triangle
+    num += mu * out[i];
+    den += mu;
+  }
+  return num / den;  // den = 1 on [-1, 1]: the sets form a partition of unity
+}
+
+Hfsmac::Hfsmac(const HfsmacParams& p, const RobotParams& nominal) : p_(p), robot_(nominal) {
+  z_.assign(2 * p_.harmonics + 1, 0.0);
+  for (auto& w : w_) w.assign(z_.size(), 0.0);
+}
+
+void Hfsmac::LogValues(double* out) const {
+  out[0] = s1_;
+  out[1] = s2_;
+  for (int i = 0; i < 3; ++i) out[2 + i] = fhat_[i];
+}
+
+Inputs Hfsmac::Compute(const ControlContext& c) {
+  const State& s = c.state;
+  const RefSample& r = c.ref;
+  const ModelTerms m = NominalTerms(robot_, s);
+  const double e1[3] = {s.x - r.x, s.y - r.y, WrapAngle(s.theta - r.theta)};
+  const double e2[3] = {s.xdot - r.dx, s.ydot - r.dy, s.thetadot - r.dtheta};
+
+  // Fourier basis at t and the current estimates
+  z_[0] = 1.0;
+  for (int k = 1; k <= p_.harmonics; ++k) {
+    z_[2 * k - 1] = std::cos(k * p_.base_omega * c.t);
+    z_[2 * k] = std::sin(k * p_.base_omega * c.t);
+  }
+  for (int i = 0; i < 3; ++i) {
+    double f = 0;
+    for (std::size_t j = 0; j < z_.size(); ++j) f += w_[i][j] * z_[j];
+    fhat_[i] = f;
+  }
+
+  const double lp[3] = {p_.lp_x, p_.lp_y, p_.lp_t}, li[3] = {p_.li_x, p_.li_y, p_.li_t};
+  double sigma[3];
+  for (int i = 0; i < 3; ++i) sigma[i] = e2[i] + lp[i] * e1[i] + li[i] * integral_[i];
+
+  const double ax = r.ddx - m.f1 - fhat_[0] - lp[0] * e2[0] - li[0] * e1[0];
+  const double ay = r.ddy - m.f2 - fhat_[1] - lp[1] * e2[1] - li[1] * e1[1];
+  const auto fuzzy1 = [this](double v) { return FuzzySwitch(v / p_.phi_s1); };
+  const SecondLayerOut pos = SecondLayer(p_.layer, fuzzy1, m, r.theta, r.dtheta, sigma[0], sigma[1], ax, ay);
+
+  const double s2 = sigma[2];
+  const double u2 = (r.ddtheta - fhat_[2] - lp[2] * e2[2] - li[2] * e1[2] - p_.k1_s2 * s2 -
+                     p_.k2_s2 * FuzzySwitch(s2 / p_.phi_s2)) /
+                    m.g_theta;
+
+  // adaptation (Euler, applied from the next step) and the integrals of e1
+  const double drive[3] = {pos.eta1 * pos.s1, pos.eta2 * pos.s1, s2};
+  for (int i = 0; i < 3; ++i) {
+    for (std::size_t j = 0; j < z_.size(); ++j) {
+      const double dw = p_.gamma * (drive[i] * z_[j] - p_.leak * w_[i][j]);
+      w_[i][j] = Clamp(w_[i][j] + c.dt * dw, -p_.w_max, p_.w_max);
+    }
+    integral_[i] = Clamp(integral_[i] + c.dt * e1[i], -p_.integral_limit, p_.integral_limit);
+  }
+  s1_ = pos.s1;
+  s2_ = s2;
+  return {pos.u1, u2};
+}
+
+}  // namespace wmr

@@ -1,0 +1,78 @@
+// HFSMAC baseline: hierarchical fuzzy sliding-mode adaptive control with PI-type first-layer
+// surfaces and Fourier-series approximation of the lumped uncertainty, rebuilt as a faithful
+// member of the family of Wu and Karkoub (Int. J. Fuzzy Systems, 2019), whose equations and
+// gains are not available here (NOTES.md section 7). No observer: the Fourier series is the
+// uncertainty estimator of this family.
+//
+// First layer, PI-type surfaces (I_e = integral of e1):
+//   sigma_x = e2x + lp_x e1x + li_x I_ex,   sigma_y = e2y + lp_y e1y + li_y I_ey
+//   sigma_x' = e2x' + lp_x e2x + li_x e1x
+// Lumped uncertainty per axis by a truncated Fourier series in time (function approximation
+// technique, Huang and Chien):
+//   fhat(t) = W^T z(t),  z = [1, cos(w0 t), sin(w0 t), ..., cos(N w0 t), sin(N w0 t)]
+// Equivalent accelerations (g times u_eq, as in hierarchy.h):
+//   a_x = xd'' - f1 - fhat_x - lp_x e2x - li_x e1x,   a_y likewise
+// Second layer s1 = eta1 sigma_x + eta2 sigma_y with the fuzzy reaching law
+//   s1' = -k1 s1 - k2 F(s1 / phi_s1)
+// Heading, PI-type surface s2 = e2t + lp_t e1t + li_t I_et, and
+//   u2 = (1/g)[thetad'' - fhat_t - lp_t e2t - li_t e1t - k1s2 s2 - k2s2 F(s2 / phi_s2)]
+// Adaptation from V = s1^2/2 + s2^2/2 + sum W~^T W~ /(2 gamma) (s1' contains
+// eta1 (d_x - fhat_x) + eta2 (d_y - fhat_y)):
+//   W_x' = gamma (eta1 s1 z - leak W_x),  W_y' = gamma (eta2 s1 z - leak W_y),
+//   W_t' = gamma (s2 z - leak W_t)
+// with sigma-modification leakage and each weight clipped to [-w_max, w_max].
+//
+// The fuzzy switching F: one input (s normalised by phi), five triangular membership
+// functions NB, NS, ZE, PS, PB centred at -1, -0.5, 0, 0.5, 1 (half-width 0.5; the outer two
+// saturate beyond +-1), rules "IF s is X THEN F is X" with singleton consequents -1, -0.8, 0,
+// 0.8, 1, centre-of-gravity defuzzification. With triangular sets that overlap by halves the
+// result is piecewise linear: slope 1.6 for |s| < 0.5, 0.4 up to |s| = 1, saturated at +-1
+// beyond: a boundary layer with a steep core, odd and continuous.
+#pragma once
+
+#include <vector>
+
+#include "controller.h"
+#include "hierarchy.h"
+
+namespace wmr {
+
+struct HfsmacParams {
+  double lp_x = 2.0, li_x = 0.5;  // [1/s], [1/s^2]
+  double lp_y = 2.0, li_y = 0.5;
+  SecondLayerParams layer;        // k1_s1, k2_s1 (fuzzy gain), weights
+  double phi_s1 = 0.1;            // fuzzy input scale of s1
+  double lp_t = 4.0, li_t = 1.0;  // heading PI surface
+  double k1_s2 = 4.0;             // [1/s]
+  double k2_s2 = 0.5;             // [rad/s^2] fuzzy gain
+  double phi_s2 = 0.1;
+  int harmonics = 10;             // N
+  double base_omega = 0.5;        // w0 [rad/s]: harmonics up to N w0 = 5 rad/s
+  double gamma = 2.0;             // adaptation rate
+  double leak = 0.01;             // sigma-modification
+  double w_max = 10.0;            // weight bound [m/s^2]
+  double integral_limit = 1.0;    // anti-windup bound on each integral of e1 [m s], [rad s]
+};
+
+// The fuzzy switching function F(s) (header comment).
+double FuzzySwitch(double s);
+
+class Hfsmac final : public Controller {
+ public:
+  Hfsmac(const HfsmacParams& p, const RobotParams& nominal);
+  std::string Name() const override { return "hfsmac"; }
+  Inputs Compute(const ControlContext& c) override;
+  bool UsesObserver() const override { return false; }
+  std::vector<std::string> LogColumns() const override { return {"s1", "s2", "fhat_x", "fhat_y", "fhat_theta"}; }
+  void LogValues(double* out) const override;
+
+ private:
+  HfsmacParams p_;
+  RobotParams robot_;
+  std::vector<double> z_, w_[3];  // basis and weights per axis
+  double integral_[3] = {0, 0, 0};
+  double fhat_[3] = {0, 0, 0};
+  double s1_ = 0, s2_ = 0;
+};
+
+}  // namespace wmr
