@@ -38,11 +38,11 @@
 namespace wmr {
 
 struct HfsmacParams {
-  double lp_x = 2.0, li_x = 0.5;  // [1/s], [1/s^2]
-  double lp_y = 2.0, li_y = 0.5;
+  double lp_x = 2.0, li_x = 1.0;  // [1/s], [1/s^2]: s^2 + lp s + li critically damped
+  double lp_y = 2.0, li_y = 1.0;
   SecondLayerParams layer;        // k1_s1, k2_s1 (fuzzy gain), weights
   double phi_s1 = 0.1;            // fuzzy input scale of s1
-  double lp_t = 4.0, li_t = 1.0;  // heading PI surface
+  double lp_t = 4.0, li_t = 4.0;  // heading PI surface, critically damped
   double k1_s2 = 4.0;             // [1/s]
   double k2_s2 = 0.5;             // [rad/s^2] fuzzy gain
   double phi_s2 = 0.1;
