@@ -53,6 +53,7 @@ target_compile_definitions(wmr_mujoco PRIVATE WMR_MODEL_DIR="${PROJECT_SOURCE_DI
 
 # Application layer: plant registry, run directories (JSON).
 add_library(wmr_app STATIC
+  src/app/compare.cc
   src/app/output.cc
   src/app/plants.cc
 )

@@ -22,3 +22,8 @@ target_compile_definitions(mujoco_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE
 gtest_discover_tests(mujoco_tests)
 
 add_test(NAME mujoco_testxml COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testxml.sh ${PROJECT_SOURCE_DIR})
+
+add_executable(app_tests compare_test.cc)
+target_link_libraries(app_tests PRIVATE wmr_app GTest::gtest_main)
+target_compile_definitions(app_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(app_tests)

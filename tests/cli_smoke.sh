@@ -62,5 +62,16 @@ check "diverged run" 1 "$wmr" run "$line" --set limits.max_position_error=0.01 -
 expect_err "diverged run says when and what" "stopped at t = [0-9.]+ s: position error"
 n=$((n + 1)); grep -q '"complete": false' "$tmp/runs/div/metrics.json" || { echo "FAIL diverged run not marked incomplete"; fail=$((fail + 1)); }
 
+check "compare" 0 "$wmr" compare "$line" "$src/configs/paper/sine.yaml" --set time.duration=1 --controllers hsmc,ahftsmc --out "$tmp/cmp"
+for file in table.md table.csv gap.md gap.csv; do
+  n=$((n + 1)); [ -s "$tmp/cmp/$file" ] || { echo "FAIL compare: no $file"; fail=$((fail + 1)); }
+done
+check "compare unknown controller" 2 "$wmr" compare "$line" --controllers hsmc,pid --out "$tmp/cmp2"
+expect_err "compare lists valid controllers" "valid: .*abhsmc"
+check "compare bad config" 2 "$wmr" compare "$line" "$tmp/bad.yaml" --out "$tmp/cmp3"
+n=$((n + 1)); [ ! -e "$tmp/cmp3" ] || { echo "FAIL compare with a bad config wrote output"; fail=$((fail + 1)); }
+check "compare with a failing run" 1 "$wmr" compare "$line" --set limits.max_position_error=0.01 --controllers hsmc --plants analytic --out "$tmp/cmp4"
+expect_err "compare names the failed run" "paper-line/analytic/hsmc: stopped at t ="
+
 echo "cli_smoke: $((n - fail)) passed, $fail failed"
 [ "$fail" -eq 0 ]

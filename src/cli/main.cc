@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "compare.h"
 #include "controller_registry.h"
 #include "output.h"
 #include "plants.h"
@@ -106,6 +107,45 @@ int CmdRun(const RunArgs& a) {
   return kOk;
 }
 
+int CmdCompare(wmr::CompareOptions o) {
+  for (const auto& c : o.controllers)
+    if (!Contains(wmr::ControllerNames(), c)) {
+      std::cerr << "wmr compare: unknown controller '" << c << "' (valid: " << Join(wmr::ControllerNames()) << ")\n";
+      return kUsage;
+    }
+  for (const auto& p : o.plants)
+    if (!Contains(wmr::PlantNames(), p)) {
+      std::cerr << "wmr compare: unknown or unavailable plant '" << p << "' (valid: " << Join(wmr::PlantNames()) << ")\n";
+      return kUsage;
+    }
+  wmr::CompareResult r;
+  try {
+    r = wmr::RunCompare(o);
+  } catch (const wmr::ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return kUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "wmr compare: " << e.what() << "\n";
+    return kRunFailed;
+  }
+  int complete = 0, failed = 0;
+  for (const auto& run : r.runs) {
+    if (run.ok && run.result.complete) {
+      ++complete;
+    } else {
+      ++failed;
+      std::cerr << "wmr compare: " << run.dir << ": "
+                << (run.ok ? "stopped at t = " + std::to_string(run.result.failure_time) + " s: " + run.result.failure
+                           : run.failure)
+                << "\n";
+    }
+  }
+  std::printf("%s", wmr::FormatTableMd(r).c_str());
+  std::printf("\ncompare: %zu runs (%d complete, %d failed) in %.3g s -> %s/table.md\n", r.runs.size(), complete,
+              failed, r.wall_time, o.out.c_str());
+  return failed ? kRunFailed : kOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -131,6 +171,20 @@ int main(int argc, char** argv) {
   cmd_validate->add_option("config", vconfig, "Scenario YAML file")->required();
   cmd_validate->add_option("--set", vsets, "Override a scenario key (repeatable)")->allow_extra_args(false);
 
+  wmr::CompareOptions cmp;
+  cmp.out = "results/runs/compare";
+  auto* cmd_compare = app.add_subcommand(
+      "compare", "Run scenarios x controllers x plants in parallel and write table.md, table.csv (and gap.md)");
+  cmd_compare->add_option("configs", cmp.configs, "Scenario YAML files")->required();
+  cmd_compare->add_option("--controllers", cmp.controllers, "Comma-separated (default: all: " + Join(wmr::ControllerNames()) + ")")
+      ->delimiter(',');
+  cmd_compare->add_option("--plants", cmp.plants, "Comma-separated (default: all: " + Join(wmr::PlantNames()) + ")")
+      ->delimiter(',');
+  cmd_compare->add_option("--out", cmp.out, "Output directory (default: results/runs/compare)");
+  cmd_compare->add_option("--jobs", cmp.jobs, "Parallel runs (default: one per core)")->check(CLI::NonNegativeNumber);
+  cmd_compare->add_option("--set", cmp.sets, "Override a key in every scenario (repeatable)")->allow_extra_args(false);
+  cmd_compare->add_flag("--force", cmp.force, "Replace an existing output directory");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -143,5 +197,6 @@ int main(int argc, char** argv) {
   }
   if (*cmd_run) return CmdRun(run);
   if (*cmd_validate) return CmdValidate(vconfig, vsets);
+  if (*cmd_compare) return CmdCompare(cmp);
   return kUsage;
 }

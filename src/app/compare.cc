@@ -1,0 +1,286 @@
+#include "compare.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+#include "controller_registry.h"
+#include "output.h"
+#include "plants.h"
+#include "scenario_yaml.h"
+
+namespace fs = std::filesystem;
+
+namespace wmr {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const char* kAxes[3] = {"x", "y", "theta"};
+
+std::string Full(double v) {  // shortest round-trip, as in metrics.json
+  char buf[32];
+  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+std::string Short(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+void WriteText(const fs::path& p, const std::string& text) {
+  std::ofstream f(p, std::ios::binary | std::ios::trunc);
+  f << text;
+  f.close();
+  if (!f) throw std::runtime_error("cannot write " + p.string());
+}
+
+// The index columns of the table, in order; settling "never" counts as +inf when ranking.
+struct Column {
+  std::string name;
+  int axis;
+  int kind;  // 0 settling, 1 rmse, 2 ise
+};
+std::vector<Column> Columns() {
+  std::vector<Column> c;
+  const char* kinds[3] = {"settling", "rmse", "ise"};
+  for (int k = 0; k < 3; ++k)
+    for (int a = 0; a < 3; ++a) c.push_back({std::string(kinds[k]) + "_" + kAxes[a], a, k});
+  return c;
+}
+
+double Value(const CompareRun& r, const Column& c) {
+  if (!r.ok) return kInf;
+  const AxisMetrics& m = r.result.metrics.axis[c.axis];
+  if (c.kind == 0) return m.settling_time ? *m.settling_time : kInf;
+  return c.kind == 1 ? m.rmse : m.ise;
+}
+
+std::string Status(const CompareRun& r) {
+  if (!r.ok) return "not run: " + r.failure;
+  if (!r.result.complete) return "failed at t = " + Short(r.result.failure_time) + " s: " + r.result.failure;
+  return "ok";
+}
+
+std::string CsvQuote(const std::string& s) {
+  std::string q = "\"";
+  for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return q + "\"";
+}
+
+std::string MdCell(const std::string& s) {
+  std::string o;
+  for (char ch : s) o += ch == '|' ? std::string("\\|") : std::string(1, ch);
+  return o;
+}
+
+}  // namespace
+
+CompareResult RunCompare(const CompareOptions& o) {
+  // load every scenario first: all configuration problems before any run
+  std::vector<Scenario> scenarios;
+  std::vector<Problem> problems;
+  for (const auto& path : o.configs) {
+    try {
+      scenarios.push_back(LoadScenarioFile(path, o.sets));
+    } catch (const ConfigError& e) {
+      problems.insert(problems.end(), e.problems().begin(), e.problems().end());
+    }
+  }
+  std::map<std::string, std::string> seen;
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    auto [it, fresh] = seen.emplace(scenarios[i].name, o.configs[i]);
+    if (!fresh)
+      problems.push_back({o.configs[i], 0, "name", "scenario name '" + scenarios[i].name + "' is also the name in " +
+                                                       it->second + " (run directories would clash)"});
+  }
+  if (!problems.empty()) throw ConfigError(problems);
+
+  const auto controllers = o.controllers.empty() ? ControllerNames() : o.controllers;
+  const auto plants = o.plants.empty() ? PlantNames() : o.plants;
+
+  const fs::path target(o.out);
+  std::error_code ec;
+  if (fs::exists(target, ec) && !o.force)
+    throw std::runtime_error("output directory " + o.out + " exists (use --force to replace it)");
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  fs::create_directories(parent, ec);
+  const fs::path stage = parent / ("." + target.filename().string() + ".partial-" + std::to_string(::getpid()));
+  fs::remove_all(stage, ec);
+  fs::create_directories(stage);
+
+  CompareResult res;
+  for (std::size_t i = 0; i < scenarios.size(); ++i)
+    for (const auto& p : plants)
+      for (const auto& c : controllers) {
+        CompareRun run;
+        run.config = o.configs[i];
+        run.scenario = scenarios[i].name;
+        run.controller = c;
+        run.plant = p;
+        run.dir = scenarios[i].name + "/" + p + "/" + c;
+        res.runs.push_back(std::move(run));
+      }
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t k; (k = next.fetch_add(1)) < res.runs.size();) {
+      CompareRun& run = res.runs[k];
+      Scenario s = scenarios[k / (plants.size() * controllers.size())];
+      s.controller = run.controller;
+      s.plant.type = run.plant;
+      try {
+        auto plant = MakePlant(s);
+        auto controller = MakeController(s);
+        run.result = Simulate(s, *plant, *controller);
+        run.ok = true;
+        WriteRunDir((stage / run.dir).string(), s, run.result, false);
+      } catch (const std::exception& e) {
+        run.failure = e.what();
+      }
+    }
+  };
+  const int jobs = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  try {
+    WriteText(stage / "table.md", FormatTableMd(res));
+    WriteText(stage / "table.csv", FormatTableCsv(res));
+    const std::string gap = FormatGapMd(res);
+    if (!gap.empty()) {
+      WriteText(stage / "gap.md", gap);
+      WriteText(stage / "gap.csv", FormatGapCsv(res));
+    }
+    if (fs::exists(target)) fs::remove_all(target);
+    fs::rename(stage, target);
+  } catch (const std::exception& e) {
+    fs::remove_all(stage, ec);
+    throw std::runtime_error(std::string("writing ") + o.out + ": " + e.what());
+  }
+  return res;
+}
+
+std::string FormatTableMd(const CompareResult& r) {
+  const auto cols = Columns();
+  // best (lowest) value per column within each scenario x plant group
+  std::map<std::pair<std::string, std::string>, std::vector<double>> best;
+  for (const auto& run : r.runs) {
+    auto& b = best[{run.scenario, run.plant}];
+    if (b.empty()) b.assign(cols.size(), kInf);
+    if (!run.ok || !run.result.complete) continue;
+    for (std::size_t c = 0; c < cols.size(); ++c) b[c] = std::min(b[c], Value(run, cols[c]));
+  }
+  std::string s =
+      "| scenario | plant | controller | settling x [s] | settling y [s] | settling theta [s] | RMSE x [m] | "
+      "RMSE y [m] | RMSE theta [rad] | ISE x [m^2 s] | ISE y [m^2 s] | ISE theta [rad^2 s] | status |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& run : r.runs) {
+    s += "| " + run.scenario + " | " + run.plant + " | " + run.controller + " |";
+    const auto& b = best[{run.scenario, run.plant}];
+    for (std::size_t c = 0; c < cols.size(); ++c) {
+      const double v = Value(run, cols[c]);
+      std::string cell = !run.ok ? "-" : (std::isinf(v) ? "never" : Short(v));
+      if (run.ok && run.result.complete && std::isfinite(v) && v == b[c]) cell = "**" + cell + "**";
+      s += " " + cell + " |";
+    }
+    s += " " + MdCell(Status(run)) + " |\n";
+  }
+  s += "\nBest value per column in bold within each scenario and plant (complete runs only). "
+       "Settling: the error stays within the scenario's band from then on; never = outside at the end.\n";
+  return s;
+}
+
+std::string FormatTableCsv(const CompareResult& r) {
+  std::string s = "scenario,plant,controller";
+  for (const auto& c : Columns()) s += "," + c.name;
+  s += ",complete,status,dir\n";
+  for (const auto& run : r.runs) {
+    s += run.scenario + "," + run.plant + "," + run.controller;
+    for (const auto& c : Columns()) {
+      const double v = Value(run, c);
+      s += "," + (run.ok && std::isfinite(v) ? Full(v) : std::string());
+    }
+    s += std::string(",") + (run.ok && run.result.complete ? "true" : "false") + "," + CsvQuote(Status(run)) + "," +
+         run.dir + "\n";
+  }
+  return s;
+}
+
+namespace {
+struct Gap {
+  const CompareRun *a, *m;  // analytic, mujoco
+  double rms[3];            // RMS difference of x, y, theta over the common rows
+};
+
+std::vector<Gap> Gaps(const CompareResult& r) {
+  std::vector<Gap> gaps;
+  for (const auto& a : r.runs) {
+    if (a.plant != "analytic" || !a.ok) continue;
+    for (const auto& m : r.runs) {
+      if (m.plant != "mujoco" || !m.ok || m.scenario != a.scenario || m.controller != a.controller) continue;
+      Gap g{&a, &m, {0, 0, 0}};
+      for (int i = 0; i < 3; ++i) {
+        const auto xa = a.result.Column(kAxes[i]), xm = m.result.Column(kAxes[i]);
+        const std::size_t n = std::min(xa.size(), xm.size());
+        double sum = 0;
+        for (std::size_t k = 0; k < n; ++k) sum += (xm[k] - xa[k]) * (xm[k] - xa[k]);
+        g.rms[i] = n ? std::sqrt(sum / n) : 0.0;
+      }
+      gaps.push_back(g);
+    }
+  }
+  return gaps;
+}
+}  // namespace
+
+std::string FormatGapMd(const CompareResult& r) {
+  const auto gaps = Gaps(r);
+  if (gaps.empty()) return {};
+  std::string s =
+      "| scenario | controller | RMS gap x [m] | RMS gap y [m] | RMS gap theta [rad] | d RMSE x | d RMSE y | "
+      "d RMSE theta | d settling x | d settling y | d settling theta |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& g : gaps) {
+    s += "| " + g.a->scenario + " | " + g.a->controller + " |";
+    for (double v : g.rms) s += " " + Short(v) + " |";
+    for (int i = 0; i < 3; ++i)
+      s += " " + Short(g.m->result.metrics.axis[i].rmse - g.a->result.metrics.axis[i].rmse) + " |";
+    for (int i = 0; i < 3; ++i) {
+      const auto& sa = g.a->result.metrics.axis[i].settling_time;
+      const auto& sm = g.m->result.metrics.axis[i].settling_time;
+      s += " " + (sa && sm ? Short(*sm - *sa) : std::string(sa ? "mujoco never" : (sm ? "analytic never" : "both never"))) + " |";
+    }
+    s += "\n";
+  }
+  s += "\nRMS gap: root-mean-square difference between the MuJoCo and analytic trajectories of the same "
+       "controller and scenario, over the logged samples. d: MuJoCo minus analytic.\n";
+  return s;
+}
+
+std::string FormatGapCsv(const CompareResult& r) {
+  std::string s = "scenario,controller,gap_x,gap_y,gap_theta,d_rmse_x,d_rmse_y,d_rmse_theta\n";
+  for (const auto& g : Gaps(r)) {
+    s += g.a->scenario + "," + g.a->controller;
+    for (double v : g.rms) s += "," + Full(v);
+    for (int i = 0; i < 3; ++i) s += "," + Full(g.m->result.metrics.axis[i].rmse - g.a->result.metrics.axis[i].rmse);
+    s += "\n";
+  }
+  return s;
+}
+
+}  // namespace wmr
