@@ -93,8 +93,9 @@ TEST(Ahftsmc, AdaptiveGainsStayPositiveAndBounded) {
 }
 
 TEST(Ahftsmc, AdaptationOffKeepsGains) {
-  const RunResult r = RunIt(Paper("sine", "ahftsmc", {"controllers.ahftsmc.adaptation.enabled=false"}));
-  for (double v : r.Column("c1")) ASSERT_EQ(v, 2.0);
+  const Scenario s = Paper("sine", "ahftsmc", {"controllers.ahftsmc.adaptation.enabled=false"});
+  const RunResult r = RunIt(s);
+  for (double v : r.Column("c1")) ASSERT_EQ(v, s.controllers.ahftsmc.c1);
 }
 
 TEST(Ahftsmc, ObserverImprovesRejectionOfThePaperDisturbance) {

@@ -34,3 +34,11 @@ controller: hsmc
 metrics:
   settling_band: {x: 0.05, y: 0.05, theta: 0.05}
   window_start: 5.0   # indices also from the disturbance onset
+
+# --- tuned gains: tools/tune.py writes this block (configs/TUNING.md); do not edit by hand ---
+controllers:
+  hsmc: {c1: 7.907, c4: 2.295, second_layer: {k1_s1: 2.201, k2_s1: 0.3269}, c7: 13.78, k1_s2: 14.71, k_theta: 0.1664}
+  ahftsmc: {c1: 2.468, c4: 1.218, kx: 0.7189, ky: 0.1471, second_layer: {k1_s1: 1.144, k2_s1: 1.83}, c7: 11.33, c9: 0.7015, k1_s2: 10.81, k_theta: 0.2955, adaptation: {rate: 1.69}}
+  hfsmac: {lp_x: 4.391, li_x: 3.544, lp_y: 2.525, li_y: 0.3342, second_layer: {k1_s1: 3.053, k2_s1: 0.4336}, lp_t: 15.48, li_t: 7.349, k1_s2: 10.12, k2_s2: 0.8737, gamma: 2.208, leak: 0.03005}
+  abhsmc: {c1: 3.628, c4: 3.185, second_layer: {k1_s1: 1.007, k2_s1: 0.1494}, cb1: 10.84, cb2: 7.052, ks: 0.5732, gamma: 5.608, gamma_b: 1.324}
+# --- end of tuned gains ---

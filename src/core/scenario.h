@@ -52,8 +52,8 @@ struct MetricsSpec {
 
 // A run stops as diverged when a state is non-finite or leaves these bounds.
 struct LimitsSpec {
-  double max_position_error = 1000.0;  // [m] |(ex, ey)|
-  double max_speed = 1000.0;           // [m/s] and [rad/s]
+  double max_position_error = 20.0;  // [m] |(ex, ey)|: the robot has lost the path
+  double max_speed = 100.0;          // [m/s] and [rad/s]
 };
 
 // Extensions applied to the reference every controller sees (guidance.h). 0 = the paper.
