@@ -1,19 +1,18 @@
 #!/usr/bin/env bash
-# The main job: set up (packages, build), then run the paper's two scenarios and print where
-# the results went. Usage: tools/run.sh
+# The main job: set up (packages, build), then reproduce the paper's comparison on both plants
+# and regenerate the committed report (results/README.md, results/ahftsmc.md, results/figures/).
+# Usage: tools/run.sh
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 tools/setup.sh
 wmr="${BUILD_DIR:-build}/wmr"
-out=results/runs
-for scenario in line sine; do
-  for controller in hsmc ahftsmc; do
-    "$wmr" run "configs/paper/$scenario.yaml" --controller "$controller" --plant analytic \
-      --out "$out/paper-$scenario-$controller-analytic" --force
-  done
-done
+runs=results/runs/paper
+
+"$wmr" compare configs/paper/line.yaml configs/paper/sine.yaml --plants analytic,mujoco --out "$runs" --force
+/usr/bin/python3 tools/plots.py "$runs" --out results/figures
+/usr/bin/python3 tools/report.py "$runs" --wmr "$wmr"
 /usr/bin/python3 tools/report_ahftsmc.py --wmr "$wmr"
 echo
-echo "Report:  $here/results/ahftsmc.md"
-echo "Results: $here/$out/<scenario>-<controller>-<plant>/{timeseries.csv,metrics.json,scenario.yaml}"
+echo "Report:  $here/results/README.md (figures in results/figures/, controller detail in results/ahftsmc.md)"
+echo "Runs:    $here/$runs/<scenario>/<plant>/<controller>/{timeseries.csv,metrics.json,scenario.yaml}"
