@@ -23,6 +23,9 @@ find_package(GTest REQUIRED)
 # Debian's mujoco target lists /usr/include/libqhull_r/, which only libqhull-dev provides
 # (tools/setup.sh installs it).
 find_package(mujoco REQUIRED)
+find_package(PkgConfig REQUIRED)
+# OSMesa only: libmujoco looks for eglGetProcAddress first, so nothing here may link libEGL.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 # Core: model maths, references, controllers, observer, scenario, metrics, runner.
 # Depends on Eigen and yaml-cpp only, so it builds and tests without MuJoCo or OSMesa.
@@ -43,12 +46,14 @@ add_library(wmr_core STATIC
 target_include_directories(wmr_core PUBLIC src/core)
 target_link_libraries(wmr_core PUBLIC Eigen3::Eigen yaml-cpp)
 
-# MuJoCo-facing parts: the contact-physics plant (and, later, rendering).
+# MuJoCo-facing parts: the contact-physics plant, offscreen rendering and video encoding.
 add_library(wmr_mujoco STATIC
+  src/mujoco/encoder.cc
   src/mujoco/mujoco_plant.cc
+  src/mujoco/video.cc
 )
 target_include_directories(wmr_mujoco PUBLIC src/mujoco)
-target_link_libraries(wmr_mujoco PUBLIC wmr_core mujoco::mujoco)
+target_link_libraries(wmr_mujoco PUBLIC wmr_core mujoco::mujoco PkgConfig::OSMESA)
 target_compile_definitions(wmr_mujoco PRIVATE WMR_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
 
 # Application layer: plant registry, run directories (JSON).
@@ -56,6 +61,7 @@ add_library(wmr_app STATIC
   src/app/compare.cc
   src/app/output.cc
   src/app/plants.cc
+  src/app/video_run.cc
 )
 target_include_directories(wmr_app PUBLIC src/app)
 target_link_libraries(wmr_app PUBLIC wmr_core wmr_mujoco nlohmann_json::nlohmann_json)

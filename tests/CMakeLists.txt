@@ -27,3 +27,5 @@ add_executable(app_tests compare_test.cc)
 target_link_libraries(app_tests PRIVATE wmr_app GTest::gtest_main)
 target_compile_definitions(app_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(app_tests)
+
+add_test(NAME video COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/video_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})

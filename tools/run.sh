@@ -9,10 +9,12 @@ tools/setup.sh
 wmr="${BUILD_DIR:-build}/wmr"
 runs=results/runs/paper
 
-"$wmr" compare configs/paper/line.yaml configs/paper/sine.yaml --plants analytic,mujoco --out "$runs" --force
+"$wmr" compare configs/paper/line.yaml configs/paper/sine.yaml --plants analytic,mujoco --video-for ahftsmc \
+  --out "$runs" --force
 /usr/bin/python3 tools/plots.py "$runs" --out results/figures
 /usr/bin/python3 tools/report.py "$runs" --wmr "$wmr"
 /usr/bin/python3 tools/report_ahftsmc.py --wmr "$wmr"
 echo
 echo "Report:  $here/results/README.md (figures in results/figures/, controller detail in results/ahftsmc.md)"
 echo "Runs:    $here/$runs/<scenario>/<plant>/<controller>/{timeseries.csv,metrics.json,scenario.yaml}"
+echo "Video:   $here/$runs/paper-sine/mujoco/ahftsmc/video.mp4 (and paper-line; analytic ghost drawn translucent)"

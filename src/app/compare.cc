@@ -18,6 +18,7 @@
 #include "output.h"
 #include "plants.h"
 #include "scenario_yaml.h"
+#include "video_run.h"
 
 namespace fs = std::filesystem;
 
@@ -142,12 +143,24 @@ CompareResult RunCompare(const CompareOptions& o) {
       Scenario s = scenarios[k / (plants.size() * controllers.size())];
       s.controller = run.controller;
       s.plant.type = run.plant;
+      const bool video = run.plant == "mujoco" &&
+                         std::find(o.video_for.begin(), o.video_for.end(), run.controller) != o.video_for.end();
       try {
-        auto plant = MakePlant(s);
-        auto controller = MakeController(s);
-        run.result = Simulate(s, *plant, *controller);
+        std::vector<std::string> adopt;
+        if (video) {
+          // rendered beside the run directory, moved into it with the other files
+          const fs::path tmp_dir = stage / ".videos" / run.dir;
+          fs::create_directories(tmp_dir);
+          run.result = RunWithVideo(s, (tmp_dir / "video.mp4").string(), false);
+          adopt.push_back((tmp_dir / "video.mp4").string());
+          run.video = true;
+        } else {
+          auto plant = MakePlant(s);
+          auto controller = MakeController(s);
+          run.result = Simulate(s, *plant, *controller);
+        }
         run.ok = true;
-        WriteRunDir((stage / run.dir).string(), s, run.result, false);
+        WriteRunDir((stage / run.dir).string(), s, run.result, false, adopt);
       } catch (const std::exception& e) {
         run.failure = e.what();
       }
@@ -159,6 +172,7 @@ CompareResult RunCompare(const CompareOptions& o) {
   for (auto& t : pool) t.join();
   res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
+  fs::remove_all(stage / ".videos", ec);
   try {
     WriteText(stage / "table.md", FormatTableMd(res));
     WriteText(stage / "table.csv", FormatTableCsv(res));

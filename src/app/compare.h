@@ -19,6 +19,7 @@ struct CompareOptions {
   std::vector<std::string> plants;       // empty: every registered plant
   std::vector<std::string> sets;         // --set overrides applied to every scenario
   std::string out;
+  std::vector<std::string> video_for;    // controllers whose mujoco runs also write video.mp4
   int jobs = 0;                          // 0: one per core
   bool force = false;
 };
@@ -28,6 +29,7 @@ struct CompareRun {
   bool ok = false;          // ran (complete or not); false: could not start (message in failure)
   RunResult result;
   std::string failure;
+  bool video = false;       // a video.mp4 was asked for and written
 };
 
 struct CompareResult {

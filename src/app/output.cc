@@ -88,7 +88,8 @@ std::string FormatMetricsJson(const Scenario& s, const RunResult& r) {
   return j.dump(2) + "\n";
 }
 
-void WriteRunDir(const std::string& dir, const Scenario& s, const RunResult& r, bool force) {
+void WriteRunDir(const std::string& dir, const Scenario& s, const RunResult& r, bool force,
+                 const std::vector<std::string>& adopt) {
   const fs::path target(dir);
   std::error_code ec;
   if (fs::exists(target, ec) && !force)
@@ -103,6 +104,7 @@ void WriteRunDir(const std::string& dir, const Scenario& s, const RunResult& r, 
     WriteFile(stage / "scenario.yaml", EmitScenario(s));
     WriteFile(stage / "timeseries.csv", FormatCsv(r));
     WriteFile(stage / "metrics.json", FormatMetricsJson(s, r));
+    for (const auto& f : adopt) fs::rename(f, stage / fs::path(f).filename());
     if (fs::exists(target)) fs::remove_all(target);
     fs::rename(stage, target);
   } catch (const std::exception& e) {

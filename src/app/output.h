@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "runner.h"
 #include "scenario.h"
@@ -15,8 +16,10 @@ std::string FormatCsv(const RunResult& r);
 // differs between two runs of the same scenario.
 std::string FormatMetricsJson(const Scenario& s, const RunResult& r);
 
-// Writes the run into `dir`. Throws std::runtime_error if `dir` exists and !force, or on I/O
-// failure (nothing is left behind then).
-void WriteRunDir(const std::string& dir, const Scenario& s, const RunResult& r, bool force);
+// Writes the run into `dir`. Files in `adopt` (e.g. a rendered video) are moved into it under
+// their file names. Throws std::runtime_error if `dir` exists and !force, or on I/O failure
+// (nothing is left behind then).
+void WriteRunDir(const std::string& dir, const Scenario& s, const RunResult& r, bool force,
+                 const std::vector<std::string>& adopt = {});
 
 }  // namespace wmr

@@ -13,6 +13,9 @@
 #include "plants.h"
 #include "runner.h"
 #include "scenario_yaml.h"
+#include "video_run.h"
+
+#include <unistd.h>
 
 namespace {
 
@@ -31,7 +34,7 @@ bool Contains(const std::vector<std::string>& v, const std::string& x) {
 }
 
 struct RunArgs {
-  std::string config, plant, controller, out;
+  std::string config, plant, controller, out, video;
   std::vector<std::string> sets;
   bool force = false, quiet = false;
 };
@@ -69,6 +72,11 @@ int CmdRun(const RunArgs& a) {
   if (!a.controller.empty()) s.controller = a.controller;
   if (!a.plant.empty()) s.plant.type = a.plant;
 
+  if (!a.video.empty() && s.plant.type != "mujoco") {
+    std::cerr << "wmr run: --video needs the mujoco plant (--plant mujoco); the scenario's plant is "
+              << s.plant.type << "\n";
+    return kUsage;
+  }
   std::unique_ptr<wmr::Plant> plant;
   std::unique_ptr<wmr::Controller> controller;
   try {
@@ -81,7 +89,18 @@ int CmdRun(const RunArgs& a) {
   const std::string out =
       a.out.empty() ? "results/runs/" + s.name + "-" + s.controller + "-" + s.plant.type : a.out;
 
-  const wmr::RunResult r = wmr::Simulate(s, *plant, *controller);
+  wmr::RunResult r;
+  if (a.video.empty()) {
+    r = wmr::Simulate(s, *plant, *controller);
+  } else {
+    plant.reset();
+    try {
+      r = wmr::RunWithVideo(s, a.video, isatty(STDERR_FILENO));
+    } catch (const std::exception& e) {
+      std::cerr << "wmr run: " << e.what() << "\n";
+      return kRunFailed;
+    }
+  }
   try {
     wmr::WriteRunDir(out, s, r, a.force);
   } catch (const std::exception& e) {
@@ -92,6 +111,7 @@ int CmdRun(const RunArgs& a) {
     std::printf("%s: %s on %s, %.3g s simulated in %.3g s -> %s\n", s.name.c_str(),
                 s.controller.c_str(), s.plant.type.c_str(), r.metrics.duration, r.wall_time,
                 out.c_str());
+    if (!a.video.empty()) std::printf("  video -> %s\n", a.video.c_str());
     static const char* axes[3] = {"x", "y", "theta"};
     for (int i = 0; i < 3; ++i) {
       const auto& m = r.metrics.axis[i];
@@ -111,6 +131,12 @@ int CmdCompare(wmr::CompareOptions o) {
   for (const auto& c : o.controllers)
     if (!Contains(wmr::ControllerNames(), c)) {
       std::cerr << "wmr compare: unknown controller '" << c << "' (valid: " << Join(wmr::ControllerNames()) << ")\n";
+      return kUsage;
+    }
+  for (const auto& c : o.video_for)
+    if (!Contains(wmr::ControllerNames(), c)) {
+      std::cerr << "wmr compare: --video-for: unknown controller '" << c << "' (valid: " << Join(wmr::ControllerNames())
+                << ")\n";
       return kUsage;
     }
   for (const auto& p : o.plants)
@@ -162,6 +188,7 @@ int main(int argc, char** argv) {
   cmd_run->add_option("--out", run.out, "Output directory (default: results/runs/NAME-CONTROLLER-PLANT)");
   cmd_run->add_option("--set", run.sets, "Override a scenario key, e.g. --set time.duration=5 (repeatable)")
       ->allow_extra_args(false);
+  cmd_run->add_option("--video", run.video, "Render the run to this MP4 (mujoco plant; settings: scenario's video:)");
   cmd_run->add_flag("--force", run.force, "Replace an existing output directory");
   cmd_run->add_flag("--quiet", run.quiet, "Print nothing on success");
 
@@ -181,6 +208,9 @@ int main(int argc, char** argv) {
   cmd_compare->add_option("--plants", cmp.plants, "Comma-separated (default: all: " + Join(wmr::PlantNames()) + ")")
       ->delimiter(',');
   cmd_compare->add_option("--out", cmp.out, "Output directory (default: results/runs/compare)");
+  cmd_compare->add_option("--video-for", cmp.video_for,
+                          "Comma-separated controllers whose mujoco runs also write video.mp4")
+      ->delimiter(',');
   cmd_compare->add_option("--jobs", cmp.jobs, "Parallel runs (default: one per core)")->check(CLI::NonNegativeNumber);
   cmd_compare->add_option("--set", cmp.sets, "Override a key in every scenario (repeatable)")->allow_extra_args(false);
   cmd_compare->add_flag("--force", cmp.force, "Replace an existing output directory");

@@ -68,7 +68,7 @@ std::string CheckState(const State& s, const Vec3& e, const LimitsSpec& lim) {
 }
 }  // namespace
 
-RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller) {
+RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller, StepListener* listener) {
   const auto wall0 = std::chrono::steady_clock::now();
   RunResult res;
   res.scenario = s.name;
@@ -157,6 +157,7 @@ RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller) {
       controller.LogValues(row + n_base);
       plant.ExtraValues(d, row + n_base + ctrl_cols.size());
     }
+    if (listener) listener->OnStep({t, x, ref, e, applied, d});
     if (k == n_steps) break;
     metrics.Add(t, dt, e, applied, saturated);
     if (res.has_window && k >= window_k) window.Add(t, dt, e, applied, saturated);

@@ -39,9 +39,26 @@ struct RunResult {
 // The base column contract of timeseries.csv (controller and plant columns follow).
 const std::vector<std::string>& BaseColumns();
 
+// Called once per physics step (before the step), for recorders that need more than the log:
+// the video renderer. It must not change the simulation.
+struct StepInfo {
+  double t;
+  const State& state;
+  const RefSample& ref;
+  const Vec3& error;
+  const WheelTorques& applied;
+  const Vec3& disturbance;
+};
+
+class StepListener {
+ public:
+  virtual ~StepListener() = default;
+  virtual void OnStep(const StepInfo& info) = 0;
+};
+
 State InitialState(const Scenario& s);
 std::unique_ptr<Plant> MakeAnalyticPlant(const Scenario& s);
 
-RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller);
+RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller, StepListener* listener = nullptr);
 
 }  // namespace wmr

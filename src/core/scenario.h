@@ -61,6 +61,19 @@ struct GuidanceSpec {
   double lateral_gain = 0.0;  // k [1/m]
 };
 
+// Headless video of a MuJoCo run (`wmr run --video`). Fast defaults; quality flags cost.
+struct VideoSpec {
+  int width = 640, height = 480;  // [px], even (yuv420p)
+  double fps = 30.0;              // frames per simulated second; frame k at t = k / fps
+  std::string camera = "follow";  // follow (tracks the robot) | overview (whole path)
+  bool shadows = false;
+  bool reflections = false;
+  int multisample = 0;            // MSAA samples (0 = off)
+  bool ghost = true;              // draw the analytic plant's robot, translucent
+  bool trail = true;              // the robot's travelled path
+  int crf = 23;                   // x264 quality (lower = better, larger)
+};
+
 struct ControllersSpec {
   HsmcParams hsmc;
   AhftsmcParams ahftsmc;
@@ -84,6 +97,7 @@ struct Scenario {
   FtdoParams observer;
   MetricsSpec metrics;
   LimitsSpec limits;
+  VideoSpec video;
 };
 
 // Integer ratio of two periods, or 0 if `period` is not a whole multiple of `step`.

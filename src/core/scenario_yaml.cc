@@ -633,6 +633,18 @@ void Visit(V& v, Scenario& s) {
     });
     m.Num("window_start", s.metrics.window_start, NonNegative(), "s, 0 = no window; none if the run ends first");
   });
+  v.Map("video", [&](auto& r) {
+    r.Int("width", s.video.width, 16, 7680);
+    r.Int("height", s.video.height, 16, 4320);
+    r.Num("fps", s.video.fps, Positive(), "frames per simulated second");
+    r.Str("camera", s.video.camera);
+    r.Bool("shadows", s.video.shadows);
+    r.Bool("reflections", s.video.reflections);
+    r.Int("multisample", s.video.multisample, 0, 16);
+    r.Bool("ghost", s.video.ghost);
+    r.Bool("trail", s.video.trail);
+    r.Int("crf", s.video.crf, 0, 51);
+  });
   v.Map("limits", [&](auto& r) {
     r.Num("max_position_error", s.limits.max_position_error, Positive(), "m");
     r.Num("max_speed", s.limits.max_speed, Positive(), "m/s and rad/s");
@@ -689,6 +701,10 @@ void CrossCheck(const Scenario& s, Ctx& ctx) {
     for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
     add("controller", "unknown controller '" + s.controller + "' (valid: " + valid + ")");
   }
+  if (s.video.width % 2 || s.video.height % 2)
+    add(s.video.width % 2 ? "video.width" : "video.height", "must be even (H.264 yuv420p)");
+  if (s.video.camera != "follow" && s.video.camera != "overview")
+    add("video.camera", "expected one of follow, overview, got '" + s.video.camera + "'");
   if (s.controllers.abhsmc.b_max < s.controllers.abhsmc.b_min)
     add("controllers.abhsmc.b_max", "must be >= b_min");
   if (s.plant.type != "analytic" && s.plant.type != "mujoco")

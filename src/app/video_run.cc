@@ -1,0 +1,29 @@
+#include "video_run.h"
+
+#include <stdexcept>
+
+#include "controller_registry.h"
+#include "mujoco_plant.h"
+#include "video.h"
+
+namespace wmr {
+
+RunResult RunWithVideo(const Scenario& s, const std::string& video_path, bool progress) {
+  if (s.plant.type != "mujoco") throw std::invalid_argument("a video needs the mujoco plant (--plant mujoco)");
+  GhostTrack ghost;
+  if (s.video.ghost) {
+    Scenario a = s;
+    a.plant.type = "analytic";
+    auto plant = MakeAnalyticPlant(a);
+    auto controller = MakeController(a);
+    ghost = GhostTrack::From(Simulate(a, *plant, *controller));
+  }
+  MujocoPlant plant(s);
+  auto controller = MakeController(s);
+  VideoRecorder recorder(s, plant, video_path, std::move(ghost), progress);
+  RunResult r = Simulate(s, plant, *controller, &recorder);
+  recorder.Finish();
+  return r;
+}
+
+}  // namespace wmr

@@ -1,0 +1,16 @@
+// A MuJoCo run with its video: the analytic ghost run first (same scenario and controller),
+// then the contact run with the recorder attached.
+#pragma once
+
+#include <string>
+
+#include "runner.h"
+#include "scenario.h"
+
+namespace wmr {
+
+// s.plant.type must be "mujoco". Throws ModelError (configuration), VideoError (rendering or
+// encoding; the run's result is then lost with the video, so callers report exit 1).
+RunResult RunWithVideo(const Scenario& s, const std::string& video_path, bool progress);
+
+}  // namespace wmr

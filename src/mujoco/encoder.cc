@@ -1,0 +1,118 @@
+#include "encoder.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+extern char** environ;
+
+namespace wmr {
+
+namespace {
+std::string Fps(double fps) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", fps);
+  return buf;
+}
+}  // namespace
+
+VideoEncoder::VideoEncoder(const std::string& path, int width, int height, double fps, int crf)
+    : path_(path), frame_bytes_(static_cast<std::size_t>(width) * height * 3) {
+  // a write to a dead ffmpeg must fail with EPIPE, not kill the process
+  std::signal(SIGPIPE, SIG_IGN);
+  const std::string ext = ".mp4";
+  partial_ = (path.size() > ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0
+                  ? path.substr(0, path.size() - ext.size())
+                  : path) +
+             ".partial.mp4";
+  const char* env = std::getenv("WMR_FFMPEG");
+  const std::string ffmpeg = env && *env ? env : "ffmpeg";
+  const std::string size = std::to_string(width) + "x" + std::to_string(height);
+  std::vector<std::string> args = {ffmpeg, "-nostdin", "-y", "-loglevel", "error", "-f", "rawvideo",
+                                   "-pix_fmt", "rgb24", "-s", size, "-r", Fps(fps), "-i", "-",
+                                   "-c:v", "libx264", "-preset", "veryfast", "-crf", std::to_string(crf),
+                                   "-pix_fmt", "yuv420p", "-movflags", "+faststart", partial_};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  int pipefd[2];
+  if (pipe2(pipefd, O_CLOEXEC) != 0) throw VideoError(std::string("video: pipe: ") + std::strerror(errno));
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, pipefd[0], STDIN_FILENO);
+  const int rc = posix_spawnp(&pid_, ffmpeg.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  close(pipefd[0]);
+  if (rc != 0) {
+    close(pipefd[1]);
+    pid_ = -1;
+    throw VideoError("video: cannot start '" + ffmpeg + "': " + std::strerror(rc) +
+                     (rc == ENOENT ? " (install ffmpeg, or set WMR_FFMPEG)" : ""));
+  }
+  fd_ = pipefd[1];
+}
+
+VideoEncoder::~VideoEncoder() { Abandon(); }
+
+void VideoEncoder::Abandon() {
+  if (fd_ >= 0) close(fd_);
+  fd_ = -1;
+  if (pid_ > 0) {
+    kill(pid_, SIGTERM);
+    int status;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+  }
+  if (!partial_.empty()) std::remove(partial_.c_str());
+}
+
+void VideoEncoder::Write(const unsigned char* rgb) {
+  if (fd_ < 0) throw VideoError("video: encoder is closed");
+  std::size_t done = 0;
+  while (done < frame_bytes_) {
+    const ssize_t n = write(fd_, rgb + done, frame_bytes_ - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string why = std::strerror(errno);
+      Abandon();
+      throw VideoError("video: ffmpeg stopped taking frames (" + why + ") after " + std::to_string(frames_) +
+                       " frames; no file written");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  ++frames_;
+}
+
+void VideoEncoder::Finish() {
+  if (fd_ >= 0) close(fd_);
+  fd_ = -1;
+  int status = 0;
+  while (pid_ > 0 && waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+  pid_ = -1;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::remove(partial_.c_str());
+    throw VideoError("video: ffmpeg failed (" +
+                     (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
+                                        : "signal " + std::to_string(WTERMSIG(status))) +
+                     "); no file written");
+  }
+  if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(partial_.c_str());
+    throw VideoError("video: cannot move the video to " + path_ + ": " + why);
+  }
+  partial_.clear();
+}
+
+}  // namespace wmr

@@ -1,0 +1,93 @@
+// Headless rendering of a MuJoCo run to MP4.
+//
+// OffscreenRenderer: RAII over an OSMesa context (made current before mjr_makeContext, as
+// MuJoCo 2.2.2 resolves GL at that first call), an mjvScene and an mjrContext; fails loudly
+// when offscreen rendering is not active. Frames are read without depth and flipped to top-row
+// first.
+//
+// VideoRecorder: a StepListener that renders frame k at the first physics step with
+// t >= k / fps (never by accumulating 1/fps), adds the reference path on the floor, the
+// travelled trail, an arrow for the disturbance force while it acts, the analytic plant's
+// robot as a translucent ghost (pose interpolated from an analytic run of the same scenario
+// and controller), and a text overlay; frames go to ffmpeg on a pipe (encoder.h).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "encoder.h"
+#include "mujoco_plant.h"
+#include "runner.h"
+#include "scenario.h"
+
+struct mjvScene_;
+struct mjrContext_;
+struct mjvCamera_;
+struct mjvOption_;
+
+namespace wmr {
+
+class OffscreenRenderer {
+ public:
+  // Sets m's offscreen buffer size and samples from `spec`. Throws VideoError.
+  OffscreenRenderer(mjModel_* m, const VideoSpec& spec);
+  ~OffscreenRenderer();
+  OffscreenRenderer(const OffscreenRenderer&) = delete;
+  OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
+
+  mjvScene_& scene() { return *scn_; }
+  mjvCamera_& camera() { return *cam_; }
+  mjvOption_& option() { return *opt_; }
+  // Builds the scene from (m, d) into scene(); the caller may then add decor geoms.
+  void Update(const mjModel_* m, mjData_* d);
+  // Renders scene() with an overlay (left column labels, right column values) and returns the
+  // frame, width * height * 3 bytes, top row first.
+  const unsigned char* Render(const std::string& labels, const std::string& values);
+  int width() const { return w_; }
+  int height() const { return h_; }
+
+ private:
+  int w_, h_;
+  void* osmesa_ = nullptr;  // OSMesaContext
+  std::vector<unsigned char> colour_;  // OSMesa's RGBA draw buffer
+  std::vector<unsigned char> rgb_, flipped_;
+  std::unique_ptr<mjvScene_> scn_;
+  std::unique_ptr<mjrContext_> con_;
+  std::unique_ptr<mjvCamera_> cam_;
+  std::unique_ptr<mjvOption_> opt_;
+};
+
+// Pose samples of the ghost (x, y, theta over t) from an analytic RunResult.
+struct GhostTrack {
+  std::vector<double> t, x, y, theta;
+  static GhostTrack From(const RunResult& r);
+  bool empty() const { return t.empty(); }
+};
+
+class VideoRecorder final : public StepListener {
+ public:
+  VideoRecorder(const Scenario& s, MujocoPlant& plant, const std::string& path, GhostTrack ghost,
+                bool progress);
+  ~VideoRecorder() override;
+  void OnStep(const StepInfo& info) override;
+  // Ends encoding; throws VideoError (also for an error raised while recording).
+  void Finish();
+  long frames() const { return encoder_ ? encoder_->frames() : 0; }
+
+ private:
+  void Frame(const StepInfo& info);
+
+  const Scenario& s_;
+  MujocoPlant& plant_;
+  std::unique_ptr<OffscreenRenderer> renderer_;
+  std::unique_ptr<VideoEncoder> encoder_;
+  GhostTrack ghost_;
+  std::vector<std::array<double, 2>> ref_path_, trail_, ghost_trail_;
+  long next_frame_ = 0, total_frames_ = 0;
+  bool progress_;
+  double wall_start_ = 0;
+  std::string error_;
+};
+
+}  // namespace wmr

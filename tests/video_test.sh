@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Headless video: a short render is H.264/yuv420p with the expected frame count and duration,
+# its frames are not blank, the robot moves, the ghost changes the picture, the run's numbers
+# do not depend on rendering, and a missing ffmpeg is an error (exit 1, no file).
+set -u
+wmr="$1"; src="$2"
+tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
+fail=0; n=0
+ok() { n=$((n + 1)); if ! eval "$2"; then echo "FAIL $1"; fail=$((fail + 1)); fi; }
+line="$src/configs/paper/line.yaml"
+small=(--set video.width=160 --set video.height=120 --set video.fps=10 --set time.duration=2)
+
+"$wmr" run "$line" --plant mujoco --controller ahftsmc --video "$tmp/a.mp4" --out "$tmp/a" --quiet "${small[@]}"
+ok "render exits 0" "[ $? -eq 0 ]"
+probe() { ffprobe -v error -select_streams v:0 -count_frames -show_entries "stream=$2" -of default=nw=1:nk=1 "$1"; }
+ok "h264" "[ \"$(probe "$tmp/a.mp4" codec_name)\" = h264 ]"
+ok "yuv420p" "[ \"$(probe "$tmp/a.mp4" pix_fmt)\" = yuv420p ]"
+# frames at t = k/10 for k = 0..20: 21 frames, 2.1 s
+ok "21 frames" "[ \"$(probe "$tmp/a.mp4" nb_read_frames)\" = 21 ]"
+dur="$(ffprobe -v error -show_entries format=duration -of default=nw=1:nk=1 "$tmp/a.mp4")"
+ok "duration 2.1 s (got $dur)" "/usr/bin/python3 -c 'import sys; sys.exit(abs(float(\"$dur\") - 2.1) > 0.02)'"
+ok "no partial file left" "[ -z \"\$(ls $tmp | grep partial)\" ]"
+
+# pixel statistics of decoded frames (gray, 160x120)
+frames() { ffmpeg -v error -i "$1" -f rawvideo -pix_fmt gray -; }
+frames "$tmp/a.mp4" > "$tmp/a.gray"
+/usr/bin/python3 - "$tmp/a.gray" <<'PY' > "$tmp/stats"
+import sys
+data = open(sys.argv[1], "rb").read()
+size = 160 * 120
+frames = [data[i:i + size] for i in range(0, len(data), size)]
+def var(f):
+    m = sum(f) / len(f)
+    return sum((p - m) ** 2 for p in f) / len(f)
+diff = sum(abs(a - b) for a, b in zip(frames[0], frames[-1])) / size
+print(len(frames), min(var(frames[0]), var(frames[-1])), diff)
+PY
+read -r nframes variance diff < "$tmp/stats"
+ok "decoded 21 frames ($nframes)" "[ $nframes -eq 21 ]"
+# a uniform frame has variance 0; the floor checker alone gives hundreds
+ok "frames not blank (variance $variance)" "/usr/bin/python3 -c 'import sys; sys.exit(not $variance > 50)'"
+# the follow camera tracks the robot, so the floor moves under it: mean |difference| > 2 grey levels
+ok "robot moves between first and last frame (mean diff $diff)" "/usr/bin/python3 -c 'import sys; sys.exit(not $diff > 2)'"
+
+# ghost on / off: same run, different picture
+"$wmr" run "$line" --plant mujoco --controller ahftsmc --video "$tmp/b.mp4" --out "$tmp/b" --quiet "${small[@]}" --set video.ghost=false
+frames "$tmp/b.mp4" > "$tmp/b.gray"
+ok "ghost changes the picture" "! cmp -s $tmp/a.gray $tmp/b.gray"
+ok "rendering does not change the run" "cmp -s $tmp/a/timeseries.csv $tmp/b/timeseries.csv"
+"$wmr" run "$line" --plant mujoco --controller ahftsmc --out "$tmp/c" --quiet "${small[@]}"
+ok "same run without video" "cmp -s $tmp/a/timeseries.csv $tmp/c/timeseries.csv"
+
+# missing ffmpeg
+WMR_FFMPEG=/nonexistent/ffmpeg "$wmr" run "$line" --plant mujoco --video "$tmp/d.mp4" --out "$tmp/d" "${small[@]}" 2> "$tmp/err"
+rc=$?
+ok "missing ffmpeg exits 1 (got $rc)" "[ $rc -eq 1 ]"
+ok "missing ffmpeg says so" "grep -q 'cannot start.*ffmpeg' $tmp/err"
+ok "missing ffmpeg leaves no video" "[ ! -e $tmp/d.mp4 ] && [ ! -e $tmp/d.partial.mp4 ]"
+# an ffmpeg that dies at once
+printf '#!/bin/sh\nexit 3\n' > "$tmp/badffmpeg"; chmod +x "$tmp/badffmpeg"
+WMR_FFMPEG="$tmp/badffmpeg" "$wmr" run "$line" --plant mujoco --video "$tmp/e.mp4" --out "$tmp/e" "${small[@]}" 2> "$tmp/err"
+rc=$?
+ok "failing ffmpeg exits 1 (got $rc)" "[ $rc -eq 1 ]"
+ok "failing ffmpeg is reported" "grep -q 'ffmpeg' $tmp/err"
+ok "failing ffmpeg leaves no video" "[ ! -e $tmp/e.mp4 ]"
+# --video on the analytic plant is a usage error
+"$wmr" run "$line" --plant analytic --video "$tmp/f.mp4" --out "$tmp/f" "${small[@]}" 2> "$tmp/err"
+ok "video needs mujoco (exit 2)" "[ $? -eq 2 ] && grep -q 'needs the mujoco plant' $tmp/err"
+
+# compare renders chosen runs, two at a time
+"$wmr" compare "$line" "$src/configs/paper/sine.yaml" --controllers ahftsmc,hsmc --plants analytic,mujoco \
+  --video-for ahftsmc --jobs 2 --out "$tmp/cmp" "${small[@]}" > /dev/null
+ok "compare --video-for exits 0" "[ $? -eq 0 ]"
+for sc in paper-line paper-sine; do
+  ok "compare video for $sc" "[ \"\$(probe $tmp/cmp/$sc/mujoco/ahftsmc/video.mp4 nb_read_frames)\" = 21 ]"
+  ok "no video for hsmc ($sc)" "[ ! -e $tmp/cmp/$sc/mujoco/hsmc/video.mp4 ]"
+done
+ok "compare leaves no temporary videos" "[ ! -e $tmp/cmp/.videos ]"
+
+echo "video: $((n - fail)) passed, $fail failed"
+[ "$fail" -eq 0 ]
