@@ -58,6 +58,7 @@ target_compile_definitions(wmr_mujoco PRIVATE WMR_MODEL_DIR="${PROJECT_SOURCE_DI
 
 # Application layer: plant registry, run directories (JSON).
 add_library(wmr_app STATIC
+  src/app/bench.cc
   src/app/compare.cc
   src/app/output.cc
   src/app/plants.cc
@@ -69,5 +70,44 @@ target_link_libraries(wmr_app PUBLIC wmr_core wmr_mujoco nlohmann_json::nlohmann
 add_executable(wmr src/cli/main.cc)
 target_link_libraries(wmr PRIVATE wmr_app CLI11::CLI11)
 
+# MuJoCo's own record sample, built for OSMesa, as the yardstick for `wmr bench`'s rendering
+# ratio. The installed sample (libmujoco-samples) is compiled from a copy in the build folder,
+# edited there for a like-for-like comparison with our fast defaults: no depth readback, no
+# shadows, no reflections. Nothing of it is kept in the source tree.
+set(WMR_RECORD_SAMPLE_DIR /usr/share/doc/libmujoco-samples/examples)
+set(WMR_RECORD_BIN "")
+if(EXISTS ${WMR_RECORD_SAMPLE_DIR}/record.cc)
+  file(READ ${WMR_RECORD_SAMPLE_DIR}/record.cc record_src)
+  set(record_ok TRUE)
+  macro(wmr_edit_record from to)
+    string(FIND "${record_src}" "${from}" at)
+    if(at EQUAL -1)
+      set(record_ok FALSE)
+    endif()
+    string(REPLACE "${from}" "${to}" record_src "${record_src}")
+  endmacro()
+  wmr_edit_record("mjr_readPixels(rgb, depth, viewport, &con)" "mjr_readPixels(rgb, NULL, viewport, &con)")
+  wmr_edit_record("for (int r=0; r<H; r+=NS)" "for (int r=0; r<0; r+=NS)")
+  wmr_edit_record("mjv_defaultFreeCamera(m, &cam)"
+                  "mjv_defaultFreeCamera(m, &cam), scn.flags[mjRND_SHADOW] = 0, scn.flags[mjRND_REFLECTION] = 0")
+  if(record_ok)
+    file(WRITE ${CMAKE_BINARY_DIR}/record_osmesa/record.cc "${record_src}")
+    add_executable(mujoco_record_osmesa ${CMAKE_BINARY_DIR}/record_osmesa/record.cc)
+    target_include_directories(mujoco_record_osmesa PRIVATE ${WMR_RECORD_SAMPLE_DIR})
+    target_compile_definitions(mujoco_record_osmesa PRIVATE MJ_OSMESA)
+    target_compile_options(mujoco_record_osmesa PRIVATE -w)
+    target_link_libraries(mujoco_record_osmesa PRIVATE mujoco::mujoco PkgConfig::OSMESA)
+    set(WMR_RECORD_BIN $<TARGET_FILE:mujoco_record_osmesa>)
+  else()
+    message(WARNING "record.cc of this libmujoco-samples differs from 2.2.2: wmr bench skips the rendering ratio")
+  endif()
+endif()
+
+target_compile_definitions(wmr_app PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WMR_RECORD_BIN="${WMR_RECORD_BIN}")
+if(TARGET mujoco_record_osmesa)
+  add_dependencies(wmr mujoco_record_osmesa)
+endif()
+
 enable_testing()
 add_subdirectory(tests)
+add_subdirectory(bench)

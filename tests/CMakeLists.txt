@@ -29,3 +29,10 @@ target_compile_definitions(app_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DI
 gtest_discover_tests(app_tests)
 
 add_test(NAME video COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/video_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+
+add_executable(alloc_tests alloc_test.cc)
+target_link_libraries(alloc_tests PRIVATE wmr_app GTest::gtest_main)
+target_compile_definitions(alloc_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(alloc_tests)
+
+add_test(NAME bench_quick COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.sh $<TARGET_FILE:wmr>)

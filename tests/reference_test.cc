@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "math.h"
+#include "mathutil.h"
 
 namespace wmr {
 namespace {

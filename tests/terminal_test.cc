@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "math.h"
+#include "mathutil.h"
 
 namespace wmr {
 namespace {

@@ -3,10 +3,12 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "bench.h"
 #include "compare.h"
 #include "controller_registry.h"
 #include "output.h"
@@ -172,6 +174,26 @@ int CmdCompare(wmr::CompareOptions o) {
   return failed ? kRunFailed : kOk;
 }
 
+int CmdBench(const wmr::BenchOptions& o, const std::string& json) {
+  std::vector<wmr::BenchFigure> figs;
+  try {
+    figs = wmr::RunBench(o);
+  } catch (const std::exception& e) {
+    std::cerr << "wmr bench: " << e.what() << "\n";
+    return kRunFailed;
+  }
+  std::printf("%s", wmr::FormatBenchTable(figs).c_str());
+  if (!json.empty()) {
+    std::ofstream f(json);
+    f << wmr::FormatBenchJson(figs, o);
+    if (!f) {
+      std::cerr << "wmr bench: cannot write " << json << "\n";
+      return kRunFailed;
+    }
+  }
+  return kOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -215,6 +237,14 @@ int main(int argc, char** argv) {
   cmd_compare->add_option("--set", cmp.sets, "Override a key in every scenario (repeatable)")->allow_extra_args(false);
   cmd_compare->add_flag("--force", cmp.force, "Replace an existing output directory");
 
+  wmr::BenchOptions bench;
+  std::string bench_json;
+  auto* cmd_bench = app.add_subcommand("bench", "Measure speed as ratios in one run (see results/PERFORMANCE.md)");
+  cmd_bench->add_option("--json", bench_json, "Also write the figures to this JSON file");
+  cmd_bench->add_flag("--quick", bench.quick, "A few seconds: every figure produced, none meaningful (smoke test)");
+  cmd_bench->add_option("--jobs", bench.jobs, "Parallel jobs for the compare speed-up (default: one per core)")
+      ->check(CLI::NonNegativeNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -228,5 +258,6 @@ int main(int argc, char** argv) {
   if (*cmd_run) return CmdRun(run);
   if (*cmd_validate) return CmdValidate(vconfig, vsets);
   if (*cmd_compare) return CmdCompare(cmp);
+  if (*cmd_bench) return CmdBench(bench, bench_json);
   return kUsage;
 }

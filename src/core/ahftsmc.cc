@@ -16,7 +16,8 @@ double SwitchSlope(const Switching& sw, double s) {
 double InvReg(double g, double delta) { return g / (g * g + delta * delta); }
 }  // namespace
 
-Ahftsmc::Ahftsmc(const AhftsmcParams& p, const RobotParams& nominal) : p_(p), robot_(nominal) {
+Ahftsmc::Ahftsmc(const AhftsmcParams& p, const RobotParams& nominal)
+    : p_(p), robot_(nominal), tx_(p.beta_x, p.phi), ty_(p.beta_y, p.phi), tt_(p.beta_theta, p.phi) {
   const double init[kGains] = {p.c1, p.c2, p.c3, p.c4, p.c5, p.c6, p.c7, p.c8, p.c9, p.kx, p.ky, p.k_theta};
   for (int i = 0; i < kGains; ++i) g_[i] = g0_[i] = init[i];
 }
@@ -72,8 +73,8 @@ Inputs Ahftsmc::Compute(const ControlContext& c) {
   // position: first layer (15), equivalent accelerations (17) times g
   const double e1x = s.x - r.x, e2x = s.xdot - r.dx;
   const double e1y = s.y - r.y, e2y = s.ydot - r.dy;
-  const TerminalTerm px = Power(e1x, p_.alpha_x), tx = Terminal(e1x, p_.beta_x, p_.phi);
-  const TerminalTerm py = Power(e1y, p_.alpha_y), ty = Terminal(e1y, p_.beta_y, p_.phi);
+  const TerminalTerm px = Power(e1x, p_.alpha_x), tx = Terminal(e1x, tx_);
+  const TerminalTerm py = Power(e1y, p_.alpha_y), ty = Terminal(e1y, ty_);
   const double sx = e2x + g[0] * e1x + g[1] * px.value + g[2] * tx.value;
   const double sy = e2y + g[3] * e1y + g[4] * py.value + g[5] * ty.value;
   const double ax = r.ddx - m.f1 - c.dhat[0] - (g[0] + g[1] * px.slope + g[2] * tx.slope) * e2x -
@@ -84,7 +85,7 @@ Inputs Ahftsmc::Compute(const ControlContext& c) {
 
   // heading (29), (32)
   const double e1t = WrapAngle(s.theta - r.theta), e2t = s.thetadot - r.dtheta;
-  const TerminalTerm pt = Power(e1t, p_.alpha_theta), tt = Terminal(e1t, p_.beta_theta, p_.phi);
+  const TerminalTerm pt = Power(e1t, p_.alpha_theta), tt = Terminal(e1t, tt_);
   const double s2 = e2t + g[6] * e1t + g[7] * pt.value + g[8] * tt.value;
   const double u2 = (r.ddtheta - c.dhat[2] - (g[6] + g[7] * pt.slope + g[8] * tt.slope) * e2t -
                      p_.k1_s2 * s2 - g[11] * p_.sw(s2)) /

@@ -93,6 +93,7 @@ class Ahftsmc final : public Controller {
 
   AhftsmcParams p_;
   RobotParams robot_;
+  TerminalShape tx_, ty_, tt_;  // terminal terms of x, y, theta
   double g_[kGains];      // current c1..c9, kx, ky, k_theta
   double g0_[kGains];     // initial values
   // per axis x, y, theta: last position and u_eq value for the Jacobian estimate

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "math.h"
+#include "mathutil.h"
 
 namespace wmr {
 

@@ -16,7 +16,7 @@
 // where the weights are nearly perpendicular to the heading.
 #pragma once
 
-#include "math.h"
+#include "mathutil.h"
 #include "model.h"
 
 namespace wmr {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "math.h"
+#include "mathutil.h"
 
 namespace wmr {
 
@@ -20,8 +20,10 @@ void Ftdo::Update(const RobotParams& nominal, const State& s, const Inputs& appl
   const double h = tau / n;
   for (int k = 0; k < n; ++k) {
     for (int i = 0; i < 3; ++i) {
-      const double g0 = -p_.xi1 * l13 * SigPow(y0_[i] - v[i], 2.0 / 3.0) + y1_[i];
-      const double g1 = -p_.xi2 * l12 * SigPow(y1_[i] - g0, 0.5) + y2_[i];
+      const double e0 = y0_[i] - v[i];
+      const double g0 = -p_.xi1 * l13 * std::cbrt(e0 * e0) * Sign(e0) + y1_[i];  // |e|^(2/3) sign(e)
+      const double e01 = y1_[i] - g0;
+      const double g1 = -p_.xi2 * l12 * std::sqrt(std::abs(e01)) * Sign(e01) + y2_[i];
       const double g2 = -p_.xi3 * p_.lq * Sign(y2_[i] - g1);
       double dy0 = h * (g0 + known[i]);
       if (p_.discretization == FtdoDiscretization::kHomogeneous) dy0 += 0.5 * h * h * y2_[i];

@@ -6,7 +6,7 @@
 
 #include <Eigen/Dense>
 
-#include "math.h"
+#include "mathutil.h"
 
 namespace wmr {
 

@@ -6,7 +6,7 @@
 
 #include "disturbance.h"
 #include "guidance.h"
-#include "math.h"
+#include "mathutil.h"
 #include "observer.h"
 #include "reference.h"
 

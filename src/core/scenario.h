@@ -71,6 +71,7 @@ struct VideoSpec {
   int multisample = 0;            // MSAA samples (0 = off)
   bool ghost = true;              // draw the analytic plant's robot, translucent
   bool trail = true;              // the robot's travelled path
+  bool path = true;               // the reference path on the floor
   int crf = 23;                   // x264 quality (lower = better, larger)
 };
 

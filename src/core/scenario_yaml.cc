@@ -643,6 +643,7 @@ void Visit(V& v, Scenario& s) {
     r.Int("multisample", s.video.multisample, 0, 16);
     r.Bool("ghost", s.video.ghost);
     r.Bool("trail", s.video.trail);
+    r.Bool("path", s.video.path);
     r.Int("crf", s.video.crf, 0, 51);
   });
   v.Map("limits", [&](auto& r) {

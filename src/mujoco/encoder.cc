@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <vector>
 
 extern char** environ;
@@ -60,6 +61,9 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, doubl
                      (rc == ENOENT ? " (install ffmpeg, or set WMR_FFMPEG)" : ""));
   }
   fd_ = pipefd[1];
+  // room for a whole frame (or as much as the system allows), so rendering seldom waits for
+  // ffmpeg to read
+  fcntl(fd_, F_SETPIPE_SZ, static_cast<int>(std::min<std::size_t>(frame_bytes_, 1 << 20)));
 }
 
 VideoEncoder::~VideoEncoder() { Abandon(); }

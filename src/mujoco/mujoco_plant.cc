@@ -7,7 +7,7 @@
 #include <mutex>
 #include <sstream>
 
-#include "math.h"
+#include "mathutil.h"
 
 #ifndef WMR_MODEL_DIR
 #error "WMR_MODEL_DIR must point at models/"

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <mutex>
 
-#include "math.h"
+#include "mathutil.h"
 #include "reference.h"
 
 namespace wmr {
@@ -209,7 +209,7 @@ void VideoRecorder::Frame(const StepInfo& info) {
   static const float kGhostTrail[4] = {0.2f, 0.45f, 0.95f, 0.6f};
   static const float kArrow[4] = {0.9f, 0.1f, 0.1f, 1.0f};
   // GL lines (width in pixels): capsules cost ~10x more per frame on a software renderer
-  Polyline(scn, ref_path_, kRef, 2.0, 0.003, 200);
+  if (s_.video.path) Polyline(scn, ref_path_, kRef, 2.0, 0.003, 200);
 
   if (s_.video.trail) {
     trail_.push_back({info.state.x, info.state.y});

@@ -30,22 +30,34 @@ struct TerminalTerm {
   double slope;  // d value / d e (>= 0, bounded when phi > 0)
 };
 
-inline TerminalTerm Terminal(double e, double b, double phi) {
-  const double a = std::abs(e);
-  if (phi > 0.0 && a < phi) {
-    const double t1 = (2.0 - b) * std::pow(phi, b - 1.0);
-    const double t2 = (b - 1.0) * std::pow(phi, b - 2.0);
-    return {t1 * e + t2 * a * e, t1 + 2.0 * t2 * a};
+// The exponent and patch width of one terminal term, with the patch coefficients computed once
+// (they depend on b and phi only; pow is the cost of these laws).
+struct TerminalShape {
+  double b = 0.7, phi = 0.0, t1 = 0.0, t2 = 0.0;
+  TerminalShape() = default;
+  TerminalShape(double b_, double phi_) : b(b_), phi(phi_) {
+    if (phi > 0.0) {
+      t1 = (2.0 - b) * std::pow(phi, b - 1.0);
+      t2 = (b - 1.0) * std::pow(phi, b - 2.0);
+    }
   }
+};
+
+inline TerminalTerm Terminal(double e, const TerminalShape& k) {
+  const double a = std::abs(e);
+  if (k.phi > 0.0 && a < k.phi) return {k.t1 * e + k.t2 * a * e, k.t1 + 2.0 * k.t2 * a};
   if (a == 0.0) return {0.0, 0.0};  // raw term: slope undefined at 0; 0 is the only finite choice
-  return {std::pow(a, b) * Sign(e), b * std::pow(a, b - 1.0)};
+  const double q = std::pow(a, k.b - 1.0);  // |e|^(b-1)
+  return {q * e, k.b * q};
 }
+
+inline TerminalTerm Terminal(double e, double b, double phi) { return Terminal(e, TerminalShape(b, phi)); }
 
 // Power term sig^a(e) for a >= 1 (no singularity): value and slope a |e|^(a-1).
 inline TerminalTerm Power(double e, double a) {
-  const double ae = std::abs(e);
   if (a == 1.0) return {e, 1.0};
-  return {std::pow(ae, a) * Sign(e), a * std::pow(ae, a - 1.0)};
+  const double q = std::pow(std::abs(e), a - 1.0);  // |e|^(a-1)
+  return {q * e, a * q};
 }
 
 // Switching function of a sliding variable: sign(s), or tanh(s / boundary) as a boundary

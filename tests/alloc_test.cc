@@ -1,0 +1,63 @@
+// No heap allocation per simulation step: the allocations of a run do not grow with its
+// length. Counted by replacing the global operator new in this test binary.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "controller_registry.h"
+#include "plants.h"
+#include "runner.h"
+#include "scenario_yaml.h"
+
+namespace {
+std::atomic<long> g_allocs{0};
+}
+
+// operator delete must free what this operator new took with malloc
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+void* operator new(std::size_t n) {
+  ++g_allocs;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace wmr {
+namespace {
+
+long AllocationsOfARun(const std::string& controller, const std::string& plant, double duration) {
+  Scenario s = LoadScenarioFile(std::string(WMR_SOURCE_DIR) + "/configs/paper/sine.yaml",
+                                {"controller=" + controller, "plant.type=" + plant,
+                                 "time.duration=" + std::to_string(duration)});
+  auto p = MakePlant(s);
+  auto c = MakeController(s);
+  const long before = g_allocs.load();
+  const RunResult r = Simulate(s, *p, *c);
+  const long n = g_allocs.load() - before;
+  EXPECT_TRUE(r.complete) << r.failure;
+  return n;
+}
+
+class NoPerStepAllocation : public testing::TestWithParam<std::tuple<std::string, std::string>> {};
+
+TEST_P(NoPerStepAllocation, AllocationsDoNotGrowWithSteps) {
+  const auto& [controller, plant] = GetParam();
+  // 2 s and 6 s: 4000 more physics steps and 400 more log rows; the log is reserved up front
+  // (one allocation either way), so the counts must be equal.
+  AllocationsOfARun(controller, plant, 2.0);  // once first: one-time static initialisation
+  const long short_run = AllocationsOfARun(controller, plant, 2.0);
+  const long long_run = AllocationsOfARun(controller, plant, 6.0);
+  EXPECT_EQ(short_run, long_run);
+  EXPECT_GT(short_run, 0);  // the counter works
+}
+
+INSTANTIATE_TEST_SUITE_P(All, NoPerStepAllocation,
+                         testing::Combine(testing::ValuesIn(ControllerNames()), testing::Values("analytic", "mujoco")),
+                         [](const auto& info) { return std::get<0>(info.param) + "_" + std::get<1>(info.param); });
+
+}  // namespace
+}  // namespace wmr

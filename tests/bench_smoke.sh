@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# wmr bench --quick: every figure is produced and finite (never that it is fast).
+set -u
+wmr="$1"; tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
+"$wmr" bench --quick --json "$tmp/b.json" > "$tmp/out" || { echo "FAIL: wmr bench --quick exited $?"; cat "$tmp/out"; exit 1; }
+/usr/bin/python3 - "$tmp/b.json" <<'PY'
+import json, math, sys
+j = json.load(open(sys.argv[1]))
+figs = j["figures"]
+names = [f["name"] for f in figs]
+need = ["controller hsmc", "controller ahftsmc", "controller hfsmac", "controller abhsmc", "FTDO update",
+        "analytic loop, logging every 10 ms", "analytic loop, no logging", "MuJoCo full loop / bare mj_step",
+        "rendering, ours (encoded) / record sample (raw)", "compare speed-up"]
+bad = [n for n in need if not any(x.startswith(n) for x in names)]
+bad += [f["name"] + " is not finite" for f in figs if f["value"] is None or not math.isfinite(f["value"]) or f["value"] <= 0]
+for b in bad:
+    print("FAIL", b)
+print(f"bench_smoke: {len(figs) + len(need) - len(bad)} passed, {len(bad)} failed")
+sys.exit(1 if bad else 0)
+PY

@@ -1,0 +1,141 @@
+#!/usr/bin/python3
+"""Writes results/PERFORMANCE.md from one `wmr bench --json` run and a callgrind profile of the
+MuJoCo closed loop, with the machine they were measured on. Every figure comes from them.
+
+    /usr/bin/python3 tools/perf_report.py [--wmr build/wmr] [--no-profile]
+"""
+import argparse
+import datetime
+import json
+import os
+import platform
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def machine():
+    cpu = "unknown"
+    try:
+        with open("/proc/cpuinfo") as f:
+            m = re.search(r"model name\s*:\s*(.*)", f.read())
+            cpu = m.group(1).strip() if m else cpu
+    except OSError:
+        pass
+    mem = ""
+    try:
+        with open("/proc/meminfo") as f:
+            kb = int(re.search(r"MemTotal:\s*(\d+)", f.read()).group(1))
+            mem = f"{kb / 1048576:.0f} GiB"
+    except (OSError, AttributeError):
+        pass
+    return f"{cpu}, {os.cpu_count()} cores, {mem}, {platform.system()} {platform.release()}"
+
+
+def profile(wmr, tmp):
+    """Inclusive instruction counts of a 4 s MuJoCo run of ahftsmc on the sine scenario."""
+    if not shutil.which("valgrind") or not shutil.which("callgrind_annotate"):
+        return None
+    out = os.path.join(tmp, "cg.out")
+    subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", wmr, "run",
+                    os.path.join(ROOT, "configs", "paper", "sine.yaml"), "--plant", "mujoco", "--controller",
+                    "ahftsmc", "--out", os.path.join(tmp, "run"), "--force", "--quiet", "--set", "time.duration=4"],
+                   check=True, capture_output=True)
+    text = subprocess.run(["callgrind_annotate", "--inclusive=yes", out], check=True, capture_output=True,
+                          text=True).stdout
+    def incl(pattern):
+        for line in text.splitlines():
+            if re.search(pattern, line):
+                return int(line.split()[0].replace(",", ""))
+        return None
+    return {"simulate": incl(r"wmr::Simulate\("), "mj_step": incl(r"\?\?\?:mj_step \["),
+            "controller": incl(r"wmr::Ahftsmc::Compute\("), "pow": incl(r"pow@@GLIBC"), "steps": 4000}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--wmr", default=os.path.join(ROOT, "build", "wmr"))
+    ap.add_argument("--no-profile", action="store_true")
+    ap.add_argument("--out", default=os.path.join(ROOT, "results", "PERFORMANCE.md"))
+    a = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        js = os.path.join(tmp, "bench.json")
+        subprocess.run([a.wmr, "bench", "--json", js], check=True, stdout=subprocess.DEVNULL)
+        with open(js) as f:
+            bench = json.load(f)
+        prof = None if a.no_profile else profile(a.wmr, tmp)
+    figs = {f["name"]: f for f in bench["figures"]}
+    get = lambda prefix: next((f for n, f in figs.items() if n.startswith(prefix)), None)
+
+    L = []
+    w = L.append
+    w("# Performance")
+    w("")
+    w(f"Measured {datetime.date.today().isoformat()} on: {machine()}.")
+    w("Reproduce: `/usr/bin/python3 tools/perf_report.py` (runs `build/wmr bench --json` and a callgrind")
+    w("profile), or `build/wmr bench` for the table alone. Paired figures are interleaved in one process and")
+    w("each is the median over repetitions; these machines are noisy, so read ratios, not absolute times,")
+    w("and expect a few % between runs.")
+    w("")
+    w("| figure | value | unit | target | | how |")
+    w("|---|---|---|---|---|---|")
+    for f in bench["figures"]:
+        v = f["value"]
+        vs = "n/a" if v is None else (f"{v:.0f}" if abs(v) >= 100 else f"{v:.3g}")
+        tgt = f">= {f['target']:g}" if "target" in f else ""
+        met = "" if "target" not in f else ("n/a" if f.get("met") is None else ("met" if f["met"] else "**missed**"))
+        w(f"| {f['name']} | {vs} | {f['unit']} | {tgt} | {met} | {f['note']} |")
+    w("")
+    w("## Targets")
+    w("")
+    r = get("MuJoCo full loop / bare")
+    r2 = get("MuJoCo full loop, control every 2 ms")
+    w(f"- **MuJoCo closed loop / bare mj_step: {r['value']:.3f}** (target 0.95, {'met' if r['met'] else 'missed'}).")
+    w("  The bare loop replays the full run's own per-step torques and disturbance wrench from the same state,")
+    w("  so both do the same contact and solver work and the difference is the project's loop.")
+    if prof and all(prof.values()):
+        ours = prof["simulate"] - prof["mj_step"]
+        w(f"  Profile (callgrind, instructions, 4 s = {prof['steps']} steps): mj_step {prof['mj_step'] / prof['steps']:.0f} per step,")
+        w(f"  the rest of the loop {ours / prof['steps']:.0f} per step ({100 * ours / prof['simulate']:.1f} % of the loop; instruction")
+        w(f"  ratio {prof['mj_step'] / prof['simulate']:.3f}). Of that, the AHFTSMC law is {prof['controller'] / prof['steps']:.0f} per step")
+        w(f"  ({100 * prof['controller'] / ours:.0f} %), most of it in `pow` ({prof['pow'] / prof['steps']:.0f} per step: the fractional powers")
+        w("  |e|^(alpha-1), |e|^(beta-1) of the three fast-terminal surfaces) and the three cosh of the adaptive")
+        w("  gradients; the FTDO, reference, disturbance, metrics and logging share the rest.")
+    if r2:
+        w(f"  The paper scenarios run the controller and observer at every 1 ms physics step; at a 2 ms control")
+        w(f"  period the same loop reaches {r2['value']:.3f}. The gap is the control law's own arithmetic at the")
+        w("  paper's rate, not overhead around it (no allocation, I/O or formatting per step: `alloc_tests`).")
+    rr = get("rendering, ours (encoded)")
+    rn = get("rendering, ours (not encoded)")
+    if rr and rr["value"] is not None:
+        w(f"- **Rendering, ours / MuJoCo's record sample: {rr['value']:.3f}** (target above 1.0,"
+          f" {'met' if rr['met'] else 'missed'}). Like for like: the same model, 640x480 buffer, no shadows,")
+        w("  reflections or multisampling, no depth readback; the sample writes raw RGB to /dev/null while we")
+        w("  encode H.264 through ffmpeg.")
+        if rn and rn["value"] is not None:
+            w(f"  With the encoder's output discarded our renderer runs at {rn['value']:.2f}x the sample: the renderers")
+            w("  are on a par, and what costs is x264 sharing two cores with llvmpipe's rasterizer threads (a")
+            w("  single-threaded encoder and a 1 MiB pipe were tried; the pipe helped a little and stays).")
+    s = get("compare speed-up")
+    w(f"- **compare speed-up: {s['value']:.2f}x** ({s['note']}; {'met' if s['met'] else 'missed'}). The 16 runs are")
+    w("  independent; what remains is the uneven length of the runs (a MuJoCo run is several analytic")
+    w("  runs long, so the last one can leave a core idle) and the machine's noise.")
+    w("")
+    w("## Microbenchmarks")
+    w("")
+    w("`build/bench/wmr_microbench` (Google Benchmark) times the control laws, the FTDO and one step of each")
+    w("plant in isolation: `build/bench/wmr_microbench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true`.")
+    w("")
+    os.makedirs(os.path.dirname(a.out), exist_ok=True)
+    with open(a.out + ".tmp", "w") as f:
+        f.write("\n".join(L))
+    os.replace(a.out + ".tmp", a.out)
+    print(f"perf_report: wrote {os.path.relpath(a.out, ROOT)}")
+
+
+if __name__ == "__main__":
+    main()
