@@ -36,3 +36,9 @@ target_compile_definitions(alloc_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_
 gtest_discover_tests(alloc_tests)
 
 add_test(NAME bench_quick COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.sh $<TARGET_FILE:wmr>)
+
+add_test(NAME bad_configs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_configs_test.sh $<TARGET_FILE:wmr> ${CMAKE_CURRENT_SOURCE_DIR}/bad_configs)
+
+add_test(NAME interrupt COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+
+add_test(NAME determinism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/determinism_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})

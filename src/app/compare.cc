@@ -140,6 +140,10 @@ CompareResult RunCompare(const CompareOptions& o) {
   auto worker = [&] {
     for (std::size_t k; (k = next.fetch_add(1)) < res.runs.size();) {
       CompareRun& run = res.runs[k];
+      if (const int sig = StopRequested()) {
+        run.failure = "interrupted by signal " + std::to_string(sig) + " before it started";
+        continue;
+      }
       Scenario s = scenarios[k / (plants.size() * controllers.size())];
       s.controller = run.controller;
       s.plant.type = run.plant;

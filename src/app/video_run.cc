@@ -22,6 +22,7 @@ RunResult RunWithVideo(const Scenario& s, const std::string& video_path, bool pr
   auto controller = MakeController(s);
   VideoRecorder recorder(s, plant, video_path, std::move(ghost), progress);
   RunResult r = Simulate(s, plant, *controller, &recorder);
+  if (StopRequested()) return r;  // interrupted: the recorder's destructor abandons the file
   recorder.Finish();
   return r;
 }

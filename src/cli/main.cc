@@ -17,11 +17,30 @@
 #include "scenario_yaml.h"
 #include "video_run.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 namespace {
 
 constexpr int kOk = 0, kRunFailed = 1, kUsage = 2;
+
+// SIGINT / SIGTERM: the first asks every run to stop at its next step (results so far are
+// written, marked incomplete, atomically); a second one ends the process at once.
+extern "C" void OnSignal(int sig) {
+  if (wmr::StopRequested()) _exit(128 + sig);
+  wmr::RequestStop(sig);
+}
+
+void InstallSignalHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+// Exit code of a finished command: 128 + signal when interrupted.
+int Interrupted(int code) { return wmr::StopRequested() ? 128 + wmr::StopRequested() : code; }
 
 std::string Join(const std::vector<std::string>& v) {
   std::string s;
@@ -64,15 +83,17 @@ int CmdRun(const RunArgs& a) {
               << Join(wmr::PlantNames()) << ")\n";
     return kUsage;
   }
+  // --controller and --plant are overrides like --set, so validation sees the final scenario
+  std::vector<std::string> sets = a.sets;
+  if (!a.controller.empty()) sets.push_back("controller=" + a.controller);
+  if (!a.plant.empty()) sets.push_back("plant.type=" + a.plant);
   wmr::Scenario s;
   try {
-    s = wmr::LoadScenarioFile(a.config, a.sets);
+    s = wmr::LoadScenarioFile(a.config, sets);
   } catch (const wmr::ConfigError& e) {
     std::cerr << e.what() << "\n";
     return kUsage;
   }
-  if (!a.controller.empty()) s.controller = a.controller;
-  if (!a.plant.empty()) s.plant.type = a.plant;
 
   if (!a.video.empty() && s.plant.type != "mujoco") {
     std::cerr << "wmr run: --video needs the mujoco plant (--plant mujoco); the scenario's plant is "
@@ -123,8 +144,9 @@ int CmdRun(const RunArgs& a) {
   }
   if (!r.complete) {
     std::cerr << "wmr run: " << s.name << " stopped at t = " << r.failure_time << " s: " << r.failure
-              << " (results so far in " << out << ", marked incomplete)\n";
-    return kRunFailed;
+              << " (results so far in " << out << ", marked incomplete"
+              << (a.video.empty() || !wmr::StopRequested() ? "" : "; no video written") << ")\n";
+    return Interrupted(kRunFailed);
   }
   return kOk;
 }
@@ -171,7 +193,7 @@ int CmdCompare(wmr::CompareOptions o) {
   std::printf("%s", wmr::FormatTableMd(r).c_str());
   std::printf("\ncompare: %zu runs (%d complete, %d failed) in %.3g s -> %s/table.md\n", r.runs.size(), complete,
               failed, r.wall_time, o.out.c_str());
-  return failed ? kRunFailed : kOk;
+  return Interrupted(failed ? kRunFailed : kOk);
 }
 
 int CmdBench(const wmr::BenchOptions& o, const std::string& json) {
@@ -255,6 +277,7 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kUsage;
   }
+  InstallSignalHandlers();
   if (*cmd_run) return CmdRun(run);
   if (*cmd_validate) return CmdValidate(vconfig, vsets);
   if (*cmd_compare) return CmdCompare(cmp);

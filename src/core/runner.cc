@@ -1,5 +1,6 @@
 #include "runner.h"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -11,6 +12,14 @@
 #include "reference.h"
 
 namespace wmr {
+
+namespace {
+std::atomic<int> g_stop{0};
+static_assert(std::atomic<int>::is_always_lock_free, "RequestStop must be async-signal-safe");
+}  // namespace
+
+void RequestStop(int signal_number) { g_stop.store(signal_number, std::memory_order_relaxed); }
+int StopRequested() { return g_stop.load(std::memory_order_relaxed); }
 
 const std::vector<std::string>& BaseColumns() {
   static const std::vector<std::string> cols = {
@@ -113,6 +122,12 @@ RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller, Step
     ref.theta = unwrap(ref.theta);
     const Vec3 e{x.x - ref.x, x.y - ref.y, WrapAngle(x.theta - ref.theta)};
 
+    if (const int sig = StopRequested()) {
+      res.complete = false;
+      res.failure = "interrupted by signal " + std::to_string(sig);
+      res.failure_time = t;
+      break;
+    }
     if (std::string bad = CheckState(x, e, s.limits); !bad.empty()) {
       res.complete = false;
       res.failure = bad;

@@ -56,6 +56,11 @@ class StepListener {
   virtual void OnStep(const StepInfo& info) = 0;
 };
 
+// Cooperative stop for signal handlers: RequestStop(sig) is async-signal-safe; every running
+// Simulate ends at its next step, incomplete, with failure "interrupted by signal N".
+void RequestStop(int signal_number);
+int StopRequested();  // 0, or the signal number
+
 State InitialState(const Scenario& s);
 std::unique_ptr<Plant> MakeAnalyticPlant(const Scenario& s);
 

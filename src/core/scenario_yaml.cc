@@ -710,6 +710,10 @@ void CrossCheck(const Scenario& s, Ctx& ctx) {
     add("controllers.abhsmc.b_max", "must be >= b_min");
   if (s.plant.type != "analytic" && s.plant.type != "mujoco")
     add("plant.type", "unknown plant '" + s.plant.type + "' (valid: analytic, mujoco)");
+  if (s.plant.type == "mujoco" && !s.plant.model.empty()) {
+    std::ifstream model(s.plant.model);
+    if (!model) add("plant.model", "cannot read the model file '" + s.plant.model + "'");
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

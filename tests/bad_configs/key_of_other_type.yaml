@@ -1,0 +1,4 @@
+# expect: :4: reference.amplitude: unknown key
+reference:
+  type: line
+  amplitude: 0.3

@@ -1,0 +1,3 @@
+# expect: malformed YAML
+robot:
+  mass: [9, 10

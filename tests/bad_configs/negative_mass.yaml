@@ -1,0 +1,3 @@
+# expect: :3: robot.mass: must be > 0
+robot:
+  mass: -9

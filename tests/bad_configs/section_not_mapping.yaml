@@ -1,0 +1,3 @@
+# expect: :3: robot: expected a mapping of keys
+robot:
+  9

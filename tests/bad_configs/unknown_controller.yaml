@@ -1,0 +1,2 @@
+# expect: :2: controller: unknown controller
+controller: pid

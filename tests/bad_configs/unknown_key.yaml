@@ -1,0 +1,3 @@
+# expect: :3: robot.colour: unknown key
+robot:
+  colour: red

@@ -1,0 +1,3 @@
+# expect: :3: time.duration: expected a number
+time:
+  duration: long

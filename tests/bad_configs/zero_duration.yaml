@@ -1,0 +1,3 @@
+# expect: :3: time.duration: must be > 0
+time:
+  duration: 0

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Every file in tests/bad_configs/ must give exit 2 from `wmr validate` and `wmr run`, one
+# message naming the file (and line and key) as its "# expect:" comment says, and no output.
+set -u
+wmr="$1"; dir="$2"
+tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
+fail=0; n=0
+for f in "$dir"/*.yaml; do
+  expect="$(sed -n 's/^# expect: //p' "$f" | head -1)"
+  base="$(basename "$f")"
+  for cmd in validate run; do
+    n=$((n + 1))
+    if [ "$cmd" = run ]; then
+      "$wmr" run "$f" --out "$tmp/out-$base" > "$tmp/o" 2> "$tmp/e"; rc=$?
+    else
+      "$wmr" validate "$f" > "$tmp/o" 2> "$tmp/e"; rc=$?
+    fi
+    if [ $rc -ne 2 ]; then echo "FAIL $base ($cmd): exit $rc, want 2"; cat "$tmp/e"; fail=$((fail + 1)); continue; fi
+    if ! grep -qF -- "$f" "$tmp/e" || ! grep -qF -- "$expect" "$tmp/e"; then
+      echo "FAIL $base ($cmd): stderr lacks '$f' and '$expect':"; cat "$tmp/e"; fail=$((fail + 1)); continue
+    fi
+    if [ "$cmd" = run ] && [ -e "$tmp/out-$base" ]; then echo "FAIL $base: output directory created"; fail=$((fail + 1)); fi
+  done
+done
+n=$((n + 1))
+if [ -n "$(ls -A "$tmp" | grep -v '^[oe]$')" ]; then echo "FAIL: something was written: $(ls -A "$tmp")"; fail=$((fail + 1)); fi
+echo "bad_configs: $((n - fail)) passed, $fail failed"
+[ "$fail" -eq 0 ]
