@@ -42,3 +42,5 @@ add_test(NAME bad_configs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_configs_test.s
 add_test(NAME interrupt COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
 add_test(NAME determinism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/determinism_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+
+add_test(NAME fuzz_regressions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions.sh $<TARGET_FILE:wmr> ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions)

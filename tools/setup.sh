@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libmujoco-dev libmujoco-samples libqhull-dev libosmesa6-dev
   ffmpeg python3 python3-matplotlib
+  clang valgrind
 )
 
 missing=()
@@ -30,4 +31,4 @@ fi
 
 build="${BUILD_DIR:-build}"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" ${CMAKE_ARGS:-} >/dev/null
-cmake --build "$build" -j"$(nproc)"
+cmake --build "$build" -j"$(nproc)" ${WMR_SETUP_TARGET:+--target "$WMR_SETUP_TARGET"}

@@ -1,7 +1,31 @@
 #!/usr/bin/env bash
-# Set up (packages, build), then run every test through ctest. Usage: tools/test.sh
+# Set up (packages, build), then run every test through ctest.
+#   tools/test.sh              the Release build in build/
+#   tools/test.sh --sanitize   the whole suite again under AddressSanitizer + UBSan (build-sanitize/)
+#   tools/test.sh --fuzz [S]   the scenario-loader fuzzer for S seconds (default 60; build-fuzz/)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
-tools/setup.sh
-ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j"$(nproc)"
+mode="${1:-}"
+case "$mode" in
+  "")
+    tools/setup.sh
+    ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j"$(nproc)"
+    ;;
+  --sanitize)
+    # MuJoCo, Mesa and the other system libraries are not instrumented; leaks they keep for
+    # the process lifetime are suppressed in tests/lsan.supp, errors in our code are not.
+    BUILD_DIR=build-sanitize BUILD_TYPE=RelWithDebInfo CMAKE_ARGS="-DWMR_SANITIZE=ON" tools/setup.sh
+    export ASAN_OPTIONS="abort_on_error=0:halt_on_error=1:detect_leaks=1"
+    export LSAN_OPTIONS="suppressions=$here/tests/lsan.supp:print_suppressions=0"
+    export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+    ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)"
+    ;;
+  --fuzz)
+    tools/fuzz.sh "${2:-60}"
+    ;;
+  *)
+    echo "usage: tools/test.sh [--sanitize | --fuzz [SECONDS]]" >&2
+    exit 2
+    ;;
+esac
