@@ -68,6 +68,7 @@ add_library(wmr_app STATIC
   src/app/compare.cc
   src/app/output.cc
   src/app/plants.cc
+  src/app/sweep.cc
   src/app/video_run.cc
 )
 target_include_directories(wmr_app PUBLIC src/app)

@@ -44,3 +44,5 @@ add_test(NAME interrupt COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<
 add_test(NAME determinism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/determinism_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
 add_test(NAME fuzz_regressions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions.sh $<TARGET_FILE:wmr> ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions)
+
+add_test(NAME sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})

@@ -30,7 +30,7 @@ while IFS= read -r f; do
   check "rerun $f" 0 "$wmr" run "$tmp/runs/$base/scenario.yaml" --out "$tmp/runs/$base-again" --quiet
   n=$((n + 1)); cmp -s "$tmp/runs/$base/timeseries.csv" "$tmp/runs/$base-again/timeseries.csv" || {
     echo "FAIL $f: resolved scenario did not reproduce the run"; fail=$((fail + 1)); }
-done < <(find "$src/configs" -name '*.yaml' | sort)
+done < <(find "$src/configs" -name '*.yaml' -not -path '*/sweeps/*' | sort)
 
 line="$src/configs/paper/line.yaml"
 check "existing dir refused" 1 "$wmr" run "$line" --set time.duration=1 --out "$tmp/runs/line"

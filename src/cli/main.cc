@@ -15,6 +15,7 @@
 #include "plants.h"
 #include "runner.h"
 #include "scenario_yaml.h"
+#include "sweep.h"
 #include "video_run.h"
 
 #include <signal.h>
@@ -216,6 +217,61 @@ int CmdBench(const wmr::BenchOptions& o, const std::string& json) {
   return kOk;
 }
 
+int CmdSweep(wmr::SweepOptions o, const std::string& shard) {
+  if (!shard.empty()) {
+    int k = -1, n = 0;
+    char extra;
+    if (std::sscanf(shard.c_str(), "%d/%d%c", &k, &n, &extra) != 2 || n < 1 || k < 0 || k >= n) {
+      std::cerr << "wmr sweep: --shard takes K/N with 0 <= K < N (e.g. 0/4), got '" << shard << "'\n";
+      return kUsage;
+    }
+    o.shard = k;
+    o.shards = n;
+  }
+  for (const auto& c : o.controllers)
+    if (!Contains(wmr::ControllerNames(), c)) {
+      std::cerr << "wmr sweep: unknown controller '" << c << "' (valid: " << Join(wmr::ControllerNames()) << ")\n";
+      return kUsage;
+    }
+  for (const auto& p : o.plants)
+    if (!Contains(wmr::PlantNames(), p)) {
+      std::cerr << "wmr sweep: unknown or unavailable plant '" << p << "' (valid: " << Join(wmr::PlantNames()) << ")\n";
+      return kUsage;
+    }
+  wmr::SweepOutcome r;
+  try {
+    r = wmr::RunSweep(o);
+  } catch (const wmr::ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return kUsage;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "wmr sweep: " << e.what() << "\n";
+    return kUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "wmr sweep: " << e.what() << "\n";
+    return kRunFailed;
+  }
+  std::printf("sweep: %ld runs in this shard, %ld already done, %ld run now (%ld failed) -> %s/results.jsonl\n",
+              r.total, r.done_before, r.ran, r.failed, r.out.c_str());
+  if (r.interrupted) {
+    std::printf("sweep: interrupted; run the same command again to resume\n");
+    return Interrupted(kRunFailed);
+  }
+  std::printf("sweep: summary in %s/table.md\n", r.out.c_str());
+  return kOk;
+}
+
+int CmdMerge(const std::vector<std::string>& dirs, const std::string& out) {
+  try {
+    wmr::MergeSweeps(dirs, out);
+  } catch (const std::exception& e) {
+    std::cerr << "wmr merge: " << e.what() << "\n";
+    return kRunFailed;
+  }
+  std::printf("merge: %zu shard directories -> %s/results.jsonl, %s/table.md\n", dirs.size(), out.c_str(), out.c_str());
+  return kOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -267,6 +323,23 @@ int main(int argc, char** argv) {
   cmd_bench->add_option("--jobs", bench.jobs, "Parallel jobs for the compare speed-up (default: one per core)")
       ->check(CLI::NonNegativeNumber);
 
+  wmr::SweepOptions sweep;
+  std::string sweep_shard;
+  auto* cmd_sweep = app.add_subcommand("sweep", "Monte Carlo over scenario keys; resumable, shardable (JSON lines)");
+  cmd_sweep->add_option("sweep", sweep.file, "Sweep YAML file (configs/sweeps/)")->required();
+  cmd_sweep->add_option("--draws", sweep.draws, "Number of draws (default: the file's)")->check(CLI::PositiveNumber);
+  cmd_sweep->add_option("--controllers", sweep.controllers, "Comma-separated (default: the file's)")->delimiter(',');
+  cmd_sweep->add_option("--plants", sweep.plants, "Comma-separated (default: the file's)")->delimiter(',');
+  cmd_sweep->add_option("--out", sweep.out, "Output directory (default: results/runs/sweep-NAME); reused to resume");
+  cmd_sweep->add_option("--jobs", sweep.jobs, "Parallel runs (default: one per core)")->check(CLI::NonNegativeNumber);
+  cmd_sweep->add_option("--shard", sweep_shard, "Run only draws with index % N == K (K/N)");
+
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  auto* cmd_merge = app.add_subcommand("merge", "Combine sweep shard directories, checking nothing is missing or doubled");
+  cmd_merge->add_option("dirs", merge_dirs, "Shard directories")->required();
+  cmd_merge->add_option("--out", merge_out, "Merged output directory")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -282,5 +355,7 @@ int main(int argc, char** argv) {
   if (*cmd_validate) return CmdValidate(vconfig, vsets);
   if (*cmd_compare) return CmdCompare(cmp);
   if (*cmd_bench) return CmdBench(bench, bench_json);
+  if (*cmd_sweep) return CmdSweep(sweep, sweep_shard);
+  if (*cmd_merge) return CmdMerge(merge_dirs, merge_out);
   return kUsage;
 }

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "controller_registry.h"
+#include "sweep_spec.h"
 
 namespace wmr {
 
@@ -253,6 +254,50 @@ class Reader {
       v.push_back(std::move(item));
     }
   }
+  // A list of scalars (strings kept as written).
+  bool Scalars(const char* key, std::vector<std::string>& v) {
+    YAML::Node n;
+    if (!Get(key, n)) return false;
+    if (!n.IsSequence()) {
+      Bad(key, n, "expected a list, got " + Show(n));
+      return false;
+    }
+    v.clear();
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const YAML::Node item = n[i];
+      if (!item.IsScalar()) {
+        ctx_.Add(Child(key) + "[" + std::to_string(i) + "]", &item, "expected a value, got " + Show(item));
+        return false;
+      }
+      v.push_back(n[i].Scalar());
+    }
+    return true;
+  }
+  // Exactly `count` finite numbers.
+  bool Numbers(const char* key, std::vector<double>& v, std::size_t count) {
+    std::vector<std::string> raw;
+    if (!Scalars(key, raw)) return false;
+    YAML::Node n = node_[key];
+    if (raw.size() != count) {
+      Bad(key, n, "expected " + std::to_string(count) + " numbers, got " + std::to_string(raw.size()));
+      return false;
+    }
+    v.clear();
+    for (std::size_t i = 0; i < count; ++i) {
+      double x;
+      const YAML::Node item = n[i];
+      if (!YAML::convert<double>::decode(item, x) || !std::isfinite(x)) {
+        ctx_.Add(Child(key) + "[" + std::to_string(i) + "]", &item, "expected a finite number, got '" + raw[i] + "'");
+        return false;
+      }
+      v.push_back(x);
+    }
+    return true;
+  }
+  bool Has(const char* key) const { return ok_ && node_.IsDefined() && node_.IsMap() && node_[key].IsDefined(); }
+  const std::string& path() const { return path_; }
+  Ctx& ctx() { return ctx_; }
+
   void Points(const char* key, std::vector<std::array<double, 2>>& v) {
     YAML::Node n;
     if (!Get(key, n)) return;
@@ -781,6 +826,83 @@ void ApplyOverride(YAML::Node& root, const std::string& spec, Ctx& ctx) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// sweep files
+
+SweepSpec LoadSweepFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError({Problem{path, 0, "", "cannot open the file for reading"}});
+  std::stringstream buf;
+  buf << in.rdbuf();
+  Ctx ctx;
+  ctx.file = path;
+  YAML::Node root;
+  try {
+    root = YAML::Load(buf.str());
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError({Problem{path, e.mark.line + 1, "", "malformed YAML: " + e.msg}});
+  }
+  SweepSpec sw;
+  sw.file = path;
+  Reader r(ctx, root, "");
+  r.Str("name", sw.name);
+  r.Str("base", sw.base);
+  r.Scalars("controllers", sw.controllers);
+  r.Scalars("plants", sw.plants);
+  r.Int("draws", sw.draws, 1, 10000000);
+  r.Seed("seed", sw.seed);
+  r.Scalars("sets", sw.sets);
+  r.List("vary", sw.vary, [](Reader& v, VaryItem& item) {
+    if (v.Has("key") == v.Has("keys")) {
+      v.ctx().Add(v.path(), nullptr, "give either key or keys");
+    }
+    std::string one;
+    v.Str("key", one);
+    if (!one.empty()) item.keys = {one};
+    v.Scalars("keys", item.keys);
+    const int kinds = v.Has("uniform") + v.Has("normal") + v.Has("choice");
+    if (kinds != 1) v.ctx().Add(v.path(), nullptr, "give exactly one of uniform: [lo, hi], normal: [mean, std], choice: [...]");
+    std::vector<double> ab;
+    if (v.Numbers("uniform", ab, 2)) {
+      item.kind = VaryItem::Kind::kUniform;
+      item.a = ab[0];
+      item.b = ab[1];
+      if (ab[1] < ab[0]) v.ctx().Add(v.path() + ".uniform", nullptr, "upper bound below lower bound");
+    }
+    if (v.Numbers("normal", ab, 2)) {
+      item.kind = VaryItem::Kind::kNormal;
+      item.a = ab[0];
+      item.b = ab[1];
+      if (ab[1] < 0) v.ctx().Add(v.path() + ".normal", nullptr, "standard deviation must be >= 0");
+    }
+    if (v.Scalars("choice", item.choices)) {
+      item.kind = VaryItem::Kind::kChoice;
+      if (item.choices.empty()) v.ctx().Add(v.path() + ".choice", nullptr, "needs at least one value");
+    }
+    static const Names<VaryItem::Mode> modes = {{"absolute", VaryItem::Mode::kAbsolute},
+                                                {"relative", VaryItem::Mode::kRelative},
+                                                {"offset", VaryItem::Mode::kOffset}};
+    v.Enum("mode", item.mode, modes);
+    if (item.kind == VaryItem::Kind::kChoice && item.mode != VaryItem::Mode::kAbsolute)
+      v.ctx().Add(v.path() + ".mode", nullptr, "choice values are absolute");
+  });
+  r.Finish();
+  for (std::size_t i = 0; i < sw.vary.size(); ++i) sw.vary[i].line = ctx.LineOf("vary[" + std::to_string(i) + "]");
+  if (sw.base.empty()) ctx.Add("base", nullptr, "the base scenario is required");
+  const auto names = ControllerNames();
+  for (const auto& c : sw.controllers)
+    if (std::find(names.begin(), names.end(), c) == names.end()) ctx.Add("controllers", nullptr, "unknown controller '" + c + "'");
+  for (const auto& p : sw.plants)
+    if (p != "analytic" && p != "mujoco") ctx.Add("plants", nullptr, "unknown plant '" + p + "' (valid: analytic, mujoco)");
+  if (!ctx.problems.empty()) throw ConfigError(ctx.problems);
+  // the base is relative to the sweep file
+  if (!sw.base.empty() && sw.base[0] != '/') {
+    const auto slash = path.find_last_of('/');
+    if (slash != std::string::npos) sw.base = path.substr(0, slash + 1) + sw.base;
+  }
+  return sw;
+}
 
 // ---------------------------------------------------------------------------------------------
 

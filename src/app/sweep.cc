@@ -1,0 +1,472 @@
+#include "sweep.h"
+
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <random>
+#include <thread>
+#include <tuple>
+
+#include "controller_registry.h"
+#include "plants.h"
+#include "runner.h"
+#include "scenario_yaml.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace wmr {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const char* kAxes[3] = {"x", "y", "theta"};
+
+std::string Shortest(double v) {
+  char buf[32];
+  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError({Problem{path, 0, "", "cannot open the file for reading"}});
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// SplitMix64: a well-mixed seed for draw `index` of sweep seed `seed`.
+std::uint64_t DrawSeed(std::uint64_t seed, std::uint64_t index) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (index + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+double Uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
+
+// Value at a dotted path (list items by index) of a YAML tree, or nullopt.
+bool Lookup(const YAML::Node& root, const std::string& key, double& out) {
+  YAML::Node cur = root;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) {
+    YAML::Node next;
+    if (cur.IsSequence() && !part.empty() && part.find_first_not_of("0123456789") == std::string::npos) {
+      const std::size_t i = std::stoul(part);
+      if (i >= cur.size()) return false;
+      next.reset(cur[i]);
+    } else if (cur.IsMap() && cur[part].IsDefined()) {
+      next.reset(cur[part]);
+    } else {
+      return false;
+    }
+    cur.reset(next);
+  }
+  return cur.IsScalar() && YAML::convert<double>::decode(cur, out);
+}
+
+std::vector<std::string> Draw(const SweepSpec& spec, int index, const YAML::Node& base) {
+  std::vector<std::string> sets = spec.sets;
+  std::mt19937_64 gen(DrawSeed(spec.seed, static_cast<std::uint64_t>(index)));
+  std::vector<Problem> problems;
+  for (std::size_t v = 0; v < spec.vary.size(); ++v) {
+    const VaryItem& item = spec.vary[v];
+    double u = 0;
+    std::string choice;
+    switch (item.kind) {
+      case VaryItem::Kind::kUniform:
+        u = item.a + (item.b - item.a) * Uniform01(gen);
+        break;
+      case VaryItem::Kind::kNormal: {  // Box-Muller: portable, unlike <random>'s distributions
+        const double u1 = 1.0 - Uniform01(gen), u2 = Uniform01(gen);
+        u = item.a + item.b * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
+        break;
+      }
+      case VaryItem::Kind::kChoice:
+        choice = item.choices[std::min(item.choices.size() - 1,
+                                       static_cast<std::size_t>(Uniform01(gen) * item.choices.size()))];
+        break;
+    }
+    for (const auto& key : item.keys) {
+      if (item.kind == VaryItem::Kind::kChoice) {
+        sets.push_back(key + "=" + choice);
+        continue;
+      }
+      double value = u;
+      if (item.mode != VaryItem::Mode::kAbsolute) {
+        double b;
+        if (!Lookup(base, key, b)) {
+          problems.push_back({spec.file, 0, "vary[" + std::to_string(v) + "]",
+                              "'" + key + "' has no numeric value in the base scenario to be " +
+                                  (item.mode == VaryItem::Mode::kRelative ? "scaled" : "offset")});
+          continue;
+        }
+        value = item.mode == VaryItem::Mode::kRelative ? b * u : b + u;
+      }
+      sets.push_back(key + "=" + Shortest(value));
+    }
+  }
+  if (!problems.empty()) throw ConfigError(problems);
+  return sets;
+}
+
+json Manifest(const SweepSpec& spec, int shard, int shards) {
+  return {{"sweep", spec.name}, {"seed", spec.seed},        {"draws", spec.draws},  {"base", spec.base},
+          {"controllers", spec.controllers}, {"plants", spec.plants}, {"shard", shard}, {"shards", shards}};
+}
+
+json Line(const SweepSpec& spec, int draw, const std::string& c, const std::string& p,
+          const std::vector<std::string>& sets, const RunResult& r) {
+  json j;
+  j["sweep"] = spec.name;
+  j["seed"] = spec.seed;
+  j["draw"] = draw;
+  j["controller"] = c;
+  j["plant"] = p;
+  j["sets"] = sets;
+  j["complete"] = r.complete;
+  j["failure"] = r.complete ? json(nullptr) : json(r.failure);
+  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  for (int i = 0; i < 3; ++i) {
+    const AxisMetrics& a = r.metrics.axis[i];
+    j["axes"][kAxes[i]] = {{"rmse", num(a.rmse)},
+                           {"ise", num(a.ise)},
+                           {"max_abs", num(a.max_abs)},
+                           {"settling_time", a.settling_time ? json(*a.settling_time) : json(nullptr)}};
+  }
+  j["chattering"] = num(r.metrics.chattering);
+  j["control_effort"] = num(r.metrics.control_effort);
+  return j;
+}
+
+std::string Key(int draw, const std::string& c, const std::string& p) {
+  return std::to_string(draw) + "/" + p + "/" + c;
+}
+
+// Complete lines of a results.jsonl; a torn last line (no newline) is cut off the file.
+std::vector<json> ReadLines(const fs::path& path, bool repair) {
+  std::vector<json> lines;
+  if (!fs::exists(path)) return lines;
+  std::string text;
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    text = s.str();
+  }
+  const std::size_t end = text.rfind('\n');
+  const std::size_t keep = end == std::string::npos ? 0 : end + 1;
+  if (keep != text.size()) {
+    if (!repair) throw std::runtime_error(path.string() + ": the last line is incomplete");
+    fs::resize_file(path, keep);
+  }
+  std::stringstream in(text.substr(0, keep));
+  int n = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++n;
+    try {
+      lines.push_back(json::parse(line));
+    } catch (const json::exception& e) {
+      throw std::runtime_error(path.string() + ":" + std::to_string(n) + ": not a result line: " + e.what());
+    }
+  }
+  return lines;
+}
+
+void WriteText(const fs::path& p, const std::string& text) {
+  const fs::path tmp = p.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f << text;
+    if (!f) throw std::runtime_error("cannot write " + p.string());
+  }
+  fs::rename(tmp, p);
+}
+
+}  // namespace
+
+std::vector<std::string> DrawSets(const SweepSpec& spec, int index, const std::string& resolved_base_yaml) {
+  return Draw(spec, index, YAML::Load(resolved_base_yaml));
+}
+
+SweepOutcome RunSweep(const SweepOptions& o) {
+  SweepSpec spec = LoadSweepFile(o.file);
+  if (o.draws > 0) spec.draws = o.draws;
+  if (!o.controllers.empty()) spec.controllers = o.controllers;
+  if (!o.plants.empty()) spec.plants = o.plants;
+  if (spec.controllers.empty()) spec.controllers = ControllerNames();
+  if (spec.plants.empty()) spec.plants = PlantNames();
+  if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards)
+    throw std::invalid_argument("--shard K/N needs 0 <= K < N");
+
+  // validate the base and every draw before anything runs
+  const std::string base_text = ReadText(spec.base);
+  const Scenario base = ParseScenario(base_text, spec.base, spec.sets);
+  const YAML::Node resolved = YAML::Load(EmitScenario(base));
+  std::vector<int> draws;
+  for (int i = o.shard; i < spec.draws; i += o.shards) draws.push_back(i);
+  std::map<int, std::pair<Scenario, std::vector<std::string>>> scenarios;
+  std::vector<Problem> problems;
+  for (int i : draws) {
+    try {
+      auto sets = Draw(spec, i, resolved);
+      scenarios.emplace(i, std::make_pair(ParseScenario(base_text, spec.base, sets), sets));
+    } catch (const ConfigError& e) {
+      // a drawn override's problem belongs to the vary item that drew it
+      for (Problem p : e.problems()) {
+        if (p.file.rfind("--set ", 0) == 0) {
+          const std::string assignment = p.file.substr(6);
+          const std::string key = assignment.substr(0, assignment.find('='));
+          p.file = spec.file;
+          p.line = 0;
+          for (const auto& item : spec.vary)
+            if (std::find(item.keys.begin(), item.keys.end(), key) != item.keys.end()) p.line = item.line;
+          p.message = "draw " + std::to_string(i) + " (" + assignment + "): " + p.message;
+        } else {
+          p.message = "draw " + std::to_string(i) + ": " + p.message;
+        }
+        problems.push_back(p);
+      }
+      if (problems.size() >= 3) break;  // one bad distribution fails every draw: enough said
+    }
+  }
+  if (!problems.empty()) throw ConfigError(problems);
+
+  SweepOutcome out;
+  out.out = !o.out.empty() ? o.out
+                           : "results/runs/sweep-" + spec.name +
+                                 (o.shards > 1 ? "-shard" + std::to_string(o.shard) + "-of-" + std::to_string(o.shards) : "");
+  const fs::path dir(out.out);
+  fs::create_directories(dir);
+  const json manifest = Manifest(spec, o.shard, o.shards);
+  const fs::path manifest_path = dir / "sweep.json";
+  if (fs::exists(manifest_path)) {
+    std::ifstream in(manifest_path);
+    const json old = json::parse(in, nullptr, false);
+    if (old != manifest)
+      throw std::runtime_error(out.out + " holds another sweep (its sweep.json differs); choose another --out");
+  } else {
+    WriteText(manifest_path, manifest.dump(2) + "\n");
+  }
+
+  // resume: keep what is done
+  const fs::path results = dir / "results.jsonl";
+  std::set<std::string> done;
+  for (const json& line : ReadLines(results, true))
+    done.insert(Key(line["draw"].get<int>(), line["controller"].get<std::string>(), line["plant"].get<std::string>()));
+  out.done_before = static_cast<long>(done.size());
+
+  struct Task {
+    int draw;
+    std::string controller, plant;
+  };
+  std::vector<Task> tasks;
+  for (int i : draws)
+    for (const auto& p : spec.plants)
+      for (const auto& c : spec.controllers) {
+        ++out.total;
+        if (!done.count(Key(i, c, p))) tasks.push_back({i, c, p});
+      }
+
+  std::FILE* f = std::fopen(results.c_str(), "ab");
+  if (!f) throw std::runtime_error("cannot append to " + results.string());
+  std::mutex io;
+  std::atomic<std::size_t> next{0};
+  std::atomic<long> ran{0}, failed{0};
+  std::atomic<bool> interrupted{false};
+  std::string write_error;
+  auto worker = [&] {
+    for (std::size_t k; (k = next.fetch_add(1)) < tasks.size();) {
+      if (StopRequested()) {
+        interrupted = true;
+        return;
+      }
+      const Task& t = tasks[k];
+      const auto& [scenario, sets] = scenarios.at(t.draw);
+      Scenario s = scenario;
+      s.controller = t.controller;
+      s.plant.type = t.plant;
+      RunResult r;
+      try {
+        auto plant = MakePlant(s);
+        auto controller = MakeController(s);
+        r = Simulate(s, *plant, *controller);
+      } catch (const std::exception& e) {
+        r.complete = false;
+        r.failure = e.what();
+      }
+      if (StopRequested() && !r.complete) {  // interrupted mid-run: not a result; rerun on resume
+        interrupted = true;
+        return;
+      }
+      const std::string text = Line(spec, t.draw, t.controller, t.plant, sets, r).dump() + "\n";
+      std::lock_guard<std::mutex> lock(io);
+      if (std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fflush(f) != 0)
+        write_error = "cannot write " + results.string();
+      ++ran;
+      if (!r.complete) ++failed;
+    }
+  };
+  const int jobs = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  std::fclose(f);
+  if (!write_error.empty()) throw std::runtime_error(write_error);
+  out.ran = ran;
+  out.failed = failed;
+  out.interrupted = interrupted;
+  if (!out.interrupted) WriteSweepTables(results.string(), out.out);
+  return out;
+}
+
+void MergeSweeps(const std::vector<std::string>& dirs, const std::string& out) {
+  json first;
+  std::set<int> shards_seen;
+  int shards = 0;
+  std::map<std::string, json> lines;
+  std::vector<std::string> doubled;
+  for (const auto& d : dirs) {
+    std::ifstream in(fs::path(d) / "sweep.json");
+    if (!in) throw std::runtime_error(d + ": no sweep.json (not a sweep directory)");
+    json m = json::parse(in);
+    json identity = m;
+    identity.erase("shard");
+    if (first.is_null()) {
+      first = identity;
+      shards = m["shards"].get<int>();
+    } else if (identity != first) {
+      throw std::runtime_error(d + ": belongs to another sweep (sweep.json differs in more than its shard)");
+    }
+    if (!shards_seen.insert(m["shard"].get<int>()).second)
+      throw std::runtime_error(d + ": shard " + std::to_string(m["shard"].get<int>()) + " given twice");
+    for (json& line : ReadLines(fs::path(d) / "results.jsonl", false)) {
+      const std::string k = Key(line["draw"].get<int>(), line["controller"].get<std::string>(), line["plant"].get<std::string>());
+      if (!lines.emplace(k, std::move(line)).second) doubled.push_back(k);
+    }
+  }
+  if (first.is_null()) throw std::runtime_error("merge: no directories");
+  std::vector<std::string> missing;
+  for (int s = 0; s < shards; ++s)
+    if (!shards_seen.count(s)) missing.push_back("shard " + std::to_string(s) + " of " + std::to_string(shards));
+  const int draws = first["draws"].get<int>();
+  for (int i = 0; i < draws; ++i)
+    for (const auto& p : first["plants"])
+      for (const auto& c : first["controllers"])
+        if (shards_seen.count(i % shards) && !lines.count(Key(i, c.get<std::string>(), p.get<std::string>())))
+          missing.push_back(Key(i, c.get<std::string>(), p.get<std::string>()));
+  if (!missing.empty() || !doubled.empty()) {
+    std::string msg = "merge: ";
+    if (!missing.empty()) {
+      msg += std::to_string(missing.size()) + " missing (";
+      for (std::size_t i = 0; i < std::min<std::size_t>(missing.size(), 10); ++i) msg += (i ? ", " : "") + missing[i];
+      msg += missing.size() > 10 ? ", ...)" : ")";
+    }
+    if (!doubled.empty()) {
+      msg += std::string(missing.empty() ? "" : "; ") + std::to_string(doubled.size()) + " doubled (";
+      for (std::size_t i = 0; i < std::min<std::size_t>(doubled.size(), 10); ++i) msg += (i ? ", " : "") + doubled[i];
+      msg += doubled.size() > 10 ? ", ...)" : ")";
+    }
+    throw std::runtime_error(msg + "; nothing written");
+  }
+  // sorted by draw, plant, controller
+  std::vector<const json*> sorted;
+  for (const auto& [k, j] : lines) sorted.push_back(&j);
+  std::sort(sorted.begin(), sorted.end(), [](const json* a, const json* b) {
+    return std::make_tuple((*a)["draw"].get<int>(), (*a)["plant"].get<std::string>(), (*a)["controller"].get<std::string>()) <
+           std::make_tuple((*b)["draw"].get<int>(), (*b)["plant"].get<std::string>(), (*b)["controller"].get<std::string>());
+  });
+  fs::create_directories(out);
+  std::string text;
+  for (const json* j : sorted) text += j->dump() + "\n";
+  WriteText(fs::path(out) / "results.jsonl", text);
+  json m = first;
+  m["shard"] = 0;
+  m["shards"] = 1;
+  WriteText(fs::path(out) / "sweep.json", m.dump(2) + "\n");
+  WriteSweepTables((fs::path(out) / "results.jsonl").string(), out);
+}
+
+void WriteSweepTables(const std::string& jsonl, const std::string& dir) {
+  struct Group {
+    long n = 0, failed = 0;
+    std::map<std::string, std::vector<double>> v;  // index -> values over complete runs
+  };
+  std::map<std::pair<std::string, std::string>, Group> groups;  // (controller, plant)
+  static const char* kinds[3] = {"rmse", "ise", "settling_time"};
+  for (const json& line : ReadLines(jsonl, false)) {
+    Group& g = groups[{line["controller"].get<std::string>(), line["plant"].get<std::string>()}];
+    ++g.n;
+    if (!line["complete"].get<bool>()) {
+      ++g.failed;
+      continue;
+    }
+    for (const char* kind : kinds)
+      for (const char* a : kAxes) {
+        const json& x = line["axes"][a][kind];
+        g.v[std::string(kind) + "_" + a].push_back(x.is_null() ? kInf : x.get<double>());
+      }
+  }
+  auto stats = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    std::array<double, 4> s{std::nan(""), std::nan(""), std::nan(""), std::nan("")};  // mean median p95 worst
+    if (v.empty()) return s;
+    double sum = 0;
+    for (double x : v) sum += x;
+    s[0] = sum / v.size();
+    s[1] = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    s[2] = v[static_cast<std::size_t>(std::ceil(0.95 * v.size())) - 1];  // nearest rank
+    s[3] = v.back();
+    return s;
+  };
+  auto cell = [](double x) {
+    if (std::isnan(x)) return std::string("-");
+    if (std::isinf(x)) return std::string("never");
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", x);
+    return std::string(buf);
+  };
+  std::string csv = "controller,plant,index,runs,failed,failure_rate,mean,median,p95,worst\n";
+  std::string md =
+      "| controller | plant | runs | failure rate | RMSE x [m] mean / median / p95 / worst | RMSE y [m] | RMSE theta [rad] | "
+      "settling theta [s] median / p95 |\n|---|---|---|---|---|---|---|---|\n";
+  for (auto& [key, g] : groups) {
+    const double rate = g.n ? static_cast<double>(g.failed) / g.n : 0.0;
+    for (auto& [index, values] : g.v) {
+      const auto s = stats(values);
+      csv += key.first + "," + key.second + "," + index + "," + std::to_string(g.n) + "," + std::to_string(g.failed) + "," +
+             Shortest(rate);
+      for (double x : s) csv += "," + (std::isnan(x) ? std::string() : (std::isinf(x) ? std::string("inf") : Shortest(x)));
+      csv += "\n";
+    }
+    md += "| " + key.first + " | " + key.second + " | " + std::to_string(g.n) + " | " + cell(100.0 * rate) + " % |";
+    for (const char* a : kAxes) {
+      const auto s = stats(g.v["rmse_" + std::string(a)]);
+      md += " " + cell(s[0]) + " / " + cell(s[1]) + " / " + cell(s[2]) + " / " + cell(s[3]) + " |";
+    }
+    const auto st = stats(g.v["settling_time_theta"]);
+    md += " " + cell(st[1]) + " / " + cell(st[2]) + " |\n";
+  }
+  md += "\nOver complete runs; a failed run (divergence, MuJoCo warning) counts in the failure rate only. "
+        "p95: nearest rank. Settling never reached counts as infinite.\n";
+  WriteText(fs::path(dir) / "table.md", md);
+  WriteText(fs::path(dir) / "table.csv", csv);
+}
+
+}  // namespace wmr

@@ -1,0 +1,51 @@
+// wmr sweep / wmr merge: Monte Carlo over scenario keys (sweep_spec.h).
+//
+// Each (draw, controller, plant) run streams one JSON line to DIR/results.jsonl as it finishes
+// (flushed), so a crash or an interrupt loses at most the runs in flight; running the same
+// command again resumes: finished lines are kept and skipped, a torn last line is dropped.
+// A line holds the draw's overrides ("sets"), so `wmr run BASE --set ... --controller C
+// --plant P` reproduces it alone. No wall-clock time is stored: lines are deterministic.
+// --shard K/N runs the draws with index % N == K; `wmr merge` combines shard directories,
+// checking that no line is missing or doubled. Both write table.md / table.csv: per controller
+// and plant, mean, median, p95 and worst of each index, and the failure rate.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sweep_spec.h"
+
+namespace wmr {
+
+struct SweepOptions {
+  std::string file;
+  int draws = 0;                         // 0: the file's
+  std::vector<std::string> controllers;  // empty: the file's (or all)
+  std::vector<std::string> plants;       // empty: the file's (or all)
+  std::string out;                       // empty: results/runs/sweep-NAME[-shardK-of-N]
+  int jobs = 0;
+  int shard = 0, shards = 1;
+};
+
+struct SweepOutcome {
+  std::string out;
+  long total = 0, done_before = 0, ran = 0, failed = 0;
+  bool interrupted = false;
+};
+
+// The overrides of draw `index` (fixed sets first). Throws ConfigError if a relative or offset
+// item names a key without a numeric base value.
+std::vector<std::string> DrawSets(const SweepSpec& spec, int index, const std::string& resolved_base_yaml);
+
+// Throws ConfigError (sweep file, or any draw that does not validate; nothing runs then) and
+// std::runtime_error (I/O).
+SweepOutcome RunSweep(const SweepOptions& o);
+
+// Merges the results.jsonl of `dirs` into out/results.jsonl (sorted) with its tables. Throws
+// std::runtime_error listing missing or doubled lines, or sweeps that do not belong together.
+void MergeSweeps(const std::vector<std::string>& dirs, const std::string& out);
+
+// table.md / table.csv of a results.jsonl.
+void WriteSweepTables(const std::string& jsonl, const std::string& dir);
+
+}  // namespace wmr

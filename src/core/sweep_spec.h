@@ -1,0 +1,36 @@
+// A robustness sweep: a base scenario, controllers and plants, a number of draws and a seed,
+// and distributions for any scenario key (addressed like `--set`, list items by index). Draw i
+// is the base with the fixed `sets` and one value per `vary` item applied; its values come from
+// a generator seeded by (seed, i) alone, so a draw is the same whatever the sharding.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace wmr {
+
+struct VaryItem {
+  std::vector<std::string> keys;       // one drawn value applies to each
+  enum class Kind { kUniform, kNormal, kChoice } kind = Kind::kUniform;
+  double a = 0, b = 0;                 // uniform [a, b]; normal mean a, standard deviation b
+  std::vector<std::string> choices;    // choice: YAML scalars
+  enum class Mode { kAbsolute, kRelative, kOffset } mode = Mode::kAbsolute;  // value, base x value, base + value
+  int line = 0;                        // in the sweep file, for messages
+};
+
+struct SweepSpec {
+  std::string file;                    // the sweep file
+  std::string name = "sweep";
+  std::string base;                    // scenario path, resolved against the sweep file's folder
+  std::vector<std::string> controllers, plants;
+  int draws = 100;
+  std::uint64_t seed = 1;
+  std::vector<std::string> sets;       // fixed overrides for every draw
+  std::vector<VaryItem> vary;
+};
+
+// Throws ConfigError naming file, line and key.
+SweepSpec LoadSweepFile(const std::string& path);
+
+}  // namespace wmr

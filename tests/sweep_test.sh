@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# wmr sweep / merge: sharded-then-merged equals unsharded bit for bit; a resumed sweep
+# completes without repeating finished runs; a draw reproduced alone with `wmr run` equals its
+# line; bad sweep files and bad draws are configuration errors.
+set -u
+wmr="$1"; src="$(cd "$2" && pwd)"
+tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
+fail=0; n=0
+ok() { n=$((n + 1)); if ! eval "$2"; then echo "FAIL $1"; fail=$((fail + 1)); fi; }
+sw="$src/configs/sweeps/paper-robustness.yaml"
+small=(--draws 6 --controllers ahftsmc,hsmc --plants analytic)
+
+"$wmr" sweep "$sw" "${small[@]}" --out "$tmp/all" > /dev/null
+ok "unsharded sweep wrote 12 lines" "[ \$(wc -l < $tmp/all/results.jsonl) -eq 12 ]"
+for k in 0 1 2; do "$wmr" sweep "$sw" "${small[@]}" --shard $k/3 --out "$tmp/s$k" > /dev/null; done
+"$wmr" merge "$tmp/s0" "$tmp/s1" "$tmp/s2" --out "$tmp/merged" > /dev/null
+ok "merge exits 0" "[ $? -eq 0 ]"
+ok "sharded then merged equals unsharded, line for line" "cmp -s <(sort $tmp/all/results.jsonl) <(sort $tmp/merged/results.jsonl)"
+ok "merged table equals unsharded table" "cmp -s $tmp/all/table.csv $tmp/merged/table.csv"
+"$wmr" merge "$tmp/s0" "$tmp/s1" --out "$tmp/m2" 2> "$tmp/err"
+ok "merge with a shard missing fails" "[ $? -eq 1 ] && grep -q missing $tmp/err && [ ! -e $tmp/m2/results.jsonl ]"
+"$wmr" merge "$tmp/s0" "$tmp/s0" "$tmp/s1" "$tmp/s2" --out "$tmp/m3" 2> "$tmp/err"
+ok "merge with a shard twice fails" "[ $? -eq 1 ] && grep -q twice $tmp/err"
+cp -r "$tmp/s1" "$tmp/s1dup"; head -1 "$tmp/s0/results.jsonl" >> "$tmp/s1dup/results.jsonl"
+"$wmr" merge "$tmp/s0" "$tmp/s1dup" "$tmp/s2" --out "$tmp/m4" 2> "$tmp/err"
+ok "merge with a doubled line fails" "[ $? -eq 1 ] && grep -q doubled $tmp/err"
+
+# a draw alone
+line="$(sed -n 3p "$tmp/all/results.jsonl")"
+args="$(/usr/bin/python3 -c "import json,sys; j=json.loads(sys.argv[1]); print(' '.join(['--controller', j['controller'], '--plant', j['plant']] + [x for s in j['sets'] for x in ('--set', s)]))" "$line")"
+"$wmr" run "$src/configs/paper/sine.yaml" $args --out "$tmp/alone" --quiet
+ok "a draw reproduced alone equals its line" "/usr/bin/python3 -c \"
+import json,sys
+line = json.loads(sys.argv[1]); m = json.load(open('$tmp/alone/metrics.json'))
+sys.exit(any(line['axes'][a][k] != m['axes'][a][k] for a in ('x','y','theta') for k in ('rmse','ise','max_abs','settling_time')))\" '$line'"
+
+# resume after an interrupt (MuJoCo runs are slow enough to stop mid-sweep)
+res=(--draws 40 --controllers ahftsmc,hfsmac --plants mujoco --jobs 2 --out "$tmp/res")
+"$wmr" sweep "$sw" "${res[@]}" > /dev/null 2>&1 &
+pid=$!; sleep 1.2; kill -INT $pid; wait $pid; rc=$?
+ok "interrupted sweep exits 130 (got $rc)" "[ $rc -eq 130 ]"
+before=$(wc -l < "$tmp/res/results.jsonl")
+cp "$tmp/res/results.jsonl" "$tmp/before.jsonl"
+ok "some but not all runs done before the resume ($before of 80)" "[ $before -gt 0 ] && [ $before -lt 80 ]"
+"$wmr" sweep "$sw" "${res[@]}" > "$tmp/out"
+ok "resumed sweep says what was done" "grep -q \"$before already done\" $tmp/out"
+ok "resumed sweep is complete (80 lines)" "[ \$(wc -l < $tmp/res/results.jsonl) -eq 80 ]"
+ok "finished lines kept as they were" "cmp -s $tmp/before.jsonl <(head -$before $tmp/res/results.jsonl)"
+ok "no run repeated" "[ \$(/usr/bin/python3 -c \"import json; print(len({(j['draw'], j['controller'], j['plant']) for j in map(json.loads, open('$tmp/res/results.jsonl'))}))\") -eq 80 ]"
+"$wmr" sweep "$sw" "${small[@]}" --out "$tmp/res" 2> "$tmp/err"
+ok "another sweep into the same directory is refused" "[ $? -eq 1 ] && grep -q 'another sweep' $tmp/err"
+
+# bad input
+printf 'name: bad\nbase: ../nope.yaml\n' > "$tmp/nobase.yaml"
+"$wmr" sweep "$tmp/nobase.yaml" --out "$tmp/x1" 2> "$tmp/err"
+ok "missing base is a configuration error" "[ $? -eq 2 ] && grep -q 'nope.yaml' $tmp/err"
+printf 'base: %s\nvary:\n  - {key: robot.mass, uniform: [1, 2], spread: 3}\n' "$src/configs/paper/sine.yaml" > "$tmp/badkey.yaml"
+"$wmr" sweep "$tmp/badkey.yaml" --out "$tmp/x2" 2> "$tmp/err"
+ok "unknown key in a vary item names file, line and key" "[ $? -eq 2 ] && grep -q 'badkey.yaml:3: vary\[0\].spread: unknown key' $tmp/err"
+printf 'base: %s\nvary:\n  - {key: robot.mass, uniform: [-2, -1]}\n' "$src/configs/paper/sine.yaml" > "$tmp/baddraw.yaml"
+"$wmr" sweep "$tmp/baddraw.yaml" --out "$tmp/x3" 2> "$tmp/err"
+ok "a draw that does not validate names the draw and key" "[ $? -eq 2 ] && grep -q 'baddraw.yaml:3: robot.mass: draw 0 (robot.mass=-[0-9.]*): must be > 0' $tmp/err && [ ! -e $tmp/x3 ]"
+"$wmr" sweep "$sw" --shard 3/2 --out "$tmp/x4" 2> "$tmp/err"
+ok "bad --shard is a usage error" "[ $? -eq 2 ]"
+echo "sweep: $((n - fail)) passed, $fail failed"
+[ "$fail" -eq 0 ]
