@@ -54,6 +54,7 @@ def main():
     ap.add_argument("--wmr", default=os.path.join(ROOT, "build", "wmr"))
     ap.add_argument("--figures", default=os.path.join(ROOT, "results", "figures"))
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "README.md"))
+    ap.add_argument("--sweep", help="a `wmr sweep` directory to summarise (robustness section)")
     a = ap.parse_args()
 
     table = read_csv(os.path.join(a.compare_dir, "table.csv"))
@@ -202,6 +203,39 @@ def main():
         w(f"  can stop it (u1 acts along the heading); MuJoCo's wheels hold it to {vals['mujoco'][0]:.2g} m/s of")
         w("  contact creep, which is what the default `exact` constraint assumes.")
         w("")
+    if a.sweep and os.path.exists(os.path.join(a.sweep, "table.md")):
+        with open(os.path.join(a.sweep, "sweep.json")) as f:
+            man = json.load(f)
+        w("## Robustness: a Monte Carlo sweep around the sine scenario")
+        w("")
+        w(f"`configs/sweeps/paper-robustness.yaml`: {man['draws']} draws (seed {man['seed']}) of the disturbance (48)")
+        w("scaled 0.5x-1.5x with every phase drawn anew, mass and yaw inertia each within +-30 % of nominal,")
+        w("and the start pose offset by up to 0.1 m and 0.2 rad; every controller on both plants with its frozen")
+        w("gains. The paper reports one run per scenario; this is the spread behind such a number.")
+        w("")
+        with open(os.path.join(a.sweep, "table.md")) as f:
+            L.extend(f.read().rstrip("\n").splitlines())
+        w("")
+        rows = read_csv(os.path.join(a.sweep, "table.csv"))
+        for plant in ("analytic", "mujoco"):
+            med = {r["controller"]: sum(float(x["median"]) for x in rows if x["controller"] == r["controller"]
+                                        and x["plant"] == plant and x["index"] in ("rmse_x", "rmse_y", "rmse_theta"))
+                   for r in rows if r["plant"] == plant}
+            worst = {r["controller"]: float(r["failure_rate"]) for r in rows if r["plant"] == plant}
+            p95 = {r["controller"]: sum(float(x["p95"]) for x in rows if x["controller"] == r["controller"]
+                                        and x["plant"] == plant and x["index"] in ("rmse_x", "rmse_y", "rmse_theta"))
+                   for r in rows if r["plant"] == plant}
+            if med:
+                ranked = sorted(med, key=med.get)
+                w(f"- {plant}: ranked by the median of RMSE x + y + theta: " +
+                  ", ".join(f"{c} ({med[c]:.3f})" for c in ranked) +
+                  "; by its p95: " + ", ".join(f"{c} ({p95[c]:.3f})" for c in sorted(p95, key=p95.get)) +
+                  "; failure rates " + ", ".join(f"{c} {100 * worst[c]:.0f} %" for c in ranked) + ".")
+        w("")
+        fig = os.path.join(a.figures, "robustness-boxplots.png")
+        if os.path.exists(fig):
+            w(f"![RMSE per axis over the sweep]({rel_fig}/robustness-boxplots.png)")
+            w("")
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     tmpf = a.out + ".tmp"
     with open(tmpf, "w") as f:

@@ -6,13 +6,17 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 tools/setup.sh
+# a sweep resumes into its directory; the main job starts it afresh
+rm -rf results/runs/sweep-paper-robustness
 wmr="${BUILD_DIR:-build}/wmr"
 runs=results/runs/paper
 
 "$wmr" compare configs/paper/line.yaml configs/paper/sine.yaml --plants analytic,mujoco --video-for ahftsmc \
   --out "$runs" --force
+"$wmr" sweep configs/sweeps/paper-robustness.yaml --out results/runs/sweep-paper-robustness
 /usr/bin/python3 tools/plots.py "$runs" --out results/figures
-/usr/bin/python3 tools/report.py "$runs" --wmr "$wmr"
+/usr/bin/python3 tools/sweep_plots.py results/runs/sweep-paper-robustness --out results/figures/robustness-boxplots.png
+/usr/bin/python3 tools/report.py "$runs" --wmr "$wmr" --sweep results/runs/sweep-paper-robustness
 /usr/bin/python3 tools/report_ahftsmc.py --wmr "$wmr"
 echo
 echo "Report:  $here/results/README.md (figures in results/figures/, controller detail in results/ahftsmc.md)"
