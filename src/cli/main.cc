@@ -55,6 +55,17 @@ bool Contains(const std::vector<std::string>& v, const std::string& x) {
   return false;
 }
 
+// Every name in `names` is one of `valid`; otherwise says which is not, and the valid ones.
+bool KnownNames(const std::string& where, const std::string& what, const std::vector<std::string>& names,
+                const std::vector<std::string>& valid) {
+  for (const auto& n : names)
+    if (!Contains(valid, n)) {
+      std::cerr << where << ": unknown " << what << " '" << n << "' (valid: " << Join(valid) << ")\n";
+      return false;
+    }
+  return true;
+}
+
 struct RunArgs {
   std::string config, plant, controller, out, video;
   std::vector<std::string> sets;
@@ -74,16 +85,9 @@ int CmdValidate(const std::string& config, const std::vector<std::string>& sets)
 }
 
 int CmdRun(const RunArgs& a) {
-  if (!a.controller.empty() && !Contains(wmr::ControllerNames(), a.controller)) {
-    std::cerr << "wmr run: unknown controller '" << a.controller << "' (valid: "
-              << Join(wmr::ControllerNames()) << ")\n";
+  if ((!a.controller.empty() && !KnownNames("wmr run", "controller", {a.controller}, wmr::ControllerNames())) ||
+      (!a.plant.empty() && !KnownNames("wmr run", "or unavailable plant", {a.plant}, wmr::PlantNames())))
     return kUsage;
-  }
-  if (!a.plant.empty() && !Contains(wmr::PlantNames(), a.plant)) {
-    std::cerr << "wmr run: unknown or unavailable plant '" << a.plant << "' (valid: "
-              << Join(wmr::PlantNames()) << ")\n";
-    return kUsage;
-  }
   // --controller and --plant are overrides like --set, so validation sees the final scenario
   std::vector<std::string> sets = a.sets;
   if (!a.controller.empty()) sets.push_back("controller=" + a.controller);
@@ -153,22 +157,10 @@ int CmdRun(const RunArgs& a) {
 }
 
 int CmdCompare(wmr::CompareOptions o) {
-  for (const auto& c : o.controllers)
-    if (!Contains(wmr::ControllerNames(), c)) {
-      std::cerr << "wmr compare: unknown controller '" << c << "' (valid: " << Join(wmr::ControllerNames()) << ")\n";
-      return kUsage;
-    }
-  for (const auto& c : o.video_for)
-    if (!Contains(wmr::ControllerNames(), c)) {
-      std::cerr << "wmr compare: --video-for: unknown controller '" << c << "' (valid: " << Join(wmr::ControllerNames())
-                << ")\n";
-      return kUsage;
-    }
-  for (const auto& p : o.plants)
-    if (!Contains(wmr::PlantNames(), p)) {
-      std::cerr << "wmr compare: unknown or unavailable plant '" << p << "' (valid: " << Join(wmr::PlantNames()) << ")\n";
-      return kUsage;
-    }
+  if (!KnownNames("wmr compare", "controller", o.controllers, wmr::ControllerNames()) ||
+      !KnownNames("wmr compare: --video-for", "controller", o.video_for, wmr::ControllerNames()) ||
+      !KnownNames("wmr compare", "or unavailable plant", o.plants, wmr::PlantNames()))
+    return kUsage;
   wmr::CompareResult r;
   try {
     r = wmr::RunCompare(o);
@@ -228,16 +220,9 @@ int CmdSweep(wmr::SweepOptions o, const std::string& shard) {
     o.shard = k;
     o.shards = n;
   }
-  for (const auto& c : o.controllers)
-    if (!Contains(wmr::ControllerNames(), c)) {
-      std::cerr << "wmr sweep: unknown controller '" << c << "' (valid: " << Join(wmr::ControllerNames()) << ")\n";
-      return kUsage;
-    }
-  for (const auto& p : o.plants)
-    if (!Contains(wmr::PlantNames(), p)) {
-      std::cerr << "wmr sweep: unknown or unavailable plant '" << p << "' (valid: " << Join(wmr::PlantNames()) << ")\n";
-      return kUsage;
-    }
+  if (!KnownNames("wmr sweep", "controller", o.controllers, wmr::ControllerNames()) ||
+      !KnownNames("wmr sweep", "or unavailable plant", o.plants, wmr::PlantNames()))
+    return kUsage;
   wmr::SweepOutcome r;
   try {
     r = wmr::RunSweep(o);
@@ -304,13 +289,13 @@ int main(int argc, char** argv) {
       "compare", "Run scenarios x controllers x plants in parallel and write table.md, table.csv (and gap.md)");
   cmd_compare->add_option("configs", cmp.configs, "Scenario YAML files")->required();
   cmd_compare->add_option("--controllers", cmp.controllers, "Comma-separated (default: all: " + Join(wmr::ControllerNames()) + ")")
-      ->delimiter(',');
+      ->delimiter(',')->allow_extra_args(false);
   cmd_compare->add_option("--plants", cmp.plants, "Comma-separated (default: all: " + Join(wmr::PlantNames()) + ")")
-      ->delimiter(',');
+      ->delimiter(',')->allow_extra_args(false);
   cmd_compare->add_option("--out", cmp.out, "Output directory (default: results/runs/compare)");
   cmd_compare->add_option("--video-for", cmp.video_for,
                           "Comma-separated controllers whose mujoco runs also write video.mp4")
-      ->delimiter(',');
+      ->delimiter(',')->allow_extra_args(false);
   cmd_compare->add_option("--jobs", cmp.jobs, "Parallel runs (default: one per core)")->check(CLI::NonNegativeNumber);
   cmd_compare->add_option("--set", cmp.sets, "Override a key in every scenario (repeatable)")->allow_extra_args(false);
   cmd_compare->add_flag("--force", cmp.force, "Replace an existing output directory");
@@ -328,8 +313,8 @@ int main(int argc, char** argv) {
   auto* cmd_sweep = app.add_subcommand("sweep", "Monte Carlo over scenario keys; resumable, shardable (JSON lines)");
   cmd_sweep->add_option("sweep", sweep.file, "Sweep YAML file (configs/sweeps/)")->required();
   cmd_sweep->add_option("--draws", sweep.draws, "Number of draws (default: the file's)")->check(CLI::PositiveNumber);
-  cmd_sweep->add_option("--controllers", sweep.controllers, "Comma-separated (default: the file's)")->delimiter(',');
-  cmd_sweep->add_option("--plants", sweep.plants, "Comma-separated (default: the file's)")->delimiter(',');
+  cmd_sweep->add_option("--controllers", sweep.controllers, "Comma-separated (default: the file's)")->delimiter(',')->allow_extra_args(false);
+  cmd_sweep->add_option("--plants", sweep.plants, "Comma-separated (default: the file's)")->delimiter(',')->allow_extra_args(false);
   cmd_sweep->add_option("--out", sweep.out, "Output directory (default: results/runs/sweep-NAME); reused to resume");
   cmd_sweep->add_option("--jobs", sweep.jobs, "Parallel runs (default: one per core)")->check(CLI::NonNegativeNumber);
   cmd_sweep->add_option("--shard", sweep_shard, "Run only draws with index % N == K (K/N)");

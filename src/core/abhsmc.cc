@@ -30,8 +30,9 @@ Inputs Abhsmc::Compute(const ControlContext& c) {
   const State& s = c.state;
   const RefSample& r = c.ref;
   const ModelTerms m = NominalTerms(robot_, s);
-  const double e1[3] = {s.x - r.x, s.y - r.y, WrapAngle(s.theta - r.theta)};
-  const double e2[3] = {s.xdot - r.dx, s.ydot - r.dy, s.thetadot - r.dtheta};
+  const TrackingErrors err(s, r);
+  const double* e1 = err.e1;
+  const double* e2 = err.e2;
   const double scale1[3] = {p_.e_scale, p_.e_scale, p_.theta_scale};
   const double scale2[3] = {p_.v_scale, p_.v_scale, p_.omega_scale};
   const std::size_t n = cx_.size();

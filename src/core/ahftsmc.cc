@@ -71,8 +71,8 @@ Inputs Ahftsmc::Compute(const ControlContext& c) {
   const double* g = g_;
 
   // position: first layer (15), equivalent accelerations (17) times g
-  const double e1x = s.x - r.x, e2x = s.xdot - r.dx;
-  const double e1y = s.y - r.y, e2y = s.ydot - r.dy;
+  const TrackingErrors err(s, r);
+  const double e1x = err.e1[0], e2x = err.e2[0], e1y = err.e1[1], e2y = err.e2[1];
   const TerminalTerm px = Power(e1x, p_.alpha_x), tx = Terminal(e1x, tx_);
   const TerminalTerm py = Power(e1y, p_.alpha_y), ty = Terminal(e1y, ty_);
   const double sx = e2x + g[0] * e1x + g[1] * px.value + g[2] * tx.value;
@@ -84,7 +84,7 @@ Inputs Ahftsmc::Compute(const ControlContext& c) {
   const SecondLayerOut pos = SecondLayer(p_.layer, p_.sw, m, r.theta, r.dtheta, sx, sy, ax, ay);  // (24)
 
   // heading (29), (32)
-  const double e1t = WrapAngle(s.theta - r.theta), e2t = s.thetadot - r.dtheta;
+  const double e1t = err.e1[2], e2t = err.e2[2];
   const TerminalTerm pt = Power(e1t, p_.alpha_theta), tt = Terminal(e1t, tt_);
   const double s2 = e2t + g[6] * e1t + g[7] * pt.value + g[8] * tt.value;
   const double u2 = (r.ddtheta - c.dhat[2] - (g[6] + g[7] * pt.slope + g[8] * tt.slope) * e2t -

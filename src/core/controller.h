@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "mathutil.h"
 #include "types.h"
 
 namespace wmr {
@@ -17,6 +18,14 @@ struct ControlContext {
   State state;
   RefSample ref;     // theta_d unwrapped
   Vec3 dhat{0, 0, 0};  // FTDO estimate before this step's update; zero if unused
+};
+
+// Tracking errors e1 = q - q_d (heading wrapped to (-pi, pi]) and e2 = q' - q_d', per axis
+// (x, y, theta): eq. (13) and (27).
+struct TrackingErrors {
+  double e1[3], e2[3];
+  TrackingErrors(const State& s, const RefSample& r)
+      : e1{s.x - r.x, s.y - r.y, WrapAngle(s.theta - r.theta)}, e2{s.xdot - r.dx, s.ydot - r.dy, s.thetadot - r.dtheta} {}
 };
 
 class Controller {

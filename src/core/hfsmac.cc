@@ -32,8 +32,9 @@ Inputs Hfsmac::Compute(const ControlContext& c) {
   const State& s = c.state;
   const RefSample& r = c.ref;
   const ModelTerms m = NominalTerms(robot_, s);
-  const double e1[3] = {s.x - r.x, s.y - r.y, WrapAngle(s.theta - r.theta)};
-  const double e2[3] = {s.xdot - r.dx, s.ydot - r.dy, s.thetadot - r.dtheta};
+  const TrackingErrors err(s, r);
+  const double* e1 = err.e1;
+  const double* e2 = err.e2;
 
   // Fourier basis at t and the current estimates
   z_[0] = 1.0;
