@@ -12,7 +12,7 @@ json() { /usr/bin/python3 -c "import json,sys; j=json.load(open('$1')); print(j$
 for sig in INT TERM; do
   want=$([ $sig = INT ] && echo 130 || echo 143)
   "$wmr" run "$line" --plant mujoco --set time.duration=3000 --out "$tmp/run-$sig" --quiet 2> "$tmp/err" &
-  pid=$!; sleep 1; kill -$sig $pid; wait $pid; rc=$?
+  pid=$!; sleep 2; kill -$sig $pid; wait $pid; rc=$?  # well after start-up, long before the end
   ok "run SIG$sig exits $want (got $rc)" "[ $rc -eq $want ]"
   ok "run SIG$sig: metrics.json marks it incomplete" "[ \"\$(json $tmp/run-$sig/metrics.json \"['complete']\")\" = False ]"
   ok "run SIG$sig: failure says interrupted" "json $tmp/run-$sig/metrics.json \"['failure']\" | grep -q interrupted"
@@ -25,7 +25,7 @@ ok "no staging folders left" "[ -z \"\$(ls -A $tmp | grep partial)\" ]"
 # compare: one short run per scenario finishes, the long ones are interrupted
 "$wmr" compare "$line" "$sine" --controllers hsmc,ahftsmc --plants analytic,mujoco --jobs 2 \
   --set time.duration=2000 --out "$tmp/cmp" > /dev/null 2> "$tmp/err" &
-pid=$!; sleep 1.5; kill -INT $pid; wait $pid; rc=$?
+pid=$!; sleep 2.5; kill -INT $pid; wait $pid; rc=$?
 ok "compare SIGINT exits 130 (got $rc)" "[ $rc -eq 130 ]"
 ok "compare wrote its table" "[ -s $tmp/cmp/table.md ] && [ -s $tmp/cmp/table.csv ]"
 ok "table says interrupted" "grep -q interrupted $tmp/cmp/table.csv"
@@ -36,7 +36,7 @@ ok "compare left no staging folders" "[ -z \"\$(find $tmp -name '*partial*')\" ]
 
 # a run with video, interrupted: no video file
 "$wmr" run "$sine" --plant mujoco --video "$tmp/v.mp4" --set time.duration=3000 --out "$tmp/vrun" --quiet 2> "$tmp/err" &
-pid=$!; sleep 1.5; kill -INT $pid; wait $pid; rc=$?
+pid=$!; sleep 2.5; kill -INT $pid; wait $pid; rc=$?
 ok "video run SIGINT exits 130 (got $rc)" "[ $rc -eq 130 ]"
 ok "no video and no partial video" "[ ! -e $tmp/v.mp4 ] && [ ! -e $tmp/v.partial.mp4 ]"
 ok "video run still wrote its results" "[ -s $tmp/vrun/metrics.json ]"

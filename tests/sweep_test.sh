@@ -37,7 +37,10 @@ sys.exit(any(line['axes'][a][k] != m['axes'][a][k] for a in ('x','y','theta') fo
 # resume after an interrupt (MuJoCo runs are slow enough to stop mid-sweep)
 res=(--draws 40 --controllers ahftsmc,hfsmac --plants mujoco --jobs 2 --out "$tmp/res")
 "$wmr" sweep "$sw" "${res[@]}" > /dev/null 2>&1 &
-pid=$!; sleep 1.2; kill -INT $pid; wait $pid; rc=$?
+pid=$!
+# interrupt once some runs are done (poll: machines and sanitizer builds differ in speed)
+for _ in $(seq 200); do [ -s "$tmp/res/results.jsonl" ] && break; sleep 0.05; done
+kill -INT $pid; wait $pid; rc=$?
 ok "interrupted sweep exits 130 (got $rc)" "[ $rc -eq 130 ]"
 before=$(wc -l < "$tmp/res/results.jsonl")
 cp "$tmp/res/results.jsonl" "$tmp/before.jsonl"
