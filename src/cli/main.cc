@@ -143,8 +143,9 @@ int CmdRun(const RunArgs& a) {
     static const char* axes[3] = {"x", "y", "theta"};
     for (int i = 0; i < 3; ++i) {
       const auto& m = r.metrics.axis[i];
-      std::printf("  %-5s rmse %.4g  ise %.4g  settling %s\n", axes[i], m.rmse, m.ise,
-                  m.settling_time ? (std::to_string(*m.settling_time) + " s").c_str() : "never");
+      char settling[32] = "never";
+      if (m.settling_time) std::snprintf(settling, sizeof settling, "%.4g s", *m.settling_time);
+      std::printf("  %-5s rmse %.4g  ise %.4g  settling %s\n", axes[i], m.rmse, m.ise, settling);
     }
   }
   if (!r.complete) {
