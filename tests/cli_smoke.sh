@@ -33,6 +33,11 @@ while IFS= read -r f; do
 done < <(find "$src/configs" -name '*.yaml' -not -path '*/sweeps/*' | sort)
 
 line="$src/configs/paper/line.yaml"
+check "validate --print" 0 "$wmr" validate "$line" --print
+cp "$tmp/out" "$tmp/printed.yaml"
+check "printed scenario runs back" 0 "$wmr" run "$tmp/printed.yaml" --set time.duration=1 --out "$tmp/runs/printed" --quiet
+n=$((n + 1)); cmp -s "$tmp/runs/printed/timeseries.csv" "$tmp/runs/line/timeseries.csv" || {
+  echo "FAIL validate --print does not reproduce the run"; fail=$((fail + 1)); }
 check "existing dir refused" 1 "$wmr" run "$line" --set time.duration=1 --out "$tmp/runs/line"
 expect_err "existing dir refused" "exists.*--force"
 check "existing dir forced" 0 "$wmr" run "$line" --set time.duration=1 --out "$tmp/runs/line" --force --quiet

@@ -72,9 +72,13 @@ struct RunArgs {
   bool force = false, quiet = false;
 };
 
-int CmdValidate(const std::string& config, const std::vector<std::string>& sets) {
+int CmdValidate(const std::string& config, const std::vector<std::string>& sets, bool print) {
   try {
     const wmr::Scenario s = wmr::LoadScenarioFile(config, sets);
+    if (print) {
+      std::cout << wmr::EmitScenario(s);
+      return kOk;
+    }
     std::cout << config << ": ok (" << s.name << ", controller " << s.controller << ", plant "
               << s.plant.type << ")\n";
     return kOk;
@@ -283,6 +287,8 @@ int main(int argc, char** argv) {
   auto* cmd_validate = app.add_subcommand("validate", "Check a scenario file without running it");
   cmd_validate->add_option("config", vconfig, "Scenario YAML file")->required();
   cmd_validate->add_option("--set", vsets, "Override a scenario key (repeatable)")->allow_extra_args(false);
+  bool vprint = false;
+  cmd_validate->add_flag("--print", vprint, "Print the fully resolved scenario: every key, its value and unit");
 
   wmr::CompareOptions cmp;
   cmp.out = "results/runs/compare";
@@ -338,7 +344,7 @@ int main(int argc, char** argv) {
   }
   InstallSignalHandlers();
   if (*cmd_run) return CmdRun(run);
-  if (*cmd_validate) return CmdValidate(vconfig, vsets);
+  if (*cmd_validate) return CmdValidate(vconfig, vsets, vprint);
   if (*cmd_compare) return CmdCompare(cmp);
   if (*cmd_bench) return CmdBench(bench, bench_json);
   if (*cmd_sweep) return CmdSweep(sweep, sweep_shard);
