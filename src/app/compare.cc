@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -15,6 +14,7 @@
 #include <thread>
 
 #include "controller_registry.h"
+#include "numeric_text.h"
 #include "output.h"
 #include "plants.h"
 #include "scenario_yaml.h"
@@ -29,11 +29,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 const char* kAxes[3] = {"x", "y", "theta"};
 
-std::string Full(double v) {  // shortest round-trip, as in metrics.json
-  char buf[32];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
 
 std::string Short(double v) {
   char buf[32];
@@ -41,12 +36,7 @@ std::string Short(double v) {
   return buf;
 }
 
-void WriteText(const fs::path& p, const std::string& text) {
-  std::ofstream f(p, std::ios::binary | std::ios::trunc);
-  f << text;
-  f.close();
-  if (!f) throw std::runtime_error("cannot write " + p.string());
-}
+void WriteText(const fs::path& p, const std::string& text) { WriteFileAtomic(p.string(), text); }
 
 // The index columns of the table, in order; settling "never" counts as +inf when ranking.
 struct Column {
@@ -157,7 +147,6 @@ CompareResult RunCompare(const CompareOptions& o) {
           fs::create_directories(tmp_dir);
           run.result = RunWithVideo(s, (tmp_dir / "video.mp4").string(), false);
           adopt.push_back((tmp_dir / "video.mp4").string());
-          run.video = true;
         } else {
           auto plant = MakePlant(s);
           auto controller = MakeController(s);
@@ -232,7 +221,7 @@ std::string FormatTableCsv(const CompareResult& r) {
     s += run.scenario + "," + run.plant + "," + run.controller;
     for (const auto& c : Columns()) {
       const double v = Value(run, c);
-      s += "," + (run.ok && std::isfinite(v) ? Full(v) : std::string());
+      s += "," + (run.ok && std::isfinite(v) ? ShortestDouble(v) : std::string());
     }
     s += std::string(",") + (run.ok && run.result.complete ? "true" : "false") + "," + CsvQuote(Status(run)) + "," +
          run.dir + "\n";
@@ -294,8 +283,8 @@ std::string FormatGapCsv(const CompareResult& r) {
   std::string s = "scenario,controller,gap_x,gap_y,gap_theta,d_rmse_x,d_rmse_y,d_rmse_theta\n";
   for (const auto& g : Gaps(r)) {
     s += g.a->scenario + "," + g.a->controller;
-    for (double v : g.rms) s += "," + Full(v);
-    for (int i = 0; i < 3; ++i) s += "," + Full(g.m->result.metrics.axis[i].rmse - g.a->result.metrics.axis[i].rmse);
+    for (double v : g.rms) s += "," + ShortestDouble(v);
+    for (int i = 0; i < 3; ++i) s += "," + ShortestDouble(g.m->result.metrics.axis[i].rmse - g.a->result.metrics.axis[i].rmse);
     s += "\n";
   }
   return s;

@@ -29,7 +29,6 @@ struct CompareRun {
   bool ok = false;          // ran (complete or not); false: could not start (message in failure)
   RunResult result;
   std::string failure;
-  bool video = false;       // a video.mp4 was asked for and written
 };
 
 struct CompareResult {

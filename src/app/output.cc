@@ -2,13 +2,13 @@
 
 #include <unistd.h>
 
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "numeric_text.h"
 #include "scenario_yaml.h"
 
 namespace fs = std::filesystem;
@@ -16,21 +16,27 @@ namespace fs = std::filesystem;
 namespace wmr {
 
 namespace {
-void AppendDouble(std::string& out, double v) {
-  char buf[32];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, res.ptr);
-}
-
 nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-void WriteFile(const fs::path& p, const std::string& text) {
-  std::ofstream f(p, std::ios::binary | std::ios::trunc);
-  f << text;
-  f.close();
-  if (!f) throw std::runtime_error("cannot write " + p.string());
-}
 }  // namespace
+
+void WriteFileAtomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f << text;
+    f.close();
+    if (!f) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("cannot write " + path);
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + ec.message());
+  }
+}
 
 std::string FormatCsv(const RunResult& r) {
   std::string out;
@@ -41,7 +47,7 @@ std::string FormatCsv(const RunResult& r) {
   for (std::size_t i = 0; i < r.RowCount(); ++i) {
     for (std::size_t c = 0; c < n; ++c) {
       if (c) out += ',';
-      AppendDouble(out, r.rows[i * n + c]);
+      out += ShortestDouble(r.rows[i * n + c]);
     }
     out += '\n';
   }
@@ -101,9 +107,9 @@ void WriteRunDir(const std::string& dir, const Scenario& s, const RunResult& r, 
   fs::remove_all(stage, ec);
   try {
     fs::create_directory(stage);
-    WriteFile(stage / "scenario.yaml", EmitScenario(s));
-    WriteFile(stage / "timeseries.csv", FormatCsv(r));
-    WriteFile(stage / "metrics.json", FormatMetricsJson(s, r));
+    WriteFileAtomic((stage / "scenario.yaml").string(), EmitScenario(s));
+    WriteFileAtomic((stage / "timeseries.csv").string(), FormatCsv(r));
+    WriteFileAtomic((stage / "metrics.json").string(), FormatMetricsJson(s, r));
     for (const auto& f : adopt) fs::rename(f, stage / fs::path(f).filename());
     if (fs::exists(target)) fs::remove_all(target);
     fs::rename(stage, target);

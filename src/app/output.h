@@ -10,6 +10,10 @@
 
 namespace wmr {
 
+// Writes `text` to `path` through a temporary file renamed into place: a reader sees the old
+// file or the whole new one. Throws std::runtime_error.
+void WriteFileAtomic(const std::string& path, const std::string& text);
+
 // CSV with a header row; numbers in shortest round-trip form.
 std::string FormatCsv(const RunResult& r);
 // metrics.json text. The "timing" object (wall time, real-time factor) is the only part that

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -23,6 +22,8 @@
 #include <tuple>
 
 #include "controller_registry.h"
+#include "numeric_text.h"
+#include "output.h"
 #include "plants.h"
 #include "runner.h"
 #include "scenario_yaml.h"
@@ -37,11 +38,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 const char* kAxes[3] = {"x", "y", "theta"};
 
-std::string Shortest(double v) {
-  char buf[32];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
 
 std::string ReadText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -59,7 +55,6 @@ std::uint64_t DrawSeed(std::uint64_t seed, std::uint64_t index) {
   return z ^ (z >> 31);
 }
 
-double Uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
 
 // Value at a dotted path (list items by index) of a YAML tree, or nullopt.
 bool Lookup(const YAML::Node& root, const std::string& key, double& out) {
@@ -119,7 +114,7 @@ std::vector<std::string> Draw(const SweepSpec& spec, int index, const YAML::Node
         }
         value = item.mode == VaryItem::Mode::kRelative ? b * u : b + u;
       }
-      sets.push_back(key + "=" + Shortest(value));
+      sets.push_back(key + "=" + ShortestDouble(value));
     }
   }
   if (!problems.empty()) throw ConfigError(problems);
@@ -189,21 +184,9 @@ std::vector<json> ReadLines(const fs::path& path, bool repair) {
   return lines;
 }
 
-void WriteText(const fs::path& p, const std::string& text) {
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << text;
-    if (!f) throw std::runtime_error("cannot write " + p.string());
-  }
-  fs::rename(tmp, p);
-}
+void WriteText(const fs::path& p, const std::string& text) { WriteFileAtomic(p.string(), text); }
 
 }  // namespace
-
-std::vector<std::string> DrawSets(const SweepSpec& spec, int index, const std::string& resolved_base_yaml) {
-  return Draw(spec, index, YAML::Load(resolved_base_yaml));
-}
 
 SweepOutcome RunSweep(const SweepOptions& o) {
   SweepSpec spec = LoadSweepFile(o.file);
@@ -451,8 +434,8 @@ void WriteSweepTables(const std::string& jsonl, const std::string& dir) {
     for (auto& [index, values] : g.v) {
       const auto s = stats(values);
       csv += key.first + "," + key.second + "," + index + "," + std::to_string(g.n) + "," + std::to_string(g.failed) + "," +
-             Shortest(rate);
-      for (double x : s) csv += "," + (std::isnan(x) ? std::string() : (std::isinf(x) ? std::string("inf") : Shortest(x)));
+             ShortestDouble(rate);
+      for (double x : s) csv += "," + (std::isnan(x) ? std::string() : (std::isinf(x) ? std::string("inf") : ShortestDouble(x)));
       csv += "\n";
     }
     md += "| " + key.first + " | " + key.second + " | " + std::to_string(g.n) + " | " + cell(100.0 * rate) + " % |";

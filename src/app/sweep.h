@@ -33,10 +33,6 @@ struct SweepOutcome {
   bool interrupted = false;
 };
 
-// The overrides of draw `index` (fixed sets first). Throws ConfigError if a relative or offset
-// item names a key without a numeric base value.
-std::vector<std::string> DrawSets(const SweepSpec& spec, int index, const std::string& resolved_base_yaml);
-
 // Throws ConfigError (sweep file, or any draw that does not validate; nothing runs then) and
 // std::runtime_error (I/O).
 SweepOutcome RunSweep(const SweepOptions& o);

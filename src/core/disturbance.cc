@@ -4,13 +4,9 @@
 #include <random>
 
 #include "mathutil.h"
+#include "numeric_text.h"
 
 namespace wmr {
-
-namespace {
-// uniform in [0, 1) from the top 53 bits: identical on every standard library
-double Uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
-}  // namespace
 
 Disturbance::Disturbance(const std::vector<DisturbanceWindow>& windows) : windows_(windows) {
   for (auto& w : windows_) {

@@ -5,7 +5,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -14,6 +13,7 @@
 #include <sstream>
 
 #include "controller_registry.h"
+#include "numeric_text.h"
 #include "sweep_spec.h"
 
 namespace wmr {
@@ -56,9 +56,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 std::string FormatDouble(double v) {
   if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
   if (std::isnan(v)) return ".nan";
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, res.ptr);
+  std::string s = ShortestDouble(v);
   // keep it a float in YAML's eyes when it looks like an integer
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;

@@ -137,7 +137,11 @@ GhostTrack GhostTrack::From(const RunResult& r) {
 
 VideoRecorder::VideoRecorder(const Scenario& s, MujocoPlant& plant, const std::string& path, GhostTrack ghost,
                              bool progress)
-    : s_(s), plant_(plant), ghost_(std::move(ghost)), progress_(progress) {
+    : s_(s),
+      plant_(plant),
+      chassis_(mj_name2id(plant.model(), mjOBJ_BODY, "chassis")),
+      ghost_(std::move(ghost)),
+      progress_(progress) {
   renderer_ = std::make_unique<OffscreenRenderer>(const_cast<mjModel*>(plant.model()), s.video);
   encoder_ = std::make_unique<VideoEncoder>(path, s.video.width, s.video.height, s.video.fps, s.video.crf);
   total_frames_ = static_cast<long>(std::floor(s.time.duration * s.video.fps + 1e-9)) + 1;
@@ -171,7 +175,7 @@ VideoRecorder::VideoRecorder(const Scenario& s, MujocoPlant& plant, const std::s
     cam.azimuth = 90;
   } else {
     cam.type = mjCAMERA_TRACKING;
-    cam.trackbodyid = mj_name2id(plant.model(), mjOBJ_BODY, "chassis");
+    cam.trackbodyid = chassis_;
     // the tracking camera eases its look-at point towards the body: start it there
     cam.lookat[0] = s.initial.x;
     cam.lookat[1] = s.initial.y;
@@ -231,9 +235,8 @@ void VideoRecorder::Frame(const StepInfo& info) {
       ghost_trail_.push_back({gx, gy});
       Polyline(scn, ghost_trail_, kGhostTrail, 2.0, 0.005, 200);
     }
-    const int chassis = mj_name2id(m, mjOBJ_BODY, "chassis");
-    const double* pc = d->xpos + 3 * chassis;
-    const double* Rc = d->xmat + 9 * chassis;
+    const double* pc = d->xpos + 3 * chassis_;
+    const double* Rc = d->xmat + 9 * chassis_;
     const double c = std::cos(gth), sn = std::sin(gth);
     const double Rg[9] = {c, -sn, 0, sn, c, 0, 0, 0, 1};
     const int n0 = scn.ngeom;

@@ -73,13 +73,13 @@ class VideoRecorder final : public StepListener {
   void OnStep(const StepInfo& info) override;
   // Ends encoding; throws VideoError (also for an error raised while recording).
   void Finish();
-  long frames() const { return encoder_ ? encoder_->frames() : 0; }
 
  private:
   void Frame(const StepInfo& info);
 
   const Scenario& s_;
   MujocoPlant& plant_;
+  int chassis_;  // body id, looked up once
   std::unique_ptr<OffscreenRenderer> renderer_;
   std::unique_ptr<VideoEncoder> encoder_;
   GhostTrack ghost_;
