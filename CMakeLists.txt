@@ -68,6 +68,7 @@ add_library(wmr_app STATIC
   src/app/compare.cc
   src/app/output.cc
   src/app/plants.cc
+  src/app/safe_output.cc
   src/app/sweep.cc
   src/app/video_run.cc
 )

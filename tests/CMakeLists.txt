@@ -46,3 +46,7 @@ add_test(NAME determinism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/determinism_test.s
 add_test(NAME fuzz_regressions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions.sh $<TARGET_FILE:wmr> ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions)
 
 add_test(NAME sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+
+add_test(NAME output_safety COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_safety_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+
+add_test(NAME memory_bounded COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})

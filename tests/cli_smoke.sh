@@ -38,7 +38,7 @@ cp "$tmp/out" "$tmp/printed.yaml"
 check "printed scenario runs back" 0 "$wmr" run "$tmp/printed.yaml" --set time.duration=1 --out "$tmp/runs/printed" --quiet
 n=$((n + 1)); cmp -s "$tmp/runs/printed/timeseries.csv" "$tmp/runs/line/timeseries.csv" || {
   echo "FAIL validate --print does not reproduce the run"; fail=$((fail + 1)); }
-check "existing dir refused" 1 "$wmr" run "$line" --set time.duration=1 --out "$tmp/runs/line"
+check "existing dir refused" 2 "$wmr" run "$line" --set time.duration=1 --out "$tmp/runs/line"
 expect_err "existing dir refused" "exists.*--force"
 check "existing dir forced" 0 "$wmr" run "$line" --set time.duration=1 --out "$tmp/runs/line" --force --quiet
 

@@ -51,7 +51,7 @@ ok "resumed sweep is complete (80 lines)" "[ \$(wc -l < $tmp/res/results.jsonl) 
 ok "finished lines kept as they were" "cmp -s $tmp/before.jsonl <(head -$before $tmp/res/results.jsonl)"
 ok "no run repeated" "[ \$(/usr/bin/python3 -c \"import json; print(len({(j['draw'], j['controller'], j['plant']) for j in map(json.loads, open('$tmp/res/results.jsonl'))}))\") -eq 80 ]"
 "$wmr" sweep "$sw" "${small[@]}" --out "$tmp/res" 2> "$tmp/err"
-ok "another sweep into the same directory is refused" "[ $? -eq 1 ] && grep -q 'another sweep' $tmp/err"
+ok "another sweep into the same directory is refused" "[ $? -eq 2 ] && grep -q 'another sweep' $tmp/err"
 
 # bad input
 printf 'name: bad\nbase: ../nope.yaml\n' > "$tmp/nobase.yaml"

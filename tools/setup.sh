@@ -13,7 +13,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libmujoco-dev libmujoco-samples libqhull-dev libosmesa6-dev
   ffmpeg python3 python3-matplotlib
-  clang valgrind
+  clang valgrind time
 )
 
 missing=()

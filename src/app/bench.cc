@@ -138,11 +138,39 @@ std::string BenchScene(const fs::path& dir, int w, int h) {
 
 }  // namespace
 
+namespace {
+// A fresh private directory (mkdtemp), removed with its contents when it goes out of scope.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& stem) {
+    std::string tmpl = (fs::temp_directory_path() / (stem + "-XXXXXX")).string();
+    if (!::mkdtemp(tmpl.data())) throw std::runtime_error("cannot create a temporary directory: " + tmpl);
+    path_ = tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+// Ctrl-C / SIGTERM end the bench between measurements.
+void StopPoint() {
+  if (const int sig = StopRequested()) throw std::runtime_error("interrupted by signal " + std::to_string(sig));
+}
+}  // namespace
+
 std::vector<BenchFigure> RunBench(const BenchOptions& o) {
   std::vector<BenchFigure> figs;
   const int reps = o.quick ? 1 : 5;
   const Scenario sine = Paper("sine", o.quick ? std::vector<std::string>{"time.duration=2"} : std::vector<std::string>{});
 
+  StopPoint();
   // 1. controllers and the FTDO: ns per control step along a real trajectory
   {
     const auto ctxs = Contexts(sine);
@@ -152,6 +180,7 @@ std::vector<BenchFigure> RunBench(const BenchOptions& o) {
       s.controller = name;
       std::vector<double> ns;
       for (int r = 0; r < reps; ++r) {
+      StopPoint();
         auto c = MakeController(s);
         const auto t0 = Clock::now();
         double acc = 0;
@@ -164,6 +193,7 @@ std::vector<BenchFigure> RunBench(const BenchOptions& o) {
     }
     std::vector<double> ns;
     for (int r = 0; r < reps; ++r) {
+      StopPoint();
       Ftdo f(sine.observer);
       f.Reset(ctxs[0].state);
       const auto t0 = Clock::now();
@@ -175,6 +205,7 @@ std::vector<BenchFigure> RunBench(const BenchOptions& o) {
     figs.push_back({"FTDO update", Median(ns), "ns/step", 0, false, "three axes"});
   }
 
+  StopPoint();
   // 2. analytic closed loop with and without logging
   {
     Scenario logged = sine, quiet = sine;
@@ -194,6 +225,7 @@ std::vector<BenchFigure> RunBench(const BenchOptions& o) {
     figs.push_back({"analytic loop, no logging", Median(b), "sim s / wall s", 0, true, "sine, ahftsmc"});
   }
 
+  StopPoint();
   // 3. MuJoCo: the full loop against bare mj_step replaying the same inputs from the same state
   {
     Scenario s = sine;
@@ -208,6 +240,7 @@ std::vector<BenchFigure> RunBench(const BenchOptions& o) {
     }
     std::vector<double> full, bare;
     for (int r = 0; r < reps; ++r) {
+      StopPoint();
       {
         MujocoPlant p(s);
         auto c = MakeController(s);
@@ -249,6 +282,7 @@ std::vector<BenchFigure> RunBench(const BenchOptions& o) {
     s2.time.control_period = 2 * s.time.physics_step;
     std::vector<double> full2;
     for (int r = 0; r < reps; ++r) {
+      StopPoint();
       MujocoPlant p(s2);
       auto c = MakeController(s2);
       const auto t0 = Clock::now();
@@ -260,10 +294,11 @@ std::vector<BenchFigure> RunBench(const BenchOptions& o) {
                     true, "bare replay of the 1 ms run's inputs (comparable solver work)"});
   }
 
+  StopPoint();
   // 4. rendering + encoding at 640x480 against MuJoCo's record sample
   {
-    const fs::path dir = fs::temp_directory_path() / ("wmr-bench-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
+    const TempDir tmp("wmr-bench");
+    const fs::path& dir = tmp.path();
     const int w = 640, h = 480;
     const double fps = 30, duration = o.quick ? 1.0 : 10.0;
     const std::string scene = BenchScene(dir, w, h);
@@ -286,6 +321,7 @@ std::vector<BenchFigure> RunBench(const BenchOptions& o) {
     const std::string record = WMR_RECORD_BIN;
     std::vector<double> ours_same, ours_full, ours_discard, theirs;
     for (int r = 0; r < reps; ++r) {
+      StopPoint();
       auto render = [&](const Scenario& s) {
         const auto t0 = Clock::now();
         RunWithVideo(s, (dir / "bench.mp4").string(), false);
@@ -303,7 +339,6 @@ std::vector<BenchFigure> RunBench(const BenchOptions& o) {
       if (env) setenv("WMR_FFMPEG", saved.c_str(), 1);
       else unsetenv("WMR_FFMPEG");
     }
-    fs::remove_all(dir);
     figs.push_back({"render + encode, ours, sample's scene", Median(ours_same), "frames/s", 0, true,
                     "640x480, fast defaults, follow camera, overlay; H.264 by ffmpeg beside it"});
     figs.push_back({"render + encode, ours, with path, trail, ghost", Median(ours_full), "frames/s", 0, true,
@@ -328,14 +363,17 @@ std::vector<BenchFigure> RunBench(const BenchOptions& o) {
     }
   }
 
+  StopPoint();
   // 5. wmr compare of the paper matrix: --jobs 1 against --jobs N
   {
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const int n = o.jobs > 0 ? o.jobs : cores;
-    const fs::path dir = fs::temp_directory_path() / ("wmr-bench-cmp-" + std::to_string(::getpid()));
+    const TempDir tmp("wmr-bench-cmp");
+    const fs::path& dir = tmp.path();
     std::vector<double> serial, parallel;
     for (int r = 0; r < (o.quick ? 1 : 3); ++r)
       for (int jobs : {1, n}) {
+        StopPoint();
         CompareOptions c;
         c.configs = {std::string(WMR_SOURCE_DIR) + "/configs/paper/line.yaml",
                      std::string(WMR_SOURCE_DIR) + "/configs/paper/sine.yaml"};
@@ -347,7 +385,6 @@ std::vector<BenchFigure> RunBench(const BenchOptions& o) {
         RunCompare(c);
         (jobs == 1 ? serial : parallel).push_back(Seconds(t0, Clock::now()));
       }
-    fs::remove_all(dir);
     std::vector<double> speedup;
     for (std::size_t r = 0; r < serial.size(); ++r) speedup.push_back(serial[r] / parallel[r]);
     figs.push_back({"compare, --jobs 1", Median(serial), "s", 0, false, "paper matrix, 16 runs"});

@@ -1,22 +1,20 @@
 #include "compare.h"
 
-#include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <stdexcept>
-#include <thread>
 
 #include "controller_registry.h"
 #include "numeric_text.h"
 #include "output.h"
 #include "plants.h"
+#include "pool.h"
+#include "safe_output.h"
 #include "scenario_yaml.h"
 #include "video_run.h"
 
@@ -101,16 +99,14 @@ CompareResult RunCompare(const CompareOptions& o) {
 
   const auto controllers = o.controllers.empty() ? ControllerNames() : o.controllers;
   const auto plants = o.plants.empty() ? PlantNames() : o.plants;
+  for (const auto* list : {&controllers, &plants, &o.video_for})
+    for (std::size_t i = 0; i < list->size(); ++i)
+      if (std::find(list->begin(), list->begin() + i, (*list)[i]) != list->begin() + i)
+        throw std::invalid_argument("'" + (*list)[i] + "' is named twice");
 
-  const fs::path target(o.out);
-  std::error_code ec;
-  if (fs::exists(target, ec) && !o.force)
-    throw std::runtime_error("output directory " + o.out + " exists (use --force to replace it)");
-  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  fs::create_directories(parent, ec);
-  const fs::path stage = parent / ("." + target.filename().string() + ".partial-" + std::to_string(::getpid()));
-  fs::remove_all(stage, ec);
-  fs::create_directories(stage);
+  const fs::path target = ResolveOutput(o.out, "--out");
+  CheckReplaceable(target, o.force, o.out);
+  Staging stage(target, "compare", o.out);
 
   CompareResult res;
   for (std::size_t i = 0; i < scenarios.size(); ++i)
@@ -126,60 +122,49 @@ CompareResult RunCompare(const CompareOptions& o) {
       }
 
   const auto wall0 = std::chrono::steady_clock::now();
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t k; (k = next.fetch_add(1)) < res.runs.size();) {
-      CompareRun& run = res.runs[k];
-      if (const int sig = StopRequested()) {
-        run.failure = "interrupted by signal " + std::to_string(sig) + " before it started";
-        continue;
-      }
-      Scenario s = scenarios[k / (plants.size() * controllers.size())];
-      s.controller = run.controller;
-      s.plant.type = run.plant;
-      const bool video = run.plant == "mujoco" &&
-                         std::find(o.video_for.begin(), o.video_for.end(), run.controller) != o.video_for.end();
-      try {
-        std::vector<std::string> adopt;
-        if (video) {
-          // rendered beside the run directory, moved into it with the other files
-          const fs::path tmp_dir = stage / ".videos" / run.dir;
-          fs::create_directories(tmp_dir);
-          run.result = RunWithVideo(s, (tmp_dir / "video.mp4").string(), false);
-          adopt.push_back((tmp_dir / "video.mp4").string());
-        } else {
-          auto plant = MakePlant(s);
-          auto controller = MakeController(s);
-          run.result = Simulate(s, *plant, *controller);
-        }
-        run.ok = true;
-        WriteRunDir((stage / run.dir).string(), s, run.result, false, adopt);
-      } catch (const std::exception& e) {
-        run.failure = e.what();
-      }
+  RunPool(o.jobs, res.runs.size(), [&](std::size_t k) {
+    CompareRun& run = res.runs[k];
+    if (const int sig = StopRequested()) {
+      run.failure = "interrupted by signal " + std::to_string(sig) + " before it started";
+      return;
     }
-  };
-  const int jobs = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+    Scenario s = scenarios[k / (plants.size() * controllers.size())];
+    s.controller = run.controller;
+    s.plant.type = run.plant;
+    const bool video = run.plant == "mujoco" &&
+                       std::find(o.video_for.begin(), o.video_for.end(), run.controller) != o.video_for.end();
+    const fs::path dir = stage.dir() / run.dir;
+    std::error_code ec;
+    try {
+      fs::create_directories(dir);
+      // streamed to disk; x, y, theta kept for the plant-gap table
+      CsvFileWriter csv((dir / "timeseries.csv").string(), {kAxes[0], kAxes[1], kAxes[2]});
+      if (video) {
+        run.result = RunWithVideo(s, (dir / "video.mp4").string(), false, &csv);
+      } else {
+        auto plant = MakePlant(s);
+        auto controller = MakeController(s);
+        run.result = Simulate(s, *plant, *controller, nullptr, &csv);
+      }
+      csv.Close();
+      csv.MoveKeptInto(run.result);
+      WriteRunFiles(dir.string(), s, run.result);
+      run.ok = true;  // only once its directory is complete
+    } catch (const std::exception& e) {
+      run.failure = e.what();
+      fs::remove_all(dir, ec);  // inside our staging folder: never a half-written run
+    }
+  });
   res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
-  fs::remove_all(stage / ".videos", ec);
-  try {
-    WriteText(stage / "table.md", FormatTableMd(res));
-    WriteText(stage / "table.csv", FormatTableCsv(res));
-    const std::string gap = FormatGapMd(res);
-    if (!gap.empty()) {
-      WriteText(stage / "gap.md", gap);
-      WriteText(stage / "gap.csv", FormatGapCsv(res));
-    }
-    if (fs::exists(target)) fs::remove_all(target);
-    fs::rename(stage, target);
-  } catch (const std::exception& e) {
-    fs::remove_all(stage, ec);
-    throw std::runtime_error(std::string("writing ") + o.out + ": " + e.what());
+  WriteText(stage.dir() / "table.md", FormatTableMd(res));
+  WriteText(stage.dir() / "table.csv", FormatTableCsv(res));
+  const std::string gap = FormatGapMd(res);
+  if (!gap.empty()) {
+    WriteText(stage.dir() / "gap.md", gap);
+    WriteText(stage.dir() / "gap.csv", FormatGapCsv(res));
   }
+  stage.Commit(o.force);
   return res;
 }
 

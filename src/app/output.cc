@@ -1,6 +1,11 @@
 #include "output.h"
 
+#include <fcntl.h>
 #include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
 
 #include <cmath>
 #include <filesystem>
@@ -9,6 +14,7 @@
 #include <stdexcept>
 
 #include "numeric_text.h"
+#include "safe_output.h"
 #include "scenario_yaml.h"
 
 namespace fs = std::filesystem;
@@ -20,38 +26,100 @@ nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : 
 }  // namespace
 
 void WriteFileAtomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.close();
-    if (!f) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("cannot write " + path);
-    }
+  static std::atomic<unsigned> counter{0};
+  const std::string tmp = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  int err = 0;
+  for (std::size_t done = 0; done < text.size() && !err;) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno != EINTR) err = errno;
+    if (n > 0) done += static_cast<std::size_t>(n);
   }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot write " + path + ": " + ec.message());
+  if (::close(fd) != 0 && !err) err = errno;
+  if (!err && ::rename(tmp.c_str(), path.c_str()) != 0) err = errno;
+  if (err) {
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(err));
   }
 }
+
+namespace {
+void AppendCsvHeader(std::string& out, const std::vector<std::string>& columns) {
+  for (std::size_t c = 0; c < columns.size(); ++c) out += (c ? "," : "") + columns[c];
+  out += '\n';
+}
+void AppendCsvRow(std::string& out, const double* row, std::size_t n) {
+  for (std::size_t c = 0; c < n; ++c) {
+    if (c) out += ',';
+    out += ShortestDouble(row[c]);
+  }
+  out += '\n';
+}
+}  // namespace
 
 std::string FormatCsv(const RunResult& r) {
   std::string out;
   out.reserve(r.rows.size() * 12 + 256);
-  for (std::size_t c = 0; c < r.columns.size(); ++c) out += (c ? "," : "") + r.columns[c];
-  out += '\n';
+  AppendCsvHeader(out, r.columns);
   const std::size_t n = r.columns.size();
-  for (std::size_t i = 0; i < r.RowCount(); ++i) {
-    for (std::size_t c = 0; c < n; ++c) {
-      if (c) out += ',';
-      out += ShortestDouble(r.rows[i * n + c]);
-    }
-    out += '\n';
-  }
+  for (std::size_t i = 0; i < r.RowCount(); ++i) AppendCsvRow(out, &r.rows[i * n], n);
   return out;
+}
+
+CsvFileWriter::CsvFileWriter(std::string path, std::vector<std::string> keep)
+    : path_(std::move(path)), keep_names_(std::move(keep)) {
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+}
+
+CsvFileWriter::~CsvFileWriter() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void CsvFileWriter::Columns(const std::vector<std::string>& names) {
+  n_cols_ = names.size();
+  keep_index_.clear();
+  kept_columns_.clear();
+  for (const auto& k : keep_names_)
+    for (std::size_t c = 0; c < names.size(); ++c)
+      if (names[c] == k) {
+        keep_index_.push_back(c);
+        kept_columns_.push_back(k);
+      }
+  AppendCsvHeader(buffer_, names);
+}
+
+void CsvFileWriter::Rows(const double* rows, std::size_t n_rows) {
+  for (std::size_t i = 0; i < n_rows; ++i) {
+    const double* row = rows + i * n_cols_;
+    AppendCsvRow(buffer_, row, n_cols_);
+    for (std::size_t c : keep_index_) kept_.push_back(row[c]);
+  }
+  if (buffer_.size() >= (std::size_t{1} << 20)) Flush();
+}
+
+void CsvFileWriter::Flush() {
+  for (std::size_t done = 0; done < buffer_.size() && !error_;) {
+    const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
+    if (n < 0 && errno != EINTR) error_ = errno;
+    if (n > 0) done += static_cast<std::size_t>(n);
+  }
+  buffer_.clear();
+}
+
+void CsvFileWriter::Close() {
+  if (fd_ < 0) return;
+  Flush();
+  if (::close(fd_) != 0 && !error_) error_ = errno;
+  fd_ = -1;
+  if (error_) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(error_));
+}
+
+void CsvFileWriter::MoveKeptInto(RunResult& r) {
+  r.columns = kept_columns_;
+  r.rows = std::move(kept_);
+  kept_.clear();
 }
 
 std::string FormatMetricsJson(const Scenario& s, const RunResult& r) {
@@ -94,29 +162,10 @@ std::string FormatMetricsJson(const Scenario& s, const RunResult& r) {
   return j.dump(2) + "\n";
 }
 
-void WriteRunDir(const std::string& dir, const Scenario& s, const RunResult& r, bool force,
-                 const std::vector<std::string>& adopt) {
-  const fs::path target(dir);
-  std::error_code ec;
-  if (fs::exists(target, ec) && !force)
-    throw std::runtime_error("output directory " + dir + " exists (use --force to replace it)");
-  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  fs::create_directories(parent, ec);
-  if (ec) throw std::runtime_error("cannot create " + parent.string() + ": " + ec.message());
-  const fs::path stage = parent / ("." + target.filename().string() + ".partial-" + std::to_string(::getpid()));
-  fs::remove_all(stage, ec);
-  try {
-    fs::create_directory(stage);
-    WriteFileAtomic((stage / "scenario.yaml").string(), EmitScenario(s));
-    WriteFileAtomic((stage / "timeseries.csv").string(), FormatCsv(r));
-    WriteFileAtomic((stage / "metrics.json").string(), FormatMetricsJson(s, r));
-    for (const auto& f : adopt) fs::rename(f, stage / fs::path(f).filename());
-    if (fs::exists(target)) fs::remove_all(target);
-    fs::rename(stage, target);
-  } catch (const std::exception& e) {
-    fs::remove_all(stage, ec);
-    throw std::runtime_error(std::string("writing ") + dir + ": " + e.what());
-  }
+void WriteRunFiles(const std::string& dir, const Scenario& s, const RunResult& r) {
+  WriteFileAtomic(dir + "/scenario.yaml", EmitScenario(s));
+  WriteFileAtomic(dir + "/metrics.json", FormatMetricsJson(s, r));
+  if (!IsWmrOutput(dir)) WriteMarker(dir, "run");
 }
 
 }  // namespace wmr

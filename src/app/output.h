@@ -10,8 +10,9 @@
 
 namespace wmr {
 
-// Writes `text` to `path` through a temporary file renamed into place: a reader sees the old
-// file or the whole new one. Throws std::runtime_error.
+// Writes `text` to `path` through a fresh temporary file beside it, renamed into place: a reader
+// sees the old file or the whole new one, and a symlink at the temporary name is never followed.
+// Throws std::runtime_error naming the path and the cause.
 void WriteFileAtomic(const std::string& path, const std::string& text);
 
 // CSV with a header row; numbers in shortest round-trip form.
@@ -20,10 +21,38 @@ std::string FormatCsv(const RunResult& r);
 // differs between two runs of the same scenario.
 std::string FormatMetricsJson(const Scenario& s, const RunResult& r);
 
-// Writes the run into `dir`. Files in `adopt` (e.g. a rendered video) are moved into it under
-// their file names. Throws std::runtime_error if `dir` exists and !force, or on I/O failure
-// (nothing is left behind then).
-void WriteRunDir(const std::string& dir, const Scenario& s, const RunResult& r, bool force,
-                 const std::vector<std::string>& adopt = {});
+// Streams timeseries.csv to `path` as Simulate hands over its log (the same bytes FormatCsv
+// gives), so a run's memory does not grow with its length. Columns named in `keep` are also
+// kept in memory (compare's plant-gap table needs x, y, theta). I/O errors are remembered and
+// thrown by Close().
+class CsvFileWriter final : public RowSink {
+ public:
+  CsvFileWriter(std::string path, std::vector<std::string> keep = {});
+  ~CsvFileWriter() override;
+  CsvFileWriter(const CsvFileWriter&) = delete;
+  CsvFileWriter& operator=(const CsvFileWriter&) = delete;
+
+  void Columns(const std::vector<std::string>& names) override;
+  void Rows(const double* rows, std::size_t n_rows) override;
+  // Flushes and closes; throws std::runtime_error on any write error.
+  void Close();
+  // The kept columns as a RunResult's columns and rows.
+  void MoveKeptInto(RunResult& r);
+
+ private:
+  void Flush();
+  std::string path_;
+  std::vector<std::string> keep_names_, kept_columns_;
+  std::vector<std::size_t> keep_index_;
+  std::vector<double> kept_;
+  std::size_t n_cols_ = 0;
+  std::string buffer_;
+  int fd_ = -1;
+  int error_ = 0;  // errno of the first failed write
+};
+
+// scenario.yaml, metrics.json and the output marker into the existing directory `dir`
+// (timeseries.csv is the CsvFileWriter's). Throws std::runtime_error.
+void WriteRunFiles(const std::string& dir, const Scenario& s, const RunResult& r);
 
 }  // namespace wmr

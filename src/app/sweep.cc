@@ -1,12 +1,16 @@
 #include "sweep.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -25,6 +29,8 @@
 #include "numeric_text.h"
 #include "output.h"
 #include "plants.h"
+#include "pool.h"
+#include "safe_output.h"
 #include "runner.h"
 #include "scenario_yaml.h"
 
@@ -63,6 +69,7 @@ bool Lookup(const YAML::Node& root, const std::string& key, double& out) {
   for (std::string part; std::getline(ss, part, '.');) {
     YAML::Node next;
     if (cur.IsSequence() && !part.empty() && part.find_first_not_of("0123456789") == std::string::npos) {
+      if (part.size() > 9) return false;  // no list is that long
       const std::size_t i = std::stoul(part);
       if (i >= cur.size()) return false;
       next.reset(cur[i]);
@@ -121,9 +128,46 @@ std::vector<std::string> Draw(const SweepSpec& spec, int index, const YAML::Node
   return sets;
 }
 
-json Manifest(const SweepSpec& spec, int shard, int shards) {
-  return {{"sweep", spec.name}, {"seed", spec.seed},        {"draws", spec.draws},  {"base", spec.base},
+// FNV-1a, 64 bit: identifies the resolved base scenario in sweep.json (a change detector).
+std::string Fnv1a64(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+json VaryJson(const std::vector<VaryItem>& vary) {
+  static const char* kinds[] = {"uniform", "normal", "choice"};
+  static const char* modes[] = {"absolute", "relative", "offset"};
+  json out = json::array();
+  for (const auto& v : vary) {
+    json j{{"keys", v.keys}, {"mode", modes[static_cast<int>(v.mode)]}};
+    if (v.kind == VaryItem::Kind::kChoice) j["choice"] = v.choices;
+    else j[kinds[static_cast<int>(v.kind)]] = {v.a, v.b};
+    out.push_back(j);
+  }
+  return out;
+}
+
+// Everything that decides a sweep's lines: resume and merge refuse a directory whose sweep.json
+// differs in any of it.
+json Manifest(const SweepSpec& spec, const std::string& base_resolved, int shard, int shards) {
+  return {{"sweep", spec.name},         {"seed", spec.seed},       {"draws", spec.draws},
+          {"base", spec.base},          {"base_scenario_fnv1a64", Fnv1a64(base_resolved)},
+          {"sets", spec.sets},          {"vary", VaryJson(spec.vary)},
           {"controllers", spec.controllers}, {"plants", spec.plants}, {"shard", shard}, {"shards", shards}};
+}
+
+// The keys in which two manifests differ, for the message.
+std::string Differences(const json& a, const json& b) {
+  std::string d;
+  for (const auto* m : {&a, &b})
+    for (auto it = m->begin(); it != m->end(); ++it) {
+      const bool differs = !a.contains(it.key()) || !b.contains(it.key()) || a[it.key()] != b[it.key()];
+      if (differs && d.find(it.key()) == std::string::npos) d += (d.empty() ? "" : ", ") + it.key();
+    }
+  return d.empty() ? "nothing" : d;
 }
 
 json Line(const SweepSpec& spec, int draw, const std::string& c, const std::string& p,
@@ -188,6 +232,65 @@ void WriteText(const fs::path& p, const std::string& text) { WriteFileAtomic(p.s
 
 }  // namespace
 
+namespace {
+
+void RefuseDuplicates(const std::vector<std::string>& v, const char* what) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (std::find(v.begin(), v.begin() + i, v[i]) != v.begin() + i)
+      throw std::invalid_argument(std::string(what) + " '" + v[i] + "' is named twice");
+}
+
+// A sweep directory is resumed in place: it must be absent, empty, or a sweep wmr wrote.
+fs::path SweepTarget(const std::string& typed) {
+  const fs::path target = ResolveOutput(typed, "--out");
+  std::error_code ec;
+  const auto st = fs::status(target, ec);
+  if (fs::exists(st)) {
+    if (!fs::is_directory(st)) throw OutputError("'" + typed + "' exists and is not a directory");
+    if (!IsWmrOutput(target) && !fs::exists(target / "sweep.json") && !fs::is_empty(target, ec))
+      throw OutputError("'" + typed + "' is not a sweep directory (no sweep.json, not written by wmr): "
+                        "choose another --out");
+  }
+  return target;
+}
+
+// flock on DIR/.wmr-lock, held for the process's life of the sweep: a second sweep on the
+// same directory (a requeued job, a second terminal) is refused instead of doubling lines.
+class DirLock {
+ public:
+  DirLock(const fs::path& dir, const std::string& typed) {
+    fd_ = ::open((dir / ".wmr-lock").c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error("cannot open " + (dir / ".wmr-lock").string() + ": " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw OutputError("another wmr sweep is writing " + typed + " now: wait for it, or choose another --out");
+    }
+  }
+  ~DirLock() { ::close(fd_); }
+  DirLock(const DirLock&) = delete;
+  DirLock& operator=(const DirLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+json ReadManifest(const fs::path& path) {
+  std::ifstream in(path);
+  json m = json::parse(in, nullptr, false);
+  if (!m.is_object()) throw std::runtime_error(path.string() + ": not a sweep manifest");
+  for (const char* k : {"draws", "shard", "shards"})
+    if (!m.contains(k) || !m[k].is_number_integer()) throw std::runtime_error(path.string() + ": '" + k + "' is not a whole number");
+  if (!m.contains("controllers") || !m["controllers"].is_array() || !m.contains("plants") || !m["plants"].is_array())
+    throw std::runtime_error(path.string() + ": 'controllers' and 'plants' must be lists");
+  const long long draws = m["draws"].get<long long>(), shard = m["shard"].get<long long>(),
+                  shards = m["shards"].get<long long>();
+  if (draws < 0 || draws > 10000000 || shards < 1 || shards > 100000 || shard < 0 || shard >= shards)
+    throw std::runtime_error(path.string() + ": draws, shard or shards out of range");
+  return m;
+}
+
+}  // namespace
+
 SweepOutcome RunSweep(const SweepOptions& o) {
   SweepSpec spec = LoadSweepFile(o.file);
   if (o.draws > 0) spec.draws = o.draws;
@@ -197,11 +300,23 @@ SweepOutcome RunSweep(const SweepOptions& o) {
   if (spec.plants.empty()) spec.plants = PlantNames();
   if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards)
     throw std::invalid_argument("--shard K/N needs 0 <= K < N");
+  RefuseDuplicates(spec.controllers, "controller");
+  RefuseDuplicates(spec.plants, "plant");
 
-  // validate the base and every draw before anything runs
+  SweepOutcome out;
+  out.out = !o.out.empty() ? o.out
+                           : "results/runs/sweep-" + spec.name +
+                                 (o.shards > 1 ? "-shard" + std::to_string(o.shard) + "-of-" + std::to_string(o.shards) : "");
+  const fs::path dir = SweepTarget(out.out);
+
+  // validate the base and every draw before anything runs; with the MuJoCo plant in the
+  // sweep, each draw is also checked against the model, so a configuration error is never
+  // counted as a failed run
+  const bool mujoco = std::find(spec.plants.begin(), spec.plants.end(), "mujoco") != spec.plants.end();
   const std::string base_text = ReadText(spec.base);
   const Scenario base = ParseScenario(base_text, spec.base, spec.sets);
-  const YAML::Node resolved = YAML::Load(EmitScenario(base));
+  const std::string base_resolved = EmitScenario(base);
+  const YAML::Node resolved = YAML::Load(base_resolved);
   std::vector<int> draws;
   for (int i = o.shard; i < spec.draws; i += o.shards) draws.push_back(i);
   std::map<int, std::pair<Scenario, std::vector<std::string>>> scenarios;
@@ -209,7 +324,11 @@ SweepOutcome RunSweep(const SweepOptions& o) {
   for (int i : draws) {
     try {
       auto sets = Draw(spec, i, resolved);
-      scenarios.emplace(i, std::make_pair(ParseScenario(base_text, spec.base, sets), sets));
+      std::vector<std::string> checked = sets;
+      if (mujoco) checked.push_back("plant.type=mujoco");
+      Scenario s = ParseScenario(base_text, spec.base, checked);
+      s.plant.type = base.plant.type;
+      scenarios.emplace(i, std::make_pair(std::move(s), sets));
     } catch (const ConfigError& e) {
       // a drawn override's problem belongs to the vary item that drew it
       for (Problem p : e.problems()) {
@@ -231,19 +350,20 @@ SweepOutcome RunSweep(const SweepOptions& o) {
   }
   if (!problems.empty()) throw ConfigError(problems);
 
-  SweepOutcome out;
-  out.out = !o.out.empty() ? o.out
-                           : "results/runs/sweep-" + spec.name +
-                                 (o.shards > 1 ? "-shard" + std::to_string(o.shard) + "-of-" + std::to_string(o.shards) : "");
-  const fs::path dir(out.out);
-  fs::create_directories(dir);
-  const json manifest = Manifest(spec, o.shard, o.shards);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create " + out.out + ": " + ec.message());
+  const DirLock lock(dir, out.out);
+  if (!IsWmrOutput(dir)) WriteMarker(dir, "sweep");
+  const json manifest = Manifest(spec, base_resolved, o.shard, o.shards);
   const fs::path manifest_path = dir / "sweep.json";
   if (fs::exists(manifest_path)) {
     std::ifstream in(manifest_path);
     const json old = json::parse(in, nullptr, false);
     if (old != manifest)
-      throw std::runtime_error(out.out + " holds another sweep (its sweep.json differs); choose another --out");
+      throw OutputError(out.out + " holds another sweep: its sweep.json differs in " +
+                        (old.is_object() ? Differences(old, manifest) : std::string("everything (unreadable)")) +
+                        "; choose another --out");
   } else {
     WriteText(manifest_path, manifest.dump(2) + "\n");
   }
@@ -268,48 +388,42 @@ SweepOutcome RunSweep(const SweepOptions& o) {
       }
 
   std::FILE* f = std::fopen(results.c_str(), "ab");
-  if (!f) throw std::runtime_error("cannot append to " + results.string());
+  if (!f) throw std::runtime_error("cannot append to " + results.string() + ": " + std::strerror(errno));
   std::mutex io;
-  std::atomic<std::size_t> next{0};
   std::atomic<long> ran{0}, failed{0};
   std::atomic<bool> interrupted{false};
   std::string write_error;
-  auto worker = [&] {
-    for (std::size_t k; (k = next.fetch_add(1)) < tasks.size();) {
-      if (StopRequested()) {
-        interrupted = true;
-        return;
-      }
-      const Task& t = tasks[k];
-      const auto& [scenario, sets] = scenarios.at(t.draw);
-      Scenario s = scenario;
-      s.controller = t.controller;
-      s.plant.type = t.plant;
-      RunResult r;
-      try {
-        auto plant = MakePlant(s);
-        auto controller = MakeController(s);
-        r = Simulate(s, *plant, *controller);
-      } catch (const std::exception& e) {
-        r.complete = false;
-        r.failure = e.what();
-      }
-      if (StopRequested() && !r.complete) {  // interrupted mid-run: not a result; rerun on resume
-        interrupted = true;
-        return;
-      }
-      const std::string text = Line(spec, t.draw, t.controller, t.plant, sets, r).dump() + "\n";
-      std::lock_guard<std::mutex> lock(io);
-      if (std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fflush(f) != 0)
-        write_error = "cannot write " + results.string();
-      ++ran;
-      if (!r.complete) ++failed;
+  RunPool(o.jobs, tasks.size(), [&](std::size_t k) {
+    if (StopRequested()) {
+      interrupted = true;
+      return;
     }
-  };
-  const int jobs = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+    const Task& t = tasks[k];
+    const auto& [scenario, sets] = scenarios.at(t.draw);
+    Scenario s = scenario;
+    s.controller = t.controller;
+    s.plant.type = t.plant;
+    RunResult r;
+    try {
+      auto plant = MakePlant(s);
+      auto controller = MakeController(s);
+      r = Simulate(s, *plant, *controller);
+    } catch (const std::exception& e) {
+      r.complete = false;
+      r.failure = e.what();
+    }
+    if (StopRequested() && !r.complete) {  // interrupted mid-run: not a result; rerun on resume
+      interrupted = true;
+      return;
+    }
+    const std::string text =
+        Line(spec, t.draw, t.controller, t.plant, sets, r).dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+    std::lock_guard<std::mutex> guard(io);
+    if (std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fflush(f) != 0)
+      write_error = "cannot write " + results.string() + ": " + std::strerror(errno);
+    ++ran;
+    if (!r.complete) ++failed;
+  });
   std::fclose(f);
   if (!write_error.empty()) throw std::runtime_error(write_error);
   out.ran = ran;
@@ -319,23 +433,32 @@ SweepOutcome RunSweep(const SweepOptions& o) {
   return out;
 }
 
-void MergeSweeps(const std::vector<std::string>& dirs, const std::string& out) {
+void MergeSweeps(const std::vector<std::string>& dirs, const std::string& out, bool force) {
+  const fs::path target = ResolveOutput(out, "--out");
+  for (const auto& d : dirs) {
+    std::error_code ec;
+    const fs::path in = fs::weakly_canonical(fs::absolute(d), ec);
+    if (!ec && (in == target || fs::path(target).lexically_relative(in).string().rfind("..", 0) != 0 ||
+                in.lexically_relative(target).string().rfind("..", 0) != 0))
+      throw OutputError("--out " + out + " overlaps the input directory " + d + ": choose another --out");
+  }
+  CheckReplaceable(target, force, out);
+
   json first;
   std::set<int> shards_seen;
   int shards = 0;
   std::map<std::string, json> lines;
   std::vector<std::string> doubled;
   for (const auto& d : dirs) {
-    std::ifstream in(fs::path(d) / "sweep.json");
-    if (!in) throw std::runtime_error(d + ": no sweep.json (not a sweep directory)");
-    json m = json::parse(in);
+    if (!fs::exists(fs::path(d) / "sweep.json")) throw std::runtime_error(d + ": no sweep.json (not a sweep directory)");
+    json m = ReadManifest(fs::path(d) / "sweep.json");
     json identity = m;
     identity.erase("shard");
     if (first.is_null()) {
       first = identity;
       shards = m["shards"].get<int>();
     } else if (identity != first) {
-      throw std::runtime_error(d + ": belongs to another sweep (sweep.json differs in more than its shard)");
+      throw std::runtime_error(d + ": belongs to another sweep (its sweep.json differs in " + Differences(identity, first) + ")");
     }
     if (!shards_seen.insert(m["shard"].get<int>()).second)
       throw std::runtime_error(d + ": shard " + std::to_string(m["shard"].get<int>()) + " given twice");
@@ -375,15 +498,16 @@ void MergeSweeps(const std::vector<std::string>& dirs, const std::string& out) {
     return std::make_tuple((*a)["draw"].get<int>(), (*a)["plant"].get<std::string>(), (*a)["controller"].get<std::string>()) <
            std::make_tuple((*b)["draw"].get<int>(), (*b)["plant"].get<std::string>(), (*b)["controller"].get<std::string>());
   });
-  fs::create_directories(out);
+  Staging stage(target, "sweep", out);
   std::string text;
   for (const json* j : sorted) text += j->dump() + "\n";
-  WriteText(fs::path(out) / "results.jsonl", text);
+  WriteText(stage.dir() / "results.jsonl", text);
   json m = first;
   m["shard"] = 0;
   m["shards"] = 1;
-  WriteText(fs::path(out) / "sweep.json", m.dump(2) + "\n");
-  WriteSweepTables((fs::path(out) / "results.jsonl").string(), out);
+  WriteText(stage.dir() / "sweep.json", m.dump(2) + "\n");
+  WriteSweepTables((stage.dir() / "results.jsonl").string(), stage.dir().string());
+  stage.Commit(force);
 }
 
 void WriteSweepTables(const std::string& jsonl, const std::string& dir) {

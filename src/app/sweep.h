@@ -39,7 +39,9 @@ SweepOutcome RunSweep(const SweepOptions& o);
 
 // Merges the results.jsonl of `dirs` into out/results.jsonl (sorted) with its tables. Throws
 // std::runtime_error listing missing or doubled lines, or sweeps that do not belong together.
-void MergeSweeps(const std::vector<std::string>& dirs, const std::string& out);
+// `out` follows the output contract (safe_output.h): refused if it exists and !force, or if it
+// overlaps an input.
+void MergeSweeps(const std::vector<std::string>& dirs, const std::string& out, bool force = false);
 
 // table.md / table.csv of a results.jsonl.
 void WriteSweepTables(const std::string& jsonl, const std::string& dir);

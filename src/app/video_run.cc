@@ -8,7 +8,7 @@
 
 namespace wmr {
 
-RunResult RunWithVideo(const Scenario& s, const std::string& video_path, bool progress) {
+RunResult RunWithVideo(const Scenario& s, const std::string& video_path, bool progress, RowSink* sink) {
   if (s.plant.type != "mujoco") throw std::invalid_argument("a video needs the mujoco plant (--plant mujoco)");
   GhostTrack ghost;
   if (s.video.ghost) {
@@ -21,7 +21,7 @@ RunResult RunWithVideo(const Scenario& s, const std::string& video_path, bool pr
   MujocoPlant plant(s);
   auto controller = MakeController(s);
   VideoRecorder recorder(s, plant, video_path, std::move(ghost), progress);
-  RunResult r = Simulate(s, plant, *controller, &recorder);
+  RunResult r = Simulate(s, plant, *controller, &recorder, sink);
   if (StopRequested()) return r;  // interrupted: the recorder's destructor abandons the file
   recorder.Finish();
   return r;

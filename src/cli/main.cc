@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -13,7 +14,9 @@
 #include "controller_registry.h"
 #include "output.h"
 #include "plants.h"
+#include "pool.h"
 #include "runner.h"
+#include "safe_output.h"
 #include "scenario_yaml.h"
 #include "sweep.h"
 #include "video_run.h"
@@ -120,24 +123,39 @@ int CmdRun(const RunArgs& a) {
   }
   const std::string out =
       a.out.empty() ? "results/runs/" + s.name + "-" + s.controller + "-" + s.plant.type : a.out;
+  // every output check before any work
+  std::filesystem::path target, video;
+  try {
+    target = wmr::ResolveOutput(out, "--out");
+    wmr::CheckReplaceable(target, a.force, out);
+    if (!a.video.empty()) {
+      video = wmr::ResolveOutput(a.video, "--video");
+      wmr::CheckReplaceableFile(video, a.force, a.video);
+    }
+  } catch (const wmr::OutputError& e) {
+    std::cerr << "wmr run: " << e.what() << "\n";
+    return kUsage;
+  }
 
   wmr::RunResult r;
-  if (a.video.empty()) {
-    r = wmr::Simulate(s, *plant, *controller);
-  } else {
-    plant.reset();
-    try {
-      r = wmr::RunWithVideo(s, a.video, isatty(STDERR_FILENO));
-    } catch (const std::exception& e) {
-      std::cerr << "wmr run: " << e.what() << "\n";
-      return kRunFailed;
-    }
-  }
   try {
-    wmr::WriteRunDir(out, s, r, a.force);
+    wmr::Staging stage(target, "run", out);
+    wmr::CsvFileWriter csv((stage.dir() / "timeseries.csv").string());
+    if (a.video.empty()) {
+      r = wmr::Simulate(s, *plant, *controller, nullptr, &csv);
+    } else {
+      plant.reset();
+      r = wmr::RunWithVideo(s, video.string(), isatty(STDERR_FILENO), &csv);
+    }
+    csv.Close();
+    wmr::WriteRunFiles(stage.dir().string(), s, r);
+    stage.Commit(a.force);
+  } catch (const wmr::OutputError& e) {
+    std::cerr << "wmr run: " << e.what() << "\n";
+    return Interrupted(kUsage);
   } catch (const std::exception& e) {
     std::cerr << "wmr run: " << e.what() << "\n";
-    return kRunFailed;
+    return Interrupted(kRunFailed);
   }
   if (!a.quiet) {
     std::printf("%s: %s on %s, %.3g s simulated in %.3g s -> %s\n", s.name.c_str(),
@@ -172,6 +190,12 @@ int CmdCompare(wmr::CompareOptions o) {
   } catch (const wmr::ConfigError& e) {
     std::cerr << e.what() << "\n";
     return kUsage;
+  } catch (const wmr::OutputError& e) {
+    std::cerr << "wmr compare: " << e.what() << "\n";
+    return Interrupted(kUsage);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "wmr compare: " << e.what() << "\n";
+    return kUsage;
   } catch (const std::exception& e) {
     std::cerr << "wmr compare: " << e.what() << "\n";
     return kRunFailed;
@@ -195,19 +219,29 @@ int CmdCompare(wmr::CompareOptions o) {
 }
 
 int CmdBench(const wmr::BenchOptions& o, const std::string& json) {
+  std::filesystem::path json_path;
+  if (!json.empty()) {
+    try {  // checked before the minutes of measuring; an existing JSON file is overwritten
+      json_path = wmr::ResolveOutput(json, "--json");
+      wmr::CheckReplaceableFile(json_path, true, json);
+    } catch (const wmr::OutputError& e) {
+      std::cerr << "wmr bench: " << e.what() << "\n";
+      return kUsage;
+    }
+  }
   std::vector<wmr::BenchFigure> figs;
   try {
     figs = wmr::RunBench(o);
   } catch (const std::exception& e) {
     std::cerr << "wmr bench: " << e.what() << "\n";
-    return kRunFailed;
+    return Interrupted(kRunFailed);
   }
   std::printf("%s", wmr::FormatBenchTable(figs).c_str());
   if (!json.empty()) {
-    std::ofstream f(json);
-    f << wmr::FormatBenchJson(figs, o);
-    if (!f) {
-      std::cerr << "wmr bench: cannot write " << json << "\n";
+    try {
+      wmr::WriteFileAtomic(json_path.string(), wmr::FormatBenchJson(figs, o));
+    } catch (const std::exception& e) {
+      std::cerr << "wmr bench: " << e.what() << "\n";
       return kRunFailed;
     }
   }
@@ -234,6 +268,9 @@ int CmdSweep(wmr::SweepOptions o, const std::string& shard) {
   } catch (const wmr::ConfigError& e) {
     std::cerr << e.what() << "\n";
     return kUsage;
+  } catch (const wmr::OutputError& e) {
+    std::cerr << "wmr sweep: " << e.what() << "\n";
+    return kUsage;
   } catch (const std::invalid_argument& e) {
     std::cerr << "wmr sweep: " << e.what() << "\n";
     return kUsage;
@@ -251,9 +288,12 @@ int CmdSweep(wmr::SweepOptions o, const std::string& shard) {
   return kOk;
 }
 
-int CmdMerge(const std::vector<std::string>& dirs, const std::string& out) {
+int CmdMerge(const std::vector<std::string>& dirs, const std::string& out, bool force) {
   try {
-    wmr::MergeSweeps(dirs, out);
+    wmr::MergeSweeps(dirs, out, force);
+  } catch (const wmr::OutputError& e) {
+    std::cerr << "wmr merge: " << e.what() << "\n";
+    return kUsage;
   } catch (const std::exception& e) {
     std::cerr << "wmr merge: " << e.what() << "\n";
     return kRunFailed;
@@ -303,7 +343,7 @@ int main(int argc, char** argv) {
   cmd_compare->add_option("--video-for", cmp.video_for,
                           "Comma-separated controllers whose mujoco runs also write video.mp4")
       ->delimiter(',')->allow_extra_args(false);
-  cmd_compare->add_option("--jobs", cmp.jobs, "Parallel runs (default: one per core)")->check(CLI::NonNegativeNumber);
+  cmd_compare->add_option("--jobs", cmp.jobs, "Parallel runs (default: one per core)")->check(CLI::Range(0, wmr::kMaxJobs));
   cmd_compare->add_option("--set", cmp.sets, "Override a key in every scenario (repeatable)")->allow_extra_args(false);
   cmd_compare->add_flag("--force", cmp.force, "Replace an existing output directory");
 
@@ -313,7 +353,7 @@ int main(int argc, char** argv) {
   cmd_bench->add_option("--json", bench_json, "Also write the figures to this JSON file");
   cmd_bench->add_flag("--quick", bench.quick, "A few seconds: every figure produced, none meaningful (smoke test)");
   cmd_bench->add_option("--jobs", bench.jobs, "Parallel jobs for the compare speed-up (default: one per core)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, wmr::kMaxJobs));
 
   wmr::SweepOptions sweep;
   std::string sweep_shard;
@@ -323,7 +363,7 @@ int main(int argc, char** argv) {
   cmd_sweep->add_option("--controllers", sweep.controllers, "Comma-separated (default: the file's)")->delimiter(',')->allow_extra_args(false);
   cmd_sweep->add_option("--plants", sweep.plants, "Comma-separated (default: the file's)")->delimiter(',')->allow_extra_args(false);
   cmd_sweep->add_option("--out", sweep.out, "Output directory (default: results/runs/sweep-NAME); reused to resume");
-  cmd_sweep->add_option("--jobs", sweep.jobs, "Parallel runs (default: one per core)")->check(CLI::NonNegativeNumber);
+  cmd_sweep->add_option("--jobs", sweep.jobs, "Parallel runs (default: one per core)")->check(CLI::Range(0, wmr::kMaxJobs));
   cmd_sweep->add_option("--shard", sweep_shard, "Run only draws with index % N == K (K/N)");
 
   std::vector<std::string> merge_dirs;
@@ -331,6 +371,8 @@ int main(int argc, char** argv) {
   auto* cmd_merge = app.add_subcommand("merge", "Combine sweep shard directories, checking nothing is missing or doubled");
   cmd_merge->add_option("dirs", merge_dirs, "Shard directories")->required();
   cmd_merge->add_option("--out", merge_out, "Merged output directory")->required();
+  bool merge_force = false;
+  cmd_merge->add_flag("--force", merge_force, "Replace an existing merged directory (one wmr wrote)");
 
   try {
     app.parse(argc, argv);
@@ -348,6 +390,6 @@ int main(int argc, char** argv) {
   if (*cmd_compare) return CmdCompare(cmp);
   if (*cmd_bench) return CmdBench(bench, bench_json);
   if (*cmd_sweep) return CmdSweep(sweep, sweep_shard);
-  if (*cmd_merge) return CmdMerge(merge_dirs, merge_out);
+  if (*cmd_merge) return CmdMerge(merge_dirs, merge_out, merge_force);
   return kUsage;
 }

@@ -1,5 +1,6 @@
 #include "runner.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -77,7 +78,8 @@ std::string CheckState(const State& s, const Vec3& e, const LimitsSpec& lim) {
 }
 }  // namespace
 
-RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller, StepListener* listener) {
+RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller, StepListener* listener,
+                   RowSink* sink) {
   const auto wall0 = std::chrono::steady_clock::now();
   RunResult res;
   res.scenario = s.name;
@@ -107,7 +109,11 @@ RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller, Step
   res.columns.insert(res.columns.end(), ctrl_cols.begin(), ctrl_cols.end());
   res.columns.insert(res.columns.end(), plant_cols.begin(), plant_cols.end());
   const std::size_t n_cols = res.columns.size();
-  res.rows.reserve((n_steps / n_log + 1) * n_cols);
+  // in memory: the whole log reserved up front (bounded: a longer one grows); with a sink, one chunk
+  const std::size_t total_rows = static_cast<std::size_t>(n_steps / n_log + 1);
+  constexpr std::size_t kMaxReserveRows = std::size_t{1} << 20;
+  res.rows.reserve(std::min(total_rows, sink ? kSinkChunk : kMaxReserveRows) * n_cols);
+  if (sink) sink->Columns(res.columns);
 
   Inputs command;        // controller output (before saturation)
   WheelTorques applied;  // held torques
@@ -160,6 +166,10 @@ RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller, Step
     const Vec3 d = disturbance.At(t);
 
     if (k % n_log == 0) {
+      if (sink && res.rows.size() == kSinkChunk * n_cols) {
+        sink->Rows(res.rows.data(), kSinkChunk);
+        res.rows.clear();  // keeps its capacity
+      }
       const std::size_t base = res.rows.size();
       res.rows.resize(base + n_cols);
       double* row = &res.rows[base];
@@ -183,6 +193,10 @@ RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller, Step
       res.failure_time = t + dt;
       break;
     }
+  }
+  if (sink) {
+    sink->Rows(res.rows.data(), res.RowCount());
+    res.rows = {};
   }
   res.metrics = metrics.Finish();
   if (res.has_window) res.window = window.Finish();

@@ -4,7 +4,9 @@
 //   every control period:        the controller runs with the FTDO estimate from before this
 //                                step's update; torques are saturated and held (ZOH); the
 //                                observer then advances with the torques actually applied
-//   every log period:            one buffered row (no I/O in the loop)
+//   every log period:            one buffered row (no I/O in the loop); with a RowSink the
+//                                buffer is handed over every kSinkChunk rows, so a long run
+//                                needs constant memory
 // The disturbance is evaluated at the start of each physics step and held over it.
 #pragma once
 
@@ -56,6 +58,15 @@ class StepListener {
   virtual void OnStep(const StepInfo& info) = 0;
 };
 
+// Takes the log in chunks instead of RunResult::rows (which then stays empty).
+class RowSink {
+ public:
+  virtual ~RowSink() = default;
+  virtual void Columns(const std::vector<std::string>& names) = 0;
+  virtual void Rows(const double* rows, std::size_t n_rows) = 0;  // row-major
+};
+inline constexpr std::size_t kSinkChunk = 4096;  // rows per hand-over
+
 // Cooperative stop for signal handlers: RequestStop(sig) is async-signal-safe; every running
 // Simulate ends at its next step, incomplete, with failure "interrupted by signal N".
 void RequestStop(int signal_number);
@@ -64,6 +75,7 @@ int StopRequested();  // 0, or the signal number
 State InitialState(const Scenario& s);
 std::unique_ptr<Plant> MakeAnalyticPlant(const Scenario& s);
 
-RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller, StepListener* listener = nullptr);
+RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller, StepListener* listener = nullptr,
+                   RowSink* sink = nullptr);
 
 }  // namespace wmr

@@ -1,0 +1,67 @@
+// The output contract of every command that writes a directory (run, compare, sweep, merge)
+// or a file (bench --json, run --video): one implementation, so no command can delete what it
+// did not write.
+//
+// - The path is normalised first (absolute, `.`/`..` folded, trailing slashes dropped, the
+//   parent's symlinks resolved). `/`, the home directory, the current directory and every
+//   ancestor of either are refused, as is a target that is a symlink.
+// - Every directory wmr writes holds a marker file (kMarker). `--force` replaces only a
+//   directory that holds one (or an empty directory); anything else is refused.
+// - Output is built in a staging folder beside the target and swapped into place atomically
+//   (renameat2 RENAME_EXCHANGE); the old directory is removed only after the new one is in
+//   place, and never through a symlink.
+// - Staging folders of dead processes on this host are removed on the next write beside them.
+// All refusals throw OutputError before any work is done (exit 2 in the CLI).
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+namespace wmr {
+
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr const char* kMarker = ".wmr-output";
+
+// Normalised absolute target for `typed`; throws OutputError for a dangerous path. `what`
+// names the option in messages (e.g. "--out").
+std::filesystem::path ResolveOutput(const std::string& typed, const std::string& what = "--out");
+
+// Throws OutputError unless `target` is absent, or (force) a directory wmr wrote or an empty
+// one. `typed` is the path as the user gave it, for messages.
+void CheckReplaceable(const std::filesystem::path& target, bool force, const std::string& typed);
+
+// The same for a single output file (a video, bench JSON): absent, or (force) a regular file.
+void CheckReplaceableFile(const std::filesystem::path& target, bool force, const std::string& typed);
+
+// True if `dir` is a real directory (not a symlink) that holds wmr's marker.
+bool IsWmrOutput(const std::filesystem::path& dir);
+// Writes the marker into `dir` (kind: run, compare, sweep, merge).
+void WriteMarker(const std::filesystem::path& dir, const std::string& kind);
+
+// A staging folder for `target`, removed on destruction unless committed.
+class Staging {
+ public:
+  Staging(std::filesystem::path target, std::string kind, std::string typed);
+  ~Staging();
+  Staging(const Staging&) = delete;
+  Staging& operator=(const Staging&) = delete;
+
+  const std::filesystem::path& dir() const { return stage_; }
+  // Puts the staged directory in place of the target. If the target exists it must be
+  // replaceable under `force` (checked again now: it may have appeared during the work);
+  // otherwise the staged output is kept beside it under a visible name, and OutputError says
+  // where.
+  void Commit(bool force);
+
+ private:
+  std::filesystem::path target_, stage_;
+  std::string kind_, typed_;
+  bool committed_ = false;
+};
+
+}  // namespace wmr

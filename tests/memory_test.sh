@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# A run's memory is bounded by its log chunk, not its length: the peak resident set of a
+# 2000 s run of the sine scenario on the analytic plant is within 20 % of a 20 s one's (the
+# time series streams to disk). Peak RSS from GNU time.
+set -u
+wmr="$1"; src="$2"
+tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
+peak() {  # DURATION -> peak RSS in kB
+  /usr/bin/time -f '%M' -o "$tmp/rss" "$wmr" run "$src/configs/paper/sine.yaml" --set time.duration="$1" \
+    --out "$tmp/run-$1" --quiet || { echo "FAIL run of $1 s"; exit 1; }
+  cat "$tmp/rss"
+}
+short=$(peak 20); long=$(peak 2000)
+rows=$(($(wc -l < "$tmp/run-2000/timeseries.csv") - 1))
+echo "peak RSS: 20 s run $short kB, 2000 s run $long kB ($rows rows logged)"
+fail=0
+[ "$rows" -eq 200001 ] || { echo "FAIL the 2000 s run logged $rows rows, want 200001"; fail=$((fail + 1)); }
+/usr/bin/python3 -c "import sys; sys.exit(0 if $long <= 1.2 * $short else 1)" || {
+  echo "FAIL peak memory grows with the run: $long kB > 1.2 x $short kB"; fail=$((fail + 1)); }
+echo "memory: $((2 - fail)) passed, $fail failed"
+[ "$fail" -eq 0 ]

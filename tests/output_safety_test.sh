@@ -1,0 +1,138 @@
+#!/usr/bin/env bash
+# The output contract: no command ever deletes or writes outside its output directory. A tree
+# of decoy files surrounds the working directory; every destructive variant of --out (., ..,
+# X/.., /, trailing slashes, symlinks, the home directory, a directory wmr did not write, a
+# file) is tried with --force on run, compare, sweep and merge; every decoy must survive.
+set -u
+wmr="$1"; src="$(cd "$2" && pwd)"
+tmp="$(mktemp -d)"; trap 'chmod -R u+w "$tmp"; rm -rf "$tmp"' EXIT
+fail=0; n=0
+ok() { n=$((n + 1)); if ! eval "$2"; then echo "FAIL $1"; fail=$((fail + 1)); fi; }
+line="$src/configs/paper/line.yaml"
+short=(--set time.duration=0.2)
+
+root="$tmp/root"
+mkdir -p "$root/home" "$root/s/precious" "$root/s/work/sub" "$root/s/mine" "$root/target"
+for d in "$root" "$root/home" "$root/s" "$root/s/precious" "$root/s/work" "$root/s/work/sub" "$root/s/mine" "$root/target"; do
+  echo "decoy in $d" > "$d/decoy.txt"
+done
+echo "a user file" > "$root/s/work/notes.txt"
+ln -s ../precious "$root/s/work/link"
+ln -s "$root/target" "$root/s/work/abslink"
+# every decoy, its content, the listings of the directories around the working one, the links
+snapshot() {
+  (cd "$root" && find . \( -name decoy.txt -o -name notes.txt \) | sort && cat $(find . \( -name decoy.txt -o -name notes.txt \) | sort) &&
+   ls -A . home s s/precious s/mine target && readlink s/work/link s/work/abslink) | md5sum
+}
+before="$(snapshot)"
+export HOME="$root/home"
+cd "$root/s/work"
+
+refused() {  # NAME EXPECTED-MESSAGE COMMAND...
+  local name="$1" msg="$2"; shift 2
+  "$@" > "$tmp/o" 2> "$tmp/e"; local rc=$?
+  ok "$name: exit 2 (got $rc)" "[ $rc -eq 2 ]"
+  ok "$name: says '$msg'" "grep -q -- \"$msg\" $tmp/e || { cat $tmp/e; false; }"
+  ok "$name: every decoy intact" "[ \"\$(snapshot)\" = \"$before\" ]"
+}
+
+for out in . ./ .. ../ ../.. sub/.. "$root/s/work/" / //; do
+  refused "run --out '$out' --force" "current directory or one of its parents\|filesystem root" \
+    "$wmr" run "$line" "${short[@]}" --out "$out" --force
+  refused "compare --out '$out' --force" "current directory or one of its parents\|filesystem root" \
+    "$wmr" compare "$line" --controllers hsmc --plants analytic "${short[@]}" --out "$out" --force
+done
+refused "run --out HOME --force" "home directory" "$wmr" run "$line" "${short[@]}" --out "$HOME" --force
+refused "run --out HOME/.. --force" "home directory\|parents" "$wmr" run "$line" "${short[@]}" --out "$HOME/.." --force
+for out in link link/ abslink abslink/; do
+  refused "run --out '$out' (a symlink) --force" "symbolic link" "$wmr" run "$line" "${short[@]}" --out "$out" --force
+done
+refused "run --out ../precious (not written by wmr) --force" "not written by wmr" \
+  "$wmr" run "$line" "${short[@]}" --out ../precious --force
+refused "compare --out ../precious --force" "not written by wmr" \
+  "$wmr" compare "$line" --controllers hsmc --plants analytic "${short[@]}" --out ../precious --force
+refused "run --out notes.txt (a file) --force" "not a directory" "$wmr" run "$line" "${short[@]}" --out notes.txt --force
+refused "sweep --out ../precious" "not a sweep directory" \
+  "$wmr" sweep "$src/configs/sweeps/paper-robustness.yaml" --draws 1 --controllers hsmc --plants analytic --out ../precious
+refused "sweep --out ." "current directory" \
+  "$wmr" sweep "$src/configs/sweeps/paper-robustness.yaml" --draws 1 --controllers hsmc --plants analytic --out .
+refused "bench --json into a directory" "not a regular file" "$wmr" bench --quick --json sub
+refused "run --video onto a directory" "not a regular file" \
+  "$wmr" run "$line" "${short[@]}" --plant mujoco --video sub --out out-v
+refused "run --video onto an existing file" "exists (use --force" \
+  "$wmr" run "$line" "${short[@]}" --plant mujoco --video notes.txt --out out-v
+ok "refused video run wrote no output directory" "[ ! -e out-v ]"
+refused "compare with a controller named twice" "named twice" \
+  "$wmr" compare "$line" --controllers hsmc,hsmc --plants analytic "${short[@]}" --out out-c
+refused "compare --jobs 100000" "not in range\|100000" \
+  "$wmr" compare "$line" --controllers hsmc --plants analytic --jobs 100000 "${short[@]}" --out out-c
+ok "no staging folder left by the refusals" "[ -z \"\$(find $root -name '*partial*')\" ]"
+
+# what is allowed: a new directory with a trailing slash; --force onto wmr's own output
+"$wmr" run "$line" "${short[@]}" --out out/ --quiet; rc=$?
+ok "run --out out/ (trailing slash) writes out (exit $rc)" "[ $rc -eq 0 ] && [ -s out/metrics.json ] && [ -f out/.wmr-output ]"
+echo keep > out/extra.txt
+"$wmr" run "$line" "${short[@]}" --out out/ --quiet 2> "$tmp/e"; rc=$?
+ok "existing output without --force: exit 2" "[ $rc -eq 2 ] && grep -q 'exists (use --force' $tmp/e && [ -f out/extra.txt ]"
+"$wmr" run "$line" "${short[@]}" --out out/ --force --quiet; rc=$?
+ok "--force replaces wmr's own output (exit $rc)" "[ $rc -eq 0 ] && [ -s out/metrics.json ] && [ ! -e out/extra.txt ]"
+mkdir empty
+"$wmr" run "$line" "${short[@]}" --out empty --force --quiet; rc=$?
+ok "--force onto an empty directory (exit $rc)" "[ $rc -eq 0 ] && [ -s empty/metrics.json ]"
+ok "decoys intact after the allowed runs" "[ \"\$(snapshot)\" = \"$before\" ]"
+
+# a staging folder of a dead process is cleaned on the next run beside it; one without the
+# marker (not ours) is left alone
+host="$(hostname | tr '/-' '__')"
+mkdir -p ".out.partial-$host-999999999-0" ".out.partial-$host-999999998-0"
+touch ".out.partial-$host-999999999-0/.wmr-output" ".out.partial-$host-999999998-0/keep"
+"$wmr" run "$line" "${short[@]}" --out out --force --quiet 2> "$tmp/e"
+ok "stale staging folder removed and reported" "[ ! -e .out.partial-$host-999999999-0 ] && grep -q 'staging folder of process 999999999' $tmp/e"
+ok "a folder without the marker is not touched" "[ -f .out.partial-$host-999999998-0/keep ]"
+rm -rf ".out.partial-$host-999999998-0"
+
+# a directory that appears at --out while compare runs is not replaced without --force
+"$wmr" compare "$line" --controllers hsmc --plants mujoco --set time.duration=6 --out late > /dev/null 2> "$tmp/e" &
+pid=$!
+for _ in $(seq 1 100); do [ -n "$(ls -A . | grep '^\.late\.partial')" ] && break; sleep 0.05; done
+mkdir late && echo mine > late/mine.txt
+wait $pid; rc=$?
+ok "compare refuses a directory that appeared meanwhile (exit $rc)" "[ $rc -eq 2 ] && grep -q 'appeared while' $tmp/e"
+ok "the directory that appeared is intact" "[ \"\$(cat late/mine.txt)\" = mine ] && [ \$(ls -A late | wc -l) -eq 1 ]"
+ok "the new output is kept beside it" "ls -d late.wmr-kept-* > /dev/null 2>&1 && [ -s \$(ls -d late.wmr-kept-* | head -1)/table.md ]"
+
+# merge: never into one of its inputs, never over something without --force
+sw="$src/configs/sweeps/paper-robustness.yaml"
+"$wmr" sweep "$sw" --draws 2 --controllers hsmc --plants analytic --shard 0/2 --out sh0 > /dev/null
+"$wmr" sweep "$sw" --draws 2 --controllers hsmc --plants analytic --shard 1/2 --out sh1 > /dev/null
+cp sh0/results.jsonl "$tmp/sh0.before"
+"$wmr" merge sh0 sh1 --out sh0 2> "$tmp/e"; rc=$?
+ok "merge into an input refused (exit $rc)" "[ $rc -eq 2 ] && grep -q overlaps $tmp/e && cmp -s sh0/results.jsonl $tmp/sh0.before"
+"$wmr" merge sh0 sh1 --out merged > /dev/null; rc=$?
+ok "merge writes (exit $rc)" "[ $rc -eq 0 ] && [ \$(wc -l < merged/results.jsonl) -eq 2 ]"
+"$wmr" merge sh0 sh1 --out merged 2> "$tmp/e"; rc=$?
+ok "merge over an existing directory without --force refused (exit $rc)" "[ $rc -eq 2 ] && grep -q exists $tmp/e"
+"$wmr" merge sh0 sh1 --out merged --force > /dev/null; rc=$?
+ok "merge --force replaces its own output (exit $rc)" "[ $rc -eq 0 ]"
+/usr/bin/python3 -c "import json; m=json.load(open('sh1/sweep.json')); m['shards']=0; json.dump(m, open('sh1/sweep.json','w'))"
+"$wmr" merge sh0 sh1 --out m0 2> "$tmp/e"; rc=$?
+ok "merge of a manifest with shards 0 fails cleanly (exit $rc)" "[ $rc -eq 1 ] && grep -q 'out of range' $tmp/e"
+
+# two sweeps on one directory at once: the second is refused
+"$wmr" sweep "$sw" --draws 20 --controllers ahftsmc --plants mujoco --jobs 1 --out busy > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 200); do [ -s busy/sweep.json ] && break; sleep 0.05; done
+"$wmr" sweep "$sw" --draws 20 --controllers ahftsmc --plants mujoco --jobs 1 --out busy > /dev/null 2> "$tmp/e"; rc=$?
+kill -INT $pid 2>/dev/null; wait $pid
+ok "a second concurrent sweep is refused (exit $rc)" "[ $rc -eq 2 ] && grep -q 'another wmr sweep' $tmp/e"
+ok "no line doubled" "[ \$(sort busy/results.jsonl | uniq -d | wc -l) -eq 0 ]"
+
+# a sweep resumed after its definition changed is refused, naming what differs
+"$wmr" sweep "$sw" --draws 2 --controllers hsmc --plants analytic --out def > /dev/null
+sed 's/uniform: \[0.7, 1.3\]/uniform: [0.5, 1.5]/' "$sw" > "$tmp/edited.yaml"
+sed -i "s|^base: .*|base: $src/configs/paper/sine.yaml|" "$tmp/edited.yaml"
+"$wmr" sweep "$tmp/edited.yaml" --draws 2 --controllers hsmc --plants analytic --out def 2> "$tmp/e"; rc=$?
+ok "resume after an edit of vary refused (exit $rc)" "[ $rc -eq 2 ] && grep -q 'differs in.*vary' $tmp/e"
+
+echo "output_safety: $((n - fail)) passed, $fail failed"
+[ "$fail" -eq 0 ]
