@@ -34,6 +34,24 @@ for d in $(find "$tmp/cmp" -name metrics.json -printf '%h\n'); do
 done
 ok "compare left no staging folders" "[ -z \"\$(find $tmp -name '*partial*')\" ]"
 
+# compare with videos, interrupted: every run that started has its directory (marked
+# incomplete when it was cut short), and no video of an interrupted run
+"$wmr" compare "$sine" --controllers ahftsmc,hsmc --plants mujoco --video-for ahftsmc,hsmc --jobs 2 \
+  --set time.duration=2000 --out "$tmp/vcmp" > /dev/null 2> "$tmp/err" &
+pid=$!; sleep 2.5; kill -INT $pid; wait $pid; rc=$?
+ok "compare --video-for SIGINT exits 130 (got $rc)" "[ $rc -eq 130 ]"
+for c in ahftsmc hsmc; do
+  d="$tmp/vcmp/paper-sine/mujoco/$c"
+  ok "interrupted video run $c has its directory" "[ -s $d/metrics.json ] && [ -s $d/timeseries.csv ] && [ -s $d/scenario.yaml ]"
+  ok "interrupted video run $c is marked incomplete" "[ \"\$(json $d/metrics.json \"['complete']\")\" = False ]"
+  ok "interrupted video run $c has no video" "[ -z \"\$(ls $d | grep mp4)\" ]"
+done
+
+# bench stops between measurements; no JSON then
+"$wmr" bench --quick --json "$tmp/b.json" > /dev/null 2>&1 &
+pid=$!; sleep 1; kill -INT $pid; wait $pid; rc=$?
+ok "bench SIGINT exits 130 (got $rc)" "[ $rc -eq 130 ] && [ ! -e $tmp/b.json ]"
+
 # a run with video, interrupted: no video file
 "$wmr" run "$sine" --plant mujoco --video "$tmp/v.mp4" --set time.duration=3000 --out "$tmp/vrun" --quiet 2> "$tmp/err" &
 pid=$!; sleep 2.5; kill -INT $pid; wait $pid; rc=$?
