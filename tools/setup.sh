@@ -12,7 +12,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libmujoco-dev libmujoco-samples libqhull-dev libosmesa6-dev
-  ffmpeg python3 python3-matplotlib
+  ffmpeg python3 python3-matplotlib python3-numpy python3-scipy
   clang valgrind time
 )
 
