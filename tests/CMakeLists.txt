@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(core_tests
   analytic_plant_test.cc
   closed_loop_test.cc
+  control_law_test.cc
   metrics_test.cc
   observer_test.cc
   reference_test.cc
@@ -23,7 +24,7 @@ gtest_discover_tests(mujoco_tests)
 
 add_test(NAME mujoco_testxml COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testxml.sh ${PROJECT_SOURCE_DIR})
 
-add_executable(app_tests compare_test.cc)
+add_executable(app_tests compare_test.cc model_check_test.cc)
 target_link_libraries(app_tests PRIVATE wmr_app GTest::gtest_main)
 target_compile_definitions(app_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(app_tests)
@@ -51,3 +52,5 @@ add_test(NAME output_safety COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_safety_te
 
 add_test(NAME memory_bounded COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 add_test(NAME full_disk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+
+add_test(NAME report_scripts COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py)

@@ -22,6 +22,25 @@ for f in "$dir"/*.yaml; do
     if [ "$cmd" = run ] && [ -e "$tmp/out-$base" ]; then echo "FAIL $base: output directory created"; fail=$((fail + 1)); fi
   done
 done
+# Files that are not regular files, or too large, fail before they are read (no hang on a FIFO
+# or /dev/zero); they cannot live in the corpus, so they are made here.
+special="$(mktemp -d)"; trap 'rm -rf "$tmp" "$special"' EXIT
+mkdir "$special/dir.yaml"; mkfifo "$special/fifo.yaml"; truncate -s 11M "$special/big.yaml"
+for f in "$special/dir.yaml" /dev/zero "$special/fifo.yaml" "$special/big.yaml"; do
+  case "$f" in *big.yaml) expect="the file is larger than 10 MB" ;; *) expect="not a regular file" ;; esac
+  for cmd in validate run; do
+    n=$((n + 1))
+    if [ "$cmd" = run ]; then
+      timeout 20 "$wmr" run "$f" --out "$tmp/out-special" > "$tmp/o" 2> "$tmp/e"; rc=$?
+    else
+      timeout 20 "$wmr" validate "$f" > "$tmp/o" 2> "$tmp/e"; rc=$?
+    fi
+    if [ $rc -ne 2 ] || ! grep -qF -- "$f: $expect" "$tmp/e"; then
+      echo "FAIL $f ($cmd): exit $rc, want 2 and '$f: $expect':"; cat "$tmp/e"; fail=$((fail + 1))
+    fi
+  done
+done
+
 n=$((n + 1))
 if [ -n "$(ls -A "$tmp" | grep -v '^[oe]$')" ]; then echo "FAIL: something was written: $(ls -A "$tmp")"; fail=$((fail + 1)); fi
 echo "bad_configs: $((n - fail)) passed, $fail failed"

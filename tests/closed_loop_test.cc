@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <set>
 
 #include "ahftsmc.h"
 #include "controller_registry.h"
@@ -38,6 +40,7 @@ class ClosedLoop : public testing::TestWithParam<Case> {};
 TEST_P(ClosedLoop, PaperStructureStaysFiniteAndHeadingSettles) {
   const RunResult r = RunIt(Paper(GetParam().scenario, GetParam().controller));
   ASSERT_TRUE(r.complete) << r.failure;
+  ASSERT_GT(r.RowCount(), 0u);  // an empty log would pass the loop below
   for (double v : r.rows) ASSERT_TRUE(std::isfinite(v));
   ASSERT_TRUE(r.metrics.axis[2].settling_time.has_value());
   // hfsmac's Fourier estimator replays the start-up transient one basis period (2 pi / w0 =
@@ -95,7 +98,25 @@ TEST(Ahftsmc, AdaptiveGainsStayPositiveAndBounded) {
 TEST(Ahftsmc, AdaptationOffKeepsGains) {
   const Scenario s = Paper("sine", "ahftsmc", {"controllers.ahftsmc.adaptation.enabled=false"});
   const RunResult r = RunIt(s);
-  for (double v : r.Column("c1")) ASSERT_EQ(v, s.controllers.ahftsmc.c1);
+  ASSERT_TRUE(r.complete) << r.failure;
+  const AhftsmcParams& p = s.controllers.ahftsmc;
+  const std::map<std::string, double> gains = {
+      {"c1", p.c1}, {"c2", p.c2}, {"c3", p.c3}, {"c4", p.c4}, {"c5", p.c5}, {"c6", p.c6},
+      {"c7", p.c7}, {"c8", p.c8}, {"c9", p.c9}, {"kx", p.kx}, {"ky", p.ky}, {"k_theta", p.k_theta}};
+  // every logged column is either a non-adaptive signal or a gain with a known initial value:
+  // a new adaptive column fails here until it is added to `gains`
+  const std::set<std::string> signals = {"s1", "s2", "sigma_x", "sigma_y", "jac_x", "jac_y", "jac_theta"};
+  std::size_t checked = 0;
+  for (const auto& name : MakeController(s)->LogColumns()) {
+    if (signals.count(name)) continue;
+    const auto g = gains.find(name);
+    ASSERT_NE(g, gains.end()) << "unclassified controller column " << name;
+    const auto col = r.Column(name);
+    ASSERT_FALSE(col.empty()) << name;
+    for (double v : col) ASSERT_EQ(v, g->second) << name;
+    ++checked;
+  }
+  EXPECT_EQ(checked, gains.size());
 }
 
 TEST(Ahftsmc, ObserverImprovesRejectionOfThePaperDisturbance) {
@@ -118,9 +139,17 @@ TEST(Ftdo, EstimateFollowsTheInjectedDisturbanceInClosedLoop) {
   const RunResult r = RunIt(Paper("sine", "ahftsmc", {"uncertainty.mass_scale=1", "uncertainty.inertia_scale=1"}));
   const auto t = r.Column("t"), dh = r.Column("dhat_x"), de = r.Column("dx_eff");
   const auto dhy = r.Column("dhat_y"), dey = r.Column("dy_eff");
+  ASSERT_TRUE(r.complete) << r.failure;
+  ASSERT_FALSE(t.empty());
+  for (const auto* c : {&dh, &de, &dhy, &dey}) ASSERT_EQ(c->size(), t.size());  // absent column: size 0
   double worst = 0;
+  std::size_t compared = 0;
   for (std::size_t i = 0; i < t.size(); ++i)
-    if (t[i] > 9.0) worst = std::max({worst, std::abs(dh[i] - de[i]), std::abs(dhy[i] - dey[i])});
+    if (t[i] > 9.0) {
+      worst = std::max({worst, std::abs(dh[i] - de[i]), std::abs(dhy[i] - dey[i])});
+      ++compared;
+    }
+  ASSERT_GT(compared, 0u);
   EXPECT_LT(worst, 0.01);
 }
 

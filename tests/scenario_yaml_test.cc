@@ -4,10 +4,16 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 
 #include "controller_registry.h"
 #include "runner.h"
+#include "sweep_spec.h"
 
 namespace wmr {
 namespace {
@@ -133,5 +139,258 @@ TEST(ScenarioYaml, ResolvedScenarioRoundTripsBitForBit) {
   }
 }
 
+
+// ---------------------------------------------------------------------------------------------
+// hostile input: every case is a ConfigError naming the problem, never a crash or a hang
+
+std::string Fragment(const std::vector<Problem>& ps) { return ps.empty() ? "no problem" : ConfigError(ps).what(); }
+
+bool Mentions(const std::vector<Problem>& ps, const std::string& fragment) {
+  for (const auto& p : ps)
+    if (p.ToString().find(fragment) != std::string::npos) return true;
+  return false;
+}
+
+template <class F>
+std::vector<Problem> ProblemsFrom(F&& load) {
+  try {
+    load();
+  } catch (const ConfigError& e) {
+    return e.problems();
+  }
+  return {};
+}
+
+// A fresh folder for files the test writes.
+std::string TempDir() {
+  std::string t = ::testing::TempDir() + "wmr-yaml-XXXXXX";
+  if (!mkdtemp(t.data())) ADD_FAILURE() << "mkdtemp";
+  return t;
+}
+
+void Write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+TEST(ScenarioYaml, FileThatIsNotARegularFile) {
+  const std::string dir = TempDir();
+  const std::string fifo = dir + "/fifo.yaml";
+  ASSERT_EQ(0, mkfifo(fifo.c_str(), 0600));
+  for (const std::string& path : {dir, std::string("/dev/zero"), fifo}) {
+    const auto ps = ProblemsFrom([&] { LoadScenarioFile(path); });
+    ASSERT_EQ(ps.size(), 1u) << path << ": " << Fragment(ps);
+    EXPECT_EQ(ps[0].file, path);
+    EXPECT_NE(ps[0].message.find("not a regular file"), std::string::npos) << ps[0].ToString();
+    const auto ps2 = ProblemsFrom([&] { LoadSweepFile(path); });
+    ASSERT_EQ(ps2.size(), 1u) << path;
+    EXPECT_NE(ps2[0].message.find("not a regular file"), std::string::npos) << ps2[0].ToString();
+  }
+  // over 10 MB (sparse: nothing is written)
+  const std::string big = dir + "/big.yaml";
+  Write(big, "");
+  ASSERT_EQ(0, truncate(big.c_str(), (10 << 20) + 1));
+  EXPECT_TRUE(Mentions(ProblemsFrom([&] { LoadScenarioFile(big); }), "larger than 10 MB"));
+  EXPECT_TRUE(Mentions(ProblemsFrom([&] { LoadSweepFile(big); }), "larger than 10 MB"));
+  EXPECT_TRUE(Mentions(ProblemsOf(std::string((10 << 20) + 1, ' ')), "larger than 10 MB"));
+  // the model file and a sweep's base are checked the same way
+  const auto pm = ProblemsOf("plant:\n  type: mujoco\n  model: " + dir + "\n");
+  ASSERT_EQ(pm.size(), 1u) << Fragment(pm);
+  EXPECT_EQ(pm[0].key, "plant.model");
+  EXPECT_EQ(pm[0].line, 3);
+  EXPECT_NE(pm[0].message.find("not a regular file"), std::string::npos) << pm[0].ToString();
+  Write(dir + "/sweep.yaml", "base: " + dir + "\n");
+  const auto pb = ProblemsFrom([&] { LoadSweepFile(dir + "/sweep.yaml"); });
+  ASSERT_EQ(pb.size(), 1u) << Fragment(pb);
+  EXPECT_EQ(pb[0].key, "base");
+  EXPECT_NE(pb[0].message.find("not a regular file"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+// 10 anchors deep, 10 aliases each: 10^9 nodes when expanded, 500 bytes of text.
+std::string AliasBomb() {
+  std::string t = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 10; ++i) {
+    t += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) t += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    t += "]\n";
+  }
+  return t;
+}
+
+TEST(ScenarioYaml, AliasBombIsBounded) {
+  const auto ps = ProblemsOf(AliasBomb());
+  ASSERT_EQ(ps.size(), 1u) << Fragment(ps);
+  EXPECT_EQ(ps[0].message, "the document expands to more than 100000 nodes (YAML aliases)");
+  EXPECT_GT(ps[0].line, 0);
+  // an alias inside its own anchor: a cycle
+  EXPECT_TRUE(Mentions(ProblemsOf("robot: &r {mass: 9, x: [*r]}\n"), "expands to more than"));
+  // in a --set value
+  std::string flow = "[&a [x, x, x, x, x, x, x, x, x, x]";
+  for (int i = 0; i < 6; ++i) flow = "[&b" + std::to_string(i) + " " + flow + ", *a, *a, *a, *a, *a, *a, *a, *a, *a]";
+  const auto pset = ProblemsOf("", {"disturbances=" + flow + "]"});
+  ASSERT_FALSE(pset.empty());
+  EXPECT_EQ(pset[0].file.rfind("--set disturbances=", 0), 0u) << pset[0].ToString();
+  // fine below the bound: a few shared sections
+  EXPECT_TRUE(ProblemsOf("robot: &r {mass: 9}\n").size() == 0);
+  const std::string dir = TempDir();
+  Write(dir + "/sweep.yaml", AliasBomb());
+  EXPECT_TRUE(Mentions(ProblemsFrom([&] { LoadSweepFile(dir + "/sweep.yaml"); }), "expands to more than 100000 nodes"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ScenarioYaml, DuplicateKeys) {
+  ExpectOne("robot:\n  mass: 9\n  mass: 10\n", "robot.mass", 3, "duplicate key (first at line 2)");
+  ExpectOne("time:\n  duration: 5\ntime:\n  duration: 6\n", "time", 3, "duplicate key (first at line 1)");
+  ExpectOne("disturbances:\n  - {axis: x, start: 1, start: 2, type: constant, value: 1}\n", "disturbances[0].start", 2,
+            "duplicate key (first at line 2)");
+  const auto ps = ProblemsOf("", {"robot={mass: 1, mass: 2}"});
+  ASSERT_EQ(ps.size(), 1u) << Fragment(ps);
+  EXPECT_EQ(ps[0].file, "--set robot={mass: 1, mass: 2}");
+  EXPECT_NE(ps[0].message.find("duplicate key"), std::string::npos);
+  const std::string dir = TempDir();
+  Write(dir + "/sweep.yaml", "base: x.yaml\ndraws: 3\ndraws: 4\n");
+  const auto pw = ProblemsFrom([&] { LoadSweepFile(dir + "/sweep.yaml"); });
+  EXPECT_TRUE(Mentions(pw, ":3: draws: duplicate key (first at line 2)")) << Fragment(pw);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ScenarioYaml, IntegersAreDecimal) {
+  for (const char* v : {"010", "0x1F", "0o17", "1e3", "+-3", "+5", "3.0"})
+    ExpectOne(std::string("observer:\n  substeps: ") + v + "\n", "observer.substeps", 2,
+              std::string("expected a decimal whole number, got '") + v + "'");
+  ExpectOne("observer:\n  substeps: 2.5\n", "observer.substeps", 2, "expected a whole number, got '2.5'");
+  ExpectOne("observer:\n  substeps: 99999999999999999999\n", "observer.substeps", 2, "must be between 1 and 1000");
+  const std::string w = "disturbances:\n  - {axis: x, start: 1, type: random_sines, seed: ";
+  ExpectOne(w + "0x10}\n", "disturbances[0].seed", 2, "expected a decimal whole number");
+  ExpectOne(w + "-1}\n", "disturbances[0].seed", 2, "expected a non-negative whole number");
+  ExpectOne(w + "18446744073709551616}\n", "disturbances[0].seed", 2, "must be at most 18446744073709551615");
+  EXPECT_EQ(ParseScenario(w + "18446744073709551615}\n", "t.yaml").disturbances.at(0).seed, 18446744073709551615ull);
+  EXPECT_EQ(ParseScenario("observer:\n  substeps: 0\n", "t.yaml", {"observer.substeps=12"}).observer.substeps, 12);
+  // floats: yaml-cpp reads decimal only (0x10 is not a number); a leading zero is refused as
+  // for integers, since a YAML 1.1 reader takes 010 as octal 8
+  ExpectOne("robot:\n  mass: 0x10\n", "robot.mass", 2, "expected a number, got '0x10'");
+  ExpectOne("robot:\n  mass: 010\n", "robot.mass", 2, "leading zeros");
+  EXPECT_DOUBLE_EQ(ParseScenario("robot:\n  mass: 0.5\n", "t.yaml").robot.mass, 0.5);
+  EXPECT_DOUBLE_EQ(ParseScenario("robot:\n  mass: 1e1\n", "t.yaml").robot.mass, 10.0);
+}
+
+TEST(ScenarioYaml, SetKeysAreChecked) {
+  const std::string one = "disturbances:\n  - {axis: x, start: 1, type: constant, value: 1}\n";
+  for (const std::string o : {"disturbances.99999999999999999999999.start=6", "disturbances.1.start=6"}) {
+    const auto ps = ProblemsOf(one, {o});
+    ASSERT_EQ(ps.size(), 1u) << Fragment(ps);
+    EXPECT_EQ(ps[0].file, "--set " + o);
+    EXPECT_NE(ps[0].message.find("list index out of range (the list has 1 items)"), std::string::npos) << ps[0].ToString();
+  }
+  for (const std::string o : {"time.duration.=5", ".x=1", "a..b=1", ".=1"}) {
+    const auto ps = ProblemsOf("", {o});
+    ASSERT_EQ(ps.size(), 1u) << o << ": " << Fragment(ps);
+    EXPECT_EQ(ps[0].file, "--set " + o);
+    EXPECT_EQ(ps[0].message, "empty key segment");
+  }
+  // an unknown key an override made up is the override's
+  for (const std::string o : {"bogus.key=1", "robot.bogus.x=1"}) {
+    const auto ps = ProblemsOf("robot:\n  mass: 9\n", {o});
+    ASSERT_EQ(ps.size(), 1u) << Fragment(ps);
+    EXPECT_EQ(ps[0].file, "--set " + o);
+    EXPECT_EQ(ps[0].line, 0);
+    EXPECT_NE(ps[0].message.find("unknown key"), std::string::npos);
+  }
+  // ... but not one the file has
+  const auto pf = ProblemsOf("bogus:\n  key: 1\n", {"bogus.key=2"});
+  ASSERT_EQ(pf.size(), 1u) << Fragment(pf);
+  EXPECT_EQ(pf[0].file, "test.yaml");
+  EXPECT_EQ(pf[0].line, 1);
+  EXPECT_TRUE(Mentions(ProblemsOf("", {"description=caf\xe9"}), "not valid UTF-8"));
+}
+
+TEST(ScenarioYaml, NameIsAValidDirectoryName) {
+  for (const char* bad : {"\"\"", "a/b", "\"a\\\\b\"", ".hidden", "a..b", "\"tab\\there\"", "\"caf\xe9\""}) {
+    const auto ps = ProblemsOf(std::string("name: ") + bad + "\n");
+    ASSERT_EQ(ps.size(), 1u) << bad << ": " << Fragment(ps);
+    EXPECT_EQ(ps[0].key, "name") << bad;
+    EXPECT_EQ(ps[0].line, 1) << bad;
+  }
+  ExpectOne("name: " + std::string(101, 'x') + "\n", "name", 1, "at most 100 bytes");
+  EXPECT_EQ(ParseScenario("name: " + std::string(100, 'x') + "\n", "t.yaml").name.size(), 100u);
+  EXPECT_EQ(ParseScenario("name: p\xc3\xa4per-line_2\n", "t.yaml").name, "p\xc3\xa4per-line_2");
+  const std::string dir = TempDir();
+  Write(dir + "/sweep.yaml", "name: ../up\nbase: x.yaml\n");
+  EXPECT_TRUE(Mentions(ProblemsFrom([&] { LoadSweepFile(dir + "/sweep.yaml"); }), ":1: name: must not"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ScenarioYaml, StringsAreValidUtf8) {
+  ExpectOne("description: caf\xe9\n", "description", 1, "not valid UTF-8");
+  ExpectOne("description: \xc0\xaf\n", "description", 1, "not valid UTF-8");  // overlong '/'
+  ExpectOne("description: \xed\xa0\x80\n", "description", 1, "not valid UTF-8");  // a surrogate
+  ExpectOne("description: \"a\\0b\"\n", "description", 1, "NUL");
+  EXPECT_EQ(ParseScenario("description: \"\xe2\x82\xac \xf0\x9f\x98\x80\"\n", "t.yaml").description, "\xe2\x82\xac \xf0\x9f\x98\x80");
+  const std::string dir = TempDir();
+  Write(dir + "/sweep.yaml", "base: x.yaml\nsets: [\"a=caf\xe9\"]\nvary:\n  - {key: controller, choice: [hsmc, \"caf\xe9\"]}\n");
+  const auto ps = ProblemsFrom([&] { LoadSweepFile(dir + "/sweep.yaml"); });
+  EXPECT_TRUE(Mentions(ps, ":2: sets[0]: not valid UTF-8")) << Fragment(ps);
+  EXPECT_TRUE(Mentions(ps, ":4: vary[0].choice[1]: not valid UTF-8")) << Fragment(ps);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ScenarioYaml, StepAndRowCountsAreBounded) {
+  const auto ps = ProblemsOf("", {"time.duration=1e30", "time.log_period=1e30"});
+  ASSERT_FALSE(ps.empty());
+  EXPECT_TRUE(Mentions(ps, "time.duration: gives 1e+33 physics steps")) << Fragment(ps);
+  EXPECT_TRUE(Mentions(ProblemsOf("time:\n  duration: 1e308\n"), ":2: time.duration: gives inf physics steps"));
+  ExpectOne("time:\n  duration: 20000\n  log_period: 0.001\n", "time.duration", 2, "log rows");
+  ExpectOne("time:\n  duration: 1000000.001\n  log_period: 1000\n", "time.duration", 2, "more than the limit 1000000000");
+  EXPECT_DOUBLE_EQ(ParseScenario("time:\n  duration: 1000\n", "t.yaml").time.duration, 1000.0);
+  // StepRatio never overflows its cast
+  EXPECT_EQ(StepRatio(1e30, 1e-3), 0);
+  EXPECT_EQ(StepRatio(1e308, 1e-308), 0);
+  EXPECT_EQ(StepRatio(20, 1e-3), 20000);
+}
+
+TEST(ScenarioYaml, VideoFpsRange) {
+  ExpectOne("video:\n  fps: 1001\n", "video.fps", 2, "must be > 0.0 and <= 1000.0");
+  ExpectOne("video:\n  fps: 0\n", "video.fps", 2, "must be > 0.0");
+  EXPECT_DOUBLE_EQ(ParseScenario("video:\n  fps: 1000\n", "t.yaml").video.fps, 1000.0);
+}
+
+TEST(ScenarioYaml, ModelPathIsResolvedAndAbsolute) {
+  namespace fs = std::filesystem;
+  // in the file: against the file's folder
+  EXPECT_EQ(ParseScenario("plant:\n  model: m.xml\n", "/cfg/sub/s.yaml").plant.model, "/cfg/sub/m.xml");
+  EXPECT_EQ(ParseScenario("plant:\n  model: ../models/./m.xml\n", "/cfg/sub/s.yaml").plant.model, "/cfg/models/m.xml");
+  EXPECT_EQ(ParseScenario("plant:\n  model: /abs/m.xml\n", "/cfg/s.yaml").plant.model, "/abs/m.xml");
+  EXPECT_EQ(ParseScenario("plant:\n  model: m.xml\n", "s.yaml").plant.model, (fs::current_path() / "m.xml").string());
+  // from --set: against the current folder
+  EXPECT_EQ(ParseScenario("", "/cfg/s.yaml", {"plant.model=m.xml"}).plant.model, (fs::current_path() / "m.xml").string());
+  EXPECT_EQ(ParseScenario("", "/cfg/s.yaml", {"plant={model: m.xml}"}).plant.model, (fs::current_path() / "m.xml").string());
+  // empty stays empty (the built-in model), and the resolved scenario keeps the absolute path
+  EXPECT_EQ(ParseScenario("", "/cfg/s.yaml").plant.model, "");
+  const Scenario s = ParseScenario("plant:\n  model: m.xml\n", "/cfg/s.yaml");
+  EXPECT_EQ(ParseScenario(EmitScenario(s), "/elsewhere/resolved.yaml").plant.model, "/cfg/m.xml");
+  EXPECT_NE(EmitScenario(Scenario{}).find("  model: \"\"\n"), std::string::npos);
+  // a relative model next to the file is found from any current folder
+  const std::string dir = TempDir();
+  Write(dir + "/m.xml", "<mujoco/>");
+  Write(dir + "/s.yaml", "plant:\n  type: mujoco\n  model: m.xml\n");
+  EXPECT_EQ(LoadScenarioFile(dir + "/s.yaml").plant.model, dir + "/m.xml");
+  fs::remove_all(dir);
+}
+
+std::vector<std::pair<std::string, std::string>> FakeModelCheck(const Scenario& s) {
+  if (s.robot.wheel_radius != RobotParams{}.wheel_radius) return {{"robot.wheel_radius", "does not match the model"}};
+  return {};
+}
+
+TEST(ScenarioYaml, ModelCheckHookNamesKeyAndLine) {
+  SetModelCheck(FakeModelCheck);
+  ExpectOne("plant:\n  type: mujoco\nrobot:\n  wheel_radius: 0.2\n", "robot.wheel_radius", 4, "does not match the model");
+  EXPECT_TRUE(ProblemsOf("robot:\n  wheel_radius: 0.2\n").empty());  // only for the mujoco plant
+  const auto ps = ProblemsOf("plant:\n  type: mujoco\n", {"robot.wheel_radius=0.2"});
+  ASSERT_EQ(ps.size(), 1u);
+  EXPECT_EQ(ps[0].file, "--set robot.wheel_radius=0.2");
+  // not consulted while other problems stand (the plant would see bad values)
+  ExpectOne("plant:\n  type: mujoco\nrobot:\n  wheel_radius: 0.2\n  mass: -1\n", "robot.mass", 5, "must be > 0");
+  SetModelCheck(nullptr);
+  EXPECT_TRUE(ProblemsOf("plant:\n  type: mujoco\nrobot:\n  wheel_radius: 0.2\n").empty());
+}
 }  // namespace
 }  // namespace wmr

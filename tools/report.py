@@ -1,9 +1,12 @@
 #!/usr/bin/python3
 """Writes results/README.md, the reproduction report, from a `wmr compare` directory of the
 paper's two scenarios (all controllers, both plants) plus two side-slip runs it makes itself.
-Every number in it comes from those runs; the only typed-in numbers are the paper's own.
+Every number and every conclusion in it is computed from those runs (thresholds in
+tools/report_lib.py); the only typed-in numbers are the paper's own.
 
     /usr/bin/python3 tools/report.py COMPARE_DIR [--wmr build/wmr] [--figures results/figures]
+        [--out results/README.md] [--runs results/runs] [--sweep SWEEP_DIR]
+        [--factorial FACTORIAL_DIR] [--sign SIGN_DIR]
 """
 import argparse
 import csv
@@ -12,33 +15,248 @@ import os
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import report_lib as L  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-AXES = ("x", "y", "theta")
-ORDER = ["ahftsmc", "hfsmac", "abhsmc", "hsmc"]
-SCEN = {"paper-line": ("line", "Scenario 1: straight line (section 3.1, Table 3)"),
-        "paper-sine": ("sine", "Scenario 2: sine path with disturbance (48) and +30 % mass and inertia (section 3.2, Table 4)")}
-# The proposed controller's published indices (NOTES.md section 6); the baselines' did not survive.
+AXES = L.AXES
+SCEN = {"paper-line": "Scenario 1: straight line (section 3.1, Table 3)",
+        "paper-sine": "Scenario 2: sine path (section 3.2, Table 4)"}
+# The proposed controller's published indices (the paper's, NOTES.md section 6); the baselines' did not survive.
 PAPER = {"paper-line": {"rmse": (0.151, 0.095, 0.059), "ise": (0.456, 0.180, 0.109)},
          "paper-sine": {"rmse": (0.266, 0.189, 0.124), "ise": (0.471, 0.265, 0.214)}}
+FIGS = (("trajectory", "2D path (Fig. 4b / 8b)"), ("states", "x, y, theta (Fig. 5a / 9a)"),
+        ("errors", "tracking errors (Fig. 5b / 9b)"), ("inputs", "wheel torques (Fig. 6a / 10a)"),
+        ("observer", "FTDO estimate against the disturbance (Fig. 6b / 10b)"),
+        ("indices", "RMSE and ISE (Fig. 7 / 11)"), ("plant-gap", "analytic against MuJoCo"))
 
+
+# ---------------------------------------------------------------- pure sections
+
+def config_line(runs_sc):
+    """What the runs of one scenario were configured with, read from their scenario.yaml."""
+    pairs = [(c, r["scn"]) for (_, _, c), r in sorted(runs_sc.items()) if r["scn"]]
+    if not pairs:
+        return []
+    scn = pairs[0][1]
+    eta = {}
+    for c, s in pairs:
+        sl = L.get(s, f"controllers.{c}.second_layer", {}) or {}
+        eta.setdefault(c, set()).add(f"({L.fmt(sl.get('eta1'))}, {L.fmt(sl.get('eta2'))})"
+                                     + (", heading-aligned" if sl.get("heading_aligned") else ""))
+    gains = sorted({L.fmt(L.get(s, "guidance.lateral_gain", None)) for _, s in pairs})
+    obs = L.observer_users(pairs)
+    return [f"Configuration (from the runs' scenario.yaml): {scn.get('description', '')}; mass scale "
+            f"{L.fmt(L.get(scn, 'uncertainty.mass_scale', None))}, inertia scale "
+            f"{L.fmt(L.get(scn, 'uncertainty.inertia_scale', None))}; second-layer weights (eta1, eta2): "
+            + ", ".join(f"{c} {' or '.join(sorted(v))}" for c, v in sorted(eta.items(), key=lambda kv: L.order_key(kv[0])))
+            + f"; guidance.lateral_gain {' or '.join(gains)}; FTDO used by: {', '.join(obs) if obs else 'none'}. "
+            + L.switching_note(pairs), ""]
+
+
+def scenario_table(sc, rows, runs):
+    """rows: table.csv rows of one scenario; runs: load_compare output."""
+    out = ["| plant | controller | switching | settling x / y / theta [s] | RMSE x / y / theta | sum | "
+           "window RMSE x / y / theta | window sum | ISE x / y / theta | status |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
+    if sc in PAPER:
+        p = PAPER[sc]
+        out.append(f"| paper (MATLAB), published | ahftsmc | not published | not available | "
+                   f"{' / '.join(map(str, p['rmse']))} | {sum(p['rmse']):.3f} | not published | | "
+                   f"{' / '.join(map(str, p['ise']))} | |")
+    for r in sorted(rows, key=lambda r: (L.plant_key(r["plant"]), L.order_key(r["controller"]))):
+        run = runs.get((sc, r["plant"], r["controller"]))
+        m = run["metrics"] if run else None
+        sw = L.switching(run["scn"], r["controller"]) if run and run["scn"] else "unknown"
+        if m is None:
+            out.append(f"| {r['plant']} | {r['controller']} | {sw} | | | | | | | {r['status']} |")
+            continue
+        ax, w = m["axes"], L.window_axes(m)
+        out.append(f"| {r['plant']} | {r['controller']} | {sw} | "
+                   f"{' / '.join(L.fmt(ax[a]['settling_time']) for a in AXES)} | "
+                   f"{' / '.join(L.fmt(ax[a]['rmse']) for a in AXES)} | {L.fmt(L.rmse_sum(ax))} | "
+                   f"{' / '.join(L.fmt(w[a]['rmse']) for a in AXES) if w else 'n/a'} | "
+                   f"{L.fmt(L.rmse_sum(w)) if w else 'n/a'} | {' / '.join(L.fmt(ax[a]['ise']) for a in AXES)} | "
+                   f"{r['status']} |")
+    starts = sorted({m["window"]["start"] for (s, _, _), x in runs.items() if s == sc
+                     for m in [x["metrics"]] if m and m.get("window")})
+    out += ["", "Units: m and rad, ISE in m^2 s. Window: the indices from the disturbance onset, t >= "
+            + (" or ".join(L.fmt(s) for s in starts) if starts else "(none)") + " s (metrics.json `window`)."
+            " Sum: RMSE x + y + theta.", ""]
+    return out
+
+
+def comparison_section(runs, ref=L.REFERENCE):
+    cells = {}
+    for (sc, p, c), r in runs.items():
+        cells.setdefault((sc, p), {})
+        if r["metrics"] and r["metrics"].get("complete"):
+            cells[(sc, p)][c] = r["metrics"]
+    bullets, verdict = L.comparison_statements(cells, ref)
+    out = ["## What the comparison shows", ""] + bullets + [""]
+    ms = [m for cs in cells.values() for m in cs.values()]
+    out.append("- " + L.transient_statement(L.transient_share(ms)))
+    for sc in sorted({k[0] for k in cells}):
+        m = cells.get((sc, "analytic"), {}).get(ref)
+        if m and sc in PAPER:
+            out.append(f"- {sc}, {ref} on the analytic plant against the paper's published RMSE: "
+                       + L.paper_statements(m["axes"], PAPER[sc]["rmse"]) + ".")
+    out += ["", verdict + " Caveats that bear on this: the baselines are rebuilt from their published descriptions "
+            "(their equations and gains are not available; NOTES.md section 7), every controller got the same tuning "
+            "budget, and the robot parameters and initial poses are our choices.", ""]
+    return out
+
+
+def gap_section(gaps, runs):
+    out = ["## Analytic model against contact physics", "",
+           "| scenario | controller | switching | RMS gap x [m] | RMS gap y [m] | RMS gap theta [rad] | MuJoCo - analytic RMSE x / y / theta |",
+           "|---|---|---|---|---|---|---|"]
+    for g in gaps:
+        run = runs.get((g["scenario"], "mujoco", g["controller"]))
+        sw = L.switching(run["scn"], g["controller"]) if run and run["scn"] else "unknown"
+        out.append(f"| {g['scenario']} | {g['controller']} | {sw} | {float(g['gap_x']):.4g} | {float(g['gap_y']):.4g} | "
+                   f"{float(g['gap_theta']):.4g} | {float(g['d_rmse_x']):+.4g} / {float(g['d_rmse_y']):+.4g} / "
+                   f"{float(g['d_rmse_theta']):+.4g} |")
+    out.append("")
+    pos = lambda g: float(g["gap_x"]) + float(g["gap_y"])
+    worst, best = max(gaps, key=pos), min(gaps, key=pos)
+    out.append(f"- The largest position gap (RMS x + y) is {worst['controller']} on {worst['scenario']} "
+               f"({float(worst['gap_x']):.3g} / {float(worst['gap_y']):.3g} m RMS), the smallest "
+               f"{best['controller']} on {best['scenario']} ({float(best['gap_x']):.3g} / {float(best['gap_y']):.3g} m).")
+    per = {}
+    for g in gaps:
+        per.setdefault(g["scenario"], []).append(g)
+    smallest = {sc: min(gs, key=pos)["controller"] for sc, gs in sorted(per.items())}
+    winners = sorted(set(smallest.values()), key=L.order_key)
+    counts = ", ".join(f"{c} in {sum(1 for v in smallest.values() if v == c)} of {len(smallest)}" for c in winners)
+    obs = L.observer_users([(c, r["scn"]) for (_, _, c), r in runs.items() if r["scn"]])
+    out.append(f"- Smallest position gap per scenario: " + ", ".join(f"{sc}: {c}" for sc, c in smallest.items())
+               + f" ({counts} scenarios). Controllers using the FTDO in these runs: {', '.join(obs) if obs else 'none'};"
+               " whether the observer causes a smaller gap needs the same controller with it on and off "
+               "(the factorial section, `--factorial`).")
+    out.append("- What MuJoCo has and eq. (5) lacks (sizes in models/README.md): wheel spin inertia, the chassis' "
+               "centre of mass ahead of the axle, which couples speed and yaw (m d v omega) and turns the lateral "
+               "disturbance force into a yaw torque, soft-contact creep, and pitch.")
+    return out
+
+
+def sideslip_section(vals, disturbance):
+    """vals: {variant: (max |v_lat|, max |e_x|, max |e_y|)}."""
+    out = [f"- **Side-slip under the paper's lateral disturbance** (line scenario, ahftsmc; disturbance "
+           f"{disturbance}, from scenario.yaml):", "",
+           "  | plant | max lateral slip speed [m/s] | max abs e_x / e_y [m] |", "  |---|---|---|"]
+    for k, label in (("as_printed", "analytic, eq. (5) as printed"), ("exact", "analytic, exact constraint (default)"),
+                     ("mujoco", "MuJoCo contact")):
+        v = vals[k]
+        out.append(f"  | {label} | {v[0]:.3g} | {v[1]:.3g} / {v[2]:.3g} |")
+    ap, mj, ex = vals["as_printed"][0], vals["mujoco"][0], vals["exact"][0]
+    out += ["", f"  Under eq. (5) as printed the robot slides sideways at up to {ap:.2g} m/s (u1 acts along the "
+            f"heading only); on MuJoCo's wheel contacts the slip peaks at {mj:.2g} m/s, "
+            + (f"{L.xf(ap / mj)}x less" if mj > 0 else "none")
+            + f", and the `exact` constraint gives {ex:.2g} m/s.", ""]
+    return out
+
+
+def describe_vary(vary):
+    out = []
+    for v in vary:
+        dist = next(k for k in ("uniform", "normal", "choice") if k in v)
+        keys = v["keys"]
+        kt = keys[0] if len(keys) == 1 else f"{keys[0]} and {len(keys) - 1} more keys (one value)"
+        out.append(f"`{kt}` {dist} {v[dist]}" + ("" if v.get("mode", "absolute") == "absolute" else f" ({v['mode']})"))
+    return "; ".join(out)
+
+
+def sweep_section(man, base_scn, lines, fig_rel):
+    """man: sweep.json; base_scn: the resolved base scenario (hash checked by the caller)."""
+    summ = L.sweep_summary(lines)
+    paired = L.paired_differences(lines)
+    ref = L.REFERENCE
+    sw = lambda c: L.switching(base_scn, c)
+    varied_ctrl = sorted({k for v in man["vary"] for k in v["keys"] if k.startswith("controllers.")})
+    out = [f"## Robustness: a Monte Carlo sweep (`{man['sweep']}`)", "",
+           f"Base `{man['base']}`, {man['draws']} draws (seed {man['seed']}), controllers "
+           f"{', '.join(man['controllers'])}, plants {', '.join(man['plants'])}, fixed sets {man['sets'] or 'none'}; "
+           f"drawn (sweep.json): {describe_vary(man['vary'])}. " + L.switching_note([(c, base_scn) for c in man["controllers"]],
+                                                                   "the sweep's resolved base scenario, its hash checked against sweep.json")
+           + (f" Varied controller keys: {', '.join(varied_ctrl)}." if varied_ctrl else ""),
+           "", "Per-draw RMSE x + y + theta (the sum of one draw's three RMSEs, then its quantiles; p95: nearest rank). "
+           "Failed draws are counted by cause: divergence (position error, speed, yaw rate, not finite), engine "
+           "(MuJoCo warning or error), other.", "",
+           "| controller | plant | switching | draws | failed: divergence / engine / other | sum median / p95 / worst, complete runs | sum median / p95, failures ranked worst |",
+           "|---|---|---|---|---|---|---|"]
+    keys = sorted(summ, key=L.sweep_key)
+    for k in keys:
+        s = summ[k]
+        cl = s["classes"]
+        out.append(f"| {k[0]} | {k[1]} | {sw(k[0])} | {s['draws']} | {s['failed']}: {cl['divergence']} / {cl['engine']} / "
+                   f"{cl['other']} | {L.fnum(s['sum_median'])} / {L.fnum(s['sum_p95'])} / {L.fnum(s['sum_worst'])} | "
+                   f"{L.fnum(s['sum_median_all'])} / {'failed' if s['sum_p95_all'] == float('inf') else L.fnum(s['sum_p95_all'])} |")
+    out += ["", "Per axis, complete runs (settling never reached counts as infinite):", "",
+            "| controller | plant | switching | complete | RMSE x [m] median / p95 / worst | RMSE y [m] | RMSE theta [rad] | settling theta [s] median / p95 |",
+            "|---|---|---|---|---|---|---|---|"]
+    for k in keys:
+        s = summ[k]
+        ax = " | ".join(" / ".join(L.fnum(v) for v in s["axes"][a]) for a in AXES)
+        out.append(f"| {k[0]} | {k[1]} | {sw(k[0])} | {s['complete']} of {s['draws']} | {ax} | "
+                   f"{' / '.join(L.fnum(v) for v in s['settling_theta'])} |")
+    fails = [k for k in keys if summ[k]["failed"]]
+    out.append("")
+    if fails:
+        out.append("Failures: " + "; ".join(f"{k[0]} on {k[1]}: " + ", ".join(
+            f"{n} {c}" for c, n in summ[k]["classes"].items() if n) + " (e.g. " + "; ".join(summ[k]["examples"]) + ")"
+            for k in fails) + ".")
+    else:
+        out.append("Failures: none.")
+    out += [""] + L.sweep_rank_statements(summ) + [""]
+    out += [f"**Paired against {ref}** (the paper's controller): every controller sees the same draws, so each draw "
+            f"gives one difference of the per-draw RMSE sum, controller minus {ref}, on the same plant. A draw where "
+            f"either run failed is excluded from the paired statistics (counted below, and in the failure table above). "
+            f"Median difference with a bootstrap 95 % CI ({L.BOOT_N} resamples, seed {L.BOOT_SEED}) and a two-sided "
+            f"Wilcoxon signed-rank p; a difference is stated when p < {L.ALPHA} and the CI excludes 0.", "",
+            f"| controller | plant | switching | pairs | excluded: it failed / {ref} failed / both | median difference [95 % CI] | Wilcoxon p | verdict |",
+            "|---|---|---|---|---|---|---|---|"]
+    for k in sorted(paired, key=L.sweep_key):
+        r = paired[k]
+        ci = f"[{r['ci'][0]:+.3g}, {r['ci'][1]:+.3g}]" if r["ci"] else ""
+        out.append(f"| {k[0]} | {k[1]} | {sw(k[0])} | {r['pairs']} | {r['excl_c']} / {r['excl_ref']} / {r['excl_both']} | "
+                   f"{L.fnum(r['median'])} {ci} | {L.fnum(r['p'], 2)} | {L.paired_verdict(k[0], ref, r)} |")
+    out.append("")
+    if fig_rel:
+        out += [f"![RMSE per axis and per-draw sum over the sweep, failures marked]({fig_rel})", ""]
+    return out
+
+
+def factorial_section(cells):
+    out = ["## Main results: controller x FTDO x structure x plant", "",
+           "Each scenario with the FTDO on and off and the second layer as published (`paper`) or with the "
+           "heading-aligned weights and lateral guidance (`extended`); every cell's configuration is checked against "
+           "its name (use_observer, second_layer.heading_aligned, guidance.lateral_gain in its scenario.yaml). "
+           "Sum: RMSE x + y + theta; window: from the disturbance onset. "
+           + L.switching_note([(k[4], r["scn"]) for k, r in sorted(cells.items())]), ""]
+    out += L.factorial_tables(cells)
+    out += [f"Effects (ratios of the RMSE sum; within 1 +- {L.pct(L.NEGLIGIBLE)} counts as no change):", ""]
+    out += L.factorial_statements(cells) + [""]
+    return out
+
+
+def sign_section(rows):
+    out = ["## Switching function ablation: base against sign", "",
+           "The same scenarios with the paper's sign switching (the `--sign` directory) against the base runs; each "
+           "side's switching function is read from its scenario.yaml.", ""]
+    out += L.sign_table(rows) + [""] + L.sign_statements(rows) + [""]
+    return out
+
+
+# ---------------------------------------------------------------- I/O
 
 def read_csv(path):
     with open(path) as f:
         return list(csv.DictReader(f))
 
 
-def num(s):
-    return float(s) if s not in ("", None) else None
-
-
-def f4(v):
-    return "never" if v is None else f"{v:.4g}"
-
-
 def column(path, name):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return [float(r[name]) for r in rows]
+    return [float(r[name]) for r in read_csv(path)]
 
 
 def run(wmr, args):
@@ -48,200 +266,122 @@ def run(wmr, args):
     return res.returncode
 
 
+def sideslip(wmr, runs_dir):
+    tmp = os.path.join(runs_dir, "report-sideslip")
+    line = os.path.join(ROOT, "configs", "paper", "line.yaml")
+    common = ["--controller", "ahftsmc", "--set", "limits.max_position_error=1000"]
+    run(wmr, [line, "--plant", "analytic", "--set", "plant.constraint=as_printed", "--out", os.path.join(tmp, "as_printed")] + common)
+    run(wmr, [line, "--plant", "analytic", "--out", os.path.join(tmp, "exact")] + common)
+    run(wmr, [line, "--plant", "mujoco", "--out", os.path.join(tmp, "mujoco")] + common)
+    vals = {}
+    for k in ("as_printed", "exact", "mujoco"):
+        d = os.path.join(tmp, k)
+        with open(os.path.join(d, "metrics.json")) as f:
+            m = json.load(f)
+        vals[k] = (max(abs(v) for v in column(os.path.join(d, "timeseries.csv"), "v_lat")),
+                   m["axes"]["x"]["max_abs"], m["axes"]["y"]["max_abs"])
+    scn = L.load_yaml(os.path.join(tmp, "exact", "scenario.yaml"))
+    dist = ", ".join(f"d_{x['axis']} = {L.fmt(x.get('value'))} on [{L.fmt(x['start'])}, {L.fmt(x['end'])}) s"
+                     for x in scn.get("disturbances") or [] if x.get("type") == "constant")
+    return vals, dist or "none constant"
+
+
+def fnv1a64(text):
+    h = 0xcbf29ce484222325
+    for c in text.encode():
+        h = ((h ^ c) * 0x100000001b3) & 0xFFFFFFFFFFFFFFFF
+    return f"{h:016x}"
+
+
+def sweep_base(wmr, man):
+    """The sweep's resolved base scenario, checked against sweep.json's hash."""
+    base = man["base"]
+    if not os.path.isabs(base) and not os.path.exists(base):
+        base = os.path.join(ROOT, base)  # sweep.json's base is relative to where the sweep ran
+    cmd = [wmr, "validate", base, "--print"] + [a for s in man["sets"] for a in ("--set", s)]
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    if res.returncode != 0:
+        sys.exit(f"report: {' '.join(cmd)} failed:\n{res.stderr}")
+    if fnv1a64(res.stdout) != man["base_scenario_fnv1a64"]:
+        sys.exit(f"report: the sweep's base {base} no longer resolves to the scenario the sweep ran "
+                 f"(fnv1a64 {fnv1a64(res.stdout)} != {man['base_scenario_fnv1a64']}); rerun the sweep")
+    return L.parse_yaml(res.stdout)
+
+
+def build(a):
+    table = read_csv(os.path.join(a.compare_dir, "table.csv"))
+    runs = L.load_compare(a.compare_dir)
+    gap_path = os.path.join(a.compare_dir, "gap.csv")
+    gaps = read_csv(gap_path) if os.path.exists(gap_path) else []
+    rel_fig = os.path.relpath(a.figures, os.path.dirname(os.path.abspath(a.out)))
+    factorial = None
+    if a.factorial:
+        try:
+            factorial = L.factorial_cells(L.load_compare(a.factorial))
+        except ValueError as e:
+            sys.exit(f"report: {a.factorial}: {e}")
+    sign_rows = None
+    if a.sign:
+        try:
+            sign_rows = L.sign_rows(runs, L.load_compare(a.sign))
+        except ValueError as e:
+            sys.exit(f"report: {a.sign}: {e}")
+        if not sign_rows:
+            sys.exit(f"report: {a.sign} has no run matching {a.compare_dir}")
+
+    out = ["# Reproduction report", "",
+           "Generated by `tools/run.sh` (the main job): `wmr compare` of `configs/paper/line.yaml` and",
+           "`configs/paper/sine.yaml` with every controller on both plants, then `tools/plots.py` and",
+           "`tools/report.py`. Every number and every conclusion below is computed from those runs (the thresholds",
+           "are in `tools/report_lib.py`); only the paper's published values are typed in, labelled as such. Gains:",
+           "tuned for every controller by one procedure and budget, then frozen ([configs/TUNING.md](../configs/TUNING.md)).",
+           "The proposed controller in depth, with its ablation: [ahftsmc.md](ahftsmc.md). The robot model and what the",
+           "analytic model neglects: [models/README.md](../models/README.md).", ""]
+    if factorial:
+        out += factorial_section(factorial)
+    for sc in sorted({r["scenario"] for r in table}, key=lambda s: (s not in SCEN, s)):
+        rows = [r for r in table if r["scenario"] == sc]
+        out += [f"## {SCEN.get(sc, sc)}", ""]
+        runs_sc = {k: v for k, v in runs.items() if k[0] == sc}
+        out += config_line(runs_sc)
+        if factorial:
+            out += ["As published (each controller with its own observer setting, `" + os.path.basename(
+                os.path.normpath(a.compare_dir)) + "`):", ""]
+        out += scenario_table(sc, rows, runs)
+        for fig, caption in FIGS:
+            if os.path.exists(os.path.join(a.figures, f"{sc}-{fig}.png")):
+                out += [f"![{sc} {caption}]({rel_fig}/{sc}-{fig}.png)", ""]
+    out += comparison_section(runs)
+    if gaps:
+        out += gap_section(gaps, runs)
+        vals, dist = sideslip(a.wmr, a.runs)
+        out += sideslip_section(vals, dist)
+    if sign_rows:
+        out += sign_section(sign_rows)
+    if a.sweep:
+        with open(os.path.join(a.sweep, "sweep.json")) as f:
+            man = json.load(f)
+        with open(os.path.join(a.sweep, "results.jsonl")) as f:
+            lines = [json.loads(x) for x in f if x.strip()]
+        fig = os.path.join(a.figures, "robustness-boxplots.png")
+        out += sweep_section(man, sweep_base(a.wmr, man), lines,
+                             f"{rel_fig}/robustness-boxplots.png" if os.path.exists(fig) else None)
+    return "\n".join(out).rstrip("\n") + "\n"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("compare_dir")
     ap.add_argument("--wmr", default=os.path.join(ROOT, "build", "wmr"))
     ap.add_argument("--figures", default=os.path.join(ROOT, "results", "figures"))
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "README.md"))
+    ap.add_argument("--runs", default=os.path.join(ROOT, "results", "runs"), help="where the side-slip runs go")
     ap.add_argument("--sweep", help="a `wmr sweep` directory to summarise (robustness section)")
+    ap.add_argument("--factorial", help="a `wmr compare` directory of the controller x FTDO x structure factorial")
+    ap.add_argument("--sign", help="a `wmr compare` directory of the paper's scenarios with sign switching")
     a = ap.parse_args()
-
-    table = read_csv(os.path.join(a.compare_dir, "table.csv"))
-    gap_path = os.path.join(a.compare_dir, "gap.csv")
-    gaps = read_csv(gap_path) if os.path.exists(gap_path) else []
-    rel_fig = os.path.relpath(a.figures, os.path.dirname(a.out))
-
-    L = []
-    w = L.append
-    w("# Reproduction report")
-    w("")
-    w("Generated by `tools/run.sh` (the main job): `wmr compare` of `configs/paper/line.yaml` and")
-    w("`configs/paper/sine.yaml` with every controller on both plants, then `tools/plots.py` and")
-    w("`tools/report.py`. Every number below comes from those runs; only the paper's published")
-    w("values are typed in. Gains: tuned for every controller by one procedure and budget, then")
-    w("frozen ([configs/TUNING.md](../configs/TUNING.md)). The proposed controller in depth, with its")
-    w("ablation: [ahftsmc.md](ahftsmc.md). The robot model and what the analytic model neglects:")
-    w("[models/README.md](../models/README.md).")
-    w("")
-
-    verdicts = []
-    for sc, (short, title) in SCEN.items():
-        rows = [r for r in table if r["scenario"] == sc]
-        if not rows:
-            continue
-        w(f"## {title}")
-        w("")
-        w("| plant | controller | settling x / y / theta [s] | RMSE x / y / theta | ISE x / y / theta | status |")
-        w("|---|---|---|---|---|---|")
-        p = PAPER[sc]
-        w(f"| paper (MATLAB) | ahftsmc, published | not available | {' / '.join(map(str, p['rmse']))} | "
-          f"{' / '.join(map(str, p['ise']))} | |")
-        for plant in ("analytic", "mujoco"):
-            prow = sorted([r for r in rows if r["plant"] == plant],
-                          key=lambda r: ORDER.index(r["controller"]) if r["controller"] in ORDER else 9)
-            for r in prow:
-                st = " / ".join(f4(num(r[f"settling_{x}"])) for x in AXES)
-                rm = " / ".join(f4(num(r[f"rmse_{x}"])) for x in AXES)
-                ise = " / ".join(f4(num(r[f"ise_{x}"])) for x in AXES)
-                w(f"| {plant} | {r['controller']} | {st} | {rm} | {ise} | {r['status']} |")
-        w("")
-        # ranking by the tuning objective (sum of RMSE), per plant
-        for plant in ("analytic", "mujoco"):
-            ok = [r for r in rows if r["plant"] == plant and r["complete"] == "true"]
-            if not ok:
-                continue
-            ranked = sorted(ok, key=lambda r: sum(num(r[f"rmse_{x}"]) for x in AXES))
-            names = [f"{r['controller']} ({sum(num(r[f'rmse_{x}']) for x in AXES):.4f})" for r in ranked]
-            w(f"- {plant}, ranked by RMSE x + y + theta: " + ", ".join(names))
-            cols = [f"{k}_{x}" for k in ("settling", "rmse", "ise") for x in AXES]
-            best_cols = 0
-            for c in cols:
-                vals = {r["controller"]: (num(r[c]) if num(r[c]) is not None else float("inf")) for r in ok}
-                if vals.get("ahftsmc") is not None and vals["ahftsmc"] <= min(vals.values()):
-                    best_cols += 1
-            verdicts.append((sc, plant, ranked[0]["controller"], best_cols, len(cols),
-                             [r["controller"] for r in ranked].index("ahftsmc") + 1 if any(r["controller"] == "ahftsmc" for r in ranked) else None,
-                             len(ranked)))
-        w("")
-        for fig, caption in (("trajectory", "2D path (Fig. 4b / 8b)"), ("states", "x, y, theta (Fig. 5a / 9a)"),
-                             ("errors", "tracking errors (Fig. 5b / 9b)"), ("inputs", "wheel torques (Fig. 6a / 10a)"),
-                             ("observer", "FTDO estimate against the disturbance (Fig. 6b / 10b)"),
-                             ("indices", "RMSE and ISE (Fig. 7 / 11)"),
-                             ("plant-gap", "analytic against MuJoCo")):
-            path = os.path.join(a.figures, f"{sc}-{fig}.png")
-            if os.path.exists(path):
-                w(f"![{sc} {caption}]({rel_fig}/{sc}-{fig}.png)")
-                w("")
-    # what the comparison shows
-    w("## What the comparison shows")
-    w("")
-    for sc, plant, best, best_cols, ncols, rank, n in verdicts:
-        w(f"- {sc}, {plant} plant: lowest RMSE sum by **{best}**; ahftsmc ranks {rank} of {n} and is best"
-          f" (or tied) in {best_cols} of the {ncols} index columns.")
-    claims = sum(1 for v in verdicts if v[2] == "ahftsmc")
-    w("")
-    if claims == len(verdicts):
-        w("The proposed controller has the lowest RMSE sum in every scenario and on both plants, as the paper claims.")
-    else:
-        w(f"**The paper's claim that AHFTSMC beats the baselines on every index is not reproduced here**: it has the")
-        w(f"lowest RMSE sum in {claims} of {len(verdicts)} scenario-plant cases. Caveats that bear on this, all")
-        w("documented: the baselines are rebuilt from their published descriptions (their equations and gains are")
-        w("not available; NOTES.md section 7), every controller got the same tuning budget, the robot")
-        w("parameters and initial poses are our choices, and every index is dominated by the start-up")
-        w("transient. The paper's own indices for the proposed controller are in the tables for scale.")
-    w("")
-
-    # plant gap
-    if gaps:
-        w("## Analytic model against contact physics")
-        w("")
-        w("| scenario | controller | RMS gap x [m] | RMS gap y [m] | RMS gap theta [rad] | MuJoCo - analytic RMSE x / y / theta |")
-        w("|---|---|---|---|---|---|")
-        for g in gaps:
-            w(f"| {g['scenario']} | {g['controller']} | {float(g['gap_x']):.4g} | {float(g['gap_y']):.4g} | "
-              f"{float(g['gap_theta']):.4g} | {float(g['d_rmse_x']):+.4g} / {float(g['d_rmse_y']):+.4g} / "
-              f"{float(g['d_rmse_theta']):+.4g} |")
-        w("")
-        worst = max(gaps, key=lambda g: float(g["gap_x"]) + float(g["gap_y"]))
-        best = min(gaps, key=lambda g: float(g["gap_x"]) + float(g["gap_y"]))
-        w(f"- The largest position gap is {worst['controller']} on {worst['scenario']} "
-          f"({float(worst['gap_x']):.3g} / {float(worst['gap_y']):.3g} m RMS), the smallest "
-          f"{best['controller']} on {best['scenario']} ({float(best['gap_x']):.3g} / {float(best['gap_y']):.3g} m).")
-        per_sc = {}
-        for g in gaps:
-            per_sc.setdefault(g["scenario"], []).append(g)
-        smallest = {sc: min(gs, key=lambda g: float(g["gap_x"]) + float(g["gap_y"]))["controller"]
-                    for sc, gs in per_sc.items()}
-        if all(c == "ahftsmc" for c in smallest.values()):
-            w("  ahftsmc has the smallest gap in every scenario, consistent with its FTDO estimating, at every step,")
-            w("  whatever eq. (5) does not explain, so that unmodelled contact effects are compensated like")
-            w("  a disturbance. The adaptive approximators of hfsmac (a Fourier series in time) and abhsmc")
-            w("  (an RBF network of the errors) do not achieve this here.")
-        else:
-            w("  Smallest gap per scenario: " + ", ".join(f"{sc}: {c}" for sc, c in smallest.items()) + ".")
-        w("- What MuJoCo has and eq. (5) lacks (sizes in models/README.md): wheel spin inertia (+3.6 % effective")
-        w("  mass), the chassis' centre of mass ahead of the axle, which couples speed and yaw (m d v omega) and")
-        w("  turns the lateral disturbance force into a yaw torque, soft-contact creep, and pitch.")
-
-        # side slip under the line's lateral disturbance
-        tmp = os.path.join(ROOT, "results", "runs", "report-sideslip")
-        line = os.path.join(ROOT, "configs", "paper", "line.yaml")
-        common = ["--controller", "ahftsmc", "--set", "limits.max_position_error=1000"]
-        rc_a = run(a.wmr, [line, "--plant", "analytic", "--set", "plant.constraint=as_printed", "--out",
-                           os.path.join(tmp, "as_printed")] + common)
-        run(a.wmr, [line, "--plant", "analytic", "--out", os.path.join(tmp, "exact")] + common)
-        run(a.wmr, [line, "--plant", "mujoco", "--out", os.path.join(tmp, "mujoco")] + common)
-        vals = {}
-        for k in ("as_printed", "exact", "mujoco"):
-            d = os.path.join(tmp, k)
-            vl = column(os.path.join(d, "timeseries.csv"), "v_lat")
-            with open(os.path.join(d, "metrics.json")) as f:
-                m = json.load(f)
-            vals[k] = (max(abs(v) for v in vl), m["axes"]["x"]["max_abs"], m["axes"]["y"]["max_abs"], m["complete"])
-        w("- **Side-slip under the paper's lateral disturbance** (line scenario, ahftsmc; the disturbance")
-        w("  [1.2, -1.2] m/s^2 on 5-10 s is perpendicular to the path):")
-        w("")
-        w("  | plant | max lateral slip speed [m/s] | max abs e_x / e_y [m] |")
-        w("  |---|---|---|")
-        for k, label in (("as_printed", "analytic, eq. (5) as printed"), ("exact", "analytic, exact constraint (default)"),
-                         ("mujoco", "MuJoCo contact")):
-            v = vals[k]
-            w(f"  | {label} | {v[0]:.3g} | {v[1]:.3g} / {v[2]:.3g} |")
-        w("")
-        w(f"  Under eq. (5) as printed the robot slides sideways at up to {vals['as_printed'][0]:.2g} m/s and no input")
-        w(f"  can stop it (u1 acts along the heading); MuJoCo's wheels hold it to {vals['mujoco'][0]:.2g} m/s of")
-        w("  contact creep, which is what the default `exact` constraint assumes.")
-        w("")
-    if a.sweep and os.path.exists(os.path.join(a.sweep, "table.md")):
-        with open(os.path.join(a.sweep, "sweep.json")) as f:
-            man = json.load(f)
-        w("## Robustness: a Monte Carlo sweep around the sine scenario")
-        w("")
-        w(f"`configs/sweeps/paper-robustness.yaml`: {man['draws']} draws (seed {man['seed']}) of the disturbance (48)")
-        w("scaled 0.5x-1.5x with every phase drawn anew, mass and yaw inertia each within +-30 % of nominal,")
-        w("and the start pose offset by up to 0.1 m and 0.2 rad; every controller on both plants with its frozen")
-        w("gains. The paper reports one run per scenario; this is the spread behind such a number.")
-        w("")
-        with open(os.path.join(a.sweep, "table.md")) as f:
-            L.extend(f.read().rstrip("\n").splitlines())
-        w("")
-        rows = read_csv(os.path.join(a.sweep, "table.csv"))
-        for plant in ("analytic", "mujoco"):
-            med = {r["controller"]: sum(float(x["median"]) for x in rows if x["controller"] == r["controller"]
-                                        and x["plant"] == plant and x["index"] in ("rmse_x", "rmse_y", "rmse_theta"))
-                   for r in rows if r["plant"] == plant}
-            worst = {r["controller"]: float(r["failure_rate"]) for r in rows if r["plant"] == plant}
-            p95 = {r["controller"]: sum(float(x["p95"]) for x in rows if x["controller"] == r["controller"]
-                                        and x["plant"] == plant and x["index"] in ("rmse_x", "rmse_y", "rmse_theta"))
-                   for r in rows if r["plant"] == plant}
-            if med:
-                ranked = sorted(med, key=med.get)
-                w(f"- {plant}: ranked by the median of RMSE x + y + theta: " +
-                  ", ".join(f"{c} ({med[c]:.3f})" for c in ranked) +
-                  "; by its p95: " + ", ".join(f"{c} ({p95[c]:.3f})" for c in sorted(p95, key=p95.get)) +
-                  "; failure rates " + ", ".join(f"{c} {100 * worst[c]:.0f} %" for c in ranked) + ".")
-        w("")
-        fig = os.path.join(a.figures, "robustness-boxplots.png")
-        if os.path.exists(fig):
-            w(f"![RMSE per axis over the sweep]({rel_fig}/robustness-boxplots.png)")
-            w("")
-    os.makedirs(os.path.dirname(a.out), exist_ok=True)
-    tmpf = a.out + ".tmp"
-    with open(tmpf, "w") as f:
-        f.write("\n".join(L))
-    os.replace(tmpf, a.out)
-    print(f"report: wrote {os.path.relpath(a.out, ROOT)}")
+    L.write_atomic(a.out, build(a))
+    print(f"report: wrote {os.path.relpath(os.path.abspath(a.out), ROOT)}")
 
 
 if __name__ == "__main__":

@@ -1,5 +1,7 @@
 #!/usr/bin/python3
-"""Box plots of a sweep's RMSE per axis, one box per controller and plant.
+"""Box plots of a sweep's RMSE per axis and of the per-draw RMSE sum, one box per controller and
+plant. Boxes are over complete runs; each failed draw is marked above the axis (red x) and every
+box's label gives its failure rate, so a controller that fails is not drawn as a tight box.
 
     /usr/bin/python3 tools/sweep_plots.py SWEEP_DIR [--out FILE.png]
 """
@@ -8,13 +10,67 @@ import json
 import os
 import sys
 
-import matplotlib
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import report_lib as L  # noqa: E402
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-ORDER = ["ahftsmc", "hfsmac", "abhsmc", "hsmc"]
 COLOURS = {"ahftsmc": "#d62728", "hfsmac": "#1f77b4", "abhsmc": "#2ca02c", "hsmc": "#9467bd"}
+PANELS = (("x", "RMSE x [m]"), ("y", "RMSE y [m]"), ("theta", "RMSE theta [rad]"), ("sum", "RMSE x + y + theta, per draw"))
+
+
+def box_data(lines):
+    """keys (sorted), {panel: [values of complete runs per key]}, {key: (failed, draws)}."""
+    groups = L.sweep_groups(lines)
+    keys = sorted(groups, key=L.sweep_key)
+    data = {p: [] for p, _ in PANELS}
+    fails = {}
+    for k in keys:
+        ok = [groups[k][d] for d in sorted(groups[k]) if groups[k][d]["complete"]]
+        for p, _ in PANELS:
+            data[p].append([L.line_sum(r) if p == "sum" else r["axes"][p]["rmse"] for r in ok])
+        fails[k] = (len(groups[k]) - len(ok), len(groups[k]))
+    return keys, data, fails
+
+
+def label(k, fails):
+    f, n = fails[k]
+    return f"{k[0]}\n{k[1]}\nfailed {100 * f / n:.0f} %" if n else f"{k[0]}\n{k[1]}"
+
+
+def plot(lines, name, out):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    keys, data, fails = box_data(lines)
+    fig, axes = plt.subplots(1, len(PANELS), figsize=(17, 4.8))
+    rng = np.random.default_rng(0)  # jitter of the failure markers, fixed
+    for ax, (panel, ylabel) in zip(axes, PANELS):
+        vals = data[panel]
+        pos = [i + 1 for i, v in enumerate(vals) if v]
+        box = ax.boxplot([v for v in vals if v], positions=pos, patch_artist=True, widths=0.6,
+                         showfliers=True, flierprops={"markersize": 3})
+        for patch, i in zip(box["boxes"], [i for i, v in enumerate(vals) if v]):
+            patch.set_facecolor(COLOURS.get(keys[i][0], "0.7"))
+            patch.set_alpha(1.0 if keys[i][1] == "analytic" else 0.45)
+        trans = ax.get_xaxis_transform()  # x in data, y in axes fraction
+        for i, k in enumerate(keys):
+            f = fails[k][0]
+            if f:
+                ax.scatter(i + 1 + rng.uniform(-0.25, 0.25, f), 1.03 + rng.uniform(-0.015, 0.015, f), marker="x",
+                           color="#d00000", s=12, lw=0.8, transform=trans, clip_on=False)
+                ax.text(i + 1, 1.07, f"{f} failed", transform=trans, ha="center", fontsize=6, color="#d00000")
+        ax.set_xticks(range(1, len(keys) + 1))
+        ax.set_xticklabels([label(k, fails) for k in keys], fontsize=6)
+        ax.set_xlim(0.4, len(keys) + 0.6)
+        ax.set_yscale("log")  # heavy tails (lost robots) would flatten the boxes
+        ax.set_ylabel(f"{ylabel}, log scale", fontsize=8)
+        ax.grid(alpha=0.3, axis="y")
+    n = max((v[1] for v in fails.values()), default=0)
+    fig.suptitle(f"{name}: {n} draws per controller and plant; boxes over complete runs, "
+                 f"x above the axis: one per failed draw (not in the box)", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
+    fig.savefig(out, dpi=90, metadata={"Software": None})
+    plt.close(fig)
 
 
 def main():
@@ -25,36 +81,12 @@ def main():
     path = os.path.join(a.sweep_dir, "results.jsonl")
     if not os.path.exists(path):
         sys.exit(f"sweep_plots: no {path}")
-    runs = [json.loads(line) for line in open(path)]
-    name = runs[0]["sweep"] if runs else "sweep"
-    groups = {}
-    failed = {}
-    for r in runs:
-        key = (r["controller"], r["plant"])
-        failed[key] = failed.get(key, 0) + (not r["complete"])
-        if r["complete"]:
-            groups.setdefault(key, []).append(r)
-    keys = sorted(groups, key=lambda k: (k[1], ORDER.index(k[0]) if k[0] in ORDER else 9))
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4.2))
-    for ax, axis, unit in zip(axes, ("x", "y", "theta"), ("m", "m", "rad")):
-        data = [[r["axes"][axis]["rmse"] for r in groups[k]] for k in keys]
-        box = ax.boxplot(data, patch_artist=True, widths=0.6, showfliers=True, flierprops={"markersize": 3})
-        for patch, k in zip(box["boxes"], keys):
-            patch.set_facecolor(COLOURS.get(k[0], "0.7"))
-            patch.set_alpha(1.0 if k[1] == "analytic" else 0.45)
-        ax.set_xticks(range(1, len(keys) + 1))
-        ax.set_xticklabels([f"{c}\n{p}" for c, p in keys], fontsize=7)
-        ax.set_yscale("log")  # heavy tails (lost robots) would flatten the boxes
-        ax.set_ylabel(f"RMSE {axis} [{unit}], log scale")
-        ax.set_title(f"RMSE {axis}")
-        ax.grid(alpha=0.3, axis="y")
-    n = max(len(v) + failed.get(k, 0) for k, v in groups.items()) if groups else 0
-    fig.suptitle(f"{name}: {n} draws per controller and plant (failed runs excluded: "
-                 + ", ".join(f"{c}/{p} {failed[(c, p)]}" for c, p in keys if failed.get((c, p))) + ")"
-                 if any(failed.values()) else f"{name}: {n} draws per controller and plant", fontsize=10)
-    fig.tight_layout()
+    with open(path) as f:
+        lines = [json.loads(x) for x in f if x.strip()]
+    if not lines:
+        sys.exit(f"sweep_plots: {path} is empty")
     out = a.out or os.path.join(a.sweep_dir, "boxplots.png")
-    fig.savefig(out, dpi=90)
+    plot(lines, lines[0].get("sweep", "sweep"), out)
     print(f"sweep_plots: wrote {out}")
 
 

@@ -81,9 +81,16 @@ CompareResult RunCompare(const CompareOptions& o) {
   // load every scenario first: all configuration problems before any run
   std::vector<Scenario> scenarios;
   std::vector<Problem> problems;
+  const auto plants_wanted = o.plants.empty() ? PlantNames() : o.plants;
+  const bool mujoco = std::find(plants_wanted.begin(), plants_wanted.end(), "mujoco") != plants_wanted.end();
   for (const auto& path : o.configs) {
     try {
       scenarios.push_back(LoadScenarioFile(path, o.sets));
+      if (mujoco) {  // the model checks too, whatever plant the file names
+        std::vector<std::string> sets = o.sets;
+        sets.push_back("plant.type=mujoco");
+        LoadScenarioFile(path, sets);
+      }
     } catch (const ConfigError& e) {
       problems.insert(problems.end(), e.problems().begin(), e.problems().end());
     }

@@ -151,6 +151,7 @@ std::string FormatMetricsJson(const Scenario& s, const RunResult& r) {
     return b;
   };
   j.update(block(r.metrics));
+  j["second_layer_denominator_min"] = Number(r.second_layer_den_min);
   if (r.has_window) {
     j["window"] = block(r.window);
     j["window"]["start"] = r.window_start;

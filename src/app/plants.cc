@@ -4,8 +4,36 @@
 
 #include "mujoco_plant.h"
 #include "runner.h"
+#include "scenario_yaml.h"
 
 namespace wmr {
+
+namespace {
+
+// Validation sees the model: building the plant is the check (geometry, mass, inertia, the
+// file itself), so `wmr validate` fails where `wmr run` would, at the key's line.
+std::vector<std::pair<std::string, std::string>> CheckMujocoModel(const Scenario& s) {
+  // one line per problem (MuJoCo's XML errors span several)
+  auto tidy = [](const std::string& key, std::string msg) {
+    for (char& c : msg)
+      if (c == '\n') c = ' ';
+    while (!msg.empty() && msg.back() == ' ') msg.pop_back();
+    return std::make_pair(key, msg);
+  };
+  try {
+    MujocoPlant plant(s);
+  } catch (const ModelError& e) {
+    return {tidy(e.key(), e.what())};
+  } catch (const std::exception& e) {
+    return {tidy("plant.model", MujocoModelPath(s) + ": " + e.what())};
+  }
+  return {};
+}
+
+// Registered from this translation unit, which every binary using MakePlant links.
+[[maybe_unused]] const bool kModelCheckRegistered = (SetModelCheck(CheckMujocoModel), true);
+
+}  // namespace
 
 std::vector<std::string> PlantNames() { return {"analytic", "mujoco"}; }
 

@@ -45,13 +45,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 const char* kAxes[3] = {"x", "y", "theta"};
 
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError({Problem{path, 0, "", "cannot open the file for reading"}});
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string ReadText(const std::string& path) { return ReadConfigFile(path); }
 
 // SplitMix64: a well-mixed seed for draw `index` of sweep seed `seed`.
 std::uint64_t DrawSeed(std::uint64_t seed, std::uint64_t index) {
@@ -189,8 +183,17 @@ json Line(const SweepSpec& spec, int draw, const std::string& c, const std::stri
                            {"max_abs", num(a.max_abs)},
                            {"settling_time", a.settling_time ? json(*a.settling_time) : json(nullptr)}};
   }
+  if (r.has_window) {  // from the disturbance onset
+    for (int i = 0; i < 3; ++i)
+      j["window"]["axes"][kAxes[i]] = {{"rmse", num(r.window.axis[i].rmse)}, {"ise", num(r.window.axis[i].ise)}};
+    j["window"]["start"] = r.window_start;
+  } else {
+    j["window"] = nullptr;
+  }
   j["chattering"] = num(r.metrics.chattering);
   j["control_effort"] = num(r.metrics.control_effort);
+  j["saturation_fraction"] = num(r.metrics.saturation_fraction);
+  j["second_layer_denominator_min"] = num(r.second_layer_den_min);
   return j;
 }
 

@@ -2,7 +2,9 @@
 // faithful member of the family of the Electronics 2023, 12(11), 2345 paper, whose equations
 // and gains are not available here (NOTES.md section 7): backstepping for the heading,
 // hierarchical SMC for position, and RBF neural networks estimating the lumped uncertainty
-// with adaptive weights and adaptive activation widths. No observer.
+// with adaptive weights and adaptive activation widths. No observer in the family; with
+// use_observer (for the factorial comparison) the FTDO estimate dhat is compensated beside
+// the networks' fhat in a_x, a_y and u2.
 //
 // Position, hierarchical SMC with linear first-layer surfaces:
 //   sigma_x = e2x + c1 e1x,  sigma_y = e2y + c4 e1y
@@ -45,6 +47,7 @@ struct AbhsmcParams {
   double leak = 0.01;
   double w_max = 10.0;          // [m/s^2] or [rad/s^2]
   double b_min = 0.1, b_max = 2.0;
+  bool use_observer = false;    // the FTDO estimate is compensated too (the family has none)
 };
 
 class Abhsmc final : public Controller {
@@ -52,11 +55,13 @@ class Abhsmc final : public Controller {
   Abhsmc(const AbhsmcParams& p, const RobotParams& nominal);
   std::string Name() const override { return "abhsmc"; }
   Inputs Compute(const ControlContext& c) override;
-  bool UsesObserver() const override { return false; }
+  bool UsesObserver() const override { return p_.use_observer; }
+  double SecondLayerDenominator() const override { return den_ratio_; }
   std::vector<std::string> LogColumns() const override { return {"s1", "z2", "fhat_x", "fhat_y", "fhat_theta"}; }
   void LogValues(double* out) const override;
 
  private:
+  double den_ratio_ = std::numeric_limits<double>::quiet_NaN();
   AbhsmcParams p_;
   RobotParams robot_;
   std::vector<double> cx_, cy_;           // lattice centres

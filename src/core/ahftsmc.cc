@@ -82,6 +82,7 @@ Inputs Ahftsmc::Compute(const ControlContext& c) {
   const double ay = r.ddy - m.f2 - c.dhat[1] - (g[3] + g[4] * py.slope + g[5] * ty.slope) * e2y -
                     g[10] * p_.sw(sy);
   const SecondLayerOut pos = SecondLayer(p_.layer, p_.sw, m, r.theta, r.dtheta, sx, sy, ax, ay);  // (24)
+  den_ratio_ = pos.den_ratio;
 
   // heading (29), (32)
   const double e1t = err.e1[2], e2t = err.e2[2];

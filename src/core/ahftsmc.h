@@ -80,6 +80,7 @@ class Ahftsmc final : public Controller {
   std::string Name() const override { return "ahftsmc"; }
   Inputs Compute(const ControlContext& c) override;
   bool UsesObserver() const override { return p_.use_observer; }
+  double SecondLayerDenominator() const override { return den_ratio_; }
   std::vector<std::string> LogColumns() const override;
   void LogValues(double* out) const override;
 
@@ -88,6 +89,7 @@ class Ahftsmc final : public Controller {
   const double* Gains() const { return g_; }
 
  private:
+  double den_ratio_ = std::numeric_limits<double>::quiet_NaN();
   void Adapt(int axis, double e1, double sigma, double inv_g, double dsig_dc[3], double q,
              double ueq_sign_value, double model_sign, double tau);
 

@@ -3,6 +3,7 @@
 // nothing of the plant. Adaptive state is explicit and exposed for logging.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,6 +38,9 @@ class Controller {
   virtual bool UsesObserver() const = 0;
   // Called after saturation with the inputs actually applied (for adaptive laws).
   virtual void Applied(const Inputs& /*applied*/) {}
+  // Of the last Compute: |second-layer denominator of (24)| / (|eta| |g|) (hierarchy.h), NaN
+  // for a law without one. The runner reports its minimum over the run.
+  virtual double SecondLayerDenominator() const { return std::numeric_limits<double>::quiet_NaN(); }
   virtual std::vector<std::string> LogColumns() const { return {}; }
   virtual void LogValues(double* /*out*/) const {}
 };

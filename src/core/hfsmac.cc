@@ -20,6 +20,7 @@ double FuzzySwitch(double s) {
 Hfsmac::Hfsmac(const HfsmacParams& p, const RobotParams& nominal) : p_(p), robot_(nominal) {
   z_.assign(2 * p_.harmonics + 1, 0.0);
   for (auto& w : w_) w.assign(z_.size(), 0.0);
+  for (auto& d : dw_) d.assign(z_.size(), 0.0);
 }
 
 void Hfsmac::LogValues(double* out) const {
@@ -52,28 +53,47 @@ Inputs Hfsmac::Compute(const ControlContext& c) {
   double sigma[3];
   for (int i = 0; i < 3; ++i) sigma[i] = e2[i] + lp[i] * e1[i] + li[i] * integral_[i];
 
-  const double ax = r.ddx - m.f1 - fhat_[0] - lp[0] * e2[0] - li[0] * e1[0];
-  const double ay = r.ddy - m.f2 - fhat_[1] - lp[1] * e2[1] - li[1] * e1[1];
+  const double ax = r.ddx - m.f1 - c.dhat[0] - fhat_[0] - lp[0] * e2[0] - li[0] * e1[0];
+  const double ay = r.ddy - m.f2 - c.dhat[1] - fhat_[1] - lp[1] * e2[1] - li[1] * e1[1];
   const auto fuzzy1 = [this](double v) { return FuzzySwitch(v / p_.phi_s1); };
   const SecondLayerOut pos = SecondLayer(p_.layer, fuzzy1, m, r.theta, r.dtheta, sigma[0], sigma[1], ax, ay);
+  den_ratio_ = pos.den_ratio;
 
   const double s2 = sigma[2];
-  const double u2 = (r.ddtheta - fhat_[2] - lp[2] * e2[2] - li[2] * e1[2] - p_.k1_s2 * s2 -
+  const double u2 = (r.ddtheta - c.dhat[2] - fhat_[2] - lp[2] * e2[2] - li[2] * e1[2] - p_.k1_s2 * s2 -
                      p_.k2_s2 * FuzzySwitch(s2 / p_.phi_s2)) /
                     m.g_theta;
 
-  // adaptation (Euler, applied from the next step) and the integrals of e1
+  // adaptation step (Euler), applied in Applied() from the next step; the integrals of e1
   const double drive[3] = {pos.eta1 * pos.s1, pos.eta2 * pos.s1, s2};
   for (int i = 0; i < 3; ++i) {
-    for (std::size_t j = 0; j < z_.size(); ++j) {
-      const double dw = p_.gamma * (drive[i] * z_[j] - p_.leak * w_[i][j]);
-      w_[i][j] = Clamp(w_[i][j] + c.dt * dw, -p_.w_max, p_.w_max);
-    }
+    for (std::size_t j = 0; j < z_.size(); ++j)
+      dw_[i][j] = c.dt * p_.gamma * (drive[i] * z_[j] - p_.leak * w_[i][j]);
     integral_[i] = Clamp(integral_[i] + c.dt * e1[i], -p_.integral_limit, p_.integral_limit);
   }
   s1_ = pos.s1;
   s2_ = s2;
-  return {pos.u1, u2};
+  commanded_ = {pos.u1, u2};
+  return commanded_;
+}
+
+void Hfsmac::Applied(const Inputs& applied) {
+  // saturated: the applied inputs differ from the commanded beyond the wheel split's rounding
+  auto differs = [](double a, double b) { return std::abs(a - b) > 1e-9 * (1.0 + std::abs(b)); };
+  if (p_.freeze_when_saturated && (differs(applied.u1, commanded_.u1) || differs(applied.u2, commanded_.u2))) return;
+  const double radius = 1.0 / std::sqrt(p_.harmonics + 1.0);
+  const double bound[3] = {p_.estimate_max * radius, p_.estimate_max * radius, p_.estimate_max_theta * radius};
+  for (int i = 0; i < 3; ++i) {
+    double norm2 = 0;
+    for (std::size_t j = 0; j < z_.size(); ++j) {
+      w_[i][j] += dw_[i][j];
+      norm2 += w_[i][j] * w_[i][j];
+    }
+    if (norm2 > bound[i] * bound[i]) {  // projection onto the ball
+      const double k = bound[i] / std::sqrt(norm2);
+      for (double& w : w_[i]) w *= k;
+    }
+  }
 }
 
 }  // namespace wmr

@@ -1,8 +1,9 @@
 // HFSMAC baseline: hierarchical fuzzy sliding-mode adaptive control with PI-type first-layer
 // surfaces and Fourier-series approximation of the lumped uncertainty, rebuilt as a faithful
 // member of the family of Wu and Karkoub (Int. J. Fuzzy Systems, 2019), whose equations and
-// gains are not available here (NOTES.md section 7). No observer: the Fourier series is the
-// uncertainty estimator of this family.
+// gains are not available here (NOTES.md section 7). No observer in the family: the Fourier
+// series is its uncertainty estimator; with use_observer (for the factorial comparison) the
+// FTDO estimate dhat is compensated beside fhat in a_x, a_y and u2.
 //
 // First layer, PI-type surfaces (I_e = integral of e1):
 //   sigma_x = e2x + lp_x e1x + li_x I_ex,   sigma_y = e2y + lp_y e1y + li_y I_ey
@@ -20,7 +21,14 @@
 // eta1 (d_x - fhat_x) + eta2 (d_y - fhat_y)):
 //   W_x' = gamma (eta1 s1 z - leak W_x),  W_y' = gamma (eta2 s1 z - leak W_y),
 //   W_t' = gamma (s2 z - leak W_t)
-// with sigma-modification leakage and each weight clipped to [-w_max, w_max].
+// with sigma-modification leakage, and two standard remedies of adaptive control (Ioannou and
+// Sun, Robust Adaptive Control, ch. 8), both on by default:
+// - projection: each axis' weight vector is projected onto the ball |W| <= estimate_max /
+//   sqrt(N + 1) (estimate_max_theta for the heading), so |fhat| <= |W| |z| <= estimate_max,
+//   since |z| = sqrt(N + 1); the per-weight clip it replaces let |fhat| reach (2N + 1) w_max;
+// - no adaptation while a wheel saturates (freeze_when_saturated): the step computed in
+//   Compute is applied in Applied() only if the commanded torques were realised, so the
+//   estimator does not learn the actuator limit as a disturbance.
 //
 // The fuzzy switching F: one input (s normalised by phi), five triangular membership
 // functions NB, NS, ZE, PS, PB centred at -1, -0.5, 0, 0.5, 1 (half-width 0.5; the outer two
@@ -50,7 +58,10 @@ struct HfsmacParams {
   double base_omega = 0.5;        // w0 [rad/s]: harmonics up to N w0 = 5 rad/s
   double gamma = 2.0;             // adaptation rate
   double leak = 0.01;             // sigma-modification
-  double w_max = 10.0;            // weight bound [m/s^2]
+  double estimate_max = 5.0;        // |fhat_x|, |fhat_y| bound [m/s^2] (the wheels give at most ~6.8)
+  double estimate_max_theta = 20.0; // |fhat_theta| bound [rad/s^2] (at most ~34 from the wheels)
+  bool freeze_when_saturated = true;
+  bool use_observer = false;        // the FTDO estimate is compensated too (the family has none)
   double integral_limit = 1.0;    // anti-windup bound on each integral of e1 [m s], [rad s]
 };
 
@@ -62,17 +73,22 @@ class Hfsmac final : public Controller {
   Hfsmac(const HfsmacParams& p, const RobotParams& nominal);
   std::string Name() const override { return "hfsmac"; }
   Inputs Compute(const ControlContext& c) override;
-  bool UsesObserver() const override { return false; }
+  bool UsesObserver() const override { return p_.use_observer; }
+  void Applied(const Inputs& applied) override;
+  double SecondLayerDenominator() const override { return den_ratio_; }
   std::vector<std::string> LogColumns() const override { return {"s1", "s2", "fhat_x", "fhat_y", "fhat_theta"}; }
   void LogValues(double* out) const override;
 
  private:
+  double den_ratio_ = std::numeric_limits<double>::quiet_NaN();
   HfsmacParams p_;
   RobotParams robot_;
   std::vector<double> z_, w_[3];  // basis and weights per axis
   double integral_[3] = {0, 0, 0};
   double fhat_[3] = {0, 0, 0};
   double s1_ = 0, s2_ = 0;
+  std::vector<double> dw_[3];    // this step's adaptation, applied in Applied()
+  Inputs commanded_{0, 0};
 };
 
 }  // namespace wmr

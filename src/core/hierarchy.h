@@ -34,6 +34,9 @@ struct SecondLayerOut {
   double u1;          // [N m]
   double s1;          // second-layer surface
   double eta1, eta2;  // weights used (heading-aligned ones vary)
+  // |eta1 g1 + eta2 g2| / (|eta| |g|) before the floor: |cos| of the angle between the weights
+  // and the heading, 1 when aligned; u1 is amplified by its inverse relative to aligned weights
+  double den_ratio;
 };
 
 // sw: the switching function of the reaching law (Switching, or any callable double -> double).
@@ -54,9 +57,11 @@ inline SecondLayerOut SecondLayer(const SecondLayerParams& p, const Sw& sw,
   double den = e1 * m.g1 + e2 * m.g2;
   // |g1|, |g2| scale is 1/(r m): cos/(r m), sin/(r m)
   const double scale = std::hypot(m.g1, m.g2);
-  const double floor = p.min_denominator * std::hypot(e1, e2) * scale;
+  const double norm = std::hypot(e1, e2) * scale;
+  const double ratio = norm > 0 ? std::abs(den) / norm : 0.0;
+  const double floor = p.min_denominator * norm;
   if (std::abs(den) < floor) den = den < 0 ? -floor : floor;
-  return {num / den, s1, e1, e2};                                                  // (24)
+  return {num / den, s1, e1, e2, ratio};                                           // (24)
 }
 
 }  // namespace wmr

@@ -12,6 +12,7 @@ Inputs Hsmc::Compute(const ControlContext& c) {
   const double ax = r.ddx - m.f1 - c.dhat[0] - p_.c1 * e2x - p_.kx * p_.sw(sx);
   const double ay = r.ddy - m.f2 - c.dhat[1] - p_.c4 * e2y - p_.ky * p_.sw(sy);
   const SecondLayerOut pos = SecondLayer(p_.layer, p_.sw, m, r.theta, r.dtheta, sx, sy, ax, ay);
+  den_ratio_ = pos.den_ratio;
 
   const double e1t = err.e1[2], e2t = err.e2[2];
   const double s2 = e2t + p_.c7 * e1t;

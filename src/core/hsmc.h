@@ -32,10 +32,12 @@ class Hsmc final : public Controller {
   std::string Name() const override { return "hsmc"; }
   Inputs Compute(const ControlContext& c) override;
   bool UsesObserver() const override { return p_.use_observer; }
+  double SecondLayerDenominator() const override { return den_ratio_; }
   std::vector<std::string> LogColumns() const override { return {"s1", "s2"}; }
   void LogValues(double* out) const override { out[0] = s1_; out[1] = s2_; }
 
  private:
+  double den_ratio_ = std::numeric_limits<double>::quiet_NaN();
   HsmcParams p_;
   RobotParams robot_;
   double s1_ = 0, s2_ = 0;

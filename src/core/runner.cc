@@ -149,6 +149,7 @@ RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller, Step
       dhat_used = observer.Estimate();
       if (controller.UsesObserver()) c.dhat = dhat_used;
       command = controller.Compute(c);
+      res.second_layer_den_min = std::fmin(res.second_layer_den_min, controller.SecondLayerDenominator());
       if (!std::isfinite(command.u1) || !std::isfinite(command.u2)) {
         res.complete = false;
         res.failure = std::string("controller output ") + (std::isfinite(command.u1) ? "u2" : "u1") +

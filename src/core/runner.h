@@ -10,6 +10,7 @@
 // The disturbance is evaluated at the start of each physics step and held over it.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,6 +34,8 @@ struct RunResult {
   std::string failure;       // why the run stopped early, when !complete
   double failure_time = 0;   // [s]
   double wall_time = 0;      // [s] spent in the loop
+  // minimum over control steps of Controller::SecondLayerDenominator (NaN: the law has none)
+  double second_layer_den_min = std::numeric_limits<double>::quiet_NaN();
   std::size_t RowCount() const { return columns.empty() ? 0 : rows.size() / columns.size(); }
   // Column by name (empty if absent), for tests and reports.
   std::vector<double> Column(const std::string& name) const;

@@ -35,6 +35,10 @@ struct PlantSpec {
   std::string type = "analytic";          // analytic | mujoco
   Constraint constraint = Constraint::kExact;  // analytic plant only
   std::string model;                           // mujoco plant: MJCF path; empty = models/scene.xml
+  // mujoco plant: where the disturbance force m d acts. reference: the axle midpoint, the point
+  // whose acceleration d is in eq. (5), as on the analytic plant; com: the chassis centre of
+  // mass (adds a yaw moment the scenario does not have)
+  enum class DisturbancePoint { kReference, kCom } disturbance_point = DisturbancePoint::kReference;
 };
 
 // Parametric uncertainty, applied to the plant only; the controller keeps nominal values.

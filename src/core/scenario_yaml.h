@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "scenario.h"
@@ -28,10 +29,28 @@ class ConfigError : public std::runtime_error {
   std::vector<Problem> problems_;
 };
 
+// Limits on what the loaders accept (configs/README.md, "Input rules and limits").
+constexpr std::size_t kMaxConfigBytes = 10u << 20;  // a scenario or sweep file: 10 MB
+constexpr std::size_t kMaxYamlNodes = 100000;       // nodes after alias expansion
+constexpr double kMaxPhysicsSteps = 1e9;            // time.duration / time.physics_step
+constexpr double kMaxLogRows = 1e7;                 // time.duration / time.log_period (rows in memory)
+
+// The text of a scenario or sweep file: a regular file of at most kMaxConfigBytes (a
+// directory, a device or a FIFO is refused before it is read). Throws ConfigError.
+std::string ReadConfigFile(const std::string& path);
+
 // Each override is "dotted.key=yaml value"; list items by index (disturbances.0.start=5).
+// A relative plant.model is resolved against the folder of `file` (or the current folder when
+// it comes from an override) and stored absolute.
 Scenario ParseScenario(const std::string& text, const std::string& file,
                        const std::vector<std::string>& overrides = {});
 Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string>& overrides = {});
 std::string EmitScenario(const Scenario& s);
+
+// A check of the MuJoCo model against the scenario, registered by the app layer (core does not
+// link MuJoCo). ParseScenario calls it when plant.type is mujoco and everything else is valid;
+// each (key, message) becomes a Problem at that key's line.
+using ModelCheck = std::vector<std::pair<std::string, std::string>> (*)(const Scenario&);
+void SetModelCheck(ModelCheck check);
 
 }  // namespace wmr

@@ -121,11 +121,13 @@ MujocoPlant::MujocoPlant(const Scenario& s) {
     const double half_track = half_track_;
     auto same = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b)); };
     if (!same(radius_, s.robot.wheel_radius))
-      throw ModelError("robot.wheel_radius = " + Num(s.robot.wheel_radius) + " m does not match the wheel radius " +
-                       Num(radius_) + " m of " + path + " (geometry is the model's; change both together)");
+      throw ModelError("robot.wheel_radius", "robot.wheel_radius = " + Num(s.robot.wheel_radius) +
+                                                 " m does not match the wheel radius " + Num(radius_) + " m of " +
+                                                 path + " (geometry is the model's; change both together)");
     if (!same(half_track, s.robot.half_track))
-      throw ModelError("robot.half_track = " + Num(s.robot.half_track) + " m does not match the half track " +
-                       Num(half_track) + " m of " + path + " (geometry is the model's; change both together)");
+      throw ModelError("robot.half_track", "robot.half_track = " + Num(s.robot.half_track) +
+                                               " m does not match the half track " + Num(half_track) + " m of " +
+                                               path + " (geometry is the model's; change both together)");
 
     m_->opt.timestep = s.time.physics_step;
     for (int a = 0; a < 2; ++a) {
@@ -142,7 +144,7 @@ MujocoPlant::MujocoPlant(const Scenario& s) {
       YawAbout(m_, scratch, scratch->site_xpos + 3 * site_, &total, &izz);
       m_->body_mass[chassis_] += mass - total;
       if (!(m_->body_mass[chassis_] > 0))
-        throw ModelError("robot.mass = " + Num(mass) + " kg leaves no mass for the chassis of " + path);
+        throw ModelError("robot.mass", "robot.mass = " + Num(mass) + " kg leaves no mass for the chassis of " + path);
       mj_kinematics(m_, scratch);
       YawAbout(m_, scratch, scratch->site_xpos + 3 * site_, &total, &izz);
       // scale the chassis inertia as a whole (its shape stays physical) to hit the yaw total;
@@ -150,7 +152,7 @@ MujocoPlant::MujocoPlant(const Scenario& s) {
       double* I = m_->body_inertia + 3 * chassis_;
       const double factor = (I[2] + yaw - izz) / I[2];
       if (!(factor > 0))
-        throw ModelError("robot.inertia = " + Num(yaw) + " kg m^2 is less than the wheels and the chassis' offset "
+        throw ModelError("robot.inertia", "robot.inertia = " + Num(yaw) + " kg m^2 is less than the wheels and the chassis' offset "
                          "centre of mass alone give in " + path);
       for (int k = 0; k < 3; ++k) I[k] *= factor;
     };
@@ -163,6 +165,7 @@ MujocoPlant::MujocoPlant(const Scenario& s) {
     mj_setConst(m_, scratch);  // overwrites scratch's qpos, never the live data's
     mj_deleteData(scratch);
     mass_ = s.robot.mass * s.uncertainty.mass_scale;
+    at_reference_ = s.plant.disturbance_point == PlantSpec::DisturbancePoint::kReference;
     inertia_ = s.robot.inertia * s.uncertainty.inertia_scale;
 
     // initial state: pose and body-frame speeds, wheels rolling without slip
@@ -220,13 +223,24 @@ State MujocoPlant::Measure() const {
 void MujocoPlant::ApplyControl(const mjModel_* /*m*/, mjData_* d) {
   d->ctrl[0] = tau_.right;
   d->ctrl[1] = tau_.left;
+  // xfrc_applied acts at the chassis' centre of mass; a force F at the axle midpoint p is that
+  // force plus the moment (p - com) x F about it (what mj_applyFT would add)
   double* f = d->xfrc_applied + 6 * chassis_;
-  f[0] = mass_ * dist_[0];
-  f[1] = mass_ * dist_[1];
+  const double fx = mass_ * dist_[0], fy = mass_ * dist_[1];
+  f[0] = fx;
+  f[1] = fy;
   f[2] = 0;
   f[3] = 0;
   f[4] = 0;
   f[5] = inertia_ * dist_[2];
+  if (at_reference_) {
+    const double* p = d->site_xpos + 3 * site_;
+    const double* c = d->xipos + 3 * chassis_;
+    const double rx = p[0] - c[0], ry = p[1] - c[1], rz = p[2] - c[2];
+    f[3] = -rz * fy;
+    f[4] = rz * fx;
+    f[5] += rx * fy - ry * fx;
+  }
 }
 
 void MujocoPlant::Step(const WheelTorques& tau, const Vec3& d, double /*dt*/) {

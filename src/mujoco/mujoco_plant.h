@@ -16,8 +16,9 @@
 // scratch mjData. The controller keeps the nominal values.
 //
 // Disturbances: d_x, d_y, d_theta (accelerations of eq. (5)) become the world-frame force
-// m d_x, m d_y and torque J d_theta on the chassis through xfrc_applied (at its centre of mass),
-// with the plant's (perturbed) m and J, rebuilt every step.
+// m d_x, m d_y at the axle midpoint (the reference point of eq. (5), where the analytic plant
+// applies them) and the torque J d_theta, with the plant's (perturbed) m and J, rebuilt every
+// step; plant.disturbance_point: com puts the force at the chassis' centre of mass instead.
 //
 // Failures: MuJoCo errors (mju_user_error) and warnings (mju_user_warning, d->warning) end the
 // run: Failure() names the time and the warning.
@@ -36,9 +37,16 @@ struct mjData_;
 namespace wmr {
 
 // A model that cannot be used for this scenario (missing file, XML error, geometry mismatch).
+// key(): the scenario key to fix (plant.model, robot.wheel_radius, robot.half_track,
+// robot.mass, robot.inertia), so validation can point at its line.
 class ModelError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ModelError(const std::string& what) : ModelError("plant.model", what) {}
+  ModelError(std::string key, const std::string& what) : std::runtime_error(what), key_(std::move(key)) {}
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
 };
 
 // The model path the plant loads: plant.model, or the built-in models/scene.xml.
@@ -88,6 +96,7 @@ class MujocoPlant final : public Plant {
   int chassis_ = -1, site_ = -1, wheel_r_ = -1, wheel_l_ = -1;  // body, site, joint ids
   int qvel_r_ = -1, qvel_l_ = -1;
   double mass_ = 0, inertia_ = 0;  // plant (perturbed) totals for the disturbance wrench
+  bool at_reference_ = true;       // disturbance force at the axle midpoint (else the COM)
   double radius_ = 0, half_track_ = 0;  // [m] model geometry
   WheelTorques tau_;
   Vec3 dist_{0, 0, 0};

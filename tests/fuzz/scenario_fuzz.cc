@@ -1,10 +1,13 @@
-// libFuzzer target for the scenario loader. Beyond not crashing, every input that parses must
-// emit a resolved scenario that parses back to the same text, and its reference and
-// disturbances must evaluate to finite numbers.
+// libFuzzer target for the scenario loader and the --set parser. Lines of the input that start
+// with "#set " are overrides (KEY=VALUE after the prefix; to YAML they are comments, so the
+// rest still fuzzes the file parser). Beyond not crashing, every input that parses must emit a
+// resolved scenario that parses back to the same text, and its reference and disturbances
+// must evaluate to finite numbers.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "disturbance.h"
 #include "reference.h"
@@ -12,9 +15,16 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
+  std::vector<std::string> sets;
+  for (std::size_t b = 0; b < text.size();) {
+    std::size_t e = text.find('\n', b);
+    if (e == std::string::npos) e = text.size();
+    if (text.compare(b, 5, "#set ") == 0) sets.push_back(text.substr(b + 5, e - b - 5));
+    b = e + 1;
+  }
   wmr::Scenario s;
   try {
-    s = wmr::ParseScenario(text, "fuzz.yaml");
+    s = wmr::ParseScenario(text, "fuzz.yaml", sets);
   } catch (const wmr::ConfigError&) {
     return 0;  // rejected with problems: the expected outcome for most inputs
   }

@@ -1,0 +1,2 @@
+# expect: :2: description: not valid UTF-8
+description: café (Latin-1)

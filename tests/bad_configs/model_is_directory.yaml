@@ -1,0 +1,5 @@
+# expect: :5: plant.model: the model file
+# (relative: resolved against this folder, which is a directory, not a model)
+plant:
+  type: mujoco
+  model: .

@@ -1,0 +1,2 @@
+# expect: :2: name: must not contain '/'
+name: ../../etc

@@ -1,0 +1,1 @@
+robot: &r {mass: 9, x: [*r]}
