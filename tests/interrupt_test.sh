@@ -56,7 +56,7 @@ ok "bench SIGINT exits 130 (got $rc)" "[ $rc -eq 130 ] && [ ! -e $tmp/b.json ]"
 "$wmr" run "$sine" --plant mujoco --video "$tmp/v.mp4" --set time.duration=3000 --out "$tmp/vrun" --quiet 2> "$tmp/err" &
 pid=$!; sleep 2.5; kill -INT $pid; wait $pid; rc=$?
 ok "video run SIGINT exits 130 (got $rc)" "[ $rc -eq 130 ]"
-ok "no video and no partial video" "[ ! -e $tmp/v.mp4 ] && [ ! -e $tmp/v.partial.mp4 ]"
+ok "no video and no partial video" "[ ! -e $tmp/v.mp4 ] && [ -z \"\$(ls -A $tmp | grep partial)\" ]"
 ok "video run still wrote its results" "[ -s $tmp/vrun/metrics.json ]"
 
 echo "interrupt: $((n - fail)) passed, $fail failed"

@@ -185,6 +185,29 @@ TEST(MujocoVsAnalytic, WheelsResistTheLateralDisturbance) {
   EXPECT_GT(std::abs(last_an), 4.0);  // 1.7 * 3 = 5.1 m/s
 }
 
+TEST(MujocoVsAnalytic, DisturbanceAtTheReferencePointAddsNoYaw) {
+  // The scenario's d acts at the axle midpoint, as in eq. (5): the FTDO then sees no yaw
+  // disturbance on the line (d_theta = 0), within 0.3 rad/s^2 on average while d acts. At the
+  // chassis' centre of mass (0.08 m ahead) the lateral force yaws the robot: several rad/s^2.
+  auto mean_dhat_theta = [](const std::string& point) {
+    Scenario s = Paper("line", {"plant.type=mujoco", "controller=ahftsmc", "time.duration=9.5",
+                                "plant.disturbance_point=" + point});
+    MujocoPlant plant(s);
+    auto c = MakeController(s);
+    const RunResult r = Simulate(s, plant, *c);
+    EXPECT_TRUE(r.complete) << r.failure;
+    const auto t = r.Column("t"), dh = r.Column("dhat_theta");
+    double sum = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < t.size(); ++k)
+      if (t[k] >= 6.0 && t[k] <= 9.5) sum += dh[k], ++n;
+    EXPECT_GT(n, 300);
+    return n ? sum / n : 0.0;
+  };
+  EXPECT_LT(std::abs(mean_dhat_theta("reference")), 0.3);
+  EXPECT_LT(mean_dhat_theta("com"), -2.0);
+}
+
 TEST(MujocoPlant, MoreMassLowersAcceleration) {
   // Constant drive torque from rest for 1 s: the speed (hence the acceleration) falls by 1/1.3
   // when every mass and inertia is scaled by 1.3. Wheel spin inertia scales with it, so the

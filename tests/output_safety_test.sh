@@ -134,5 +134,53 @@ sed -i "s|^base: .*|base: $src/configs/paper/sine.yaml|" "$tmp/edited.yaml"
 "$wmr" sweep "$tmp/edited.yaml" --draws 2 --controllers hsmc --plants analytic --out def 2> "$tmp/e"; rc=$?
 ok "resume after an edit of vary refused (exit $rc)" "[ $rc -eq 2 ] && grep -q 'differs in.*vary' $tmp/e"
 
+# a directory of the user's that merely holds a file named sweep.json is not a sweep of ours:
+# refused, nothing written into it, and so never replaceable by a later --force
+mkdir notes && echo '{"my": 1}' > notes/sweep.json && echo draft > notes/thesis.txt
+"$wmr" sweep "$sw" --draws 2 --controllers hsmc --plants analytic --out notes > /dev/null 2> "$tmp/e"; rc=$?
+ok "sweep into a user directory with a sweep.json refused (exit $rc)" "[ $rc -eq 2 ] && grep -q 'not a sweep directory' $tmp/e"
+ok "nothing written into it" "[ \$(ls -A notes | wc -l) -eq 2 ]"
+"$wmr" run "$line" "${short[@]}" --out notes --force --quiet 2> /dev/null; rc=$?
+ok "and --force still refuses it (exit $rc)" "[ $rc -eq 2 ] && [ -f notes/thesis.txt ]"
+
+# links planted inside a sweep directory are never written through
+"$wmr" sweep "$sw" --draws 2 --controllers hsmc --plants analytic --out planted > /dev/null
+echo precious > "$root/target/results.txt"
+rm planted/results.jsonl && ln -s "$root/target/results.txt" planted/results.jsonl
+"$wmr" sweep "$sw" --draws 2 --controllers hsmc --plants analytic --out planted > /dev/null 2> "$tmp/e"; rc=$?
+ok "a results.jsonl that is a link is refused (exit $rc)" "[ $rc -ne 0 ] && [ \"\$(cat $root/target/results.txt)\" = precious ]"
+rm -f "$root/target/results.txt"
+
+# a stray line (a draw the sweep does not have) is never counted
+"$wmr" sweep "$sw" --draws 2 --controllers hsmc --plants analytic --shard 0/2 --out st0 > /dev/null
+"$wmr" sweep "$sw" --draws 2 --controllers hsmc --plants analytic --shard 1/2 --out st1 > /dev/null
+sed 's/"draw":0/"draw":99/' st0/results.jsonl >> st0/results.jsonl
+"$wmr" merge st0 st1 --out stm 2> "$tmp/e"; rc=$?
+ok "merge refuses a line of a draw the sweep does not have (exit $rc)" "[ $rc -eq 1 ] && grep -q 'not a line of this sweep' $tmp/e && [ ! -e stm ]"
+
+# a video inside the directory the run replaces; a video whose folder does not exist
+"$wmr" run "$line" "${short[@]}" --plant mujoco --out vin --quiet
+"$wmr" run "$line" "${short[@]}" --plant mujoco --out vin --force --video vin/clip.mp4 2> "$tmp/e"; rc=$?
+ok "--video inside --out refused (exit $rc)" "[ $rc -eq 2 ] && grep -q 'inside --out' $tmp/e && [ -s vin/metrics.json ]"
+"$wmr" run "$line" "${short[@]}" --plant mujoco --out vnf --video nofolder/clip.mp4 2> "$tmp/e"; rc=$?
+ok "--video in a missing folder refused before the run (exit $rc)" "[ $rc -eq 2 ] && [ ! -e vnf ]"
+echo mine > clip.partial.mp4
+"$wmr" run "$line" "${short[@]}" --plant mujoco --out vok --video clip.mp4 --quiet; rc=$?
+ok "a video run leaves a user's clip.partial.mp4 alone (exit $rc)" "[ $rc -eq 0 ] && [ -s clip.mp4 ] && [ \"\$(cat clip.partial.mp4)\" = mine ]"
+ok "and leaves no temporary video" "[ -z \"\$(ls -A | grep '^\\.clip')\" ]"
+
+# bench --json onto an existing file needs --force
+"$wmr" bench --quick --json notes.txt 2> "$tmp/e"; rc=$?
+ok "bench --json onto an existing file refused (exit $rc)" "[ $rc -eq 2 ] && [ \"\$(cat notes.txt)\" = 'a user file' ]"
+
+# a live sweep's directory is not replaced by --force
+"$wmr" sweep "$sw" --draws 40 --controllers ahftsmc --plants mujoco --jobs 1 --out live > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 200); do [ -s live/sweep.json ] && break; sleep 0.05; done
+"$wmr" run "$line" "${short[@]}" --out live --force --quiet 2> "$tmp/e"; rc=$?
+kill -INT $pid 2>/dev/null; wait $pid
+ok "run --force onto a running sweep refused (exit $rc)" "[ $rc -eq 2 ] && grep -q 'being written by a running wmr' $tmp/e && [ -s live/sweep.json ]"
+ok "decoys intact at the end" "[ \"\$(snapshot)\" = \"$before\" ]"
+
 echo "output_safety: $((n - fail)) passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -21,7 +21,7 @@ ok "merged table equals unsharded table" "cmp -s $tmp/all/table.csv $tmp/merged/
 ok "merge with a shard missing fails" "[ $? -eq 1 ] && grep -q missing $tmp/err && [ ! -e $tmp/m2/results.jsonl ]"
 "$wmr" merge "$tmp/s0" "$tmp/s0" "$tmp/s1" "$tmp/s2" --out "$tmp/m3" 2> "$tmp/err"
 ok "merge with a shard twice fails" "[ $? -eq 1 ] && grep -q twice $tmp/err"
-cp -r "$tmp/s1" "$tmp/s1dup"; head -1 "$tmp/s0/results.jsonl" >> "$tmp/s1dup/results.jsonl"
+cp -r "$tmp/s1" "$tmp/s1dup"; head -1 "$tmp/s1/results.jsonl" >> "$tmp/s1dup/results.jsonl"
 "$wmr" merge "$tmp/s0" "$tmp/s1dup" "$tmp/s2" --out "$tmp/m4" 2> "$tmp/err"
 ok "merge with a doubled line fails" "[ $? -eq 1 ] && grep -q doubled $tmp/err"
 

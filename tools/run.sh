@@ -13,10 +13,17 @@ runs=results/runs/paper
 
 "$wmr" compare configs/paper/line.yaml configs/paper/sine.yaml --plants analytic,mujoco --video-for ahftsmc \
   --out "$runs" --force
+# the factorial: controller x FTDO x structure, each cell with its own tuned gains (configs/TUNING.md)
+"$wmr" compare configs/factorial/*.yaml --plants analytic,mujoco --out results/runs/factorial --force > /dev/null || [ $? -eq 1 ]
+# the paper's sign switching in place of tanh, as-published gains
+"$wmr" compare configs/paper/line.yaml configs/paper/sine.yaml --plants analytic,mujoco --out results/runs/sign --force \
+  --set controllers.hsmc.switching.type=sign --set controllers.ahftsmc.switching.type=sign \
+  --set controllers.abhsmc.switching.type=sign > /dev/null || [ $? -eq 1 ]  # a failed run is a result
 "$wmr" sweep configs/sweeps/paper-robustness.yaml --out results/runs/sweep-paper-robustness
 /usr/bin/python3 tools/plots.py "$runs" --out results/figures
 /usr/bin/python3 tools/sweep_plots.py results/runs/sweep-paper-robustness --out results/figures/robustness-boxplots.png
-/usr/bin/python3 tools/report.py "$runs" --wmr "$wmr" --sweep results/runs/sweep-paper-robustness
+/usr/bin/python3 tools/report.py "$runs" --wmr "$wmr" --sweep results/runs/sweep-paper-robustness \
+  --factorial results/runs/factorial --sign results/runs/sign
 /usr/bin/python3 tools/report_ahftsmc.py --wmr "$wmr"
 echo
 echo "Report:  $here/results/README.md (figures in results/figures/, controller detail in results/ahftsmc.md)"

@@ -1,7 +1,11 @@
 #!/usr/bin/python3
-"""Tunes every controller by the same procedure and budget (configs/TUNING.md), then writes the
-gains into configs/paper/line.yaml and configs/paper/sine.yaml between the tuned-gains markers
-and the record into configs/TUNING.md. Deterministic: the same seed gives the same gains.
+"""Tunes every controller by the same procedure and budget (configs/TUNING.md), in every cell of
+the factorial comparison: controller x FTDO (on, off) x structure (paper: as published;
+extended: heading-aligned second-layer weights and lateral guidance). Writes the scenario files
+of the factorial (configs/factorial/, generated), the gains of the as-published cells into
+configs/paper/line.yaml and sine.yaml between the tuned-gains markers (ahftsmc with its FTDO,
+the baselines without), and the record into configs/TUNING.md. Deterministic: the same seed
+gives the same gains.
 
     /usr/bin/python3 tools/tune.py [--wmr build/wmr] [--budget 150] [--seed 1] [--jobs 2]
 """
@@ -12,15 +16,31 @@ import math
 import os
 import random
 import re
+import resource
 import subprocess
 import sys
 import tempfile
+import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-WRITE_TO = [os.path.join(ROOT, "configs", "paper", f) for f in ("line.yaml", "sine.yaml")]
+SCENARIOS = {"line": os.path.join(ROOT, "configs", "paper", "line.yaml"),
+             "sine": os.path.join(ROOT, "configs", "paper", "sine.yaml")}
+WRITE_TO = list(SCENARIOS.values())
 TUNE_ON = WRITE_TO  # both paper scenarios, analytic plant; the MuJoCo plant is held out
+FACTORIAL_DIR = os.path.join(ROOT, "configs", "factorial")
 BEGIN = "# --- tuned gains: tools/tune.py writes this block (configs/TUNING.md); do not edit by hand ---"
 END = "# --- end of tuned gains ---"
+
+# The structures of the factorial. Fixed, not searched: the extension's guidance gain is the one
+# results/ahftsmc.md measures.
+LATERAL_GAIN = 2.0
+STRUCTURES = {"paper": {"heading_aligned": False, "lateral_gain": 0.0},
+              "extended": {"heading_aligned": True, "lateral_gain": LATERAL_GAIN}}
+OBSERVER = {"ftdo": True, "noftdo": False}
+CELLS = [(st, ob) for st in STRUCTURES for ob in OBSERVER]
+# the cell each controller is published in: the paper's AHFTSMC has its FTDO, the baselines none
+PUBLISHED = {"ahftsmc": ("paper", "ftdo"), "hsmc": ("paper", "noftdo"),
+             "hfsmac": ("paper", "noftdo"), "abhsmc": ("paper", "noftdo")}
 
 # The gains searched per controller, with the code default each range is centred on. Fixed by
 # the paper and not searched: ahftsmc's c2 = c3 = c5 = c6 = 2.5, c8 = 1.2 and the exponents
@@ -40,15 +60,29 @@ SPACE = {
 RANGE = 4.0  # each gain log-uniform in [g0 / RANGE, g0 * RANGE]
 
 
-def evaluate(wmr, controller, gains, workdir, tag):
+def yaml_value(v):
+    return ("true" if v else "false") if isinstance(v, bool) else repr(v)
+
+
+def cell_sets(controller, structure, observer):
+    """The --set overrides that put a run in a factorial cell (everything but the gains)."""
+    st = STRUCTURES[structure]
+    return {f"controllers.{controller}.use_observer": OBSERVER[observer],
+            f"controllers.{controller}.second_layer.heading_aligned": st["heading_aligned"],
+            "guidance.lateral_gain": st["lateral_gain"]}
+
+
+def evaluate(wmr, controller, gains, fixed, workdir, tag):
     """Objective: sum over the paper's two scenarios (analytic plant) of RMSE x + y + theta."""
     total = 0.0
     for i, config in enumerate(TUNE_ON):
         out = os.path.join(workdir, f"{controller}-{tag}-{i}")
         cmd = [wmr, "run", config, "--controller", controller, "--plant", "analytic", "--out", out,
                "--force", "--quiet"]
+        for k, v in fixed.items():
+            cmd += ["--set", f"{k}={yaml_value(v)}"]
         for k, v in gains.items():
-            cmd += ["--set", f"controllers.{controller}.{k}={v!r}"]
+            cmd += ["--set", f"controllers.{controller}.{k}={yaml_value(v)}"]
         res = subprocess.run(cmd, capture_output=True, text=True)
         path = os.path.join(out, "metrics.json")
         if res.returncode == 2 or not os.path.exists(path):
@@ -77,13 +111,59 @@ def nested(gains):
 
 
 def flow(tree):
-    return "{" + ", ".join(f"{k}: {flow(v) if isinstance(v, dict) else repr(v)}" for k, v in tree.items()) + "}"
+    return "{" + ", ".join(f"{k}: {flow(v) if isinstance(v, dict) else yaml_value(v)}" for k, v in tree.items()) + "}"
+
+
+def tune_cell(pool, a, work, structure, observer):
+    """Every controller in one cell: the defaults plus a.budget samples, the best wins."""
+    out = {}
+    for controller, space in SPACE.items():
+        fixed = cell_sets(controller, structure, observer)
+        rng = random.Random(a.seed)  # the same stream of draws for every controller and cell
+        candidates = [dict(space)]
+        for _ in range(a.budget):
+            candidates.append({k: float(f"{g0 * RANGE ** rng.uniform(-1, 1):.4g}") for k, g0 in space.items()})
+        tag = f"{structure}-{observer}"
+        scores = list(pool.map(lambda ic: evaluate(a.wmr, controller, ic[1], fixed, work, f"{tag}-{ic[0]}"),
+                               enumerate(candidates)))
+        best = min(range(len(candidates)), key=lambda i: scores[i])
+        out[controller] = {"default": scores[0], "best": scores[best], "gains": candidates[best],
+                           "failed": sum(math.isinf(sc) for sc in scores)}
+        print(f"tune: {structure}/{observer}: {controller}: objective {scores[0]:.4f} (default) -> "
+              f"{scores[best]:.4f}", flush=True)
+    return out
+
+
+def controllers_block(cell_results, structure_of):
+    """The controllers: mapping with each controller's gains and its cell's structure keys."""
+    lines = ["controllers:"]
+    for controller, (structure, observer) in structure_of.items():
+        r = cell_results[(structure, observer)][controller]
+        tree = nested(r["gains"])
+        tree["use_observer"] = OBSERVER[observer]
+        tree.setdefault("second_layer", {})["heading_aligned"] = STRUCTURES[structure]["heading_aligned"]
+        lines.append(f"  {controller}: {flow(tree)}")
+    return lines
+
+
+def factorial_file(base_text, scenario_name, structure, observer, cell):
+    name = f"{scenario_name}-{structure}-{observer}"
+    body = re.sub(r"^name: .*$", f"name: {name}", strip_tuned(base_text), count=1, flags=re.M)
+    if re.search(r"^guidance:", body, flags=re.M):
+        sys.exit("tune: a paper config has its own guidance: section; the factorial sets it")
+    head = [f"# Generated by tools/tune.py: factorial cell structure = {structure}, FTDO "
+            f"{'on' if OBSERVER[observer] else 'off'}, gains tuned for this cell (configs/TUNING.md).",
+            "# Do not edit: edit configs/paper/ and rerun tools/tune.py. The paper scenario follows.", ""]
+    block = [BEGIN, f"guidance: {{lateral_gain: {yaml_value(STRUCTURES[structure]['lateral_gain'])}}}"]
+    block += controllers_block({(structure, observer): cell}, {c: (structure, observer) for c in SPACE})
+    block.append(END)
+    return "\n".join(head) + "\n" + body + "\n" + "\n".join(block) + "\n", name
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--wmr", default=os.path.join(ROOT, "build", "wmr"))
-    ap.add_argument("--budget", type=int, default=150, help="random samples per controller (plus the default)")
+    ap.add_argument("--budget", type=int, default=150, help="random samples per controller and cell (plus the default)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     a = ap.parse_args()
@@ -94,63 +174,83 @@ def main():
         with open(p, "w") as f:
             f.write(strip_tuned(originals[p]))
     results = {}
+    wall0, cpu0 = time.monotonic(), resource.getrusage(resource.RUSAGE_CHILDREN)
     try:
         with tempfile.TemporaryDirectory() as work, concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
-            for controller, space in SPACE.items():
-                rng = random.Random(a.seed)  # the same stream of draws for every controller
-                candidates = [dict(space)]
-                for _ in range(a.budget):
-                    candidates.append({k: float(f"{g0 * RANGE ** rng.uniform(-1, 1):.4g}") for k, g0 in space.items()})
-                scores = list(pool.map(lambda ic: evaluate(a.wmr, controller, ic[1], work, ic[0]),
-                                       enumerate(candidates)))
-                best = min(range(len(candidates)), key=lambda i: scores[i])
-                results[controller] = {"default": scores[0], "best": scores[best], "gains": candidates[best],
-                                       "failed": sum(math.isinf(s) for s in scores)}
-                print(f"tune: {controller}: objective {scores[0]:.4f} (default) -> {scores[best]:.4f}", flush=True)
+            for structure, observer in CELLS:
+                results[(structure, observer)] = tune_cell(pool, a, work, structure, observer)
     except BaseException:
         for p, text in originals.items():
             with open(p, "w") as f:
                 f.write(text)
         raise
+    cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)
+    wall = time.monotonic() - wall0
 
-    block = [BEGIN, "controllers:"]
-    for controller, r in results.items():
-        block.append(f"  {controller}: {flow(nested(r['gains']))}")
-    block.append(END)
+    block = [BEGIN] + controllers_block(results, PUBLISHED) + [END]
     for p in WRITE_TO:
         with open(p, "w") as f:
             f.write(strip_tuned(originals[p]) + "\n" + "\n".join(block) + "\n")
+    os.makedirs(FACTORIAL_DIR, exist_ok=True)
+    for old in os.listdir(FACTORIAL_DIR):
+        if old.endswith(".yaml"):
+            os.remove(os.path.join(FACTORIAL_DIR, old))
+    for key, path in SCENARIOS.items():
+        scenario_name = re.search(r"^name: (.*)$", originals[path], flags=re.M).group(1).strip()
+        for structure, observer in CELLS:
+            text, _ = factorial_file(originals[path], scenario_name, structure, observer, results[(structure, observer)])
+            with open(os.path.join(FACTORIAL_DIR, f"{key}-{structure}-{observer}.yaml"), "w") as f:
+                f.write(text)
+    write_record(a, results, cpu, wall)
+    print("tune: wrote configs/TUNING.md, configs/factorial/*.yaml and the tuned blocks of "
+          + ", ".join(os.path.relpath(p, ROOT) for p in WRITE_TO))
 
+
+def write_record(a, results, cpu, wall):
+    runs = len(CELLS) * len(SPACE) * (a.budget + 1) * len(TUNE_ON)
     L = ["# How the controllers' gains were tuned", "",
          "Generated by `/usr/bin/python3 tools/tune.py` (not part of `tools/run.sh`: the gains are",
-         "committed in `configs/paper/*.yaml`, between the tuned-gains markers, and the same command",
-         "with the same seed reproduces them).", "",
-         "## Procedure, the same for every controller", "",
+         "committed in `configs/factorial/*.yaml` and `configs/paper/*.yaml`, between the tuned-gains",
+         "markers, and the same command with the same seed reproduces them).", "",
+         "## Procedure, the same for every controller and every cell", "",
+         "- Cells: the factorial comparison is controller x FTDO (on: `use_observer: true`, the estimate",
+         "  is compensated in the law; off) x structure (`paper`: the published constant second-layer",
+         "  weights, no guidance; `extended`: `second_layer.heading_aligned: true` and",
+         f"  `guidance.lateral_gain: {LATERAL_GAIN:g}`). Every cell is tuned on its own, so no controller",
+         "  is compared with gains tuned for another structure. The as-published cells (ahftsmc with its",
+         "  FTDO, the baselines without, paper structure) are also written into `configs/paper/*.yaml`.",
          "- Scenarios: `configs/paper/line.yaml` and `configs/paper/sine.yaml` as they are (the paper's",
          "  two scenarios with their disturbances and, for the sine, +30 % mass and inertia), analytic",
          "  plant, 20 s each. Tuning on the line alone over-fitted: the best line gains of hfsmac",
          "  diverged on the sine. The MuJoCo plant is held out: its results test the frozen gains.",
-         "- Objective: the sum over both scenarios of RMSE x + RMSE y + RMSE theta (m + m + rad); a",
-         "  sample with a failed run (divergence) counts as infinite.",
+         "- Objective: the sum over both scenarios of whole-run RMSE x + RMSE y + RMSE theta (m + m + rad);",
+         "  a sample with a failed run (divergence) counts as infinite.",
          f"- Search: the code defaults plus {a.budget} random samples, each searched gain drawn",
          f"  log-uniformly in [g0 / {RANGE:g}, g0 x {RANGE:g}] around its default g0, from",
-         f"  `random.Random({a.seed})` (the same stream of draws for every controller); the best sample wins.",
+         f"  `random.Random({a.seed})` (the same stream of draws for every controller and cell); the best",
+         "  sample wins.",
          "- Searched: the gains listed below. Not searched, for anyone: structure (second-layer weights",
-         "  eta, switching function and boundary layer, observer use) and ahftsmc's values fixed by the",
-         "  paper's Table 2 (c2 = c3 = c5 = c6 = 2.5, c8 = 1.2, alpha_x = 2.1).",
-         "- Frozen: the same gains are used for every scenario and both plants.", "",
+         "  eta, switching function and boundary layer, observer use, guidance gain) and ahftsmc's values",
+         "  fixed by the paper's Table 2 (c2 = c3 = c5 = c6 = 2.5, c8 = 1.2, alpha_x = 2.1).",
+         "- Frozen: the same gains are used for every scenario and both plants.",
+         f"- Cost of this tuning: {runs} runs of 20 s simulated, {cpu:.0f} s of CPU time in the runs, "
+         f"{wall:.0f} s wall with {a.jobs} parallel jobs.", "",
          "## Result", "",
-         "| controller | searched gains | objective, defaults | objective, tuned | failed samples |",
-         "|---|---|---|---|---|"]
-    for controller, r in results.items():
-        L.append(f"| {controller} | {len(SPACE[controller])} | {r['default']:.4f} | {r['best']:.4f} | {r['failed']} |")
+         "| structure | FTDO | controller | searched gains | objective, defaults | objective, tuned | failed samples |",
+         "|---|---|---|---|---|---|---|"]
+    for (structure, observer), cell in results.items():
+        for controller, r in cell.items():
+            L.append(f"| {structure} | {'on' if OBSERVER[observer] else 'off'} | {controller} | {len(SPACE[controller])} | "
+                     f"{r['default']:.4f} | {r['best']:.4f} | {r['failed']} |")
     L += ["", "Tuned gains (also in the configs):", ""]
-    for controller, r in results.items():
-        L.append(f"- `{controller}`: " + ", ".join(f"{k} = {v:g}" for k, v in r["gains"].items()))
+    for (structure, observer), cell in results.items():
+        for controller, r in cell.items():
+            L.append(f"- {structure}, FTDO {'on' if OBSERVER[observer] else 'off'}, `{controller}`: "
+                     + ", ".join(f"{k} = {v:g}" for k, v in r["gains"].items()))
     L.append("")
     with open(os.path.join(ROOT, "configs", "TUNING.md"), "w") as f:
         f.write("\n".join(L))
-    print("tune: wrote configs/TUNING.md and the tuned blocks of " + ", ".join(os.path.relpath(p, ROOT) for p in WRITE_TO))
 
 
 if __name__ == "__main__":

@@ -69,10 +69,42 @@ std::string CsvQuote(const std::string& s) {
   return q + "\"";
 }
 
+// quoted only when it has to be, so plain names stay as they are
+std::string CsvField(const std::string& s) {
+  return s.find_first_of(",\"\n\r") == std::string::npos ? s : CsvQuote(s);
+}
+
 std::string MdCell(const std::string& s) {
   std::string o;
   for (char ch : s) o += ch == '|' ? std::string("\\|") : std::string(1, ch);
   return o;
+}
+
+// One cell of the matrix into `dir` (inside the staging folder): run.ok only once its directory
+// is complete; on any failure the directory is removed and run.failure says why.
+void RunCell(Scenario s, bool video, const fs::path& dir, CompareRun& run) {
+  s.controller = run.controller;
+  s.plant.type = run.plant;
+  std::error_code ec;
+  try {
+    fs::create_directories(dir);
+    // streamed to disk; x, y, theta kept for the plant-gap table
+    CsvFileWriter csv((dir / "timeseries.csv").string(), {kAxes[0], kAxes[1], kAxes[2]});
+    if (video) {
+      run.result = RunWithVideo(s, (dir / "video.mp4").string(), false, &csv);
+    } else {
+      auto plant = MakePlant(s);
+      auto controller = MakeController(s);
+      run.result = Simulate(s, *plant, *controller, nullptr, &csv);
+    }
+    csv.Close();
+    csv.MoveKeptInto(run.result);
+    WriteRunFiles(dir.string(), s, run.result);
+    run.ok = true;
+  } catch (const std::exception& e) {
+    run.failure = e.what();
+    fs::remove_all(dir, ec);  // inside our staging folder: never a half-written run
+  }
 }
 
 }  // namespace
@@ -135,32 +167,9 @@ CompareResult RunCompare(const CompareOptions& o) {
       run.failure = "interrupted by signal " + std::to_string(sig) + " before it started";
       return;
     }
-    Scenario s = scenarios[k / (plants.size() * controllers.size())];
-    s.controller = run.controller;
-    s.plant.type = run.plant;
     const bool video = run.plant == "mujoco" &&
                        std::find(o.video_for.begin(), o.video_for.end(), run.controller) != o.video_for.end();
-    const fs::path dir = stage.dir() / run.dir;
-    std::error_code ec;
-    try {
-      fs::create_directories(dir);
-      // streamed to disk; x, y, theta kept for the plant-gap table
-      CsvFileWriter csv((dir / "timeseries.csv").string(), {kAxes[0], kAxes[1], kAxes[2]});
-      if (video) {
-        run.result = RunWithVideo(s, (dir / "video.mp4").string(), false, &csv);
-      } else {
-        auto plant = MakePlant(s);
-        auto controller = MakeController(s);
-        run.result = Simulate(s, *plant, *controller, nullptr, &csv);
-      }
-      csv.Close();
-      csv.MoveKeptInto(run.result);
-      WriteRunFiles(dir.string(), s, run.result);
-      run.ok = true;  // only once its directory is complete
-    } catch (const std::exception& e) {
-      run.failure = e.what();
-      fs::remove_all(dir, ec);  // inside our staging folder: never a half-written run
-    }
+    RunCell(scenarios[k / (plants.size() * controllers.size())], video, stage.dir() / run.dir, run);
   });
   res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
@@ -190,7 +199,7 @@ std::string FormatTableMd(const CompareResult& r) {
       "RMSE y [m] | RMSE theta [rad] | ISE x [m^2 s] | ISE y [m^2 s] | ISE theta [rad^2 s] | status |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& run : r.runs) {
-    s += "| " + run.scenario + " | " + run.plant + " | " + run.controller + " |";
+    s += "| " + MdCell(run.scenario) + " | " + run.plant + " | " + run.controller + " |";
     const auto& b = best[{run.scenario, run.plant}];
     for (std::size_t c = 0; c < cols.size(); ++c) {
       const double v = Value(run, cols[c]);
@@ -210,13 +219,13 @@ std::string FormatTableCsv(const CompareResult& r) {
   for (const auto& c : Columns()) s += "," + c.name;
   s += ",complete,status,dir\n";
   for (const auto& run : r.runs) {
-    s += run.scenario + "," + run.plant + "," + run.controller;
+    s += CsvField(run.scenario) + "," + run.plant + "," + run.controller;
     for (const auto& c : Columns()) {
       const double v = Value(run, c);
       s += "," + (run.ok && std::isfinite(v) ? ShortestDouble(v) : std::string());
     }
     s += std::string(",") + (run.ok && run.result.complete ? "true" : "false") + "," + CsvQuote(Status(run)) + "," +
-         run.dir + "\n";
+         CsvField(run.dir) + "\n";
   }
   return s;
 }
@@ -230,9 +239,11 @@ struct Gap {
 std::vector<Gap> Gaps(const CompareResult& r) {
   std::vector<Gap> gaps;
   for (const auto& a : r.runs) {
-    if (a.plant != "analytic" || !a.ok) continue;
+    // complete runs only: a run cut short would be compared over a different time span
+    if (a.plant != "analytic" || !a.ok || !a.result.complete) continue;
     for (const auto& m : r.runs) {
-      if (m.plant != "mujoco" || !m.ok || m.scenario != a.scenario || m.controller != a.controller) continue;
+      if (m.plant != "mujoco" || !m.ok || !m.result.complete || m.scenario != a.scenario || m.controller != a.controller)
+        continue;
       Gap g{&a, &m, {0, 0, 0}};
       for (int i = 0; i < 3; ++i) {
         const auto xa = a.result.Column(kAxes[i]), xm = m.result.Column(kAxes[i]);
@@ -255,7 +266,7 @@ std::string FormatGapMd(const CompareResult& r) {
       "| scenario | controller | RMS gap x [m] | RMS gap y [m] | RMS gap theta [rad] | d RMSE x | d RMSE y | "
       "d RMSE theta | d settling x | d settling y | d settling theta |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& g : gaps) {
-    s += "| " + g.a->scenario + " | " + g.a->controller + " |";
+    s += "| " + MdCell(g.a->scenario) + " | " + g.a->controller + " |";
     for (double v : g.rms) s += " " + Short(v) + " |";
     for (int i = 0; i < 3; ++i)
       s += " " + Short(g.m->result.metrics.axis[i].rmse - g.a->result.metrics.axis[i].rmse) + " |";
@@ -267,14 +278,15 @@ std::string FormatGapMd(const CompareResult& r) {
     s += "\n";
   }
   s += "\nRMS gap: root-mean-square difference between the MuJoCo and analytic trajectories of the same "
-       "controller and scenario, over the logged samples. d: MuJoCo minus analytic.\n";
+       "controller and scenario, over the logged samples; pairs where either run failed are left out. "
+       "d: MuJoCo minus analytic.\n";
   return s;
 }
 
 std::string FormatGapCsv(const CompareResult& r) {
   std::string s = "scenario,controller,gap_x,gap_y,gap_theta,d_rmse_x,d_rmse_y,d_rmse_theta\n";
   for (const auto& g : Gaps(r)) {
-    s += g.a->scenario + "," + g.a->controller;
+    s += CsvField(g.a->scenario) + "," + g.a->controller;
     for (double v : g.rms) s += "," + ShortestDouble(v);
     for (int i = 0; i < 3; ++i) s += "," + ShortestDouble(g.m->result.metrics.axis[i].rmse - g.a->result.metrics.axis[i].rmse);
     s += "\n";

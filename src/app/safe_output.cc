@@ -1,6 +1,7 @@
 #include "safe_output.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <signal.h>
 #include <stdio.h>
 #include <unistd.h>
@@ -11,6 +12,8 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+
+#include "output.h"
 
 namespace fs = std::filesystem;
 
@@ -60,8 +63,8 @@ void CleanStale(const fs::path& target) {
     const auto p = rest.rfind('-', c - 1);
     if (p == std::string::npos || rest.substr(0, p) != host) continue;
     const long pid = std::strtol(rest.substr(p + 1, c - p - 1).c_str(), nullptr, 10);
-    if (pid <= 0 || pid == ::getpid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
-    if (!IsWmrOutput(it->path())) continue;
+    // its owner holds a lock on the marker while it lives (in any PID namespace)
+    if (pid <= 0 || !IsWmrOutput(it->path()) || LockedByLiveProcess(it->path() / kMarker)) continue;
     std::error_code rm;
     fs::remove_all(it->path(), rm);
     if (!rm)
@@ -75,14 +78,21 @@ void CleanStale(const fs::path& target) {
 fs::path ResolveOutput(const std::string& typed, const std::string& what) {
   if (typed.empty()) throw OutputError(what + " is empty");
   std::error_code ec;
-  fs::path abs = fs::absolute(fs::path(typed), ec);
+  std::string str = fs::absolute(fs::path(typed), ec).string();
   if (ec) throw OutputError(what + " " + Quoted(typed) + ": " + ec.message());
-  abs = abs.lexically_normal();
-  while (!abs.has_filename() && abs != abs.root_path()) abs = abs.parent_path();  // "dir/"
-  if (abs == abs.root_path()) throw OutputError(what + " " + Quoted(typed) + " is the filesystem root: refused");
-  const fs::path parent = fs::weakly_canonical(abs.parent_path(), ec);
+  while (str.size() > 1 && str.back() == '/') str.pop_back();  // "dir/" names dir
+  const fs::path abs(str);
+  const fs::path last = abs.filename();
+  // "." and ".." name a directory by reference: resolved as the file system does (symlinks
+  // first), never lexically; otherwise the parent is resolved and the last name kept as typed
+  const fs::path target = last == "." || last == ".." || last.empty()
+                              ? fs::weakly_canonical(abs, ec)
+                              : fs::weakly_canonical(abs.parent_path(), ec) / last;
   if (ec) throw OutputError(what + " " + Quoted(typed) + ": " + ec.message());
-  const fs::path target = parent / abs.filename();
+  if (!target.has_filename() || target == target.root_path())
+    throw OutputError(what + " " + Quoted(typed) + " is the filesystem root: refused");
+  if (target.filename().string().size() > 200)  // room for the staging suffix within NAME_MAX
+    throw OutputError(what + " " + Quoted(typed) + ": the name is longer than 200 bytes");
 
   const fs::path cwd = fs::current_path(ec);
   if (!ec && IsAncestorOrSelf(target, cwd))
@@ -98,6 +108,22 @@ fs::path ResolveOutput(const std::string& typed, const std::string& what) {
   return target;
 }
 
+std::string MarkerKind(const fs::path& dir) {
+  if (!IsWmrOutput(dir)) return {};
+  std::ifstream f(dir / kMarker);
+  std::string wmr, kind;
+  f >> wmr >> kind;
+  return wmr == "wmr" ? kind : std::string();
+}
+
+bool LockedByLiveProcess(const fs::path& file) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool locked = ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);
+  return locked;
+}
+
 bool IsWmrOutput(const fs::path& dir) {
   std::error_code ec;
   return fs::is_directory(fs::symlink_status(dir, ec)) &&
@@ -105,9 +131,8 @@ bool IsWmrOutput(const fs::path& dir) {
 }
 
 void WriteMarker(const fs::path& dir, const std::string& kind) {
-  std::ofstream f(dir / kMarker, std::ios::binary | std::ios::trunc);
-  f << "wmr " << kind << " output. `wmr ... --force` replaces only directories that hold this file.\n";
-  if (!f) throw std::runtime_error("cannot write " + (dir / kMarker).string() + ": " + std::strerror(errno));
+  WriteFileAtomic((dir / kMarker).string(),
+                  "wmr " + kind + " output. `wmr ... --force` replaces only directories that hold this file.\n");
 }
 
 void CheckReplaceable(const fs::path& target, bool force, const std::string& typed) {
@@ -118,6 +143,8 @@ void CheckReplaceable(const fs::path& target, bool force, const std::string& typ
   if (!force) throw OutputError("output directory " + typed + " exists (use --force to replace it)");
   if (!fs::is_directory(st))
     throw OutputError(Quoted(typed) + " exists and is not a directory: --force replaces only a directory wmr wrote");
+  if (LockedByLiveProcess(target / ".wmr-lock") || LockedByLiveProcess(target / kMarker))
+    throw OutputError(Quoted(typed) + " is being written by a running wmr (a sweep, or a staging folder): refused");
   if (IsWmrOutput(target) || fs::is_empty(target, ec)) return;
   throw OutputError(Quoted(typed) + " was not written by wmr (it holds no " + kMarker +
                     " file): --force does not replace it; remove it yourself or choose another path");
@@ -146,13 +173,26 @@ Staging::Staging(fs::path target, std::string kind, std::string typed)
     fs::remove_all(stage_, ec);
     throw;
   }
+  lock_fd_ = ::open((stage_ / kMarker).c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (lock_fd_ >= 0) ::flock(lock_fd_, LOCK_EX | LOCK_NB);
 }
 
 Staging::~Staging() {
-  if (committed_) return;
-  std::error_code ec;
-  fs::remove_all(stage_, ec);
+  if (!committed_) {
+    std::error_code ec;
+    fs::remove_all(stage_, ec);
+  }
+  if (lock_fd_ >= 0) ::close(lock_fd_);
 }
+
+namespace {
+// The old output, swapped out: removed now; said if it cannot be (permissions).
+void RemoveOld(const fs::path& old) {
+  std::error_code ec;
+  fs::remove_all(old, ec);  // remove_all never follows a symlink
+  if (ec) std::cerr << "wmr: could not remove the replaced output, left at " << old.string() << ": " << ec.message() << "\n";
+}
+}  // namespace
 
 void Staging::Commit(bool force) {
   if (committed_) throw std::logic_error("Staging committed twice");
@@ -186,7 +226,7 @@ void Staging::Commit(bool force) {
   }
   if (::renameat2(AT_FDCWD, stage_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0) {
     committed_ = true;
-    fs::remove_all(stage_, ec);  // now the old directory; remove_all never follows a symlink
+    RemoveOld(stage_);  // now the old directory
     return;
   }
   if (errno != EINVAL && errno != ENOSYS)
@@ -201,7 +241,7 @@ void Staging::Commit(bool force) {
     throw std::runtime_error("cannot rename " + stage_.string() + " to " + target_.string() + ": " + std::strerror(err));
   }
   committed_ = true;
-  fs::remove_all(old, ec);
+  RemoveOld(old);
 }
 
 }  // namespace wmr

@@ -2,15 +2,16 @@
 // or a file (bench --json, run --video): one implementation, so no command can delete what it
 // did not write.
 //
-// - The path is normalised first (absolute, `.`/`..` folded, trailing slashes dropped, the
-//   parent's symlinks resolved). `/`, the home directory, the current directory and every
+// - The path is normalised first (absolute, trailing slashes dropped, `.`/`..` and the parent's
+//   symlinks resolved as the file system does). `/`, the home directory, the current directory and every
 //   ancestor of either are refused, as is a target that is a symlink.
 // - Every directory wmr writes holds a marker file (kMarker). `--force` replaces only a
 //   directory that holds one (or an empty directory); anything else is refused.
 // - Output is built in a staging folder beside the target and swapped into place atomically
 //   (renameat2 RENAME_EXCHANGE); the old directory is removed only after the new one is in
 //   place, and never through a symlink.
-// - Staging folders of dead processes on this host are removed on the next write beside them.
+// - Staging folders of dead processes on this host are removed on the next write beside them
+//   (a live one holds an flock on its marker); a directory a running sweep holds is refused.
 // All refusals throw OutputError before any work is done (exit 2 in the CLI).
 #pragma once
 
@@ -40,6 +41,10 @@ void CheckReplaceableFile(const std::filesystem::path& target, bool force, const
 
 // True if `dir` is a real directory (not a symlink) that holds wmr's marker.
 bool IsWmrOutput(const std::filesystem::path& dir);
+// The kind written in the marker (run, compare, sweep, merge), or empty.
+std::string MarkerKind(const std::filesystem::path& dir);
+// True if a live process holds an flock on `file` (a running sweep's lock, a staging marker).
+bool LockedByLiveProcess(const std::filesystem::path& file);
 // Writes the marker into `dir` (kind: run, compare, sweep, merge).
 void WriteMarker(const std::filesystem::path& dir, const std::string& kind);
 
@@ -62,6 +67,7 @@ class Staging {
   std::filesystem::path target_, stage_;
   std::string kind_, typed_;
   bool committed_ = false;
+  int lock_fd_ = -1;  // flock on the staging marker while we live: a stale folder is an unlocked one
 };
 
 }  // namespace wmr

@@ -201,10 +201,41 @@ std::string Key(int draw, const std::string& c, const std::string& p) {
   return std::to_string(draw) + "/" + p + "/" + c;
 }
 
+bool Lists(const json& list, const json& name) {
+  for (const auto& x : list)
+    if (x == name) return true;
+  return false;
+}
+
+// A result line belongs to the sweep of `manifest` (and its shard): else a clear error, so a
+// stray or edited line is never counted. Returns its key.
+std::string CheckedKey(const json& line, const json& manifest, const fs::path& path, std::size_t n) {
+  auto bad = [&](const std::string& why) {
+    return std::runtime_error(path.string() + ":" + std::to_string(n) + ": not a line of this sweep: " + why);
+  };
+  if (!line.is_object() || !line.contains("draw") || !line["draw"].is_number_integer() ||
+      !line.contains("controller") || !line["controller"].is_string() || !line.contains("plant") ||
+      !line["plant"].is_string() || !line.contains("complete") || !line["complete"].is_boolean())
+    throw bad("draw, controller, plant or complete missing or of the wrong type");
+  const long long draw = line["draw"].get<long long>();
+  const long long draws = manifest["draws"].get<long long>(), shard = manifest["shard"].get<long long>(),
+                  shards = manifest["shards"].get<long long>();
+  if (draw < 0 || draw >= draws) throw bad("draw " + std::to_string(draw) + " is not in [0, " + std::to_string(draws) + ")");
+  if (shards > 1 && draw % shards != shard) throw bad("draw " + std::to_string(draw) + " is not in shard " + std::to_string(shard));
+  if (!Lists(manifest["controllers"], line["controller"]) || !Lists(manifest["plants"], line["plant"]))
+    throw bad("controller or plant not in the sweep");
+  if (line.value("sweep", json()) != manifest["sweep"] || line.value("seed", json()) != manifest["seed"])
+    throw bad("sweep name or seed differs");
+  return Key(static_cast<int>(draw), line["controller"].get<std::string>(), line["plant"].get<std::string>());
+}
+
 // Complete lines of a results.jsonl; a torn last line (no newline) is cut off the file.
 std::vector<json> ReadLines(const fs::path& path, bool repair) {
   std::vector<json> lines;
-  if (!fs::exists(path)) return lines;
+  std::error_code ec;
+  const auto st = fs::symlink_status(path, ec);
+  if (!fs::exists(st)) return lines;
+  if (!fs::is_regular_file(st)) throw std::runtime_error(path.string() + " is not a regular file (a link?): refused");
   std::string text;
   {
     std::ifstream in(path, std::ios::binary);
@@ -250,12 +281,18 @@ fs::path SweepTarget(const std::string& typed) {
   const auto st = fs::status(target, ec);
   if (fs::exists(st)) {
     if (!fs::is_directory(st)) throw OutputError("'" + typed + "' exists and is not a directory");
-    if (!IsWmrOutput(target) && !fs::exists(target / "sweep.json") && !fs::is_empty(target, ec))
-      throw OutputError("'" + typed + "' is not a sweep directory (no sweep.json, not written by wmr): "
-                        "choose another --out");
+    if (MarkerKind(target) != "sweep" && !fs::is_empty(target, ec))
+      throw OutputError("'" + typed + "' is not a sweep directory wmr wrote (its " + kMarker +
+                        " marker says so): choose another --out");
   }
   return target;
 }
+
+class DiscardRows final : public RowSink {
+ public:
+  void Columns(const std::vector<std::string>&) override {}
+  void Rows(const double*, std::size_t) override {}
+};
 
 // flock on DIR/.wmr-lock, held for the process's life of the sweep: a second sweep on the
 // same directory (a requeued job, a second terminal) is refused instead of doubling lines.
@@ -269,7 +306,10 @@ class DirLock {
       throw OutputError("another wmr sweep is writing " + typed + " now: wait for it, or choose another --out");
     }
   }
-  ~DirLock() { ::close(fd_); }
+  ~DirLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  DirLock(DirLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
   DirLock(const DirLock&) = delete;
   DirLock& operator=(const DirLock&) = delete;
 
@@ -292,37 +332,37 @@ json ReadManifest(const fs::path& path) {
   return m;
 }
 
-}  // namespace
+// Creates or reopens a sweep directory under its lock; a directory of another sweep (its
+// sweep.json differs) is refused, naming what differs.
+DirLock OpenSweepDir(const fs::path& dir, const std::string& typed, const json& manifest) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create " + typed + ": " + ec.message());
+  DirLock lock(dir, typed);
+  const fs::path manifest_path = dir / "sweep.json";
+  if (!IsWmrOutput(dir)) WriteMarker(dir, "sweep");  // SweepTarget let only an empty or new one through
+  if (fs::exists(manifest_path)) {
+    std::ifstream in(manifest_path);
+    const json old = json::parse(in, nullptr, false);
+    if (old != manifest)
+      throw OutputError(typed + " holds another sweep: its sweep.json differs in " +
+                        (old.is_object() ? Differences(old, manifest) : std::string("everything (unreadable)")) +
+                        "; choose another --out");
+  } else {
+    WriteText(manifest_path, manifest.dump(2) + "\n");
+  }
+  return lock;
+}
 
-SweepOutcome RunSweep(const SweepOptions& o) {
-  SweepSpec spec = LoadSweepFile(o.file);
-  if (o.draws > 0) spec.draws = o.draws;
-  if (!o.controllers.empty()) spec.controllers = o.controllers;
-  if (!o.plants.empty()) spec.plants = o.plants;
-  if (spec.controllers.empty()) spec.controllers = ControllerNames();
-  if (spec.plants.empty()) spec.plants = PlantNames();
-  if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards)
-    throw std::invalid_argument("--shard K/N needs 0 <= K < N");
-  RefuseDuplicates(spec.controllers, "controller");
-  RefuseDuplicates(spec.plants, "plant");
+using DrawMap = std::map<int, std::pair<Scenario, std::vector<std::string>>>;  // draw -> (scenario, sets)
 
-  SweepOutcome out;
-  out.out = !o.out.empty() ? o.out
-                           : "results/runs/sweep-" + spec.name +
-                                 (o.shards > 1 ? "-shard" + std::to_string(o.shard) + "-of-" + std::to_string(o.shards) : "");
-  const fs::path dir = SweepTarget(out.out);
-
-  // validate the base and every draw before anything runs; with the MuJoCo plant in the
-  // sweep, each draw is also checked against the model, so a configuration error is never
-  // counted as a failed run
+// Every draw of this shard, validated before anything runs; with the MuJoCo plant in the sweep,
+// each draw is also checked against the model, so a configuration error is never counted as a
+// failed run. Throws ConfigError naming the vary item that drew a bad value.
+DrawMap ValidateDraws(const SweepSpec& spec, const std::vector<int>& draws, const std::string& base_text,
+                      const Scenario& base, const YAML::Node& resolved) {
   const bool mujoco = std::find(spec.plants.begin(), spec.plants.end(), "mujoco") != spec.plants.end();
-  const std::string base_text = ReadText(spec.base);
-  const Scenario base = ParseScenario(base_text, spec.base, spec.sets);
-  const std::string base_resolved = EmitScenario(base);
-  const YAML::Node resolved = YAML::Load(base_resolved);
-  std::vector<int> draws;
-  for (int i = o.shard; i < spec.draws; i += o.shards) draws.push_back(i);
-  std::map<int, std::pair<Scenario, std::vector<std::string>>> scenarios;
+  DrawMap scenarios;
   std::vector<Problem> problems;
   for (int i : draws) {
     try {
@@ -352,36 +392,71 @@ SweepOutcome RunSweep(const SweepOptions& o) {
     }
   }
   if (!problems.empty()) throw ConfigError(problems);
+  return scenarios;
+}
 
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create " + out.out + ": " + ec.message());
-  const DirLock lock(dir, out.out);
-  if (!IsWmrOutput(dir)) WriteMarker(dir, "sweep");
-  const json manifest = Manifest(spec, base_resolved, o.shard, o.shards);
-  const fs::path manifest_path = dir / "sweep.json";
-  if (fs::exists(manifest_path)) {
-    std::ifstream in(manifest_path);
-    const json old = json::parse(in, nullptr, false);
-    if (old != manifest)
-      throw OutputError(out.out + " holds another sweep: its sweep.json differs in " +
-                        (old.is_object() ? Differences(old, manifest) : std::string("everything (unreadable)")) +
-                        "; choose another --out");
-  } else {
-    WriteText(manifest_path, manifest.dump(2) + "\n");
+struct Task {
+  int draw;
+  std::string controller, plant;
+};
+
+// One run of a sweep; an exception (a plant or controller that cannot be made) is a failed run.
+RunResult RunOne(Scenario s, const std::string& controller_name, const std::string& plant_name) {
+  s.controller = controller_name;
+  s.plant.type = plant_name;
+  RunResult r;
+  try {
+    auto plant = MakePlant(s);
+    auto controller = MakeController(s);
+    DiscardRows no_log;  // a line needs the metrics only: memory independent of the run's length
+    r = Simulate(s, *plant, *controller, nullptr, &no_log);
+  } catch (const std::exception& e) {
+    r.complete = false;
+    r.failure = e.what();
   }
+  return r;
+}
+
+}  // namespace
+
+SweepOutcome RunSweep(const SweepOptions& o) {
+  SweepSpec spec = LoadSweepFile(o.file);
+  if (o.draws > 0) spec.draws = o.draws;
+  if (!o.controllers.empty()) spec.controllers = o.controllers;
+  if (!o.plants.empty()) spec.plants = o.plants;
+  if (spec.controllers.empty()) spec.controllers = ControllerNames();
+  if (spec.plants.empty()) spec.plants = PlantNames();
+  if (o.shards < 1 || o.shard < 0 || o.shard >= o.shards)
+    throw std::invalid_argument("--shard K/N needs 0 <= K < N");
+  RefuseDuplicates(spec.controllers, "controller");
+  RefuseDuplicates(spec.plants, "plant");
+
+  SweepOutcome out;
+  out.out = !o.out.empty() ? o.out
+                           : "results/runs/sweep-" + spec.name +
+                                 (o.shards > 1 ? "-shard" + std::to_string(o.shard) + "-of-" + std::to_string(o.shards) : "");
+  const fs::path dir = SweepTarget(out.out);
+
+  // validate the base and every draw before anything runs
+  const std::string base_text = ReadText(spec.base);
+  const Scenario base = ParseScenario(base_text, spec.base, spec.sets);
+  const std::string base_resolved = EmitScenario(base);
+  std::vector<int> draws;
+  for (int i = o.shard; i < spec.draws; i += o.shards) draws.push_back(i);
+  const DrawMap scenarios = ValidateDraws(spec, draws, base_text, base, YAML::Load(base_resolved));
+
+  const json manifest = Manifest(spec, base_resolved, o.shard, o.shards);
+  const DirLock lock = OpenSweepDir(dir, out.out, manifest);
 
   // resume: keep what is done
   const fs::path results = dir / "results.jsonl";
   std::set<std::string> done;
-  for (const json& line : ReadLines(results, true))
-    done.insert(Key(line["draw"].get<int>(), line["controller"].get<std::string>(), line["plant"].get<std::string>()));
+  {
+    std::size_t n = 0;
+    for (const json& line : ReadLines(results, true)) done.insert(CheckedKey(line, manifest, results, ++n));
+  }
   out.done_before = static_cast<long>(done.size());
 
-  struct Task {
-    int draw;
-    std::string controller, plant;
-  };
   std::vector<Task> tasks;
   for (int i : draws)
     for (const auto& p : spec.plants)
@@ -390,31 +465,26 @@ SweepOutcome RunSweep(const SweepOptions& o) {
         if (!done.count(Key(i, c, p))) tasks.push_back({i, c, p});
       }
 
-  std::FILE* f = std::fopen(results.c_str(), "ab");
-  if (!f) throw std::runtime_error("cannot append to " + results.string() + ": " + std::strerror(errno));
+  const int fd = ::open(results.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+  std::FILE* f = fd < 0 ? nullptr : ::fdopen(fd, "ab");
+  if (!f) {
+    if (fd >= 0) ::close(fd);
+    throw std::runtime_error("cannot append to " + results.string() + ": " + std::strerror(errno));
+  }
   std::mutex io;
   std::atomic<long> ran{0}, failed{0};
   std::atomic<bool> interrupted{false};
   std::string write_error;
+  std::atomic<bool> cannot_write{false};
   RunPool(o.jobs, tasks.size(), [&](std::size_t k) {
+    if (cannot_write) return;  // a full disk: the remaining work would be lost as well
     if (StopRequested()) {
       interrupted = true;
       return;
     }
     const Task& t = tasks[k];
     const auto& [scenario, sets] = scenarios.at(t.draw);
-    Scenario s = scenario;
-    s.controller = t.controller;
-    s.plant.type = t.plant;
-    RunResult r;
-    try {
-      auto plant = MakePlant(s);
-      auto controller = MakeController(s);
-      r = Simulate(s, *plant, *controller);
-    } catch (const std::exception& e) {
-      r.complete = false;
-      r.failure = e.what();
-    }
+    const RunResult r = RunOne(scenario, t.controller, t.plant);
     if (StopRequested() && !r.complete) {  // interrupted mid-run: not a result; rerun on resume
       interrupted = true;
       return;
@@ -422,8 +492,10 @@ SweepOutcome RunSweep(const SweepOptions& o) {
     const std::string text =
         Line(spec, t.draw, t.controller, t.plant, sets, r).dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
     std::lock_guard<std::mutex> guard(io);
-    if (std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fflush(f) != 0)
-      write_error = "cannot write " + results.string() + ": " + std::strerror(errno);
+    if (std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fflush(f) != 0) {
+      if (write_error.empty()) write_error = "cannot write " + results.string() + ": " + std::strerror(errno);
+      cannot_write = true;
+    }
     ++ran;
     if (!r.complete) ++failed;
   });
@@ -465,8 +537,10 @@ void MergeSweeps(const std::vector<std::string>& dirs, const std::string& out, b
     }
     if (!shards_seen.insert(m["shard"].get<int>()).second)
       throw std::runtime_error(d + ": shard " + std::to_string(m["shard"].get<int>()) + " given twice");
-    for (json& line : ReadLines(fs::path(d) / "results.jsonl", false)) {
-      const std::string k = Key(line["draw"].get<int>(), line["controller"].get<std::string>(), line["plant"].get<std::string>());
+    std::size_t n = 0;
+    const fs::path results = fs::path(d) / "results.jsonl";
+    for (json& line : ReadLines(results, false)) {
+      const std::string k = CheckedKey(line, m, results, ++n);
       if (!lines.emplace(k, std::move(line)).second) doubled.push_back(k);
     }
   }

@@ -72,7 +72,7 @@ bool KnownNames(const std::string& where, const std::string& what, const std::ve
 struct RunArgs {
   std::string config, plant, controller, out, video;
   std::vector<std::string> sets;
-  bool force = false, quiet = false;
+  bool force = false, quiet = false, out_given = false;
 };
 
 int CmdValidate(const std::string& config, const std::vector<std::string>& sets, bool print) {
@@ -88,6 +88,19 @@ int CmdValidate(const std::string& config, const std::vector<std::string>& sets,
   } catch (const wmr::ConfigError& e) {
     std::cerr << e.what() << "\n";
     return kUsage;
+  }
+}
+
+void PrintRun(const wmr::Scenario& s, const wmr::RunResult& r, const std::string& out, const std::string& video) {
+  std::printf("%s: %s on %s, %.3g s simulated in %.3g s -> %s\n", s.name.c_str(), s.controller.c_str(),
+              s.plant.type.c_str(), r.metrics.duration, r.wall_time, out.c_str());
+  if (!video.empty()) std::printf("  video -> %s\n", video.c_str());
+  static const char* axes[3] = {"x", "y", "theta"};
+  for (int i = 0; i < 3; ++i) {
+    const auto& m = r.metrics.axis[i];
+    char settling[32] = "never";
+    if (m.settling_time) std::snprintf(settling, sizeof settling, "%.4g s", *m.settling_time);
+    std::printf("  %-5s rmse %.4g  ise %.4g  settling %s\n", axes[i], m.rmse, m.ise, settling);
   }
 }
 
@@ -121,6 +134,10 @@ int CmdRun(const RunArgs& a) {
     std::cerr << a.config << ": " << e.what() << "\n";
     return kUsage;
   }
+  if (a.out_given && a.out.empty()) {
+    std::cerr << "wmr run: --out is empty\n";
+    return kUsage;
+  }
   const std::string out =
       a.out.empty() ? "results/runs/" + s.name + "-" + s.controller + "-" + s.plant.type : a.out;
   // every output check before any work
@@ -131,6 +148,12 @@ int CmdRun(const RunArgs& a) {
     if (!a.video.empty()) {
       video = wmr::ResolveOutput(a.video, "--video");
       wmr::CheckReplaceableFile(video, a.force, a.video);
+      if (!std::filesystem::is_directory(video.parent_path()))
+        throw wmr::OutputError("the folder of --video " + a.video + " does not exist");
+      const auto rel = video.lexically_relative(target);
+      if (!rel.empty() && rel.begin()->string() != "..")
+        throw wmr::OutputError("--video " + a.video + " lies inside --out " + out +
+                               ", which the run replaces: put it elsewhere (a run directory has no video.mp4 of its own)");
     }
   } catch (const wmr::OutputError& e) {
     std::cerr << "wmr run: " << e.what() << "\n";
@@ -157,19 +180,7 @@ int CmdRun(const RunArgs& a) {
     std::cerr << "wmr run: " << e.what() << "\n";
     return Interrupted(kRunFailed);
   }
-  if (!a.quiet) {
-    std::printf("%s: %s on %s, %.3g s simulated in %.3g s -> %s\n", s.name.c_str(),
-                s.controller.c_str(), s.plant.type.c_str(), r.metrics.duration, r.wall_time,
-                out.c_str());
-    if (!a.video.empty()) std::printf("  video -> %s\n", a.video.c_str());
-    static const char* axes[3] = {"x", "y", "theta"};
-    for (int i = 0; i < 3; ++i) {
-      const auto& m = r.metrics.axis[i];
-      char settling[32] = "never";
-      if (m.settling_time) std::snprintf(settling, sizeof settling, "%.4g s", *m.settling_time);
-      std::printf("  %-5s rmse %.4g  ise %.4g  settling %s\n", axes[i], m.rmse, m.ise, settling);
-    }
-  }
+  if (!a.quiet) PrintRun(s, r, out, a.video);
   if (!r.complete) {
     std::cerr << "wmr run: " << s.name << " stopped at t = " << r.failure_time << " s: " << r.failure
               << " (results so far in " << out << ", marked incomplete"
@@ -218,12 +229,12 @@ int CmdCompare(wmr::CompareOptions o) {
   return Interrupted(failed ? kRunFailed : kOk);
 }
 
-int CmdBench(const wmr::BenchOptions& o, const std::string& json) {
+int CmdBench(const wmr::BenchOptions& o, const std::string& json, bool force) {
   std::filesystem::path json_path;
   if (!json.empty()) {
-    try {  // checked before the minutes of measuring; an existing JSON file is overwritten
+    try {  // checked before the minutes of measuring
       json_path = wmr::ResolveOutput(json, "--json");
-      wmr::CheckReplaceableFile(json_path, true, json);
+      wmr::CheckReplaceableFile(json_path, force, json);
     } catch (const wmr::OutputError& e) {
       std::cerr << "wmr bench: " << e.what() << "\n";
       return kUsage;
@@ -351,6 +362,8 @@ int main(int argc, char** argv) {
   std::string bench_json;
   auto* cmd_bench = app.add_subcommand("bench", "Measure speed as ratios in one run (see results/PERFORMANCE.md)");
   cmd_bench->add_option("--json", bench_json, "Also write the figures to this JSON file");
+  bool bench_force = false;
+  cmd_bench->add_flag("--force", bench_force, "Replace an existing --json file");
   cmd_bench->add_flag("--quick", bench.quick, "A few seconds: every figure produced, none meaningful (smoke test)");
   cmd_bench->add_option("--jobs", bench.jobs, "Parallel jobs for the compare speed-up (default: one per core)")
       ->check(CLI::Range(0, wmr::kMaxJobs));
@@ -385,10 +398,11 @@ int main(int argc, char** argv) {
     return kUsage;
   }
   InstallSignalHandlers();
+  run.out_given = cmd_run->count("--out") > 0;
   if (*cmd_run) return CmdRun(run);
   if (*cmd_validate) return CmdValidate(vconfig, vsets, vprint);
   if (*cmd_compare) return CmdCompare(cmp);
-  if (*cmd_bench) return CmdBench(bench, bench_json);
+  if (*cmd_bench) return CmdBench(bench, bench_json, bench_force);
   if (*cmd_sweep) return CmdSweep(sweep, sweep_shard);
   if (*cmd_merge) return CmdMerge(merge_dirs, merge_out, merge_force);
   return kUsage;

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <algorithm>
+#include <atomic>
 #include <vector>
 
 extern char** environ;
@@ -30,11 +31,16 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, doubl
     : path_(path), frame_bytes_(static_cast<std::size_t>(width) * height * 3) {
   // a write to a dead ffmpeg must fail with EPIPE, not kill the process
   std::signal(SIGPIPE, SIG_IGN);
-  const std::string ext = ".mp4";
-  partial_ = (path.size() > ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0
-                  ? path.substr(0, path.size() - ext.size())
-                  : path) +
-             ".partial.mp4";
+  // a fresh hidden file beside the target (same file system for the final rename), created here
+  // with O_EXCL | O_NOFOLLOW so ffmpeg never writes through a link planted at a fixed name
+  static std::atomic<unsigned> counter{0};
+  const auto slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
+  const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
+  partial_ = dir + "." + base + ".partial-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".mp4";
+  const int fd = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) throw VideoError("video: cannot create " + partial_ + ": " + std::strerror(errno));
+  ::close(fd);
   const char* env = std::getenv("WMR_FFMPEG");
   const std::string ffmpeg = env && *env ? env : "ffmpeg";
   const std::string size = std::to_string(width) + "x" + std::to_string(height);

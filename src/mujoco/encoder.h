@@ -1,6 +1,6 @@
 // H.264 MP4 encoding by an ffmpeg child process fed raw RGB frames through a pipe, so encoding
 // runs beside the simulation (on the other core). The file appears only when ffmpeg finished
-// successfully: frames go to PATH.partial.mp4, renamed on success, removed on failure.
+// successfully: frames go to a fresh hidden .NAME.partial-PID-N.mp4 beside PATH, renamed on success, removed on failure.
 #pragma once
 
 #include <sys/types.h>

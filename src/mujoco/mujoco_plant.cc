@@ -1,9 +1,11 @@
 #include "mujoco_plant.h"
 
 #include <mujoco/mujoco.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <mutex>
 #include <sstream>
 
@@ -81,21 +83,36 @@ MujocoPlant::MujocoPlant(const Scenario& s) {
   InstallHandlers();
   const std::string path = MujocoModelPath(s);
   {
-    static std::mutex load_mutex;  // the XML parser is not re-entrant
+    // The XML parser is not re-entrant, and parsing and compiling cost tens of milliseconds: each
+    // file is compiled once per process (again if it changes) and every plant gets a copy.
+    static std::mutex load_mutex;
+    static std::map<std::string, std::pair<std::string, mjModel*>> compiled;  // path -> (stamp, model)
     std::lock_guard<std::mutex> lock(load_mutex);
-    char err[1000] = "";
-    tl_warning.clear();
-    try {
-      m_ = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
-    } catch (const std::exception& e) {
-      throw ModelError(path + ": " + e.what());
+    struct stat st {};
+    const std::string stamp = ::stat(path.c_str(), &st) == 0
+                                  ? std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec) +
+                                        ":" + std::to_string(st.st_size)
+                                  : std::string();
+    auto it = compiled.find(path);
+    if (it == compiled.end() || it->second.first != stamp || stamp.empty()) {
+      char err[1000] = "";
+      tl_warning.clear();
+      mjModel* loaded = nullptr;
+      try {
+        loaded = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
+      } catch (const std::exception& e) {
+        throw ModelError(path + ": " + e.what());
+      }
+      if (!loaded) throw ModelError(path + ": cannot load the model: " + err);
+      if (err[0]) {
+        mj_deleteModel(loaded);
+        throw ModelError(path + ": " + err);
+      }
+      if (it != compiled.end()) mj_deleteModel(it->second.second);
+      it = compiled.insert_or_assign(path, std::make_pair(stamp, loaded)).first;
     }
-    if (!m_) throw ModelError(path + ": cannot load the model: " + err);
-    if (err[0]) {
-      mj_deleteModel(m_);
-      m_ = nullptr;
-      throw ModelError(path + ": " + err);
-    }
+    m_ = mj_copyModel(nullptr, it->second.second);
+    if (!m_) throw ModelError(path + ": cannot copy the compiled model");
   }
   try {
     chassis_ = Id(m_, mjOBJ_BODY, "chassis", path);
