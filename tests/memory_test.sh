@@ -5,6 +5,9 @@
 set -u
 wmr="$1"; src="$2"
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
+# under AddressSanitizer, freed memory waits in a quarantine (256 MB by default) before reuse:
+# that would measure the sanitizer, not the run
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}quarantine_size_mb=0:thread_local_quarantine_size_kb=0"
 peak() {  # DURATION -> peak RSS in kB
   /usr/bin/time -f '%M' -o "$tmp/rss" "$wmr" run "$src/configs/paper/sine.yaml" --set time.duration="$1" \
     --out "$tmp/run-$1" --quiet || { echo "FAIL run of $1 s"; exit 1; }

@@ -52,7 +52,7 @@ void AppendCsvHeader(std::string& out, const std::vector<std::string>& columns) 
 void AppendCsvRow(std::string& out, const double* row, std::size_t n) {
   for (std::size_t c = 0; c < n; ++c) {
     if (c) out += ',';
-    out += ShortestDouble(row[c]);
+    AppendShortestDouble(out, row[c]);
   }
   out += '\n';
 }

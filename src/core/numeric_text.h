@@ -15,6 +15,13 @@ inline std::string ShortestDouble(double v) {
   return std::string(buf, res.ptr);
 }
 
+// The same, appended in place (no temporary string per value: the CSV writer's inner loop).
+inline void AppendShortestDouble(std::string& out, double v) {
+  char buf[32];
+  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, res.ptr);
+}
+
 // Uniform in [0, 1) from the top 53 bits.
 inline double Uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
 
