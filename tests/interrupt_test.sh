@@ -38,7 +38,12 @@ ok "compare left no staging folders" "[ -z \"\$(find $tmp -name '*partial*')\" ]
 # incomplete when it was cut short), and no video of an interrupted run
 "$wmr" compare "$sine" --controllers ahftsmc,hsmc --plants mujoco --video-for ahftsmc,hsmc --jobs 2 \
   --set time.duration=2000 --out "$tmp/vcmp" > /dev/null 2> "$tmp/err" &
-pid=$!; sleep 2.5; kill -INT $pid; wait $pid; rc=$?
+pid=$!
+# interrupt once both runs are under way (their time series appear in the staging folder)
+for _ in $(seq 1 200); do
+  [ "$(ls "$tmp"/.vcmp.partial-*/paper-sine/mujoco/*/timeseries.csv 2>/dev/null | wc -l)" -eq 2 ] && break; sleep 0.05
+done
+sleep 0.5; kill -INT $pid; wait $pid; rc=$?
 ok "compare --video-for SIGINT exits 130 (got $rc)" "[ $rc -eq 130 ]"
 for c in ahftsmc hsmc; do
   d="$tmp/vcmp/paper-sine/mujoco/$c"

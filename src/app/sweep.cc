@@ -400,6 +400,23 @@ struct Task {
   std::string controller, plant;
 };
 
+// Resume: the runs of this shard without a line in `results` yet (a torn last line is cut off).
+std::vector<Task> PendingTasks(const SweepSpec& spec, const std::vector<int>& draws, const json& manifest,
+                               const fs::path& results, SweepOutcome& out) {
+  std::set<std::string> done;
+  std::size_t n = 0;
+  for (const json& line : ReadLines(results, true)) done.insert(CheckedKey(line, manifest, results, ++n));
+  out.done_before = static_cast<long>(done.size());
+  std::vector<Task> tasks;
+  for (int i : draws)
+    for (const auto& p : spec.plants)
+      for (const auto& c : spec.controllers) {
+        ++out.total;
+        if (!done.count(Key(i, c, p))) tasks.push_back({i, c, p});
+      }
+  return tasks;
+}
+
 // One run of a sweep; an exception (a plant or controller that cannot be made) is a failed run.
 RunResult RunOne(Scenario s, const std::string& controller_name, const std::string& plant_name) {
   s.controller = controller_name;
@@ -448,22 +465,8 @@ SweepOutcome RunSweep(const SweepOptions& o) {
   const json manifest = Manifest(spec, base_resolved, o.shard, o.shards);
   const DirLock lock = OpenSweepDir(dir, out.out, manifest);
 
-  // resume: keep what is done
   const fs::path results = dir / "results.jsonl";
-  std::set<std::string> done;
-  {
-    std::size_t n = 0;
-    for (const json& line : ReadLines(results, true)) done.insert(CheckedKey(line, manifest, results, ++n));
-  }
-  out.done_before = static_cast<long>(done.size());
-
-  std::vector<Task> tasks;
-  for (int i : draws)
-    for (const auto& p : spec.plants)
-      for (const auto& c : spec.controllers) {
-        ++out.total;
-        if (!done.count(Key(i, c, p))) tasks.push_back({i, c, p});
-      }
+  const std::vector<Task> tasks = PendingTasks(spec, draws, manifest, results, out);
 
   const int fd = ::open(results.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
   std::FILE* f = fd < 0 ? nullptr : ::fdopen(fd, "ab");

@@ -104,6 +104,22 @@ void PrintRun(const wmr::Scenario& s, const wmr::RunResult& r, const std::string
   }
 }
 
+// Every output check of `wmr run`, before any work. Throws wmr::OutputError.
+void CheckRunOutputs(const RunArgs& a, const std::string& out, std::filesystem::path& target,
+                     std::filesystem::path& video) {
+  target = wmr::ResolveOutput(out, "--out");
+  wmr::CheckReplaceable(target, a.force, out);
+  if (a.video.empty()) return;
+  video = wmr::ResolveOutput(a.video, "--video");
+  wmr::CheckReplaceableFile(video, a.force, a.video);
+  if (!std::filesystem::is_directory(video.parent_path()))
+    throw wmr::OutputError("the folder of --video " + a.video + " does not exist");
+  const auto rel = video.lexically_relative(target);
+  if (!rel.empty() && rel.begin()->string() != "..")
+    throw wmr::OutputError("--video " + a.video + " lies inside --out " + out +
+                           ", which the run replaces: put it elsewhere (a run directory has no video.mp4 of its own)");
+}
+
 int CmdRun(const RunArgs& a) {
   if ((!a.controller.empty() && !KnownNames("wmr run", "controller", {a.controller}, wmr::ControllerNames())) ||
       (!a.plant.empty() && !KnownNames("wmr run", "or unavailable plant", {a.plant}, wmr::PlantNames())))
@@ -140,21 +156,9 @@ int CmdRun(const RunArgs& a) {
   }
   const std::string out =
       a.out.empty() ? "results/runs/" + s.name + "-" + s.controller + "-" + s.plant.type : a.out;
-  // every output check before any work
   std::filesystem::path target, video;
   try {
-    target = wmr::ResolveOutput(out, "--out");
-    wmr::CheckReplaceable(target, a.force, out);
-    if (!a.video.empty()) {
-      video = wmr::ResolveOutput(a.video, "--video");
-      wmr::CheckReplaceableFile(video, a.force, a.video);
-      if (!std::filesystem::is_directory(video.parent_path()))
-        throw wmr::OutputError("the folder of --video " + a.video + " does not exist");
-      const auto rel = video.lexically_relative(target);
-      if (!rel.empty() && rel.begin()->string() != "..")
-        throw wmr::OutputError("--video " + a.video + " lies inside --out " + out +
-                               ", which the run replaces: put it elsewhere (a run directory has no video.mp4 of its own)");
-    }
+    CheckRunOutputs(a, out, target, video);
   } catch (const wmr::OutputError& e) {
     std::cerr << "wmr run: " << e.what() << "\n";
     return kUsage;
