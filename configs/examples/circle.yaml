@@ -1,6 +1,6 @@
 # A circle of radius 1.5 m at 0.3 rad/s (0.45 m/s). The heading turns through every angle, so
 # the paper's constant second-layer weights would cross the singular direction
-# tan(theta) = -eta1/eta2 (NOTES.md section 3): heading-aligned weights are switched on here.
+# tan(theta) = -eta1/eta2 (configs/README.md, Controllers): heading-aligned weights are switched on here.
 name: circle
 description: "Circle, r = 1.5 m, 0.45 m/s, heading-aligned second layer"
 reference: {type: circle, cx: 0.0, cy: 0.0, radius: 1.5, omega: 0.3, phase: 0.0}

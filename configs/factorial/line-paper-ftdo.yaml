@@ -4,13 +4,16 @@
 # Scenario 1 of the paper (section 3.1): straight line q_d = [0.25 t, 0.25 t, pi/4] with the
 # external disturbance d = [1.2, -1.2] m/s^2 on (xddot, yddot).
 #
-# Choices the paper leaves open (NOTES.md section 6), made here:
+# Choices the paper leaves open (its Tables 1-2 did not survive), made here:
 # - robot: Pioneer 3-DX class defaults (configs/README.md).
 # - initial pose: at the path's start, at rest, heading 0 (so the heading error is pi/4 and the
 #   robot must turn onto the line while it accelerates).
 # - disturbance timing ("introduced at specific time instants"): on from t = 5 s to t = 10 s.
 # - d_theta = 0 (the paper lists only d_x, d_y).
-# - duration 20 s: the published ISE/RMSE^2 ratio for x and y is 20 s (NOTES.md section 6).
+# - second-layer weights eta1 = eta2 = 1 (the paper's are lost): equal weight on sigma_x and
+#   sigma_y; the denominator of (24) vanishes at theta = -pi/4, which the sine's lowest heading
+#   (-0.67 rad) approaches; metrics.json reports second_layer_denominator_min (configs/README.md).
+# - duration 20 s: the published ISE/RMSE^2 ratio for x and y is 20 s.
 # - constraint: exact (the wheels absorb the lateral part of d; see README "Two analytic
 #   variants"). Under as_printed this disturbance, perpendicular to the path, is pure side-slip.
 name: paper-line-paper-ftdo

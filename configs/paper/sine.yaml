@@ -4,11 +4,14 @@
 #   d_x = 0.5 sin 3t + 0.8 cos 2t,  d_y = -1.2 cos 3t + 0.2 sin 5t - 0.5 cos 2t   [m/s^2]
 # (t is absolute time, not time since onset) and +30 % mass and yaw inertia in the plant.
 #
-# Choices the paper leaves open (NOTES.md section 6), made here:
+# Choices the paper leaves open (its Tables 1-2 did not survive), made here:
 # - robot: Pioneer 3-DX class defaults (configs/README.md).
 # - initial pose: (0.8, 0.8, 0) at rest, 0.28 m from the path's start (1, 1) and 0.67 rad off
 #   its initial heading atan(0.25 pi).
 # - d_theta = 0; duration 20 s (two periods of the sine).
+# - second-layer weights eta1 = eta2 = 1 (the paper's are lost): equal weight on sigma_x and
+#   sigma_y; the denominator of (24) vanishes at theta = -pi/4, which the sine's lowest heading
+#   (-0.67 rad) approaches; metrics.json reports second_layer_denominator_min (configs/README.md).
 name: paper-sine
 description: "Paper scenario 2: sine path, disturbance (48) from t = 8 s, +30 % mass and inertia"
 reference:
