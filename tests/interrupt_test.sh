@@ -64,5 +64,13 @@ ok "video run SIGINT exits 130 (got $rc)" "[ $rc -eq 130 ]"
 ok "no video and no partial video" "[ ! -e $tmp/v.mp4 ] && [ -z \"\$(ls -A $tmp | grep partial)\" ]"
 ok "video run still wrote its results" "[ -s $tmp/vrun/metrics.json ]"
 
+# a second Ctrl-C ends the process at once: still no temporary video left behind
+"$wmr" run "$sine" --plant mujoco --video "$tmp/v2.mp4" --set time.duration=3000 --out "$tmp/vrun2" --quiet 2> "$tmp/err" &
+pid=$!
+for _ in $(seq 1 200); do [ -n "$(ls -A "$tmp" | grep '^\.v2\.mp4\.partial')" ] && break; sleep 0.05; done
+sleep 1; kill -INT $pid; kill -INT $pid; wait $pid; rc=$?
+ok "video run, two SIGINTs: exit 130 (got $rc)" "[ $rc -eq 130 ]"
+ok "video run, two SIGINTs: no temporary video" "[ -z \"\$(ls -A $tmp | grep '^\\.v2')\" ] && [ ! -e $tmp/v2.mp4 ]"
+
 echo "interrupt: $((n - fail)) passed, $fail failed"
 [ "$fail" -eq 0 ]

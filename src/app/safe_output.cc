@@ -167,14 +167,21 @@ Staging::Staging(fs::path target, std::string kind, std::string typed)
   stage_ = target_.parent_path() / StageName(target_);
   if (!fs::create_directory(stage_, ec) || ec)
     throw std::runtime_error("cannot create " + stage_.string() + ": " + (ec ? ec.message() : "it exists"));
-  try {
-    WriteMarker(stage_, kind_);
-  } catch (...) {
+  // the marker is locked before it is renamed into place, so no other process ever sees this
+  // folder with an unlocked marker (which would make it look stale)
+  const std::string tmp = (stage_ / ".marker.tmp").string();
+  const std::string text = "wmr " + kind_ + " output. `wmr ... --force` replaces only directories that hold this file.\n";
+  lock_fd_ = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  const bool ok = lock_fd_ >= 0 && ::flock(lock_fd_, LOCK_EX | LOCK_NB) == 0 &&
+                  ::write(lock_fd_, text.data(), text.size()) == static_cast<ssize_t>(text.size()) &&
+                  ::rename(tmp.c_str(), (stage_ / kMarker).c_str()) == 0;
+  if (!ok) {
+    const int err = errno;
+    if (lock_fd_ >= 0) ::close(lock_fd_);
+    lock_fd_ = -1;
     fs::remove_all(stage_, ec);
-    throw;
+    throw std::runtime_error("cannot write " + (stage_ / kMarker).string() + ": " + std::strerror(err));
   }
-  lock_fd_ = ::open((stage_ / kMarker).c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-  if (lock_fd_ >= 0) ::flock(lock_fd_, LOCK_EX | LOCK_NB);
 }
 
 Staging::~Staging() {

@@ -19,6 +19,7 @@
 #include "safe_output.h"
 #include "scenario_yaml.h"
 #include "sweep.h"
+#include "encoder.h"
 #include "video_run.h"
 
 #include <signal.h>
@@ -31,7 +32,10 @@ constexpr int kOk = 0, kRunFailed = 1, kUsage = 2;
 // SIGINT / SIGTERM: the first asks every run to stop at its next step (results so far are
 // written, marked incomplete, atomically); a second one ends the process at once.
 extern "C" void OnSignal(int sig) {
-  if (wmr::StopRequested()) _exit(128 + sig);
+  if (wmr::StopRequested()) {
+    wmr::UnlinkPartialVideos();
+    _exit(128 + sig);
+  }
   wmr::RequestStop(sig);
 }
 

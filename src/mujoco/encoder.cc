@@ -20,12 +20,41 @@ extern char** environ;
 namespace wmr {
 
 namespace {
+// Temporary videos in the making, for UnlinkPartialVideos() from a signal handler: fixed slots,
+// no allocation, lock-free.
+constexpr int kSlots = 16;
+std::atomic<bool> g_used[kSlots], g_ready[kSlots];
+char g_paths[kSlots][4096];
+
+int RegisterPartial(const std::string& path) {
+  if (path.size() >= sizeof g_paths[0]) return -1;
+  for (int i = 0; i < kSlots; ++i)
+    if (!g_used[i].exchange(true)) {
+      std::memcpy(g_paths[i], path.c_str(), path.size() + 1);
+      g_ready[i].store(true);
+      return i;
+    }
+  return -1;
+}
+
+void UnregisterPartial(int& slot) {
+  if (slot < 0) return;
+  g_ready[slot].store(false);
+  g_used[slot].store(false);
+  slot = -1;
+}
+
 std::string Fps(double fps) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", fps);
   return buf;
 }
 }  // namespace
+
+void UnlinkPartialVideos() {
+  for (int i = 0; i < kSlots; ++i)
+    if (g_ready[i].load()) ::unlink(g_paths[i]);
+}
 
 VideoEncoder::VideoEncoder(const std::string& path, int width, int height, double fps, int crf)
     : path_(path), frame_bytes_(static_cast<std::size_t>(width) * height * 3) {
@@ -41,6 +70,7 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, doubl
   const int fd = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) throw VideoError("video: cannot create " + partial_ + ": " + std::strerror(errno));
   ::close(fd);
+  slot_ = RegisterPartial(partial_);
   const char* env = std::getenv("WMR_FFMPEG");
   const std::string ffmpeg = env && *env ? env : "ffmpeg";
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
@@ -53,7 +83,11 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, doubl
   argv.push_back(nullptr);
 
   int pipefd[2];
-  if (pipe2(pipefd, O_CLOEXEC) != 0) throw VideoError(std::string("video: pipe: ") + std::strerror(errno));
+  if (pipe2(pipefd, O_CLOEXEC) != 0) {
+    const std::string why = std::strerror(errno);
+    Abandon();
+    throw VideoError("video: pipe: " + why);
+  }
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_adddup2(&fa, pipefd[0], STDIN_FILENO);
@@ -63,6 +97,7 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, doubl
   if (rc != 0) {
     close(pipefd[1]);
     pid_ = -1;
+    Abandon();  // the temporary file created above
     throw VideoError("video: cannot start '" + ffmpeg + "': " + std::strerror(rc) +
                      (rc == ENOENT ? " (install ffmpeg, or set WMR_FFMPEG)" : ""));
   }
@@ -84,6 +119,8 @@ void VideoEncoder::Abandon() {
     pid_ = -1;
   }
   if (!partial_.empty()) std::remove(partial_.c_str());
+  partial_.clear();
+  UnregisterPartial(slot_);
 }
 
 void VideoEncoder::Write(const unsigned char* rgb) {
@@ -111,7 +148,7 @@ void VideoEncoder::Finish() {
   }
   pid_ = -1;
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::remove(partial_.c_str());
+    Abandon();
     throw VideoError("video: ffmpeg failed (" +
                      (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
                                         : "signal " + std::to_string(WTERMSIG(status))) +
@@ -119,10 +156,11 @@ void VideoEncoder::Finish() {
   }
   if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
     const std::string why = std::strerror(errno);
-    std::remove(partial_.c_str());
+    Abandon();
     throw VideoError("video: cannot move the video to " + path_ + ": " + why);
   }
   partial_.clear();
+  UnregisterPartial(slot_);
 }
 
 }  // namespace wmr

@@ -15,6 +15,10 @@ class VideoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Removes every temporary video still in the making. Async-signal-safe: for a handler that is
+// about to end the process at once (a second Ctrl-C), so no hidden temporary is left behind.
+void UnlinkPartialVideos();
+
 class VideoEncoder {
  public:
   // Starts ffmpeg (the one on PATH, or $WMR_FFMPEG). Throws VideoError when it cannot start.
@@ -36,6 +40,7 @@ class VideoEncoder {
   int fd_ = -1;
   pid_t pid_ = -1;
   long frames_ = 0;
+  int slot_ = -1;  // in the registry of UnlinkPartialVideos
 };
 
 }  // namespace wmr
