@@ -101,6 +101,15 @@ ok "compare refuses a directory that appeared meanwhile (exit $rc)" "[ $rc -eq 2
 ok "the directory that appeared is intact" "[ \"\$(cat late/mine.txt)\" = mine ] && [ \$(ls -A late | wc -l) -eq 1 ]"
 ok "the new output is kept beside it" "ls -d late.wmr-kept-* > /dev/null 2>&1 && [ -s \$(ls -d late.wmr-kept-* | head -1)/table.md ]"
 
+# a run with video whose directory cannot be committed (one appeared meanwhile) writes no video
+"$wmr" run "$line" --plant mujoco --set time.duration=6 --video late2.mp4 --out late2 --quiet 2> "$tmp/e" &
+pid=$!
+for _ in $(seq 1 100); do [ -n "$(ls -A . | grep '^\.late2\.partial')" ] && break; sleep 0.05; done
+mkdir late2 && echo mine > late2/mine.txt
+wait $pid; rc=$?
+ok "video run refused at commit (exit $rc)" "[ $rc -eq 2 ] && [ \"\$(cat late2/mine.txt)\" = mine ]"
+ok "and wrote no video, nor left a temporary one" "[ ! -e late2.mp4 ] && [ -z \"\$(ls -A | grep '^\\.late2\\.mp4')\" ]"
+
 # merge: never into one of its inputs, never over something without --force
 sw="$src/configs/sweeps/paper-robustness.yaml"
 "$wmr" sweep "$sw" --draws 2 --controllers hsmc --plants analytic --shard 0/2 --out sh0 > /dev/null

@@ -117,11 +117,14 @@ std::string MarkerKind(const fs::path& dir) {
 }
 
 bool LockedByLiveProcess(const fs::path& file) {
+  // fails closed: only a lock actually taken (or no file at all) says "no live owner". A shared
+  // lock, which a read-only descriptor can take on every file system, conflicts with the owner's
+  // exclusive one.
   const int fd = ::open(file.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-  if (fd < 0) return false;
-  const bool locked = ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  if (fd < 0) return errno != ENOENT;
+  const bool free = ::flock(fd, LOCK_SH | LOCK_NB) == 0;
   ::close(fd);
-  return locked;
+  return !free;
 }
 
 bool IsWmrOutput(const fs::path& dir) {

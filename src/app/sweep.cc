@@ -224,8 +224,16 @@ std::string CheckedKey(const json& line, const json& manifest, const fs::path& p
   if (shards > 1 && draw % shards != shard) throw bad("draw " + std::to_string(draw) + " is not in shard " + std::to_string(shard));
   if (!Lists(manifest["controllers"], line["controller"]) || !Lists(manifest["plants"], line["plant"]))
     throw bad("controller or plant not in the sweep");
-  if (line.value("sweep", json()) != manifest["sweep"] || line.value("seed", json()) != manifest["seed"])
+  if (line.value("sweep", json()) != manifest.value("sweep", json()) ||
+      line.value("seed", json()) != manifest.value("seed", json()))
     throw bad("sweep name or seed differs");
+  // the shape the tables read
+  const json axes = line.value("axes", json());
+  for (const char* a : kAxes)
+    for (const char* k : {"rmse", "ise", "settling_time"})
+      if (!axes.is_object() || !axes.contains(a) || !axes[a].is_object() || !axes[a].contains(k) ||
+          !(axes[a][k].is_number() || axes[a][k].is_null()))
+        throw bad(std::string("axes.") + a + "." + k + " missing or not a number");
   return Key(static_cast<int>(draw), line["controller"].get<std::string>(), line["plant"].get<std::string>());
 }
 
@@ -323,6 +331,8 @@ json ReadManifest(const fs::path& path) {
   if (!m.is_object()) throw std::runtime_error(path.string() + ": not a sweep manifest");
   for (const char* k : {"draws", "shard", "shards"})
     if (!m.contains(k) || !m[k].is_number_integer()) throw std::runtime_error(path.string() + ": '" + k + "' is not a whole number");
+  if (!m.contains("sweep") || !m["sweep"].is_string() || !m.contains("seed") || !m["seed"].is_number_unsigned())
+    throw std::runtime_error(path.string() + ": 'sweep' or 'seed' missing");
   if (!m.contains("controllers") || !m["controllers"].is_array() || !m.contains("plants") || !m["plants"].is_array())
     throw std::runtime_error(path.string() + ": 'controllers' and 'plants' must be lists");
   const long long draws = m["draws"].get<long long>(), shard = m["shard"].get<long long>(),
@@ -598,15 +608,16 @@ void WriteSweepTables(const std::string& jsonl, const std::string& dir) {
   std::map<std::pair<std::string, std::string>, Group> groups;  // (controller, plant)
   static const char* kinds[3] = {"rmse", "ise", "settling_time"};
   for (const json& line : ReadLines(jsonl, false)) {
-    Group& g = groups[{line["controller"].get<std::string>(), line["plant"].get<std::string>()}];
+    // .at(): a line of the wrong shape is an error here, never undefined behaviour
+    Group& g = groups[{line.at("controller").get<std::string>(), line.at("plant").get<std::string>()}];
     ++g.n;
-    if (!line["complete"].get<bool>()) {
+    if (!line.at("complete").get<bool>()) {
       ++g.failed;
       continue;
     }
     for (const char* kind : kinds)
       for (const char* a : kAxes) {
-        const json& x = line["axes"][a][kind];
+        const json& x = line.at("axes").at(a).at(kind);
         g.v[std::string(kind) + "_" + a].push_back(x.is_null() ? kInf : x.get<double>());
       }
   }

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -22,6 +23,7 @@
 #include "encoder.h"
 #include "video_run.h"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -169,6 +171,12 @@ int CmdRun(const RunArgs& a) {
   }
 
   wmr::RunResult r;
+  // the video is finished under a hidden name and moved to --video only once the run directory
+  // is in place: a run that fails to commit leaves no video and overwrites none
+  const std::filesystem::path video_tmp =
+      video.empty() ? video
+                    : video.parent_path() / ("." + video.filename().string() + ".wmr-run-" + std::to_string(::getpid()) + ".mp4");
+  bool video_written = false;
   try {
     wmr::Staging stage(target, "run", out);
     wmr::CsvFileWriter csv((stage.dir() / "timeseries.csv").string());
@@ -176,19 +184,26 @@ int CmdRun(const RunArgs& a) {
       r = wmr::Simulate(s, *plant, *controller, nullptr, &csv);
     } else {
       plant.reset();
-      r = wmr::RunWithVideo(s, video.string(), isatty(STDERR_FILENO), &csv);
+      r = wmr::RunWithVideo(s, video_tmp.string(), isatty(STDERR_FILENO), &csv);
     }
     csv.Close();
     wmr::WriteRunFiles(stage.dir().string(), s, r);
     stage.Commit(a.force);
+    if (!video_tmp.empty() && std::filesystem::is_regular_file(std::filesystem::symlink_status(video_tmp))) {
+      if (::renameat2(AT_FDCWD, video_tmp.c_str(), AT_FDCWD, video.c_str(), a.force ? 0 : RENAME_NOREPLACE) != 0)
+        throw std::runtime_error("cannot move the video to " + a.video + ": " + std::strerror(errno));
+      video_written = true;
+    }
   } catch (const wmr::OutputError& e) {
+    if (!video_tmp.empty()) ::unlink(video_tmp.c_str());
     std::cerr << "wmr run: " << e.what() << "\n";
     return Interrupted(kUsage);
   } catch (const std::exception& e) {
+    if (!video_tmp.empty()) ::unlink(video_tmp.c_str());
     std::cerr << "wmr run: " << e.what() << "\n";
     return Interrupted(kRunFailed);
   }
-  if (!a.quiet) PrintRun(s, r, out, a.video);
+  if (!a.quiet) PrintRun(s, r, out, video_written ? a.video : std::string());
   if (!r.complete) {
     std::cerr << "wmr run: " << s.name << " stopped at t = " << r.failure_time << " s: " << r.failure
               << " (results so far in " << out << ", marked incomplete"
