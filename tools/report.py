@@ -22,7 +22,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 AXES = L.AXES
 SCEN = {"paper-line": "Scenario 1: straight line (section 3.1, Table 3)",
         "paper-sine": "Scenario 2: sine path (section 3.2, Table 4)"}
-# The proposed controller's published indices (the paper's, NOTES.md section 6); the baselines' did not survive.
+# The proposed controller's published indices (the paper's Tables 3-4); the baselines' did not survive.
 PAPER = {"paper-line": {"rmse": (0.151, 0.095, 0.059), "ise": (0.456, 0.180, 0.109)},
          "paper-sine": {"rmse": (0.266, 0.189, 0.124), "ise": (0.471, 0.265, 0.214)}}
 FIGS = (("trajectory", "2D path (Fig. 4b / 8b)"), ("states", "x, y, theta (Fig. 5a / 9a)"),
@@ -102,7 +102,7 @@ def comparison_section(runs, ref=L.REFERENCE):
             out.append(f"- {sc}, {ref} on the analytic plant against the paper's published RMSE: "
                        + L.paper_statements(m["axes"], PAPER[sc]["rmse"]) + ".")
     out += ["", verdict + " Caveats that bear on this: the baselines are rebuilt from their published descriptions "
-            "(their equations and gains are not available; NOTES.md section 7), every controller got the same tuning "
+            "(their equations and gains are not available; README.md, Controllers), every controller got the same tuning "
             "budget, and the robot parameters and initial poses are our choices.", ""]
     return out
 

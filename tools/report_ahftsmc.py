@@ -22,7 +22,7 @@ import report_lib as L  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 AXES = L.AXES
 C = "ahftsmc"
-# Published indices of the proposed controller (the paper's, NOTES.md section 6); settling times
+# Published indices of the proposed controller (the paper's Tables 3-4); settling times
 # did not survive extraction.
 PAPER = {"line": {"rmse": (0.151, 0.095, 0.059), "ise": (0.456, 0.180, 0.109)},
          "sine": {"rmse": (0.266, 0.189, 0.124), "ise": (0.471, 0.265, 0.214)}}
@@ -62,7 +62,7 @@ def paper_discussion(base):
     return ("- **Against the paper's published RMSE** (paper structure, analytic plant): " + "; ".join(out)
             + f". \"Within a factor\" is used up to {L.CLOSE_FACTOR:g}x. The robot parameters (Table 1), the initial "
             "pose, the run length, the disturbance timing of scenario 1 and most gains (Table 2) are not published, "
-            "so the runs do not reproduce the paper's setting (NOTES.md 6).")
+            "so the runs do not reproduce the paper's setting (configs/README.md and the configs' headers give the choices made).")
 
 
 def offset_discussion(base_scn, offsets):

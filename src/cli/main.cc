@@ -126,6 +126,46 @@ void CheckRunOutputs(const RunArgs& a, const std::string& out, std::filesystem::
                            ", which the run replaces: put it elsewhere (a run directory has no video.mp4 of its own)");
 }
 
+// Runs the scenario into a staging folder, commits it, then moves the video into place.
+// Returns -1 on success, else the exit code (the error printed).
+int RunAndCommit(const RunArgs& a, const wmr::Scenario& s, std::unique_ptr<wmr::Plant> plant,
+                 wmr::Controller& controller, const std::filesystem::path& target,
+                 const std::filesystem::path& video, const std::string& out, wmr::RunResult& r,
+                 bool& video_written) {
+  // the video is finished under a hidden name and moved to --video only once the run directory
+  // is in place: a run that fails to commit leaves no video and overwrites none
+  const std::filesystem::path video_tmp =
+      video.empty() ? video
+                    : video.parent_path() / ("." + video.filename().string() + ".wmr-run-" + std::to_string(::getpid()) + ".mp4");
+  try {
+    wmr::Staging stage(target, "run", out);
+    wmr::CsvFileWriter csv((stage.dir() / "timeseries.csv").string());
+    if (a.video.empty()) {
+      r = wmr::Simulate(s, *plant, controller, nullptr, &csv);
+    } else {
+      plant.reset();
+      r = wmr::RunWithVideo(s, video_tmp.string(), isatty(STDERR_FILENO), &csv);
+    }
+    csv.Close();
+    wmr::WriteRunFiles(stage.dir().string(), s, r);
+    stage.Commit(a.force);
+    if (!video_tmp.empty() && std::filesystem::is_regular_file(std::filesystem::symlink_status(video_tmp))) {
+      if (::renameat2(AT_FDCWD, video_tmp.c_str(), AT_FDCWD, video.c_str(), a.force ? 0 : RENAME_NOREPLACE) != 0)
+        throw std::runtime_error("cannot move the video to " + a.video + ": " + std::strerror(errno));
+      video_written = true;
+    }
+  } catch (const wmr::OutputError& e) {
+    if (!video_tmp.empty()) ::unlink(video_tmp.c_str());
+    std::cerr << "wmr run: " << e.what() << "\n";
+    return Interrupted(kUsage);
+  } catch (const std::exception& e) {
+    if (!video_tmp.empty()) ::unlink(video_tmp.c_str());
+    std::cerr << "wmr run: " << e.what() << "\n";
+    return Interrupted(kRunFailed);
+  }
+  return -1;
+}
+
 int CmdRun(const RunArgs& a) {
   if ((!a.controller.empty() && !KnownNames("wmr run", "controller", {a.controller}, wmr::ControllerNames())) ||
       (!a.plant.empty() && !KnownNames("wmr run", "or unavailable plant", {a.plant}, wmr::PlantNames())))
@@ -171,38 +211,9 @@ int CmdRun(const RunArgs& a) {
   }
 
   wmr::RunResult r;
-  // the video is finished under a hidden name and moved to --video only once the run directory
-  // is in place: a run that fails to commit leaves no video and overwrites none
-  const std::filesystem::path video_tmp =
-      video.empty() ? video
-                    : video.parent_path() / ("." + video.filename().string() + ".wmr-run-" + std::to_string(::getpid()) + ".mp4");
   bool video_written = false;
-  try {
-    wmr::Staging stage(target, "run", out);
-    wmr::CsvFileWriter csv((stage.dir() / "timeseries.csv").string());
-    if (a.video.empty()) {
-      r = wmr::Simulate(s, *plant, *controller, nullptr, &csv);
-    } else {
-      plant.reset();
-      r = wmr::RunWithVideo(s, video_tmp.string(), isatty(STDERR_FILENO), &csv);
-    }
-    csv.Close();
-    wmr::WriteRunFiles(stage.dir().string(), s, r);
-    stage.Commit(a.force);
-    if (!video_tmp.empty() && std::filesystem::is_regular_file(std::filesystem::symlink_status(video_tmp))) {
-      if (::renameat2(AT_FDCWD, video_tmp.c_str(), AT_FDCWD, video.c_str(), a.force ? 0 : RENAME_NOREPLACE) != 0)
-        throw std::runtime_error("cannot move the video to " + a.video + ": " + std::strerror(errno));
-      video_written = true;
-    }
-  } catch (const wmr::OutputError& e) {
-    if (!video_tmp.empty()) ::unlink(video_tmp.c_str());
-    std::cerr << "wmr run: " << e.what() << "\n";
-    return Interrupted(kUsage);
-  } catch (const std::exception& e) {
-    if (!video_tmp.empty()) ::unlink(video_tmp.c_str());
-    std::cerr << "wmr run: " << e.what() << "\n";
-    return Interrupted(kRunFailed);
-  }
+  if (const int code = RunAndCommit(a, s, std::move(plant), *controller, target, video, out, r, video_written); code >= 0)
+    return code;
   if (!a.quiet) PrintRun(s, r, out, video_written ? a.video : std::string());
   if (!r.complete) {
     std::cerr << "wmr run: " << s.name << " stopped at t = " << r.failure_time << " s: " << r.failure
