@@ -91,8 +91,9 @@ ok "stale staging folder removed and reported" "[ ! -e .out.partial-$host-999999
 ok "a folder without the marker is not touched" "[ -f .out.partial-$host-999999998-0/keep ]"
 rm -rf ".out.partial-$host-999999998-0"
 
-# a directory that appears at --out while compare runs is not replaced without --force
-"$wmr" compare "$line" --controllers hsmc --plants mujoco --set time.duration=6 --out late > /dev/null 2> "$tmp/e" &
+# a directory that appears at --out while compare runs is not replaced without --force (the run is
+# long enough, 40 s simulated, that the directory appears before it ends even on a loaded machine)
+"$wmr" compare "$line" --controllers hsmc --plants mujoco --set time.duration=40 --out late > /dev/null 2> "$tmp/e" &
 pid=$!
 for _ in $(seq 1 100); do [ -n "$(ls -A . | grep '^\.late\.partial')" ] && break; sleep 0.05; done
 mkdir late && echo mine > late/mine.txt
@@ -102,7 +103,7 @@ ok "the directory that appeared is intact" "[ \"\$(cat late/mine.txt)\" = mine ]
 ok "the new output is kept beside it" "ls -d late.wmr-kept-* > /dev/null 2>&1 && [ -s \$(ls -d late.wmr-kept-* | head -1)/table.md ]"
 
 # a run with video whose directory cannot be committed (one appeared meanwhile) writes no video
-"$wmr" run "$line" --plant mujoco --set time.duration=6 --video late2.mp4 --out late2 --quiet 2> "$tmp/e" &
+"$wmr" run "$line" --plant mujoco --set time.duration=20 --video late2.mp4 --out late2 --quiet 2> "$tmp/e" &
 pid=$!
 for _ in $(seq 1 100); do [ -n "$(ls -A . | grep '^\.late2\.partial')" ] && break; sleep 0.05; done
 mkdir late2 && echo mine > late2/mine.txt
