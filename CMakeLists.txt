@@ -69,6 +69,7 @@ add_library(wmr_app STATIC
   src/app/output.cc
   src/app/plants.cc
   src/app/safe_output.cc
+  src/app/simulation.cc
   src/app/sweep.cc
   src/app/video_run.cc
 )
