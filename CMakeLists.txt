@@ -36,20 +36,23 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # Core: model maths, references, controllers, observer, scenario, metrics, runner.
 # Depends on Eigen and yaml-cpp only, so it builds and tests without MuJoCo or OSMesa.
 add_library(wmr_core STATIC
-  src/core/abhsmc.cc
-  src/core/ahftsmc.cc
   src/core/analytic_plant.cc
+  src/core/controllers/abhsmc.cc
+  src/core/controllers/ahftsmc.cc
+  src/core/controllers/hfsmac.cc
+  src/core/controllers/hsmc.cc
   src/core/controller_registry.cc
   src/core/disturbance.cc
-  src/core/hfsmac.cc
-  src/core/hsmc.cc
   src/core/metrics.cc
   src/core/observer.cc
   src/core/reference.cc
   src/core/runner.cc
   src/core/scenario_yaml.cc
+  src/core/sweep_yaml.cc
+  src/core/yaml_archive.cc
+  src/core/yaml_text.cc
 )
-target_include_directories(wmr_core PUBLIC src/core)
+target_include_directories(wmr_core PUBLIC src/core src/core/controllers)
 target_link_libraries(wmr_core PUBLIC Eigen3::Eigen yaml-cpp)
 
 # MuJoCo-facing parts: the contact-physics plant, offscreen rendering and video encoding.
@@ -66,6 +69,7 @@ target_compile_definitions(wmr_mujoco PRIVATE WMR_MODEL_DIR="${PROJECT_SOURCE_DI
 add_library(wmr_app STATIC
   src/app/bench.cc
   src/app/compare.cc
+  src/app/listing.cc
   src/app/output.cc
   src/app/plants.cc
   src/app/safe_output.cc

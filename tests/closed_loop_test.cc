@@ -77,7 +77,7 @@ TEST(Ahftsmc, AdaptiveGainsStayPositiveAndBounded) {
     const Scenario s = Paper(sc, "ahftsmc", {"controllers.ahftsmc.adaptation.rate=500"});
     const RunResult r = RunIt(s);
     ASSERT_TRUE(r.complete) << r.failure;
-    const AhftsmcParams& p = s.controllers.ahftsmc;
+    const AhftsmcParams& p = s.controllers.Get<Ahftsmc>();
     const double g0[12] = {p.c1, p.c2, p.c3, p.c4, p.c5, p.c6, p.c7, p.c8, p.c9, p.kx, p.ky, p.k_theta};
     const char* names[12] = {"c1", "c2", "c3", "c4", "c5", "c6", "c7", "c8", "c9", "kx", "ky", "k_theta"};
     bool moved = false;
@@ -99,7 +99,7 @@ TEST(Ahftsmc, AdaptationOffKeepsGains) {
   const Scenario s = Paper("sine", "ahftsmc", {"controllers.ahftsmc.adaptation.enabled=false"});
   const RunResult r = RunIt(s);
   ASSERT_TRUE(r.complete) << r.failure;
-  const AhftsmcParams& p = s.controllers.ahftsmc;
+  const AhftsmcParams& p = s.controllers.Get<Ahftsmc>();
   const std::map<std::string, double> gains = {
       {"c1", p.c1}, {"c2", p.c2}, {"c3", p.c3}, {"c4", p.c4}, {"c5", p.c5}, {"c6", p.c6},
       {"c7", p.c7}, {"c8", p.c8}, {"c9", p.c9}, {"kx", p.kx}, {"ky", p.ky}, {"k_theta", p.k_theta}};

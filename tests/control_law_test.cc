@@ -41,7 +41,7 @@ RobotParams Robot() {
 
 Switching Tanh(double boundary) {
   Switching s;
-  s.kind = SwitchKind::kTanh;
+  s.type = SwitchKind::kTanh;
   s.boundary = boundary;
   return s;
 }
@@ -52,8 +52,8 @@ SecondLayerParams Layer(double eta1 = 1.0, double eta2 = 1.0) {
   p.eta1 = eta1;
   p.eta2 = eta2;
   p.heading_aligned = false;
-  p.k1 = 2.0;
-  p.k2 = 0.5;
+  p.k1_s1 = 2.0;
+  p.k2_s1 = 0.5;
   p.min_denominator = 0.1;
   return p;
 }
@@ -64,11 +64,11 @@ HsmcParams HsmcGains() {
   p.c4 = 1.5;
   p.kx = 0.3;
   p.ky = 0.2;
-  p.layer = Layer();
+  p.second_layer = Layer();
   p.c7 = 4.0;
   p.k1_s2 = 3.0;
   p.k_theta = 0.6;
-  p.sw = Tanh(0.1);
+  p.switching = Tanh(0.1);
   p.use_observer = true;
   return p;
 }
@@ -80,13 +80,13 @@ AhftsmcParams AhftsmcGains() {
   p.alpha_x = 2.1, p.beta_x = 0.7;
   p.alpha_y = 1.8, p.beta_y = 0.6;
   p.kx = 0.5, p.ky = 0.4;
-  p.layer = Layer();
+  p.second_layer = Layer();
   p.c7 = 4.0, p.c8 = 1.2, p.c9 = 1.1;
   p.alpha_theta = 2.1, p.beta_theta = 0.7;
   p.k1_s2 = 4.0;
   p.k_theta = 0.5;
   p.phi = 0.02;
-  p.sw = Tanh(0.5);  // wide boundary: sw' is not negligible, so the c_i laws move visibly
+  p.switching = Tanh(0.5);  // wide boundary: sw' is not negligible, so the c_i laws move visibly
   p.use_observer = true;
   p.adaptation.enabled = true;
   p.adaptation.rate = 0.5;
@@ -99,7 +99,7 @@ HfsmacParams HfsmacGains() {
   HfsmacParams p;
   p.lp_x = 2.0, p.li_x = 1.0;
   p.lp_y = 1.5, p.li_y = 0.5;
-  p.layer = Layer(1.0, 0.6);  // unequal weights: a swapped eta1/eta2 shows
+  p.second_layer = Layer(1.0, 0.6);  // unequal weights: a swapped eta1/eta2 shows
   p.phi_s1 = 1.0;             // fuzzy input inside its linear core (slope 1.6)
   p.lp_t = 4.0, p.li_t = 4.0;
   p.k1_s2 = 4.0;
@@ -116,10 +116,10 @@ HfsmacParams HfsmacGains() {
 AbhsmcParams AbhsmcGains() {
   AbhsmcParams p;
   p.c1 = 2.0, p.c4 = 1.5;
-  p.layer = Layer(1.0, 0.6);
+  p.second_layer = Layer(1.0, 0.6);
   p.cb1 = 3.0, p.cb2 = 3.0;
   p.ks = 0.5;
-  p.sw = Tanh(0.1);
+  p.switching = Tanh(0.1);
   p.grid = 1;  // one node at the origin: the network is written out by hand below
   p.e_scale = 0.5, p.v_scale = 0.5, p.theta_scale = 0.5, p.omega_scale = 1.0;
   p.width = 0.5;

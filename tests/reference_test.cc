@@ -19,7 +19,7 @@ struct Case {
 
 ReferenceSpec Kind(RefKind k) {
   ReferenceSpec s;
-  s.kind = k;
+  s.type = k;
   if (k == RefKind::kSine) {
     s.x0 = 1; s.y0 = 1; s.vx = 0.2; s.amplitude = 0.25; s.omega = 0.2 * kPi;
   }

@@ -97,7 +97,7 @@ TEST(ScenarioYaml, EveryProblemAtOnce) {
 TEST(ScenarioYaml, SetOverridesAndNamesItselfInErrors) {
   const Scenario s = ParseScenario("time:\n  duration: 20\n", "t.yaml", {"time.duration=5", "controllers.hsmc.c1=3"});
   EXPECT_DOUBLE_EQ(s.time.duration, 5.0);
-  EXPECT_DOUBLE_EQ(s.controllers.hsmc.c1, 3.0);
+  EXPECT_DOUBLE_EQ(s.controllers.Get<Hsmc>().c1, 3.0);
   const auto ps = ProblemsOf("", {"robot.mass=heavy"});
   ASSERT_EQ(ps.size(), 1u);
   EXPECT_EQ(ps[0].file, "--set robot.mass=heavy");

@@ -141,7 +141,7 @@ std::string FormatMetricsJson(const Scenario& s, const RunResult& r) {
                             {"iae", Number(a.iae)},
                             {"max_abs", Number(a.max_abs)},
                             {"settling_time", a.settling_time ? json(*a.settling_time) : json(nullptr)},
-                            {"settling_band", s.metrics.band[i]}};
+                            {"settling_band", s.metrics.settling_band[i]}};
     }
     b["control_effort"] = Number(m.control_effort);
     b["chattering"] = Number(m.chattering);

@@ -11,6 +11,13 @@
 namespace wmr {
 
 std::vector<std::string> PlantNames();
+
+// What `wmr list` prints of a plant: the plant.* keys that apply to it.
+struct PlantInfo {
+  std::string name, summary;
+  std::vector<std::string> keys;
+};
+std::vector<PlantInfo> PlantInfos();
 // Builds s.plant.type. Throws std::invalid_argument naming the valid plants.
 std::unique_ptr<Plant> MakePlant(const Scenario& s);
 

@@ -13,6 +13,7 @@
 #include "bench.h"
 #include "compare.h"
 #include "controller_registry.h"
+#include "listing.h"
 #include "output.h"
 #include "plants.h"
 #include "pool.h"
@@ -347,80 +348,122 @@ int CmdMerge(const std::vector<std::string>& dirs, const std::string& out, bool 
   return kOk;
 }
 
+// Every subcommand's options, filled by the parser.
+struct Args {
+  RunArgs run;
+  std::string vconfig;
+  std::vector<std::string> vsets;
+  bool vprint = false;
+  wmr::CompareOptions cmp;
+  wmr::BenchOptions bench;
+  std::string bench_json;
+  bool bench_force = false;
+  wmr::SweepOptions sweep;
+  std::string sweep_shard;
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  bool merge_force = false;
+  bool list_json = false;
+};
+
+CLI::App* AddRun(CLI::App& app, RunArgs& run) {
+  auto* cmd = app.add_subcommand("run", "Run one scenario and write its results directory");
+  cmd->add_option("config", run.config, "Scenario YAML file")->required();
+  cmd->add_option("--plant", run.plant, "Plant: " + Join(wmr::PlantNames()) + " (default: the scenario's)");
+  cmd->add_option("--controller", run.controller,
+                  "Controller: " + Join(wmr::ControllerNames()) + " (default: the scenario's)");
+  cmd->add_option("--out", run.out, "Output directory (default: results/runs/NAME-CONTROLLER-PLANT)");
+  cmd->add_option("--set", run.sets, "Override a scenario key, e.g. --set time.duration=5 (repeatable)")
+      ->allow_extra_args(false);
+  cmd->add_option("--video", run.video, "Render the run to this MP4 (mujoco plant; settings: scenario's video:)");
+  cmd->add_flag("--force", run.force, "Replace an existing output directory");
+  cmd->add_flag("--quiet", run.quiet, "Print nothing on success");
+  return cmd;
+}
+
+CLI::App* AddValidate(CLI::App& app, Args& a) {
+  auto* cmd = app.add_subcommand("validate", "Check a scenario file without running it");
+  cmd->add_option("config", a.vconfig, "Scenario YAML file")->required();
+  cmd->add_option("--set", a.vsets, "Override a scenario key (repeatable)")->allow_extra_args(false);
+  cmd->add_flag("--print", a.vprint, "Print the fully resolved scenario: every key, its value and unit");
+  return cmd;
+}
+
+CLI::App* AddCompare(CLI::App& app, wmr::CompareOptions& cmp) {
+  cmp.out = "results/runs/compare";
+  auto* cmd = app.add_subcommand(
+      "compare", "Run scenarios x controllers x plants in parallel and write table.md, table.csv (and gap.md)");
+  cmd->add_option("configs", cmp.configs, "Scenario YAML files")->required();
+  cmd->add_option("--controllers", cmp.controllers, "Comma-separated (default: all: " + Join(wmr::ControllerNames()) + ")")
+      ->delimiter(',')->allow_extra_args(false);
+  cmd->add_option("--plants", cmp.plants, "Comma-separated (default: all: " + Join(wmr::PlantNames()) + ")")
+      ->delimiter(',')->allow_extra_args(false);
+  cmd->add_option("--out", cmp.out, "Output directory (default: results/runs/compare)");
+  cmd->add_option("--video-for", cmp.video_for, "Comma-separated controllers whose mujoco runs also write video.mp4")
+      ->delimiter(',')->allow_extra_args(false);
+  cmd->add_option("--jobs", cmp.jobs, "Parallel runs (default: one per core)")->check(CLI::Range(0, wmr::kMaxJobs));
+  cmd->add_option("--set", cmp.sets, "Override a key in every scenario (repeatable)")->allow_extra_args(false);
+  cmd->add_flag("--force", cmp.force, "Replace an existing output directory");
+  return cmd;
+}
+
+CLI::App* AddBench(CLI::App& app, Args& a) {
+  auto* cmd = app.add_subcommand("bench", "Measure speed as ratios in one run (see results/PERFORMANCE.md)");
+  cmd->add_option("--json", a.bench_json, "Also write the figures to this JSON file");
+  cmd->add_flag("--force", a.bench_force, "Replace an existing --json file");
+  cmd->add_flag("--quick", a.bench.quick, "A few seconds: every figure produced, none meaningful (smoke test)");
+  cmd->add_option("--jobs", a.bench.jobs, "Parallel jobs for the compare speed-up (default: one per core)")
+      ->check(CLI::Range(0, wmr::kMaxJobs));
+  return cmd;
+}
+
+CLI::App* AddSweep(CLI::App& app, Args& a) {
+  auto* cmd = app.add_subcommand("sweep", "Monte Carlo over scenario keys; resumable, shardable (JSON lines)");
+  wmr::SweepOptions& s = a.sweep;
+  cmd->add_option("sweep", s.file, "Sweep YAML file (configs/sweeps/)")->required();
+  cmd->add_option("--draws", s.draws, "Number of draws (default: the file's)")->check(CLI::PositiveNumber);
+  cmd->add_option("--controllers", s.controllers, "Comma-separated (default: the file's)")->delimiter(',')->allow_extra_args(false);
+  cmd->add_option("--plants", s.plants, "Comma-separated (default: the file's)")->delimiter(',')->allow_extra_args(false);
+  cmd->add_option("--out", s.out, "Output directory (default: results/runs/sweep-NAME); reused to resume");
+  cmd->add_option("--jobs", s.jobs, "Parallel runs (default: one per core)")->check(CLI::Range(0, wmr::kMaxJobs));
+  cmd->add_option("--shard", a.sweep_shard, "Run only draws with index % N == K (K/N)");
+  return cmd;
+}
+
+CLI::App* AddMerge(CLI::App& app, Args& a) {
+  auto* cmd = app.add_subcommand("merge", "Combine sweep shard directories, checking nothing is missing or doubled");
+  cmd->add_option("dirs", a.merge_dirs, "Shard directories")->required();
+  cmd->add_option("--out", a.merge_out, "Merged output directory")->required();
+  cmd->add_flag("--force", a.merge_force, "Replace an existing merged directory (one wmr wrote)");
+  return cmd;
+}
+
+CLI::App* AddList(CLI::App& app, Args& a) {
+  auto* cmd = app.add_subcommand("list", "List controllers, plants and reference types with every key, unit and default");
+  cmd->add_flag("--json", a.list_json, "As JSON (what tools/*.py read)");
+  return cmd;
+}
+
+int CmdList(bool json) {
+  if (json) std::cout << wmr::ListJson().dump(2) << "\n";
+  else std::cout << wmr::ListText();
+  return kOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"wmr: hierarchical sliding-mode control of a three-wheeled mobile robot, on the "
                "paper's analytic model and on MuJoCo contact physics"};
   app.require_subcommand(1);
-
-  RunArgs run;
-  auto* cmd_run = app.add_subcommand("run", "Run one scenario and write its results directory");
-  cmd_run->add_option("config", run.config, "Scenario YAML file")->required();
-  cmd_run->add_option("--plant", run.plant, "Plant: " + Join(wmr::PlantNames()) + " (default: the scenario's)");
-  cmd_run->add_option("--controller", run.controller,
-                      "Controller: " + Join(wmr::ControllerNames()) + " (default: the scenario's)");
-  cmd_run->add_option("--out", run.out, "Output directory (default: results/runs/NAME-CONTROLLER-PLANT)");
-  cmd_run->add_option("--set", run.sets, "Override a scenario key, e.g. --set time.duration=5 (repeatable)")
-      ->allow_extra_args(false);
-  cmd_run->add_option("--video", run.video, "Render the run to this MP4 (mujoco plant; settings: scenario's video:)");
-  cmd_run->add_flag("--force", run.force, "Replace an existing output directory");
-  cmd_run->add_flag("--quiet", run.quiet, "Print nothing on success");
-
-  std::string vconfig;
-  std::vector<std::string> vsets;
-  auto* cmd_validate = app.add_subcommand("validate", "Check a scenario file without running it");
-  cmd_validate->add_option("config", vconfig, "Scenario YAML file")->required();
-  cmd_validate->add_option("--set", vsets, "Override a scenario key (repeatable)")->allow_extra_args(false);
-  bool vprint = false;
-  cmd_validate->add_flag("--print", vprint, "Print the fully resolved scenario: every key, its value and unit");
-
-  wmr::CompareOptions cmp;
-  cmp.out = "results/runs/compare";
-  auto* cmd_compare = app.add_subcommand(
-      "compare", "Run scenarios x controllers x plants in parallel and write table.md, table.csv (and gap.md)");
-  cmd_compare->add_option("configs", cmp.configs, "Scenario YAML files")->required();
-  cmd_compare->add_option("--controllers", cmp.controllers, "Comma-separated (default: all: " + Join(wmr::ControllerNames()) + ")")
-      ->delimiter(',')->allow_extra_args(false);
-  cmd_compare->add_option("--plants", cmp.plants, "Comma-separated (default: all: " + Join(wmr::PlantNames()) + ")")
-      ->delimiter(',')->allow_extra_args(false);
-  cmd_compare->add_option("--out", cmp.out, "Output directory (default: results/runs/compare)");
-  cmd_compare->add_option("--video-for", cmp.video_for,
-                          "Comma-separated controllers whose mujoco runs also write video.mp4")
-      ->delimiter(',')->allow_extra_args(false);
-  cmd_compare->add_option("--jobs", cmp.jobs, "Parallel runs (default: one per core)")->check(CLI::Range(0, wmr::kMaxJobs));
-  cmd_compare->add_option("--set", cmp.sets, "Override a key in every scenario (repeatable)")->allow_extra_args(false);
-  cmd_compare->add_flag("--force", cmp.force, "Replace an existing output directory");
-
-  wmr::BenchOptions bench;
-  std::string bench_json;
-  auto* cmd_bench = app.add_subcommand("bench", "Measure speed as ratios in one run (see results/PERFORMANCE.md)");
-  cmd_bench->add_option("--json", bench_json, "Also write the figures to this JSON file");
-  bool bench_force = false;
-  cmd_bench->add_flag("--force", bench_force, "Replace an existing --json file");
-  cmd_bench->add_flag("--quick", bench.quick, "A few seconds: every figure produced, none meaningful (smoke test)");
-  cmd_bench->add_option("--jobs", bench.jobs, "Parallel jobs for the compare speed-up (default: one per core)")
-      ->check(CLI::Range(0, wmr::kMaxJobs));
-
-  wmr::SweepOptions sweep;
-  std::string sweep_shard;
-  auto* cmd_sweep = app.add_subcommand("sweep", "Monte Carlo over scenario keys; resumable, shardable (JSON lines)");
-  cmd_sweep->add_option("sweep", sweep.file, "Sweep YAML file (configs/sweeps/)")->required();
-  cmd_sweep->add_option("--draws", sweep.draws, "Number of draws (default: the file's)")->check(CLI::PositiveNumber);
-  cmd_sweep->add_option("--controllers", sweep.controllers, "Comma-separated (default: the file's)")->delimiter(',')->allow_extra_args(false);
-  cmd_sweep->add_option("--plants", sweep.plants, "Comma-separated (default: the file's)")->delimiter(',')->allow_extra_args(false);
-  cmd_sweep->add_option("--out", sweep.out, "Output directory (default: results/runs/sweep-NAME); reused to resume");
-  cmd_sweep->add_option("--jobs", sweep.jobs, "Parallel runs (default: one per core)")->check(CLI::Range(0, wmr::kMaxJobs));
-  cmd_sweep->add_option("--shard", sweep_shard, "Run only draws with index % N == K (K/N)");
-
-  std::vector<std::string> merge_dirs;
-  std::string merge_out;
-  auto* cmd_merge = app.add_subcommand("merge", "Combine sweep shard directories, checking nothing is missing or doubled");
-  cmd_merge->add_option("dirs", merge_dirs, "Shard directories")->required();
-  cmd_merge->add_option("--out", merge_out, "Merged output directory")->required();
-  bool merge_force = false;
-  cmd_merge->add_flag("--force", merge_force, "Replace an existing merged directory (one wmr wrote)");
-
+  Args a;
+  auto* cmd_run = AddRun(app, a.run);
+  auto* cmd_validate = AddValidate(app, a);
+  auto* cmd_compare = AddCompare(app, a.cmp);
+  auto* cmd_bench = AddBench(app, a);
+  auto* cmd_sweep = AddSweep(app, a);
+  auto* cmd_merge = AddMerge(app, a);
+  auto* cmd_list = AddList(app, a);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -432,12 +475,13 @@ int main(int argc, char** argv) {
     return kUsage;
   }
   InstallSignalHandlers();
-  run.out_given = cmd_run->count("--out") > 0;
-  if (*cmd_run) return CmdRun(run);
-  if (*cmd_validate) return CmdValidate(vconfig, vsets, vprint);
-  if (*cmd_compare) return CmdCompare(cmp);
-  if (*cmd_bench) return CmdBench(bench, bench_json, bench_force);
-  if (*cmd_sweep) return CmdSweep(sweep, sweep_shard);
-  if (*cmd_merge) return CmdMerge(merge_dirs, merge_out, merge_force);
+  a.run.out_given = cmd_run->count("--out") > 0;
+  if (*cmd_run) return CmdRun(a.run);
+  if (*cmd_validate) return CmdValidate(a.vconfig, a.vsets, a.vprint);
+  if (*cmd_compare) return CmdCompare(a.cmp);
+  if (*cmd_bench) return CmdBench(a.bench, a.bench_json, a.bench_force);
+  if (*cmd_sweep) return CmdSweep(a.sweep, a.sweep_shard);
+  if (*cmd_merge) return CmdMerge(a.merge_dirs, a.merge_out, a.merge_force);
+  if (*cmd_list) return CmdList(a.list_json);
   return kUsage;
 }

@@ -10,7 +10,7 @@ namespace wmr {
 
 Disturbance::Disturbance(const std::vector<DisturbanceWindow>& windows) : windows_(windows) {
   for (auto& w : windows_) {
-    if (w.kind != DisturbanceKind::kRandomSines) continue;
+    if (w.type != DisturbanceKind::kRandomSines) continue;
     std::mt19937_64 gen(w.seed);
     w.terms.clear();
     for (int i = 0; i < w.count; ++i) {
@@ -20,7 +20,7 @@ Disturbance::Disturbance(const std::vector<DisturbanceWindow>& windows) : window
       term.phase = 2.0 * kPi * Uniform01(gen);
       w.terms.push_back(term);
     }
-    w.kind = DisturbanceKind::kSines;
+    w.type = DisturbanceKind::kSines;
   }
 }
 
@@ -29,12 +29,12 @@ Vec3 Disturbance::At(double t) const {
   for (const auto& w : windows_) {
     if (t < w.start || t >= w.end) continue;
     double v = 0;
-    if (w.kind == DisturbanceKind::kConstant) {
+    if (w.type == DisturbanceKind::kConstant) {
       v = w.value;
     } else {
       for (const auto& s : w.terms) {
         const double arg = s.omega * t + s.phase;
-        v += s.amplitude * (s.cosine ? std::cos(arg) : std::sin(arg));
+        v += s.amplitude * (s.function == Wave::kCos ? std::cos(arg) : std::sin(arg));
       }
     }
     d[static_cast<int>(w.axis)] += v;

@@ -13,19 +13,29 @@ namespace wmr {
 
 enum class Axis { kX = 0, kY = 1, kTheta = 2 };
 enum class DisturbanceKind { kConstant, kSines, kRandomSines };
+enum class Wave { kSin, kCos };
 
 struct SineTerm {
   double amplitude = 0;  // [m/s^2] or [rad/s^2]
   double omega = 0;      // [rad/s]
   double phase = 0;      // [rad]
-  bool cosine = false;   // cos instead of sin
+  Wave function = Wave::kSin;
+
+  template <class A>
+  void Serialize(A& a) {
+    static const Names<Wave> waves = {{"sin", Wave::kSin}, {"cos", Wave::kCos}};
+    a.Num(WMR_NVP(amplitude), Any(), "m/s^2 or rad/s^2");
+    a.Num(WMR_NVP(omega), Any(), "rad/s");
+    a.Num(WMR_NVP(phase), Any(), "rad");
+    a.Enum(WMR_NVP(function), waves);
+  }
 };
 
 struct DisturbanceWindow {
   Axis axis = Axis::kX;
   double start = 0;                                         // [s]
   double end = std::numeric_limits<double>::infinity();     // [s], exclusive
-  DisturbanceKind kind = DisturbanceKind::kConstant;
+  DisturbanceKind type = DisturbanceKind::kConstant;
   double value = 0;              // constant
   std::vector<SineTerm> terms;   // sines
   // random_sines: `count` terms with amplitude uniform in [0, amplitude], omega uniform in
@@ -35,6 +45,35 @@ struct DisturbanceWindow {
   int count = 3;
   double amplitude = 1.0;
   double omega_min = 0.5, omega_max = 5.0;
+
+  template <class A>
+  void Serialize(A& a) {
+    static const Names<Axis> axes = {{"x", Axis::kX}, {"y", Axis::kY}, {"theta", Axis::kTheta}};
+    static const Names<DisturbanceKind> kinds = {{"constant", DisturbanceKind::kConstant},
+                                                 {"sines", DisturbanceKind::kSines},
+                                                 {"random_sines", DisturbanceKind::kRandomSines}};
+    a.Enum(WMR_NVP(axis), axes);
+    a.Num(WMR_NVP(start), NonNegative(), "s");
+    a.Num(WMR_NVP(end), PositiveOrInf(), "s", "exclusive; .inf = until the end");
+    a.Enum(WMR_NVP(type), kinds);
+    switch (type) {
+      case DisturbanceKind::kConstant:
+        a.Num(WMR_NVP(value), Any(), "m/s^2 or rad/s^2");
+        break;
+      case DisturbanceKind::kSines:
+        a.List(WMR_NVP(terms), [](auto& sub, SineTerm& t) { t.Serialize(sub); });
+        break;
+      case DisturbanceKind::kRandomSines:
+        a.Seed(WMR_NVP(seed));
+        a.Int(WMR_NVP(count), 1, 1000);
+        a.Num(WMR_NVP(amplitude), NonNegative(), "m/s^2 or rad/s^2", "per term at most");
+        a.Num(WMR_NVP(omega_min), NonNegative(), "rad/s");
+        a.Num(WMR_NVP(omega_max), NonNegative(), "rad/s");
+        a.Require(omega_max >= omega_min, "omega_max", "must be >= omega_min (" + FormatDouble(omega_min) + ")");
+        break;
+    }
+    a.Require(end > start, "end", "must be after start (" + FormatDouble(start) + "), got " + FormatDouble(end));
+  }
 };
 
 class Disturbance {

@@ -25,9 +25,19 @@ struct SecondLayerParams {
   double eta1 = 1.0;  // [-]
   double eta2 = 1.0;  // [-]
   bool heading_aligned = false;
-  double k1 = 2.0;  // k1^{s1} [1/s]
-  double k2 = 0.5;  // k2^{s1} [m/s^2]
+  double k1_s1 = 2.0;  // [1/s]
+  double k2_s1 = 0.5;  // [m/s^2]
   double min_denominator = 0.1;  // [-] fraction of |eta|/(r m)
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Num(WMR_NVP(eta1), Positive());
+    a.Num(WMR_NVP(eta2), Positive());
+    a.Bool(WMR_NVP(heading_aligned));
+    a.Num(WMR_NVP(k1_s1), Positive(), "1/s");
+    a.Num(WMR_NVP(k2_s1), NonNegative(), "m/s^2");
+    a.Num(WMR_NVP(min_denominator), OpenUnit(), "", "fraction of |eta|/(r m)");
+  }
 };
 
 struct SecondLayerOut {
@@ -53,7 +63,7 @@ inline SecondLayerOut SecondLayer(const SecondLayerParams& p, const Sw& sw,
     de2 = e1 * dtheta_d;
   }
   const double s1 = e1 * sigma_x + e2 * sigma_y;                                 // (19)
-  const double num = e1 * a_x + e2 * a_y - de1 * sigma_x - de2 * sigma_y - p.k1 * s1 - p.k2 * sw(s1);
+  const double num = e1 * a_x + e2 * a_y - de1 * sigma_x - de2 * sigma_y - p.k1_s1 * s1 - p.k2_s1 * sw(s1);
   double den = e1 * m.g1 + e2 * m.g2;
   // |g1|, |g2| scale is 1/(r m): cos/(r m), sin/(r m)
   const double scale = std::hypot(m.g1, m.g2);

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "params.h"
+
 namespace wmr {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -65,10 +67,16 @@ inline TerminalTerm Power(double e, double a) {
 enum class SwitchKind { kSign, kTanh };
 
 struct Switching {
-  SwitchKind kind = SwitchKind::kTanh;
+  SwitchKind type = SwitchKind::kTanh;
   double boundary = 0.05;  // [units of s] boundary-layer width for tanh
+  template <class A>
+  void Serialize(A& a) {
+    static const Names<SwitchKind> kinds = {{"sign", SwitchKind::kSign}, {"tanh", SwitchKind::kTanh}};
+    a.Enum(WMR_NVP(type), kinds);
+    a.Num(WMR_NVP(boundary), Positive(), "", "boundary-layer width of tanh(s/boundary)");
+  }
   double operator()(double s) const {
-    return kind == SwitchKind::kSign ? Sign(s) : std::tanh(s / boundary);
+    return type == SwitchKind::kSign ? Sign(s) : std::tanh(s / boundary);
   }
 };
 

@@ -35,6 +35,18 @@ struct FtdoParams {
   double lq = 30.0;
   FtdoDiscretization discretization = FtdoDiscretization::kEuler;
   int substeps = 1;
+
+  template <class A>
+  void Serialize(A& a) {
+    static const Names<FtdoDiscretization> kinds = {{"euler", FtdoDiscretization::kEuler},
+                                                    {"homogeneous", FtdoDiscretization::kHomogeneous}};
+    a.Num(WMR_NVP(xi1), Positive());
+    a.Num(WMR_NVP(xi2), Positive());
+    a.Num(WMR_NVP(xi3), Positive());
+    a.Num(WMR_NVP(lq), Positive(), "m/s^4 or rad/s^4", "bound on |d''|");
+    a.Enum(WMR_NVP(discretization), kinds);
+    a.Int(WMR_NVP(substeps), 1, 1000);
+  }
 };
 
 class Ftdo {

@@ -11,7 +11,7 @@
 namespace wmr {
 
 Reference::Reference(const ReferenceSpec& spec) : spec_(spec) {
-  if (spec_.kind != RefKind::kWaypoints) return;
+  if (spec_.type != RefKind::kWaypoints) return;
   const auto& pts = spec_.points;
   const int n = static_cast<int>(pts.size());
   if (n < 2) throw std::invalid_argument("waypoints: need at least two points");
@@ -40,14 +40,14 @@ Reference::Reference(const ReferenceSpec& spec) : spec_(spec) {
 }
 
 double Reference::EndTime() const {
-  if (spec_.kind != RefKind::kWaypoints) return std::numeric_limits<double>::infinity();
+  if (spec_.type != RefKind::kWaypoints) return std::numeric_limits<double>::infinity();
   return s_.back() / spec_.speed;
 }
 
 PathSample Reference::Path(double t) const {
   PathSample o{};
   const auto& r = spec_;
-  switch (r.kind) {
+  switch (r.type) {
     case RefKind::kLine:
       o.p[0] = r.x0 + r.vx * t;
       o.p[1] = r.y0 + r.vy * t;

@@ -14,7 +14,7 @@ namespace wmr {
 enum class RefKind { kLine, kSine, kCircle, kLemniscate, kWaypoints };
 
 struct ReferenceSpec {
-  RefKind kind = RefKind::kLine;
+  RefKind type = RefKind::kLine;
   // line: p(t) = p0 + v t
   double x0 = 0, y0 = 0;   // [m] start point (line, sine)
   double vx = 0.25, vy = 0.25;  // [m/s] velocity (line); vx also the sine's forward speed
@@ -30,6 +30,52 @@ struct ReferenceSpec {
   // travelled at `speed` chord-metres per second
   std::vector<std::array<double, 2>> points;  // [m]
   double speed = 0.2;                         // [m/s]
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Enum(WMR_NVP(type), RefKinds());
+    switch (type) {
+      case RefKind::kLine:
+        a.Num(WMR_NVP(x0), Any(), "m");
+        a.Num(WMR_NVP(y0), Any(), "m");
+        a.Num(WMR_NVP(vx), Any(), "m/s");
+        a.Num(WMR_NVP(vy), Any(), "m/s");
+        break;
+      case RefKind::kSine:
+        a.Num(WMR_NVP(x0), Any(), "m");
+        a.Num(WMR_NVP(y0), Any(), "m");
+        a.Num(WMR_NVP(vx), Positive(), "m/s");
+        a.Num(WMR_NVP(amplitude), Any(), "m");
+        a.Num(WMR_NVP(omega), Any(), "rad/s");
+        break;
+      case RefKind::kCircle:
+        a.Num(WMR_NVP(cx), Any(), "m");
+        a.Num(WMR_NVP(cy), Any(), "m");
+        a.Num(WMR_NVP(radius), Positive(), "m");
+        a.Num(WMR_NVP(omega), Any(), "rad/s", "positive = counter-clockwise");
+        a.Num(WMR_NVP(phase), Any(), "rad", "start angle on the circle");
+        break;
+      case RefKind::kLemniscate:
+        a.Num(WMR_NVP(cx), Any(), "m");
+        a.Num(WMR_NVP(cy), Any(), "m");
+        a.Num(WMR_NVP(radius), Positive(), "m", "half-width a: x = a sin(wt), y = a/2 sin(2wt)");
+        a.Num(WMR_NVP(omega), Any(), "rad/s");
+        a.Num(WMR_NVP(phase), Any(), "rad");
+        break;
+      case RefKind::kWaypoints:
+        a.Points(WMR_NVP(points));
+        a.Num(WMR_NVP(speed), Positive(), "m/s", "along the chord-length parameter");
+        break;
+    }
+  }
+  static const Names<RefKind>& RefKinds() {
+    static const Names<RefKind> kinds = {{"line", RefKind::kLine},
+                                         {"sine", RefKind::kSine},
+                                         {"circle", RefKind::kCircle},
+                                         {"lemniscate", RefKind::kLemniscate},
+                                         {"waypoints", RefKind::kWaypoints}};
+    return kinds;
+  }
 };
 
 // Position and derivatives of the reference point, before the heading is derived.

@@ -97,7 +97,7 @@ RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller, Step
   Ftdo observer(s.observer);
   observer.Reset(plant.Measure());
   HeadingUnwrapper unwrap;
-  MetricsAccumulator metrics(s.metrics.band), window(s.metrics.band);
+  MetricsAccumulator metrics(s.metrics.settling_band), window(s.metrics.settling_band);
   res.has_window = s.metrics.window_start > 0 && s.metrics.window_start < s.time.duration;
   res.window_start = s.metrics.window_start;
   const long window_k = std::lround(s.metrics.window_start / dt);

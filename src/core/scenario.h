@@ -1,16 +1,14 @@
-// A scenario: everything one run needs, as one plain struct with in-class defaults. Parsed and
-// validated in scenario_yaml.cc only; everything else takes this struct.
+// A scenario: everything one run needs, as one plain struct with in-class defaults. Each part
+// lists its keys in its Serialize (params.h); scenario_yaml.cc reads, checks and writes them.
 #pragma once
 
 #include <string>
+#include <type_traits>
 #include <vector>
 
-#include "abhsmc.h"
-#include "ahftsmc.h"
 #include "analytic_plant.h"
 #include "disturbance.h"
-#include "hfsmac.h"
-#include "hsmc.h"
+#include "list.h"
 #include "observer.h"
 #include "reference.h"
 #include "types.h"
@@ -22,6 +20,14 @@ struct TimeSpec {
   double physics_step = 0.001;    // [s]
   double control_period = 0.001;  // [s], a whole multiple of physics_step
   double log_period = 0.01;       // [s], a whole multiple of physics_step
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Num(WMR_NVP(duration), Positive(), "s");
+    a.Num(WMR_NVP(physics_step), Positive(), "s");
+    a.Num(WMR_NVP(control_period), Positive(), "s", "a multiple of physics_step");
+    a.Num(WMR_NVP(log_period), Positive(), "s", "a multiple of physics_step");
+  }
 };
 
 // Initial pose and body-frame speeds (so the no-slip constraint holds at t = 0).
@@ -29,6 +35,15 @@ struct InitialSpec {
   double x = 0, y = 0, theta = 0;  // [m], [m], [rad]
   double v = 0;                    // [m/s] forward speed
   double omega = 0;                // [rad/s]
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Num(WMR_NVP(x), Any(), "m");
+    a.Num(WMR_NVP(y), Any(), "m");
+    a.Num(WMR_NVP(theta), Any(), "rad");
+    a.Num(WMR_NVP(v), Any(), "m/s", "forward speed");
+    a.Num(WMR_NVP(omega), Any(), "rad/s");
+  }
 };
 
 struct PlantSpec {
@@ -39,30 +54,68 @@ struct PlantSpec {
   // whose acceleration d is in eq. (5), as on the analytic plant; com: the chassis centre of
   // mass (adds a yaw moment the scenario does not have)
   enum class DisturbancePoint { kReference, kCom } disturbance_point = DisturbancePoint::kReference;
+
+  template <class A>
+  void Serialize(A& a) {
+    static const Names<Constraint> constraints = {{"exact", Constraint::kExact}, {"as_printed", Constraint::kAsPrinted}};
+    static const Names<DisturbancePoint> points = {{"reference", DisturbancePoint::kReference},
+                                                   {"com", DisturbancePoint::kCom}};
+    a.Str(WMR_NVP(type));
+    a.Enum(WMR_NVP(constraint), constraints);
+    a.Str(WMR_NVP(model));
+    a.Enum(WMR_NVP(disturbance_point), points);
+  }
 };
 
 // Parametric uncertainty, applied to the plant only; the controller keeps nominal values.
 struct UncertaintySpec {
   double mass_scale = 1.0;
   double inertia_scale = 1.0;
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Num(WMR_NVP(mass_scale), Positive(), "", "plant mass / nominal");
+    a.Num(WMR_NVP(inertia_scale), Positive(), "", "plant yaw inertia / nominal");
+  }
 };
 
 struct MetricsSpec {
-  Vec3 band{0.05, 0.05, 0.05};  // settling band per axis [m], [m], [rad]
+  Vec3 settling_band{0.05, 0.05, 0.05};  // settling band per axis [m], [m], [rad]
   // > 0: the indices are also computed over [window_start, end] (e.g. from the disturbance
   // onset, to measure rejection apart from the start-up transient)
   double window_start = 0.0;  // [s]
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Map("settling_band", [&](auto& b) {
+      b.Num("x", settling_band[0], Positive(), "m");
+      b.Num("y", settling_band[1], Positive(), "m");
+      b.Num("theta", settling_band[2], Positive(), "rad");
+    });
+    a.Num(WMR_NVP(window_start), NonNegative(), "s", "0 = no window; none if the run ends first");
+  }
 };
 
 // A run stops as diverged when a state is non-finite or leaves these bounds.
 struct LimitsSpec {
   double max_position_error = 20.0;  // [m] |(ex, ey)|: the robot has lost the path
   double max_speed = 100.0;          // [m/s] and [rad/s]
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Num(WMR_NVP(max_position_error), Positive(), "m");
+    a.Num(WMR_NVP(max_speed), Positive(), "m/s and rad/s");
+  }
 };
 
 // Extensions applied to the reference every controller sees (guidance.h). 0 = the paper.
 struct GuidanceSpec {
   double lateral_gain = 0.0;  // k [1/m]
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Num(WMR_NVP(lateral_gain), NonNegative(), "1/m", "0 = off (the paper)");
+  }
 };
 
 // Headless video of a MuJoCo run (`wmr run --video`). Fast defaults; quality flags cost.
@@ -77,13 +130,25 @@ struct VideoSpec {
   bool trail = true;              // the robot's travelled path
   bool path = true;               // the reference path on the floor
   int crf = 23;                   // x264 quality (lower = better, larger)
-};
 
-struct ControllersSpec {
-  HsmcParams hsmc;
-  AhftsmcParams ahftsmc;
-  HfsmacParams hfsmac;
-  AbhsmcParams abhsmc;
+  template <class A>
+  void Serialize(A& a) {
+    a.Int(WMR_NVP(width), 16, 7680, "px");
+    a.Int(WMR_NVP(height), 16, 4320, "px");
+    a.Require(width % 2 == 0, "width", "must be even (H.264 yuv420p)");
+    a.Require(height % 2 == 0 || width % 2 != 0, "height", "must be even (H.264 yuv420p)");
+    a.Num(WMR_NVP(fps), Above(0, 1000), "", "frames per simulated second");
+    a.Str(WMR_NVP(camera), "follow (tracks the robot) or overview (the whole path)");
+    a.Require(camera == "follow" || camera == "overview", "camera",
+              "expected one of follow, overview, got '" + camera + "'");
+    a.Bool(WMR_NVP(shadows));
+    a.Bool(WMR_NVP(reflections));
+    a.Int(WMR_NVP(multisample), 0, 16, "", "MSAA samples, 0 = off");
+    a.Bool(WMR_NVP(ghost), "the analytic plant's robot, translucent");
+    a.Bool(WMR_NVP(trail), "the robot's travelled path");
+    a.Bool(WMR_NVP(path), "the reference path on the floor");
+    a.Int(WMR_NVP(crf), 0, 51, "", "x264 quality: lower = better, larger");
+  }
 };
 
 struct Scenario {
@@ -103,6 +168,31 @@ struct Scenario {
   MetricsSpec metrics;
   LimitsSpec limits;
   VideoSpec video;
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Str(WMR_NVP(name));
+    a.Str(WMR_NVP(description));
+    a.Section(WMR_NVP(robot));
+    a.Section(WMR_NVP(reference));
+    a.Section(WMR_NVP(initial));
+    a.Section(WMR_NVP(time));
+    a.Section(WMR_NVP(plant));
+    a.Section(WMR_NVP(uncertainty));
+    a.List(WMR_NVP(disturbances), [](auto& sub, DisturbanceWindow& w) { w.Serialize(sub); });
+    a.Section(WMR_NVP(guidance));
+    a.Str(WMR_NVP(controller));
+    a.Map("controllers", [&](auto& sub) {
+      ForEachController([&](auto* tag) {
+        using C = std::remove_pointer_t<decltype(tag)>;
+        sub.Section(C::kName, controllers.Get<C>());
+      });
+    });
+    a.Section(WMR_NVP(observer));
+    a.Section(WMR_NVP(metrics));
+    a.Section(WMR_NVP(video));
+    a.Section(WMR_NVP(limits));
+  }
 };
 
 // Integer ratio of two periods, or 0 if `period` is not a whole multiple of `step`.

@@ -3,6 +3,8 @@
 
 #include <array>
 
+#include "params.h"
+
 namespace wmr {
 
 using Vec3 = std::array<double, 3>;  // per-axis quantities ordered (x, y, theta)
@@ -15,6 +17,15 @@ struct RobotParams {
   double wheel_radius = 0.0975; // r [m]
   double half_track = 0.165;    // L [m], half the distance between the driven wheels
   double torque_limit = 3.0;    // [N m], per wheel, symmetric
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Num(WMR_NVP(mass), Positive(), "kg");
+    a.Num(WMR_NVP(inertia), Positive(), "kg m^2", "yaw, about the rear-axle midpoint");
+    a.Num(WMR_NVP(wheel_radius), Positive(), "m");
+    a.Num(WMR_NVP(half_track), Positive(), "m", "half the distance between driven wheels");
+    a.Num(WMR_NVP(torque_limit), Positive(), "N m per wheel");
+  }
 };
 
 // Measured state of the reference point (rear-axle midpoint), world frame.

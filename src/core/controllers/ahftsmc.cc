@@ -7,7 +7,7 @@ namespace wmr {
 namespace {
 // d sw / d s used by the gradient rules (see the header).
 double SwitchSlope(const Switching& sw, double s) {
-  const double b = sw.kind == SwitchKind::kTanh ? sw.boundary : 1.0;
+  const double b = sw.type == SwitchKind::kTanh ? sw.boundary : 1.0;
   const double c = std::cosh(s / b);
   return 1.0 / (c * c * b);
 }
@@ -53,10 +53,10 @@ void Ahftsmc::Adapt(int axis, double e1, double sigma, double inv_g, double dsig
   const int ki = 9 + axis;
   const double k = g_[ki];
   const double common = a.rate * jac_[axis] * inv_g;
-  const double swp = SwitchSlope(p_.sw, sigma);
+  const double swp = SwitchSlope(p_.switching, sigma);
   double next[4];
   for (int i = 0; i < 3; ++i) next[i] = g_[3 * axis + i] + tau * common * k * swp * e1 * dsig_dc[i];  // (35)
-  next[3] = k + tau * common * e1 * p_.sw(sigma);                                                     // (35)
+  next[3] = k + tau * common * e1 * p_.switching(sigma);                                                     // (35)
   const int idx[4] = {3 * axis, 3 * axis + 1, 3 * axis + 2, ki};
   for (int j = 0; j < 4; ++j) {
     const int i = idx[j];
@@ -78,10 +78,10 @@ Inputs Ahftsmc::Compute(const ControlContext& c) {
   const double sx = e2x + g[0] * e1x + g[1] * px.value + g[2] * tx.value;
   const double sy = e2y + g[3] * e1y + g[4] * py.value + g[5] * ty.value;
   const double ax = r.ddx - m.f1 - c.dhat[0] - (g[0] + g[1] * px.slope + g[2] * tx.slope) * e2x -
-                    g[9] * p_.sw(sx);
+                    g[9] * p_.switching(sx);
   const double ay = r.ddy - m.f2 - c.dhat[1] - (g[3] + g[4] * py.slope + g[5] * ty.slope) * e2y -
-                    g[10] * p_.sw(sy);
-  const SecondLayerOut pos = SecondLayer(p_.layer, p_.sw, m, r.theta, r.dtheta, sx, sy, ax, ay);  // (24)
+                    g[10] * p_.switching(sy);
+  const SecondLayerOut pos = SecondLayer(p_.second_layer, p_.switching, m, r.theta, r.dtheta, sx, sy, ax, ay);  // (24)
   den_ratio_ = pos.den_ratio;
 
   // heading (29), (32)
@@ -89,7 +89,7 @@ Inputs Ahftsmc::Compute(const ControlContext& c) {
   const TerminalTerm pt = Power(e1t, p_.alpha_theta), tt = Terminal(e1t, tt_);
   const double s2 = e2t + g[6] * e1t + g[7] * pt.value + g[8] * tt.value;
   const double u2 = (r.ddtheta - c.dhat[2] - (g[6] + g[7] * pt.slope + g[8] * tt.slope) * e2t -
-                     p_.k1_s2 * s2 - g[11] * p_.sw(s2)) /
+                     p_.k1_s2 * s2 - g[11] * p_.switching(s2)) /
                     m.g_theta;
 
   s1_ = pos.s1;
@@ -98,7 +98,7 @@ Inputs Ahftsmc::Compute(const ControlContext& c) {
   sy_ = sy;
 
   // adaptation (35)-(36), applied from the next step on
-  const double delta = p_.layer.min_denominator / (robot_.wheel_radius * robot_.mass);
+  const double delta = p_.second_layer.min_denominator / (robot_.wheel_radius * robot_.mass);
   const double ig1 = InvReg(m.g1, delta), ig2 = InvReg(m.g2, delta), igt = 1.0 / m.g_theta;
   double dx_dc[3] = {e1x, px.value, tx.value};
   double dy_dc[3] = {e1y, py.value, ty.value};

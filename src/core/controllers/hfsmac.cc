@@ -56,7 +56,7 @@ Inputs Hfsmac::Compute(const ControlContext& c) {
   const double ax = r.ddx - m.f1 - c.dhat[0] - fhat_[0] - lp[0] * e2[0] - li[0] * e1[0];
   const double ay = r.ddy - m.f2 - c.dhat[1] - fhat_[1] - lp[1] * e2[1] - li[1] * e1[1];
   const auto fuzzy1 = [this](double v) { return FuzzySwitch(v / p_.phi_s1); };
-  const SecondLayerOut pos = SecondLayer(p_.layer, fuzzy1, m, r.theta, r.dtheta, sigma[0], sigma[1], ax, ay);
+  const SecondLayerOut pos = SecondLayer(p_.second_layer, fuzzy1, m, r.theta, r.dtheta, sigma[0], sigma[1], ax, ay);
   den_ratio_ = pos.den_ratio;
 
   const double s2 = sigma[2];

@@ -32,10 +32,10 @@ namespace wmr {
 
 struct AbhsmcParams {
   double c1 = 2.0, c4 = 2.0;   // [1/s]
-  SecondLayerParams layer;
+  SecondLayerParams second_layer;
   double cb1 = 3.0, cb2 = 3.0;  // backstepping gains [1/s]
   double ks = 0.5;              // robust heading gain [rad/s^2]
-  Switching sw;
+  Switching switching;
   int grid = 5;                 // nodes per input dimension (grid^2 nodes per axis)
   double e_scale = 0.5;         // [m] position error at the lattice edge
   double v_scale = 0.5;         // [m/s]
@@ -48,12 +48,45 @@ struct AbhsmcParams {
   double w_max = 10.0;          // [m/s^2] or [rad/s^2]
   double b_min = 0.1, b_max = 2.0;
   bool use_observer = false;    // the FTDO estimate is compensated too (the family has none)
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Num(WMR_NVP(c1), Positive(), "1/s");
+    a.Num(WMR_NVP(c4), Positive(), "1/s");
+    a.Section(WMR_NVP(second_layer));
+    a.Num(WMR_NVP(cb1), Positive(), "1/s");
+    a.Num(WMR_NVP(cb2), Positive(), "1/s");
+    a.Num(WMR_NVP(ks), NonNegative(), "rad/s^2");
+    a.Section(WMR_NVP(switching));
+    a.Int(WMR_NVP(grid), 1, 8);
+    a.Num(WMR_NVP(e_scale), Positive(), "m");
+    a.Num(WMR_NVP(v_scale), Positive(), "m/s");
+    a.Num(WMR_NVP(theta_scale), Positive(), "rad");
+    a.Num(WMR_NVP(omega_scale), Positive(), "rad/s");
+    a.Num(WMR_NVP(width), Positive(), "", "initial RBF width b, in scaled units");
+    a.Num(WMR_NVP(gamma), NonNegative(), "", "weight adaptation rate");
+    a.Num(WMR_NVP(gamma_b), NonNegative(), "", "width adaptation rate");
+    a.Num(WMR_NVP(leak), NonNegative());
+    a.Num(WMR_NVP(w_max), Positive(), "m/s^2 or rad/s^2");
+    a.Num(WMR_NVP(b_min), Positive());
+    a.Num(WMR_NVP(b_max), Positive());
+    a.Require(b_max >= b_min, "b_max", "must be >= b_min");
+    a.Bool(WMR_NVP(use_observer));
+  }
 };
 
 class Abhsmc final : public Controller {
  public:
-  Abhsmc(const AbhsmcParams& p, const RobotParams& nominal);
-  std::string Name() const override { return "abhsmc"; }
+  using Params = AbhsmcParams;
+  static constexpr const char* kName = "abhsmc";
+  static constexpr const char* kLabel = "ABHSMC";
+  static constexpr const char* kColor = "#2ca02c";
+  static constexpr const char* kSummary = "adaptive backstepping hierarchical SMC with an RBF network estimator (baseline)";
+  // searched by tools/tune.py, log-uniform around each default (configs/TUNING.md)
+  static constexpr const char* kTuned[] = {"c1", "c4", "second_layer.k1_s1", "second_layer.k2_s1", "cb1", "cb2", "ks", "gamma", "gamma_b"};
+
+  Abhsmc(const Params& p, const RobotParams& nominal);
+  std::string Name() const override { return kName; }
   Inputs Compute(const ControlContext& c) override;
   bool UsesObserver() const override { return p_.use_observer; }
   double SecondLayerDenominator() const override { return den_ratio_; }

@@ -48,7 +48,7 @@ namespace wmr {
 struct HfsmacParams {
   double lp_x = 2.0, li_x = 1.0;  // [1/s], [1/s^2]: s^2 + lp s + li critically damped
   double lp_y = 2.0, li_y = 1.0;
-  SecondLayerParams layer;        // k1_s1, k2_s1 (fuzzy gain), weights
+  SecondLayerParams second_layer;        // k1_s1, k2_s1 (fuzzy gain), weights
   double phi_s1 = 0.1;            // fuzzy input scale of s1
   double lp_t = 4.0, li_t = 4.0;  // heading PI surface, critically damped
   double k1_s2 = 4.0;             // [1/s]
@@ -63,6 +63,30 @@ struct HfsmacParams {
   bool freeze_when_saturated = true;
   bool use_observer = false;        // the FTDO estimate is compensated too (the family has none)
   double integral_limit = 1.0;    // anti-windup bound on each integral of e1 [m s], [rad s]
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Num(WMR_NVP(lp_x), Positive(), "1/s");
+    a.Num(WMR_NVP(li_x), NonNegative(), "1/s^2");
+    a.Num(WMR_NVP(lp_y), Positive(), "1/s");
+    a.Num(WMR_NVP(li_y), NonNegative(), "1/s^2");
+    a.Section(WMR_NVP(second_layer));
+    a.Num(WMR_NVP(phi_s1), Positive(), "", "fuzzy input scale of s1");
+    a.Num(WMR_NVP(lp_t), Positive(), "1/s");
+    a.Num(WMR_NVP(li_t), NonNegative(), "1/s^2");
+    a.Num(WMR_NVP(k1_s2), Positive(), "1/s");
+    a.Num(WMR_NVP(k2_s2), NonNegative(), "rad/s^2");
+    a.Num(WMR_NVP(phi_s2), Positive(), "", "fuzzy input scale of s2");
+    a.Int(WMR_NVP(harmonics), 0, 100);
+    a.Num(WMR_NVP(base_omega), Positive(), "rad/s");
+    a.Num(WMR_NVP(gamma), NonNegative(), "", "adaptation rate");
+    a.Num(WMR_NVP(leak), NonNegative(), "", "sigma-modification");
+    a.Num(WMR_NVP(estimate_max), Positive(), "m/s^2", "bound of |fhat_x|, |fhat_y| (weight projection)");
+    a.Num(WMR_NVP(estimate_max_theta), Positive(), "rad/s^2", "bound of |fhat_theta|");
+    a.Bool(WMR_NVP(freeze_when_saturated));
+    a.Bool(WMR_NVP(use_observer));
+    a.Num(WMR_NVP(integral_limit), Positive(), "m s or rad s", "anti-windup bound on each integral of e1");
+  }
 };
 
 // The fuzzy switching function F(s) (header comment).
@@ -70,8 +94,16 @@ double FuzzySwitch(double s);
 
 class Hfsmac final : public Controller {
  public:
-  Hfsmac(const HfsmacParams& p, const RobotParams& nominal);
-  std::string Name() const override { return "hfsmac"; }
+  using Params = HfsmacParams;
+  static constexpr const char* kName = "hfsmac";
+  static constexpr const char* kLabel = "HFSMAC";
+  static constexpr const char* kColor = "#1f77b4";
+  static constexpr const char* kSummary = "hierarchical fuzzy sliding mode with a Fourier-series adaptive estimator (baseline)";
+  // searched by tools/tune.py, log-uniform around each default (configs/TUNING.md)
+  static constexpr const char* kTuned[] = {"lp_x", "li_x", "lp_y", "li_y", "second_layer.k1_s1", "second_layer.k2_s1", "lp_t", "li_t", "k1_s2", "k2_s2", "gamma", "leak"};
+
+  Hfsmac(const Params& p, const RobotParams& nominal);
+  std::string Name() const override { return kName; }
   Inputs Compute(const ControlContext& c) override;
   bool UsesObserver() const override { return p_.use_observer; }
   void Applied(const Inputs& applied) override;

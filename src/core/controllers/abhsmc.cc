@@ -55,12 +55,12 @@ Inputs Abhsmc::Compute(const ControlContext& c) {
   const double sx = e2[0] + p_.c1 * e1[0], sy = e2[1] + p_.c4 * e1[1];
   const double ax = r.ddx - m.f1 - c.dhat[0] - fhat_[0] - p_.c1 * e2[0];
   const double ay = r.ddy - m.f2 - c.dhat[1] - fhat_[1] - p_.c4 * e2[1];
-  const SecondLayerOut pos = SecondLayer(p_.layer, p_.sw, m, r.theta, r.dtheta, sx, sy, ax, ay);
+  const SecondLayerOut pos = SecondLayer(p_.second_layer, p_.switching, m, r.theta, r.dtheta, sx, sy, ax, ay);
   den_ratio_ = pos.den_ratio;
 
   // heading: backstepping
   const double z1 = e1[2], z2 = e2[2] + p_.cb1 * z1;
-  const double u2 = (r.ddtheta - c.dhat[2] - p_.cb1 * e2[2] - z1 - p_.cb2 * z2 - fhat_[2] - p_.ks * p_.sw(z2)) / m.g_theta;
+  const double u2 = (r.ddtheta - c.dhat[2] - p_.cb1 * e2[2] - z1 - p_.cb2 * z2 - fhat_[2] - p_.ks * p_.switching(z2)) / m.g_theta;
 
   // adaptation of weights and widths
   const double drive[3] = {pos.eta1 * pos.s1, pos.eta2 * pos.s1, z2};

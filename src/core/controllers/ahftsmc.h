@@ -53,6 +53,16 @@ struct AdaptationParams {
   double rate = 0.5;         // omega, learning rate [-]
   double bound_ratio = 10.0; // gains stay within [g0/ratio, g0*ratio]
   JacobianEstimate jacobian = JacobianEstimate::kDifference;
+
+  template <class A>
+  void Serialize(A& a) {
+    static const Names<JacobianEstimate> jacobians = {{"difference", JacobianEstimate::kDifference},
+                                                      {"model", JacobianEstimate::kModel}};
+    a.Bool(WMR_NVP(enabled));
+    a.Num(WMR_NVP(rate), NonNegative(), "", "learning rate omega");
+    a.Num(WMR_NVP(bound_ratio), AtLeastOne(), "", "gains stay in [g0/ratio, g0*ratio]");
+    a.Enum(WMR_NVP(jacobian), jacobians);
+  }
 };
 
 struct AhftsmcParams {
@@ -62,22 +72,58 @@ struct AhftsmcParams {
   double alpha_x = 2.1, beta_x = 0.7;   // alpha >= 1, 0.5 < beta < 1 (NOTES.md section 3)
   double alpha_y = 2.1, beta_y = 0.7;
   double kx = 0.5, ky = 0.5;            // k_{x,0}, k_{y,0} [m/s^2]
-  SecondLayerParams layer;
+  SecondLayerParams second_layer;
   // heading; Table 2 fixes c8 = 1.2
   double c7 = 4.0, c8 = 1.2, c9 = 1.2;
   double alpha_theta = 2.1, beta_theta = 0.7;
   double k1_s2 = 4.0;                   // [1/s]
   double k_theta = 0.5;                 // k_{theta,0} [rad/s^2]
   double phi = 0.02;                    // singularity patch half-width [m] / [rad]
-  Switching sw;
+  Switching switching;
   bool use_observer = true;
   AdaptationParams adaptation;
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Num(WMR_NVP(c1), Positive(), "1/s", "initial value c1,0");
+    a.Num(WMR_NVP(c2), Positive(), "m^(1-alpha_x)/s");
+    a.Num(WMR_NVP(c3), Positive(), "m^(1-beta_x)/s");
+    a.Num(WMR_NVP(c4), Positive(), "1/s");
+    a.Num(WMR_NVP(c5), Positive(), "m^(1-alpha_y)/s");
+    a.Num(WMR_NVP(c6), Positive(), "m^(1-beta_y)/s");
+    a.Num(WMR_NVP(alpha_x), AtLeastOne());
+    a.Num(WMR_NVP(beta_x), OpenUnit());
+    a.Num(WMR_NVP(alpha_y), AtLeastOne());
+    a.Num(WMR_NVP(beta_y), OpenUnit());
+    a.Num(WMR_NVP(kx), Positive(), "m/s^2");
+    a.Num(WMR_NVP(ky), Positive(), "m/s^2");
+    a.Section(WMR_NVP(second_layer));
+    a.Num(WMR_NVP(c7), Positive(), "1/s");
+    a.Num(WMR_NVP(c8), Positive(), "rad^(1-alpha_theta)/s");
+    a.Num(WMR_NVP(c9), Positive(), "rad^(1-beta_theta)/s");
+    a.Num(WMR_NVP(alpha_theta), AtLeastOne());
+    a.Num(WMR_NVP(beta_theta), OpenUnit());
+    a.Num(WMR_NVP(k1_s2), Positive(), "1/s");
+    a.Num(WMR_NVP(k_theta), Positive(), "rad/s^2");
+    a.Num(WMR_NVP(phi), NonNegative(), "m or rad", "singularity patch half-width; 0 = off");
+    a.Section(WMR_NVP(switching));
+    a.Bool(WMR_NVP(use_observer));
+    a.Section(WMR_NVP(adaptation));
+  }
 };
 
 class Ahftsmc final : public Controller {
  public:
-  Ahftsmc(const AhftsmcParams& p, const RobotParams& nominal);
-  std::string Name() const override { return "ahftsmc"; }
+  using Params = AhftsmcParams;
+  static constexpr const char* kName = "ahftsmc";
+  static constexpr const char* kLabel = "AHFTSMC";
+  static constexpr const char* kColor = "#d62728";
+  static constexpr const char* kSummary = "the paper's neuro-adaptive hierarchical fast-terminal SMC with the FTDO (proposed)";
+  // searched by tools/tune.py, log-uniform around each default (configs/TUNING.md)
+  static constexpr const char* kTuned[] = {"c1", "c4", "kx", "ky", "second_layer.k1_s1", "second_layer.k2_s1", "c7", "c9", "k1_s2", "k_theta", "adaptation.rate"};
+
+  Ahftsmc(const Params& p, const RobotParams& nominal);
+  std::string Name() const override { return kName; }
   Inputs Compute(const ControlContext& c) override;
   bool UsesObserver() const override { return p_.use_observer; }
   double SecondLayerDenominator() const override { return den_ratio_; }

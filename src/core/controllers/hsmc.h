@@ -18,18 +18,40 @@ namespace wmr {
 struct HsmcParams {
   double c1 = 2.0, c4 = 2.0;       // [1/s]
   double kx = 0.0, ky = 0.0;       // [m/s^2] first-layer switching gains
-  SecondLayerParams layer;
+  SecondLayerParams second_layer;
   double c7 = 4.0;                 // [1/s]
   double k1_s2 = 4.0;              // [1/s]
   double k_theta = 0.5;            // [rad/s^2]
-  Switching sw;
+  Switching switching;
   bool use_observer = false;
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Num(WMR_NVP(c1), Positive(), "1/s");
+    a.Num(WMR_NVP(c4), Positive(), "1/s");
+    a.Num(WMR_NVP(kx), NonNegative(), "m/s^2");
+    a.Num(WMR_NVP(ky), NonNegative(), "m/s^2");
+    a.Section(WMR_NVP(second_layer));
+    a.Num(WMR_NVP(c7), Positive(), "1/s");
+    a.Num(WMR_NVP(k1_s2), Positive(), "1/s");
+    a.Num(WMR_NVP(k_theta), NonNegative(), "rad/s^2");
+    a.Section(WMR_NVP(switching));
+    a.Bool(WMR_NVP(use_observer));
+  }
 };
 
 class Hsmc final : public Controller {
  public:
-  Hsmc(const HsmcParams& p, const RobotParams& nominal) : p_(p), robot_(nominal) {}
-  std::string Name() const override { return "hsmc"; }
+  using Params = HsmcParams;
+  static constexpr const char* kName = "hsmc";
+  static constexpr const char* kLabel = "HSMC";
+  static constexpr const char* kColor = "#9467bd";
+  static constexpr const char* kSummary = "conventional hierarchical sliding mode control with linear surfaces (baseline)";
+  // searched by tools/tune.py, log-uniform around each default (configs/TUNING.md)
+  static constexpr const char* kTuned[] = {"c1", "c4", "second_layer.k1_s1", "second_layer.k2_s1", "c7", "k1_s2", "k_theta"};
+
+  Hsmc(const Params& p, const RobotParams& nominal) : p_(p), robot_(nominal) {}
+  std::string Name() const override { return kName; }
   Inputs Compute(const ControlContext& c) override;
   bool UsesObserver() const override { return p_.use_observer; }
   double SecondLayerDenominator() const override { return den_ratio_; }

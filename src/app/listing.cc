@@ -1,0 +1,110 @@
+#include "listing.h"
+
+#include <cstdlib>
+
+#include "controller_registry.h"
+#include "plants.h"
+
+namespace wmr {
+
+namespace {
+
+nlohmann::json Value(const KeyInfo& k) {
+  if (k.type == "number") {
+    if (k.value == ".inf" || k.value == "-.inf" || k.value == ".nan") return k.value;
+    return std::strtod(k.value.c_str(), nullptr);
+  }
+  if (k.type == "integer") return std::strtoll(k.value.c_str(), nullptr, 10);
+  if (k.type == "seed") return std::strtoull(k.value.c_str(), nullptr, 10);
+  if (k.type == "bool") return k.value == "true";
+  if (k.type == "list" || k.type == "points") return nlohmann::json::array();
+  return k.value;
+}
+
+nlohmann::json Keys(const std::vector<KeyInfo>& keys) {
+  auto out = nlohmann::json::array();
+  for (const auto& k : keys) {
+    nlohmann::json j = {{"key", k.key}, {"type", k.type}, {"default", Value(k)},
+                        {"unit", k.unit}, {"note", k.note}, {"range", k.range}};
+    if (k.type == "enum") j["choices"] = k.choices;
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+// The reference keys of each type (a scenario's reference section depends on its type).
+std::vector<std::pair<std::string, std::vector<KeyInfo>>> ReferenceTypes() {
+  std::vector<std::pair<std::string, std::vector<KeyInfo>>> out;
+  for (const auto& [name, kind] : ReferenceSpec::RefKinds()) {
+    ReferenceSpec r;
+    r.type = kind;
+    out.emplace_back(name, DescribeKeys(r));
+  }
+  return out;
+}
+
+// Scenario keys outside the controllers and reference sections (listed on their own).
+std::vector<KeyInfo> ScenarioKeys() {
+  std::vector<KeyInfo> keys;
+  for (auto& k : DescribeKeys(Scenario{}))
+    if (k.key.rfind("controllers.", 0) != 0 && k.key.rfind("reference.", 0) != 0) keys.push_back(std::move(k));
+  return keys;
+}
+
+std::string TextKeys(const std::vector<KeyInfo>& keys, const std::string& indent) {
+  std::string s;
+  for (const auto& k : keys) {
+    if (k.type == "list" || k.type == "points") {
+      s += indent + k.key + ": " + k.type + "\n";
+      continue;
+    }
+    s += indent + k.key + " = " + (k.type == "string" ? "\"" + k.value + "\"" : k.value);
+    if (!k.unit.empty()) s += " [" + k.unit + "]";
+    if (!k.range.empty()) s += " (" + k.range + ")";
+    if (!k.choices.empty()) {
+      std::string c;
+      for (const auto& n : k.choices) c += (c.empty() ? "" : " | ") + n;
+      s += " (" + c + ")";
+    }
+    if (!k.note.empty()) s += "  " + k.note;
+    s += "\n";
+  }
+  return s;
+}
+
+}  // namespace
+
+nlohmann::json ListJson() {
+  nlohmann::json j;
+  j["controllers"] = nlohmann::json::array();
+  for (const auto& c : ControllerInfos())
+    j["controllers"].push_back({{"name", c.name}, {"label", c.label}, {"color", c.color}, {"summary", c.summary},
+                                {"tuned", c.tuned}, {"keys", Keys(c.keys)}});
+  j["plants"] = nlohmann::json::array();
+  for (const auto& p : PlantInfos())
+    j["plants"].push_back({{"name", p.name}, {"summary", p.summary}, {"keys", p.keys}});
+  j["references"] = nlohmann::json::array();
+  for (const auto& [name, keys] : ReferenceTypes()) j["references"].push_back({{"type", name}, {"keys", Keys(keys)}});
+  j["scenario"] = Keys(ScenarioKeys());
+  return j;
+}
+
+std::string ListText() {
+  std::string s = "Controllers (controllers.NAME.KEY in a scenario; display order):\n";
+  for (const auto& c : ControllerInfos()) {
+    s += "\n  " + c.name + "  " + c.label + ": " + c.summary + "\n";
+    s += TextKeys(c.keys, "    ");
+  }
+  s += "\nPlants (plant.type):\n";
+  for (const auto& p : PlantInfos()) {
+    std::string keys;
+    for (const auto& k : p.keys) keys += (keys.empty() ? "" : ", ") + k;
+    s += "  " + p.name + "  " + p.summary + " (keys: " + keys + ")\n";
+  }
+  s += "\nReference types (reference.type):\n";
+  for (const auto& [name, keys] : ReferenceTypes()) s += "\n  " + name + "\n" + TextKeys(keys, "    reference.");
+  s += "\nOther scenario keys:\n" + TextKeys(ScenarioKeys(), "  ");
+  return s;
+}
+
+}  // namespace wmr
