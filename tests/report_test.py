@@ -1,7 +1,9 @@
 #!/usr/bin/python3
-"""Tests of the report scripts' computed statements on contrived data (no wmr binary).
+"""Tests of the report scripts' computed statements on contrived data (no wmr binary: the
+controller list comes from a file through tools/wmr_list.py's test hook, WMR_LIST_JSON).
     /usr/bin/python3 tests/report_test.py      exit 1 on any failure; last line "N passed, M failed"
 """
+import atexit
 import copy
 import json
 import os
@@ -17,6 +19,56 @@ import report_lib as L  # noqa: E402
 import report as R  # noqa: E402
 import report_ahftsmc as RA  # noqa: E402
 import sweep_plots as SP  # noqa: E402
+import tune as T  # noqa: E402
+import wmr_list  # noqa: E402
+
+
+def key(k, default, typ="number", **extra):
+    return {"key": k, "type": typ, "default": default, "unit": "", "note": "", "range": "", **extra}
+
+
+def controller(name, colour, tuned, defaults, use_observer, second_layer=True):
+    """A `wmr list --json` controller entry: the tuned keys with their defaults, a key that is not
+    tuned, and the structure keys."""
+    keys = [key(k, v) for k, v in defaults.items()] + [key("phi_untuned", 0.02)]
+    if second_layer:
+        keys.append(key("second_layer.heading_aligned", False, "bool"))
+    if use_observer is not None:
+        keys.append(key("use_observer", use_observer, "bool"))
+    keys.append(key("switching.type", "tanh", "enum", choices=["sign", "tanh"]))
+    return {"name": name, "label": name.upper(), "color": colour, "summary": "", "tuned": tuned, "keys": keys}
+
+
+# Today's four controllers as `wmr list --json` gives them (only the fields the tools read). Defaults
+# written as JSON integers where C++ may print them so: a "number" must still come out a float.
+TODAY = [
+    controller("ahftsmc", "#d62728", ["c1", "c4", "kx", "ky", "second_layer.k1_s1", "second_layer.k2_s1", "c7", "c9",
+                                      "k1_s2", "k_theta", "adaptation.rate"],
+               {"c1": 2, "c4": 2.0, "kx": 0.5, "ky": 0.5, "second_layer.k1_s1": 2.0, "second_layer.k2_s1": 0.5, "c7": 4,
+                "c9": 1.2, "k1_s2": 4.0, "k_theta": 0.5, "adaptation.rate": 0.5}, True),
+    controller("hfsmac", "#1f77b4", ["lp_x", "li_x", "lp_y", "li_y", "second_layer.k1_s1", "second_layer.k2_s1", "lp_t",
+                                     "li_t", "k1_s2", "k2_s2", "gamma", "leak"],
+               {"lp_x": 2.0, "li_x": 1.0, "lp_y": 2.0, "li_y": 1.0, "second_layer.k1_s1": 2.0, "second_layer.k2_s1": 0.5,
+                "lp_t": 4.0, "li_t": 4.0, "k1_s2": 4.0, "k2_s2": 0.5, "gamma": 2.0, "leak": 0.01}, False),
+    controller("abhsmc", "#2ca02c", ["c1", "c4", "second_layer.k1_s1", "second_layer.k2_s1", "cb1", "cb2", "ks", "gamma",
+                                     "gamma_b"],
+               {"c1": 2.0, "c4": 2.0, "second_layer.k1_s1": 2.0, "second_layer.k2_s1": 0.5, "cb1": 3.0, "cb2": 3.0,
+                "ks": 0.5, "gamma": 5.0, "gamma_b": 0.5}, False),
+    controller("hsmc", "#9467bd", ["c1", "c4", "second_layer.k1_s1", "second_layer.k2_s1", "c7", "k1_s2", "k_theta"],
+               {"c1": 2.0, "c4": 2.0, "second_layer.k1_s1": 2.0, "second_layer.k2_s1": 0.5, "c7": 4.0, "k1_s2": 4.0,
+                "k_theta": 0.5}, False),
+]
+# The coming fifth controller: no second layer.
+KANAYAMA = controller("kanayama", "#ff7f0e", ["kx"], {"kx": 1.0}, False, second_layer=False)
+LIST = {"controllers": TODAY, "plants": [], "references": [], "scenario": []}
+
+# The test hook of tools/wmr_list.py: every script's list comes from this file, no binary needed.
+_LIST_FILE = tempfile.NamedTemporaryFile("w", suffix=".json", delete=False)
+json.dump(LIST, _LIST_FILE)
+_LIST_FILE.close()
+atexit.register(os.remove, _LIST_FILE.name)
+os.environ[wmr_list.ENV] = _LIST_FILE.name
+L.set_controllers(wmr_list.controllers(wmr_list.load()))
 
 
 def axes(x, y, th, ise=None, settle=0.0):
@@ -284,6 +336,133 @@ class Factorial(unittest.TestCase):
             with self.assertRaises(ValueError):
                 L.sign_rows(L.load_compare(os.path.join(t, "base")), L.load_compare(os.path.join(t, "base")))
 
+
+
+class ControllerList(unittest.TestCase):
+    """tools/wmr_list.py and what the scripts derive from it."""
+
+    def setUp(self):
+        self.saved = L.CONTROLLERS
+
+    def tearDown(self):
+        L.set_controllers(self.saved)
+
+    def test_hook_and_cache(self):
+        lst = wmr_list.load("/nonexistent/wmr")  # the hook: no binary is run
+        self.assertEqual(wmr_list.names(lst), ["ahftsmc", "hfsmac", "abhsmc", "hsmc"])
+        self.assertEqual(wmr_list.colours(lst)["hsmc"], "#9467bd")
+        self.assertIs(wmr_list.load("/other/wmr"), lst)
+        self.assertIsInstance(wmr_list.default(wmr_list.entry(lst, "ahftsmc"), "c1"), float)
+
+    def test_runs_wmr_list_json(self):
+        with tempfile.TemporaryDirectory() as t:
+            fake = os.path.join(t, "wmr")
+            with open(fake, "w") as f:
+                f.write("#!/bin/sh\n[ \"$1 $2\" = \"list --json\" ] || exit 3\n"
+                        f"echo '{json.dumps({'controllers': [KANAYAMA]})}'\n")
+            os.chmod(fake, 0o755)
+            failing = os.path.join(t, "old-wmr")
+            with open(failing, "w") as f:
+                f.write("#!/bin/sh\necho 'unknown subcommand list' >&2\nexit 2\n")
+            os.chmod(failing, 0o755)
+            env = os.environ.pop(wmr_list.ENV)
+            try:
+                self.assertEqual(wmr_list.names(wmr_list.load(fake)), ["kanayama"])
+                with self.assertRaises(SystemExit) as e:
+                    wmr_list.load(failing)
+                self.assertIn("unknown subcommand list", str(e.exception))
+            finally:
+                os.environ[wmr_list.ENV] = env
+
+    def test_tune_derives_todays_tables(self):
+        """What tools/tune.py had typed in before `wmr list`: the same, centred on the defaults."""
+        space = {"hsmc": {"c1": 2.0, "c4": 2.0, "second_layer.k1_s1": 2.0, "second_layer.k2_s1": 0.5,
+                          "c7": 4.0, "k1_s2": 4.0, "k_theta": 0.5},
+                 "ahftsmc": {"c1": 2.0, "c4": 2.0, "kx": 0.5, "ky": 0.5, "second_layer.k1_s1": 2.0,
+                             "second_layer.k2_s1": 0.5, "c7": 4.0, "c9": 1.2, "k1_s2": 4.0, "k_theta": 0.5,
+                             "adaptation.rate": 0.5},
+                 "hfsmac": {"lp_x": 2.0, "li_x": 1.0, "lp_y": 2.0, "li_y": 1.0, "second_layer.k1_s1": 2.0,
+                            "second_layer.k2_s1": 0.5, "lp_t": 4.0, "li_t": 4.0, "k1_s2": 4.0, "k2_s2": 0.5,
+                            "gamma": 2.0, "leak": 0.01},
+                 "abhsmc": {"c1": 2.0, "c4": 2.0, "second_layer.k1_s1": 2.0, "second_layer.k2_s1": 0.5,
+                            "cb1": 3.0, "cb2": 3.0, "ks": 0.5, "gamma": 5.0, "gamma_b": 0.5}}
+        published = {"ahftsmc": ("paper", "ftdo"), "hsmc": ("paper", "noftdo"),
+                     "hfsmac": ("paper", "noftdo"), "abhsmc": ("paper", "noftdo")}
+        plan = T.plan(wmr_list.load())
+        self.assertEqual(plan["space"], space)
+        for c, gains in space.items():  # the key order is the order of the random draws
+            self.assertEqual(list(plan["space"][c]), list(gains))
+            self.assertTrue(all(type(v) is float for v in plan["space"][c].values()))
+        self.assertEqual(plan["published"], published)
+        for st, ob in T.CELLS:
+            for c in space:
+                want = {f"controllers.{c}.use_observer": ob == "ftdo",
+                        f"controllers.{c}.second_layer.heading_aligned": st == "extended",
+                        "guidance.lateral_gain": 2.0 if st == "extended" else 0.0}
+                self.assertEqual(list(plan["cell_sets"][f"{st}/{ob}"][c].items()), list(want.items()))
+
+    def test_tune_sets_only_keys_a_controller_has(self):
+        self.assertEqual(T.cell_sets(KANAYAMA, "extended", "ftdo"),
+                         {"controllers.kanayama.use_observer": True, "guidance.lateral_gain": 2.0})
+        no_observer = dict(KANAYAMA, keys=[k for k in KANAYAMA["keys"] if k["key"] != "use_observer"])
+        self.assertEqual(T.cell_sets(no_observer, "extended", "noftdo"), {"guidance.lateral_gain": 2.0})
+        lst = {"controllers": [KANAYAMA]}
+        self.assertEqual(T.published(lst), {"kanayama": ("paper", "noftdo")})
+        block = T.controllers_block({("extended", "ftdo"): {"kanayama": {"gains": {"kx": 1.5}}}},
+                                    {"kanayama": ("extended", "ftdo")}, lst)
+        self.assertEqual(block, ["controllers:", "  kanayama: {kx: 1.5, use_observer: true}"])
+        block = T.controllers_block({("paper", "noftdo"): {"hsmc": {"gains": {"c1": 3.0, "second_layer.k1_s1": 1.0}}}},
+                                    {"hsmc": ("paper", "noftdo")}, wmr_list.load())
+        self.assertEqual(block[1], "  hsmc: {c1: 3.0, second_layer: {k1_s1: 1.0, heading_aligned: false}, use_observer: false}")
+
+    def test_order_follows_the_list_and_absent_controllers_are_skipped(self):
+        L.set_controllers([KANAYAMA] + list(reversed(TODAY)))
+        cells = {("paper-line", "analytic"): {"ahftsmc": metrics(.01, .01, .01), "hsmc": metrics(.01, .01, .01)}}
+        lines, _ = L.comparison_statements(cells)
+        self.assertIn("hsmc (0.0300), ahftsmc (0.0300)", lines[0])
+        with tempfile.TemporaryDirectory() as t:
+            factorial_dir(t)
+            cells = L.factorial_cells(L.load_compare(t))
+            text = "\n".join(R.factorial_section(cells))
+        self.assertNotIn("kanayama", text)
+        self.assertLess(text.index("| hfsmac | paper |"), text.index("| ahftsmc | paper |"))
+
+    def test_factorial_check_skips_keys_a_controller_lacks(self):
+        L.set_controllers(TODAY + [KANAYAMA])
+        s = L.parse_yaml("guidance:\n  lateral_gain: 2.0\ncontrollers:\n  kanayama:\n    kx: 1.0\n"
+                         "    use_observer: true\n")
+        self.assertEqual(L.check_factorial_config(s, "kanayama", "extended", True), [])
+        self.assertEqual(L.check_factorial_config(s, "kanayama", "extended", False),
+                         ["controllers.kanayama.use_observer is True, the name says False"])
+        self.assertIn("controllers.hsmc.second_layer.heading_aligned is None, the name says True",
+                      L.check_factorial_config(s, "hsmc", "extended", True))
+
+    def test_plots_any_number_of_controllers(self):
+        import plots as P
+        L.set_controllers(TODAY + [KANAYAMA])
+        lst = {"controllers": [KANAYAMA] + TODAY}
+        cols = ["t", "x", "y", "theta", "xd", "yd", "thetad", "ex", "ey", "etheta", "tau_r", "tau_l", "dx", "dy",
+                "dtheta", "dx_eff", "dy_eff", "dhat_x", "dhat_y", "dhat_theta"]
+        with tempfile.TemporaryDirectory() as t:
+            for plant in ("analytic", "mujoco"):
+                for c, obs in (("hsmc", "false"), ("abhsmc", "true")):
+                    d = os.path.join(t, "sc", plant, c)
+                    os.makedirs(d)
+                    with open(os.path.join(d, "timeseries.csv"), "w") as f:
+                        f.write(",".join(cols) + "\n" + "\n".join(",".join(str(0.1 * i) for _ in cols) for i in range(3)))
+                    with open(os.path.join(d, "metrics.json"), "w") as f:
+                        json.dump(metrics(.01, .02, .03), f)
+                    with open(os.path.join(d, "scenario.yaml"), "w") as f:
+                        f.write(f"controllers:\n  {c}:\n    use_observer: {obs}\n")
+            out = os.path.join(t, "figures")
+            os.makedirs(out)
+            written = P.scenario_figures(os.path.join(t, "sc"), "sc", out, lst)
+            self.assertEqual(len(written), 7)
+            runs, _, scns = P.load_scenario(os.path.join(t, "sc"))
+            fx = {"runs": runs, "scns": scns, "main_plant": "analytic", "controllers": P.order({"hsmc", "abhsmc"},
+                                                                                              wmr_list.names(lst))}
+        self.assertEqual(fx["controllers"], ["abhsmc", "hsmc"])
+        self.assertEqual(P.observer_controller(fx), "abhsmc")  # the one that compensates the estimate
 
 
 if __name__ == "__main__":

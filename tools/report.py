@@ -17,9 +17,12 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import report_lib as L  # noqa: E402
+import wmr_list  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 AXES = L.AXES
+# The paper's proposed controller: the published row, the side-slip runs and the paired tests are about it.
+PROPOSED = L.REFERENCE
 SCEN = {"paper-line": "Scenario 1: straight line (section 3.1, Table 3)",
         "paper-sine": "Scenario 2: sine path (section 3.2, Table 4)"}
 # The proposed controller's published indices (the paper's Tables 3-4); the baselines' did not survive.
@@ -41,7 +44,9 @@ def config_line(runs_sc):
     scn = pairs[0][1]
     eta = {}
     for c, s in pairs:
-        sl = L.get(s, f"controllers.{c}.second_layer", {}) or {}
+        sl = L.get(s, f"controllers.{c}.second_layer", None)
+        if not isinstance(sl, dict):  # a controller without a second layer has no weights to state
+            continue
         eta.setdefault(c, set()).add(f"({L.fmt(sl.get('eta1'))}, {L.fmt(sl.get('eta2'))})"
                                      + (", heading-aligned" if sl.get("heading_aligned") else ""))
     gains = sorted({L.fmt(L.get(s, "guidance.lateral_gain", None)) for _, s in pairs})
@@ -61,7 +66,7 @@ def scenario_table(sc, rows, runs):
            "|---|---|---|---|---|---|---|---|---|---|"]
     if sc in PAPER:
         p = PAPER[sc]
-        out.append(f"| paper (MATLAB), published | ahftsmc | not published | not available | "
+        out.append(f"| paper (MATLAB), published | {PROPOSED} | not published | not available | "
                    f"{' / '.join(map(str, p['rmse']))} | {sum(p['rmse']):.3f} | not published | | "
                    f"{' / '.join(map(str, p['ise']))} | |")
     for r in sorted(rows, key=lambda r: (L.plant_key(r["plant"]), L.order_key(r["controller"]))):
@@ -86,7 +91,7 @@ def scenario_table(sc, rows, runs):
     return out
 
 
-def comparison_section(runs, ref=L.REFERENCE):
+def comparison_section(runs, ref=PROPOSED):
     cells = {}
     for (sc, p, c), r in runs.items():
         cells.setdefault((sc, p), {})
@@ -142,7 +147,7 @@ def gap_section(gaps, runs):
 
 def sideslip_section(vals, disturbance):
     """vals: {variant: (max |v_lat|, max |e_x|, max |e_y|)}."""
-    out = [f"- **Side-slip under the paper's lateral disturbance** (line scenario, ahftsmc; disturbance "
+    out = [f"- **Side-slip under the paper's lateral disturbance** (line scenario, {PROPOSED}; disturbance "
            f"{disturbance}, from scenario.yaml):", "",
            "  | plant | max lateral slip speed [m/s] | max abs e_x / e_y [m] |", "  |---|---|---|"]
     for k, label in (("as_printed", "analytic, eq. (5) as printed"), ("exact", "analytic, exact constraint (default)"),
@@ -170,8 +175,8 @@ def describe_vary(vary):
 def sweep_section(man, base_scn, lines, fig_rel):
     """man: sweep.json; base_scn: the resolved base scenario (hash checked by the caller)."""
     summ = L.sweep_summary(lines)
-    paired = L.paired_differences(lines)
-    ref = L.REFERENCE
+    ref = PROPOSED
+    paired = L.paired_differences(lines, ref)
     sw = lambda c: L.switching(base_scn, c)
     varied_ctrl = sorted({k for v in man["vary"] for k in v["keys"] if k.startswith("controllers.")})
     out = [f"## Robustness: a Monte Carlo sweep (`{man['sweep']}`)", "",
@@ -269,7 +274,7 @@ def run(wmr, args):
 def sideslip(wmr, runs_dir):
     tmp = os.path.join(runs_dir, "report-sideslip")
     line = os.path.join(ROOT, "configs", "paper", "line.yaml")
-    common = ["--controller", "ahftsmc", "--set", "limits.max_position_error=1000"]
+    common = ["--controller", PROPOSED, "--set", "limits.max_position_error=1000"]
     run(wmr, [line, "--plant", "analytic", "--set", "plant.constraint=as_printed", "--out", os.path.join(tmp, "as_printed")] + common)
     run(wmr, [line, "--plant", "analytic", "--out", os.path.join(tmp, "exact")] + common)
     run(wmr, [line, "--plant", "mujoco", "--out", os.path.join(tmp, "mujoco")] + common)
@@ -372,7 +377,7 @@ def build(a):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("compare_dir")
-    ap.add_argument("--wmr", default=os.path.join(ROOT, "build", "wmr"))
+    wmr_list.add_argument(ap)
     ap.add_argument("--figures", default=os.path.join(ROOT, "results", "figures"))
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "README.md"))
     ap.add_argument("--runs", default=os.path.join(ROOT, "results", "runs"), help="where the side-slip runs go")
@@ -380,6 +385,7 @@ def main():
     ap.add_argument("--factorial", help="a `wmr compare` directory of the controller x FTDO x structure factorial")
     ap.add_argument("--sign", help="a `wmr compare` directory of the paper's scenarios with sign switching")
     a = ap.parse_args()
+    L.set_controllers(wmr_list.controllers(wmr_list.load(a.wmr)))
     L.write_atomic(a.out, build(a))
     print(f"report: wrote {os.path.relpath(os.path.abspath(a.out), ROOT)}")
 

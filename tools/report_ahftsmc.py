@@ -18,15 +18,16 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import report_lib as L  # noqa: E402
+import wmr_list  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 AXES = L.AXES
-C = "ahftsmc"
+C = "ahftsmc"  # by design: this report is about the paper's proposed controller
 # Published indices of the proposed controller (the paper's Tables 3-4); settling times
 # did not survive extraction.
 PAPER = {"line": {"rmse": (0.151, 0.095, 0.059), "ise": (0.456, 0.180, 0.109)},
          "sine": {"rmse": (0.266, 0.189, 0.124), "ise": (0.471, 0.265, 0.214)}}
-EXT = ["controllers.ahftsmc.second_layer.heading_aligned=true", "guidance.lateral_gain=2"]
+EXT = [f"controllers.{C}.second_layer.heading_aligned=true", "guidance.lateral_gain=2"]
 RATES = (0.5, 5, 50, 500)
 JACOBIANS = ("difference", "model")
 PERSIST = 0.9      # an offset "does not decay" if its last-2-s mean is >= 90 % of the 2 s before
@@ -235,12 +236,12 @@ def collect(wmr, runs):
             for obs in (True, False):
                 for ad in (True, False):
                     d["abl"][(sc, st, obs, ad)] = run(wmr, runs, sc, f"{st}-obs{int(obs)}-adapt{int(ad)}", sets + [
-                        f"controllers.ahftsmc.use_observer={str(obs).lower()}",
-                        f"controllers.ahftsmc.adaptation.enabled={str(ad).lower()}"])
+                        f"controllers.{C}.use_observer={str(obs).lower()}",
+                        f"controllers.{C}.adaptation.enabled={str(ad).lower()}"])
     for rate in RATES:
         for jac in JACOBIANS:
             d["rates"][(rate, jac)] = run(wmr, runs, "sine", f"rate{rate}-{jac}", EXT + [
-                f"controllers.ahftsmc.adaptation.rate={rate}", f"controllers.ahftsmc.adaptation.jacobian={jac}"])
+                f"controllers.{C}.adaptation.rate={rate}", f"controllers.{C}.adaptation.jacobian={jac}"])
     nominal = run(wmr, runs, "sine", "nominal", ["uncertainty.mass_scale=1", "uncertainty.inertia_scale=1"])
     # one second after the onset: the observer's finite-time transient is over
     d["t_after"] = d["base"]["sine"]["m"]["window"]["start"] + 1.0
@@ -255,10 +256,13 @@ def collect(wmr, runs):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--wmr", default=os.path.join(ROOT, "build", "wmr"))
+    wmr_list.add_argument(ap)
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "ahftsmc.md"))
     ap.add_argument("--runs", default=os.path.join(ROOT, "results", "runs", "ahftsmc-report"))
     a = ap.parse_args()
+    lst = wmr_list.load(a.wmr)
+    wmr_list.entry(lst, C)  # fails loudly if wmr no longer has the controller
+    L.set_controllers(wmr_list.controllers(lst))
     L.write_atomic(a.out, build(collect(a.wmr, a.runs)))
     print(f"report: wrote {os.path.relpath(os.path.abspath(a.out), ROOT)}")
 

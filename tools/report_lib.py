@@ -7,9 +7,10 @@ import os
 import re
 
 AXES = ("x", "y", "theta")
-ORDER = ["ahftsmc", "hfsmac", "abhsmc", "hsmc"]
 PLANTS = ["analytic", "mujoco"]
-REFERENCE = "ahftsmc"          # the paper's controller: reference of the paired tests
+# The paper's proposed controller, by design the one the paired tests and its published indices are about.
+REFERENCE = "ahftsmc"
+CONTROLLERS = None             # `wmr list --json`'s controller entries, in display order: set_controllers
 
 # Thresholds of the computed statements.
 NEGLIGIBLE = 0.05              # a ratio within 1 +- 5 % is "no change"
@@ -153,8 +154,28 @@ def pct(frac):
     return f"{100 * frac:.0f} %"
 
 
+def set_controllers(entries):
+    """Every script calls this first, with wmr_list.controllers(wmr_list.load(wmr))."""
+    global CONTROLLERS
+    CONTROLLERS = list(entries)
+
+
+def _entries():
+    if CONTROLLERS is None:
+        raise RuntimeError("report_lib.set_controllers was not called (the order comes from `wmr list --json`)")
+    return CONTROLLERS
+
+
 def order_key(c):
-    return (ORDER.index(c) if c in ORDER else len(ORDER), c)
+    """Display order of `wmr list`; a controller it does not know goes last, by name."""
+    order = [e["name"] for e in _entries()]
+    return (order.index(c) if c in order else len(order), c)
+
+
+def has_key(controller, key):
+    """Whether `wmr list` gives the controller the key (relative to its section); unknown: False."""
+    e = next((e for e in _entries() if e["name"] == controller), None)
+    return e is not None and any(k["key"] == key for k in e["keys"])
 
 
 def plant_key(p):
@@ -561,15 +582,14 @@ def factorial_cell(name):
 
 
 def check_factorial_config(scn, controller, structure, ftdo):
-    """Problems (empty if the run's resolved configuration matches its cell's name)."""
+    """Problems (empty if the run's resolved configuration matches its cell's name). A key neither
+    `wmr list` nor the run gives the controller is not checked: its cells differ only in the rest."""
     probs = []
-    uo = get(scn, f"controllers.{controller}.use_observer", None)
-    if uo is not ftdo:
-        probs.append(f"controllers.{controller}.use_observer is {uo!r}, the name says {ftdo}")
-    ha = get(scn, f"controllers.{controller}.second_layer.heading_aligned", None)
     want = structure == "extended"
-    if ha is not want:
-        probs.append(f"controllers.{controller}.second_layer.heading_aligned is {ha!r}, the name says {want}")
+    for key, name_says in (("use_observer", ftdo), ("second_layer.heading_aligned", want)):
+        v = get(scn, f"controllers.{controller}.{key}", None)
+        if (has_key(controller, key) or v is not None) and v is not name_says:
+            probs.append(f"controllers.{controller}.{key} is {v!r}, the name says {name_says}")
     lg = get(scn, "guidance.lateral_gain", None)
     if not isinstance(lg, (int, float)) or (lg > 0) != want:
         probs.append(f"guidance.lateral_gain is {lg!r}, the name says {'> 0' if want else '0'}")

@@ -3,7 +3,9 @@
 plant. Boxes are over complete runs; each failed draw is marked above the axis (red x) and every
 box's label gives its failure rate, so a controller that fails is not drawn as a tight box.
 
-    /usr/bin/python3 tools/sweep_plots.py SWEEP_DIR [--out FILE.png]
+    /usr/bin/python3 tools/sweep_plots.py SWEEP_DIR [--out FILE.png] [--wmr build/wmr]
+
+Controllers' order and colours: `wmr list --json` (tools/wmr_list.py).
 """
 import argparse
 import json
@@ -12,8 +14,8 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import report_lib as L  # noqa: E402
+import wmr_list  # noqa: E402
 
-COLOURS = {"ahftsmc": "#d62728", "hfsmac": "#1f77b4", "abhsmc": "#2ca02c", "hsmc": "#9467bd"}
 PANELS = (("x", "RMSE x [m]"), ("y", "RMSE y [m]"), ("theta", "RMSE theta [rad]"), ("sum", "RMSE x + y + theta, per draw"))
 
 
@@ -36,7 +38,8 @@ def label(k, fails):
     return f"{k[0]}\n{k[1]}\nfailed {100 * f / n:.0f} %" if n else f"{k[0]}\n{k[1]}"
 
 
-def plot(lines, name, out):
+def plot(lines, name, out, colours):
+    """colours: {controller: colour} (`wmr list`); a controller without one is grey."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -50,7 +53,7 @@ def plot(lines, name, out):
         box = ax.boxplot([v for v in vals if v], positions=pos, patch_artist=True, widths=0.6,
                          showfliers=True, flierprops={"markersize": 3})
         for patch, i in zip(box["boxes"], [i for i, v in enumerate(vals) if v]):
-            patch.set_facecolor(COLOURS.get(keys[i][0], "0.7"))
+            patch.set_facecolor(colours.get(keys[i][0], "0.7"))
             patch.set_alpha(1.0 if keys[i][1] == "analytic" else 0.45)
         trans = ax.get_xaxis_transform()  # x in data, y in axes fraction
         for i, k in enumerate(keys):
@@ -77,6 +80,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("sweep_dir")
     ap.add_argument("--out")
+    wmr_list.add_argument(ap)
     a = ap.parse_args()
     path = os.path.join(a.sweep_dir, "results.jsonl")
     if not os.path.exists(path):
@@ -85,8 +89,10 @@ def main():
         lines = [json.loads(x) for x in f if x.strip()]
     if not lines:
         sys.exit(f"sweep_plots: {path} is empty")
+    lst = wmr_list.load(a.wmr)
+    L.set_controllers(wmr_list.controllers(lst))
     out = a.out or os.path.join(a.sweep_dir, "boxplots.png")
-    plot(lines, lines[0].get("sweep", "sweep"), out)
+    plot(lines, lines[0].get("sweep", "sweep"), out, wmr_list.colours(lst))
     print(f"sweep_plots: wrote {out}")
 
 

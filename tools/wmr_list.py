@@ -1,0 +1,84 @@
+"""The one source of the controllers the tools know: `wmr list --json` (names in display order,
+colours, tuned keys, every key with its default), run once per process and cached.
+
+    import wmr_list
+    wmr_list.add_argument(ap)                 # --wmr, default build/wmr under the repository root
+    lst = wmr_list.load(a.wmr)                # the parsed JSON
+    wmr_list.names(lst), wmr_list.colours(lst), wmr_list.default(entry, "c1"), ...
+
+Test hook: if the environment variable WMR_LIST_JSON names a file, load() reads that file instead of
+running wmr. Only tests/report_test.py and offline checks set it; the tools never do.
+"""
+import json
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DEFAULT_WMR = os.path.join(ROOT, "build", "wmr")
+ENV = "WMR_LIST_JSON"
+
+_cache = {}
+
+
+def add_argument(ap):
+    ap.add_argument("--wmr", default=DEFAULT_WMR,
+                    help="the wmr binary: runs, and `wmr list --json` for the controllers (default build/wmr)")
+
+
+def _read(wmr):
+    path = os.environ.get(ENV)
+    if path:
+        with open(path) as f:
+            return f.read()
+    try:
+        return subprocess.run([wmr, "list", "--json"], check=True, capture_output=True, text=True).stdout
+    except (OSError, subprocess.CalledProcessError) as e:
+        err = getattr(e, "stderr", None) or str(e)
+        sys.exit(f"{os.path.basename(sys.argv[0])}: `{wmr} list --json` failed (build wmr or pass --wmr):\n{err}")
+
+
+def load(wmr=DEFAULT_WMR):
+    """The parsed `wmr list --json`, cached per process (per binary, or per WMR_LIST_JSON file)."""
+    key = ("file", os.environ[ENV]) if os.environ.get(ENV) else ("wmr", os.path.abspath(wmr))
+    if key not in _cache:
+        _cache[key] = json.loads(_read(wmr))
+    return _cache[key]
+
+
+def controllers(lst):
+    """The controller entries, in display order."""
+    return lst["controllers"]
+
+
+def names(lst):
+    return [c["name"] for c in lst["controllers"]]
+
+
+def colours(lst):
+    return {c["name"]: c["color"] for c in lst["controllers"]}
+
+
+def entry(lst, name):
+    for c in lst["controllers"]:
+        if c["name"] == name:
+            return c
+    raise KeyError(f"wmr list: no controller {name!r} (have {', '.join(names(lst))})")
+
+
+def key_info(c, key):
+    """The key's description ({"key", "type", "default", ...}), or None if the controller lacks it;
+    key is relative to the controller's section."""
+    return next((k for k in c["keys"] if k["key"] == key), None)
+
+
+def has_key(c, key):
+    return key_info(c, key) is not None
+
+
+def default(c, key):
+    """The key's default; a "number" is a float even if the JSON wrote it as 2."""
+    k = key_info(c, key)
+    if k is None:
+        raise KeyError(f"wmr list: controller {c['name']!r} has no key {key!r}")
+    return float(k["default"]) if k["type"] == "number" else k["default"]
