@@ -56,21 +56,19 @@ def profile(wmr, tmp):
             "controller": incl(r"wmr::Ahftsmc::Compute\("), "pow": incl(r"pow@@GLIBC"), "steps": 4000}
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--wmr", default=os.path.join(ROOT, "build", "wmr"))
-    ap.add_argument("--no-profile", action="store_true")
-    ap.add_argument("--out", default=os.path.join(ROOT, "results", "PERFORMANCE.md"))
-    a = ap.parse_args()
+def measure(wmr, no_profile):
+    """The bench figures (`wmr bench --json`) and the callgrind profile (None if skipped)."""
     with tempfile.TemporaryDirectory() as tmp:
         js = os.path.join(tmp, "bench.json")
-        subprocess.run([a.wmr, "bench", "--json", js], check=True, stdout=subprocess.DEVNULL)
+        subprocess.run([wmr, "bench", "--json", js], check=True, stdout=subprocess.DEVNULL)
         with open(js) as f:
             bench = json.load(f)
-        prof = None if a.no_profile else profile(a.wmr, tmp)
-    figs = {f["name"]: f for f in bench["figures"]}
-    get = lambda prefix: next((f for n, f in figs.items() if n.startswith(prefix)), None)
+        prof = None if no_profile else profile(wmr, tmp)
+    return bench, prof
 
+
+def table(bench):
+    """The heading, the machine and every figure of the bench."""
     L = []
     w = L.append
     w("# Performance")
@@ -90,8 +88,13 @@ def main():
         met = "" if "target" not in f else ("n/a" if f.get("met") is None else ("met" if f["met"] else "**missed**"))
         w(f"| {f['name']} | {vs} | {f['unit']} | {tgt} | {met} | {f['note']} |")
     w("")
-    w("## Targets")
-    w("")
+    return L
+
+
+def mujoco_target(get, prof):
+    """The closed loop against bare mj_step, with the profile's breakdown."""
+    L = []
+    w = L.append
     r = get("MuJoCo full loop / bare")
     r2 = get("MuJoCo full loop, control every 2 ms")
     w(f"- **MuJoCo closed loop / bare mj_step: {r['value']:.3f}** (target 0.95, {'met' if r['met'] else 'missed'}).")
@@ -109,6 +112,13 @@ def main():
         w(f"  The paper scenarios run the controller and observer at every 1 ms physics step; at a 2 ms control")
         w(f"  period the same loop reaches {r2['value']:.3f}. The gap is the control law's own arithmetic at the")
         w("  paper's rate, not overhead around it (no allocation, I/O or formatting per step: `alloc_tests`).")
+    return L
+
+
+def other_targets(get):
+    """Rendering against MuJoCo's sample, and the compare speed-up."""
+    L = []
+    w = L.append
     rr = get("rendering, ours (encoded)")
     rn = get("rendering, ours (not encoded)")
     if rr and rr["value"] is not None:
@@ -124,15 +134,31 @@ def main():
     w(f"- **compare speed-up: {s['value']:.2f}x** ({s['note']}; {'met' if s['met'] else 'missed'}). The 16 runs are")
     w("  independent; what remains is the uneven length of the runs (a MuJoCo run is several analytic")
     w("  runs long, so the last one can leave a core idle) and the machine's noise.")
-    w("")
-    w("## Microbenchmarks")
-    w("")
-    w("`build/bench/wmr_microbench` (Google Benchmark) times the control laws, the FTDO and one step of each")
-    w("plant in isolation: `build/bench/wmr_microbench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true`.")
-    w("")
+    return L
+
+
+MICROBENCH = ["", "## Microbenchmarks", "",
+              "`build/bench/wmr_microbench` (Google Benchmark) times the control laws, the FTDO and one step of each",
+              "plant in isolation: `build/bench/wmr_microbench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true`.",
+              ""]
+
+
+def report_text(bench, prof):
+    figs = {f["name"]: f for f in bench["figures"]}
+    get = lambda prefix: next((f for n, f in figs.items() if n.startswith(prefix)), None)
+    return "\n".join(table(bench) + ["## Targets", ""] + mujoco_target(get, prof) + other_targets(get) + MICROBENCH)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--wmr", default=os.path.join(ROOT, "build", "wmr"))
+    ap.add_argument("--no-profile", action="store_true")
+    ap.add_argument("--out", default=os.path.join(ROOT, "results", "PERFORMANCE.md"))
+    a = ap.parse_args()
+    text = report_text(*measure(a.wmr, a.no_profile))
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out + ".tmp", "w") as f:
-        f.write("\n".join(L))
+        f.write(text)
     os.replace(a.out + ".tmp", a.out)
     print(f"perf_report: wrote {os.path.relpath(a.out, ROOT)}")
 
