@@ -20,8 +20,10 @@ runs=results/runs/paper
   --set controllers.hsmc.switching.type=sign --set controllers.ahftsmc.switching.type=sign \
   --set controllers.abhsmc.switching.type=sign > /dev/null || [ $? -eq 1 ]  # a failed run is a result
 "$wmr" sweep configs/sweeps/paper-robustness.yaml --out results/runs/sweep-paper-robustness
-/usr/bin/python3 tools/plots.py "$runs" --out results/figures
-/usr/bin/python3 tools/sweep_plots.py results/runs/sweep-paper-robustness --out results/figures/robustness-boxplots.png
+# the scripts read the controllers (order, colours) from `$wmr list --json`
+/usr/bin/python3 tools/plots.py "$runs" --out results/figures --wmr "$wmr"
+/usr/bin/python3 tools/sweep_plots.py results/runs/sweep-paper-robustness --out results/figures/robustness-boxplots.png \
+  --wmr "$wmr"
 /usr/bin/python3 tools/report.py "$runs" --wmr "$wmr" --sweep results/runs/sweep-paper-robustness \
   --factorial results/runs/factorial --sign results/runs/sign
 /usr/bin/python3 tools/report_ahftsmc.py --wmr "$wmr"
