@@ -107,7 +107,7 @@ TEST(Ahftsmc, AdaptationOffKeepsGains) {
   // a new adaptive column fails here until it is added to `gains`
   const std::set<std::string> signals = {"s1", "s2", "sigma_x", "sigma_y", "jac_x", "jac_y", "jac_theta"};
   std::size_t checked = 0;
-  for (const auto& name : MakeController(s)->LogColumns()) {
+  for (const auto& name : LogNames(*MakeController(s))) {
     if (signals.count(name)) continue;
     const auto g = gains.find(name);
     ASSERT_NE(g, gains.end()) << "unclassified controller column " << name;

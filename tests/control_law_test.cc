@@ -133,9 +133,10 @@ AbhsmcParams AbhsmcGains() {
 
 // Value of a logged column by name; fails the test when the column is missing.
 double Logged(const Controller& c, const std::string& name) {
-  const auto cols = c.LogColumns();
+  const auto cols = LogNames(c);
   std::vector<double> v(cols.size());
-  c.LogValues(v.data());
+  LogWriter w(v.data());
+  c.Log(w);
   for (std::size_t i = 0; i < cols.size(); ++i)
     if (cols[i] == name) return v[i];
   ADD_FAILURE() << c.Name() << " logs no column " << name;
@@ -383,8 +384,7 @@ class DhatRecorder final : public Controller {
   }
   bool UsesObserver() const override { return inner_->UsesObserver(); }
   void Applied(const Inputs& u) override { inner_->Applied(u); }
-  std::vector<std::string> LogColumns() const override { return inner_->LogColumns(); }
-  void LogValues(double* out) const override { inner_->LogValues(out); }
+  void Log(LogWriter& w) const override { inner_->Log(w); }
   long calls = 0;
   double max_abs_dhat = 0;
 

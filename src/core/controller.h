@@ -29,6 +29,24 @@ struct TrackingErrors {
       : e1{s.x - r.x, s.y - r.y, WrapAngle(s.theta - r.theta)}, e2{s.xdot - r.dx, s.ydot - r.dy, s.thetadot - r.dtheta} {}
 };
 
+// The controller's own log columns as one list of (name, value) pairs: the runner calls Log once
+// to learn the names, then once per logged row for the values (same calls, same order).
+class LogWriter {
+ public:
+  explicit LogWriter(std::vector<std::string>& names) : names_(&names) {}
+  explicit LogWriter(double* row) : row_(row) {}
+  void operator()(const char* name, double value) {
+    if (names_) names_->emplace_back(name);
+    else row_[n_++] = value;
+  }
+  void operator()(const std::string& name, double value) { (*this)(name.c_str(), value); }
+
+ private:
+  std::vector<std::string>* names_ = nullptr;
+  double* row_ = nullptr;
+  std::size_t n_ = 0;
+};
+
 class Controller {
  public:
   virtual ~Controller() = default;
@@ -41,8 +59,16 @@ class Controller {
   // Of the last Compute: |second-layer denominator of (24)| / (|eta| |g|) (hierarchy.h), NaN
   // for a law without one. The runner reports its minimum over the run.
   virtual double SecondLayerDenominator() const { return std::numeric_limits<double>::quiet_NaN(); }
-  virtual std::vector<std::string> LogColumns() const { return {}; }
-  virtual void LogValues(double* /*out*/) const {}
+  // Of the last Compute: w(name, value) per logged quantity, always the same names in order.
+  virtual void Log(LogWriter& /*w*/) const {}
 };
+
+// The names Log gives, in order.
+inline std::vector<std::string> LogNames(const Controller& c) {
+  std::vector<std::string> names;
+  LogWriter w(names);
+  c.Log(w);
+  return names;
+}
 
 }  // namespace wmr

@@ -22,11 +22,59 @@ static_assert(std::atomic<int>::is_always_lock_free, "RequestStop must be async-
 void RequestStop(int signal_number) { g_stop.store(signal_number, std::memory_order_relaxed); }
 int StopRequested() { return g_stop.load(std::memory_order_relaxed); }
 
+namespace {
+// What one row of the log is made of.
+struct RowInputs {
+  double t;
+  const State& x;
+  const RefSample& ref;
+  const Vec3& e;
+  const Inputs& command;
+  const WheelTorques& applied;
+  bool saturated;
+  const Vec3& d;
+  const Vec3& dhat;
+};
+struct BaseColumn {
+  const char* name;
+  double (*value)(const RowInputs&);
+};
+// The base columns of timeseries.csv, each with its value: one list, so names and values
+// cannot fall out of step.
+const BaseColumn kBaseColumns[] = {
+    {"t", [](const RowInputs& r) { return r.t; }},
+    {"x", [](const RowInputs& r) { return r.x.x; }},
+    {"y", [](const RowInputs& r) { return r.x.y; }},
+    {"theta", [](const RowInputs& r) { return r.x.theta; }},
+    {"xd", [](const RowInputs& r) { return r.ref.x; }},
+    {"yd", [](const RowInputs& r) { return r.ref.y; }},
+    {"thetad", [](const RowInputs& r) { return r.ref.theta; }},
+    {"ex", [](const RowInputs& r) { return r.e[0]; }},
+    {"ey", [](const RowInputs& r) { return r.e[1]; }},
+    {"etheta", [](const RowInputs& r) { return r.e[2]; }},
+    {"vx", [](const RowInputs& r) { return r.x.xdot; }},
+    {"vy", [](const RowInputs& r) { return r.x.ydot; }},
+    {"omega", [](const RowInputs& r) { return r.x.thetadot; }},
+    {"u1", [](const RowInputs& r) { return r.command.u1; }},
+    {"u2", [](const RowInputs& r) { return r.command.u2; }},
+    {"tau_r", [](const RowInputs& r) { return r.applied.right; }},
+    {"tau_l", [](const RowInputs& r) { return r.applied.left; }},
+    {"saturated", [](const RowInputs& r) { return r.saturated ? 1.0 : 0.0; }},
+    {"dx", [](const RowInputs& r) { return r.d[0]; }},
+    {"dy", [](const RowInputs& r) { return r.d[1]; }},
+    {"dtheta", [](const RowInputs& r) { return r.d[2]; }},
+    {"dhat_x", [](const RowInputs& r) { return r.dhat[0]; }},
+    {"dhat_y", [](const RowInputs& r) { return r.dhat[1]; }},
+    {"dhat_theta", [](const RowInputs& r) { return r.dhat[2]; }},
+};
+}  // namespace
+
 const std::vector<std::string>& BaseColumns() {
-  static const std::vector<std::string> cols = {
-      "t",     "x",     "y",      "theta",  "xd",     "yd",         "thetad",     "ex",
-      "ey",    "etheta", "vx",    "vy",     "omega",  "u1",         "u2",         "tau_r",
-      "tau_l", "saturated", "dx", "dy",     "dtheta", "dhat_x",     "dhat_y",     "dhat_theta"};
+  static const std::vector<std::string> cols = [] {
+    std::vector<std::string> c;
+    for (const auto& b : kBaseColumns) c.push_back(b.name);
+    return c;
+  }();
   return cols;
 }
 
@@ -78,131 +126,150 @@ std::string CheckState(const State& s, const Vec3& e, const LimitsSpec& lim) {
 }
 }  // namespace
 
-RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller, StepListener* listener,
-                   RowSink* sink) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  RunResult res;
-  res.scenario = s.name;
-  res.controller = controller.Name();
-  res.plant = plant.Name();
+namespace {
 
-  const double dt = s.time.physics_step;
-  const long n_steps = StepRatio(s.time.duration, dt);
-  const long n_ctrl = StepRatio(s.time.control_period, dt);
-  const long n_log = StepRatio(s.time.log_period, dt);
-  const double tau = n_ctrl * dt;
+// One run of the closed loop (runner.h): the state the loop carries between steps.
+class ClosedLoop {
+ public:
+  ClosedLoop(const Scenario& s, Plant& plant, Controller& controller, StepListener* listener, RowSink* sink)
+      : s_(s), plant_(plant), controller_(controller), listener_(listener), sink_(sink),
+        dt_(s.time.physics_step), n_steps_(StepRatio(s.time.duration, dt_)),
+        n_ctrl_(StepRatio(s.time.control_period, dt_)), n_log_(StepRatio(s.time.log_period, dt_)),
+        tau_(n_ctrl_ * dt_), reference_(s.reference), disturbance_(s.disturbances), observer_(s.observer),
+        metrics_(s.metrics.settling_band), window_(s.metrics.settling_band),
+        window_k_(std::lround(s.metrics.window_start / dt_)) {}
 
-  const Reference reference(s.reference);
-  const Disturbance disturbance(s.disturbances);
-  Ftdo observer(s.observer);
-  observer.Reset(plant.Measure());
-  HeadingUnwrapper unwrap;
-  MetricsAccumulator metrics(s.metrics.settling_band), window(s.metrics.settling_band);
-  res.has_window = s.metrics.window_start > 0 && s.metrics.window_start < s.time.duration;
-  res.window_start = s.metrics.window_start;
-  const long window_k = std::lround(s.metrics.window_start / dt);
+  RunResult Run() {
+    const auto wall0 = std::chrono::steady_clock::now();
+    res_.scenario = s_.name;
+    res_.controller = controller_.Name();
+    res_.plant = plant_.Name();
+    res_.has_window = s_.metrics.window_start > 0 && s_.metrics.window_start < s_.time.duration;
+    res_.window_start = s_.metrics.window_start;
+    observer_.Reset(plant_.Measure());
+    SetUpLog();
+    for (long k = 0; k <= n_steps_; ++k)
+      if (!Step(k)) break;
+    if (sink_) {
+      sink_->Rows(res_.rows.data(), res_.RowCount());
+      res_.rows = {};
+    }
+    res_.metrics = metrics_.Finish();
+    if (res_.has_window) res_.window = window_.Finish();
+    res_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return std::move(res_);
+  }
 
-  res.columns = BaseColumns();
-  const std::size_t n_base = res.columns.size();
-  const auto ctrl_cols = controller.LogColumns();
-  const auto plant_cols = plant.ExtraColumns();
-  res.columns.insert(res.columns.end(), ctrl_cols.begin(), ctrl_cols.end());
-  res.columns.insert(res.columns.end(), plant_cols.begin(), plant_cols.end());
-  const std::size_t n_cols = res.columns.size();
-  // in memory: the whole log reserved up front (bounded: a longer one grows); with a sink, one chunk
-  const std::size_t total_rows = static_cast<std::size_t>(n_steps / n_log + 1);
-  constexpr std::size_t kMaxReserveRows = std::size_t{1} << 20;
-  res.rows.reserve(std::min(total_rows, sink ? kSinkChunk : kMaxReserveRows) * n_cols);
-  if (sink) sink->Columns(res.columns);
+ private:
+  void SetUpLog() {
+    res_.columns = BaseColumns();
+    const auto ctrl_cols = LogNames(controller_);
+    n_ctrl_cols_ = ctrl_cols.size();
+    const auto plant_cols = plant_.ExtraColumns();
+    res_.columns.insert(res_.columns.end(), ctrl_cols.begin(), ctrl_cols.end());
+    res_.columns.insert(res_.columns.end(), plant_cols.begin(), plant_cols.end());
+    n_cols_ = res_.columns.size();
+    // in memory: the whole log reserved up front (bounded: a longer one grows); with a sink, one chunk
+    const std::size_t total_rows = static_cast<std::size_t>(n_steps_ / n_log_ + 1);
+    constexpr std::size_t kMaxReserveRows = std::size_t{1} << 20;
+    res_.rows.reserve(std::min(total_rows, sink_ ? kSinkChunk : kMaxReserveRows) * n_cols_);
+    if (sink_) sink_->Columns(res_.columns);
+  }
 
-  Inputs command;        // controller output (before saturation)
-  WheelTorques applied;  // held torques
-  bool saturated = false;
-  Vec3 dhat_used{0, 0, 0};
-  const double lim = s.robot.torque_limit;
-
-  for (long k = 0; k <= n_steps; ++k) {
-    const double t = k * dt;
-    const State x = plant.Measure();
-    RefSample ref = reference.Sample(t);
-    ref.theta = unwrap(ref.theta);
+  // One physics step k; false when the run ends here.
+  bool Step(long k) {
+    const double t = k * dt_;
+    const State x = plant_.Measure();
+    RefSample ref = reference_.Sample(t);
+    ref.theta = unwrap_(ref.theta);
     const Vec3 e{x.x - ref.x, x.y - ref.y, WrapAngle(x.theta - ref.theta)};
 
-    if (const int sig = StopRequested()) {
-      res.complete = false;
-      res.failure = "interrupted by signal " + std::to_string(sig);
-      res.failure_time = t;
-      break;
-    }
-    if (std::string bad = CheckState(x, e, s.limits); !bad.empty()) {
-      res.complete = false;
-      res.failure = bad;
-      res.failure_time = t;
-      break;
-    }
-    if (k % n_ctrl == 0 && k < n_steps) {
-      ControlContext c;
-      c.t = t;
-      c.dt = tau;
-      c.state = x;
-      c.ref = LateralGuidance(ref, x, s.guidance.lateral_gain);
-      dhat_used = observer.Estimate();
-      if (controller.UsesObserver()) c.dhat = dhat_used;
-      command = controller.Compute(c);
-      res.second_layer_den_min = std::fmin(res.second_layer_den_min, controller.SecondLayerDenominator());
-      if (!std::isfinite(command.u1) || !std::isfinite(command.u2)) {
-        res.complete = false;
-        res.failure = std::string("controller output ") + (std::isfinite(command.u1) ? "u2" : "u1") +
-                      " is not finite";
-        res.failure_time = t;
-        break;
-      }
-      const WheelTorques want = ToWheels(command);
-      applied = {Clamp(want.right, -lim, lim), Clamp(want.left, -lim, lim)};
-      saturated = applied.right != want.right || applied.left != want.left;
-      const Inputs u_applied = FromWheels(applied);
-      controller.Applied(u_applied);
-      observer.Update(s.robot, x, u_applied, tau);
-    }
-    const Vec3 d = disturbance.At(t);
+    if (const int sig = StopRequested()) return Fail("interrupted by signal " + std::to_string(sig), t);
+    if (std::string bad = CheckState(x, e, s_.limits); !bad.empty()) return Fail(bad, t);
+    if (k % n_ctrl_ == 0 && k < n_steps_ && !Control(t, x, ref)) return false;
+    const Vec3 d = disturbance_.At(t);
+    if (k % n_log_ == 0) LogRow({t, x, ref, e, command_, applied_, saturated_, d, dhat_used_});
+    if (listener_) listener_->OnStep({t, x, ref, e, applied_, d});
+    if (k == n_steps_) return false;
+    metrics_.Add(t, dt_, e, applied_, saturated_);
+    if (res_.has_window && k >= window_k_) window_.Add(t, dt_, e, applied_, saturated_);
+    plant_.Step(applied_, d, dt_);
+    if (std::string f = plant_.Failure(); !f.empty()) return Fail(f, t + dt_);
+    return true;
+  }
 
-    if (k % n_log == 0) {
-      if (sink && res.rows.size() == kSinkChunk * n_cols) {
-        sink->Rows(res.rows.data(), kSinkChunk);
-        res.rows.clear();  // keeps its capacity
-      }
-      const std::size_t base = res.rows.size();
-      res.rows.resize(base + n_cols);
-      double* row = &res.rows[base];
-      const double vals[] = {t,          x.x,        x.y,        x.theta,      ref.x,         ref.y,
-                             ref.theta,  e[0],       e[1],       e[2],         x.xdot,        x.ydot,
-                             x.thetadot, command.u1, command.u2, applied.right, applied.left, saturated ? 1.0 : 0.0,
-                             d[0],       d[1],       d[2],       dhat_used[0], dhat_used[1],  dhat_used[2]};
-      static_assert(sizeof(vals) / sizeof(vals[0]) == 24, "base columns");
-      std::copy(vals, vals + n_base, row);
-      controller.LogValues(row + n_base);
-      plant.ExtraValues(d, row + n_base + ctrl_cols.size());
-    }
-    if (listener) listener->OnStep({t, x, ref, e, applied, d});
-    if (k == n_steps) break;
-    metrics.Add(t, dt, e, applied, saturated);
-    if (res.has_window && k >= window_k) window.Add(t, dt, e, applied, saturated);
-    plant.Step(applied, d, dt);
-    if (std::string f = plant.Failure(); !f.empty()) {
-      res.complete = false;
-      res.failure = f;
-      res.failure_time = t + dt;
-      break;
-    }
+  // The controller with the estimate from before this step's update; torques saturated and
+  // held; the observer then advances with the torques applied.
+  bool Control(double t, const State& x, const RefSample& ref) {
+    ControlContext c;
+    c.t = t;
+    c.dt = tau_;
+    c.state = x;
+    c.ref = LateralGuidance(ref, x, s_.guidance.lateral_gain);
+    dhat_used_ = observer_.Estimate();
+    if (controller_.UsesObserver()) c.dhat = dhat_used_;
+    command_ = controller_.Compute(c);
+    res_.second_layer_den_min = std::fmin(res_.second_layer_den_min, controller_.SecondLayerDenominator());
+    if (!std::isfinite(command_.u1) || !std::isfinite(command_.u2))
+      return Fail(std::string("controller output ") + (std::isfinite(command_.u1) ? "u2" : "u1") + " is not finite", t);
+    const double lim = s_.robot.torque_limit;
+    const WheelTorques want = ToWheels(command_);
+    applied_ = {Clamp(want.right, -lim, lim), Clamp(want.left, -lim, lim)};
+    saturated_ = applied_.right != want.right || applied_.left != want.left;
+    const Inputs u_applied = FromWheels(applied_);
+    controller_.Applied(u_applied);
+    observer_.Update(s_.robot, x, u_applied, tau_);
+    return true;
   }
-  if (sink) {
-    sink->Rows(res.rows.data(), res.RowCount());
-    res.rows = {};
+
+  void LogRow(const RowInputs& in) {
+    if (sink_ && res_.rows.size() == kSinkChunk * n_cols_) {
+      sink_->Rows(res_.rows.data(), kSinkChunk);
+      res_.rows.clear();  // keeps its capacity
+    }
+    const std::size_t base = res_.rows.size();
+    res_.rows.resize(base + n_cols_);
+    double* row = &res_.rows[base];
+    for (const auto& b : kBaseColumns) *row++ = b.value(in);
+    LogWriter w(row);
+    controller_.Log(w);
+    plant_.ExtraValues(in.d, row + n_ctrl_cols_);
   }
-  res.metrics = metrics.Finish();
-  if (res.has_window) res.window = window.Finish();
-  res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  return res;
+
+  bool Fail(const std::string& why, double t) {
+    res_.complete = false;
+    res_.failure = why;
+    res_.failure_time = t;
+    return false;
+  }
+
+  const Scenario& s_;
+  Plant& plant_;
+  Controller& controller_;
+  StepListener* listener_;
+  RowSink* sink_;
+  const double dt_;
+  const long n_steps_, n_ctrl_, n_log_;
+  const double tau_;
+  const Reference reference_;
+  const Disturbance disturbance_;
+  Ftdo observer_;
+  HeadingUnwrapper unwrap_;
+  MetricsAccumulator metrics_, window_;
+  const long window_k_;
+  RunResult res_;
+  std::size_t n_ctrl_cols_ = 0, n_cols_ = 0;
+  Inputs command_;        // controller output (before saturation)
+  WheelTorques applied_;  // held torques
+  bool saturated_ = false;
+  Vec3 dhat_used_{0, 0, 0};
+};
+
+}  // namespace
+
+RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller, StepListener* listener,
+                   RowSink* sink) {
+  return ClosedLoop(s, plant, controller, listener, sink).Run();
 }
 
 }  // namespace wmr

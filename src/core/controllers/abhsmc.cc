@@ -20,10 +20,12 @@ Abhsmc::Abhsmc(const AbhsmcParams& p, const RobotParams& nominal) : p_(p), robot
   dist2_.assign(3 * n, 0.0);
 }
 
-void Abhsmc::LogValues(double* out) const {
-  out[0] = s1_;
-  out[1] = z2_;
-  for (int i = 0; i < 3; ++i) out[2 + i] = fhat_[i];
+void Abhsmc::Log(LogWriter& w) const {
+  w("s1", s1_);
+  w("z2", z2_);
+  w("fhat_x", fhat_[0]);
+  w("fhat_y", fhat_[1]);
+  w("fhat_theta", fhat_[2]);
 }
 
 Inputs Abhsmc::Compute(const ControlContext& c) {

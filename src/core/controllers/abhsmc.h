@@ -90,8 +90,7 @@ class Abhsmc final : public Controller {
   Inputs Compute(const ControlContext& c) override;
   bool UsesObserver() const override { return p_.use_observer; }
   double SecondLayerDenominator() const override { return den_ratio_; }
-  std::vector<std::string> LogColumns() const override { return {"s1", "z2", "fhat_x", "fhat_y", "fhat_theta"}; }
-  void LogValues(double* out) const override;
+  void Log(LogWriter& w) const override;
 
  private:
   double den_ratio_ = std::numeric_limits<double>::quiet_NaN();

@@ -19,21 +19,18 @@ double InvReg(double g, double delta) { return g / (g * g + delta * delta); }
 Ahftsmc::Ahftsmc(const AhftsmcParams& p, const RobotParams& nominal)
     : p_(p), robot_(nominal), tx_(p.beta_x, p.phi), ty_(p.beta_y, p.phi), tt_(p.beta_theta, p.phi) {
   const double init[kGains] = {p.c1, p.c2, p.c3, p.c4, p.c5, p.c6, p.c7, p.c8, p.c9, p.kx, p.ky, p.k_theta};
-  for (int i = 0; i < kGains; ++i) g_[i] = g0_[i] = init[i];
+  for (int i = 0; i < kGains; ++i) k_[i] = k0_[i] = init[i];
 }
 
-std::vector<std::string> Ahftsmc::LogColumns() const {
-  return {"s1", "s2", "sigma_x", "sigma_y", "c1", "c2", "c3", "c4", "c5", "c6", "c7", "c8", "c9",
-          "kx", "ky", "k_theta", "jac_x", "jac_y", "jac_theta"};
-}
-
-void Ahftsmc::LogValues(double* out) const {
-  out[0] = s1_;
-  out[1] = s2_;
-  out[2] = sx_;
-  out[3] = sy_;
-  for (int i = 0; i < kGains; ++i) out[4 + i] = g_[i];
-  for (int i = 0; i < 3; ++i) out[4 + kGains + i] = jac_[i];
+void Ahftsmc::Log(LogWriter& w) const {
+  w("s1", s1_);
+  w("s2", s2_);
+  w("sigma_x", sx_);
+  w("sigma_y", sy_);
+  for (int i = 0; i < kGains; ++i) w(kGainNames[i], k_[i]);
+  w("jac_x", jac_[0]);
+  w("jac_y", jac_[1]);
+  w("jac_theta", jac_[2]);
 }
 
 void Ahftsmc::Adapt(int axis, double e1, double sigma, double inv_g, double dsig_dc[3], double q,
@@ -50,17 +47,17 @@ void Ahftsmc::Adapt(int axis, double e1, double sigma, double inv_g, double dsig
   last_u_[axis] = ueq;
   if (!a.enabled) return;
 
-  const int ki = 9 + axis;
-  const double k = g_[ki];
+  const Gain ks = kSwitch[axis];
+  const double k = k_[ks];
   const double common = a.rate * jac_[axis] * inv_g;
   const double swp = SwitchSlope(p_.switching, sigma);
   double next[4];
-  for (int i = 0; i < 3; ++i) next[i] = g_[3 * axis + i] + tau * common * k * swp * e1 * dsig_dc[i];  // (35)
-  next[3] = k + tau * common * e1 * p_.switching(sigma);                                                     // (35)
-  const int idx[4] = {3 * axis, 3 * axis + 1, 3 * axis + 2, ki};
+  for (int i = 0; i < 3; ++i) next[i] = k_[kSurface[axis][i]] + tau * common * k * swp * e1 * dsig_dc[i];  // (35)
+  next[3] = k + tau * common * e1 * p_.switching(sigma);                                                        // (35)
+  const Gain idx[4] = {kSurface[axis][0], kSurface[axis][1], kSurface[axis][2], ks};
   for (int j = 0; j < 4; ++j) {
-    const int i = idx[j];
-    g_[i] = Clamp(next[j], g0_[i] / a.bound_ratio, g0_[i] * a.bound_ratio);  // projection
+    const Gain i = idx[j];
+    k_[i] = Clamp(next[j], k0_[i] / a.bound_ratio, k0_[i] * a.bound_ratio);  // projection
   }
 }
 
@@ -68,28 +65,28 @@ Inputs Ahftsmc::Compute(const ControlContext& c) {
   const State& s = c.state;
   const RefSample& r = c.ref;
   const ModelTerms m = NominalTerms(robot_, s);
-  const double* g = g_;
+  const double* k = k_;  // the adaptive gains, by Gain
 
   // position: first layer (15), equivalent accelerations (17) times g
   const TrackingErrors err(s, r);
   const double e1x = err.e1[0], e2x = err.e2[0], e1y = err.e1[1], e2y = err.e2[1];
   const TerminalTerm px = Power(e1x, p_.alpha_x), tx = Terminal(e1x, tx_);
   const TerminalTerm py = Power(e1y, p_.alpha_y), ty = Terminal(e1y, ty_);
-  const double sx = e2x + g[0] * e1x + g[1] * px.value + g[2] * tx.value;
-  const double sy = e2y + g[3] * e1y + g[4] * py.value + g[5] * ty.value;
-  const double ax = r.ddx - m.f1 - c.dhat[0] - (g[0] + g[1] * px.slope + g[2] * tx.slope) * e2x -
-                    g[9] * p_.switching(sx);
-  const double ay = r.ddy - m.f2 - c.dhat[1] - (g[3] + g[4] * py.slope + g[5] * ty.slope) * e2y -
-                    g[10] * p_.switching(sy);
+  const double sx = e2x + k[kC1] * e1x + k[kC2] * px.value + k[kC3] * tx.value;
+  const double sy = e2y + k[kC4] * e1y + k[kC5] * py.value + k[kC6] * ty.value;
+  const double ax = r.ddx - m.f1 - c.dhat[0] - (k[kC1] + k[kC2] * px.slope + k[kC3] * tx.slope) * e2x -
+                    k[kKx] * p_.switching(sx);
+  const double ay = r.ddy - m.f2 - c.dhat[1] - (k[kC4] + k[kC5] * py.slope + k[kC6] * ty.slope) * e2y -
+                    k[kKy] * p_.switching(sy);
   const SecondLayerOut pos = SecondLayer(p_.second_layer, p_.switching, m, r.theta, r.dtheta, sx, sy, ax, ay);  // (24)
   den_ratio_ = pos.den_ratio;
 
   // heading (29), (32)
   const double e1t = err.e1[2], e2t = err.e2[2];
   const TerminalTerm pt = Power(e1t, p_.alpha_theta), tt = Terminal(e1t, tt_);
-  const double s2 = e2t + g[6] * e1t + g[7] * pt.value + g[8] * tt.value;
-  const double u2 = (r.ddtheta - c.dhat[2] - (g[6] + g[7] * pt.slope + g[8] * tt.slope) * e2t -
-                     p_.k1_s2 * s2 - g[11] * p_.switching(s2)) /
+  const double s2 = e2t + k[kC7] * e1t + k[kC8] * pt.value + k[kC9] * tt.value;
+  const double u2 = (r.ddtheta - c.dhat[2] - (k[kC7] + k[kC8] * pt.slope + k[kC9] * tt.slope) * e2t -
+                     p_.k1_s2 * s2 - k[kKtheta] * p_.switching(s2)) /
                     m.g_theta;
 
   s1_ = pos.s1;

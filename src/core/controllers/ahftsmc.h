@@ -127,12 +127,16 @@ class Ahftsmc final : public Controller {
   Inputs Compute(const ControlContext& c) override;
   bool UsesObserver() const override { return p_.use_observer; }
   double SecondLayerDenominator() const override { return den_ratio_; }
-  std::vector<std::string> LogColumns() const override;
-  void LogValues(double* out) const override;
+  void Log(LogWriter& w) const override;
 
-  // The adaptive gains in log order: c1..c9, kx, ky, k_theta.
-  static constexpr int kGains = 12;
-  const double* Gains() const { return g_; }
+  // The adaptive gains, in log order; per axis (x, y, theta) three surface gains and a
+  // switching gain: kSurface[axis][i], kSwitch[axis].
+  enum Gain { kC1, kC2, kC3, kC4, kC5, kC6, kC7, kC8, kC9, kKx, kKy, kKtheta, kGains };
+  static constexpr const char* kGainNames[kGains] = {"c1", "c2", "c3", "c4", "c5", "c6",
+                                                     "c7", "c8", "c9", "kx", "ky", "k_theta"};
+  static constexpr Gain kSurface[3][3] = {{kC1, kC2, kC3}, {kC4, kC5, kC6}, {kC7, kC8, kC9}};
+  static constexpr Gain kSwitch[3] = {kKx, kKy, kKtheta};
+  const double* Gains() const { return k_; }
 
  private:
   double den_ratio_ = std::numeric_limits<double>::quiet_NaN();
@@ -142,8 +146,8 @@ class Ahftsmc final : public Controller {
   AhftsmcParams p_;
   RobotParams robot_;
   TerminalShape tx_, ty_, tt_;  // terminal terms of x, y, theta
-  double g_[kGains];      // current c1..c9, kx, ky, k_theta
-  double g0_[kGains];     // initial values
+  double k_[kGains];   // current values, by Gain
+  double k0_[kGains];  // initial values
   // per axis x, y, theta: last position and u_eq value for the Jacobian estimate
   double last_q_[3] = {0, 0, 0}, last_u_[3] = {0, 0, 0}, jac_[3] = {1, 1, 1};
   bool have_last_ = false;

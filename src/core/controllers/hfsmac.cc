@@ -23,10 +23,12 @@ Hfsmac::Hfsmac(const HfsmacParams& p, const RobotParams& nominal) : p_(p), robot
   for (auto& d : dw_) d.assign(z_.size(), 0.0);
 }
 
-void Hfsmac::LogValues(double* out) const {
-  out[0] = s1_;
-  out[1] = s2_;
-  for (int i = 0; i < 3; ++i) out[2 + i] = fhat_[i];
+void Hfsmac::Log(LogWriter& w) const {
+  w("s1", s1_);
+  w("s2", s2_);
+  w("fhat_x", fhat_[0]);
+  w("fhat_y", fhat_[1]);
+  w("fhat_theta", fhat_[2]);
 }
 
 Inputs Hfsmac::Compute(const ControlContext& c) {

@@ -108,8 +108,7 @@ class Hfsmac final : public Controller {
   bool UsesObserver() const override { return p_.use_observer; }
   void Applied(const Inputs& applied) override;
   double SecondLayerDenominator() const override { return den_ratio_; }
-  std::vector<std::string> LogColumns() const override { return {"s1", "s2", "fhat_x", "fhat_y", "fhat_theta"}; }
-  void LogValues(double* out) const override;
+  void Log(LogWriter& w) const override;
 
  private:
   double den_ratio_ = std::numeric_limits<double>::quiet_NaN();

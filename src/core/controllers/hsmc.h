@@ -55,8 +55,10 @@ class Hsmc final : public Controller {
   Inputs Compute(const ControlContext& c) override;
   bool UsesObserver() const override { return p_.use_observer; }
   double SecondLayerDenominator() const override { return den_ratio_; }
-  std::vector<std::string> LogColumns() const override { return {"s1", "s2"}; }
-  void LogValues(double* out) const override { out[0] = s1_; out[1] = s2_; }
+  void Log(LogWriter& w) const override {
+    w("s1", s1_);
+    w("s2", s2_);
+  }
 
  private:
   double den_ratio_ = std::numeric_limits<double>::quiet_NaN();
