@@ -41,6 +41,7 @@ add_library(wmr_core STATIC
   src/core/controllers/ahftsmc.cc
   src/core/controllers/hfsmac.cc
   src/core/controllers/hsmc.cc
+  src/core/controllers/kanayama.cc
   src/core/controller_registry.cc
   src/core/disturbance.cc
   src/core/metrics.cc

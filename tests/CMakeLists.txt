@@ -4,6 +4,7 @@ add_executable(core_tests
   analytic_plant_test.cc
   closed_loop_test.cc
   control_law_test.cc
+  kanayama_test.cc
   metrics_test.cc
   observer_test.cc
   reference_test.cc

@@ -11,13 +11,14 @@
 #include "ahftsmc.h"
 #include "hfsmac.h"
 #include "hsmc.h"
+#include "kanayama.h"
 
 namespace wmr {
 
 template <class... C>
 struct ControllerList {};
 
-using Controllers = ControllerList<Ahftsmc, Hfsmac, Abhsmc, Hsmc>;
+using Controllers = ControllerList<Ahftsmc, Hfsmac, Abhsmc, Hsmc, Kanayama>;
 
 // Every listed controller's parameters, by controller type: s.controllers.Get<Hsmc>().c1.
 template <class List>
