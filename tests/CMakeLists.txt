@@ -5,6 +5,7 @@ add_executable(core_tests
   closed_loop_test.cc
   control_law_test.cc
   kanayama_test.cc
+  registry_test.cc
   metrics_test.cc
   observer_test.cc
   reference_test.cc
