@@ -2,10 +2,10 @@
 # disturbance (48) scaled 0.5x-1.5x as a whole with every term's phase drawn anew, mass and
 # yaw inertia of the plant each within +-30 % of nominal (the base has +30 %; here it varies),
 # and the start pose offset by up to 0.1 m and 0.2 rad. The controllers keep their nominal
-# model and their frozen gains (configs/TUNING.md).
+# model and their frozen gains (configs/TUNING.md). No controllers: list: every controller
+# `wmr list` shows takes part.
 name: paper-robustness
 base: ../paper/sine.yaml
-controllers: [ahftsmc, hfsmac, abhsmc, hsmc]
 plants: [analytic, mujoco]
 draws: 200
 seed: 2026
