@@ -73,151 +73,181 @@ int Id(const mjModel* m, int type, const char* name, const std::string& path) {
   return id;
 }
 
+UniqueMjData MakeData(const mjModel* m) { return UniqueMjData(mj_makeData(m), mj_deleteData); }
+
+// Modification time and size of a model file, so that a changed file is compiled again (empty:
+// the file cannot be read).
+std::string FileStamp(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return std::string();
+  return std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec) + ":" +
+         std::to_string(st.st_size);
+}
+
+UniqueMjModel Compile(const std::string& path) {
+  char err[1000] = "";
+  tl_warning.clear();
+  UniqueMjModel m(nullptr, mj_deleteModel);
+  try {
+    m.reset(mj_loadXML(path.c_str(), nullptr, err, sizeof err));
+  } catch (const std::exception& e) {
+    throw ModelError(path + ": " + e.what());
+  }
+  if (!m) throw ModelError(path + ": cannot load the model: " + err);
+  if (err[0]) throw ModelError(path + ": " + err);
+  return m;
+}
+
+// A private copy of the compiled model at `path`. The XML parser is not re-entrant, and parsing
+// and compiling cost tens of milliseconds: each file is compiled once per process (again if it
+// changes) and every plant gets a copy.
+UniqueMjModel LoadModel(const std::string& path) {
+  struct Compiled {
+    std::string stamp;
+    UniqueMjModel model;
+  };
+  static std::mutex load_mutex;
+  static std::map<std::string, Compiled> compiled;  // by path
+  std::lock_guard<std::mutex> lock(load_mutex);
+  const std::string stamp = FileStamp(path);
+  auto it = compiled.find(path);
+  if (it == compiled.end() || it->second.stamp != stamp || stamp.empty())
+    it = compiled.insert_or_assign(path, Compiled{stamp, Compile(path)}).first;
+  UniqueMjModel copy(mj_copyModel(nullptr, it->second.model.get()), mj_deleteModel);
+  if (!copy) throw ModelError(path + ": cannot copy the compiled model");
+  return copy;
+}
+
 }  // namespace
 
 std::string MujocoModelPath(const Scenario& s) {
   return s.plant.model.empty() ? std::string(WMR_MODEL_DIR) + "/scene.xml" : s.plant.model;
 }
 
-MujocoPlant::MujocoPlant(const Scenario& s) {
+MujocoPlant::MujocoPlant(const Scenario& s) : m_(nullptr, mj_deleteModel), d_(nullptr, mj_deleteData) {
   InstallHandlers();
   const std::string path = MujocoModelPath(s);
-  {
-    // The XML parser is not re-entrant, and parsing and compiling cost tens of milliseconds: each
-    // file is compiled once per process (again if it changes) and every plant gets a copy.
-    static std::mutex load_mutex;
-    static std::map<std::string, std::pair<std::string, mjModel*>> compiled;  // path -> (stamp, model)
-    std::lock_guard<std::mutex> lock(load_mutex);
-    struct stat st {};
-    const std::string stamp = ::stat(path.c_str(), &st) == 0
-                                  ? std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec) +
-                                        ":" + std::to_string(st.st_size)
-                                  : std::string();
-    auto it = compiled.find(path);
-    if (it == compiled.end() || it->second.first != stamp || stamp.empty()) {
-      char err[1000] = "";
-      tl_warning.clear();
-      mjModel* loaded = nullptr;
-      try {
-        loaded = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
-      } catch (const std::exception& e) {
-        throw ModelError(path + ": " + e.what());
-      }
-      if (!loaded) throw ModelError(path + ": cannot load the model: " + err);
-      if (err[0]) {
-        mj_deleteModel(loaded);
-        throw ModelError(path + ": " + err);
-      }
-      if (it != compiled.end()) mj_deleteModel(it->second.second);
-      it = compiled.insert_or_assign(path, std::make_pair(stamp, loaded)).first;
-    }
-    m_ = mj_copyModel(nullptr, it->second.second);
-    if (!m_) throw ModelError(path + ": cannot copy the compiled model");
-  }
-  try {
-    chassis_ = Id(m_, mjOBJ_BODY, "chassis", path);
-    site_ = Id(m_, mjOBJ_SITE, "axle_mid", path);
-    wheel_r_ = Id(m_, mjOBJ_JOINT, "wheel_r", path);
-    wheel_l_ = Id(m_, mjOBJ_JOINT, "wheel_l", path);
-    const int act_r = Id(m_, mjOBJ_ACTUATOR, "tau_r", path), act_l = Id(m_, mjOBJ_ACTUATOR, "tau_l", path);
-    const int geom_r = Id(m_, mjOBJ_GEOM, "wheel_r", path);
-    if (act_r != 0 || act_l != 1) throw ModelError(path + ": actuators tau_r, tau_l must be the first two");
-    if (m_->jnt_type[0] != mjJNT_FREE || m_->jnt_bodyid[0] != chassis_)
-      throw ModelError(path + ": the chassis must be on the model's first joint, a free joint");
-    if (m_->site_bodyid[site_] != chassis_ || m_->site_pos[3 * site_] != 0 || m_->site_pos[3 * site_ + 1] != 0 ||
-        m_->site_pos[3 * site_ + 2] != 0)
-      throw ModelError(path + ": site axle_mid must sit at the chassis body's origin");
-    if (m_->geom_type[geom_r] != mjGEOM_SPHERE) throw ModelError(path + ": geom wheel_r must be a sphere");
-    qvel_r_ = m_->jnt_dofadr[wheel_r_];
-    qvel_l_ = m_->jnt_dofadr[wheel_l_];
-
-    // geometry must match the scenario's robot
-    radius_ = m_->geom_size[3 * geom_r];
-    const int br = m_->jnt_bodyid[wheel_r_], bl = m_->jnt_bodyid[wheel_l_];
-    half_track_ = 0.5 * std::abs(m_->body_pos[3 * bl + 1] - m_->body_pos[3 * br + 1]);
-    const double half_track = half_track_;
-    auto same = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b)); };
-    if (!same(radius_, s.robot.wheel_radius))
-      throw ModelError("robot.wheel_radius", "robot.wheel_radius = " + Num(s.robot.wheel_radius) +
-                                                 " m does not match the wheel radius " + Num(radius_) + " m of " +
-                                                 path + " (geometry is the model's; change both together)");
-    if (!same(half_track, s.robot.half_track))
-      throw ModelError("robot.half_track", "robot.half_track = " + Num(s.robot.half_track) +
-                                               " m does not match the half track " + Num(half_track) + " m of " +
-                                               path + " (geometry is the model's; change both together)");
-
-    m_->opt.timestep = s.time.physics_step;
-    for (int a = 0; a < 2; ++a) {
-      m_->actuator_ctrllimited[a] = 1;
-      m_->actuator_ctrlrange[2 * a] = -s.robot.torque_limit;
-      m_->actuator_ctrlrange[2 * a + 1] = s.robot.torque_limit;
-    }
-
-    // masses and inertias: nominal totals, then the scenario's uncertainty
-    mjData* scratch = mj_makeData(m_);
-    auto set_totals = [&](double mass, double yaw) {
-      mj_kinematics(m_, scratch);  // qpos0: chassis level at yaw 0
-      double total, izz;
-      YawAbout(m_, scratch, scratch->site_xpos + 3 * site_, &total, &izz);
-      m_->body_mass[chassis_] += mass - total;
-      if (!(m_->body_mass[chassis_] > 0))
-        throw ModelError("robot.mass", "robot.mass = " + Num(mass) + " kg leaves no mass for the chassis of " + path);
-      mj_kinematics(m_, scratch);
-      YawAbout(m_, scratch, scratch->site_xpos + 3 * site_, &total, &izz);
-      // scale the chassis inertia as a whole (its shape stays physical) to hit the yaw total;
-      // its inertial frame is level (diaginertia), so its z is world z
-      double* I = m_->body_inertia + 3 * chassis_;
-      const double factor = (I[2] + yaw - izz) / I[2];
-      if (!(factor > 0))
-        throw ModelError("robot.inertia", "robot.inertia = " + Num(yaw) + " kg m^2 is less than the wheels and the chassis' offset "
-                         "centre of mass alone give in " + path);
-      for (int k = 0; k < 3; ++k) I[k] *= factor;
-    };
-    set_totals(s.robot.mass, s.robot.inertia);
-    for (int b = 1; b < m_->nbody; ++b) {
-      m_->body_mass[b] *= s.uncertainty.mass_scale;
-      for (int k = 0; k < 3; ++k) m_->body_inertia[3 * b + k] *= s.uncertainty.mass_scale;
-    }
-    set_totals(s.robot.mass * s.uncertainty.mass_scale, s.robot.inertia * s.uncertainty.inertia_scale);
-    mj_setConst(m_, scratch);  // overwrites scratch's qpos, never the live data's
-    mj_deleteData(scratch);
-    mass_ = s.robot.mass * s.uncertainty.mass_scale;
-    at_reference_ = s.plant.disturbance_point == PlantSpec::DisturbancePoint::kReference;
-    inertia_ = s.robot.inertia * s.uncertainty.inertia_scale;
-
-    // initial state: pose and body-frame speeds, wheels rolling without slip
-    d_ = mj_makeData(m_);
-    const InitialSpec& i = s.initial;
-    const double z0 = m_->body_pos[3 * chassis_ + 2];
-    d_->qpos[0] = i.x;
-    d_->qpos[1] = i.y;
-    d_->qpos[2] = z0;
-    d_->qpos[3] = std::cos(0.5 * i.theta);
-    d_->qpos[4] = 0;
-    d_->qpos[5] = 0;
-    d_->qpos[6] = std::sin(0.5 * i.theta);
-    d_->qvel[0] = i.v * std::cos(i.theta);
-    d_->qvel[1] = i.v * std::sin(i.theta);
-    d_->qvel[5] = i.omega;
-    d_->qvel[qvel_r_] = (i.v + i.omega * half_track) / radius_;
-    d_->qvel[qvel_l_] = (i.v - i.omega * half_track) / radius_;
-    theta_unwrapped_ = theta_last_ = i.theta;
-    tl_plant = this;
-    mj_forward(m_, d_);
-    for (int w = 0; w < mjNWARNING; ++w) warnings_seen_[w] = d_->warning[w].number;
-  } catch (...) {
-    if (d_) mj_deleteData(d_);
-    mj_deleteModel(m_);
-    d_ = nullptr;
-    m_ = nullptr;
-    throw;
-  }
+  m_ = LoadModel(path);
+  FindModelParts(path);
+  CheckGeometry(s, path);
+  SetPhysicsOptions(s);
+  SetMassAndInertia(s, path);
+  at_reference_ = s.plant.disturbance_point == PlantSpec::DisturbancePoint::kReference;
+  SetInitialState(s.initial);
 }
 
 MujocoPlant::~MujocoPlant() {
   if (tl_plant == this) tl_plant = nullptr;
-  if (d_) mj_deleteData(d_);
-  if (m_) mj_deleteModel(m_);
+}
+
+// The ids the plant uses, and the structure it relies on (checked, as a model file can change).
+void MujocoPlant::FindModelParts(const std::string& path) {
+  const mjModel* m = m_.get();
+  chassis_ = Id(m, mjOBJ_BODY, "chassis", path);
+  site_ = Id(m, mjOBJ_SITE, "axle_mid", path);
+  wheel_r_ = Id(m, mjOBJ_JOINT, "wheel_r", path);
+  wheel_l_ = Id(m, mjOBJ_JOINT, "wheel_l", path);
+  const int act_r = Id(m, mjOBJ_ACTUATOR, "tau_r", path), act_l = Id(m, mjOBJ_ACTUATOR, "tau_l", path);
+  const int geom_r = Id(m, mjOBJ_GEOM, "wheel_r", path);
+  if (act_r != 0 || act_l != 1) throw ModelError(path + ": actuators tau_r, tau_l must be the first two");
+  if (m->jnt_type[0] != mjJNT_FREE || m->jnt_bodyid[0] != chassis_)
+    throw ModelError(path + ": the chassis must be on the model's first joint, a free joint");
+  if (m->site_bodyid[site_] != chassis_ || m->site_pos[3 * site_] != 0 || m->site_pos[3 * site_ + 1] != 0 ||
+      m->site_pos[3 * site_ + 2] != 0)
+    throw ModelError(path + ": site axle_mid must sit at the chassis body's origin");
+  if (m->geom_type[geom_r] != mjGEOM_SPHERE) throw ModelError(path + ": geom wheel_r must be a sphere");
+  qvel_r_ = m->jnt_dofadr[wheel_r_];
+  qvel_l_ = m->jnt_dofadr[wheel_l_];
+  radius_ = m->geom_size[3 * geom_r];
+  const int br = m->jnt_bodyid[wheel_r_], bl = m->jnt_bodyid[wheel_l_];
+  half_track_ = 0.5 * std::abs(m->body_pos[3 * bl + 1] - m->body_pos[3 * br + 1]);
+}
+
+// Geometry is the model's: the scenario's robot must match it.
+void MujocoPlant::CheckGeometry(const Scenario& s, const std::string& path) const {
+  auto same = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b)); };
+  if (!same(radius_, s.robot.wheel_radius))
+    throw ModelError("robot.wheel_radius", "robot.wheel_radius = " + Num(s.robot.wheel_radius) +
+                                               " m does not match the wheel radius " + Num(radius_) + " m of " +
+                                               path + " (geometry is the model's; change both together)");
+  if (!same(half_track_, s.robot.half_track))
+    throw ModelError("robot.half_track", "robot.half_track = " + Num(s.robot.half_track) +
+                                             " m does not match the half track " + Num(half_track_) + " m of " +
+                                             path + " (geometry is the model's; change both together)");
+}
+
+void MujocoPlant::SetPhysicsOptions(const Scenario& s) {
+  m_->opt.timestep = s.time.physics_step;
+  for (int a = 0; a < 2; ++a) {
+    m_->actuator_ctrllimited[a] = 1;
+    m_->actuator_ctrlrange[2 * a] = -s.robot.torque_limit;
+    m_->actuator_ctrlrange[2 * a + 1] = s.robot.torque_limit;
+  }
+}
+
+// Nominal totals first, then the scenario's uncertainty on every body.
+void MujocoPlant::SetMassAndInertia(const Scenario& s, const std::string& path) {
+  const UniqueMjData scratch = MakeData(m_.get());
+  SetTotals(scratch.get(), s.robot.mass, s.robot.inertia, path);
+  for (int b = 1; b < m_->nbody; ++b) {
+    m_->body_mass[b] *= s.uncertainty.mass_scale;
+    for (int k = 0; k < 3; ++k) m_->body_inertia[3 * b + k] *= s.uncertainty.mass_scale;
+  }
+  mass_ = s.robot.mass * s.uncertainty.mass_scale;
+  inertia_ = s.robot.inertia * s.uncertainty.inertia_scale;
+  SetTotals(scratch.get(), mass_, inertia_, path);
+  mj_setConst(m_.get(), scratch.get());  // overwrites scratch's qpos, never the live data's
+}
+
+// Sets the chassis' mass and inertia so that the model's totals are `mass` and `yaw_inertia`
+// (about the axle midpoint, at the reference pose).
+void MujocoPlant::SetTotals(mjData* scratch, double mass, double yaw_inertia, const std::string& path) {
+  mjModel* m = m_.get();
+  double total, izz;
+  mj_kinematics(m, scratch);  // qpos0: chassis level at yaw 0
+  YawAbout(m, scratch, scratch->site_xpos + 3 * site_, &total, &izz);
+  m->body_mass[chassis_] += mass - total;
+  if (!(m->body_mass[chassis_] > 0))
+    throw ModelError("robot.mass", "robot.mass = " + Num(mass) + " kg leaves no mass for the chassis of " + path);
+  mj_kinematics(m, scratch);
+  YawAbout(m, scratch, scratch->site_xpos + 3 * site_, &total, &izz);
+  // scale the chassis inertia as a whole (its shape stays physical) to hit the yaw total;
+  // its inertial frame is level (diaginertia), so its z is world z
+  double* I = m->body_inertia + 3 * chassis_;
+  const double factor = (I[2] + yaw_inertia - izz) / I[2];
+  if (!(factor > 0))
+    throw ModelError("robot.inertia", "robot.inertia = " + Num(yaw_inertia) +
+                                          " kg m^2 is less than the wheels and the chassis' offset "
+                                          "centre of mass alone give in " + path);
+  for (int k = 0; k < 3; ++k) I[k] *= factor;
+}
+
+// Pose and body-frame speeds, wheels rolling without slip.
+void MujocoPlant::SetInitialState(const InitialSpec& i) {
+  d_ = MakeData(m_.get());
+  mjData* d = d_.get();
+  const double z0 = m_->body_pos[3 * chassis_ + 2];
+  d->qpos[0] = i.x;
+  d->qpos[1] = i.y;
+  d->qpos[2] = z0;
+  d->qpos[3] = std::cos(0.5 * i.theta);
+  d->qpos[4] = 0;
+  d->qpos[5] = 0;
+  d->qpos[6] = std::sin(0.5 * i.theta);
+  d->qvel[0] = i.v * std::cos(i.theta);
+  d->qvel[1] = i.v * std::sin(i.theta);
+  d->qvel[5] = i.omega;
+  d->qvel[qvel_r_] = (i.v + i.omega * half_track_) / radius_;
+  d->qvel[qvel_l_] = (i.v - i.omega * half_track_) / radius_;
+  theta_unwrapped_ = theta_last_ = i.theta;
+  tl_plant = this;  // mj_forward calls the control callback
+  try {
+    mj_forward(m_.get(), d);
+  } catch (...) {
+    tl_plant = nullptr;  // this plant is never built: leave no dangling pointer
+    throw;
+  }
+  for (int w = 0; w < mjNWARNING; ++w) warnings_seen_[w] = d->warning[w].number;
 }
 
 double MujocoPlant::Heading() const {
@@ -268,25 +298,25 @@ void MujocoPlant::Step(const WheelTorques& tau, const Vec3& d, double /*dt*/) {
   tl_warning.clear();
   const double t = d_->time;
   try {
-    mj_step(m_, d_);
+    mj_step(m_.get(), d_.get());
   } catch (const std::exception& e) {
     failure_ = "t = " + Num(t) + " s: " + e.what();
     return;
   }
-  for (int w = 0; w < mjNWARNING; ++w) {
-    if (d_->warning[w].number > warnings_seen_[w]) {
-      failure_ = "MuJoCo warning at t = " + Num(t) + " s: " + kWarningNames[w] +
-                 (tl_warning.empty() ? std::string() : " (" + tl_warning + ")");
-      return;
-    }
-  }
-  if (!tl_warning.empty()) {
-    failure_ = "MuJoCo warning at t = " + Num(t) + " s: " + tl_warning;
-    return;
-  }
+  failure_ = NewWarning(t);
+  if (!failure_.empty()) return;
   const double th = Heading();
   theta_unwrapped_ += WrapAngle(th - theta_last_);
   theta_last_ = th;
+}
+
+std::string MujocoPlant::NewWarning(double t) const {
+  for (int w = 0; w < mjNWARNING; ++w)
+    if (d_->warning[w].number > warnings_seen_[w])
+      return "MuJoCo warning at t = " + Num(t) + " s: " + kWarningNames[w] +
+             (tl_warning.empty() ? std::string() : " (" + tl_warning + ")");
+  if (!tl_warning.empty()) return "MuJoCo warning at t = " + Num(t) + " s: " + tl_warning;
+  return std::string();
 }
 
 void MujocoPlant::ExtraValues(const Vec3& d, double* out) const {
@@ -303,14 +333,19 @@ void MujocoPlant::ExtraValues(const Vec3& d, double* out) const {
 }
 
 ModelTotals MujocoPlant::Totals() const {
-  mjData* scratch = mj_makeData(m_);
-  mj_kinematics(m_, scratch);
+  const UniqueMjData scratch = MakeData(m_.get());
+  mj_kinematics(m_.get(), scratch.get());
   ModelTotals t{};
-  YawAbout(m_, scratch, scratch->site_xpos + 3 * site_, &t.mass, &t.yaw_inertia);
+  YawAbout(m_.get(), scratch.get(), scratch->site_xpos + 3 * site_, &t.mass, &t.yaw_inertia);
   t.wheel_radius = radius_;
   t.half_track = half_track_;
-  mj_deleteData(scratch);
   return t;
+}
+
+UniqueMjData MujocoPlant::CopyData() const {
+  UniqueMjData copy = MakeData(m_.get());
+  mj_copyData(copy.get(), m_.get(), d_.get());
+  return copy;
 }
 
 }  // namespace wmr

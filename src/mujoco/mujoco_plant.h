@@ -36,6 +36,11 @@ struct mjData_;
 
 namespace wmr {
 
+// Owning pointers to MuJoCo's model and data, freed with mj_deleteModel and mj_deleteData (as
+// MuJoCo MPC holds them).
+using UniqueMjModel = std::unique_ptr<mjModel_, void (*)(mjModel_*)>;
+using UniqueMjData = std::unique_ptr<mjData_, void (*)(mjData_*)>;
+
 // A model that cannot be used for this scenario (missing file, XML error, geometry mismatch).
 // key(): the scenario key to fix (plant.model, robot.wheel_radius, robot.half_track,
 // robot.mass, robot.inertia), so validation can point at its line.
@@ -82,17 +87,35 @@ class MujocoPlant final : public Plant {
   std::string Failure() const override { return failure_; }
 
   ModelTotals Totals() const;  // of the per-run (perturbed) model
-  const mjModel_* model() const { return m_; }
-  const mjData_* data() const { return d_; }
+  const mjModel_* model() const { return m_.get(); }
+  const mjData_* data() const { return d_.get(); }
+  // A copy of the live data, to step apart from the plant (the bench's bare replay).
+  UniqueMjData CopyData() const;
+
+  // For the renderer only, never to change the physics: it sets the model's offscreen buffer
+  // size (visual options), and mjv_updateScene takes a non-const mjData in MuJoCo 2.2 (it
+  // allocates on the data's stack).
+  mjModel_* mutable_model() { return m_.get(); }
+  mjData_* mutable_data() { return d_.get(); }
 
   // Called from the global control callback for this plant's data.
   void ApplyControl(const mjModel_* m, mjData_* d);
 
  private:
-  double Heading() const;  // wrapped yaw of the chassis
+  // Construction steps, in order.
+  void FindModelParts(const std::string& path);
+  void CheckGeometry(const Scenario& s, const std::string& path) const;
+  void SetPhysicsOptions(const Scenario& s);
+  void SetMassAndInertia(const Scenario& s, const std::string& path);
+  void SetTotals(mjData_* scratch, double mass, double yaw_inertia, const std::string& path);
+  void SetInitialState(const InitialSpec& i);
 
-  mjModel_* m_ = nullptr;
-  mjData_* d_ = nullptr;
+  double Heading() const;  // wrapped yaw of the chassis
+  // The MuJoCo warning the last step raised, as the failure message (empty: none).
+  std::string NewWarning(double t) const;
+
+  UniqueMjModel m_;
+  UniqueMjData d_;
   int chassis_ = -1, site_ = -1, wheel_r_ = -1, wheel_l_ = -1;  // body, site, joint ids
   int qvel_r_ = -1, qvel_l_ = -1;
   double mass_ = 0, inertia_ = 0;  // plant (perturbed) totals for the disturbance wrench
