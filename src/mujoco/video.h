@@ -1,9 +1,9 @@
 // Headless rendering of a MuJoCo run to MP4.
 //
-// OffscreenRenderer: RAII over an OSMesa context (made current before mjr_makeContext, as
-// MuJoCo 2.2.2 resolves GL at that first call), an mjvScene and an mjrContext; fails loudly
-// when offscreen rendering is not active. Frames are read without depth and flipped to top-row
-// first.
+// OffscreenRenderer: an OSMesa context (made current before mjr_makeContext, as MuJoCo 2.2.2
+// resolves GL at that first call), an mjvScene and an mjrContext, each in an RAII holder with
+// its library's free function; fails loudly when offscreen rendering is not active. Frames are
+// read without depth and flipped to top-row first.
 //
 // VideoRecorder: a StepListener that renders frame k at the first physics step with
 // t >= k / fps (never by accumulating 1/fps), adds the reference path on the floor, the
@@ -12,6 +12,7 @@
 // and controller), and a text overlay; frames go to ffmpeg on a pipe (encoder.h).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,8 +26,23 @@ struct mjvScene_;
 struct mjrContext_;
 struct mjvCamera_;
 struct mjvOption_;
+struct osmesa_context;  // GL/osmesa.h: OSMesaContext points at one
 
 namespace wmr {
+
+// An OSMesa context drawing into its own RGBA buffer. GL work is serialised by one process-wide
+// lock (video.cc); the context is created and destroyed under it.
+class OsMesaContext {
+ public:
+  OsMesaContext(int width, int height);  // current on this thread; throws VideoError
+  // Makes it current on this thread (compare renders from worker threads). Under the GL lock.
+  void MakeCurrent();
+
+ private:
+  int w_, h_;
+  std::vector<unsigned char> colour_;  // outlives the context
+  std::unique_ptr<osmesa_context, void (*)(osmesa_context*)> ctx_;
+};
 
 class OffscreenRenderer {
  public:
@@ -48,14 +64,19 @@ class OffscreenRenderer {
   int height() const { return h_; }
 
  private:
+  // mjr_freeContext needs the GL context the mjrContext was made in: current, under the lock.
+  struct FreeMjrContext {
+    OsMesaContext* gl;
+    void operator()(mjrContext_* con) const;
+  };
+
   int w_, h_;
-  void* osmesa_ = nullptr;  // OSMesaContext
-  std::vector<unsigned char> colour_;  // OSMesa's RGBA draw buffer
-  std::vector<unsigned char> rgb_, flipped_;
-  std::unique_ptr<mjvScene_> scn_;
-  std::unique_ptr<mjrContext_> con_;
+  OsMesaContext gl_;  // first: destroyed after everything made in it
+  std::unique_ptr<mjvScene_, void (*)(mjvScene_*)> scn_;  // mjv_freeScene
+  std::unique_ptr<mjrContext_, FreeMjrContext> con_;      // mjr_freeContext
   std::unique_ptr<mjvCamera_> cam_;
   std::unique_ptr<mjvOption_> opt_;
+  std::vector<unsigned char> rgb_, flipped_;
 };
 
 // Pose samples of the ghost (x, y, theta over t) from an analytic RunResult.
@@ -75,7 +96,22 @@ class VideoRecorder final : public StepListener {
   void Finish();
 
  private:
+  struct Area {  // [m] of the floor the run covers
+    double xmin, xmax, ymin, ymax;
+  };
+  struct Pose {
+    double x, y, theta;
+  };
+
+  Area SampleReferencePath();  // into ref_path_
+  void AimCamera(const Area& area);
   void Frame(const StepInfo& info);
+  void AddPathAndTrail(mjvScene_& scn, const StepInfo& info);
+  Pose GhostPose(double t) const;
+  void AddGhost(mjvScene_& scn, const Pose& ghost);
+  void AddDisturbanceArrow(mjvScene_& scn, const StepInfo& info);
+  std::string OverlayValues(const StepInfo& info) const;
+  void ReportProgress() const;
 
   const Scenario& s_;
   MujocoPlant& plant_;
