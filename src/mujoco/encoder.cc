@@ -49,6 +49,16 @@ std::string Fps(double fps) {
   std::snprintf(buf, sizeof buf, "%.6g", fps);
   return buf;
 }
+
+// Raw RGB frames on stdin, H.264 in an MP4 at `out`.
+std::vector<std::string> FfmpegArgs(const std::string& ffmpeg, int width, int height, double fps, int crf,
+                                    const std::string& out) {
+  const std::string size = std::to_string(width) + "x" + std::to_string(height);
+  return {ffmpeg, "-nostdin", "-y", "-loglevel", "error", "-f", "rawvideo",
+          "-pix_fmt", "rgb24", "-s", size, "-r", Fps(fps), "-i", "-",
+          "-c:v", "libx264", "-preset", "veryfast", "-crf", std::to_string(crf),
+          "-pix_fmt", "yuv420p", "-movflags", "+faststart", out};
+}
 }  // namespace
 
 void UnlinkPartialVideos() {
@@ -60,28 +70,34 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, doubl
     : path_(path), frame_bytes_(static_cast<std::size_t>(width) * height * 3) {
   // a write to a dead ffmpeg must fail with EPIPE, not kill the process
   std::signal(SIGPIPE, SIG_IGN);
-  // a fresh hidden file beside the target (same file system for the final rename), created here
-  // with O_EXCL | O_NOFOLLOW so ffmpeg never writes through a link planted at a fixed name
+  CreatePartial();
+  const char* env = std::getenv("WMR_FFMPEG");
+  const std::string ffmpeg = env && *env ? env : "ffmpeg";
+  StartFfmpeg(ffmpeg, FfmpegArgs(ffmpeg, width, height, fps, crf, partial_));
+  // room for a whole frame (or as much as the system allows), so rendering seldom waits for
+  // ffmpeg to read
+  fcntl(fd_, F_SETPIPE_SZ, static_cast<int>(std::min<std::size_t>(frame_bytes_, 1 << 20)));
+}
+
+// A fresh hidden file beside the target (same file system for the final rename), created here
+// with O_EXCL | O_NOFOLLOW so ffmpeg never writes through a link planted at a fixed name.
+void VideoEncoder::CreatePartial() {
   static std::atomic<unsigned> counter{0};
-  const auto slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
-  const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
+  const auto slash = path_.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "" : path_.substr(0, slash + 1);
+  const std::string base = slash == std::string::npos ? path_ : path_.substr(slash + 1);
   partial_ = dir + "." + base + ".partial-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".mp4";
   const int fd = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) throw VideoError("video: cannot create " + partial_ + ": " + std::strerror(errno));
   ::close(fd);
   slot_ = RegisterPartial(partial_);
-  const char* env = std::getenv("WMR_FFMPEG");
-  const std::string ffmpeg = env && *env ? env : "ffmpeg";
-  const std::string size = std::to_string(width) + "x" + std::to_string(height);
-  std::vector<std::string> args = {ffmpeg, "-nostdin", "-y", "-loglevel", "error", "-f", "rawvideo",
-                                   "-pix_fmt", "rgb24", "-s", size, "-r", Fps(fps), "-i", "-",
-                                   "-c:v", "libx264", "-preset", "veryfast", "-crf", std::to_string(crf),
-                                   "-pix_fmt", "yuv420p", "-movflags", "+faststart", partial_};
+}
+
+// ffmpeg reading frames from the pipe fd_; abandons the partial file if it cannot start.
+void VideoEncoder::StartFfmpeg(const std::string& ffmpeg, std::vector<std::string> args) {
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-
   int pipefd[2];
   if (pipe2(pipefd, O_CLOEXEC) != 0) {
     const std::string why = std::strerror(errno);
@@ -97,14 +113,11 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, doubl
   if (rc != 0) {
     close(pipefd[1]);
     pid_ = -1;
-    Abandon();  // the temporary file created above
+    Abandon();  // the temporary file
     throw VideoError("video: cannot start '" + ffmpeg + "': " + std::strerror(rc) +
                      (rc == ENOENT ? " (install ffmpeg, or set WMR_FFMPEG)" : ""));
   }
   fd_ = pipefd[1];
-  // room for a whole frame (or as much as the system allows), so rendering seldom waits for
-  // ffmpeg to read
-  fcntl(fd_, F_SETPIPE_SZ, static_cast<int>(std::min<std::size_t>(frame_bytes_, 1 << 20)));
 }
 
 VideoEncoder::~VideoEncoder() { Abandon(); }

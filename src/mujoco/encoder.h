@@ -7,6 +7,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace wmr {
 
@@ -34,6 +35,8 @@ class VideoEncoder {
   long frames() const { return frames_; }
 
  private:
+  void CreatePartial();
+  void StartFfmpeg(const std::string& ffmpeg, std::vector<std::string> args);
   void Abandon();
   std::string path_, partial_;
   std::size_t frame_bytes_;
