@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -20,8 +21,10 @@
 #include "controller_registry.h"
 #include "mujoco_plant.h"
 #include "observer.h"
+#include "plants.h"
 #include "runner.h"
 #include "scenario_yaml.h"
+#include "simulation.h"
 #include "video_run.h"
 
 #ifndef WMR_SOURCE_DIR
@@ -64,11 +67,9 @@ struct InputRecorder final : StepListener {
   }
 };
 
-// Contexts along a real closed-loop run: states and references of the sine scenario.
+// Contexts along a real closed-loop run of s: its states and references.
 std::vector<ControlContext> Contexts(const Scenario& s) {
-  auto plant = MakeAnalyticPlant(s);
-  auto c = MakeController(s);
-  const RunResult r = Simulate(s, *plant, *c);
+  const RunResult r = RunScenario(s);
   std::vector<ControlContext> out;
   const auto col = [&](const char* n) { return r.Column(n); };
   const auto t = col("t"), x = col("x"), y = col("y"), th = col("theta"), vx = col("vx"), vy = col("vy"),
@@ -163,235 +164,299 @@ class TempDir {
 void StopPoint() {
   if (const int sig = StopRequested()) throw std::runtime_error("interrupted by signal " + std::to_string(sig));
 }
+
+// a[r] / b[r] over the repetitions both have
+std::vector<double> PairedRatios(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> ratio;
+  for (std::size_t r = 0; r < std::min(a.size(), b.size()); ++r) ratio.push_back(a[r] / b[r]);
+  return ratio;
+}
+
+// Wall seconds of one closed-loop run. Not RunScenario: the plant and the controller are built
+// before the clock starts.
+double TimeRun(const Scenario& s) {
+  auto plant = MakePlant(s);
+  auto c = MakeController(s);
+  const auto t0 = Clock::now();
+  const RunResult res = Simulate(s, *plant, *c);
+  const double seconds = Seconds(t0, Clock::now());
+  g_sink = res.metrics.axis[0].rmse;
+  return seconds;
+}
+
+// ns per Compute() of s's controller along ctxs; median of reps.
+double ControllerNs(const Scenario& s, const std::vector<ControlContext>& ctxs, int passes, int reps) {
+  std::vector<double> ns;
+  for (int r = 0; r < reps; ++r) {
+    StopPoint();
+    auto c = MakeController(s);
+    const auto t0 = Clock::now();
+    double acc = 0;
+    for (int p = 0; p < passes; ++p)
+      for (const auto& ctx : ctxs) acc += c->Compute(ctx).u1;
+    ns.push_back(1e9 * Seconds(t0, Clock::now()) / (passes * ctxs.size()));
+    g_sink = acc;
+  }
+  return Median(ns);
+}
+
+// ns per FTDO update along ctxs; median of reps.
+double FtdoNs(const Scenario& s, const std::vector<ControlContext>& ctxs, int passes, int reps) {
+  std::vector<double> ns;
+  for (int r = 0; r < reps; ++r) {
+    StopPoint();
+    Ftdo f(s.observer);
+    f.Reset(ctxs[0].state);
+    const auto t0 = Clock::now();
+    for (int p = 0; p < passes; ++p)
+      for (const auto& ctx : ctxs) f.Update(s.robot, ctx.state, {0.1, 0.01}, 1e-3);
+    ns.push_back(1e9 * Seconds(t0, Clock::now()) / (passes * ctxs.size()));
+    g_sink = f.Estimate()[0];
+  }
+  return Median(ns);
+}
+
+// 1. controllers and the FTDO: ns per control step along a real trajectory
+std::vector<BenchFigure> BenchControllers(const Scenario& sine, int reps, bool quick) {
+  const auto ctxs = Contexts(sine);
+  const int passes = quick ? 2 : 50;
+  std::vector<BenchFigure> figs;
+  for (const auto& name : ControllerNames()) {
+    Scenario s = sine;
+    s.controller = name;
+    figs.push_back({"controller " + name, ControllerNs(s, ctxs, passes, reps), "ns/step", 0, false,
+                    "Compute() along the sine run"});
+  }
+  figs.push_back({"FTDO update", FtdoNs(sine, ctxs, passes, reps), "ns/step", 0, false, "three axes"});
+  return figs;
+}
+
+// 2. analytic closed loop with and without logging (interleaved)
+std::vector<BenchFigure> BenchAnalyticLoop(const Scenario& sine, int reps) {
+  Scenario logged = sine, quiet = sine;
+  logged.controller = quiet.controller = "ahftsmc";
+  quiet.time.log_period = quiet.time.duration;
+  std::vector<double> a, b;
+  for (int r = 0; r < reps; ++r)
+    for (auto* s : {&logged, &quiet}) (s == &logged ? a : b).push_back(s->time.duration / TimeRun(*s));
+  return {{"analytic loop, logging every 10 ms", Median(a), "sim s / wall s", 0, true, "sine, ahftsmc"},
+          {"analytic loop, no logging", Median(b), "sim s / wall s", 0, true, "sine, ahftsmc"}};
+}
+
+// Records the torques and disturbance applied at every physics step of a run of s.
+InputRecorder RecordInputs(const Scenario& s) {
+  InputRecorder inputs;
+  RunScenario(s, &inputs);
+  return inputs;
+}
+
+// Steps per wall second of bare mj_step from s's initial state, replaying `inputs`: what the
+// plant's control callback applies, without the rest of the loop.
+double BareReplayRate(const Scenario& s, const InputRecorder& inputs, long steps) {
+  MujocoPlant p(s);
+  const mjModel* m = p.model();
+  const UniqueMjData data = p.CopyData();
+  mjData* d = data.get();
+  const int chassis = mj_name2id(m, mjOBJ_BODY, "chassis");
+  const ModelTotals totals = p.Totals();
+  const double mass = totals.mass, inertia = totals.yaw_inertia;
+  const auto t0 = Clock::now();
+  for (long k = 0; k < steps; ++k) {
+    d->ctrl[0] = inputs.tau[k].right;
+    d->ctrl[1] = inputs.tau[k].left;
+    double* f = d->xfrc_applied + 6 * chassis;
+    f[0] = mass * inputs.dist[k][0];
+    f[1] = mass * inputs.dist[k][1];
+    f[5] = inertia * inputs.dist[k][2];
+    mj_step(m, d);
+  }
+  return steps / Seconds(t0, Clock::now());
+}
+
+// 3. MuJoCo: the full loop against bare mj_step replaying the same inputs from the same state
+std::vector<BenchFigure> BenchMujoco(const Scenario& sine, int reps) {
+  Scenario s = sine;
+  s.controller = "ahftsmc";
+  s.plant.type = "mujoco";
+  const long steps = StepRatio(s.time.duration, s.time.physics_step);
+  const InputRecorder inputs = RecordInputs(s);
+  std::vector<double> full, bare;
+  for (int r = 0; r < reps; ++r) {
+    StopPoint();
+    full.push_back(steps / TimeRun(s));
+    bare.push_back(BareReplayRate(s, inputs, steps));
+  }
+  // the same with the controller and observer every 2 ms: shows how much of the gap they are
+  Scenario s2 = s;
+  s2.time.control_period = 2 * s.time.physics_step;
+  std::vector<double> full2;
+  for (int r = 0; r < reps; ++r) {
+    StopPoint();
+    full2.push_back(steps / TimeRun(s2));
+  }
+  return {{"MuJoCo full loop", Median(full), "steps/s", 0, true, "controller, observer, disturbances, logging"},
+          {"MuJoCo bare mj_step", Median(bare), "steps/s", 0, true, "same model, state and per-step inputs, replayed"},
+          {"MuJoCo full loop / bare mj_step", Median(PairedRatios(full, bare)), "ratio", 0.95, true,
+           "median of paired repetitions; control every physics step (1 ms)"},
+          {"MuJoCo full loop, control every 2 ms / bare mj_step", Median(full2) / Median(bare), "ratio", 0, true,
+           "bare replay of the 1 ms run's inputs (comparable solver work)"}};
+}
+
+// Sets an environment variable for its lifetime, then restores it.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::string& value) : name_(name) {
+    const char* old = std::getenv(name);
+    had_ = old != nullptr;
+    if (had_) old_ = old;
+    setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnv() {
+    if (had_) setenv(name_, old_.c_str(), 1);
+    else unsetenv(name_);
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+  bool had_;
+  std::string old_;
+};
+
+// An "ffmpeg" that takes the frames and discards them: separates encoding from rendering.
+fs::path WriteDiscardingFfmpeg(const fs::path& dir) {
+  const fs::path discard = dir / "discard-ffmpeg";
+  std::ofstream(discard) << "#!/bin/sh\nfor a; do last=\"$a\"; done\ncat > /dev/null\n: > \"$last\"\n";
+  fs::permissions(discard, fs::perms::owner_all);
+  return discard;
+}
+
+// Frames per wall second of one video run of s.
+double RenderRate(const Scenario& s, const fs::path& dir, long frames) {
+  const auto t0 = Clock::now();
+  RunWithVideo(s, (dir / "bench.mp4").string(), false);
+  return frames / Seconds(t0, Clock::now());
+}
+
+// Frames per wall second of MuJoCo's record sample on the same scene (none if it failed).
+std::optional<double> RecordSampleRate(const std::string& record, const std::string& scene, double duration,
+                                       double fps, long frames) {
+  const Process p = Spawn({record, scene, std::to_string(duration), std::to_string(fps), "/dev/null"});
+  if (p.status == 0 || (WIFEXITED(p.status) && WEXITSTATUS(p.status) == 1))  // the sample returns 1
+    return frames / p.seconds;
+  return std::nullopt;
+}
+
+struct RenderRates {
+  std::vector<double> ours_same, ours_full, ours_discard, theirs;
+};
+
+std::vector<BenchFigure> RenderFigures(const RenderRates& r) {
+  std::vector<BenchFigure> figs = {
+      {"render + encode, ours, sample's scene", Median(r.ours_same), "frames/s", 0, true,
+       "640x480, fast defaults, follow camera, overlay; H.264 by ffmpeg beside it"},
+      {"render + encode, ours, with path, trail, ghost", Median(r.ours_full), "frames/s", 0, true,
+       "what tools/run.sh renders"},
+      {"render, ours, frames discarded (no encoding)", Median(r.ours_discard), "frames/s", 0, true,
+       "sample's scene; isolates the encoder's cost"}};
+  if (r.theirs.empty()) {
+    figs.push_back({"rendering, ours (encoded) / record sample (raw)", std::nan(""), "ratio", 1.0, true,
+                    "record sample not built (libmujoco-samples missing)"});
+    return figs;
+  }
+  figs.push_back({"render + raw write, MuJoCo record (OSMesa)", Median(r.theirs), "frames/s", 0, true,
+                  "same scene, size and quality, no depth readback, raw RGB to /dev/null, no encoding"});
+  figs.push_back({"rendering, ours (encoded) / record sample (raw)", Median(PairedRatios(r.ours_same, r.theirs)),
+                  "ratio", 1.0, true, "like-for-like scene; median of paired repetitions"});
+  figs.push_back({"rendering, ours (not encoded) / record sample (raw)",
+                  Median(PairedRatios(r.ours_discard, r.theirs)), "ratio", 0, true, "the renderers alone"});
+  return figs;
+}
+
+// 4. rendering + encoding at 640x480 against MuJoCo's record sample
+std::vector<BenchFigure> BenchRendering(int reps, bool quick) {
+  const TempDir tmp("wmr-bench");
+  const fs::path& dir = tmp.path();
+  const int w = 640, h = 480;
+  const double fps = 30, duration = quick ? 1.0 : 10.0;
+  const std::string scene = BenchScene(dir, w, h);
+  const long frames = static_cast<long>(std::floor(duration * fps)) + 1;
+  Scenario full = Paper("sine", {"time.duration=" + std::to_string(duration)});
+  full.controller = "ahftsmc";
+  full.plant.type = "mujoco";
+  full.plant.model = scene;
+  full.video.width = w;
+  full.video.height = h;
+  full.video.fps = fps;
+  Scenario same = full;  // the sample's scene content: the model and a text overlay only
+  same.video.ghost = same.video.trail = same.video.path = false;
+  const fs::path discard = WriteDiscardingFfmpeg(dir);
+  const std::string record = WMR_RECORD_BIN;
+  const bool have_record = !record.empty() && fs::exists(record);
+  RenderRates rates;
+  for (int r = 0; r < reps; ++r) {
+    StopPoint();
+    rates.ours_same.push_back(RenderRate(same, dir, frames));
+    if (have_record) {
+      if (const auto theirs = RecordSampleRate(record, scene, duration, fps, frames)) rates.theirs.push_back(*theirs);
+    }
+    rates.ours_full.push_back(RenderRate(full, dir, frames));
+    const ScopedEnv no_encoding("WMR_FFMPEG", discard.string());
+    rates.ours_discard.push_back(RenderRate(same, dir, frames));
+  }
+  return RenderFigures(rates);
+}
+
+// Wall seconds of `wmr compare` of the paper matrix with `jobs` jobs, into dir.
+double CompareSeconds(const fs::path& dir, int jobs, bool quick) {
+  CompareOptions c;
+  c.configs = {std::string(WMR_SOURCE_DIR) + "/configs/paper/line.yaml",
+               std::string(WMR_SOURCE_DIR) + "/configs/paper/sine.yaml"};
+  if (quick) c.sets = {"time.duration=2"};
+  c.jobs = jobs;
+  c.out = (dir / ("j" + std::to_string(jobs))).string();
+  c.force = true;
+  const auto t0 = Clock::now();
+  RunCompare(c);
+  return Seconds(t0, Clock::now());
+}
+
+// 5. wmr compare of the paper matrix: --jobs 1 against --jobs N
+std::vector<BenchFigure> BenchCompare(const BenchOptions& o) {
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int n = o.jobs > 0 ? o.jobs : cores;
+  const TempDir tmp("wmr-bench-cmp");
+  std::vector<double> serial, parallel;
+  for (int r = 0; r < (o.quick ? 1 : 3); ++r)
+    for (int jobs : {1, n}) {
+      StopPoint();
+      (jobs == 1 ? serial : parallel).push_back(CompareSeconds(tmp.path(), jobs, o.quick));
+    }
+  return {{"compare, --jobs 1", Median(serial), "s", 0, false, "paper matrix, 16 runs"},
+          {"compare, --jobs " + std::to_string(n), Median(parallel), "s", 0, false, "paper matrix, 16 runs"},
+          {"compare speed-up, jobs 1 / jobs " + std::to_string(n), Median(PairedRatios(serial, parallel)), "x",
+           0.9 * n, true, "target 0.9 x " + std::to_string(n) + " jobs on " + std::to_string(cores) + " cores"}};
+}
 }  // namespace
 
 std::vector<BenchFigure> RunBench(const BenchOptions& o) {
-  std::vector<BenchFigure> figs;
   const int reps = o.quick ? 1 : 5;
   const Scenario sine = Paper("sine", o.quick ? std::vector<std::string>{"time.duration=2"} : std::vector<std::string>{});
-
+  std::vector<BenchFigure> figs;
+  const auto add = [&figs](const std::vector<BenchFigure>& section) {
+    figs.insert(figs.end(), section.begin(), section.end());
+  };
   StopPoint();
-  // 1. controllers and the FTDO: ns per control step along a real trajectory
-  {
-    const auto ctxs = Contexts(sine);
-    const int passes = o.quick ? 2 : 50;
-    for (const auto& name : ControllerNames()) {
-      Scenario s = sine;
-      s.controller = name;
-      std::vector<double> ns;
-      for (int r = 0; r < reps; ++r) {
-      StopPoint();
-        auto c = MakeController(s);
-        const auto t0 = Clock::now();
-        double acc = 0;
-        for (int p = 0; p < passes; ++p)
-          for (const auto& ctx : ctxs) acc += c->Compute(ctx).u1;
-        ns.push_back(1e9 * Seconds(t0, Clock::now()) / (passes * ctxs.size()));
-        g_sink = acc;
-      }
-      figs.push_back({"controller " + name, Median(ns), "ns/step", 0, false, "Compute() along the sine run"});
-    }
-    std::vector<double> ns;
-    for (int r = 0; r < reps; ++r) {
-      StopPoint();
-      Ftdo f(sine.observer);
-      f.Reset(ctxs[0].state);
-      const auto t0 = Clock::now();
-      for (int p = 0; p < passes; ++p)
-        for (const auto& ctx : ctxs) f.Update(sine.robot, ctx.state, {0.1, 0.01}, 1e-3);
-      ns.push_back(1e9 * Seconds(t0, Clock::now()) / (passes * ctxs.size()));
-      g_sink = f.Estimate()[0];
-    }
-    figs.push_back({"FTDO update", Median(ns), "ns/step", 0, false, "three axes"});
-  }
-
+  add(BenchControllers(sine, reps, o.quick));
   StopPoint();
-  // 2. analytic closed loop with and without logging
-  {
-    Scenario logged = sine, quiet = sine;
-    logged.controller = quiet.controller = "ahftsmc";
-    quiet.time.log_period = quiet.time.duration;
-    std::vector<double> a, b;
-    for (int r = 0; r < reps; ++r)
-      for (auto* s : {&logged, &quiet}) {
-        auto p = MakeAnalyticPlant(*s);
-        auto c = MakeController(*s);
-        const auto t0 = Clock::now();
-        const RunResult res = Simulate(*s, *p, *c);
-        (s == &logged ? a : b).push_back(s->time.duration / Seconds(t0, Clock::now()));
-        g_sink = res.metrics.axis[0].rmse;
-      }
-    figs.push_back({"analytic loop, logging every 10 ms", Median(a), "sim s / wall s", 0, true, "sine, ahftsmc"});
-    figs.push_back({"analytic loop, no logging", Median(b), "sim s / wall s", 0, true, "sine, ahftsmc"});
-  }
-
+  add(BenchAnalyticLoop(sine, reps));
   StopPoint();
-  // 3. MuJoCo: the full loop against bare mj_step replaying the same inputs from the same state
-  {
-    Scenario s = sine;
-    s.controller = "ahftsmc";
-    s.plant.type = "mujoco";
-    const long steps = StepRatio(s.time.duration, s.time.physics_step);
-    InputRecorder inputs;
-    {
-      MujocoPlant p(s);
-      auto c = MakeController(s);
-      Simulate(s, p, *c, &inputs);
-    }
-    std::vector<double> full, bare;
-    for (int r = 0; r < reps; ++r) {
-      StopPoint();
-      {
-        MujocoPlant p(s);
-        auto c = MakeController(s);
-        const auto t0 = Clock::now();
-        const RunResult res = Simulate(s, p, *c);
-        full.push_back(steps / Seconds(t0, Clock::now()));
-        g_sink = res.metrics.axis[0].rmse;
-      }
-      {
-        MujocoPlant p(s);
-        mjModel* m = const_cast<mjModel*>(p.model());
-        mjData* d = mj_makeData(m);
-        mj_copyData(d, m, p.data());
-        const int chassis = mj_name2id(m, mjOBJ_BODY, "chassis");
-        const double mass = p.Totals().mass, inertia = p.Totals().yaw_inertia;
-        const auto t0 = Clock::now();
-        for (long k = 0; k < steps; ++k) {
-          d->ctrl[0] = inputs.tau[k].right;
-          d->ctrl[1] = inputs.tau[k].left;
-          double* f = d->xfrc_applied + 6 * chassis;
-          f[0] = mass * inputs.dist[k][0];
-          f[1] = mass * inputs.dist[k][1];
-          f[5] = inertia * inputs.dist[k][2];
-          mj_step(m, d);
-        }
-        bare.push_back(steps / Seconds(t0, Clock::now()));
-        mj_deleteData(d);
-      }
-    }
-    figs.push_back({"MuJoCo full loop", Median(full), "steps/s", 0, true, "controller, observer, disturbances, logging"});
-    figs.push_back({"MuJoCo bare mj_step", Median(bare), "steps/s", 0, true,
-                    "same model, state and per-step inputs, replayed"});
-    std::vector<double> ratio;
-    for (int r = 0; r < reps; ++r) ratio.push_back(full[r] / bare[r]);
-    figs.push_back({"MuJoCo full loop / bare mj_step", Median(ratio), "ratio", 0.95, true,
-                    "median of paired repetitions; control every physics step (1 ms)"});
-    // the same with the controller and observer every 2 ms: shows how much of the gap they are
-    Scenario s2 = s;
-    s2.time.control_period = 2 * s.time.physics_step;
-    std::vector<double> full2;
-    for (int r = 0; r < reps; ++r) {
-      StopPoint();
-      MujocoPlant p(s2);
-      auto c = MakeController(s2);
-      const auto t0 = Clock::now();
-      const RunResult res = Simulate(s2, p, *c);
-      full2.push_back(steps / Seconds(t0, Clock::now()));
-      g_sink = res.metrics.axis[0].rmse;
-    }
-    figs.push_back({"MuJoCo full loop, control every 2 ms / bare mj_step", Median(full2) / Median(bare), "ratio", 0,
-                    true, "bare replay of the 1 ms run's inputs (comparable solver work)"});
-  }
-
+  add(BenchMujoco(sine, reps));
   StopPoint();
-  // 4. rendering + encoding at 640x480 against MuJoCo's record sample
-  {
-    const TempDir tmp("wmr-bench");
-    const fs::path& dir = tmp.path();
-    const int w = 640, h = 480;
-    const double fps = 30, duration = o.quick ? 1.0 : 10.0;
-    const std::string scene = BenchScene(dir, w, h);
-    const long frames = static_cast<long>(std::floor(duration * fps)) + 1;
-    Scenario full = Paper("sine", {"time.duration=" + std::to_string(duration)});
-    full.controller = "ahftsmc";
-    full.plant.type = "mujoco";
-    full.plant.model = scene;
-    full.video.width = w;
-    full.video.height = h;
-    full.video.fps = fps;
-    Scenario same = full;  // the sample's scene content: the model and a text overlay only
-    same.video.ghost = same.video.trail = same.video.path = false;
-    // an "ffmpeg" that takes the frames and discards them: separates encoding from rendering
-    const fs::path discard = dir / "discard-ffmpeg";
-    std::ofstream(discard) << "#!/bin/sh\nfor a; do last=\"$a\"; done\ncat > /dev/null\n: > \"$last\"\n";
-    fs::permissions(discard, fs::perms::owner_all);
-    const char* env = std::getenv("WMR_FFMPEG");
-    const std::string saved = env ? env : "";
-    const std::string record = WMR_RECORD_BIN;
-    std::vector<double> ours_same, ours_full, ours_discard, theirs;
-    for (int r = 0; r < reps; ++r) {
-      StopPoint();
-      auto render = [&](const Scenario& s) {
-        const auto t0 = Clock::now();
-        RunWithVideo(s, (dir / "bench.mp4").string(), false);
-        return frames / Seconds(t0, Clock::now());
-      };
-      ours_same.push_back(render(same));
-      if (!record.empty() && fs::exists(record)) {
-        const Process p = Spawn({record, scene, std::to_string(duration), std::to_string(fps), "/dev/null"});
-        if (p.status == 0 || (WIFEXITED(p.status) && WEXITSTATUS(p.status) == 1))  // the sample returns 1
-          theirs.push_back(frames / p.seconds);
-      }
-      ours_full.push_back(render(full));
-      setenv("WMR_FFMPEG", discard.c_str(), 1);
-      ours_discard.push_back(render(same));
-      if (env) setenv("WMR_FFMPEG", saved.c_str(), 1);
-      else unsetenv("WMR_FFMPEG");
-    }
-    figs.push_back({"render + encode, ours, sample's scene", Median(ours_same), "frames/s", 0, true,
-                    "640x480, fast defaults, follow camera, overlay; H.264 by ffmpeg beside it"});
-    figs.push_back({"render + encode, ours, with path, trail, ghost", Median(ours_full), "frames/s", 0, true,
-                    "what tools/run.sh renders"});
-    figs.push_back({"render, ours, frames discarded (no encoding)", Median(ours_discard), "frames/s", 0, true,
-                    "sample's scene; isolates the encoder's cost"});
-    if (!theirs.empty()) {
-      figs.push_back({"render + raw write, MuJoCo record (OSMesa)", Median(theirs), "frames/s", 0, true,
-                      "same scene, size and quality, no depth readback, raw RGB to /dev/null, no encoding"});
-      std::vector<double> ratio;
-      for (std::size_t r = 0; r < std::min(ours_same.size(), theirs.size()); ++r) ratio.push_back(ours_same[r] / theirs[r]);
-      figs.push_back({"rendering, ours (encoded) / record sample (raw)", Median(ratio), "ratio", 1.0, true,
-                      "like-for-like scene; median of paired repetitions"});
-      ratio.clear();
-      for (std::size_t r = 0; r < std::min(ours_discard.size(), theirs.size()); ++r)
-        ratio.push_back(ours_discard[r] / theirs[r]);
-      figs.push_back({"rendering, ours (not encoded) / record sample (raw)", Median(ratio), "ratio", 0, true,
-                      "the renderers alone"});
-    } else {
-      figs.push_back({"rendering, ours (encoded) / record sample (raw)", std::nan(""), "ratio", 1.0, true,
-                      "record sample not built (libmujoco-samples missing)"});
-    }
-  }
-
+  add(BenchRendering(reps, o.quick));
   StopPoint();
-  // 5. wmr compare of the paper matrix: --jobs 1 against --jobs N
-  {
-    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    const int n = o.jobs > 0 ? o.jobs : cores;
-    const TempDir tmp("wmr-bench-cmp");
-    const fs::path& dir = tmp.path();
-    std::vector<double> serial, parallel;
-    for (int r = 0; r < (o.quick ? 1 : 3); ++r)
-      for (int jobs : {1, n}) {
-        StopPoint();
-        CompareOptions c;
-        c.configs = {std::string(WMR_SOURCE_DIR) + "/configs/paper/line.yaml",
-                     std::string(WMR_SOURCE_DIR) + "/configs/paper/sine.yaml"};
-        if (o.quick) c.sets = {"time.duration=2"};
-        c.jobs = jobs;
-        c.out = (dir / ("j" + std::to_string(jobs))).string();
-        c.force = true;
-        const auto t0 = Clock::now();
-        RunCompare(c);
-        (jobs == 1 ? serial : parallel).push_back(Seconds(t0, Clock::now()));
-      }
-    std::vector<double> speedup;
-    for (std::size_t r = 0; r < serial.size(); ++r) speedup.push_back(serial[r] / parallel[r]);
-    figs.push_back({"compare, --jobs 1", Median(serial), "s", 0, false, "paper matrix, 16 runs"});
-    figs.push_back({"compare, --jobs " + std::to_string(n), Median(parallel), "s", 0, false, "paper matrix, 16 runs"});
-    figs.push_back({"compare speed-up, jobs 1 / jobs " + std::to_string(n), Median(speedup), "x", 0.9 * n, true,
-                    "target 0.9 x " + std::to_string(n) + " jobs on " + std::to_string(cores) + " cores"});
-  }
+  add(BenchCompare(o));
   return figs;
 }
 

@@ -4,6 +4,7 @@
 
 #include "controller_registry.h"
 #include "mujoco_plant.h"
+#include "simulation.h"
 #include "video.h"
 
 namespace wmr {
@@ -14,10 +15,9 @@ RunResult RunWithVideo(const Scenario& s, const std::string& video_path, bool pr
   if (s.video.ghost) {
     Scenario a = s;
     a.plant.type = "analytic";
-    auto plant = MakeAnalyticPlant(a);
-    auto controller = MakeController(a);
-    ghost = GhostTrack::From(Simulate(a, *plant, *controller));
+    ghost = GhostTrack::From(RunScenario(a));
   }
+  // the recorder renders this very plant: built here, not by RunScenario
   MujocoPlant plant(s);
   auto controller = MakeController(s);
   VideoRecorder recorder(s, plant, video_path, std::move(ghost), progress);
