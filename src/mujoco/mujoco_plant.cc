@@ -303,8 +303,10 @@ void MujocoPlant::Step(const WheelTorques& tau, const Vec3& d, double /*dt*/) {
     failure_ = "t = " + Num(t) + " s: " + e.what();
     return;
   }
-  failure_ = NewWarning(t);
-  if (!failure_.empty()) return;
+  if (std::string warning = NewWarning(t); !warning.empty()) {
+    failure_ = std::move(warning);
+    return;
+  }
   const double th = Heading();
   theta_unwrapped_ += WrapAngle(th - theta_last_);
   theta_last_ = th;
