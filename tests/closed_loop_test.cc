@@ -20,8 +20,14 @@ Scenario Paper(const std::string& name, const std::string& controller, std::vect
 }
 
 // The documented extension (NOTES.md section 3): heading-aligned second layer + lateral guidance.
+// A controller without a second layer (kanayama) gets the guidance only.
 std::vector<std::string> Extension(const std::string& controller) {
-  return {"controllers." + controller + ".second_layer.heading_aligned=true", "guidance.lateral_gain=2"};
+  std::vector<std::string> sets = {"guidance.lateral_gain=2"};
+  for (const auto& c : ControllerInfos())
+    for (const auto& k : c.keys)
+      if (c.name == controller && k.key == "second_layer.heading_aligned")
+        sets.push_back("controllers." + controller + ".second_layer.heading_aligned=true");
+  return sets;
 }
 
 RunResult RunIt(const Scenario& s) {

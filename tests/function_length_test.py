@@ -14,7 +14,7 @@ import re
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-CONTROL = re.compile(r"^(for|if|while|switch|do|else|return|//|case)\\b")
+CONTROL = re.compile(r"^(//|/\*|\*|(for|if|while|switch|do|else|return|case)\b)")
 NOT_FUNCTION = re.compile(r"^\s*(namespace|class|struct|enum|union|extern)\b|=\s*\{$|^\s*(template\s*<[^>]*>\s*)?(struct|class)\b")
 
 
