@@ -40,6 +40,12 @@ class LogWriter {
     else row_[n_++] = value;
   }
   void operator()(const std::string& name, double value) { (*this)(name.c_str(), value); }
+  // PREFIX_x, PREFIX_y, PREFIX_theta from a per-axis array.
+  void Axes(const std::string& prefix, const double* v) {
+    (*this)(prefix + "_x", v[0]);
+    (*this)(prefix + "_y", v[1]);
+    (*this)(prefix + "_theta", v[2]);
+  }
 
  private:
   std::vector<std::string>* names_ = nullptr;

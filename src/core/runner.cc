@@ -25,14 +25,9 @@ int StopRequested() { return g_stop.load(std::memory_order_relaxed); }
 namespace {
 // What one row of the log is made of.
 struct RowInputs {
-  double t;
-  const State& x;
-  const RefSample& ref;
-  const Vec3& e;
+  const StepInfo& step;  // t, state, reference, error, applied torques, disturbance
   const Inputs& command;
-  const WheelTorques& applied;
   bool saturated;
-  const Vec3& d;
   const Vec3& dhat;
 };
 struct BaseColumn {
@@ -42,27 +37,27 @@ struct BaseColumn {
 // The base columns of timeseries.csv, each with its value: one list, so names and values
 // cannot fall out of step.
 const BaseColumn kBaseColumns[] = {
-    {"t", [](const RowInputs& r) { return r.t; }},
-    {"x", [](const RowInputs& r) { return r.x.x; }},
-    {"y", [](const RowInputs& r) { return r.x.y; }},
-    {"theta", [](const RowInputs& r) { return r.x.theta; }},
-    {"xd", [](const RowInputs& r) { return r.ref.x; }},
-    {"yd", [](const RowInputs& r) { return r.ref.y; }},
-    {"thetad", [](const RowInputs& r) { return r.ref.theta; }},
-    {"ex", [](const RowInputs& r) { return r.e[0]; }},
-    {"ey", [](const RowInputs& r) { return r.e[1]; }},
-    {"etheta", [](const RowInputs& r) { return r.e[2]; }},
-    {"vx", [](const RowInputs& r) { return r.x.xdot; }},
-    {"vy", [](const RowInputs& r) { return r.x.ydot; }},
-    {"omega", [](const RowInputs& r) { return r.x.thetadot; }},
+    {"t", [](const RowInputs& r) { return r.step.t; }},
+    {"x", [](const RowInputs& r) { return r.step.state.x; }},
+    {"y", [](const RowInputs& r) { return r.step.state.y; }},
+    {"theta", [](const RowInputs& r) { return r.step.state.theta; }},
+    {"xd", [](const RowInputs& r) { return r.step.ref.x; }},
+    {"yd", [](const RowInputs& r) { return r.step.ref.y; }},
+    {"thetad", [](const RowInputs& r) { return r.step.ref.theta; }},
+    {"ex", [](const RowInputs& r) { return r.step.error[0]; }},
+    {"ey", [](const RowInputs& r) { return r.step.error[1]; }},
+    {"etheta", [](const RowInputs& r) { return r.step.error[2]; }},
+    {"vx", [](const RowInputs& r) { return r.step.state.xdot; }},
+    {"vy", [](const RowInputs& r) { return r.step.state.ydot; }},
+    {"omega", [](const RowInputs& r) { return r.step.state.thetadot; }},
     {"u1", [](const RowInputs& r) { return r.command.u1; }},
     {"u2", [](const RowInputs& r) { return r.command.u2; }},
-    {"tau_r", [](const RowInputs& r) { return r.applied.right; }},
-    {"tau_l", [](const RowInputs& r) { return r.applied.left; }},
+    {"tau_r", [](const RowInputs& r) { return r.step.applied.right; }},
+    {"tau_l", [](const RowInputs& r) { return r.step.applied.left; }},
     {"saturated", [](const RowInputs& r) { return r.saturated ? 1.0 : 0.0; }},
-    {"dx", [](const RowInputs& r) { return r.d[0]; }},
-    {"dy", [](const RowInputs& r) { return r.d[1]; }},
-    {"dtheta", [](const RowInputs& r) { return r.d[2]; }},
+    {"dx", [](const RowInputs& r) { return r.step.disturbance[0]; }},
+    {"dy", [](const RowInputs& r) { return r.step.disturbance[1]; }},
+    {"dtheta", [](const RowInputs& r) { return r.step.disturbance[2]; }},
     {"dhat_x", [](const RowInputs& r) { return r.dhat[0]; }},
     {"dhat_y", [](const RowInputs& r) { return r.dhat[1]; }},
     {"dhat_theta", [](const RowInputs& r) { return r.dhat[2]; }},
@@ -188,8 +183,9 @@ class ClosedLoop {
     if (std::string bad = CheckState(x, e, s_.limits); !bad.empty()) return Fail(bad, t);
     if (k % n_ctrl_ == 0 && k < n_steps_ && !Control(t, x, ref)) return false;
     const Vec3 d = disturbance_.At(t);
-    if (k % n_log_ == 0) LogRow({t, x, ref, e, command_, applied_, saturated_, d, dhat_used_});
-    if (listener_) listener_->OnStep({t, x, ref, e, applied_, d});
+    const StepInfo info{t, x, ref, e, applied_, d};
+    if (k % n_log_ == 0) LogRow({info, command_, saturated_, dhat_used_});
+    if (listener_) listener_->OnStep(info);
     if (k == n_steps_) return false;
     metrics_.Add(t, dt_, e, applied_, saturated_);
     if (res_.has_window && k >= window_k_) window_.Add(t, dt_, e, applied_, saturated_);
@@ -233,7 +229,7 @@ class ClosedLoop {
     for (const auto& b : kBaseColumns) *row++ = b.value(in);
     LogWriter w(row);
     controller_.Log(w);
-    plant_.ExtraValues(in.d, row + n_ctrl_cols_);
+    plant_.ExtraValues(in.step.disturbance, row + n_ctrl_cols_);
   }
 
   bool Fail(const std::string& why, double t) {

@@ -23,9 +23,7 @@ Abhsmc::Abhsmc(const AbhsmcParams& p, const RobotParams& nominal) : p_(p), robot
 void Abhsmc::Log(LogWriter& w) const {
   w("s1", s1_);
   w("z2", z2_);
-  w("fhat_x", fhat_[0]);
-  w("fhat_y", fhat_[1]);
-  w("fhat_theta", fhat_[2]);
+  w.Axes("fhat", fhat_);
 }
 
 Inputs Abhsmc::Compute(const ControlContext& c) {

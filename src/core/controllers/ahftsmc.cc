@@ -28,9 +28,7 @@ void Ahftsmc::Log(LogWriter& w) const {
   w("sigma_x", sx_);
   w("sigma_y", sy_);
   for (int i = 0; i < kGains; ++i) w(kGainNames[i], k_[i]);
-  w("jac_x", jac_[0]);
-  w("jac_y", jac_[1]);
-  w("jac_theta", jac_[2]);
+  w.Axes("jac", jac_);
 }
 
 void Ahftsmc::Adapt(int axis, double e1, double sigma, double inv_g, double dsig_dc[3], double q,

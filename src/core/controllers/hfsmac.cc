@@ -26,9 +26,7 @@ Hfsmac::Hfsmac(const HfsmacParams& p, const RobotParams& nominal) : p_(p), robot
 void Hfsmac::Log(LogWriter& w) const {
   w("s1", s1_);
   w("s2", s2_);
-  w("fhat_x", fhat_[0]);
-  w("fhat_y", fhat_[1]);
-  w("fhat_theta", fhat_[2]);
+  w.Axes("fhat", fhat_);
 }
 
 Inputs Hfsmac::Compute(const ControlContext& c) {
