@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "test_support.h"
+
 namespace wmr {
 namespace {
 
@@ -22,7 +24,7 @@ void Drive(AnalyticPlant& p, const Inputs& u, const Vec3& d, double dt, int n) {
   for (int i = 0; i < n; ++i) p.Step(ToWheels(u), d, dt);
 }
 
-double Speed(const State& s) { return s.xdot * std::cos(s.theta) + s.ydot * std::sin(s.theta); }
+using test::Speed;
 
 TEST(AnalyticPlant, ZeroInputKeepsSpeedAndYawRate) {
   // u = 0, d = 0: m v' = 0 and J theta'' = 0, so v and omega keep their initial values while

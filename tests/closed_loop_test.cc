@@ -10,14 +10,12 @@
 #include "controller_registry.h"
 #include "runner.h"
 #include "scenario_yaml.h"
+#include "test_support.h"
 
 namespace wmr {
 namespace {
 
-Scenario Paper(const std::string& name, const std::string& controller, std::vector<std::string> sets = {}) {
-  sets.push_back("controller=" + controller);
-  return LoadScenarioFile(std::string(WMR_SOURCE_DIR) + "/configs/paper/" + name + ".yaml", sets);
-}
+using namespace test;  // Paper, RunAnalytic
 
 // The documented extension (NOTES.md section 3): heading-aligned second layer + lateral guidance.
 // A controller without a second layer (kanayama) gets the guidance only.
@@ -30,12 +28,6 @@ std::vector<std::string> Extension(const std::string& controller) {
   return sets;
 }
 
-RunResult RunIt(const Scenario& s) {
-  auto p = MakeAnalyticPlant(s);
-  auto c = MakeController(s);
-  return Simulate(s, *p, *c);
-}
-
 struct Case {
   std::string scenario, controller;
   friend void PrintTo(const Case& c, std::ostream* os) { *os << c.scenario << "/" << c.controller; }
@@ -44,7 +36,7 @@ struct Case {
 class ClosedLoop : public testing::TestWithParam<Case> {};
 
 TEST_P(ClosedLoop, PaperStructureStaysFiniteAndHeadingSettles) {
-  const RunResult r = RunIt(Paper(GetParam().scenario, GetParam().controller));
+  const RunResult r = RunAnalytic(Paper(GetParam().scenario, GetParam().controller, {}));
   ASSERT_TRUE(r.complete) << r.failure;
   ASSERT_GT(r.RowCount(), 0u);  // an empty log would pass the loop below
   for (double v : r.rows) ASSERT_TRUE(std::isfinite(v));
@@ -59,7 +51,7 @@ TEST_P(ClosedLoop, PaperStructureStaysFiniteAndHeadingSettles) {
 }
 
 TEST_P(ClosedLoop, WithGuidanceEveryAxisSettles) {
-  const RunResult r = RunIt(Paper(GetParam().scenario, GetParam().controller, Extension(GetParam().controller)));
+  const RunResult r = RunAnalytic(Paper(GetParam().scenario, GetParam().controller, Extension(GetParam().controller)));
   ASSERT_TRUE(r.complete) << r.failure;
   for (int i = 0; i < 3; ++i) {
     ASSERT_TRUE(r.metrics.axis[i].settling_time.has_value()) << "axis " << i;
@@ -81,7 +73,7 @@ TEST(Ahftsmc, AdaptiveGainsStayPositiveAndBounded) {
   // A high learning rate pushes gains to their projection bounds; they must stay inside.
   for (const char* sc : {"line", "sine"}) {
     const Scenario s = Paper(sc, "ahftsmc", {"controllers.ahftsmc.adaptation.rate=500"});
-    const RunResult r = RunIt(s);
+    const RunResult r = RunAnalytic(s);
     ASSERT_TRUE(r.complete) << r.failure;
     const AhftsmcParams& p = s.controllers.Get<Ahftsmc>();
     const double g0[12] = {p.c1, p.c2, p.c3, p.c4, p.c5, p.c6, p.c7, p.c8, p.c9, p.kx, p.ky, p.k_theta};
@@ -103,7 +95,7 @@ TEST(Ahftsmc, AdaptiveGainsStayPositiveAndBounded) {
 
 TEST(Ahftsmc, AdaptationOffKeepsGains) {
   const Scenario s = Paper("sine", "ahftsmc", {"controllers.ahftsmc.adaptation.enabled=false"});
-  const RunResult r = RunIt(s);
+  const RunResult r = RunAnalytic(s);
   ASSERT_TRUE(r.complete) << r.failure;
   const AhftsmcParams& p = s.controllers.Get<Ahftsmc>();
   const std::map<std::string, double> gains = {
@@ -131,9 +123,9 @@ TEST(Ahftsmc, ObserverImprovesRejectionOfThePaperDisturbance) {
   // Measured: 0.0008 / 0.0011 m with, 0.0066 / 0.0043 m without. The paper's constant-weight
   // structure is not used here: its uncorrected offset (see above) dominates the window RMSE.
   auto ext = Extension("ahftsmc");
-  const RunResult on = RunIt(Paper("sine", "ahftsmc", ext));
+  const RunResult on = RunAnalytic(Paper("sine", "ahftsmc", ext));
   ext.push_back("controllers.ahftsmc.use_observer=false");
-  const RunResult off = RunIt(Paper("sine", "ahftsmc", ext));
+  const RunResult off = RunAnalytic(Paper("sine", "ahftsmc", ext));
   ASSERT_TRUE(on.has_window && off.has_window);
   for (int i = 0; i < 2; ++i) EXPECT_LT(on.window.axis[i].rmse, 0.5 * off.window.axis[i].rmse) << "axis " << i;
 }
@@ -142,7 +134,8 @@ TEST(Ftdo, EstimateFollowsTheInjectedDisturbanceInClosedLoop) {
   // Sine scenario without parametric error: after the onset transient the lumped disturbance
   // is the acting part d_eff only, and d-hat must follow it. Measured worst 1.3e-3 m/s^2 after
   // t = 9 s; 0.01 m/s^2 is 0.5 % of the disturbance's peak.
-  const RunResult r = RunIt(Paper("sine", "ahftsmc", {"uncertainty.mass_scale=1", "uncertainty.inertia_scale=1"}));
+  const RunResult r =
+      RunAnalytic(Paper("sine", "ahftsmc", {"uncertainty.mass_scale=1", "uncertainty.inertia_scale=1"}));
   const auto t = r.Column("t"), dh = r.Column("dhat_x"), de = r.Column("dx_eff");
   const auto dhy = r.Column("dhat_y"), dey = r.Column("dy_eff");
   ASSERT_TRUE(r.complete) << r.failure;

@@ -16,28 +16,16 @@
 #include "controller_registry.h"
 #include "hfsmac.h"
 #include "hsmc.h"
+#include "law_support.h"
 #include "runner.h"
 #include "scenario_yaml.h"
+#include "test_support.h"
 
 namespace wmr {
 namespace {
 
-// Robot constants, written out and passed explicitly (not the defaults).
-constexpr double kM = 9.0, kJ = 0.30, kR = 0.0975, kL = 0.165;
-constexpr double kRm = kR * kM;         // r m
-constexpr double kGt = kL / (kR * kJ);  // g_theta: model.h, theta'' = L/(r J) u2 with u2 = T_r - T_l
-constexpr double kTol = 1e-12;
-constexpr double kDt = 0.01;
-
-RobotParams Robot() {
-  RobotParams p;
-  p.mass = kM;
-  p.inertia = kJ;
-  p.wheel_radius = kR;
-  p.half_track = kL;
-  p.torque_limit = 3.0;
-  return p;
-}
+// Robot(), its constants kM, kJ, kR, kL, kRm, kGt, and kTol, kDt, Ctx, Logged: law_support.h.
+using namespace test;
 
 Switching Tanh(double boundary) {
   Switching s;
@@ -131,34 +119,12 @@ AbhsmcParams AbhsmcGains() {
   return p;
 }
 
-// Value of a logged column by name; fails the test when the column is missing.
-double Logged(const Controller& c, const std::string& name) {
-  const auto cols = LogNames(c);
-  std::vector<double> v(cols.size());
-  LogWriter w(v.data());
-  c.Log(w);
-  for (std::size_t i = 0; i < cols.size(); ++i)
-    if (cols[i] == name) return v[i];
-  ADD_FAILURE() << c.Name() << " logs no column " << name;
-  return std::nan("");
-}
-
 // One control step as the runner does it: Compute, then Applied with the inputs realised
 // (unsaturated here), which is where some laws commit their adaptation step.
 Inputs Step(Controller& c, const ControlContext& ctx) {
   const Inputs u = c.Compute(ctx);
   c.Applied(u);
   return u;
-}
-
-ControlContext Ctx(const State& s, const RefSample& r, Vec3 dhat = {0, 0, 0}, double t = 1.3) {
-  ControlContext c;
-  c.t = t;
-  c.dt = kDt;
-  c.state = s;
-  c.ref = r;
-  c.dhat = dhat;
-  return c;
 }
 
 // A unicycle-consistent reference at (x0, y0), heading th, speed v, acceleration a, yaw rate w,
@@ -402,7 +368,7 @@ DhatSeen RunLine(const std::string& controller, std::vector<std::string> sets) {
   sets.push_back("disturbances.1.value=1.2");
   sets.push_back("controller=" + controller);
   sets.push_back("time.duration=6");
-  const Scenario s = LoadScenarioFile(std::string(WMR_SOURCE_DIR) + "/configs/paper/line.yaml", sets);
+  const Scenario s = Paper("line", sets);
   auto plant = MakeAnalyticPlant(s);
   DhatRecorder rec(MakeController(s));
   const RunResult r = Simulate(s, *plant, rec);

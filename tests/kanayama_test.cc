@@ -13,27 +13,18 @@
 #include <vector>
 
 #include "kanayama.h"
+#include "law_support.h"
 #include "model.h"
 #include "runner.h"
 #include "scenario_yaml.h"
+#include "test_support.h"
 
 namespace wmr {
 namespace {
 
-constexpr double kM = 9.0, kJ = 0.30, kR = 0.0975, kL = 0.165;
-constexpr double kRm = kR * kM;         // r m
-constexpr double kGt = kL / (kR * kJ);  // g_theta
-constexpr double kTol = 1e-12;
-
-RobotParams Robot() {
-  RobotParams p;
-  p.mass = kM;
-  p.inertia = kJ;
-  p.wheel_radius = kR;
-  p.half_track = kL;
-  p.torque_limit = 3.0;
-  return p;
-}
+// Robot(), its constants kM, kJ, kR, kL, kRm, kGt, and kTol, Ctx, Logged: law_support.h
+// (Ctx's dt, 0.01 s, is not read by the law); Paper: test_support.h.
+using namespace test;
 
 // Gains unlike the defaults, so a swapped gain shows.
 KanayamaParams Gains() {
@@ -46,27 +37,6 @@ KanayamaParams Gains() {
   p.kc = 0.7;
   p.use_observer = true;
   return p;
-}
-
-ControlContext Ctx(const State& s, const RefSample& r, Vec3 dhat = {0, 0, 0}) {
-  ControlContext c;
-  c.t = 1.3;
-  c.dt = 0.001;
-  c.state = s;
-  c.ref = r;
-  c.dhat = dhat;
-  return c;
-}
-
-double Logged(const Controller& c, const std::string& name) {
-  const auto cols = LogNames(c);
-  std::vector<double> v(cols.size());
-  LogWriter w(v.data());
-  c.Log(w);
-  for (std::size_t i = 0; i < cols.size(); ++i)
-    if (cols[i] == name) return v[i];
-  ADD_FAILURE() << "no column " << name;
-  return std::nan("");
 }
 
 // A unicycle reference at (x0, y0), heading th, speed v, acceleration a, yaw rate w, yaw
@@ -276,10 +246,6 @@ TEST(Kanayama, NamesItselfAndLogsItsErrors) {
 // ---------------------------------------------------------------------------------------------
 // Closed loop, analytic plant, the paper's scenarios (their disturbances; the sine with +30 %
 // mass and inertia), default gains, constructed directly.
-Scenario Paper(const std::string& name, std::vector<std::string> sets = {}) {
-  return LoadScenarioFile(std::string(WMR_SOURCE_DIR) + "/configs/paper/" + name + ".yaml", sets);
-}
-
 RunResult RunKanayama(const Scenario& s, KanayamaParams p = {}) {
   auto plant = MakeAnalyticPlant(s);
   Kanayama ctl(p, s.robot);

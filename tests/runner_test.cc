@@ -8,23 +8,16 @@
 
 #include "controller_registry.h"
 #include "scenario_yaml.h"
+#include "test_support.h"
 
 namespace wmr {
 namespace {
 
-Scenario Paper(const char* name, std::vector<std::string> sets = {}) {
-  return LoadScenarioFile(std::string(WMR_SOURCE_DIR) + "/configs/paper/" + name, sets);
-}
-
-RunResult RunIt(const Scenario& s) {
-  auto p = MakeAnalyticPlant(s);
-  auto c = MakeController(s);
-  return Simulate(s, *p, *c);
-}
+using namespace test;  // Paper, RunAnalytic
 
 TEST(Runner, LogsEveryLogPeriodWithBaseColumnsFirst) {
-  const Scenario s = Paper("line.yaml", {"time.duration=2"});
-  const RunResult r = RunIt(s);
+  const Scenario s = Paper("line", {"time.duration=2"});
+  const RunResult r = RunAnalytic(s);
   ASSERT_TRUE(r.complete) << r.failure;
   for (std::size_t i = 0; i < BaseColumns().size(); ++i) EXPECT_EQ(r.columns[i], BaseColumns()[i]);
   EXPECT_EQ(r.RowCount(), 201u);  // t = 0, 0.01, ..., 2.0
@@ -35,8 +28,8 @@ TEST(Runner, LogsEveryLogPeriodWithBaseColumnsFirst) {
 }
 
 TEST(Runner, TorquesRespectTheLimit) {
-  const Scenario s = Paper("sine.yaml", {"robot.torque_limit=0.2", "time.duration=3"});
-  const RunResult r = RunIt(s);
+  const Scenario s = Paper("sine", {"robot.torque_limit=0.2", "time.duration=3"});
+  const RunResult r = RunAnalytic(s);
   for (const char* c : {"tau_r", "tau_l"})
     for (double v : r.Column(c)) ASSERT_LE(std::abs(v), 0.2);
   EXPECT_GT(r.metrics.saturation_fraction, 0.0);
@@ -44,8 +37,8 @@ TEST(Runner, TorquesRespectTheLimit) {
 
 TEST(Runner, StopsAtTheFirstOutOfBoundsState) {
   // The line scenario starts with a 0.08 m lateral transient; a 1 cm bound must stop it.
-  const Scenario s = Paper("line.yaml", {"limits.max_position_error=0.01"});
-  const RunResult r = RunIt(s);
+  const Scenario s = Paper("line", {"limits.max_position_error=0.01"});
+  const RunResult r = RunAnalytic(s);
   EXPECT_FALSE(r.complete);
   EXPECT_NE(r.failure.find("position error"), std::string::npos) << r.failure;
   EXPECT_GT(r.failure_time, 0.0);
@@ -54,8 +47,8 @@ TEST(Runner, StopsAtTheFirstOutOfBoundsState) {
 }
 
 TEST(Runner, SameScenarioSameBits) {
-  const Scenario s = Paper("sine.yaml", {"time.duration=5"});
-  const RunResult a = RunIt(s), b = RunIt(s);
+  const Scenario s = Paper("sine", {"time.duration=5"});
+  const RunResult a = RunAnalytic(s), b = RunAnalytic(s);
   ASSERT_EQ(a.rows.size(), b.rows.size());
   EXPECT_EQ(0, std::memcmp(a.rows.data(), b.rows.data(), a.rows.size() * sizeof(double)));
 }

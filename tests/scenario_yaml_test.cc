@@ -14,18 +14,12 @@
 #include "controller_registry.h"
 #include "runner.h"
 #include "sweep_spec.h"
+#include "test_support.h"
 
 namespace wmr {
 namespace {
 
-std::vector<Problem> ProblemsOf(const std::string& yaml, const std::vector<std::string>& sets = {}) {
-  try {
-    ParseScenario(yaml, "test.yaml", sets);
-  } catch (const ConfigError& e) {
-    return e.problems();
-  }
-  return {};
-}
+using namespace test;  // ProblemsOf, Paper, TempDir
 
 void ExpectOne(const std::string& yaml, const std::string& key, int line, const std::string& fragment) {
   const auto ps = ProblemsOf(yaml);
@@ -125,8 +119,8 @@ TEST(ScenarioYaml, MissingFile) {
 }
 
 TEST(ScenarioYaml, ResolvedScenarioRoundTripsBitForBit) {
-  for (const char* f : {"/configs/paper/line.yaml", "/configs/paper/sine.yaml"}) {
-    Scenario a = LoadScenarioFile(std::string(WMR_SOURCE_DIR) + f, {"time.duration=3"});
+  for (const char* f : {"line", "sine"}) {
+    Scenario a = Paper(f, {"time.duration=3"});
     a.reference.omega = 0.1 + 1e-16 * 3;  // a value with a long decimal expansion
     const std::string text = EmitScenario(a);
     const Scenario b = ParseScenario(text, "resolved.yaml");
@@ -161,17 +155,10 @@ std::vector<Problem> ProblemsFrom(F&& load) {
   return {};
 }
 
-// A fresh folder for files the test writes.
-std::string TempDir() {
-  std::string t = ::testing::TempDir() + "wmr-yaml-XXXXXX";
-  if (!mkdtemp(t.data())) ADD_FAILURE() << "mkdtemp";
-  return t;
-}
-
 void Write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 TEST(ScenarioYaml, FileThatIsNotARegularFile) {
-  const std::string dir = TempDir();
+  const std::string dir = TempDir("wmr-yaml");
   const std::string fifo = dir + "/fifo.yaml";
   ASSERT_EQ(0, mkfifo(fifo.c_str(), 0600));
   for (const std::string& path : {dir, std::string("/dev/zero"), fifo}) {
@@ -230,7 +217,7 @@ TEST(ScenarioYaml, AliasBombIsBounded) {
   EXPECT_EQ(pset[0].file.rfind("--set disturbances=", 0), 0u) << pset[0].ToString();
   // fine below the bound: a few shared sections
   EXPECT_TRUE(ProblemsOf("robot: &r {mass: 9}\n").size() == 0);
-  const std::string dir = TempDir();
+  const std::string dir = TempDir("wmr-yaml");
   Write(dir + "/sweep.yaml", AliasBomb());
   EXPECT_TRUE(Mentions(ProblemsFrom([&] { LoadSweepFile(dir + "/sweep.yaml"); }), "expands to more than 100000 nodes"));
   std::filesystem::remove_all(dir);
@@ -245,7 +232,7 @@ TEST(ScenarioYaml, DuplicateKeys) {
   ASSERT_EQ(ps.size(), 1u) << Fragment(ps);
   EXPECT_EQ(ps[0].file, "--set robot={mass: 1, mass: 2}");
   EXPECT_NE(ps[0].message.find("duplicate key"), std::string::npos);
-  const std::string dir = TempDir();
+  const std::string dir = TempDir("wmr-yaml");
   Write(dir + "/sweep.yaml", "base: x.yaml\ndraws: 3\ndraws: 4\n");
   const auto pw = ProblemsFrom([&] { LoadSweepFile(dir + "/sweep.yaml"); });
   EXPECT_TRUE(Mentions(pw, ":3: draws: duplicate key (first at line 2)")) << Fragment(pw);
@@ -312,7 +299,7 @@ TEST(ScenarioYaml, NameIsAValidDirectoryName) {
   ExpectOne("name: " + std::string(101, 'x') + "\n", "name", 1, "at most 100 bytes");
   EXPECT_EQ(ParseScenario("name: " + std::string(100, 'x') + "\n", "t.yaml").name.size(), 100u);
   EXPECT_EQ(ParseScenario("name: p\xc3\xa4per-line_2\n", "t.yaml").name, "p\xc3\xa4per-line_2");
-  const std::string dir = TempDir();
+  const std::string dir = TempDir("wmr-yaml");
   Write(dir + "/sweep.yaml", "name: ../up\nbase: x.yaml\n");
   EXPECT_TRUE(Mentions(ProblemsFrom([&] { LoadSweepFile(dir + "/sweep.yaml"); }), ":1: name: must not"));
   std::filesystem::remove_all(dir);
@@ -324,7 +311,7 @@ TEST(ScenarioYaml, StringsAreValidUtf8) {
   ExpectOne("description: \xed\xa0\x80\n", "description", 1, "not valid UTF-8");  // a surrogate
   ExpectOne("description: \"a\\0b\"\n", "description", 1, "NUL");
   EXPECT_EQ(ParseScenario("description: \"\xe2\x82\xac \xf0\x9f\x98\x80\"\n", "t.yaml").description, "\xe2\x82\xac \xf0\x9f\x98\x80");
-  const std::string dir = TempDir();
+  const std::string dir = TempDir("wmr-yaml");
   Write(dir + "/sweep.yaml", "base: x.yaml\nsets: [\"a=caf\xe9\"]\nvary:\n  - {key: controller, choice: [hsmc, \"caf\xe9\"]}\n");
   const auto ps = ProblemsFrom([&] { LoadSweepFile(dir + "/sweep.yaml"); });
   EXPECT_TRUE(Mentions(ps, ":2: sets[0]: not valid UTF-8")) << Fragment(ps);
@@ -368,7 +355,7 @@ TEST(ScenarioYaml, ModelPathIsResolvedAndAbsolute) {
   EXPECT_EQ(ParseScenario(EmitScenario(s), "/elsewhere/resolved.yaml").plant.model, "/cfg/m.xml");
   EXPECT_NE(EmitScenario(Scenario{}).find("  model: \"\"\n"), std::string::npos);
   // a relative model next to the file is found from any current folder
-  const std::string dir = TempDir();
+  const std::string dir = TempDir("wmr-yaml");
   Write(dir + "/m.xml", "<mujoco/>");
   Write(dir + "/s.yaml", "plant:\n  type: mujoco\n  model: m.xml\n");
   EXPECT_EQ(LoadScenarioFile(dir + "/s.yaml").plant.model, dir + "/m.xml");
