@@ -7,9 +7,11 @@
 #include <new>
 
 #include "controller_registry.h"
+#include "mujoco_support.h"
 #include "plants.h"
 #include "runner.h"
 #include "scenario_yaml.h"
+#include "test_support.h"
 
 namespace {
 std::atomic<long> g_allocs{0};
@@ -29,10 +31,11 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace wmr {
 namespace {
 
+using test::Paper;
+
 long AllocationsOfARun(const std::string& controller, const std::string& plant, double duration) {
-  Scenario s = LoadScenarioFile(std::string(WMR_SOURCE_DIR) + "/configs/paper/sine.yaml",
-                                {"controller=" + controller, "plant.type=" + plant,
-                                 "time.duration=" + std::to_string(duration)});
+  Scenario s = Paper("sine", {"controller=" + controller, "plant.type=" + plant,
+                              "time.duration=" + std::to_string(duration)});
   auto p = MakePlant(s);
   auto c = MakeController(s);
   const long before = g_allocs.load();
@@ -42,7 +45,9 @@ long AllocationsOfARun(const std::string& controller, const std::string& plant, 
   return n;
 }
 
-class NoPerStepAllocation : public testing::TestWithParam<std::tuple<std::string, std::string>> {};
+// the MuJoCo runs must also raise no MuJoCo warning (mujoco_support.h)
+class NoPerStepAllocation
+    : public test::FailOnMujocoWarning<testing::TestWithParam<std::tuple<std::string, std::string>>> {};
 
 TEST_P(NoPerStepAllocation, AllocationsDoNotGrowWithSteps) {
   const auto& [controller, plant] = GetParam();

@@ -4,8 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -13,8 +11,10 @@
 #include <sstream>
 
 #include "controller_registry.h"
+#include "mujoco_support.h"
 #include "plants.h"
 #include "scenario_yaml.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 
@@ -46,17 +46,20 @@ std::vector<std::vector<std::string>> Csv(const std::string& text) {
   return rows;
 }
 
-class Compare : public testing::Test {
+// The MuJoCo runs of the matrix must raise no MuJoCo warning (mujoco_support.h).
+class Compare : public test::MujocoTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("wmr-compare-test-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
+    test::MujocoTest::SetUp();
+    dir_ = test::TempDir("wmr-compare-test");
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override {
+    fs::remove_all(dir_);
+    test::MujocoTest::TearDown();
+  }
   CompareOptions Options(int jobs, const std::string& name) {
     CompareOptions o;
-    o.configs = {std::string(WMR_SOURCE_DIR) + "/configs/paper/line.yaml",
-                 std::string(WMR_SOURCE_DIR) + "/configs/paper/sine.yaml"};
+    o.configs = {test::PaperPath("line"), test::PaperPath("sine")};
     o.sets = {"time.duration=2"};
     o.jobs = jobs;
     o.out = (dir_ / name).string();

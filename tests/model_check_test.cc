@@ -4,28 +4,26 @@
 
 #include <algorithm>
 
+#include "mujoco_support.h"
 #include "plants.h"
 #include "scenario_yaml.h"
+#include "test_support.h"
 
 namespace wmr {
 namespace {
 
-std::vector<Problem> ProblemsOf(const std::string& yaml, const std::vector<std::string>& sets = {}) {
-  try {
-    ParseScenario(yaml, "test.yaml", sets);
-  } catch (const ConfigError& e) {
-    return e.problems();
-  }
-  return {};
-}
+using namespace test;  // ProblemsOf, SourcePath, MujocoTest
 
-TEST(ModelCheck, IsRegisteredWithThePlants) {
+// The check builds a MujocoPlant: a MuJoCo warning fails the test (mujoco_support.h).
+class ModelCheck : public MujocoTest {};
+
+TEST_F(ModelCheck, IsRegisteredWithThePlants) {
   // plants.cc registers the check; naming PlantNames keeps it linked
   const auto names = PlantNames();
   EXPECT_EQ(std::count(names.begin(), names.end(), "mujoco"), 1);
 }
 
-TEST(ModelCheck, WheelRadiusMismatchNamesKeyAndLine) {
+TEST_F(ModelCheck, WheelRadiusMismatchNamesKeyAndLine) {
   const auto ps = ProblemsOf("plant:\n  type: mujoco\nrobot:\n  wheel_radius: 0.2\n");
   ASSERT_EQ(ps.size(), 1u) << (ps.empty() ? "no problem" : ConfigError(ps).what());
   EXPECT_EQ(ps[0].file, "test.yaml");
@@ -36,18 +34,18 @@ TEST(ModelCheck, WheelRadiusMismatchNamesKeyAndLine) {
   EXPECT_TRUE(ProblemsOf("robot:\n  wheel_radius: 0.2\n").empty());
 }
 
-TEST(ModelCheck, OverrideIsNamed) {
+TEST_F(ModelCheck, OverrideIsNamed) {
   const auto ps = ProblemsOf("plant:\n  type: mujoco\n", {"robot.half_track=0.3"});
   ASSERT_EQ(ps.size(), 1u);
   EXPECT_EQ(ps[0].file, "--set robot.half_track=0.3");
   EXPECT_EQ(ps[0].key, "robot.half_track");
 }
 
-TEST(ModelCheck, MassAndModelFile) {
+TEST_F(ModelCheck, MassAndModelFile) {
   const auto pm = ProblemsOf("plant:\n  type: mujoco\n", {"robot.mass=0.1"});
   ASSERT_EQ(pm.size(), 1u);
   EXPECT_EQ(pm[0].key, "robot.mass");
-  const auto pf = ProblemsOf("plant:\n  type: mujoco\n  model: " WMR_SOURCE_DIR "/models/README.md\n");
+  const auto pf = ProblemsOf("plant:\n  type: mujoco\n  model: " + SourcePath("models/README.md") + "\n");
   ASSERT_EQ(pf.size(), 1u);
   EXPECT_EQ(pf[0].key, "plant.model");
   EXPECT_EQ(pf[0].line, 3);

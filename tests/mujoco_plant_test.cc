@@ -10,19 +10,27 @@
 
 #include "analytic_plant.h"
 #include "controller_registry.h"
+#include "mujoco_support.h"
 #include "runner.h"
 #include "scenario_yaml.h"
+#include "test_support.h"
 
 namespace wmr {
 namespace {
 
-Scenario Paper(const std::string& name, std::vector<std::string> sets = {}) {
-  return LoadScenarioFile(std::string(WMR_SOURCE_DIR) + "/configs/paper/" + name + ".yaml", sets);
+using namespace test;  // Paper, SourcePath, Speed, MujocoTest
+
+// Every test fails on a MuJoCo warning it does not expect (mujoco_support.h).
+class MujocoModel : public MujocoTest {};
+class MujocoVsAnalytic : public MujocoTest {};
+
+RunResult RunMujoco(const Scenario& s) {
+  MujocoPlant p(s);
+  auto c = MakeController(s);
+  return Simulate(s, p, *c);
 }
 
-double Speed(const State& s) { return s.xdot * std::cos(s.theta) + s.ydot * std::sin(s.theta); }
-
-TEST(MujocoModel, TotalsEqualTheRobotParameters) {
+TEST_F(MujocoModel, TotalsEqualTheRobotParameters) {
   // The analytic model's m, J, r, L are the compiled model's, wheels included.
   const Scenario s = Paper("line");
   MujocoPlant p(s);
@@ -33,10 +41,10 @@ TEST(MujocoModel, TotalsEqualTheRobotParameters) {
   EXPECT_NEAR(t.half_track, s.robot.half_track, 1e-9);
 }
 
-TEST(MujocoModel, FileMatchesTheDefaultsWithoutAdjustment) {
+TEST_F(MujocoModel, FileMatchesTheDefaultsWithoutAdjustment) {
   // models/wmr3.xml itself (not only the plant's adjusted copy) carries the default robot.
   char err[1000] = "";
-  mjModel* m = mj_loadXML((std::string(WMR_SOURCE_DIR) + "/models/scene.xml").c_str(), nullptr, err, sizeof err);
+  mjModel* m = mj_loadXML(SourcePath("models/scene.xml").c_str(), nullptr, err, sizeof err);
   ASSERT_NE(m, nullptr) << err;
   mjData* d = mj_makeData(m);
   mj_kinematics(m, d);
@@ -56,7 +64,7 @@ TEST(MujocoModel, FileMatchesTheDefaultsWithoutAdjustment) {
   mj_deleteModel(m);
 }
 
-TEST(MujocoModel, UncertaintyScalesTheTotals) {
+TEST_F(MujocoModel, UncertaintyScalesTheTotals) {
   const Scenario s = Paper("sine");  // +30 % mass and inertia
   MujocoPlant p(s);
   EXPECT_NEAR(p.Totals().mass, 1.3 * s.robot.mass, 1e-9);
@@ -67,7 +75,7 @@ TEST(MujocoModel, UncertaintyScalesTheTotals) {
   EXPECT_NEAR(p2.Totals().yaw_inertia, 1.2 * s.robot.inertia, 1e-9);
 }
 
-TEST(MujocoModel, GeometryMismatchIsAClearError) {
+TEST_F(MujocoModel, GeometryMismatchIsAClearError) {
   try {
     MujocoPlant p(Paper("line", {"robot.wheel_radius=0.1"}));
     FAIL();
@@ -88,7 +96,7 @@ TEST(MujocoModel, GeometryMismatchIsAClearError) {
 constexpr double kNeglected = 0.05;
 
 // Open loop, same torques on both plants, no disturbance.
-TEST(MujocoVsAnalytic, StraightDriveSpeedAgrees) {
+TEST_F(MujocoVsAnalytic, StraightDriveSpeedAgrees) {
   const Scenario s = Paper("line", {"disturbances=[]"});
   MujocoPlant mj(s);
   auto an = MakeAnalyticPlant(s);
@@ -101,7 +109,7 @@ TEST(MujocoVsAnalytic, StraightDriveSpeedAgrees) {
   EXPECT_NEAR(mj.Measure().theta, 0.0, 1e-3);  // straight: no yaw
 }
 
-TEST(MujocoVsAnalytic, TurnInPlaceHeadingAgrees) {
+TEST_F(MujocoVsAnalytic, TurnInPlaceHeadingAgrees) {
   const Scenario s = Paper("line", {"disturbances=[]"});
   MujocoPlant mj(s);
   auto an = MakeAnalyticPlant(s);
@@ -118,7 +126,7 @@ TEST(MujocoVsAnalytic, TurnInPlaceHeadingAgrees) {
   EXPECT_LT(std::hypot(b.x, b.y), 0.01);  // turning about the axle midpoint
 }
 
-TEST(MujocoVsAnalytic, DrivingWhileTurningFollowsTheCentreOfMassCoupling) {
+TEST_F(MujocoVsAnalytic, DrivingWhileTurningFollowsTheCentreOfMassCoupling) {
   // Eq. (5) puts the centre of mass at the axle midpoint. The model's is ahead of it, which
   // adds the coupling of a differential-drive robot with offset centre of mass (Fierro and
   // Lewis 1997):  m_e v' = u1/r + (m d) omega^2,  J_e omega' = L u2/r - (m d) v omega
@@ -160,7 +168,7 @@ TEST(MujocoVsAnalytic, DrivingWhileTurningFollowsTheCentreOfMassCoupling) {
   EXPECT_LT(b.thetadot, 0.7 * an->Measure().thetadot);  // the gap to eq. (5) is real and large
 }
 
-TEST(MujocoVsAnalytic, WheelsResistTheLateralDisturbance) {
+TEST_F(MujocoVsAnalytic, WheelsResistTheLateralDisturbance) {
   // The line scenario's d = [1.2, -1.2] perpendicular to a robot heading pi/4: as_printed
   // slides sideways at d_lat t = 1.7 m/s^2 * 3 s; MuJoCo's wheels hold. 0.02 m/s bounds soft-
   // contact creep (about 1 mm/s seen) with margin.
@@ -185,7 +193,7 @@ TEST(MujocoVsAnalytic, WheelsResistTheLateralDisturbance) {
   EXPECT_GT(std::abs(last_an), 4.0);  // 1.7 * 3 = 5.1 m/s
 }
 
-TEST(MujocoVsAnalytic, DisturbanceAtTheReferencePointAddsNoYaw) {
+TEST_F(MujocoVsAnalytic, DisturbanceAtTheReferencePointAddsNoYaw) {
   // The scenario's d acts at the axle midpoint, as in eq. (5): the FTDO then sees no yaw
   // disturbance on the line (d_theta = 0), within 0.3 rad/s^2 on average while d acts. At the
   // chassis' centre of mass (0.08 m ahead) the lateral force yaws the robot: several rad/s^2.
@@ -208,42 +216,7 @@ TEST(MujocoVsAnalytic, DisturbanceAtTheReferencePointAddsNoYaw) {
   EXPECT_LT(mean_dhat_theta("com"), -2.0);
 }
 
-TEST(MujocoPlant, MoreMassLowersAcceleration) {
-  // Constant drive torque from rest for 1 s: the speed (hence the acceleration) falls by 1/1.3
-  // when every mass and inertia is scaled by 1.3. Wheel spin inertia scales with it, so the
-  // ratio holds up to contact creep; 0.5 % tolerance.
-  double v[2];
-  const char* scales[2] = {"1.0", "1.3"};
-  for (int i = 0; i < 2; ++i) {
-    MujocoPlant p(Paper("line", {"disturbances=[]", std::string("uncertainty.mass_scale=") + scales[i],
-                                 std::string("uncertainty.inertia_scale=") + scales[i]}));
-    for (int k = 0; k < 1000; ++k) p.Step({0.5, 0.5}, {0, 0, 0}, 1e-3);
-    v[i] = Speed(p.Measure());
-  }
-  EXPECT_NEAR(v[1] / v[0], 1 / 1.3, 0.005 / 1.3);
-}
-
-RunResult RunMujoco(const Scenario& s) {
-  MujocoPlant p(s);
-  auto c = MakeController(s);
-  return Simulate(s, p, *c);
-}
-
-TEST(MujocoPlant, ParallelRunsEqualSerialRuns) {
-  const Scenario a = Paper("sine", {"controller=ahftsmc", "time.duration=4"});
-  const Scenario b = Paper("line", {"controller=hsmc", "time.duration=4"});
-  const RunResult sa = RunMujoco(a), sb = RunMujoco(b);
-  RunResult pa, pb;
-  std::thread ta([&] { pa = RunMujoco(a); }), tb([&] { pb = RunMujoco(b); });
-  ta.join();
-  tb.join();
-  ASSERT_EQ(sa.rows.size(), pa.rows.size());
-  ASSERT_EQ(sb.rows.size(), pb.rows.size());
-  EXPECT_EQ(0, std::memcmp(sa.rows.data(), pa.rows.data(), sa.rows.size() * sizeof(double)));
-  EXPECT_EQ(0, std::memcmp(sb.rows.data(), pb.rows.data(), sb.rows.size() * sizeof(double)));
-}
-
-class MujocoPaper : public testing::TestWithParam<std::tuple<std::string, std::string>> {};
+class MujocoPaper : public FailOnMujocoWarning<testing::TestWithParam<std::tuple<std::string, std::string>>> {};
 
 TEST_P(MujocoPaper, RunsToTheEndWithoutWarnings) {
   const auto& [scenario, controller] = GetParam();
@@ -257,10 +230,46 @@ INSTANTIATE_TEST_SUITE_P(All, MujocoPaper,
                          testing::Combine(testing::Values("line", "sine"), testing::ValuesIn(ControllerNames())),
                          [](const auto& info) { return std::get<0>(info.param) + "_" + std::get<1>(info.param); });
 
-TEST(MujocoPlant, AWarningEndsTheRunNamingTimeAndWarning) {
+// The suite is named after the class it tests. Its fixture, MujocoPlant, lives in a namespace of
+// its own, where the name means the fixture: the tests below say wmr::MujocoPlant for the plant.
+namespace plant_suite {
+
+class MujocoPlant : public MujocoTest {};
+
+TEST_F(MujocoPlant, MoreMassLowersAcceleration) {
+  // Constant drive torque from rest for 1 s: the speed (hence the acceleration) falls by 1/1.3
+  // when every mass and inertia is scaled by 1.3. Wheel spin inertia scales with it, so the
+  // ratio holds up to contact creep; 0.5 % tolerance.
+  double v[2];
+  const char* scales[2] = {"1.0", "1.3"};
+  for (int i = 0; i < 2; ++i) {
+    wmr::MujocoPlant p(Paper("line", {"disturbances=[]", std::string("uncertainty.mass_scale=") + scales[i],
+                                      std::string("uncertainty.inertia_scale=") + scales[i]}));
+    for (int k = 0; k < 1000; ++k) p.Step({0.5, 0.5}, {0, 0, 0}, 1e-3);
+    v[i] = Speed(p.Measure());
+  }
+  EXPECT_NEAR(v[1] / v[0], 1 / 1.3, 0.005 / 1.3);
+}
+
+TEST_F(MujocoPlant, ParallelRunsEqualSerialRuns) {
+  const Scenario a = Paper("sine", {"controller=ahftsmc", "time.duration=4"});
+  const Scenario b = Paper("line", {"controller=hsmc", "time.duration=4"});
+  const RunResult sa = RunMujoco(a), sb = RunMujoco(b);
+  RunResult pa, pb;
+  std::thread ta([&] { pa = RunMujoco(a); }), tb([&] { pb = RunMujoco(b); });
+  ta.join();
+  tb.join();
+  ASSERT_EQ(sa.rows.size(), pa.rows.size());
+  ASSERT_EQ(sb.rows.size(), pb.rows.size());
+  EXPECT_EQ(0, std::memcmp(sa.rows.data(), pa.rows.data(), sa.rows.size() * sizeof(double)));
+  EXPECT_EQ(0, std::memcmp(sb.rows.data(), pb.rows.data(), sb.rows.size() * sizeof(double)));
+}
+
+TEST_F(MujocoPlant, AWarningEndsTheRunNamingTimeAndWarning) {
   // MuJoCo does not stop on a bad control: it zeroes it and sets d->warning. The plant must
-  // turn that into a failure.
-  MujocoPlant p(Paper("line"));
+  // turn that into a failure. The warning is this test's subject, so it is expected here.
+  ExpectWarning("in CTRL");
+  wmr::MujocoPlant p(Paper("line"));
   p.Step({0.1, 0.1}, {0, 0, 0}, 1e-3);
   EXPECT_TRUE(p.Failure().empty());
   p.Step({std::nan(""), 0.1}, {0, 0, 0}, 1e-3);
@@ -268,7 +277,7 @@ TEST(MujocoPlant, AWarningEndsTheRunNamingTimeAndWarning) {
   EXPECT_NE(p.Failure().find("t = 0.001"), std::string::npos) << p.Failure();
 }
 
-TEST(MujocoPlant, InstabilityEndsTheRunWithAMessage) {
+TEST_F(MujocoPlant, InstabilityEndsTheRunWithAMessage) {
   // A 50 ms step with huge gains and torque limit is far beyond what Euler with these
   // contacts tolerates: the run must stop (here at the divergence bound) and say why.
   const Scenario s = Paper("line", {"time.physics_step=0.05", "time.control_period=0.05", "time.log_period=0.05",
@@ -279,6 +288,8 @@ TEST(MujocoPlant, InstabilityEndsTheRunWithAMessage) {
   EXPECT_FALSE(r.failure.empty());
   EXPECT_GT(r.failure_time, 0.0);
 }
+
+}  // namespace plant_suite
 
 }  // namespace
 }  // namespace wmr
