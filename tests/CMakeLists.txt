@@ -1,6 +1,19 @@
 include(GoogleTest)
 
-add_executable(core_tests
+# wmr_gtest(NAME LINK library SOURCES file...): a GoogleTest binary NAME of SOURCES linked to
+# the library and GoogleTest's main, with WMR_SOURCE_DIR (test_support.h), each test a ctest test.
+function(wmr_gtest name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "LINK" "SOURCES")
+  if(NOT arg_LINK OR NOT arg_SOURCES OR arg_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "wmr_gtest(${name} LINK library SOURCES file...)")
+  endif()
+  add_executable(${name} ${arg_SOURCES})
+  target_link_libraries(${name} PRIVATE ${arg_LINK} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name})
+endfunction()
+
+wmr_gtest(core_tests LINK wmr_core SOURCES
   analytic_plant_test.cc
   closed_loop_test.cc
   control_law_test.cc
@@ -13,30 +26,18 @@ add_executable(core_tests
   scenario_yaml_test.cc
   terminal_test.cc
 )
-target_link_libraries(core_tests PRIVATE wmr_core GTest::gtest_main)
-target_compile_definitions(core_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(core_tests)
 
 add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_smoke.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
-add_executable(mujoco_tests mujoco_plant_test.cc)
-target_link_libraries(mujoco_tests PRIVATE wmr_mujoco GTest::gtest_main)
-target_compile_definitions(mujoco_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(mujoco_tests)
+wmr_gtest(mujoco_tests LINK wmr_mujoco SOURCES mujoco_plant_test.cc)
 
 add_test(NAME mujoco_testxml COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testxml.sh ${PROJECT_SOURCE_DIR})
 
-add_executable(app_tests compare_test.cc model_check_test.cc)
-target_link_libraries(app_tests PRIVATE wmr_app GTest::gtest_main)
-target_compile_definitions(app_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(app_tests)
+wmr_gtest(app_tests LINK wmr_app SOURCES compare_test.cc model_check_test.cc)
 
 add_test(NAME video COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/video_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
-add_executable(alloc_tests alloc_test.cc)
-target_link_libraries(alloc_tests PRIVATE wmr_app GTest::gtest_main)
-target_compile_definitions(alloc_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(alloc_tests)
+wmr_gtest(alloc_tests LINK wmr_app SOURCES alloc_test.cc)
 
 add_test(NAME bench_quick COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.sh $<TARGET_FILE:wmr>)
 
