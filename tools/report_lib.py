@@ -194,6 +194,8 @@ def switching(scn, controller):
         return str(sw["type"])
     if "phi_s1" in c or "phi_s2" in c:
         return f"fuzzy (phi_s1 {fmt(c.get('phi_s1'))}, phi_s2 {fmt(c.get('phi_s2'))})"
+    if c:
+        return "none (a smooth law)"
     return "not stated in scenario.yaml"
 
 
@@ -721,8 +723,9 @@ def plant_sensitivity(cells):
 # ---------------------------------------------------------------- sign ablation
 
 def sign_rows(base_runs, sign_runs):
-    """Pairs (scenario, plant, controller) present in both compare directories. Raises ValueError if a
-    sign run of a controller with a switching section does not use sign."""
+    """Pairs (scenario, plant, controller) present in both compare directories, for the controllers
+    with a switching section (the others have no sign/tanh choice). Raises ValueError if such a
+    sign run does not use sign."""
     rows, probs = [], []
     for k in sorted(set(base_runs) & set(sign_runs), key=lambda k: (order_key(k[2]), k[0], plant_key(k[1]))):
         sc, p, c = k
@@ -731,7 +734,9 @@ def sign_rows(base_runs, sign_runs):
             probs.append(f"{sc}/{p}/{c}: no scenario.yaml")
             continue
         t = get(s["scn"], f"controllers.{c}.switching.type", None)
-        if t is not None and t != "sign":
+        if t is None:
+            continue
+        if t != "sign":
             probs.append(f"{sc}/{p}/{c}: the sign run has switching.type {t!r}")
         rows.append((k, b, s))
     if probs:

@@ -16,9 +16,10 @@ runs=results/runs/paper
 # the factorial: controller x FTDO x structure, each cell with its own tuned gains (configs/TUNING.md)
 "$wmr" compare configs/factorial/*.yaml --plants analytic,mujoco --out results/runs/factorial --force > /dev/null || [ $? -eq 1 ]
 # the paper's sign switching in place of tanh, as-published gains
+# (every controller with a switching.type key; the others have no sign/tanh choice to ablate)
+read -r -a sign_sets <<< "$(/usr/bin/python3 tools/wmr_list.py --wmr "$wmr" --set-for switching.type=sign)"
 "$wmr" compare configs/paper/line.yaml configs/paper/sine.yaml --plants analytic,mujoco --out results/runs/sign --force \
-  --set controllers.hsmc.switching.type=sign --set controllers.ahftsmc.switching.type=sign \
-  --set controllers.abhsmc.switching.type=sign > /dev/null || [ $? -eq 1 ]  # a failed run is a result
+  "${sign_sets[@]}" > /dev/null || [ $? -eq 1 ]  # a failed run is a result
 "$wmr" sweep configs/sweeps/paper-robustness.yaml --out results/runs/sweep-paper-robustness
 # the scripts read the controllers (order, colours) from `$wmr list --json`
 /usr/bin/python3 tools/plots.py "$runs" --out results/figures --wmr "$wmr"

@@ -51,7 +51,8 @@ def plot(lines, name, out, colours):
         vals = data[panel]
         pos = [i + 1 for i, v in enumerate(vals) if v]
         box = ax.boxplot([v for v in vals if v], positions=pos, patch_artist=True, widths=0.6,
-                         showfliers=True, flierprops={"markersize": 3})
+                         showfliers=True, flierprops={"markersize": 3},
+                         medianprops={"color": "k"})  # black: an orange box would hide the default orange
         for patch, i in zip(box["boxes"], [i for i, v in enumerate(vals) if v]):
             patch.set_facecolor(colours.get(keys[i][0], "0.7"))
             patch.set_alpha(1.0 if keys[i][1] == "analytic" else 0.45)

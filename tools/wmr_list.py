@@ -82,3 +82,20 @@ def default(c, key):
     if k is None:
         raise KeyError(f"wmr list: controller {c['name']!r} has no key {key!r}")
     return float(k["default"]) if k["type"] == "number" else k["default"]
+
+
+def having(lst, key):
+    """The controllers that have `key` in their section, in display order."""
+    return [c["name"] for c in lst["controllers"] if has_key(c, key)]
+
+
+if __name__ == "__main__":
+    # For shell scripts: `python3 tools/wmr_list.py --wmr build/wmr --set-for switching.type=sign`
+    # prints "--set controllers.NAME.switching.type=sign" for every controller that has the key.
+    import argparse
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    add_argument(ap)
+    ap.add_argument("--set-for", required=True, metavar="KEY=VALUE")
+    a = ap.parse_args()
+    k, _, v = a.set_for.partition("=")
+    print(" ".join(f"--set controllers.{n}.{k}={v}" for n in having(load(a.wmr), k)))
