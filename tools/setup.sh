@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libmujoco-dev libmujoco-samples libqhull-dev libosmesa6-dev
   ffmpeg python3 python3-matplotlib python3-numpy python3-scipy
+  python3-dev pybind11-dev python3-pybind11 python3-pytest
   clang valgrind time
 )
 

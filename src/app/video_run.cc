@@ -9,19 +9,24 @@
 namespace wmr {
 
 RunResult RunWithVideo(const Scenario& s, const std::string& video_path, bool progress, RowSink* sink) {
+  auto controller = MakeController(s);
+  std::unique_ptr<Controller> ghost = s.video.ghost ? MakeController(s) : nullptr;
+  return RunWithVideo(s, *controller, ghost.get(), video_path, progress, sink);
+}
+
+RunResult RunWithVideo(const Scenario& s, Controller& controller, Controller* ghost_controller,
+                       const std::string& video_path, bool progress, RowSink* sink) {
   if (s.plant.type != "mujoco") throw std::invalid_argument("a video needs the mujoco plant (--plant mujoco)");
   GhostTrack ghost;
-  if (s.video.ghost) {
+  if (s.video.ghost && ghost_controller) {
     Scenario a = s;
     a.plant.type = "analytic";
     auto plant = MakeAnalyticPlant(a);
-    auto controller = MakeController(a);
-    ghost = GhostTrack::From(Simulate(a, *plant, *controller));
+    ghost = GhostTrack::From(Simulate(a, *plant, *ghost_controller));
   }
   MujocoPlant plant(s);
-  auto controller = MakeController(s);
   VideoRecorder recorder(s, plant, video_path, std::move(ghost), progress);
-  RunResult r = Simulate(s, plant, *controller, &recorder, sink);
+  RunResult r = Simulate(s, plant, controller, &recorder, sink);
   if (StopRequested()) return r;  // interrupted: the recorder's destructor abandons the file
   recorder.Finish();
   return r;

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "controller.h"
 #include "runner.h"
 #include "scenario.h"
 
@@ -13,5 +14,10 @@ namespace wmr {
 // encoding; the run's result is then lost with the video, so callers report exit 1).
 // The log goes to `sink` when given (see Simulate).
 RunResult RunWithVideo(const Scenario& s, const std::string& video_path, bool progress, RowSink* sink = nullptr);
+
+// The same with the caller's controllers (the Python module's): `controller` drives the contact
+// run, `ghost` (a fresh controller of the same law, or null for no ghost) the analytic run.
+RunResult RunWithVideo(const Scenario& s, Controller& controller, Controller* ghost, const std::string& video_path,
+                       bool progress, RowSink* sink = nullptr);
 
 }  // namespace wmr

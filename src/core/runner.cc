@@ -21,6 +21,7 @@ static_assert(std::atomic<int>::is_always_lock_free, "RequestStop must be async-
 
 void RequestStop(int signal_number) { g_stop.store(signal_number, std::memory_order_relaxed); }
 int StopRequested() { return g_stop.load(std::memory_order_relaxed); }
+void ClearStop() { g_stop.store(0, std::memory_order_relaxed); }
 
 namespace {
 // What one row of the log is made of.

@@ -74,6 +74,8 @@ inline constexpr std::size_t kSinkChunk = 4096;  // rows per hand-over
 // Simulate ends at its next step, incomplete, with failure "interrupted by signal N".
 void RequestStop(int signal_number);
 int StopRequested();  // 0, or the signal number
+// Clears a stop request, for a process that keeps running after one (the Python module).
+void ClearStop();
 
 State InitialState(const Scenario& s);
 std::unique_ptr<Plant> MakeAnalyticPlant(const Scenario& s);

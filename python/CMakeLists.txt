@@ -1,0 +1,27 @@
+# The Python module `wmr` (pybind11 from Debian): build/python/wmr*.so, imported with
+# PYTHONPATH=build/python. The static libraries it links must be position independent.
+# Debian's python3 (which has python3-numpy and python3-pytest), not another one first on PATH
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
+find_package(pybind11 CONFIG QUIET)
+if(NOT pybind11_FOUND)
+  message(FATAL_ERROR "pybind11 not found: tools/setup.sh installs pybind11-dev (or configure with -DWMR_PYTHON=OFF)")
+endif()
+
+set_target_properties(wmr_core wmr_mujoco wmr_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+pybind11_add_module(wmr_python MODULE NO_EXTRAS
+  bind_compare.cc
+  bind_run.cc
+  bind_scenario.cc
+  py_controller.cc
+  wmr_module.cc
+)
+set_target_properties(wmr_python PROPERTIES OUTPUT_NAME wmr LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+target_link_libraries(wmr_python PRIVATE wmr_app)
+
+add_test(NAME python_module COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
+set_tests_properties(python_module PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;WMR_CLI=$<TARGET_FILE:wmr>;WMR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,169 @@
+// wmr.Scenario: load_scenario / parse_scenario with the CLI's validation, a read-only dict view
+// of every key (typed as the archives see them, params.h) and to_yaml().
+#include <pybind11/stl.h>
+
+#include <cstdint>
+#include <cstdlib>
+
+#include "module.h"
+#include "scenario_yaml.h"
+
+namespace wmrpy {
+
+namespace {
+
+// The fourth archive of params.h: every key of a Serialize into a Python dict, with the types
+// the reader checks (number -> float, integer -> int, enum -> its name).
+class DictWriter {
+ public:
+  explicit DictWriter(py::dict d) : d_(std::move(d)) {}
+  void Num(const char* key, double& v, wmr::Range, const char* = "", const char* = "") { d_[key] = v; }
+  void Int(const char* key, int& v, int, int, const char* = "", const char* = "") { d_[key] = v; }
+  void Seed(const char* key, std::uint64_t& v, const char* = "") { d_[key] = v; }
+  void Bool(const char* key, bool& v, const char* = "") { d_[key] = v; }
+  void Str(const char* key, std::string& v, const char* = "") { d_[key] = v; }
+  template <class E>
+  void Enum(const char* key, E& v, const wmr::Names<E>& names, const char* = "") {
+    for (const auto& [name, value] : names)
+      if (value == v) d_[key] = name;
+  }
+  template <class T>
+  void Section(const char* key, T& obj) {
+    Map(key, [&](DictWriter& sub) { obj.Serialize(sub); });
+  }
+  template <class F>
+  void Map(const char* key, F&& f) {
+    DictWriter sub{py::dict()};
+    f(sub);
+    d_[key] = sub.d_;
+  }
+  template <class T, class F>
+  void List(const char* key, std::vector<T>& v, F&& f) {
+    py::list items;
+    for (auto& item : v) {
+      DictWriter sub{py::dict()};
+      f(sub, item);
+      items.append(sub.d_);
+    }
+    d_[key] = items;
+  }
+  void Points(const char* key, std::vector<std::array<double, 2>>& v, const char* = "") {
+    py::list points;
+    for (const auto& p : v) points.append(py::make_tuple(p[0], p[1]));
+    d_[key] = points;
+  }
+  void Require(bool, const char*, const std::string&) {}
+
+ private:
+  py::dict d_;
+};
+
+py::dict ToDict(const wmr::Scenario& scenario) {
+  wmr::Scenario s = scenario;  // Serialize takes non-const references
+  py::dict d;
+  DictWriter top(d);
+  s.Serialize(top);
+  return d;
+}
+
+// scenario["time.duration"], scenario["disturbances.0.start"], or a top-level key.
+py::object Lookup(const wmr::Scenario& s, const std::string& key) {
+  py::object node = ToDict(s);
+  std::size_t from = 0;
+  while (true) {
+    const std::size_t dot = key.find('.', from);
+    const std::string part = key.substr(from, dot == std::string::npos ? std::string::npos : dot - from);
+    if (py::isinstance<py::dict>(node) && node.contains(py::str(part))) {
+      node = node[py::str(part)];
+    } else if (py::isinstance<py::list>(node) && !part.empty() && part.find_first_not_of("0123456789") == std::string::npos &&
+               std::strtoul(part.c_str(), nullptr, 10) < py::len(node)) {
+      node = node[py::int_(std::strtoul(part.c_str(), nullptr, 10))];
+    } else {
+      throw py::key_error(key);
+    }
+    if (dot == std::string::npos) return node;
+    from = dot + 1;
+  }
+}
+
+ScenarioPtr Parse(std::string text, std::string file, std::vector<std::string> sets) {
+  auto p = std::make_shared<PyScenario>();
+  p->s = wmr::ParseScenario(text, file, sets);
+  p->text = std::move(text);
+  p->file = std::move(file);
+  p->sets = std::move(sets);
+  return p;
+}
+
+std::string FsPath(const py::handle& path) { return py::str(py::module_::import("os").attr("fspath")(path)); }
+
+}  // namespace
+
+std::shared_ptr<PyScenario> PyScenario::With(const std::vector<std::string>& more) const {
+  std::vector<std::string> all = sets;
+  all.insert(all.end(), more.begin(), more.end());
+  return Parse(text, file, std::move(all));
+}
+
+std::vector<std::string> SetsFrom(const py::handle& sets) {
+  return py::module_::import("wmr").attr("_format_sets")(sets).cast<std::vector<std::string>>();
+}
+
+ScenarioPtr LoadScenario(const std::string& path, const std::vector<std::string>& sets) {
+  return Parse(wmr::ReadConfigFile(path), path, sets);
+}
+
+void BindScenario(py::module_& m) {
+  py::class_<PyScenario, ScenarioPtr>(m, "Scenario",
+                                      "A validated scenario: a read-only dict view of every key (nested dicts; "
+                                      "s['time.duration'] for a dotted path), to_yaml(), with_sets().")
+      .def_property_readonly("name", [](const PyScenario& p) { return p.s.name; })
+      .def_property_readonly("controller", [](const PyScenario& p) { return p.s.controller; })
+      .def_property_readonly("plant", [](const PyScenario& p) { return p.s.plant.type; })
+      .def_property_readonly("file", [](const PyScenario& p) { return p.file; }, "the file it was read from")
+      .def_property_readonly("sets", [](const PyScenario& p) { return p.sets; }, "the overrides, KEY=VALUE")
+      .def("to_yaml", [](const PyScenario& p) { return wmr::EmitScenario(p.s); },
+           "The fully resolved scenario, as scenario.yaml and `wmr validate --print` write it.")
+      .def("to_dict", [](const PyScenario& p) { return ToDict(p.s); }, "Every key as a fresh nested dict.")
+      .def("with_sets", [](const PyScenario& p, const py::object& sets) { return p.With(SetsFrom(sets)); },
+           py::arg("sets"), "A copy with more overrides, validated again (raises wmr.ConfigError).")
+      .def("__getitem__", [](const PyScenario& p, const std::string& key) { return Lookup(p.s, key); })
+      .def("get", [](const PyScenario& p, const std::string& key, py::object dflt) {
+             try {
+               return Lookup(p.s, key);
+             } catch (const py::key_error&) {
+               return dflt;
+             }
+           }, py::arg("key"), py::arg("default") = py::none())
+      .def("__contains__", [](const PyScenario& p, const std::string& key) {
+        try {
+          Lookup(p.s, key);
+          return true;
+        } catch (const py::key_error&) {
+          return false;
+        }
+      })
+      .def("keys", [](const PyScenario& p) { return ToDict(p.s).attr("keys")(); })
+      .def("values", [](const PyScenario& p) { return ToDict(p.s).attr("values")(); })
+      .def("items", [](const PyScenario& p) { return ToDict(p.s).attr("items")(); })
+      .def("__iter__", [](const PyScenario& p) { return ToDict(p.s).attr("__iter__")(); })
+      .def("__len__", [](const PyScenario& p) { return py::len(ToDict(p.s)); })
+      .def("__repr__", [](const PyScenario& p) {
+        return "<wmr.Scenario '" + p.s.name + "' from " + p.file + ": controller " + p.s.controller + ", plant " +
+               p.s.plant.type + ">";
+      });
+
+  m.def("load_scenario",
+        [](const py::object& path, const py::object& sets) { return LoadScenario(FsPath(path), SetsFrom(sets)); },
+        py::arg("path"), py::arg("sets") = py::none(),
+        "Loads and validates a scenario file like `wmr validate`; sets: {key: value} or ['key=value'] as --set. "
+        "Raises wmr.ConfigError listing every problem.");
+  m.def("parse_scenario",
+        [](const std::string& text, const std::string& file, const py::object& sets) {
+          return Parse(text, file, SetsFrom(sets));
+        },
+        py::arg("text"), py::arg("file") = "<string>", py::arg("sets") = py::none(),
+        "The same from YAML text; `file` names it in messages and resolves a relative plant.model.");
+}
+
+}  // namespace wmrpy

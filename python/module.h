@@ -1,0 +1,72 @@
+// The Python module `wmr` (python/README.md): what its parts share. Each part binds itself from
+// wmr_module.cc; the pure-Python classes (Controller, ConfigError, Problem, OutputError) live in
+// python_side.h.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "runner.h"
+#include "scenario.h"
+
+namespace wmrpy {
+
+namespace py = pybind11;
+
+// A scenario as loaded: its source (re-parsed with more overrides when a run changes plant or
+// controller, so validation is the CLI's) and the resolved struct.
+struct PyScenario {
+  std::string text, file;
+  std::vector<std::string> sets;  // overrides, KEY=VALUE
+  wmr::Scenario s;
+  // A copy with more overrides, validated again. Throws wmr::ConfigError.
+  std::shared_ptr<PyScenario> With(const std::vector<std::string>& more) const;
+};
+using ScenarioPtr = std::shared_ptr<PyScenario>;
+
+// Overrides from None, a dict {key: value} or a list of "key=value" strings.
+std::vector<std::string> SetsFrom(const py::handle& sets);
+// Loads a scenario file like `wmr validate` (throws wmr::ConfigError).
+ScenarioPtr LoadScenario(const std::string& path, const std::vector<std::string>& sets);
+
+// One run's outcome as Python sees it: the runner's result (shared: compare's results alias
+// into its matrix) and the scenario as run.
+struct PyResult {
+  std::shared_ptr<const wmr::RunResult> r;
+  ScenarioPtr scenario;
+  py::object columns, metrics;  // built on first use
+};
+py::object MakeResult(std::shared_ptr<const wmr::RunResult> r, ScenarioPtr scenario);
+// Writes the run directory as `wmr run --out` does (refusals raise wmr.OutputError).
+void SaveRunDir(const std::string& out, bool force, const wmr::Scenario& s, const wmr::RunResult& r);
+// The files of a run directory (timeseries.csv, metrics.json, scenario.yaml, marker) into `dir`.
+void SaveRunFiles(const std::string& dir, const wmr::Scenario& s, const wmr::RunResult& r);
+
+// Ctrl-C while runs go on without the GIL: the first guard installs a C handler that asks every
+// run to stop (RequestStop) and tells Python (PyErr_SetInterruptEx); the last one restores the
+// previous handler and clears the stop request.
+class InterruptGuard {
+ public:
+  InterruptGuard();
+  ~InterruptGuard();
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+};
+// After an interrupted run (GIL held): raises KeyboardInterrupt through Python's own SIGINT
+// handler, so a handler the user installed decides. Returns if that handler does not raise.
+void RaisePendingInterrupt();
+
+// True for a controller written in Python (an object or class with compute); false for a name.
+bool IsPythonController(const py::handle& obj);
+// Its name in results and tables: its `name` attribute, else its class's name.
+std::string ControllerName(const py::handle& spec);
+
+void BindScenario(py::module_& m);
+void BindController(py::module_& m);
+void BindRun(py::module_& m);
+void BindCompare(py::module_& m);
+
+}  // namespace wmrpy

@@ -1,0 +1,102 @@
+// The parts of the module written in Python, run into its namespace at import: plain Python
+// classes (subclassing wmr.Controller needs no super().__init__()) and small helpers.
+#pragma once
+
+namespace wmrpy {
+
+inline constexpr const char* kPythonSide = R"py(
+import collections as _collections
+import math as _math
+import numbers as _numbers
+import json as _json
+import traceback as _traceback
+
+
+class Problem(_collections.namedtuple("Problem", "file line key message")):
+    """One configuration problem; str() gives FILE:LINE: KEY: message, as the CLI prints it."""
+    __slots__ = ()
+
+    def __str__(self):
+        where = self.file + (":%d" % self.line if self.line > 0 else "")
+        return where + ": " + (self.key + ": " if self.key else "") + self.message
+
+
+class ConfigError(ValueError):
+    """A scenario that does not validate. str() lists every problem, one a line; .problems
+    holds them as Problem tuples (file, line, key, message)."""
+
+    def __init__(self, message, problems=()):
+        super().__init__(message)
+        self.problems = list(problems)
+
+
+class OutputError(OSError):
+    """An output path refused by the rules of the CLI's --out (README: outputs are safe)."""
+
+
+class Controller:
+    """Base class of controllers written in Python.
+
+    Implement compute(ctx) -> (u1, u2): ctx.t, ctx.dt, ctx.state, ctx.ref, ctx.dhat (the FTDO
+    estimate, zeros unless uses_observer), ctx.e1, ctx.e2 (tracking errors, heading wrapped).
+    The ctx object is reused from call to call: copy what you keep. Optional:
+      name           the name in results and tables (default: the class name)
+      uses_observer  True to receive the FTDO estimate in ctx.dhat (default False)
+      reset(scenario)          called before every run with the scenario as run
+      applied(u1, u2)          the inputs after saturation, every control step
+      log_columns() / log_values()   extra timeseries columns: names once, values per row
+    An exception in any of them stops the run: incomplete, the traceback as its failure.
+    """
+
+    name = None
+    uses_observer = False
+
+    def reset(self, scenario):
+        pass
+
+    def compute(self, ctx):
+        raise NotImplementedError(type(self).__name__ + ".compute(ctx) must return (u1, u2)")
+
+    def applied(self, u1, u2):
+        pass
+
+    def log_columns(self):
+        return ()
+
+    def log_values(self):
+        return ()
+
+
+def _set_value(value):
+    # YAML text of one override value, as typed after --set KEY=
+    if isinstance(value, str):
+        return value
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, _numbers.Integral):
+        return str(int(value))
+    if isinstance(value, _numbers.Real):
+        v = float(value)
+        if _math.isnan(v):
+            return ".nan"
+        if _math.isinf(v):
+            return ".inf" if v > 0 else "-.inf"
+        return repr(v)
+    return _json.dumps(value)
+
+
+def _format_sets(sets):
+    if sets is None:
+        return []
+    if isinstance(sets, dict):
+        return ["%s=%s" % (k, _set_value(v)) for k, v in sets.items()]
+    if isinstance(sets, str):
+        return [sets]
+    return [str(s) for s in sets]
+
+
+def _format_traceback(kind, exc, tb):
+    return "".join(_traceback.format_exception(kind, exc, tb)).rstrip("\n")
+)py";
+
+}  // namespace wmrpy
