@@ -172,14 +172,16 @@ py::object Run(const PyScenario& sc, const py::object& plant, const py::object& 
   try {
     InterruptGuard guard;
     r = Simulate(p, v);
-    interrupted = wmr::StopRequested() != 0 || (p.python && p.python->interrupted());
+    interrupted = wmr::StopRequested() != 0;
   } catch (...) {
     if (!v.tmp.empty()) ::unlink(v.tmp.c_str());
     throw;
   }
   if (interrupted) {  // nothing is written: the video is dropped
     if (!v.tmp.empty()) ::unlink(v.tmp.c_str());
-    if (p.python && p.python->interrupted()) p.python->Reraise();
+    // a KeyboardInterrupt raised inside the Python code has taken Python's pending signal
+    for (const PyController* c : {p.python.get(), p.ghost.get()})
+      if (c && c->interrupted()) c->Reraise();
     RaisePendingInterrupt();
   } else {
     CommitVideo(v);

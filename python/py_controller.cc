@@ -82,13 +82,14 @@ PyController::PyController(py::object obj, const ScenarioPtr& scenario) : obj_(s
   if (!PyCallable_Check(compute.ptr())) throw py::type_error(cls + " has no compute(ctx) method");
   compute_ = compute;
   applied_ = Override(obj_, "applied");
+  // reset first: it may choose uses_observer and the log columns from the scenario
+  if (py::hasattr(obj_, "reset")) obj_.attr("reset")(scenario);
   uses_observer_ = py::bool_(py::getattr(obj_, "uses_observer", py::bool_(false)));
   log_names_ = CheckedLogNames(obj_, name_);
   if (!log_names_.empty()) log_values_ = obj_.attr("log_values");
   log_row_.assign(log_names_.size(), 0.0);
   ctx_obj_ = py::cast(PyContext{});
   ctx_ = ctx_obj_.cast<PyContext*>();
-  if (py::hasattr(obj_, "reset")) obj_.attr("reset")(scenario);
 }
 
 PyController::~PyController() = default;
@@ -99,8 +100,9 @@ void PyController::Catch() const {
   failed_ = true;
   interrupted_ = e.matches(PyExc_KeyboardInterrupt);
   try {
-    error_text_ = py::module_::import("wmr").attr("_format_traceback")(e.type(), e.value(), e.trace()).cast<std::string>();
-  } catch (const py::error_already_set&) {
+    const py::object tb = e.trace() ? e.trace() : py::none();
+    error_text_ = py::module_::import("wmr").attr("_format_traceback")(e.type(), e.value(), tb).cast<std::string>();
+  } catch (const std::exception&) {
     error_text_ = e.what();
   }
   log_row_.assign(log_row_.size(), kNaN);

@@ -18,7 +18,7 @@ struct PyContext {
 
 class PyController final : public wmr::Controller {
  public:
-  // GIL held. Reads name, uses_observer and log_columns(), then calls obj.reset(scenario).
+  // GIL held. Calls obj.reset(scenario), then reads name, uses_observer and log_columns().
   // Throws (TypeError, ValueError, or what reset raised) for a controller that cannot run.
   PyController(py::object obj, const ScenarioPtr& scenario);
   ~PyController() override;  // GIL held

@@ -42,7 +42,8 @@ class Controller:
     The ctx object is reused from call to call: copy what you keep. Optional:
       name           the name in results and tables (default: the class name)
       uses_observer  True to receive the FTDO estimate in ctx.dhat (default False)
-      reset(scenario)          called before every run with the scenario as run
+      reset(scenario)          called before every run with the scenario as run (before
+                               uses_observer and log_columns() are read)
       applied(u1, u2)          the inputs after saturation, every control step
       log_columns() / log_values()   extra timeseries columns: names once, values per row
     An exception in any of them stops the run: incomplete, the traceback as its failure.

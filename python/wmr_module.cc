@@ -1,4 +1,4 @@
-// The Python module `wmr` (python/README.md): scenarios, runs, comparisons and controllers
+// The Python module `wmr` (README.md, section Python): scenarios, runs, comparisons and controllers
 // written in Python, on the same library as the CLI, with its validation and output rules.
 #include <pybind11/eval.h>
 #include <pybind11/stl.h>

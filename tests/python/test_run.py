@@ -1,0 +1,100 @@
+# Runs: the arrays, metrics and saved directory equal what `wmr run` writes for the same scenario,
+# bit for bit; the output rules of --out hold for save().
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import wmr
+
+
+def cli_run(cli, config, out, *args):
+    subprocess.run([cli, "run", config, "--out", out, "--quiet", *args], check=True)
+    return out
+
+
+def read_csv(path):
+    lines = path.read_text().splitlines()
+    names = lines[0].split(",")
+    rows = np.array([[float(v) for v in l.split(",")] for l in lines[1:]])
+    return names, rows
+
+
+def without_timing(path):
+    m = json.loads(path.read_text())
+    del m["timing"]
+    return m
+
+
+@pytest.mark.parametrize("plant,sets", [("analytic", []), ("mujoco", ["time.duration=4"])])
+def test_bit_for_bit_with_the_cli(tmp_path, cli, source, plant, sets):
+    config = source / "configs/paper/sine.yaml"
+    args = ["--plant", plant] + [a for s in sets for a in ("--set", s)]
+    ref = cli_run(cli, config, tmp_path / "cli", *args)
+    r = wmr.run(wmr.load_scenario(config, sets=sets), plant=plant)
+    assert r.complete and r.failure is None and r.plant == plant
+    names, rows = read_csv(ref / "timeseries.csv")
+    assert r.column_names == names and r.table.shape == rows.shape
+    for i, n in enumerate(names):  # the CSV's shortest round-trip text parses back to the same doubles
+        assert np.array_equal(r.columns[n], rows[:, i]), n
+    assert np.array_equal(r.table, rows)
+    r.save(tmp_path / "py")
+    for f in ("timeseries.csv", "scenario.yaml"):
+        assert (tmp_path / "py" / f).read_bytes() == (ref / f).read_bytes(), f
+    assert without_timing(tmp_path / "py/metrics.json") == without_timing(ref / "metrics.json")
+    m = dict(r.metrics)
+    del m["timing"]
+    assert m == without_timing(ref / "metrics.json")
+
+
+def test_columns_are_read_only_views(line):
+    r = wmr.run(line)
+    x = r.columns["x"]
+    assert not x.flags.writeable and not x.flags.owndata and x.base is not None
+    with pytest.raises(ValueError):
+        x[0] = 1.0
+    del r
+    assert np.isfinite(x).all()  # the view keeps the rows alive
+
+
+def test_controller_and_plant_by_name(line, cli, source, tmp_path):
+    ref = cli_run(cli, source / "configs/paper/line.yaml", tmp_path / "cli", "--controller", "ahftsmc")
+    r = wmr.run(line, controller="ahftsmc")
+    assert r.controller == "ahftsmc" and r.scenario.controller == "ahftsmc" and line.controller == "hsmc"
+    r.save(tmp_path / "py")
+    assert (tmp_path / "py/timeseries.csv").read_bytes() == (ref / "timeseries.csv").read_bytes()
+    with pytest.raises(ValueError, match="unknown controller 'nope'"):
+        wmr.run(line, controller="nope")
+    with pytest.raises(ValueError, match="unknown plant"):
+        wmr.run(line, plant="gazebo")
+
+
+def test_diverged_run_is_a_result(line):
+    r = wmr.run(line.with_sets({"limits.max_speed": 0.01}))
+    assert not r.complete and "exceeds limits.max_speed" in r.failure and r.failure_time is not None
+    assert r.metrics["complete"] is False and r.metrics["failure"] == r.failure
+
+
+def test_save_follows_the_output_rules(line, tmp_path):
+    r = wmr.run(line.with_sets({"time.duration": 1}))
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("keep")
+    with pytest.raises(wmr.OutputError):
+        r.save(mine)
+    with pytest.raises(wmr.OutputError):
+        r.save(mine, force=True)  # not a directory wmr wrote
+    assert (mine / "notes.txt").read_text() == "keep"
+    r.save(tmp_path / "run")
+    with pytest.raises(wmr.OutputError):
+        r.save(tmp_path / "run")
+    r.save(tmp_path / "run", force=True)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine", "run"]  # no staging folder left
+    assert (tmp_path / "run/.wmr-output").exists()
+
+
+def test_video_needs_mujoco(line, tmp_path):
+    with pytest.raises(ValueError, match="mujoco"):
+        wmr.run(line, video=tmp_path / "v.mp4")
+    assert not any(tmp_path.iterdir())
