@@ -31,7 +31,9 @@ void RegisterErrors(py::module_& m) {
     } catch (const wmr::ConfigError& e) {
       RaiseConfigError(*module, e);
     } catch (const wmr::OutputError& e) {
-      PyErr_SetString(module->attr("OutputError").ptr(), e.what());
+      std::string msg = e.what();  // the CLI's wording, with the keyword argument's name
+      for (std::size_t at; (at = msg.find("--force")) != std::string::npos;) msg.replace(at, 7, "force=True");
+      PyErr_SetString(module->attr("OutputError").ptr(), msg.c_str());
     }
   });
 }

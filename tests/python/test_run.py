@@ -98,3 +98,13 @@ def test_video_needs_mujoco(line, tmp_path):
     with pytest.raises(ValueError, match="mujoco"):
         wmr.run(line, video=tmp_path / "v.mp4")
     assert not any(tmp_path.iterdir())
+
+
+def test_video_is_moved_into_place_after_the_run(line, tmp_path):
+    s = line.with_sets({"time.duration": 1, "video.width": 64, "video.height": 48})
+    video = tmp_path / "v.mp4"
+    r = wmr.run(s, plant="mujoco", video=video)
+    assert r.complete and video.stat().st_size > 0 and sorted(p.name for p in tmp_path.iterdir()) == ["v.mp4"]
+    with pytest.raises(wmr.OutputError, match="force=True"):
+        wmr.run(s, plant="mujoco", video=video)
+    wmr.run(s, plant="mujoco", video=video, force=True)
