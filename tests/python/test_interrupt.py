@@ -14,11 +14,12 @@ def long(scenario):
 
 
 def test_ctrl_c_in_a_cpp_run(line):
+    s = long(line)  # about a minute of work: the signal comes well inside the run
     timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
     timer.start()
     t0 = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
-        wmr.run(long(line))
+        wmr.run(s)
     timer.join()
     assert time.monotonic() - t0 < 30
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
