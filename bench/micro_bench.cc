@@ -37,10 +37,12 @@ void BM_Controller(benchmark::State& st, std::string name) {
     benchmark::DoNotOptimize(c->Compute(ctx));
   }
 }
-BENCHMARK_CAPTURE(BM_Controller, hsmc, std::string("hsmc"));
-BENCHMARK_CAPTURE(BM_Controller, ahftsmc, std::string("ahftsmc"));
-BENCHMARK_CAPTURE(BM_Controller, hfsmac, std::string("hfsmac"));
-BENCHMARK_CAPTURE(BM_Controller, abhsmc, std::string("abhsmc"));
+// one case per listed controller (controllers/list.h)
+[[maybe_unused]] const bool kControllersRegistered = [] {
+  for (const auto& name : ControllerNames())
+    benchmark::RegisterBenchmark(("BM_Controller/" + name).c_str(), BM_Controller, name);
+  return true;
+}();
 
 void BM_Ftdo(benchmark::State& st) {
   const Scenario s = Sine();
@@ -73,12 +75,10 @@ void BM_BareMjStep(benchmark::State& st) {
   Scenario s = Sine();
   s.plant.type = "mujoco";
   MujocoPlant p(s);
-  mjModel* m = const_cast<mjModel*>(p.model());
-  mjData* d = mj_makeData(m);
-  mj_copyData(d, m, p.data());
+  const mjModel* m = p.model();
+  UniqueMjData d = p.CopyData();
   d->ctrl[0] = d->ctrl[1] = 0.02;
-  for (auto _ : st) mj_step(m, d);
-  mj_deleteData(d);
+  for (auto _ : st) mj_step(m, d.get());
 }
 BENCHMARK(BM_BareMjStep);
 

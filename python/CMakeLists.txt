@@ -21,6 +21,8 @@ pybind11_add_module(wmr_python MODULE NO_EXTRAS
 )
 set_target_properties(wmr_python PROPERTIES OUTPUT_NAME wmr LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_link_libraries(wmr_python PRIVATE wmr_app)
+# `wmr bench` times a Python controller through it (tools/bench_python.py)
+target_compile_definitions(wmr_app PRIVATE WMR_PYTHON_DIR="${CMAKE_BINARY_DIR}/python")
 
 add_test(NAME python_module COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
 set_tests_properties(python_module PROPERTIES

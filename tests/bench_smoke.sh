@@ -3,12 +3,13 @@
 set -u
 wmr="$1"; tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
 "$wmr" bench --quick --json "$tmp/b.json" > "$tmp/out" || { echo "FAIL: wmr bench --quick exited $?"; cat "$tmp/out"; exit 1; }
-/usr/bin/python3 - "$tmp/b.json" <<'PY'
+"$wmr" list --json > "$tmp/list.json" || { echo "FAIL: wmr list --json"; exit 1; }
+/usr/bin/python3 - "$tmp/b.json" "$tmp/list.json" <<'PY'
 import json, math, sys
 j = json.load(open(sys.argv[1]))
 figs = j["figures"]
 names = [f["name"] for f in figs]
-need = ["controller hsmc", "controller ahftsmc", "controller hfsmac", "controller abhsmc", "FTDO update",
+need = [f"controller {c['name']}" for c in json.load(open(sys.argv[2]))["controllers"]] + ["FTDO update",
         "analytic loop, logging every 10 ms", "analytic loop, no logging", "MuJoCo full loop / bare mj_step",
         "rendering, ours (encoded) / record sample (raw)", "compare speed-up"]
 bad = [n for n in need if not any(x.startswith(n) for x in names)]

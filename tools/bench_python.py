@@ -9,15 +9,20 @@ the price of one call per step: taking the GIL, the call, reading (u1, u2). A se
 ctx.state and ctx.ref, as a real one does. Both ratios are checked against the target; exit 1
 if one misses it. A benchmark figure, not a test.
 
-    /usr/bin/python3 tools/bench_python.py [--reps N]
+    /usr/bin/python3 tools/bench_python.py [--reps N] [--module-dir build/python] [--json FILE]
+
+`wmr bench` runs it (with --json) when the module is built, so the figure is in its table.
 """
 import argparse
+import json
 import pathlib
 import statistics
 import sys
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+if "--module-dir" in sys.argv[:-1]:  # before the import: the module defines the classes below
+    sys.path.insert(0, sys.argv[sys.argv.index("--module-dir") + 1])
 try:
     import wmr
 except ImportError:
@@ -50,6 +55,8 @@ def timed(scenario, controller):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reps", type=int, default=15, help="paired repetitions (median)")
+    ap.add_argument("--module-dir", help="where the module wmr is (default: build/python)")
+    ap.add_argument("--json", help="also write the two ratios to this file, as wmr bench figures")
     a = ap.parse_args()
     s = wmr.load_scenario(ROOT / "configs/paper/line.yaml",
                           sets={"plant.type": "analytic", "limits.max_position_error": 1e6, "limits.max_speed": 1e6})
@@ -69,6 +76,12 @@ def main():
     for k in laws:
         extra = (med[k] - base) / calls * 1e6
         print(f"{k:<20} {med[k] * 1e3:>10.2f} {med[k] / base:>14.2f} {extra if k != 'hsmc (C++)' else 0:>14.2f}")
+    if a.json:
+        note = f"20 s paper line, analytic, {calls} calls, median of {a.reps}"
+        figs = [{"name": f"Python controller, {k.split(' (')[0]} law / hsmc in C++", "value": med[k] / base,
+                 "unit": "x", "target": TARGET, "note": note} for k in ("constant (Python)", "reads ctx (Python)")]
+        with open(a.json, "w") as f:
+            json.dump(figs, f)
     ok = True
     for k in ("constant (Python)", "reads ctx (Python)"):
         ratio = med[k] / base

@@ -27,6 +27,9 @@
 #include "simulation.h"
 #include "video_run.h"
 
+#ifndef WMR_PYTHON_DIR
+#define WMR_PYTHON_DIR ""  // the module is not built (WMR_PYTHON off)
+#endif
 #ifndef WMR_SOURCE_DIR
 #error "WMR_SOURCE_DIR must point at the source tree"
 #endif
@@ -438,6 +441,25 @@ std::vector<BenchFigure> BenchCompare(const BenchOptions& o) {
           {"compare speed-up, jobs 1 / jobs " + std::to_string(n), Median(PairedRatios(serial, parallel)), "x",
            0.9 * n, true, "target 0.9 x " + std::to_string(n) + " jobs on " + std::to_string(cores) + " cores"}};
 }
+// 6. One Python controller call per step (python/, tools/bench_python.py): the 20 s paper line
+// with a trivial Python law against hsmc in C++. Skipped when the module is not built.
+std::vector<BenchFigure> BenchPython(int reps) {
+  const std::string dir = WMR_PYTHON_DIR;
+  if (dir.empty() || !fs::is_directory(dir)) return {};
+  TempDir tmp("wmr-bench-python");
+  const std::string out = (tmp.path() / "python.json").string();
+  const Process p = Spawn({"/usr/bin/python3", std::string(WMR_SOURCE_DIR) + "/tools/bench_python.py", "--reps",
+                           std::to_string(reps), "--module-dir", dir, "--json", out});
+  std::ifstream in(out);
+  // exit 1 with the figures written: a missed target, which the table shows
+  const bool ran = p.status == 0 || (WIFEXITED(p.status) && WEXITSTATUS(p.status) == 1);
+  if (!ran || !in) throw std::runtime_error("bench: tools/bench_python.py failed (wait status " + std::to_string(p.status) + ")");
+  std::vector<BenchFigure> figs;
+  for (const auto& f : nlohmann::json::parse(in))
+    figs.push_back({f.at("name"), f.at("value"), f.at("unit"), f.at("target"), false, f.at("note")});
+  return figs;
+}
+
 }  // namespace
 
 std::vector<BenchFigure> RunBench(const BenchOptions& o) {
@@ -457,6 +479,8 @@ std::vector<BenchFigure> RunBench(const BenchOptions& o) {
   add(BenchRendering(reps, o.quick));
   StopPoint();
   add(BenchCompare(o));
+  StopPoint();
+  add(BenchPython(o.quick ? 1 : 2 * reps + 1));
   return figs;
 }
 
