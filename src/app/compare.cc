@@ -15,6 +15,7 @@
 #include "plants.h"
 #include "pool.h"
 #include "safe_output.h"
+#include "simulation.h"
 #include "scenario_yaml.h"
 #include "video_run.h"
 
@@ -93,9 +94,7 @@ void RunCell(Scenario s, bool video, const fs::path& dir, CompareRun& run) {
     if (video) {
       run.result = RunWithVideo(s, (dir / "video.mp4").string(), false, &csv);
     } else {
-      auto plant = MakePlant(s);
-      auto controller = MakeController(s);
-      run.result = Simulate(s, *plant, *controller, nullptr, &csv);
+      run.result = RunScenario(s, nullptr, &csv);
     }
     csv.Close();
     csv.MoveKeptInto(run.result);

@@ -31,6 +31,7 @@
 #include "plants.h"
 #include "pool.h"
 #include "safe_output.h"
+#include "simulation.h"
 #include "runner.h"
 #include "scenario_yaml.h"
 
@@ -433,10 +434,8 @@ RunResult RunOne(Scenario s, const std::string& controller_name, const std::stri
   s.plant.type = plant_name;
   RunResult r;
   try {
-    auto plant = MakePlant(s);
-    auto controller = MakeController(s);
     DiscardRows no_log;  // a line needs the metrics only: memory independent of the run's length
-    r = Simulate(s, *plant, *controller, nullptr, &no_log);
+    r = RunScenario(s, nullptr, &no_log);
   } catch (const std::exception& e) {
     r.complete = false;
     r.failure = e.what();
