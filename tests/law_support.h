@@ -45,7 +45,7 @@ inline ControlContext Ctx(const State& s, const RefSample& r, Vec3 dhat = {0, 0,
 inline double Logged(const Controller& c, const std::string& name) {
   const auto cols = LogNames(c);
   std::vector<double> v(cols.size());
-  LogWriter w(v.data());
+  LogWriter w(v.data(), v.size());
   c.Log(w);
   for (std::size_t i = 0; i < cols.size(); ++i)
     if (cols[i] == name) return v[i];

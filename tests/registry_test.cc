@@ -53,8 +53,8 @@ TEST(Registry, EveryTunedGainIsAPositiveNumberValidOverTheSearchRange) {
   }
 }
 
-// Every key a controller lists has a unit or is dimensionless by a note, a default inside its
-// range, and comes back from the resolved scenario unchanged.
+// Every controller has the FTDO switch, and its defaults are valid and come back from the
+// resolved scenario unchanged.
 TEST(Registry, KeysRoundTripThroughTheResolvedScenario) {
   for (const auto& c : ControllerInfos()) {
     EXPECT_NE(Find(c, "use_observer"), nullptr) << c.name << ": the factorial turns the FTDO on and off";

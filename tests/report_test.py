@@ -39,7 +39,7 @@ def controller(name, colour, tuned, defaults, use_observer, second_layer=True):
     return {"name": name, "label": name.upper(), "color": colour, "summary": "", "tuned": tuned, "keys": keys}
 
 
-# Today's four controllers as `wmr list --json` gives them (only the fields the tools read). Defaults
+# Four of the controllers as `wmr list --json` gives them (only the fields the tools read). Defaults
 # written as JSON integers where C++ may print them so: a "number" must still come out a float.
 TODAY = [
     controller("ahftsmc", "#d62728", ["c1", "c4", "kx", "ky", "second_layer.k1_s1", "second_layer.k2_s1", "c7", "c9",

@@ -27,6 +27,36 @@ TEST(Runner, LogsEveryLogPeriodWithBaseColumnsFirst) {
   for (double v : r.rows) ASSERT_TRUE(std::isfinite(v));
 }
 
+// A controller whose Log gives more values than names once it runs: the run stops, named, and
+// nothing is written past its columns.
+class OverLogging final : public Controller {
+ public:
+  std::string Name() const override { return "overlogging"; }
+  Inputs Compute(const ControlContext&) override {
+    ++calls_;
+    return {0, 0};
+  }
+  bool UsesObserver() const override { return false; }
+  void Log(LogWriter& w) const override {
+    w("a", 1.0);
+    if (calls_ > 10) w("b", 2.0);
+  }
+
+ private:
+  int calls_ = 0;
+};
+
+TEST(Runner, AControllerLoggingOtherThanItsColumnsStopsTheRun) {
+  const Scenario s = Paper("line", {"time.duration=1"});
+  auto plant = MakeAnalyticPlant(s);
+  OverLogging c;
+  const RunResult r = Simulate(s, *plant, c);
+  EXPECT_FALSE(r.complete);
+  EXPECT_EQ(r.failure, "controller overlogging logged 2 values for its 1 columns");
+  EXPECT_EQ(r.rows.size() % r.columns.size(), 0u);
+  for (std::size_t i = 0; i < r.RowCount(); ++i) EXPECT_EQ(r.rows[i * r.columns.size() + BaseColumns().size()], 1.0);
+}
+
 TEST(Runner, TorquesRespectTheLimit) {
   const Scenario s = Paper("sine", {"robot.torque_limit=0.2", "time.duration=3"});
   const RunResult r = RunAnalytic(s);

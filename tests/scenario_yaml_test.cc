@@ -381,3 +381,29 @@ TEST(ScenarioYaml, ModelCheckHookNamesKeyAndLine) {
 }
 }  // namespace
 }  // namespace wmr
+
+namespace wmr {
+namespace {
+
+// A check across two keys is the override's when the override set either of them.
+TEST(ScenarioYaml, ACrossKeyProblemIsBlamedOnTheOverrideThatCausedIt) {
+  const std::string yaml = "disturbances:\n  - {axis: x, start: 5, end: 10, type: constant, value: 1}\n";
+  auto ps = test::ProblemsOf(yaml, {"disturbances.0.start=12"});
+  ASSERT_EQ(ps.size(), 1u);
+  EXPECT_EQ(ps[0].file, "--set disturbances.0.start=12");
+  EXPECT_EQ(ps[0].key, "disturbances[0].end");
+  EXPECT_EQ(ps[0].message, "must be after start (12.0), got 10.0");
+  ps = test::ProblemsOf("controller: abhsmc\n", {"controllers.abhsmc.b_min=3"});
+  ASSERT_EQ(ps.size(), 1u);
+  EXPECT_EQ(ps[0].file, "--set controllers.abhsmc.b_min=3");
+  EXPECT_EQ(ps[0].key, "controllers.abhsmc.b_max");
+  EXPECT_EQ(ps[0].message, "must be >= b_min (3.0), got 2.0");
+  // the file's own contradiction stays the file's, at its line
+  ps = test::ProblemsOf("disturbances:\n  - {axis: x, start: 5, end: 4, type: constant, value: 1}\n");
+  ASSERT_EQ(ps.size(), 1u);
+  EXPECT_EQ(ps[0].file, "test.yaml");
+  EXPECT_EQ(ps[0].line, 2);
+}
+
+}  // namespace
+}  // namespace wmr

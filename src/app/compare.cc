@@ -75,9 +75,15 @@ std::string CsvField(const std::string& s) {
   return s.find_first_of(",\"\n\r") == std::string::npos ? s : CsvQuote(s);
 }
 
+// A table row is one line: a multi-line text (a Python traceback) shows its first and last
+// lines, which say when and which error; metrics.json keeps the whole text.
 std::string MdCell(const std::string& s) {
+  std::string line = s;
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+  if (const auto last = line.find_last_of("\r\n"); last != std::string::npos)
+    line = line.substr(0, line.find_first_of("\r\n")) + " ... " + line.substr(last + 1);
   std::string o;
-  for (char ch : s) o += ch == '|' ? std::string("\\|") : std::string(1, ch);
+  for (char ch : line) o += ch == '|' ? std::string("\\|") : std::string(1, ch);
   return o;
 }
 

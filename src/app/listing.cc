@@ -43,11 +43,24 @@ std::vector<std::pair<std::string, std::vector<KeyInfo>>> ReferenceTypes() {
   return out;
 }
 
-// Scenario keys outside the controllers and reference sections (listed on their own).
+// The keys of a disturbance window of each type (an item of the disturbances: list).
+std::vector<std::pair<std::string, std::vector<KeyInfo>>> DisturbanceTypes() {
+  std::vector<std::pair<std::string, std::vector<KeyInfo>>> out;
+  for (const auto& [name, kind] : DisturbanceWindow::Types()) {
+    DisturbanceWindow w;
+    w.type = kind;
+    out.emplace_back(name, DescribeKeys(w));
+  }
+  return out;
+}
+
+// Scenario keys outside the controllers, reference and disturbance items (listed on their own).
 std::vector<KeyInfo> ScenarioKeys() {
   std::vector<KeyInfo> keys;
   for (auto& k : DescribeKeys(Scenario{}))
-    if (k.key.rfind("controllers.", 0) != 0 && k.key.rfind("reference.", 0) != 0) keys.push_back(std::move(k));
+    if (k.key.rfind("controllers.", 0) != 0 && k.key.rfind("reference.", 0) != 0 &&
+        k.key.rfind("disturbances[].", 0) != 0)
+      keys.push_back(std::move(k));
   return keys;
 }
 
@@ -85,6 +98,9 @@ nlohmann::json ListJson() {
     j["plants"].push_back({{"name", p.name}, {"summary", p.summary}, {"keys", p.keys}});
   j["references"] = nlohmann::json::array();
   for (const auto& [name, keys] : ReferenceTypes()) j["references"].push_back({{"type", name}, {"keys", Keys(keys)}});
+  j["disturbances"] = nlohmann::json::array();
+  for (const auto& [name, keys] : DisturbanceTypes())
+    j["disturbances"].push_back({{"type", name}, {"keys", Keys(keys)}});
   j["scenario"] = Keys(ScenarioKeys());
   return j;
 }
@@ -103,6 +119,8 @@ std::string ListText() {
   }
   s += "\nReference types (reference.type):\n";
   for (const auto& [name, keys] : ReferenceTypes()) s += "\n  " + name + "\n" + TextKeys(keys, "    reference.");
+  s += "\nDisturbance window types (an item of disturbances:, its type):\n";
+  for (const auto& [name, keys] : DisturbanceTypes()) s += "\n  " + name + "\n" + TextKeys(keys, "    ");
   s += "\nOther scenario keys:\n" + TextKeys(ScenarioKeys(), "  ");
   return s;
 }

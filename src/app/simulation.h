@@ -1,5 +1,7 @@
 // The simulation in one call: the plant and the controller the scenario names, built and run.
-// Everything that runs a scenario (the CLI, compare, sweep, bench, the tests) goes through here.
+// compare, sweep and bench run through it; Simulate (runner.h) is for a caller that brings its
+// own plant or controller object: `wmr run` (its plant is built first, to check the model before
+// the output is staged), the video (the recorder renders that very plant), Python controllers.
 #pragma once
 
 #include "runner.h"

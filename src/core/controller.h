@@ -34,10 +34,12 @@ struct TrackingErrors {
 class LogWriter {
  public:
   explicit LogWriter(std::vector<std::string>& names) : names_(&names) {}
-  explicit LogWriter(double* row) : row_(row) {}
+  // At most `capacity` values are written; count() tells how many Log gave.
+  LogWriter(double* row, std::size_t capacity) : row_(row), capacity_(capacity) {}
   void operator()(const char* name, double value) {
     if (names_) names_->emplace_back(name);
-    else row_[n_++] = value;
+    else if (n_ < capacity_) row_[n_] = value;
+    ++n_;
   }
   void operator()(const std::string& name, double value) { (*this)(name.c_str(), value); }
   // PREFIX_x, PREFIX_y, PREFIX_theta from a per-axis array.
@@ -46,11 +48,12 @@ class LogWriter {
     (*this)(prefix + "_y", v[1]);
     (*this)(prefix + "_theta", v[2]);
   }
+  std::size_t count() const { return n_; }
 
  private:
   std::vector<std::string>* names_ = nullptr;
   double* row_ = nullptr;
-  std::size_t n_ = 0;
+  std::size_t capacity_ = 0, n_ = 0;
 };
 
 class Controller {

@@ -64,7 +64,7 @@ class Describer {
   void Points(const char* key, std::vector<std::array<double, 2>>&, const char* note = "") {
     Add(key, "points", "m", note, "", "");
   }
-  void Require(bool, const char*, const std::string&) {}
+  void Require(bool, const char*, const std::string&, const char* = "") {}
 
  private:
   KeyInfo& Add(const char* key, const char* type, const char* unit, const char* note, std::string range,

@@ -49,13 +49,10 @@ struct DisturbanceWindow {
   template <class A>
   void Serialize(A& a) {
     static const Names<Axis> axes = {{"x", Axis::kX}, {"y", Axis::kY}, {"theta", Axis::kTheta}};
-    static const Names<DisturbanceKind> kinds = {{"constant", DisturbanceKind::kConstant},
-                                                 {"sines", DisturbanceKind::kSines},
-                                                 {"random_sines", DisturbanceKind::kRandomSines}};
     a.Enum(WMR_NVP(axis), axes);
     a.Num(WMR_NVP(start), NonNegative(), "s");
     a.Num(WMR_NVP(end), PositiveOrInf(), "s", "exclusive; .inf = until the end");
-    a.Enum(WMR_NVP(type), kinds);
+    a.Enum(WMR_NVP(type), Types());
     switch (type) {
       case DisturbanceKind::kConstant:
         a.Num(WMR_NVP(value), Any(), "m/s^2 or rad/s^2");
@@ -69,10 +66,17 @@ struct DisturbanceWindow {
         a.Num(WMR_NVP(amplitude), NonNegative(), "m/s^2 or rad/s^2", "per term at most");
         a.Num(WMR_NVP(omega_min), NonNegative(), "rad/s");
         a.Num(WMR_NVP(omega_max), NonNegative(), "rad/s");
-        a.Require(omega_max >= omega_min, "omega_max", "must be >= omega_min (" + FormatDouble(omega_min) + ")");
+        a.Require(omega_max >= omega_min, "omega_max", "must be >= omega_min (" + FormatDouble(omega_min) + ")",
+                  "omega_min");
         break;
     }
-    a.Require(end > start, "end", "must be after start (" + FormatDouble(start) + "), got " + FormatDouble(end));
+    a.Require(end > start, "end", "must be after start (" + FormatDouble(start) + "), got " + FormatDouble(end), "start");
+  }
+  static const Names<DisturbanceKind>& Types() {
+    static const Names<DisturbanceKind> kinds = {{"constant", DisturbanceKind::kConstant},
+                                                 {"sines", DisturbanceKind::kSines},
+                                                 {"random_sines", DisturbanceKind::kRandomSines}};
+    return kinds;
   }
 };
 

@@ -185,7 +185,7 @@ class ClosedLoop {
     if (k % n_ctrl_ == 0 && k < n_steps_ && !Control(t, x, ref)) return false;
     const Vec3 d = disturbance_.At(t);
     const StepInfo info{t, x, ref, e, applied_, d};
-    if (k % n_log_ == 0) LogRow({info, command_, saturated_, dhat_used_});
+    if (k % n_log_ == 0 && !LogRow({info, command_, saturated_, dhat_used_})) return false;
     if (listener_) listener_->OnStep(info);
     if (k == n_steps_) return false;
     metrics_.Add(t, dt_, e, applied_, saturated_);
@@ -219,7 +219,8 @@ class ClosedLoop {
     return true;
   }
 
-  void LogRow(const RowInputs& in) {
+  // False (the run stops, the row dropped) when the controller logs other than its columns.
+  bool LogRow(const RowInputs& in) {
     if (sink_ && res_.rows.size() == kSinkChunk * n_cols_) {
       sink_->Rows(res_.rows.data(), kSinkChunk);
       res_.rows.clear();  // keeps its capacity
@@ -228,9 +229,16 @@ class ClosedLoop {
     res_.rows.resize(base + n_cols_);
     double* row = &res_.rows[base];
     for (const auto& b : kBaseColumns) *row++ = b.value(in);
-    LogWriter w(row);
+    LogWriter w(row, n_ctrl_cols_);
     controller_.Log(w);
+    if (w.count() != n_ctrl_cols_) {
+      res_.rows.resize(base);
+      return Fail("controller " + controller_.Name() + " logged " + std::to_string(w.count()) + " values for its " +
+                      std::to_string(n_ctrl_cols_) + " columns",
+                  in.step.t);
+    }
     plant_.ExtraValues(in.step.disturbance, row + n_ctrl_cols_);
+    return true;
   }
 
   bool Fail(const std::string& why, double t) {

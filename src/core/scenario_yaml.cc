@@ -273,7 +273,7 @@ Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string
 }
 
 std::string EmitScenario(const Scenario& scenario) {
-  Scenario s = scenario;  // the visitor takes non-const references
+  Scenario s = scenario;  // Serialize takes non-const references
   YAML::Emitter out;
   out << YAML::BeginMap;
   Writer w(out);

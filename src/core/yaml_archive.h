@@ -28,12 +28,14 @@ struct Ctx {
   std::map<std::string, std::string> created;    // mapping keys an override added -> "KEY=VALUE"
   std::map<std::string, int> lines;              // dotted path -> 1-based line
 
-  void Add(const std::string& path, const YAML::Node* node, const std::string& msg) {
+  // `also`: another key the problem depends on (a check across keys), whose override owns it too.
+  void Add(const std::string& path, const YAML::Node* node, const std::string& msg, const std::string& also = "") {
     Problem p{file, 0, path, msg};
     // a problem at or under an overridden path, or at a key an override created, is the override's
-    auto under = [&](const std::string& k) {
-      return path == k || path.rfind(k + ".", 0) == 0 || path.rfind(k + "[", 0) == 0;
+    auto at = [](const std::string& q, const std::string& k) {
+      return q == k || q.rfind(k + ".", 0) == 0 || q.rfind(k + "[", 0) == 0;
     };
+    auto under = [&](const std::string& k) { return at(path, k) || (!also.empty() && at(also, k)); };
     for (const auto* origins : {&overrides, &created}) {
       for (const auto& [k, origin] : *origins) {
         if (under(k)) {
@@ -167,8 +169,9 @@ class Reader {
     Map(key, [&](Reader& sub) { obj.Serialize(sub); });
   }
   // A check across keys already read here; `key` is where the problem is reported.
-  void Require(bool ok, const char* key, const std::string& msg) {
-    if (ok_ && !ok) ctx_.Add(Child(key), nullptr, msg);
+  // `depends_on`: the other key of the check, so an override of either is blamed.
+  void Require(bool ok, const char* key, const std::string& msg, const char* depends_on = "") {
+    if (ok_ && !ok) ctx_.Add(Child(key), nullptr, msg, *depends_on ? Child(depends_on) : "");
   }
   template <class T, class F>
   void List(const char* key, std::vector<T>& v, F&& f) {
@@ -341,7 +344,7 @@ class Writer {
   void Section(const char* key, T& obj) {
     Map(key, [&](Writer& sub) { obj.Serialize(sub); });
   }
-  void Require(bool, const char*, const std::string&) {}
+  void Require(bool, const char*, const std::string&, const char* = "") {}
   template <class F>
   void Map(const char* key, F&& f) {
     out_ << YAML::Key << key << YAML::Value << YAML::BeginMap;

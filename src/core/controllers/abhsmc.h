@@ -70,7 +70,7 @@ struct AbhsmcParams {
     a.Num(WMR_NVP(w_max), Positive(), "m/s^2 or rad/s^2");
     a.Num(WMR_NVP(b_min), Positive());
     a.Num(WMR_NVP(b_max), Positive());
-    a.Require(b_max >= b_min, "b_max", "must be >= b_min");
+    a.Require(b_max >= b_min, "b_max", "must be >= b_min (" + FormatDouble(b_min) + "), got " + FormatDouble(b_max), "b_min");
     a.Bool(WMR_NVP(use_observer));
   }
 };
