@@ -85,10 +85,7 @@ void RunCell(Cell& cell, wmr::CompareRun& run) {
     if (!cell.python) {
       auto controller = wmr::MakeController(s);
       run.result = wmr::Simulate(s, *plant, *controller);
-    } else {
-      for (const auto& p : plant->ExtraColumns())
-        for (const auto& n : cell.python->log_names())
-          if (n == p) throw std::invalid_argument("log column '" + n + "' is a column of the " + run.plant + " plant");
+    } else {  // its log columns were checked against the plant's in BuildCells
       // this thread's Python state lives for the whole run, not one controller call
       py::gil_scoped_acquire hold;
       py::gil_scoped_release free;
@@ -120,7 +117,11 @@ void BuildCells(const std::vector<ScenarioPtr>& scenarios, const std::vector<std
         if (!python) sets.push_back("controller=" + names[c]);
         Cell cell;
         cell.scenario = sc->With(sets);
-        if (python) cell.python = MakePyController(controllers[c], cell.scenario, true);
+        if (python) {
+          cell.python = MakePyController(controllers[c], cell.scenario, true);
+          // a clash with the plant's columns raises ValueError before any run, as in run()
+          if (!cell.python->log_names().empty()) CheckLogColumns(*cell.python, *wmr::MakePlant(cell.scenario->s));
+        }
         wmr::CompareRun run;
         run.config = sc->file;
         run.scenario = sc->s.name;
@@ -169,7 +170,7 @@ void Finish(PyCompare& c, const std::vector<Cell>& cells) {
       run.result.plant = run.plant;
     }
     c.as_run.push_back(cells[k].scenario);
-    c.runs.append(MakeResult(std::shared_ptr<const wmr::RunResult>(c.r, &run.result), cells[k].scenario));
+    c.runs.append(MakeResult(std::shared_ptr<const wmr::RunResult>(c.r, &run.result), cells[k].scenario, run.ok));
   }
 }
 
@@ -201,9 +202,12 @@ PyCompare Compare(const py::object& configs, const py::object& controllers, cons
   }
   for (const auto& cell : cells)
     if (cell.python && cell.python->interrupted()) cell.python->Reraise();
-  if (interrupted) RaisePendingInterrupt();
+  if (interrupted) RaisePendingInterrupt();  // returns when a SIGINT handler of the user's does not raise
   Finish(c, cells);
-  if (!out_dir.empty()) {
+  if (!out_dir.empty() && interrupted) {  // nothing is written after Ctrl-C
+    py::module_::import("warnings").attr("warn")("compare was interrupted: " + out_dir +
+                                                  " is not written (save() writes what ran)");
+  } else if (!out_dir.empty()) {
     py::gil_scoped_release nogil;
     SaveCompareDir(c, out_dir, force);
   }
@@ -233,7 +237,8 @@ void BindCompare(py::module_& m) {
         py::arg("sets") = py::none(), py::arg("jobs") = 0, py::arg("out") = py::none(), py::arg("force") = false,
         "Runs configs x plants x controllers in parallel like `wmr compare` (default: every listed controller on "
         "every plant). configs: paths or wmr.Scenario objects; controllers: names and wmr.Controller classes or "
-        "instances (copied per run); out: also write the compare directory. Raises wmr.ConfigError before any run.");
+        "instances (copied per run); out: also write the compare directory (not after Ctrl-C). Raises "
+        "wmr.ConfigError (a config) or ValueError (a name, a Python controller's log column) before any run.");
 }
 
 }  // namespace wmrpy

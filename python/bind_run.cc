@@ -29,6 +29,7 @@ namespace {
 
 std::mutex g_guard_mutex;
 int g_guards = 0;
+bool g_installed = false;  // false: the process ignores SIGINT or takes its default action
 struct sigaction g_old_sigint;
 
 extern "C" void OnSigint(int sig) {
@@ -42,16 +43,24 @@ InterruptGuard::InterruptGuard() {
   std::lock_guard<std::mutex> lock(g_guard_mutex);
   if (g_guards++ > 0) return;
   wmr::ClearStop();
+  // SIG_IGN (a multiprocessing worker, a background job, signal.SIG_IGN) stays ignored and
+  // SIG_DFL (signal.SIG_DFL) still terminates: only a handler is stood in for
+  sigaction(SIGINT, nullptr, &g_old_sigint);
+  const bool handler = (g_old_sigint.sa_flags & SA_SIGINFO) != 0 ||
+                       (g_old_sigint.sa_handler != SIG_IGN && g_old_sigint.sa_handler != SIG_DFL);
+  g_installed = handler;
+  if (!handler) return;
   struct sigaction sa {};
   sa.sa_handler = OnSigint;
   sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &g_old_sigint);
+  sigaction(SIGINT, &sa, nullptr);
 }
 
 InterruptGuard::~InterruptGuard() {
   std::lock_guard<std::mutex> lock(g_guard_mutex);
   if (--g_guards > 0) return;
-  sigaction(SIGINT, &g_old_sigint, nullptr);
+  if (g_installed) sigaction(SIGINT, &g_old_sigint, nullptr);
+  g_installed = false;
   wmr::ClearStop();
 }
 
@@ -105,13 +114,6 @@ RunPlan Plan(const PyScenario& sc, const py::object& plant, const py::object& co
   return p;
 }
 
-void CheckColumns(const PyController& c, const wmr::Plant& plant) {
-  for (const auto& p : plant.ExtraColumns())
-    for (const auto& n : c.log_names())
-      if (n == p)
-        throw std::invalid_argument(c.Name() + ": log column '" + n + "' is a column of the " + plant.Name() + " plant");
-}
-
 // A video goes to a hidden name beside its target and is moved there once the run is done.
 struct VideoTarget {
   fs::path path, tmp;
@@ -147,7 +149,7 @@ void CommitVideo(const VideoTarget& v) {
 wmr::RunResult Simulate(RunPlan& p, const VideoTarget& v) {
   const wmr::Scenario& s = p.scenario->s;
   auto plant = wmr::MakePlant(s);
-  if (p.python) CheckColumns(*p.python, *plant);
+  if (p.python) CheckLogColumns(*p.python, *plant);
   wmr::RunResult r;
   {
     py::gil_scoped_release nogil;
@@ -177,15 +179,21 @@ py::object Run(const PyScenario& sc, const py::object& plant, const py::object& 
     if (!v.tmp.empty()) ::unlink(v.tmp.c_str());
     throw;
   }
-  if (interrupted) {  // nothing is written: the video is dropped
-    if (!v.tmp.empty()) ::unlink(v.tmp.c_str());
-    // a KeyboardInterrupt raised inside the Python code has taken Python's pending signal
-    for (const PyController* c : {p.python.get(), p.ghost.get()})
-      if (c && c->interrupted()) c->Reraise();
+  // a KeyboardInterrupt raised inside the Python code (by Ctrl-C, whose pending signal it has
+  // taken, or by the code itself) is re-raised, as compare does; nothing is written
+  const PyController* raised = nullptr;
+  for (const PyController* c : {p.python.get(), p.ghost.get()})
+    if (!raised && c && c->interrupted()) raised = c;
+  if (interrupted || raised) {
+    if (!v.tmp.empty()) ::unlink(v.tmp.c_str());  // the video is dropped
+    if (raised) raised->Reraise();
     RaisePendingInterrupt();
   } else {
     CommitVideo(v);
   }
+  if (p.ghost && p.ghost->failed())  // the run itself is sound: its ghost track ends early
+    py::module_::import("warnings").attr("warn")("the video's analytic ghost stopped early: " +
+                                                  LastLine(p.ghost->error_text()));
   if (p.python && p.python->failed()) {
     if (r.complete) r.failure_time = r.metrics.duration;
     r.complete = false;
@@ -245,10 +253,11 @@ py::array Table(const PyResult& res) {
 
 }  // namespace
 
-py::object MakeResult(std::shared_ptr<const wmr::RunResult> r, ScenarioPtr scenario) {
+py::object MakeResult(std::shared_ptr<const wmr::RunResult> r, ScenarioPtr scenario, bool ran) {
   PyResult res;
   res.r = std::move(r);
   res.scenario = std::move(scenario);
+  res.ran = ran;
   return py::cast(std::move(res));
 }
 
@@ -277,23 +286,28 @@ void BindRun(py::module_& m) {
       .def_property_readonly("scenario", [](const PyResult& res) { return res.scenario; }, "the scenario as run")
       .def_property_readonly("wall_time", [](const PyResult& res) { return res.r->wall_time; }, "[s] in the loop")
       .def("save", [](const PyResult& res, const py::object& dir, bool force) {
+        if (!res.ran)
+          throw py::value_error("this run never started (" + res.r->failure + "): there is no run directory to save");
         const std::string out = py::str(py::module_::import("os").attr("fspath")(dir));
         py::gil_scoped_release nogil;
         SaveRunDir(out, force, res.scenario->s, *res.r);
       }, py::arg("dir"), py::arg("force") = false,
            "Writes timeseries.csv, metrics.json, scenario.yaml as `wmr run --out DIR` (same bytes; staged, atomic; "
-           "an existing DIR only with force and only if wmr wrote it).")
+           "an existing DIR only with force and only if wmr wrote it). A compare cell that never started (failure "
+           "'not run: ...') has none: ValueError.")
       .def("__repr__", [](const PyResult& res) {
         return "<wmr.Result " + res.scenario->s.name + ": " + res.r->controller + " on " + res.r->plant + ", " +
                std::to_string(res.r->RowCount()) + " rows, " +
-               (res.r->complete ? std::string("complete") : "incomplete: " + res.r->failure.substr(0, 80)) + ">";
+               (res.r->complete ? std::string("complete")
+                                : "incomplete: " + LastLine(res.r->failure).substr(0, 80)) + ">";
       });
 
   m.def("run", &Run, py::arg("scenario"), py::arg("plant") = py::none(), py::arg("controller") = py::none(),
         py::arg("video") = py::none(), py::arg("force") = false,
         "Runs a scenario (without the GIL). plant: 'analytic' | 'mujoco' (default: the scenario's); controller: a "
         "listed name, or a wmr.Controller (instance or class); video: an MP4 path (mujoco; force replaces a file). "
-        "Ctrl-C stops the run and raises KeyboardInterrupt; nothing is written.");
+        "Ctrl-C (or a KeyboardInterrupt raised in a Python controller) stops the run and raises KeyboardInterrupt; "
+        "nothing is written.");
 }
 
 }  // namespace wmrpy

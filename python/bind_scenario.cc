@@ -1,9 +1,13 @@
-// wmr.Scenario: load_scenario / parse_scenario with the CLI's validation, a read-only dict view
-// of every key (typed as the archives see them, params.h) and to_yaml().
+// wmr.Scenario: load_scenario / parse_scenario with the CLI's validation, read access to every
+// key like a dict's (typed as the archives see them, params.h; each lookup builds fresh Python
+// objects, so editing what it returns changes nothing) and to_yaml().
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
 #include "module.h"
 #include "scenario_yaml.h"
@@ -86,13 +90,69 @@ py::object Lookup(const wmr::Scenario& s, const std::string& key) {
   }
 }
 
-ScenarioPtr Parse(std::string text, std::string file, std::vector<std::string> sets) {
+// The file's name made absolute against the current folder now: re-parses (runs that change
+// plant or controller, with_sets) resolve a relative plant.model as the first parse did.
+std::string AbsoluteNow(const std::string& file) {
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::absolute(file, ec);
+  return ec ? file : abs.string();
+}
+
+// An override that sets plant.model, itself or the section that holds it.
+bool SetsModel(const std::string& spec) {
+  const std::string key = spec.substr(0, spec.find('='));
+  return key == "plant.model" || key == "plant";
+}
+
+// A YAML double-quoted scalar.
+std::string Quoted(const std::string& v) {
+  std::string q = "\"";
+  for (const unsigned char ch : v) {
+    if (ch == '"' || ch == '\\') {
+      q += '\\';
+      q += static_cast<char>(ch);
+    } else if (ch < 0x20 || ch == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", ch);
+      q += hex;
+    } else {
+      q += static_cast<char>(ch);
+    }
+  }
+  return q + "\"";
+}
+
+// Parses `text` as the file `base` names (absolute) with the overrides `parse`, and reports
+// problems under the name as typed (`file`). `parse` is `sets` plus, when `pin` is set, the
+// plant.model the first parse resolved, which problems name as the override it stands for.
+ScenarioPtr Parse(std::string text, std::string file, std::string base, std::vector<std::string> sets,
+                  const std::vector<std::string>& parse, const std::string& pin = "",
+                  const std::string& pinned_for = "") {
   auto p = std::make_shared<PyScenario>();
-  p->s = wmr::ParseScenario(text, file, sets);
+  try {
+    p->s = wmr::ParseScenario(text, base, parse);
+  } catch (const wmr::ConfigError& e) {
+    if (base == file && pin.empty()) throw;
+    std::vector<wmr::Problem> problems = e.problems();
+    for (auto& q : problems)
+      if (q.file == base) q.file = file;
+      else if (!pin.empty() && q.file == "--set " + pin) q.file = "--set " + pinned_for;
+    std::stable_sort(problems.begin(), problems.end(), [](const wmr::Problem& a, const wmr::Problem& b) {
+      return a.file != b.file ? a.file < b.file : a.line < b.line;  // as ParseScenario orders them
+    });
+    throw wmr::ConfigError(problems);
+  }
   p->text = std::move(text);
   p->file = std::move(file);
+  p->base = std::move(base);
   p->sets = std::move(sets);
   return p;
+}
+
+ScenarioPtr ParseNew(std::string text, std::string file, std::vector<std::string> sets) {
+  std::string base = AbsoluteNow(file);
+  const std::vector<std::string> parse = sets;
+  return Parse(std::move(text), std::move(file), std::move(base), std::move(sets), parse);
 }
 
 std::string FsPath(const py::handle& path) { return py::str(py::module_::import("os").attr("fspath")(path)); }
@@ -100,9 +160,18 @@ std::string FsPath(const py::handle& path) { return py::str(py::module_::import(
 }  // namespace
 
 std::shared_ptr<PyScenario> PyScenario::With(const std::vector<std::string>& more) const {
-  std::vector<std::string> all = sets;
+  std::vector<std::string> all = sets, parse = sets;
+  // a relative plant.model from an override was resolved against the folder current then
+  std::string pin, pinned_for;
+  for (const auto& set : sets)
+    if (SetsModel(set)) pinned_for = set;
+  if (!pinned_for.empty() && !s.plant.model.empty()) {
+    pin = "plant.model=" + Quoted(s.plant.model);
+    parse.push_back(pin);
+  }
   all.insert(all.end(), more.begin(), more.end());
-  return Parse(text, file, std::move(all));
+  parse.insert(parse.end(), more.begin(), more.end());
+  return Parse(text, file, base, std::move(all), parse, pin, pinned_for);
 }
 
 std::vector<std::string> SetsFrom(const py::handle& sets) {
@@ -110,13 +179,14 @@ std::vector<std::string> SetsFrom(const py::handle& sets) {
 }
 
 ScenarioPtr LoadScenario(const std::string& path, const std::vector<std::string>& sets) {
-  return Parse(wmr::ReadConfigFile(path), path, sets);
+  return ParseNew(wmr::ReadConfigFile(path), path, sets);
 }
 
 void BindScenario(py::module_& m) {
   py::class_<PyScenario, ScenarioPtr>(m, "Scenario",
-                                      "A validated scenario: a read-only dict view of every key (nested dicts; "
-                                      "s['time.duration'] for a dotted path), to_yaml(), with_sets().")
+                                      "A validated, immutable scenario: every key read like a dict's (s['time'] "
+                                      "gives a fresh nested dict, whose edits change nothing; s['time.duration'] "
+                                      "for a dotted path), to_yaml(), with_sets() for a changed copy.")
       .def_property_readonly("name", [](const PyScenario& p) { return p.s.name; })
       .def_property_readonly("controller", [](const PyScenario& p) { return p.s.controller; })
       .def_property_readonly("plant", [](const PyScenario& p) { return p.s.plant.type; })
@@ -160,7 +230,7 @@ void BindScenario(py::module_& m) {
         "Raises wmr.ConfigError listing every problem.");
   m.def("parse_scenario",
         [](const std::string& text, const std::string& file, const py::object& sets) {
-          return Parse(text, file, SetsFrom(sets));
+          return ParseNew(text, file, SetsFrom(sets));
         },
         py::arg("text"), py::arg("file") = "<string>", py::arg("sets") = py::none(),
         "The same from YAML text; `file` names it in messages and resolves a relative plant.model.");

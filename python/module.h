@@ -19,7 +19,8 @@ namespace py = pybind11;
 // A scenario as loaded: its source (re-parsed with more overrides when a run changes plant or
 // controller, so validation is the CLI's) and the resolved struct.
 struct PyScenario {
-  std::string text, file;
+  std::string text, file;  // file as typed: the name in messages
+  std::string base;        // file made absolute when first parsed: a re-parse resolves against its folder
   std::vector<std::string> sets;  // overrides, KEY=VALUE
   wmr::Scenario s;
   // A copy with more overrides, validated again. Throws wmr::ConfigError.
@@ -37,9 +38,10 @@ ScenarioPtr LoadScenario(const std::string& path, const std::vector<std::string>
 struct PyResult {
   std::shared_ptr<const wmr::RunResult> r;
   ScenarioPtr scenario;
+  bool ran = true;               // false: a compare cell that never started (nothing to save)
   py::object columns, metrics;  // built on first use
 };
-py::object MakeResult(std::shared_ptr<const wmr::RunResult> r, ScenarioPtr scenario);
+py::object MakeResult(std::shared_ptr<const wmr::RunResult> r, ScenarioPtr scenario, bool ran = true);
 // Writes the run directory as `wmr run --out` does (refusals raise wmr.OutputError).
 void SaveRunDir(const std::string& out, bool force, const wmr::Scenario& s, const wmr::RunResult& r);
 // The files of a run directory (timeseries.csv, metrics.json, scenario.yaml, marker) into `dir`.
@@ -47,7 +49,8 @@ void SaveRunFiles(const std::string& dir, const wmr::Scenario& s, const wmr::Run
 
 // Ctrl-C while runs go on without the GIL: the first guard installs a C handler that asks every
 // run to stop (RequestStop) and tells Python (PyErr_SetInterruptEx); the last one restores the
-// previous handler and clears the stop request.
+// previous handler and clears the stop request. A SIGINT the process ignores (SIG_IGN) or leaves
+// to its default action (SIG_DFL, termination) is left as it is.
 class InterruptGuard {
  public:
   InterruptGuard();

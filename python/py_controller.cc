@@ -2,9 +2,15 @@
 
 #include <pybind11/stl.h>
 
+#include <signal.h>
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
+
+#include "controller_registry.h"
+#include "plant.h"
 
 namespace wmrpy {
 
@@ -44,22 +50,23 @@ std::vector<std::string> CheckedLogNames(const py::object& obj, const std::strin
   return names;
 }
 
-// The two numbers compute() returned, or false with a Python error set.
+// The two numbers compute() returned, or false with a Python error set: a TypeError naming
+// what it returned, or the error a conversion raised that is not a TypeError (an
+// OverflowError, a KeyboardInterrupt in a __float__, ...).
 bool ReadPair(PyObject* out, wmr::Inputs& u, const std::string& who) {
-  if (PyTuple_Check(out) && PyTuple_GET_SIZE(out) == 2) {
-    u.u1 = PyFloat_AsDouble(PyTuple_GET_ITEM(out, 0));
-    u.u2 = PyFloat_AsDouble(PyTuple_GET_ITEM(out, 1));
-    if (!PyErr_Occurred()) return true;
-  } else {
-    PyObject* seq = PySequence_Fast(out, "");
-    if (seq && PySequence_Fast_GET_SIZE(seq) == 2) {
-      u.u1 = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(seq, 0));
-      u.u2 = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(seq, 1));
-    }
-    const bool ok = seq && PySequence_Fast_GET_SIZE(seq) == 2 && !PyErr_Occurred();
-    Py_XDECREF(seq);
-    if (ok) return true;
+  PyObject* seq = PyTuple_Check(out) ? (Py_INCREF(out), out) : PySequence_Fast(out, "");
+  bool ok = seq && PySequence_Fast_GET_SIZE(seq) == 2;
+  if (ok) {
+    u.u1 = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(seq, 0));
+    ok = !(u.u1 == -1.0 && PyErr_Occurred());  // item 1 only once item 0 converted
   }
+  if (ok) {
+    u.u2 = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(seq, 1));
+    ok = !(u.u2 == -1.0 && PyErr_Occurred());
+  }
+  Py_XDECREF(seq);
+  if (ok) return true;
+  if (PyErr_Occurred() && !PyErr_ExceptionMatches(PyExc_TypeError)) return false;
   PyErr_Clear();
   PyErr_Format(PyExc_TypeError, "%s.compute() must return two numbers (u1, u2), got %R", who.c_str(), out);
   return false;
@@ -72,6 +79,11 @@ std::string ControllerName(const py::handle& spec) {
   const py::object name = py::getattr(spec, "name", py::none());
   const std::string n = py::str(name.is_none() ? cls.attr("__name__") : name);
   if (!GoodName(n)) throw py::value_error("controller name '" + n + "' must be letters, digits, _ - . + (set the class's name)");
+  const auto listed = wmr::ControllerNames();
+  if (std::find(listed.begin(), listed.end(), n) != listed.end())
+    throw py::value_error("controller name '" + n +
+                          "' is the name of a listed controller: a Python controller needs its own (set the class's "
+                          "name)");
   return n;
 }
 
@@ -99,6 +111,7 @@ void PyController::Catch() const {
   if (failed_) return;  // the first error is the cause; later ones follow from it
   failed_ = true;
   interrupted_ = e.matches(PyExc_KeyboardInterrupt);
+  if (interrupted_) wmr::RequestStop(SIGINT);  // as Ctrl-C: every run stops, the caller re-raises
   try {
     const py::object tb = e.trace() ? e.trace() : py::none();
     error_text_ = py::module_::import("wmr").attr("_format_traceback")(e.type(), e.value(), tb).cast<std::string>();
@@ -164,6 +177,21 @@ std::unique_ptr<PyController> MakePyController(const py::handle& spec, const Sce
   if (PyType_Check(spec.ptr())) obj = obj();
   else if (copy) obj = py::module_::import("copy").attr("deepcopy")(obj);
   return std::make_unique<PyController>(std::move(obj), scenario);
+}
+
+void CheckLogColumns(const PyController& c, const wmr::Plant& plant) {
+  for (const auto& p : plant.ExtraColumns())
+    for (const auto& n : c.log_names())
+      if (n == p)
+        throw py::value_error(c.Name() + ": log column '" + n + "' is a column of the " + plant.Name() + " plant");
+}
+
+std::string LastLine(const std::string& text) {
+  const std::size_t end = text.find_last_not_of(" \t\r\n");
+  if (end == std::string::npos) return "";
+  const std::size_t nl = text.find_last_of('\n', end);
+  const std::size_t begin = nl == std::string::npos ? 0 : nl + 1;
+  return text.substr(begin, end + 1 - begin);
 }
 
 bool IsPythonController(const py::handle& obj) {

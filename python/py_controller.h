@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "controller.h"
+#include "plant.h"
 #include "module.h"
 
 namespace wmrpy {
@@ -31,7 +32,8 @@ class PyController final : public wmr::Controller {
 
   const std::vector<std::string>& log_names() const { return log_names_; }
   // The first exception the Python code raised (then every later Compute returns NaN, which
-  // stops the run), its traceback text, and whether it was a KeyboardInterrupt.
+  // stops the run), its traceback text, and whether it was a KeyboardInterrupt (which also
+  // requests a stop of every run, as Ctrl-C: run and compare re-raise it).
   bool failed() const { return failed_; }
   const std::string& error_text() const { return error_text_; }
   bool interrupted() const { return interrupted_; }
@@ -52,6 +54,11 @@ class PyController final : public wmr::Controller {
   mutable std::string error_text_;
   mutable std::unique_ptr<py::error_already_set> error_;
 };
+
+// Throws ValueError when one of the controller's log columns is a column of the plant.
+void CheckLogColumns(const PyController& c, const wmr::Plant& plant);
+// The last non-empty line of a failure (a traceback's exception line), for one-line displays.
+std::string LastLine(const std::string& text);
 
 // The Python controller for one run: `spec` an instance (used as is, or deep-copied when
 // `copy`), or a class (instantiated without arguments).

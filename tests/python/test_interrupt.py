@@ -1,6 +1,8 @@
 # Ctrl-C inside a run raises KeyboardInterrupt, writes nothing, and the next run is unaffected.
 import os
 import signal
+import subprocess
+import sys
 import threading
 import time
 
@@ -64,3 +66,78 @@ def test_a_user_handler_decides(line):
     finally:
         signal.signal(signal.SIGINT, old)
     assert seen == [signal.SIGINT] and not r.complete and r.failure.startswith("interrupted by signal 2")
+
+
+class RaisesKeyboardInterrupt(wmr.Controller):
+    def compute(self, ctx):
+        if ctx.t >= 0.2:
+            raise KeyboardInterrupt  # no signal: the code itself
+        return 0.0, 0.0
+
+
+def test_a_keyboard_interrupt_from_the_code_is_reraised_by_run_and_compare(line):
+    with pytest.raises(KeyboardInterrupt):
+        wmr.run(long(line), controller=RaisesKeyboardInterrupt())
+    t0 = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):  # and the other cells stop, as on Ctrl-C
+        wmr.compare([long(line)], controllers=["hsmc", RaisesKeyboardInterrupt], plants=["analytic"], jobs=2)
+    assert time.monotonic() - t0 < 30
+    assert wmr.run(line.with_sets({"time.duration": 1})).complete  # the stop request is cleared
+
+
+def test_compare_writes_nothing_when_a_user_handler_does_not_raise(line, tmp_path):
+    seen = []
+    old = signal.signal(signal.SIGINT, lambda sig, frame: seen.append(sig))
+    try:
+        with pytest.warns(UserWarning, match="is not written"):
+            # jobs=1: hsmc's cell comes after the signal, so it never starts
+            c = wmr.compare([long(line)], controllers=[KillsItself, "hsmc"], plants=["analytic"], jobs=1,
+                            out=tmp_path / "cmp")
+    finally:
+        signal.signal(signal.SIGINT, old)
+    assert seen == [signal.SIGINT] and list(tmp_path.iterdir()) == []
+    mine, hsmc = c.runs
+    assert mine.failure.startswith("interrupted by signal 2")
+    assert hsmc.failure == "not run: interrupted by signal 2 before it started"
+    with pytest.raises(ValueError, match="never started"):  # a cell that did not run has no directory
+        hsmc.save(tmp_path / "hsmc")
+    assert list(tmp_path.iterdir()) == []
+
+
+# A SIGINT the process ignores stays ignored during a run (a multiprocessing worker, a background
+# job), and a default one still terminates: in a subprocess, which sends itself SIGINT mid-run.
+CHILD = """
+import os, signal, sys
+import wmr
+signal.signal(signal.SIGINT, getattr(signal, sys.argv[1]))
+
+class KillsItself(wmr.Controller):
+    sent = False
+    def compute(self, ctx):
+        if ctx.t >= 0.2 and not self.sent:
+            self.sent = True
+            os.kill(os.getpid(), signal.SIGINT)
+        return 0.0, 0.0
+
+s = wmr.load_scenario(sys.argv[2], sets={"time.duration": 2})
+r = wmr.run(s, controller=KillsItself())
+c = wmr.compare([s], controllers=[KillsItself, "hsmc"], plants=["analytic"], jobs=2)
+print(r.complete, [x.complete for x in c.runs], signal.getsignal(signal.SIGINT) == getattr(signal, sys.argv[1]))
+"""
+
+
+def child(source, disposition):
+    env = dict(os.environ, PYTHONPATH=os.path.dirname(wmr.__file__))
+    return subprocess.run([sys.executable, "-c", CHILD, disposition, str(source / "configs/paper/line.yaml")],
+                          capture_output=True, text=True, timeout=120, env=env)
+
+
+def test_an_ignored_sigint_stays_ignored(source):
+    p = child(source, "SIG_IGN")
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.split("\n")[0] == "True [True, True] True"
+
+
+def test_a_default_sigint_still_terminates(source):
+    p = child(source, "SIG_DFL")
+    assert p.returncode == -signal.SIGINT and p.stdout == "", (p.returncode, p.stdout, p.stderr)

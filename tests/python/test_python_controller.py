@@ -97,6 +97,24 @@ def test_bad_return_values(line, out, message):
     assert not r.complete and r.failure_time == 0.0 and message in r.failure and "TypeError" in r.failure
 
 
+class Unconvertible:
+    def __float__(self):
+        raise ZeroDivisionError("no float here")
+
+
+@pytest.mark.parametrize("out,message", [((10 ** 400, 0.0), "OverflowError"),
+                                         ((Unconvertible(), 0.0), "ZeroDivisionError: no float here"),
+                                         ((0.0, Unconvertible()), "ZeroDivisionError: no float here"),
+                                         ([object(), Unconvertible()], "TypeError: Bad.compute() must return two")])
+def test_a_conversion_error_is_kept(line, out, message):
+    class Bad(wmr.Controller):
+        def compute(self, ctx):
+            return out
+
+    r = wmr.run(line, controller=Bad())
+    assert not r.complete and r.failure_time == 0.0 and r.failure.splitlines()[-1].startswith(message), r.failure
+
+
 def test_nan_output_stops_like_a_cpp_law(line):
     class Nan(wmr.Controller):
         def compute(self, ctx):
@@ -153,6 +171,46 @@ def test_log_column_names_are_checked(line, cols, message):
 
     with pytest.raises(ValueError, match=message):
         wmr.run(line, controller=Cols())
+
+
+@pytest.mark.parametrize("plants,column", [(["analytic"], "v_lat"), (None, "slip_r")])
+def test_a_plant_column_clash_raises_in_compare_as_in_run(line, plants, column, tmp_path):
+    class Cols(wmr.Controller):
+        def compute(self, ctx):
+            return 0.0, 0.0
+
+        def log_columns(self):
+            return [column]
+
+        def log_values(self):
+            return [0.0]
+
+    with pytest.raises(ValueError, match=f"log column '{column}' is a column of the"):
+        wmr.compare([line.with_sets({"time.duration": 1})], controllers=["hsmc", Cols], plants=plants,
+                    out=tmp_path / "out")
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_listed_controller_name_is_refused(line):
+    class hsmc(wmr.Controller):  # noqa: N801
+        def compute(self, ctx):
+            return 0.0, 0.0
+
+    class Named(hsmc):
+        name = "ahftsmc"
+
+    for c in (hsmc, Named(), Named):
+        with pytest.raises(ValueError, match="is the name of a listed controller"):
+            wmr.run(line, controller=c)
+        with pytest.raises(ValueError, match="is the name of a listed controller"):
+            wmr.compare([line], controllers=[c])
+
+
+def test_a_failing_ghost_warns_and_the_run_goes_on(line, tmp_path):
+    s = line.with_sets({"time.duration": 1, "video.width": 64, "video.height": 48})
+    with pytest.warns(UserWarning, match="ghost stopped early: RuntimeError: law broke at t = 0.5"):
+        r = wmr.run(s, plant="mujoco", controller=Failing(), video=tmp_path / "v.mp4")
+    assert not r.complete and r.failure_time == 0.5 and (tmp_path / "v.mp4").stat().st_size > 0
 
 
 def test_not_a_controller(line):

@@ -68,3 +68,35 @@ def test_same_messages_as_the_cli_for_the_bad_config_corpus(cli, source):
 def test_not_a_regular_file(tmp_path):
     with pytest.raises(wmr.ConfigError, match="not a regular file"):
         wmr.load_scenario(tmp_path)
+
+
+def test_a_relative_model_is_the_file_it_named_at_load(source, tmp_path, monkeypatch):
+    (tmp_path / "sc").mkdir()
+    (tmp_path / "sc/models").symlink_to(source / "models")
+    (tmp_path / "sc/m.yaml").write_text("name: m\ntime: {duration: 0.5}\nplant: {type: analytic, model: models/scene.xml}\n")
+    (tmp_path / "elsewhere").mkdir()
+    model = str(tmp_path / "sc/models/scene.xml")
+    monkeypatch.chdir(tmp_path)
+    s = wmr.load_scenario("sc/m.yaml")
+    monkeypatch.chdir(tmp_path / "elsewhere")  # a re-parse resolves against sc/, not here
+    r = wmr.run(s, plant="mujoco")
+    assert r.complete and r.scenario["plant.model"] == model and s.with_sets({"plant.type": "mujoco"})["plant.model"] == model
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "sc/nope.yaml").write_text("name: m\nplant:\n  model: models/nope.xml\n")
+    s = wmr.load_scenario("sc/nope.yaml")
+    monkeypatch.chdir(tmp_path / "elsewhere")
+    with pytest.raises(wmr.ConfigError) as e:  # problems name the file as typed
+        wmr.run(s, plant="mujoco")
+    assert s.file == "sc/nope.yaml" and [(p.file, p.line, p.key) for p in e.value.problems] == [
+        ("sc/nope.yaml", 3, "plant.model")]
+    assert str(tmp_path / "sc/models/nope.xml") in e.value.problems[0].message
+    # a relative model from an override: against the folder current at load
+    monkeypatch.chdir(tmp_path / "sc")
+    o = wmr.load_scenario(source / "configs/paper/line.yaml", sets={"plant.model": "models/scene.xml", "time.duration": 0.5})
+    monkeypatch.chdir(tmp_path / "elsewhere")
+    r = wmr.run(o, plant="mujoco")
+    assert r.complete and r.scenario["plant.model"] == model and o.sets == ["plant.model=models/scene.xml", "time.duration=0.5"]
+    (tmp_path / "sc/models").unlink()
+    with pytest.raises(wmr.ConfigError) as e:
+        o.with_sets({"plant.type": "mujoco"})
+    assert [(p.file, p.key) for p in e.value.problems] == [("--set plant.model=models/scene.xml", "plant.model")]
