@@ -4,10 +4,14 @@
 The 20 s paper line scenario on the analytic plant (control every 1 ms: 20000 calls), run by
 wmr.run with hsmc in C++ and with a trivial Python controller, interleaved (C++, Python, C++,
 ...), the median of each; the target is a ratio under 10. The trivial law returns a constant
-(the limits are raised so the robot, left alone, still runs all 20 s), so the difference is
-the price of one call per step: taking the GIL, the call, reading (u1, u2). A second law reads
+(the limits are raised so the robot, left alone, still runs all 20 s). A second law reads
 ctx.state and ctx.ref, as a real one does. Both ratios are checked against the target; exit 1
 if one misses it. A benchmark figure, not a test.
+
+The "extra per call vs hsmc" column is (wall time - hsmc's wall time) / calls: what a Python
+law costs a step beyond hsmc's own law in C++ (taking the GIL, the call, reading (u1, u2), the
+law's Python code, minus what hsmc's computation costs), not the cost of a call by itself; it
+can be negative when the Python law does less than hsmc.
 
     /usr/bin/python3 tools/bench_python.py [--reps N] [--module-dir build/python] [--json FILE]
 
@@ -72,10 +76,10 @@ def main():
     base = med["hsmc (C++)"]
     print(f"{s.name}, {s['time.duration']:g} s on the analytic plant, {calls} controller calls; "
           f"median of {a.reps} interleaved runs of wmr.run")
-    print(f"{'controller':<20} {'wall [ms]':>10} {'ratio to hsmc':>14} {'per call [us]':>14}")
+    print(f"{'controller':<20} {'wall [ms]':>10} {'ratio to hsmc':>14} {'extra per call vs hsmc [us]':>28}")
     for k in laws:
         extra = (med[k] - base) / calls * 1e6
-        print(f"{k:<20} {med[k] * 1e3:>10.2f} {med[k] / base:>14.2f} {extra if k != 'hsmc (C++)' else 0:>14.2f}")
+        print(f"{k:<20} {med[k] * 1e3:>10.2f} {med[k] / base:>14.2f} {extra if k != 'hsmc (C++)' else 0:>28.2f}")
     if a.json:
         note = f"20 s paper line, analytic, {calls} calls, median of {a.reps}"
         figs = [{"name": f"Python controller, {k.split(' (')[0]} law / hsmc in C++", "value": med[k] / base,
