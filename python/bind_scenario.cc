@@ -56,7 +56,7 @@ class DictWriter {
     for (const auto& p : v) points.append(py::make_tuple(p[0], p[1]));
     d_[key] = points;
   }
-  void Require(bool, const char*, const std::string&) {}
+  void Require(bool, const char*, const std::string&, const char* = "") {}
 
  private:
   py::dict d_;
