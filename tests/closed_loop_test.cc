@@ -17,7 +17,7 @@ namespace {
 
 using namespace test;  // Paper, RunAnalytic
 
-// The documented extension (NOTES.md section 3): heading-aligned second layer + lateral guidance.
+// The documented extension (docs/paper-notes.md section 3): heading-aligned second layer + lateral guidance.
 // A controller without a second layer (kanayama) gets the guidance only.
 std::vector<std::string> Extension(const std::string& controller) {
   std::vector<std::string> sets = {"guidance.lateral_gain=2"};

@@ -4,7 +4,7 @@
 //   yddot     = -(lambda/m) cos(theta) + sin(theta) u1/(r m) + d_y
 //   thetaddot =  L u2/(r J) + d_theta
 //
-// with the constraint force of NOTES.md section 1 (eq. (4) as printed is a typo):
+// with the constraint force of docs/paper-notes.md section 1 (eq. (4) as printed is a typo):
 //   as_printed: lambda = -m thetadot v                  (d_lat makes the robot side-slip:
 //               w' = d_lat for w = xdot sin - ydot cos, d_lat = d_x sin - d_y cos)
 //   exact:      lambda = -m thetadot v - m d_lat        (wheels absorb d_lat; w' = 0)

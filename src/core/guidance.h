@@ -1,4 +1,4 @@
-// Lateral-error guidance (an extension beyond the paper, NOTES.md section 3; off by default).
+// Lateral-error guidance (an extension beyond the paper, docs/paper-notes.md section 3; off by default).
 //
 // u1 is one input for two outputs and s1 only sees errors along (eta1, eta2), so with the
 // heading tracking theta_d exactly, an offset across the path is never corrected. A common

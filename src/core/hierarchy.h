@@ -10,7 +10,7 @@
 //        / (eta1 g1 + eta2 g2)
 //
 // The eta' terms are zero for the paper's constant weights. With `heading_aligned` the weights
-// are eta (cos theta_d, sin theta_d) (an extension, NOTES.md section 3): the denominator stays
+// are eta (cos theta_d, sin theta_d) (an extension, docs/paper-notes.md section 3): the denominator stays
 // near eta cos(theta - theta_d)/(r m) > 0 on any path, and eta' = eta theta_d' (-sin, cos).
 // The denominator is kept at least `min_denominator` * |eta| / (r m) in magnitude, sign kept,
 // where the weights are nearly perpendicular to the heading.

@@ -25,7 +25,7 @@ inline double SigPow(double e, double p) { return std::pow(std::abs(e), p) * Sig
 // for |e| < phi, sig^b(e) is replaced by t1 e + t2 sig^2(e) with
 //   t1 = (2 - b) phi^(b-1),  t2 = (b - 1) phi^(b-2),
 // which matches value and slope at |e| = phi and has bounded slope t1 at e = 0. Without it
-// d/dt sig^b(e) = b |e|^(b-1) e' is unbounded as e -> 0 with e' != 0 (NOTES.md section 3).
+// d/dt sig^b(e) = b |e|^(b-1) e' is unbounded as e -> 0 with e' != 0 (docs/paper-notes.md section 3).
 // phi <= 0 switches the patch off (the raw term; its derivative is then capped, see below).
 struct TerminalTerm {
   double value;  // patched sig^b(e)

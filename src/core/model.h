@@ -1,5 +1,5 @@
 // The nominal model's known terms, eq. (11)-(12) and (26), shared by the controllers and the
-// observer. With the corrected constraint force lambda = -m thetadot v (NOTES.md section 1):
+// observer. With the corrected constraint force lambda = -m thetadot v (docs/paper-notes.md section 1):
 //   f1 = (lambda/m) sin(theta) = -thetadot v sin(theta),   g1 = cos(theta)/(r m)
 //   f2 = -(lambda/m) cos(theta) = thetadot v cos(theta),    g2 = sin(theta)/(r m)
 //   g_theta = L/(r J)

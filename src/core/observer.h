@@ -15,7 +15,7 @@
 //   homogeneous:  as euler, plus the Taylor term Y0 += tau^2/2 Y2 of Livne and Levant
 //                 (Automatica 2014), which keeps the discrete differentiator's accuracy
 //                 homogeneous in tau.
-// Initialised with Y0 = measured velocity, Y1 = Y2 = 0 (NOTES.md section 2).
+// Initialised with Y0 = measured velocity, Y1 = Y2 = 0 (docs/paper-notes.md section 2).
 #pragma once
 
 #include "model.h"

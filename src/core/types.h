@@ -35,7 +35,7 @@ struct State {
 };
 
 // Drive and steer inputs of eq. (5): u1 = T_right + T_left, u2 = T_right - T_left [N m]
-// (NOTES.md section 1: the paper's text swaps the two).
+// (docs/paper-notes.md section 1: the paper's text swaps the two).
 struct Inputs {
   double u1 = 0, u2 = 0;
 };

@@ -1,6 +1,6 @@
 // ABHSMC baseline: adaptive backstepping hierarchical sliding mode control, rebuilt as a
 // faithful member of the family of the Electronics 2023, 12(11), 2345 paper, whose equations
-// and gains are not available here (NOTES.md section 7): backstepping for the heading,
+// and gains are not available here (docs/paper-notes.md section 7): backstepping for the heading,
 // hierarchical SMC for position, and RBF neural networks estimating the lumped uncertainty
 // with adaptive weights and adaptive activation widths. No observer in the family; with
 // use_observer (for the factorial comparison) the FTDO estimate dhat is compensated beside

@@ -5,7 +5,7 @@
 // Position, underactuated (HFTSMC). Errors e1 = q - q_d, e2 = q' - q_d'.
 //   (15) sigma_x = e2x + c1 e1x + c2 sig^ax(e1x) + c3 T_bx(e1x)
 //        sigma_y = e2y + c4 e1y + c5 sig^ay(e1y) + c6 T_by(e1y)
-//   T_b is sig^b with the C1 patch of math.h for |e| < phi (NOTES.md section 3).
+//   T_b is sig^b with the C1 patch of math.h for |e| < phi (docs/paper-notes.md section 3).
 //   (16) with the chain rule the paper omits:
 //        sigma_x' = e2x' + c1 e2x + c2 ax |e1x|^(ax-1) e2x + c3 T_b'(e1x) e2x
 //   (17) multiplied by g1 (no division by g1 = cos(theta)/(r m), which vanishes):
@@ -69,7 +69,7 @@ struct AhftsmcParams {
   // first layer, initial values c_{i,0}; Table 2 fixes c2 = c3 = c5 = c6 = 2.5, alpha_x = 2.1
   double c1 = 2.0, c2 = 2.5, c3 = 2.5;  // [1/s], [m^(1-ax)/s], [m^(1-bx)/s]
   double c4 = 2.0, c5 = 2.5, c6 = 2.5;
-  double alpha_x = 2.1, beta_x = 0.7;   // alpha >= 1, 0.5 < beta < 1 (NOTES.md section 3)
+  double alpha_x = 2.1, beta_x = 0.7;   // alpha >= 1, 0.5 < beta < 1 (docs/paper-notes.md section 3)
   double alpha_y = 2.1, beta_y = 0.7;
   double kx = 0.5, ky = 0.5;            // k_{x,0}, k_{y,0} [m/s^2]
   SecondLayerParams second_layer;

@@ -1,7 +1,7 @@
 // HFSMAC baseline: hierarchical fuzzy sliding-mode adaptive control with PI-type first-layer
 // surfaces and Fourier-series approximation of the lumped uncertainty, rebuilt as a faithful
 // member of the family of Wu and Karkoub (Int. J. Fuzzy Systems, 2019), whose equations and
-// gains are not available here (NOTES.md section 7). No observer in the family: the Fourier
+// gains are not available here (docs/paper-notes.md section 7). No observer in the family: the Fourier
 // series is its uncertainty estimator; with use_observer (for the factorial comparison) the
 // FTDO estimate dhat is compensated beside fhat in a_x, a_y and u2.
 //
