@@ -43,10 +43,14 @@ class LogWriter {
   }
   void operator()(const std::string& name, double value) { (*this)(name.c_str(), value); }
   // PREFIX_x, PREFIX_y, PREFIX_theta from a per-axis array.
-  void Axes(const std::string& prefix, const double* v) {
-    (*this)(prefix + "_x", v[0]);
-    (*this)(prefix + "_y", v[1]);
-    (*this)(prefix + "_theta", v[2]);
+  // (names are built only when collected: a logged row writes the values alone)
+  void Axes(const char* prefix, const double* v) {
+    static const char* const kSuffix[3] = {"_x", "_y", "_theta"};
+    for (int i = 0; i < 3; ++i) {
+      if (names_) names_->push_back(std::string(prefix) + kSuffix[i]);
+      else if (n_ < capacity_) row_[n_] = v[i];
+      ++n_;
+    }
   }
   std::size_t count() const { return n_; }
 
