@@ -15,6 +15,7 @@ packages=(
   ffmpeg python3 python3-matplotlib python3-numpy python3-scipy
   python3-dev pybind11-dev python3-pybind11 python3-pytest
   clang valgrind time
+  slurm-wlm munge parallel
 )
 
 missing=()

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The README's GNU parallel recipe, run as written with this machine (":") as the host list
+# and 4 shards, gives the unsharded sweep's table and JSON lines byte for byte.
+set -u
+wmr="$(realpath "$1")"; src="$(cd "$2" && pwd)"
+command -v parallel > /dev/null || { echo "FAIL GNU parallel is not installed (tools/setup.sh installs it)"; exit 1; }
+tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
+. "$src/tests/recipe_support.sh"
+setup_workspace
+cmds="$(recipe "GNU parallel")"
+[ -n "$cmds" ] || { echo "FAIL no '# GNU parallel:' recipe in README.md"; exit 1; }
+echo ":" > "$tmp/ws/hosts"
+# parallel reads ~/.parallel; keep it in the scratch folder
+(cd "$tmp/ws" && HOME="$tmp" sweep=small.yaml n=4 bash -euo pipefail -c "$cmds") > "$tmp/log" 2>&1
+rc=$?
+[ $rc -eq 0 ] || { echo "FAIL the recipe exited $rc:"; echo "$cmds"; cat "$tmp/log"; exit 1; }
+fail=0
+[ "$(ls -d "$tmp/ws"/sweep/* | wc -l)" -eq 4 ] || { echo "FAIL not 4 shard directories"; fail=1; }
+same_as_unsharded "$tmp/ws/sweep-merged" || fail=1
+echo "parallel: $([ $fail -eq 0 ] && echo passed || echo failed)"
+exit $fail

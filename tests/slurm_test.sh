@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# The README's Slurm recipe (tools/slurm/sweep.sbatch) on a real single-node Slurm that this
+# test starts in a scratch folder and stops by PID: its own munge key and munged, slurmctld and
+# slurmd for this host with its CPUs, on free ports. A 4-task array of a small sweep, the merge
+# job after it (afterok), and the merged table and JSON lines byte-compared with the unsharded
+# sweep. Needs root (slurmd launches the jobs) and Debian's slurm-wlm and munge (tools/setup.sh).
+set -u
+wmr="$(realpath "$1")"; src="$(cd "$2" && pwd)"
+for b in munged mungekey slurmctld slurmd sbatch squeue sinfo scontrol; do
+  command -v "$b" > /dev/null || { echo "FAIL $b is not installed (tools/setup.sh installs slurm-wlm and munge)"; exit 1; }
+done
+[ "$(id -u)" -eq 0 ] || { echo "FAIL slurmd must start as root to launch jobs"; exit 1; }
+tmp="$(mktemp -d)"
+pids=()
+stop() {
+  local p
+  for f in "$tmp"/slurmd.pid "$tmp"/slurmctld.pid "$tmp"/munged.pid; do
+    [ -s "$f" ] && p="$(cat "$f")" && kill "$p" 2> /dev/null && pids+=("$p")
+  done
+  for p in "${pids[@]}"; do  # wait for each to exit (they are not our children)
+    for _ in $(seq 50); do kill -0 "$p" 2> /dev/null || break; sleep 0.1; done
+    kill -9 "$p" 2> /dev/null
+  done
+  rm -rf "$tmp"
+}
+trap stop EXIT
+die() { echo "FAIL $1"; for l in "$tmp"/*.log; do echo "== $l"; tail -20 "$l"; done; exit 1; }
+
+# munged refuses a socket directory that is not reachable by everyone
+chmod 0711 "$tmp"
+mkdir -m 0755 "$tmp/munge" "$tmp/spool" "$tmp/state"
+mungekey --create --keyfile="$tmp/munge.key" || die "mungekey"
+munged --socket="$tmp/munge/socket" --key-file="$tmp/munge.key" --pid-file="$tmp/munged.pid" \
+  --log-file="$tmp/munged.log" --seed-file="$tmp/munged.seed" || die "munged did not start"
+
+host="$(hostname -s)"
+read -r ctld_port slurmd_port < <(/usr/bin/python3 -c '
+import socket
+s = [socket.socket() for _ in range(2)]
+for x in s: x.bind(("127.0.0.1", 0))
+print(*[x.getsockname()[1] for x in s])')
+node="$(slurmd -C | head -1)"  # NodeName=HOST CPUs=... RealMemory=...
+cpus="$(sed -n 's/.*CPUs=\([0-9]*\).*/\1/p' <<< "$node")"
+export SLURM_CONF="$tmp/slurm.conf"
+cat > "$SLURM_CONF" <<CONF
+ClusterName=wmrtest
+SlurmctldHost=$host
+SlurmUser=root
+SlurmctldPort=$ctld_port
+SlurmdPort=$slurmd_port
+AuthType=auth/munge
+AuthInfo=socket=$tmp/munge/socket
+CredType=cred/munge
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core
+StateSaveLocation=$tmp/state
+SlurmdSpoolDir=$tmp/spool
+SlurmctldPidFile=$tmp/slurmctld.pid
+SlurmdPidFile=$tmp/slurmd.pid
+SlurmctldLogFile=$tmp/slurmctld.log
+SlurmdLogFile=$tmp/slurmd.log
+ReturnToService=2
+MpiDefault=none
+JobCompType=jobcomp/none
+AccountingStorageType=accounting_storage/none
+$node
+PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
+CONF
+slurmctld -f "$SLURM_CONF" || die "slurmctld did not start"
+slurmd -f "$SLURM_CONF" || die "slurmd did not start"
+for _ in $(seq 100); do
+  [ "$(sinfo -h -N -o %t 2> /dev/null)" = idle ] && break
+  sleep 0.2
+done
+[ "$(sinfo -h -N -o %t 2> /dev/null)" = idle ] || die "the node did not come up idle"
+
+. "$src/tests/recipe_support.sh"
+setup_workspace
+cmds="$(recipe "Slurm")"
+[ -n "$cmds" ] || die "no '# Slurm:' recipe in README.md"
+(cd "$tmp/ws" && sweep=small.yaml n=4 bash -euo pipefail -c "$cmds") > "$tmp/submit.out" 2>&1 ||
+  { cat "$tmp/submit.out"; die "the recipe failed"; }
+merge_job="$(sed -n 's/^Submitted batch job \([0-9]*\)$/\1/p' "$tmp/submit.out" | tail -1)"
+[ -n "$merge_job" ] || { cat "$tmp/submit.out"; die "no merge job id in the recipe's output"; }
+for _ in $(seq 300); do
+  [ -z "$(squeue -h -o %i 2> /dev/null)" ] && break
+  sleep 0.2
+done
+[ -z "$(squeue -h -o %i)" ] || { squeue; die "jobs still queued after 60 s"; }
+state="$(scontrol show job "$merge_job" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p')"
+fail=0
+[ "$state" = COMPLETED ] || { echo "FAIL merge job $merge_job ended $state"; cat "$tmp"/ws/slurm-*.out; fail=1; }
+# the array's tasks ran (one job record each) and every shard is there
+[ "$(ls -d "$tmp/ws"/sweep/shard-* 2> /dev/null | wc -l)" -eq 4 ] || { echo "FAIL not 4 shard directories"; fail=1; }
+[ -d "$tmp/ws/sweep/merged" ] && { same_as_unsharded "$tmp/ws/sweep/merged" || fail=1; }
+[ -d "$tmp/ws/sweep/merged" ] || { echo "FAIL no sweep/merged"; fail=1; }
+echo "slurm: $([ $fail -eq 0 ] && echo passed || echo failed) ($cpus CPUs on $host)"
+exit $fail
