@@ -30,6 +30,7 @@ wmr_gtest(core_tests LINK wmr_core SOURCES
 add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_smoke.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
 wmr_gtest(mujoco_tests LINK wmr_mujoco SOURCES mujoco_plant_test.cc)
+wmr_gtest(encoder_tests LINK wmr_mujoco SOURCES encoder_test.cc)
 
 add_test(NAME mujoco_testxml COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testxml.sh ${PROJECT_SOURCE_DIR})
 

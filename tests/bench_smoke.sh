@@ -11,7 +11,9 @@ figs = j["figures"]
 names = [f["name"] for f in figs]
 need = [f"controller {c['name']}" for c in json.load(open(sys.argv[2]))["controllers"]] + ["FTDO update",
         "analytic loop, logging every 10 ms", "analytic loop, no logging", "MuJoCo full loop / bare mj_step",
-        "rendering, ours (encoded) / record sample (raw)", "compare speed-up"]
+        "rendering, ours (encoded) / record sample (raw)", "compare speed-up",
+        "whole process, mujoco-testspeed / wmr run", "whole process, wmr run sine analytic", "peak RSS, 10x run length / 1x",
+        "sweep throughput"]
 bad = [n for n in need if not any(x.startswith(n) for x in names)]
 bad += [f["name"] + " is not finite" for f in figs if f["value"] is None or not math.isfinite(f["value"]) or f["value"] <= 0]
 for b in bad:

@@ -52,8 +52,14 @@ def profile(wmr, tmp):
             if re.search(pattern, line):
                 return int(line.split()[0].replace(",", ""))
         return None
+    libm = {f: incl(rf"\b{f}(@@GLIBC[^ ]*)? \[") or 0 for f in LIBM}
     return {"simulate": incl(r"wmr::Simulate\("), "mj_step": incl(r"\?\?\?:mj_step \["),
-            "controller": incl(r"wmr::Ahftsmc::Compute\("), "pow": incl(r"pow@@GLIBC"), "steps": 4000}
+            "controller": incl(r"wmr::Ahftsmc::Compute\("), "observer": incl(r"wmr::Ftdo::Update\(") or 0,
+            "libm": libm, "steps": 4000}
+
+
+# the transcendental functions of the control laws and the observer, as callgrind names them
+LIBM = ["pow", "cosh", "tanh", "cbrt", "hypot", "sincos", "exp", "log"]
 
 
 def measure(wmr, no_profile):
@@ -84,7 +90,7 @@ def table(bench):
     for f in bench["figures"]:
         v = f["value"]
         vs = "n/a" if v is None else (f"{v:.0f}" if abs(v) >= 100 else f"{v:.3g}")
-        tgt = f">= {f['target']:g}" if "target" in f else ""
+        tgt = "" if "target" not in f else f"{'>=' if f.get('higher_is_better', True) else '<='} {f['target']:g}"
         met = "" if "target" not in f else ("n/a" if f.get("met") is None else ("met" if f["met"] else "**missed**"))
         w(f"| {f['name']} | {vs} | {f['unit']} | {tgt} | {met} | {f['note']} |")
     w("")
@@ -100,14 +106,19 @@ def mujoco_target(get, prof):
     w(f"- **MuJoCo closed loop / bare mj_step: {r['value']:.3f}** (target 0.95, {'met' if r['met'] else 'missed'}).")
     w("  The bare loop replays the full run's own per-step torques and disturbance wrench from the same state,")
     w("  so both do the same contact and solver work and the difference is the project's loop.")
-    if prof and all(prof.values()):
+    if prof and prof["simulate"] and prof["mj_step"] and prof["controller"]:
+        n = prof["steps"]
         ours = prof["simulate"] - prof["mj_step"]
-        w(f"  Profile (callgrind, instructions, 4 s = {prof['steps']} steps): mj_step {prof['mj_step'] / prof['steps']:.0f} per step,")
-        w(f"  the rest of the loop {ours / prof['steps']:.0f} per step ({100 * ours / prof['simulate']:.1f} % of the loop; instruction")
-        w(f"  ratio {prof['mj_step'] / prof['simulate']:.3f}). Of that, the AHFTSMC law is {prof['controller'] / prof['steps']:.0f} per step")
-        w(f"  ({100 * prof['controller'] / ours:.0f} %), most of it in `pow` ({prof['pow'] / prof['steps']:.0f} per step: the fractional powers")
-        w("  |e|^(alpha-1), |e|^(beta-1) of the three fast-terminal surfaces) and the three cosh of the adaptive")
-        w("  gradients; the FTDO, reference, disturbance, metrics and logging share the rest.")
+        w(f"  Profile after the changes (callgrind, instructions, 4 s = {n} steps): mj_step {prof['mj_step'] / n:.0f} per step,")
+        w(f"  the rest of the loop {ours / n:.0f} per step ({100 * ours / prof['simulate']:.1f} % of the loop; instruction")
+        w(f"  ratio {prof['mj_step'] / prof['simulate']:.3f}). Of that, the AHFTSMC law is {prof['controller'] / n:.0f} per step")
+        w(f"  ({100 * prof['controller'] / ours:.0f} %) and the FTDO {prof['observer'] / n:.0f} ({100 * prof['observer'] / ours:.0f} %).")
+        calls = ", ".join(f"`{f}` {c / n:.0f}" for f, c in sorted(prof["libm"].items(), key=lambda x: -x[1]) if c)
+        w(f"  The mathematical library, per step, in the whole loop: {calls}. `pow` is the fractional powers")
+        w("  |e|^(alpha-1), |e|^(beta-1) of the three fast-terminal surfaces; `cosh` the adaptive gradients, `tanh` the")
+        w("  switching (each value now computed once and shared by the law and its adaptation), `cbrt` the FTDO.")
+        w("  Sharing one log and exp per |e| between the two powers would change their last bits, and with them")
+        w("  every run's numbers; the report keeps the default runs byte-identical, so glibc's `pow` stays.")
     if r2:
         w(f"  The paper scenarios run the controller and observer at every 1 ms physics step; at a 2 ms control")
         w(f"  period the same loop reaches {r2['value']:.3f}. The gap is the control law's own arithmetic at the")
@@ -130,6 +141,21 @@ def other_targets(get):
             w(f"  With the encoder's output discarded our renderer runs at {rn['value']:.2f}x the sample: the renderers")
             w("  are on a par, and what costs is x264 sharing two cores with llvmpipe's rasterizer threads (a")
             w("  single-threaded encoder and a 1 MiB pipe were tried; the pipe helped a little and stays).")
+    wp = get("whole process, mujoco-testspeed / wmr run")
+    if wp and wp["value"] is not None:
+        ts, wr, an = get("whole process, mujoco-testspeed"), get("whole process, wmr run sine mujoco"), get("whole process, wmr run sine analytic")
+        w(f"- **Whole process, mujoco-testspeed / `wmr run`: {wp['value']:.3f}** (target 0.90, {'met' if wp['met'] else 'missed'}):")
+        w(f"  {ts['value']:.3f} s for MuJoCo's sample ({ts['note']}) against {wr['value']:.3f} s for the")
+        w(f"  sine scenario on MuJoCo with ahftsmc, both timed from outside as a user times them, model load, start-up")
+        w(f"  and (ours) the written run directory included. The analytic 20 s run takes {an['value']:.3f} s.")
+    m1, m10, mr = get("peak RSS, wmr run sine mujoco"), get("peak RSS, wmr run sine mujoco, 10x"), get("peak RSS, 10x")
+    if mr and m1 and m10:
+        w(f"- **Peak memory, 10x the run length / 1x: {mr['value']:.3f}** (target at most 1.2, {'met' if mr['met'] else 'missed'}):")
+        w(f"  {m1['value']:.1f} MB for `{m1['name'].split(', ', 1)[1]}` ({m1['note']}), {m10['value']:.1f} MB for {m10['note'].split(',')[0]} (peak")
+        w("  resident set of the child process); the time series streams to disk in chunks.")
+    sw = get("sweep throughput")
+    if sw:
+        w(f"- **Sweep throughput: {sw['value']:.2f}x** the single-run rate ({sw['note']}; {'met' if sw['met'] else 'missed'}).")
     s = get("compare speed-up")
     w(f"- **compare speed-up: {s['value']:.2f}x** ({s['note']}; {'met' if s['met'] else 'missed'}). The 16 runs are")
     w("  independent; what remains is the uneven length of the runs (a MuJoCo run is several analytic")

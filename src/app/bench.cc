@@ -2,6 +2,7 @@
 
 #include <mujoco/mujoco.h>
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -25,6 +26,7 @@
 #include "runner.h"
 #include "scenario_yaml.h"
 #include "simulation.h"
+#include "encoder.h"
 #include "video_run.h"
 
 #ifndef WMR_PYTHON_DIR
@@ -93,6 +95,7 @@ std::vector<ControlContext> Contexts(const Scenario& s) {
 struct Process {
   int status = -1;
   double seconds = 0;
+  double peak_mb = 0;  // the child's peak resident set (ru_maxrss)
 };
 
 Process Spawn(const std::vector<std::string>& args) {
@@ -112,8 +115,27 @@ Process Spawn(const std::vector<std::string>& args) {
     _exit(127);
   }
   Process p;
-  waitpid(pid, &p.status, 0);
+  struct rusage ru {};
+  if (pid > 0) wait4(pid, &p.status, 0, &ru);
   p.seconds = Seconds(t0, Clock::now());
+  p.peak_mb = ru.ru_maxrss / 1024.0;
+  return p;
+}
+
+// The absolute path of `name` on PATH ("" if none).
+std::string FindOnPath(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "");
+  for (std::string d; std::getline(dirs, d, ':');)
+    if (!d.empty() && ::access((fs::path(d) / name).c_str(), X_OK) == 0) return (fs::path(d) / name).string();
+  return "";
+}
+
+// A child that must succeed; its exit status otherwise ends the bench.
+Process SpawnOk(const std::vector<std::string>& args) {
+  const Process p = Spawn(args);
+  if (p.status != 0) throw std::runtime_error("bench: '" + args[0] + " " + args[1] + "' failed (wait status " +
+                                              std::to_string(p.status) + ")");
   return p;
 }
 
@@ -377,6 +399,42 @@ std::vector<BenchFigure> RenderFigures(const RenderRates& r) {
   return figs;
 }
 
+// An "ffmpeg" that stores the raw frames in `raw` (and writes an empty video).
+fs::path WriteCapturingFfmpeg(const fs::path& dir, const fs::path& raw) {
+  const fs::path capture = dir / "capture-ffmpeg";
+  std::ofstream(capture) << "#!/bin/sh\nfor a; do last=\"$a\"; done\ncat > '" << raw.string() << "'\n: > \"$last\"\n";
+  fs::permissions(capture, fs::perms::owner_all);
+  return capture;
+}
+
+// x264 presets around the one in use: encoding rate of the same raw frames by ffmpeg alone
+// (all cores, nothing else running) and the file size, at the encoder's crf.
+std::vector<BenchFigure> BenchPresets(const Scenario& s, const fs::path& dir, long frames) {
+  const fs::path raw = dir / "frames.rgb";
+  {
+    const ScopedEnv capture("WMR_FFMPEG", WriteCapturingFfmpeg(dir, raw).string());
+    RunWithVideo(s, (dir / "capture.mp4").string(), false);
+  }
+  const std::string size = std::to_string(s.video.width) + "x" + std::to_string(s.video.height);
+  char fps[32];
+  std::snprintf(fps, sizeof fps, "%g", s.video.fps);
+  const std::string ffmpeg = FindOnPath("ffmpeg");
+  std::vector<BenchFigure> figs;
+  for (const char* preset : {"ultrafast", "superfast", "veryfast", "faster", "medium"}) {
+    StopPoint();
+    const fs::path out = dir / (std::string(preset) + ".mp4");
+    const Process p = SpawnOk({ffmpeg, "-nostdin", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size, "-r", fps,
+                               "-i", raw.string(), "-c:v", "libx264", "-preset", preset, "-crf",
+                               std::to_string(s.video.crf), "-pix_fmt", "yuv420p", out.string()});
+    const std::string in_use = preset == std::string(VideoEncoder::kPreset) ? " (in use)" : "";
+    figs.push_back({std::string("x264 ") + preset + in_use + ", encoding alone", frames / p.seconds, "frames/s", 0,
+                    true, "the sample's scene, " + size + ", crf " + std::to_string(s.video.crf)});
+    figs.push_back({std::string("x264 ") + preset + in_use + ", file size", fs::file_size(out) / 1024.0 / (frames / s.video.fps),
+                    "kB per video s", 0, false, "same frames"});
+  }
+  return figs;
+}
+
 // 4. rendering + encoding at 640x480 against MuJoCo's record sample
 std::vector<BenchFigure> BenchRendering(int reps, bool quick) {
   const TempDir tmp("wmr-bench");
@@ -408,7 +466,10 @@ std::vector<BenchFigure> BenchRendering(int reps, bool quick) {
     const ScopedEnv no_encoding("WMR_FFMPEG", discard.string());
     rates.ours_discard.push_back(RenderRate(same, dir, frames));
   }
-  return RenderFigures(rates);
+  std::vector<BenchFigure> figs = RenderFigures(rates);
+  const std::vector<BenchFigure> presets = BenchPresets(same, dir, frames);
+  figs.insert(figs.end(), presets.begin(), presets.end());
+  return figs;
 }
 
 // Wall seconds of `wmr compare` of the paper matrix with `jobs` jobs, into dir.
@@ -441,7 +502,80 @@ std::vector<BenchFigure> BenchCompare(const BenchOptions& o) {
           {"compare speed-up, jobs 1 / jobs " + std::to_string(n), Median(PairedRatios(serial, parallel)), "x",
            0.9 * n, true, "target 0.9 x " + std::to_string(n) + " jobs on " + std::to_string(cores) + " cores"}};
 }
-// 6. One Python controller call per step (python/, tools/bench_python.py): the 20 s paper line
+// `wmr run` of the sine scenario with ahftsmc, as a user runs it (output written, --quiet).
+Process WmrRun(const fs::path& dir, const std::string& plant, double duration) {
+  char d[32];
+  std::snprintf(d, sizeof d, "%g", duration);
+  return SpawnOk({fs::read_symlink("/proc/self/exe").string(), "run", std::string(WMR_SOURCE_DIR) + "/configs/paper/sine.yaml",
+                  "--plant", plant, "--controller", "ahftsmc", "--out", (dir / ("run-" + plant)).string(), "--force",
+                  "--quiet", "--set", std::string("time.duration=") + d});
+}
+
+// 6. whole processes, timed from outside: MuJoCo's testspeed sample on models/scene.xml for the
+// run's step count against `wmr run` (interleaved), peak memory against run length, the
+// analytic run's wall time
+std::vector<BenchFigure> BenchProcesses(const Scenario& sine, int reps) {
+  const TempDir tmp("wmr-bench-proc");
+  const double t = sine.time.duration;
+  const std::string testspeed = FindOnPath("mujoco-testspeed");
+  const std::string steps = std::to_string(StepRatio(t, sine.time.physics_step));
+  std::vector<double> bare, ours, analytic, rss;
+  for (int r = 0; r < reps; ++r) {
+    StopPoint();
+    if (!testspeed.empty())  // model load included, as in ours
+      bare.push_back(SpawnOk({testspeed, MujocoModelPath(Scenario{}), steps, "1", "0"}).seconds);
+    const Process p = WmrRun(tmp.path(), "mujoco", t);
+    ours.push_back(p.seconds);
+    rss.push_back(p.peak_mb);
+    analytic.push_back(WmrRun(tmp.path(), "analytic", t).seconds);
+  }
+  StopPoint();
+  const double long_rss = WmrRun(tmp.path(), "mujoco", 10 * t).peak_mb;
+  const std::string d = std::to_string(static_cast<int>(t)) + " s";
+  const double ratio = bare.empty() ? std::nan("") : Median(bare) / Median(ours);
+  return {{"whole process, mujoco-testspeed", bare.empty() ? std::nan("") : Median(bare), "s", 0, false,
+           bare.empty() ? "mujoco-testspeed not found (libmujoco-samples)" : "models/scene.xml, " + steps + " steps, 1 thread, no noise"},
+          {"whole process, wmr run sine mujoco ahftsmc", Median(ours), "s", 0, false, d + ", output written"},
+          {"whole process, mujoco-testspeed / wmr run", ratio, "ratio", 0.90, true,
+           "median wall times of interleaved pairs, same step count"},
+          {"whole process, wmr run sine analytic ahftsmc", Median(analytic), "s", 0, false, d + ", output written"},
+          {"peak RSS, wmr run sine mujoco", Median(rss), "MB", 25, false, d + ", no video"},
+          {"peak RSS, wmr run sine mujoco, 10x as long", long_rss, "MB", 0, false,
+           std::to_string(static_cast<int>(10 * t)) + " s, no video"},
+          {"peak RSS, 10x run length / 1x", long_rss / Median(rss), "ratio", 1.2, false,
+           "the time series streams to disk"}};
+}
+
+// Runs per wall second of a sweep of `draws` MuJoCo runs with `jobs` jobs, into a fresh dir.
+double SweepRate(const fs::path& dir, int draws, int jobs) {
+  static int count = 0;
+  const Process p = SpawnOk({fs::read_symlink("/proc/self/exe").string(), "sweep",
+                             std::string(WMR_SOURCE_DIR) + "/configs/sweeps/paper-robustness.yaml", "--draws",
+                             std::to_string(draws), "--controllers", "ahftsmc", "--plants", "mujoco", "--jobs",
+                             std::to_string(jobs), "--out", (dir / ("s" + std::to_string(count++))).string()});
+  return draws / p.seconds;
+}
+
+// 7. sweep throughput: runs per second with a job per core against one job (the single-run rate)
+std::vector<BenchFigure> BenchSweep(const BenchOptions& o) {
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int n = o.jobs > 0 ? o.jobs : cores;
+  const int draws = (o.quick ? 1 : 4) * n;
+  const TempDir tmp("wmr-bench-sweep");
+  std::vector<double> one, all;
+  for (int r = 0; r < (o.quick ? 1 : 3); ++r) {
+    StopPoint();
+    one.push_back(SweepRate(tmp.path(), draws, 1));
+    all.push_back(SweepRate(tmp.path(), draws, n));
+  }
+  const std::string what = std::to_string(draws) + " MuJoCo runs of the robustness sweep (ahftsmc)";
+  return {{"sweep, --jobs 1", Median(one), "runs/s", 0, true, what + ": the single-run rate"},
+          {"sweep, --jobs " + std::to_string(n), Median(all), "runs/s", 0, true, what},
+          {"sweep throughput, jobs " + std::to_string(n) + " / jobs 1", Median(PairedRatios(all, one)), "x", 0.9 * n,
+           true, "target 0.9 x " + std::to_string(n) + " jobs on " + std::to_string(cores) + " cores; interleaved"}};
+}
+
+// 8. One Python controller call per step (python/, tools/bench_python.py): the 20 s paper line
 // with a trivial Python law against hsmc in C++. Skipped when the module is not built.
 std::vector<BenchFigure> BenchPython(int reps) {
   const std::string dir = WMR_PYTHON_DIR;
@@ -480,6 +614,10 @@ std::vector<BenchFigure> RunBench(const BenchOptions& o) {
   StopPoint();
   add(BenchCompare(o));
   StopPoint();
+  add(BenchProcesses(sine, o.quick ? 1 : 7));
+  StopPoint();
+  add(BenchSweep(o));
+  StopPoint();
   add(BenchPython(o.quick ? 1 : 2 * reps + 1));
   return figs;
 }
@@ -506,6 +644,7 @@ std::string FormatBenchJson(const std::vector<BenchFigure>& figures, const Bench
     e["value"] = std::isfinite(f.value) ? nlohmann::json(f.value) : nlohmann::json(nullptr);
     if (f.target != 0) {
       e["target"] = f.target;
+      e["higher_is_better"] = f.higher_is_better;
       e["met"] = std::isfinite(f.value) ? nlohmann::json(f.ok()) : nlohmann::json(nullptr);
     }
     j["figures"].push_back(e);

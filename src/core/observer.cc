@@ -6,6 +6,8 @@
 
 namespace wmr {
 
+Ftdo::Ftdo(const FtdoParams& p) : p_(p), l13_(std::cbrt(p.lq)), l12_(std::sqrt(p.lq)) {}
+
 void Ftdo::Reset(const State& s) {
   y0_ = {s.xdot, s.ydot, s.thetadot};
   y1_ = {0, 0, 0};
@@ -15,7 +17,7 @@ void Ftdo::Reset(const State& s) {
 void Ftdo::Update(const RobotParams& nominal, const State& s, const Inputs& applied, double tau) {
   const Vec3 v{s.xdot, s.ydot, s.thetadot};
   const Vec3 known = KnownAccel(NominalTerms(nominal, s), applied);
-  const double l13 = std::cbrt(p_.lq), l12 = std::sqrt(p_.lq);
+  const double l13 = l13_, l12 = l12_;
   const int n = p_.substeps < 1 ? 1 : p_.substeps;
   const double h = tau / n;
   for (int k = 0; k < n; ++k) {

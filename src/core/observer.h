@@ -51,7 +51,7 @@ struct FtdoParams {
 
 class Ftdo {
  public:
-  explicit Ftdo(const FtdoParams& p) : p_(p) {}
+  explicit Ftdo(const FtdoParams& p);
   void Reset(const State& s);
   // Advances the observer over one control period tau with measured state s and the torques
   // actually applied (after saturation), expressed as u1, u2.
@@ -62,6 +62,7 @@ class Ftdo {
 
  private:
   FtdoParams p_;
+  double l13_, l12_;  // Lq^(1/3), Lq^(1/2): fixed, so computed once
   Vec3 y0_{0, 0, 0}, y1_{0, 0, 0}, y2_{0, 0, 0};
 };
 

@@ -13,6 +13,8 @@
 #include <cstring>
 #include <algorithm>
 #include <atomic>
+#include <mutex>
+#include <string>
 #include <vector>
 
 extern char** environ;
@@ -56,7 +58,7 @@ std::vector<std::string> FfmpegArgs(const std::string& ffmpeg, int width, int he
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   return {ffmpeg, "-nostdin", "-y", "-loglevel", "error", "-f", "rawvideo",
           "-pix_fmt", "rgb24", "-s", size, "-r", Fps(fps), "-i", "-",
-          "-c:v", "libx264", "-preset", "veryfast", "-crf", std::to_string(crf),
+          "-c:v", "libx264", "-preset", VideoEncoder::kPreset, "-crf", std::to_string(crf),
           "-pix_fmt", "yuv420p", "-movflags", "+faststart", out};
 }
 }  // namespace
@@ -77,6 +79,9 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, doubl
   // room for a whole frame (or as much as the system allows), so rendering seldom waits for
   // ffmpeg to read
   fcntl(fd_, F_SETPIPE_SZ, static_cast<int>(std::min<std::size_t>(frame_bytes_, 1 << 20)));
+  buffers_.assign(kQueue, std::vector<unsigned char>(frame_bytes_));
+  for (int i = 0; i < kQueue; ++i) free_.push_back(i);
+  writer_ = std::thread(&VideoEncoder::WriterLoop, this);
 }
 
 // A fresh hidden file beside the target (same file system for the final rename), created here
@@ -122,11 +127,65 @@ void VideoEncoder::StartFfmpeg(const std::string& ffmpeg, std::vector<std::strin
 
 VideoEncoder::~VideoEncoder() { Abandon(); }
 
+// The writer thread: queued frames to the pipe, in order, until closing with an empty queue or
+// a failed write (kept in error_; it stops taking frames).
+void VideoEncoder::WriterLoop() {
+  std::unique_lock<std::mutex> lock(mu_);
+  for (;;) {
+    cv_.wait(lock, [this] { return !ready_.empty() || closing_; });
+    if (ready_.empty()) return;
+    const int b = ready_.front();
+    ready_.pop_front();
+    lock.unlock();
+    const bool ok = WriteFrame(buffers_[b].data());
+    const std::string why = ok ? "" : std::strerror(errno);
+    lock.lock();
+    if (!ok) {
+      error_ = "video: ffmpeg stopped taking frames (" + why + ") after " + std::to_string(written_) +
+               " frames; no file written";
+      cv_.notify_all();
+      return;
+    }
+    ++written_;
+    free_.push_back(b);
+    cv_.notify_all();
+  }
+}
+
+// One frame to the pipe; false (errno set) if ffmpeg does not take it.
+bool VideoEncoder::WriteFrame(const unsigned char* rgb) {
+  std::size_t done = 0;
+  while (done < frame_bytes_) {
+    const ssize_t n = write(fd_, rgb + done, frame_bytes_ - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      if (n == 0) errno = EIO;
+      return false;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+// Ends the writer thread: after the queued frames, or at once dropping them (ffmpeg must then be
+// gone already, so that a write in progress fails).
+void VideoEncoder::StopWriter(bool drop_queued) {
+  if (!writer_.joinable()) return;
+  {
+    const std::lock_guard<std::mutex> lock(mu_);
+    closing_ = true;
+    if (drop_queued) ready_.clear();
+  }
+  cv_.notify_all();
+  writer_.join();
+}
+
 void VideoEncoder::Abandon() {
+  if (pid_ > 0) kill(pid_, SIGTERM);  // a write blocked on the full pipe then fails
+  StopWriter(true);
   if (fd_ >= 0) close(fd_);
   fd_ = -1;
   if (pid_ > 0) {
-    kill(pid_, SIGTERM);
     int status;
     waitpid(pid_, &status, 0);
     pid_ = -1;
@@ -138,22 +197,31 @@ void VideoEncoder::Abandon() {
 
 void VideoEncoder::Write(const unsigned char* rgb) {
   if (fd_ < 0) throw VideoError("video: encoder is closed");
-  std::size_t done = 0;
-  while (done < frame_bytes_) {
-    const ssize_t n = write(fd_, rgb + done, frame_bytes_ - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const std::string why = std::strerror(errno);
-      Abandon();
-      throw VideoError("video: ffmpeg stopped taking frames (" + why + ") after " + std::to_string(frames_) +
-                       " frames; no file written");
-    }
-    done += static_cast<std::size_t>(n);
+  std::unique_lock<std::mutex> lock(mu_);
+  cv_.wait(lock, [this] { return !free_.empty() || !error_.empty(); });
+  if (!error_.empty()) {
+    const std::string why = error_;
+    lock.unlock();
+    Abandon();
+    throw VideoError(why);
   }
+  const int b = free_.front();
+  free_.pop_front();
+  lock.unlock();
+  std::memcpy(buffers_[b].data(), rgb, frame_bytes_);
+  lock.lock();
+  ready_.push_back(b);
+  cv_.notify_all();
   ++frames_;
 }
 
 void VideoEncoder::Finish() {
+  StopWriter(false);
+  if (!error_.empty()) {
+    const std::string why = error_;
+    Abandon();
+    throw VideoError(why);
+  }
   if (fd_ >= 0) close(fd_);
   fd_ = -1;
   int status = 0;

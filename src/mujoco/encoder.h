@@ -1,12 +1,20 @@
 // H.264 MP4 encoding by an ffmpeg child process fed raw RGB frames through a pipe, so encoding
-// runs beside the simulation (on the other core). The file appears only when ffmpeg finished
-// successfully: frames go to a fresh hidden .NAME.partial-PID-N.mp4 beside PATH, renamed on success, removed on failure.
+// runs beside the simulation (on the other core). A writer thread feeds the pipe from a bounded
+// queue of frame buffers: Write() copies the frame and returns, so the caller renders the next
+// frame while ffmpeg takes the previous ones; it waits only when every buffer is queued. The
+// bytes ffmpeg reads, and so the MP4, are those of a direct write. The file appears only when
+// ffmpeg finished successfully: frames go to a fresh hidden .NAME.partial-PID-N.mp4 beside
+// PATH, renamed on success, removed on failure.
 #pragma once
 
 #include <sys/types.h>
 
+#include <condition_variable>
+#include <deque>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace wmr {
@@ -28,15 +36,24 @@ class VideoEncoder {
   VideoEncoder(const VideoEncoder&) = delete;
   VideoEncoder& operator=(const VideoEncoder&) = delete;
 
-  // One frame of width * height * 3 bytes, top row first. Throws VideoError if ffmpeg died.
+  // One frame of width * height * 3 bytes, top row first, copied: the caller may reuse rgb at
+  // once. Throws VideoError if ffmpeg died.
   void Write(const unsigned char* rgb);
-  // Closes the pipe, waits for ffmpeg, renames the file into place. Throws VideoError.
+  // Writes the queued frames, closes the pipe, waits for ffmpeg, renames the file into place.
+  // Throws VideoError.
   void Finish();
   long frames() const { return frames_; }
+
+  // x264 preset (chosen by measurement: README, "Video") and frame buffers in the queue.
+  static constexpr const char* kPreset = "veryfast";
+  static constexpr int kQueue = 3;
 
  private:
   void CreatePartial();
   void StartFfmpeg(const std::string& ffmpeg, std::vector<std::string> args);
+  void WriterLoop();
+  bool WriteFrame(const unsigned char* rgb);
+  void StopWriter(bool drop_queued);
   void Abandon();
   std::string path_, partial_;
   std::size_t frame_bytes_;
@@ -44,6 +61,15 @@ class VideoEncoder {
   pid_t pid_ = -1;
   long frames_ = 0;
   int slot_ = -1;  // in the registry of UnlinkPartialVideos
+  // the queue: buffers in ready_ go to ffmpeg in order, then back to free_
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::vector<std::vector<unsigned char>> buffers_;
+  std::deque<int> ready_, free_;
+  bool closing_ = false;
+  std::string error_;  // the writer's failure, reported by the next Write or Finish
+  long written_ = 0;
+  std::thread writer_;
 };
 
 }  // namespace wmr

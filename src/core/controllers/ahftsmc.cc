@@ -31,7 +31,7 @@ void Ahftsmc::Log(LogWriter& w) const {
   w.Axes("jac", jac_);
 }
 
-void Ahftsmc::Adapt(int axis, double e1, double sigma, double inv_g, double dsig_dc[3], double q,
+void Ahftsmc::Adapt(int axis, double e1, double sigma, double sw, double inv_g, double dsig_dc[3], double q,
                     double ueq, double model_sign, double tau) {
   const AdaptationParams& a = p_.adaptation;
   // Jacobian sign estimate J = sign(Delta q / Delta u_eq)
@@ -51,7 +51,7 @@ void Ahftsmc::Adapt(int axis, double e1, double sigma, double inv_g, double dsig
   const double swp = SwitchSlope(p_.switching, sigma);
   double next[4];
   for (int i = 0; i < 3; ++i) next[i] = k_[kSurface[axis][i]] + tau * common * k * swp * e1 * dsig_dc[i];  // (35)
-  next[3] = k + tau * common * e1 * p_.switching(sigma);                                                        // (35)
+  next[3] = k + tau * common * e1 * sw;                                                                          // (35)
   const Gain idx[4] = {kSurface[axis][0], kSurface[axis][1], kSurface[axis][2], ks};
   for (int j = 0; j < 4; ++j) {
     const Gain i = idx[j];
@@ -72,10 +72,10 @@ Inputs Ahftsmc::Compute(const ControlContext& c) {
   const TerminalTerm py = Power(e1y, p_.alpha_y), ty = Terminal(e1y, ty_);
   const double sx = e2x + k[kC1] * e1x + k[kC2] * px.value + k[kC3] * tx.value;
   const double sy = e2y + k[kC4] * e1y + k[kC5] * py.value + k[kC6] * ty.value;
-  const double ax = r.ddx - m.f1 - c.dhat[0] - (k[kC1] + k[kC2] * px.slope + k[kC3] * tx.slope) * e2x -
-                    k[kKx] * p_.switching(sx);
-  const double ay = r.ddy - m.f2 - c.dhat[1] - (k[kC4] + k[kC5] * py.slope + k[kC6] * ty.slope) * e2y -
-                    k[kKy] * p_.switching(sy);
+  // each switching value once: the law and its adaptation (35) share it
+  const double swx = p_.switching(sx), swy = p_.switching(sy);
+  const double ax = r.ddx - m.f1 - c.dhat[0] - (k[kC1] + k[kC2] * px.slope + k[kC3] * tx.slope) * e2x - k[kKx] * swx;
+  const double ay = r.ddy - m.f2 - c.dhat[1] - (k[kC4] + k[kC5] * py.slope + k[kC6] * ty.slope) * e2y - k[kKy] * swy;
   const SecondLayerOut pos = SecondLayer(p_.second_layer, p_.switching, m, r.theta, r.dtheta, sx, sy, ax, ay);  // (24)
   den_ratio_ = pos.den_ratio;
 
@@ -83,8 +83,9 @@ Inputs Ahftsmc::Compute(const ControlContext& c) {
   const double e1t = err.e1[2], e2t = err.e2[2];
   const TerminalTerm pt = Power(e1t, p_.alpha_theta), tt = Terminal(e1t, tt_);
   const double s2 = e2t + k[kC7] * e1t + k[kC8] * pt.value + k[kC9] * tt.value;
+  const double sw2 = p_.switching(s2);
   const double u2 = (r.ddtheta - c.dhat[2] - (k[kC7] + k[kC8] * pt.slope + k[kC9] * tt.slope) * e2t -
-                     p_.k1_s2 * s2 - k[kKtheta] * p_.switching(s2)) /
+                     p_.k1_s2 * s2 - k[kKtheta] * sw2) /
                     m.g_theta;
 
   s1_ = pos.s1;
@@ -98,9 +99,9 @@ Inputs Ahftsmc::Compute(const ControlContext& c) {
   double dx_dc[3] = {e1x, px.value, tx.value};
   double dy_dc[3] = {e1y, py.value, ty.value};
   double dt_dc[3] = {e1t, pt.value, tt.value};
-  Adapt(0, e1x, sx, ig1, dx_dc, s.x, ax * ig1, Sign(m.g1), c.dt);
-  Adapt(1, e1y, sy, ig2, dy_dc, s.y, ay * ig2, Sign(m.g2), c.dt);
-  Adapt(2, e1t, s2, igt, dt_dc, s.theta, u2, 1.0, c.dt);
+  Adapt(0, e1x, sx, swx, ig1, dx_dc, s.x, ax * ig1, Sign(m.g1), c.dt);
+  Adapt(1, e1y, sy, swy, ig2, dy_dc, s.y, ay * ig2, Sign(m.g2), c.dt);
+  Adapt(2, e1t, s2, sw2, igt, dt_dc, s.theta, u2, 1.0, c.dt);
   have_last_ = true;
   return {pos.u1, u2};
 }

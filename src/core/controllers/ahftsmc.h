@@ -140,7 +140,8 @@ class Ahftsmc final : public Controller {
 
  private:
   double den_ratio_ = std::numeric_limits<double>::quiet_NaN();
-  void Adapt(int axis, double e1, double sigma, double inv_g, double dsig_dc[3], double q,
+  // sw: the switching value sw(sigma) the law used
+  void Adapt(int axis, double e1, double sigma, double sw, double inv_g, double dsig_dc[3], double q,
              double ueq_sign_value, double model_sign, double tau);
 
   AhftsmcParams p_;
