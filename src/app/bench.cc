@@ -2,7 +2,6 @@
 
 #include <mujoco/mujoco.h>
 #include <fcntl.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -95,7 +94,6 @@ std::vector<ControlContext> Contexts(const Scenario& s) {
 struct Process {
   int status = -1;
   double seconds = 0;
-  double peak_mb = 0;  // the child's peak resident set (ru_maxrss)
 };
 
 Process Spawn(const std::vector<std::string>& args) {
@@ -115,10 +113,8 @@ Process Spawn(const std::vector<std::string>& args) {
     _exit(127);
   }
   Process p;
-  struct rusage ru {};
-  if (pid > 0) wait4(pid, &p.status, 0, &ru);
+  if (pid > 0) waitpid(pid, &p.status, 0);
   p.seconds = Seconds(t0, Clock::now());
-  p.peak_mb = ru.ru_maxrss / 1024.0;
   return p;
 }
 
@@ -502,13 +498,26 @@ std::vector<BenchFigure> BenchCompare(const BenchOptions& o) {
           {"compare speed-up, jobs 1 / jobs " + std::to_string(n), Median(PairedRatios(serial, parallel)), "x",
            0.9 * n, true, "target 0.9 x " + std::to_string(n) + " jobs on " + std::to_string(cores) + " cores"}};
 }
-// `wmr run` of the sine scenario with ahftsmc, as a user runs it (output written, --quiet).
-Process WmrRun(const fs::path& dir, const std::string& plant, double duration) {
+// The arguments of `wmr run` of the sine scenario with ahftsmc, as a user runs it (output
+// written, --quiet).
+std::vector<std::string> WmrRunArgs(const fs::path& dir, const std::string& plant, double duration) {
   char d[32];
   std::snprintf(d, sizeof d, "%g", duration);
-  return SpawnOk({fs::read_symlink("/proc/self/exe").string(), "run", std::string(WMR_SOURCE_DIR) + "/configs/paper/sine.yaml",
-                  "--plant", plant, "--controller", "ahftsmc", "--out", (dir / ("run-" + plant)).string(), "--force",
-                  "--quiet", "--set", std::string("time.duration=") + d});
+  return {fs::read_symlink("/proc/self/exe").string(), "run", std::string(WMR_SOURCE_DIR) + "/configs/paper/sine.yaml",
+          "--plant", plant, "--controller", "ahftsmc", "--out", (dir / ("run-" + plant)).string(), "--force",
+          "--quiet", "--set", std::string("time.duration=") + d};
+}
+
+// Peak resident memory [MB] of `wmr run` by GNU time: a child of this process would inherit
+// the bench's own peak in its ru_maxrss (the kernel keeps the peak across exec).
+double WmrRunPeakMb(const fs::path& dir, const std::string& plant, double duration) {
+  const std::string out = (dir / "rss").string();
+  std::vector<std::string> args = {"/usr/bin/time", "-f", "%M", "-o", out};
+  for (const auto& a : WmrRunArgs(dir, plant, duration)) args.push_back(a);
+  SpawnOk(args);
+  double kb = 0;
+  if (!(std::ifstream(out) >> kb)) throw std::runtime_error("bench: no peak memory from /usr/bin/time");
+  return kb / 1024.0;
 }
 
 // 6. whole processes, timed from outside: MuJoCo's testspeed sample on models/scene.xml for the
@@ -519,18 +528,17 @@ std::vector<BenchFigure> BenchProcesses(const Scenario& sine, int reps) {
   const double t = sine.time.duration;
   const std::string testspeed = FindOnPath("mujoco-testspeed");
   const std::string steps = std::to_string(StepRatio(t, sine.time.physics_step));
-  std::vector<double> bare, ours, analytic, rss;
+  std::vector<double> bare, ours, analytic;
   for (int r = 0; r < reps; ++r) {
     StopPoint();
     if (!testspeed.empty())  // model load included, as in ours
       bare.push_back(SpawnOk({testspeed, MujocoModelPath(Scenario{}), steps, "1", "0"}).seconds);
-    const Process p = WmrRun(tmp.path(), "mujoco", t);
-    ours.push_back(p.seconds);
-    rss.push_back(p.peak_mb);
-    analytic.push_back(WmrRun(tmp.path(), "analytic", t).seconds);
+    ours.push_back(SpawnOk(WmrRunArgs(tmp.path(), "mujoco", t)).seconds);
+    analytic.push_back(SpawnOk(WmrRunArgs(tmp.path(), "analytic", t)).seconds);
   }
   StopPoint();
-  const double long_rss = WmrRun(tmp.path(), "mujoco", 10 * t).peak_mb;
+  const double rss = WmrRunPeakMb(tmp.path(), "mujoco", t), long_rss = WmrRunPeakMb(tmp.path(), "mujoco", 10 * t);
+  const double analytic_rss = WmrRunPeakMb(tmp.path(), "analytic", t);
   const std::string d = std::to_string(static_cast<int>(t)) + " s";
   const double ratio = bare.empty() ? std::nan("") : Median(bare) / Median(ours);
   return {{"whole process, mujoco-testspeed", bare.empty() ? std::nan("") : Median(bare), "s", 0, false,
@@ -539,10 +547,11 @@ std::vector<BenchFigure> BenchProcesses(const Scenario& sine, int reps) {
           {"whole process, mujoco-testspeed / wmr run", ratio, "ratio", 0.90, true,
            "median wall times of interleaved pairs, same step count"},
           {"whole process, wmr run sine analytic ahftsmc", Median(analytic), "s", 0, false, d + ", output written"},
-          {"peak RSS, wmr run sine mujoco", Median(rss), "MB", 25, false, d + ", no video"},
+          {"peak RSS, wmr run sine mujoco", rss, "MB", 25, false, d + ", no video"},
           {"peak RSS, wmr run sine mujoco, 10x as long", long_rss, "MB", 0, false,
            std::to_string(static_cast<int>(10 * t)) + " s, no video"},
-          {"peak RSS, 10x run length / 1x", long_rss / Median(rss), "ratio", 1.2, false,
+          {"peak RSS, wmr run sine analytic", analytic_rss, "MB", 25, false, d + ", no video"},
+          {"peak RSS, 10x run length / 1x", long_rss / rss, "ratio", 1.2, false,
            "the time series streams to disk"}};
 }
 
