@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# wmr bench --quick: every figure is produced and finite (never that it is fast).
+# wmr bench --quick: every figure is produced and finite (never that it is fast), and
+# tools/perf_report.py writes a paragraph for every target from them.
 set -u
 wmr="$1"; tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
 "$wmr" bench --quick --json "$tmp/b.json" > "$tmp/out" || { echo "FAIL: wmr bench --quick exited $?"; cat "$tmp/out"; exit 1; }
 "$wmr" list --json > "$tmp/list.json" || { echo "FAIL: wmr list --json"; exit 1; }
-/usr/bin/python3 - "$tmp/b.json" "$tmp/list.json" <<'PY'
+/usr/bin/python3 - "$tmp/b.json" "$tmp/list.json" "$(dirname "$0")/../tools" <<'PY'
 import json, math, sys
 j = json.load(open(sys.argv[1]))
 figs = j["figures"]
@@ -16,6 +17,15 @@ need = [f"controller {c['name']}" for c in json.load(open(sys.argv[2]))["control
         "sweep throughput"]
 bad = [n for n in need if not any(x.startswith(n) for x in names)]
 bad += [f["name"] + " is not finite" for f in figs if f["value"] is None or not math.isfinite(f["value"]) or f["value"] <= 0]
+# tools/perf_report.py writes every target of these figures into its text
+sys.path.insert(0, sys.argv[3])
+import perf_report
+text = perf_report.report_text(j, None)
+for part in ["MuJoCo closed loop / bare mj_step", "Rendering, ours / MuJoCo's record sample", "x264 presets",
+             "Whole process, mujoco-testspeed / `wmr run`", "Peak memory, 10x the run length", "Sweep throughput",
+             "compare speed-up"]:
+    if part not in text:
+        bad.append(f"perf_report text lacks '{part}'")
 for b in bad:
     print("FAIL", b)
 print(f"bench_smoke: {len(figs) + len(need) - len(bad)} passed, {len(bad)} failed")

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The README's Slurm recipe (tools/slurm/sweep.sbatch) on a real single-node Slurm that this
 # test starts in a scratch folder and stops by PID: its own munge key and munged, slurmctld and
-# slurmd for this host with its CPUs, on free ports. A 4-task array of a small sweep, the merge
+# slurmd for this host with its CPUs, on free ports of 127.0.0.1. A 4-task array of a small sweep, the merge
 # job after it (afterok), and the merged table and JSON lines byte-compared with the unsharded
 # sweep. Needs root (slurmd launches the jobs) and Debian's slurm-wlm and munge (tools/setup.sh).
 set -u
@@ -44,7 +44,7 @@ cpus="$(sed -n 's/.*CPUs=\([0-9]*\).*/\1/p' <<< "$node")"
 export SLURM_CONF="$tmp/slurm.conf"
 cat > "$SLURM_CONF" <<CONF
 ClusterName=wmrtest
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmUser=root
 SlurmctldPort=$ctld_port
 SlurmdPort=$slurmd_port
@@ -65,7 +65,7 @@ ReturnToService=2
 MpiDefault=none
 JobCompType=jobcomp/none
 AccountingStorageType=accounting_storage/none
-$node
+$node NodeAddr=127.0.0.1
 PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
 slurmctld -f "$SLURM_CONF" || die "slurmctld did not start"

@@ -45,17 +45,20 @@ def profile(wmr, tmp):
                     os.path.join(ROOT, "configs", "paper", "sine.yaml"), "--plant", "mujoco", "--controller",
                     "ahftsmc", "--out", os.path.join(tmp, "run"), "--force", "--quiet", "--set", "time.duration=4"],
                    check=True, capture_output=True)
-    text = subprocess.run(["callgrind_annotate", "--inclusive=yes", out], check=True, capture_output=True,
+    text = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", out], check=True, capture_output=True,
                           text=True).stdout
     def incl(pattern):
         for line in text.splitlines():
             if re.search(pattern, line):
                 return int(line.split()[0].replace(",", ""))
         return None
-    libm = {f: incl(rf"\b{f}(@@GLIBC[^ ]*)? \[") or 0 for f in LIBM}
+    def incl_max(pattern):  # a libm function is listed once per source file it spans
+        found = [int(line.split()[0].replace(",", "")) for line in text.splitlines() if re.search(pattern, line)]
+        return max(found, default=0)
+    libm = {f: incl_max(rf":(__)?{f}(_fma|_finite)?(@@?GLIBC[^ ]*)? \[") for f in LIBM}
     return {"simulate": incl(r"wmr::Simulate\("), "mj_step": incl(r"\?\?\?:mj_step \["),
             "controller": incl(r"wmr::Ahftsmc::Compute\("), "observer": incl(r"wmr::Ftdo::Update\(") or 0,
-            "libm": libm, "steps": 4000}
+            "csv": incl(r"wmr::CsvFileWriter::Rows\(") or 0, "libm": libm, "steps": 4000}
 
 
 # the transcendental functions of the control laws and the observer, as callgrind names them
@@ -112,13 +115,19 @@ def mujoco_target(get, prof):
         w(f"  Profile after the changes (callgrind, instructions, 4 s = {n} steps): mj_step {prof['mj_step'] / n:.0f} per step,")
         w(f"  the rest of the loop {ours / n:.0f} per step ({100 * ours / prof['simulate']:.1f} % of the loop; instruction")
         w(f"  ratio {prof['mj_step'] / prof['simulate']:.3f}). Of that, the AHFTSMC law is {prof['controller'] / n:.0f} per step")
-        w(f"  ({100 * prof['controller'] / ours:.0f} %) and the FTDO {prof['observer'] / n:.0f} ({100 * prof['observer'] / ours:.0f} %).")
-        calls = ", ".join(f"`{f}` {c / n:.0f}" for f, c in sorted(prof["libm"].items(), key=lambda x: -x[1]) if c)
-        w(f"  The mathematical library, per step, in the whole loop: {calls}. `pow` is the fractional powers")
-        w("  |e|^(alpha-1), |e|^(beta-1) of the three fast-terminal surfaces; `cosh` the adaptive gradients, `tanh` the")
-        w("  switching (each value now computed once and shared by the law and its adaptation), `cbrt` the FTDO.")
-        w("  Sharing one log and exp per |e| between the two powers would change their last bits, and with them")
-        w("  every run's numbers; the report keeps the default runs byte-identical, so glibc's `pow` stays.")
+        w(f"  ({100 * prof['controller'] / ours:.0f} %), the FTDO {prof['observer'] / n:.0f} ({100 * prof['observer'] / ours:.0f} %) and writing the")
+        w(f"  time series (CSV rows every 10 ms, formatted) {prof['csv'] / n:.0f} ({100 * prof['csv'] / ours:.0f} %); the bench's loop keeps its rows")
+        w("  in memory instead, so its ratio does not include the formatting.")
+        bench_rest = ours - prof["csv"]
+        w(f"  For 0.95 in instructions the loop outside mj_step, without the CSV, could take {prof['mj_step'] * (1 / 0.95 - 1) / n:.0f} per step;")
+        w(f"  it takes {bench_rest / n:.0f}, of which the law and the FTDO {(prof['controller'] + prof['observer']) / n:.0f}.")
+        calls = ", ".join(f"`{f}` {c / n:.0f}" for f, c in sorted(prof["libm"].items(), key=lambda x: -x[1]) if c >= n)
+        w(f"  The mathematical library, instructions per step in the whole loop: {calls}. `pow` is the")
+        w("  fractional powers |e|^(alpha-1), |e|^(beta-1) of the three fast-terminal surfaces, `cosh` the adaptive")
+        w("  gradients, `tanh` the switching (each value computed once, shared by the law and its adaptation), `cbrt`")
+        w("  the FTDO (Lq's powers computed once per observer), `sincos` the model terms and the reference.")
+        w("  glibc's `pow` stays: one log and two exp per |e| in its place would change the last bits of the powers,")
+        w("  and with them every run's numbers, which stay byte-identical to the runs before these changes.")
     if r2:
         w(f"  The paper scenarios run the controller and observer at every 1 ms physics step; at a 2 ms control")
         w(f"  period the same loop reaches {r2['value']:.3f}. The gap is the control law's own arithmetic at the")
@@ -126,7 +135,7 @@ def mujoco_target(get, prof):
     return L
 
 
-def other_targets(get):
+def other_targets(get, bench):
     """Rendering against MuJoCo's sample, and the compare speed-up."""
     L = []
     w = L.append
@@ -138,16 +147,23 @@ def other_targets(get):
         w("  reflections or multisampling, no depth readback; the sample writes raw RGB to /dev/null while we")
         w("  encode H.264 through ffmpeg.")
         if rn and rn["value"] is not None:
-            w(f"  With the encoder's output discarded our renderer runs at {rn['value']:.2f}x the sample: the renderers")
-            w("  are on a par, and what costs is x264 sharing two cores with llvmpipe's rasterizer threads (a")
-            w("  single-threaded encoder and a 1 MiB pipe were tried; the pipe helped a little and stays).")
+            w(f"  With the encoder's output discarded our renderer runs at {rn['value']:.2f}x the sample. Frames reach")
+            w("  ffmpeg from a writer thread with a queue of three frames, so rendering, the readback and encoding")
+            w("  overlap; what remains is x264 sharing the cores with llvmpipe's rasteriser threads.")
+        presets = [f for f in bench["figures"] if f["name"].startswith("x264 ") and "encoding alone" in f["name"]]
+        if presets:
+            best = max(presets, key=lambda f: f["value"])
+            used = next((f for f in presets if "(in use)" in f["name"]), None)
+            if used:
+                w(f"  x264 presets on the same frames (table): `{used['name'].split()[1].rstrip(',')}` is in use, encoding alone at")
+                w(f"  {used['value']:.0f} frames/s; the fastest, `{best['name'].split()[1].rstrip(',')}`, at {best['value']:.0f} frames/s, with its file size beside it.")
     wp = get("whole process, mujoco-testspeed / wmr run")
     if wp and wp["value"] is not None:
         ts, wr, an = get("whole process, mujoco-testspeed"), get("whole process, wmr run sine mujoco"), get("whole process, wmr run sine analytic")
         w(f"- **Whole process, mujoco-testspeed / `wmr run`: {wp['value']:.3f}** (target 0.90, {'met' if wp['met'] else 'missed'}):")
         w(f"  {ts['value']:.3f} s for MuJoCo's sample ({ts['note']}) against {wr['value']:.3f} s for the")
         w(f"  sine scenario on MuJoCo with ahftsmc, both timed from outside as a user times them, model load, start-up")
-        w(f"  and (ours) the written run directory included. The analytic 20 s run takes {an['value']:.3f} s.")
+        w(f"  and (ours) the written run directory included. The analytic run ({an['note']}) takes {an['value']:.3f} s.")
     m1, m10, mr = get("peak RSS, wmr run sine mujoco"), get("peak RSS, wmr run sine mujoco, 10x"), get("peak RSS, 10x")
     if mr and m1 and m10:
         w(f"- **Peak memory, 10x the run length / 1x: {mr['value']:.3f}** (target at most 1.2, {'met' if mr['met'] else 'missed'}):")
@@ -172,7 +188,7 @@ MICROBENCH = ["", "## Microbenchmarks", "",
 def report_text(bench, prof):
     figs = {f["name"]: f for f in bench["figures"]}
     get = lambda prefix: next((f for n, f in figs.items() if n.startswith(prefix)), None)
-    return "\n".join(table(bench) + ["## Targets", ""] + mujoco_target(get, prof) + other_targets(get) + MICROBENCH)
+    return "\n".join(table(bench) + ["## Targets", ""] + mujoco_target(get, prof) + other_targets(get, bench) + MICROBENCH)
 
 
 def main():
