@@ -79,9 +79,14 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, doubl
   // room for a whole frame (or as much as the system allows), so rendering seldom waits for
   // ffmpeg to read
   fcntl(fd_, F_SETPIPE_SZ, static_cast<int>(std::min<std::size_t>(frame_bytes_, 1 << 20)));
-  buffers_.assign(kQueue, std::vector<unsigned char>(frame_bytes_));
-  for (int i = 0; i < kQueue; ++i) free_.push_back(i);
-  writer_ = std::thread(&VideoEncoder::WriterLoop, this);
+  try {
+    buffers_.assign(kQueue, std::vector<unsigned char>(frame_bytes_));
+    for (int i = 0; i < kQueue; ++i) free_.push_back(i);
+    writer_ = std::thread(&VideoEncoder::WriterLoop, this);
+  } catch (const std::exception& e) {  // no destructor runs for a failed constructor
+    Abandon();
+    throw VideoError(std::string("video: cannot start the frame writer: ") + e.what());
+  }
 }
 
 // A fresh hidden file beside the target (same file system for the final rename), created here
