@@ -14,6 +14,8 @@ tmp="$(mktemp -d)"
 pids=()
 stop() {
   local p
+  # jobs of this test's own cluster only (SLURM_CONF), if any are left after a failure
+  [ -s "$tmp/slurmctld.pid" ] && [ -n "${SLURM_CONF:-}" ] && scancel --quiet --user="$(id -un)" 2> /dev/null && sleep 1
   for f in "$tmp"/slurmd.pid "$tmp"/slurmctld.pid "$tmp"/munged.pid; do
     [ -s "$f" ] && p="$(cat "$f")" && kill "$p" 2> /dev/null && pids+=("$p")
   done
