@@ -28,6 +28,10 @@ wmr_gtest(core_tests LINK wmr_core SOURCES
 )
 
 add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_smoke.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+# every example with every controller on both plants, full length, final error bounded
+add_test(NAME examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/examples_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+# renders every figure script on short real runs; the defect check catches planted defects
+add_test(NAME figure_check COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/figure_check_test.py $<TARGET_FILE:wmr>)
 
 wmr_gtest(mujoco_tests LINK wmr_mujoco SOURCES mujoco_plant_test.cc)
 

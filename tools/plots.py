@@ -3,16 +3,20 @@
 
     /usr/bin/python3 tools/plots.py COMPARE_DIR [--out results/figures] [--wmr build/wmr]
 
-For each scenario in COMPARE_DIR/<scenario>/<plant>/<controller>/timeseries.csv:
-  <scenario>-trajectory.png  2D path with the reference, per controller and plant (Fig. 4b, 8b)
-  <scenario>-states.png      x, y, theta against time (Fig. 5a, 9a)
-  <scenario>-errors.png      tracking errors (Fig. 5b, 9b)
-  <scenario>-inputs.png      wheel torques (Fig. 6a, 10a)
-  <scenario>-observer.png    FTDO estimate against the injected and the acting disturbance (Fig. 6b, 10b)
-  <scenario>-indices.png     RMSE and ISE bar charts per axis (Fig. 7, 11)
-  <scenario>-plant-gap.png   analytic and MuJoCo tracking errors of every controller overlaid
-The disturbance onset (first sample with a non-zero injected disturbance) is marked. Controllers'
-order and colours: `wmr list --json` (tools/wmr_list.py).
+For each scenario in COMPARE_DIR/<scenario>/<plant>/<controller>/timeseries.csv, one column per
+plant where the figure has time on its axis:
+  <scenario>-trajectory  2D path with the reference (Fig. 4b, 8b), and the distance to the
+                         reference point against time, where overlapping paths separate
+  <scenario>-states      x, y, theta against time, zoom inset at the disturbance onset (Fig. 5a, 9a)
+  <scenario>-errors      tracking errors, zoom inset at the onset (Fig. 5b, 9b)
+  <scenario>-inputs      applied wheel torques (Fig. 6a, 10a)
+  <scenario>-observer    FTDO estimate against the injected and the acting disturbance (Fig. 6b, 10b)
+  <scenario>-indices     RMSE and ISE bar charts per axis (Fig. 7, 11)
+  <scenario>-plant-gap   MuJoCo minus analytic tracking error of every controller
+each as .pdf (vector) and .png (150 dpi). Disturbance windows are shaded. Style (palette, dashes,
+markers, the proposed controller emphasised): tools/plot_style.py; every figure passes
+tools/figure_check.py or the script exits 1 naming the defects. Controllers' order and colours:
+`wmr list --json` (tools/wmr_list.py).
 """
 import argparse
 import csv
@@ -20,50 +24,34 @@ import json
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plot_style as S  # noqa: E402  (before pyplot: it selects the Agg backend)
+import matplotlib.pyplot as plt  # noqa: E402
 import report_lib as L  # noqa: E402
 import wmr_list  # noqa: E402
 
-PLANT_STYLE = {"analytic": "-", "mujoco": "--"}
-DPI = 90
+PLANTS = ("analytic", "mujoco")
+AXES = (("x", "m"), ("y", "m"), ("theta", "rad"))
 
 
 def load(path):
     with open(path) as f:
         rows = list(csv.reader(f))
     head, data = rows[0], rows[1:]
-    cols = {h: [float(r[i]) for r in data] for i, h in enumerate(head)}
-    return cols
+    arr = np.array(data, dtype=float).reshape(len(data), len(head))
+    return {h: arr[:, i] for i, h in enumerate(head)}
 
 
 def onset(ts):
-    for i, t in enumerate(ts["t"]):
-        if ts["dx"][i] != 0 or ts["dy"][i] != 0 or ts["dtheta"][i] != 0:
-            return t
-    return None
-
-
-def mark_onset(ax, t0):
-    if t0 is not None:
-        ax.axvline(t0, color="0.4", lw=0.8, ls=":")
-        ax.text(t0, ax.get_ylim()[1], " disturbance", va="top", ha="left", fontsize=7, color="0.3")
+    w = S.windows(ts)
+    return w[0][0] if w else None
 
 
 def order(names, display):
     """names in `wmr list` display order; names it does not know last."""
     return sorted(names, key=lambda c: (display.index(c) if c in display else len(display), c))
-
-
-def save(fig, out, name):
-    path = os.path.join(out, name)
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    return path
 
 
 def load_scenario(sc_dir):
@@ -84,100 +72,172 @@ def load_scenario(sc_dir):
     return runs, metrics, scns
 
 
-def observer_controller(fx):
+def observer_controller(fx, plant=None):
     """The first controller, in display order, whose run compensates the FTDO estimate
     (use_observer in its scenario.yaml): its estimate is the one that matters."""
+    plant = plant or fx["main_plant"]
     for c in fx["controllers"]:
-        if (fx["main_plant"], c) in fx["runs"] and \
-                L.get(fx["scns"][(fx["main_plant"], c)], f"controllers.{c}.use_observer", False) is True:
+        if (plant, c) in fx["runs"] and \
+                L.get(fx["scns"][(plant, c)], f"controllers.{c}.use_observer", False) is True:
             return c
-    return fx["controllers"][0]
+    return next((c for c in fx["controllers"] if (plant, c) in fx["runs"]), fx["controllers"][0])
+
+
+def grid(fx, rows, height=2.1, sharey="row"):
+    """rows x plants panels, time shared down each column, y shared along each row."""
+    n = len(fx["plants"])
+    fig, axes = plt.subplots(rows, n, figsize=(5.0 * n + 0.6, height * rows + 0.9), sharex="col", sharey=sharey,
+                             squeeze=False)
+    for j, plant in enumerate(fx["plants"]):
+        axes[0, j].set_title(S.PLANT_TITLE.get(plant, plant))
+        axes[-1, j].set_xlabel("t [s]")
+    return fig, axes
+
+
+def handles_of(fx, extra=()):
+    """Legend entries: reference/extra lines, every controller, the shaded window."""
+    h = [plt.Line2D([], [], **{k: v for k, v in kw.items() if k != "zorder"}) for kw in extra]
+    h += [plt.Line2D([], [], **S.line(fx["styles"], c, i)) for i, c in enumerate(fx["controllers"])]
+    if fx["windows"]:
+        h.append(S.window_handle())
+    return h, [x.get_label() for x in h]
+
+
+def controller_lines(ax, fx, plant, key):
+    """Every controller's `key` against time; [(t, y)] and their keywords (for the inset)."""
+    series, kws = [], []
+    for i, c in enumerate(fx["controllers"]):
+        r = fx["runs"].get((plant, c))
+        if r is not None:
+            kw = S.line(fx["styles"], c, i)
+            ax.plot(r["t"], r[key], **kw)
+            series.append((r["t"], r[key]))
+            kws.append(kw)
+    return series, kws
 
 
 def trajectory_figure(fx):
-    """2D path per plant."""
-    plants, runs, controllers = fx["plants"], fx["runs"], fx["controllers"]
-    fig, axes = plt.subplots(1, len(plants), figsize=(5.2 * len(plants), 4.4), squeeze=False)
-    for ax, plant in zip(axes[0], plants):
-        ref = runs[(plant, controllers[0])]
-        ax.plot(ref["xd"], ref["yd"], color="k", lw=1.2, ls="--", label="reference")
-        for c in controllers:
-            if (plant, c) in runs:
-                r = runs[(plant, c)]
-                ax.plot(r["x"], r["y"], color=fx["colours"].get(c), lw=1.2, label=c)
-        ax.set_title(f"{fx['scenario']}: {plant} plant")
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
+    """Path per plant; below it the distance to the reference point, where paths that lie on top
+    of each other come apart."""
+    n = len(fx["plants"])
+    fig, axes = plt.subplots(2, n, figsize=(5.0 * n + 0.6, 7.0), squeeze=False, gridspec_kw={"height_ratios": [2.3, 1]})
+    for j, plant in enumerate(fx["plants"]):
+        ax, ex = axes[0, j], axes[1, j]
+        ref = next(fx["runs"][(plant, c)] for c in fx["controllers"] if (plant, c) in fx["runs"])
+        ax.plot(ref["xd"], ref["yd"], **S.REFERENCE_KW)
+        dist = []
+        for i, c in enumerate(fx["controllers"]):
+            r = fx["runs"].get((plant, c))
+            if r is not None:
+                ax.plot(r["x"], r["y"], **S.line(fx["styles"], c, i))
+                d = np.hypot(r["ex"], r["ey"])
+                ex.plot(r["t"], d, **S.line(fx["styles"], c, i))
+                dist.append(d)
+        ax.set(title=S.PLANT_TITLE.get(plant, plant), xlabel="x [m]", ylabel="y [m]")
         ax.set_aspect("equal", adjustable="datalim")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.tight_layout()
-    return save(fig, fx["out"], f"{fx['scenario']}-trajectory.png")
+        S.shade_windows(ex, fx["windows"])
+        S.robust_ylim(ex, dist, floor=0.01)
+        ex.set(xlabel="t [s]", ylabel="distance to reference [m]")
+    h, lab = handles_of(fx, [S.REFERENCE_KW])
+    S.finish(fig, h, lab, f"{fx['scenario']}: path, and distance to the reference point")
+    return S.save(fig, fx["out"], f"{fx['scenario']}-trajectory")
 
 
-def time_figure(fx, kind, keys, labels):
-    """States (with the reference) or tracking errors against time, main plant."""
-    runs, main_plant, controllers = fx["runs"], fx["main_plant"], fx["controllers"]
-    fig, axes = plt.subplots(3, 1, figsize=(8, 6.4), sharex=True)
-    for ax, key, label in zip(axes, keys, labels):
-        if kind == "states":
-            ref = runs[(main_plant, controllers[0])]
-            ax.plot(ref["t"], ref[key + "d" if key != "theta" else "thetad"], color="k", ls="--", lw=1.1,
-                    label="reference")
-        for c in controllers:
-            r = runs.get((main_plant, c))
-            if r:
-                ax.plot(r["t"], r[key], color=fx["colours"].get(c), lw=1.0, label=c)
-        ax.set_ylabel(label)
-        ax.grid(alpha=0.3)
-        mark_onset(ax, fx["t0"])
-    axes[0].legend(fontsize=8, ncol=5, loc="lower right")
-    axes[0].set_title(f"{fx['scenario']}: {'position and heading' if kind == 'states' else 'tracking errors'} "
-                      f"({main_plant} plant)")
-    axes[-1].set_xlabel("t [s]")
-    fig.tight_layout()
-    return save(fig, fx["out"], f"{fx['scenario']}-{kind}.png")
+def same_rows(axes):
+    """Each row on one y scale (the union of its panels'), without sharing: an inset may then
+    open up one panel's range alone."""
+    for row in axes:
+        lims = [a.get_ylim() for a in row]
+        for a in row:
+            a.set_ylim(min(l[0] for l in lims), max(l[1] for l in lims))
+
+
+def time_figure(fx, kind):
+    """States (with the reference) or tracking errors against time, one column per plant, with a
+    zoom on the disturbance onset."""
+    fig, axes = grid(fx, 3, sharey=False)
+    insets = []
+    for j, plant in enumerate(fx["plants"]):
+        for row, (axis, unit) in enumerate(AXES):
+            ax = axes[row, j]
+            key = axis if kind == "states" else "e" + axis
+            S.shade_windows(ax, fx["windows"])
+            series, kws = controller_lines(ax, fx, plant, key)
+            if kind == "states":
+                ref = next(fx["runs"][(plant, c)] for c in fx["controllers"] if (plant, c) in fx["runs"])
+                ax.plot(ref["t"], ref[axis + "d"], **S.REFERENCE_KW)
+                series.append((ref["t"], ref[axis + "d"]))
+                kws.append(S.REFERENCE_KW)
+            if j == 0:
+                ax.set_ylabel(f"{axis if kind == 'states' else 'e_' + axis} [{unit}]")
+            insets.append((ax, series, kws))
+    same_rows(axes)
+    for ax, series, kws in insets if fx["t0"] is not None else []:
+        S.onset_inset(ax, series, kws, fx["t0"], fx["span"])
+    h, lab = handles_of(fx, [S.REFERENCE_KW] if kind == "states" else [])
+    what = "position and heading" if kind == "states" else "tracking errors"
+    S.finish(fig, h, lab, f"{fx['scenario']}: {what} (inset: the disturbance onset)")
+    return S.save(fig, fx["out"], f"{fx['scenario']}-{kind}")
 
 
 def inputs_figure(fx):
-    fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
-    for ax, key, label in zip(axes, ("tau_r", "tau_l"), ("right wheel torque [N m]", "left wheel torque [N m]")):
-        for c in fx["controllers"]:
-            r = fx["runs"].get((fx["main_plant"], c))
-            if r:
-                ax.plot(r["t"], r[key], color=fx["colours"].get(c), lw=0.9, label=c)
-        ax.set_ylabel(label)
-        ax.grid(alpha=0.3)
-        mark_onset(ax, fx["t0"])
-    axes[0].legend(fontsize=8, ncol=4)
-    axes[0].set_title(f"{fx['scenario']}: applied wheel torques ({fx['main_plant']} plant)")
-    axes[-1].set_xlabel("t [s]")
-    fig.tight_layout()
-    return save(fig, fx["out"], f"{fx['scenario']}-inputs.png")
+    fig, axes = grid(fx, 2, height=2.4)
+    for j, plant in enumerate(fx["plants"]):
+        for row, (key, label) in enumerate((("tau_r", "right wheel torque [N m]"), ("tau_l", "left wheel torque [N m]"))):
+            ax = axes[row, j]
+            S.shade_windows(ax, fx["windows"])
+            controller_lines(ax, fx, plant, key)
+            if j == 0:
+                ax.set_ylabel(label)
+    h, lab = handles_of(fx)
+    S.finish(fig, h, lab, f"{fx['scenario']}: applied wheel torques")
+    return S.save(fig, fx["out"], f"{fx['scenario']}-inputs")
+
+
+def observer_panel(ax, r, axis, colour, floor):
+    """Injected, acting and estimated disturbance on one axis; returns the plotted arrays."""
+    ax.plot(r["t"], r["d" + axis], color="0.55", lw=2.4, label="injected d", zorder=2)
+    arrays = [r["d" + axis], r["dhat_" + axis]]
+    if axis != "theta" and ("d" + axis + "_eff") in r:
+        ax.plot(r["t"], r["d" + axis + "_eff"], color="k", lw=1.0, ls=(0, (4, 2)), label="acting d (after the wheels)",
+                zorder=3)
+        arrays.append(r["d" + axis + "_eff"])
+    ax.plot(r["t"], r["dhat_" + axis], color=colour, lw=1.0, label="FTDO estimate", zorder=4)
+    S.robust_ylim(ax, arrays, floor=floor)
+    peak = float(np.max(np.abs(r["dhat_" + axis]))) if len(r["t"]) else 0.0
+    if peak < 0.05 * floor:  # a flat line at this scale: say how small it is
+        ax.text(0.99, 0.95, f"max |estimate| = {peak:.2g}", transform=ax.transAxes, ha="right", va="top",
+                fontsize=7, color="0.25", bbox={"fc": "white", "ec": "none", "pad": 1})
 
 
 def observer_figure(fx):
-    """The FTDO estimate against the injected and the acting disturbance."""
-    obs_c = observer_controller(fx)
-    r = fx["runs"][(fx["main_plant"], obs_c)]
-    fig, axes = plt.subplots(3, 1, figsize=(8, 6.4), sharex=True)
-    for ax, axis, unit in zip(axes, ("x", "y", "theta"), ("m/s^2", "m/s^2", "rad/s^2")):
-        ax.plot(r["t"], r["d" + axis], color="0.6", lw=1.6, label="injected d")
-        if axis != "theta" and ("d" + axis + "_eff") in r:
-            ax.plot(r["t"], r["d" + axis + "_eff"], color="k", lw=1.0, ls="--", label="acting d (after the wheels)")
-        ax.plot(r["t"], r["dhat_" + axis], color=fx["colours"].get(obs_c, "r"), lw=1.0, label="FTDO estimate")
-        ax.set_ylabel(f"d_{axis} [{unit}]")
-        ax.grid(alpha=0.3)
-        mark_onset(ax, fx["t0"])
-    axes[0].legend(fontsize=8, ncol=3, loc="upper left", framealpha=0.9)
-    axes[0].set_title(f"{fx['scenario']}: FTDO estimate ({obs_c}, {fx['main_plant']} plant)")
-    axes[-1].set_xlabel("t [s]")
-    fig.tight_layout()
-    return save(fig, fx["out"], f"{fx['scenario']}-observer.png")
+    """The FTDO estimate against the injected and the acting disturbance, per plant: the estimate of
+    the first controller that compensates it."""
+    fig, axes = grid(fx, 3, sharey=False)
+    names = []
+    for j, plant in enumerate(fx["plants"]):
+        c = observer_controller(fx, plant)
+        names.append(c)
+        r = fx["runs"][(plant, c)]
+        # one scale per figure: 10 % of the largest disturbance, so a near-zero axis stays flat
+        peak = max(float(np.max(np.abs(r[k]))) if len(r[k]) else 0.0 for k in ("dx", "dy", "dtheta"))
+        for row, (axis, unit) in enumerate((("x", "m/s^2"), ("y", "m/s^2"), ("theta", "rad/s^2"))):
+            ax = axes[row, j]
+            S.shade_windows(ax, fx["windows"])
+            observer_panel(ax, r, axis, fx["styles"].get(c, {}).get("color", "k"), floor=max(0.1 * peak, 0.05))
+            ax.set_ylabel(f"d_{axis} [{unit}]")
+        axes[0, j].set_title(f"{S.PLANT_TITLE.get(plant, plant)}: {c}")
+    h = [plt.Line2D([], [], color="0.55", lw=2.4, label="injected d"),
+         plt.Line2D([], [], color="k", lw=1.0, ls=(0, (4, 2)), label="acting d (after the wheels)"),
+         plt.Line2D([], [], color="0.2", lw=1.0, label="FTDO estimate (controller's colour)")]
+    if fx["windows"]:
+        h.append(S.window_handle())
+    S.finish(fig, h, [x.get_label() for x in h], f"{fx['scenario']}: FTDO estimate ({', '.join(sorted(set(names)))})")
+    return S.save(fig, fx["out"], f"{fx['scenario']}-observer")
 
 
 def index_bars(ax, fx, key, width):
-    """One bar group per axis: every controller on every plant (MuJoCo hatched)."""
+    """One bar group per axis: every controller on every plant (MuJoCo hatched, lighter)."""
     k = 0
     for plant in fx["plants"]:
         for c in fx["controllers"]:
@@ -186,14 +246,15 @@ def index_bars(ax, fx, key, width):
                 continue
             vals = [m["axes"][a][key] for a in ("x", "y", "theta")]
             xs = [i - 0.4 + width * (k + 0.5) for i in range(3)]
-            ax.bar(xs, vals, width, color=fx["colours"].get(c), alpha=1.0 if plant == "analytic" else 0.5,
-                   hatch=None if plant == "analytic" else "//", edgecolor="white",
-                   label=f"{c} ({plant})")
+            col = fx["styles"].get(c, {}).get("color", "0.5")
+            ax.bar(xs, vals, width, color=col, alpha=1.0 if plant == "analytic" else 0.55,
+                   hatch=None if plant == "analytic" else "////", edgecolor="white" if plant == "analytic" else "k",
+                   lw=0.3, label=f"{c} ({plant})")
             k += 1
 
 
 def indices_figure(fx):
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.4))
     width = 0.8 / (len(fx["controllers"]) * len(fx["plants"]))
     for ax, key, label in zip(axes, ("rmse", "ise"), ("RMSE [m, m, rad]", "ISE [m^2 s, m^2 s, rad^2 s]")):
         index_bars(ax, fx, key, width)
@@ -201,47 +262,51 @@ def indices_figure(fx):
         ax.set_xticklabels(["x", "y", "theta"])
         ax.set_ylabel(label)
         ax.grid(alpha=0.3, axis="y")
-    axes[0].set_title(f"{fx['scenario']}: RMSE")
-    axes[1].set_title(f"{fx['scenario']}: ISE")
-    axes[1].legend(fontsize=7, ncol=2)
-    fig.tight_layout()
-    return save(fig, fx["out"], f"{fx['scenario']}-indices.png")
+        ax.grid(False, axis="x")
+        ax.set_title(key.upper())
+    h, lab = axes[0].get_legend_handles_labels()
+    S.finish(fig, h, lab, f"{fx['scenario']}: performance indices (MuJoCo hatched)",
+             ncol=len(fx["controllers"]))
+    return S.save(fig, fx["out"], f"{fx['scenario']}-indices")
 
 
 def plant_gap_figure(fx):
-    """Both plants' tracking errors overlaid (centimetre gaps vanish on a path plot)."""
-    fig, axes = plt.subplots(3, 1, figsize=(8, 6.4), sharex=True)
-    for ax, key, label in zip(axes, ("ex", "ey", "etheta"), ("e_x [m]", "e_y [m]", "e_theta [rad]")):
-        for c in fx["controllers"]:
-            for plant in ("analytic", "mujoco"):
-                r = fx["runs"].get((plant, c))
-                if r:
-                    ax.plot(r["t"], r[key], color=fx["colours"].get(c), ls=PLANT_STYLE[plant], lw=1.0,
-                            label=f"{c} {plant}")
-        ax.set_ylabel(label)
-        ax.grid(alpha=0.3)
-        mark_onset(ax, fx["t0"])
-    axes[0].legend(fontsize=7, ncol=4, loc="lower right")
-    axes[0].set_title(f"{fx['scenario']}: tracking errors, analytic (solid) against MuJoCo (dashed)")
+    """MuJoCo minus analytic tracking error per controller (the gap itself, which vanishes when
+    two error curves are overlaid)."""
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7.2), sharex=True)
+    for ax, (axis, unit) in zip(axes, AXES):
+        S.shade_windows(ax, fx["windows"])
+        gaps = []
+        for i, c in enumerate(fx["controllers"]):
+            a, m = fx["runs"].get(("analytic", c)), fx["runs"].get(("mujoco", c))
+            if a is None or m is None:
+                continue
+            n = min(len(a["t"]), len(m["t"]))  # a failed run stops early
+            g = m["e" + axis][:n] - a["e" + axis][:n]
+            ax.plot(a["t"][:n], g, **S.line(fx["styles"], c, i))
+            gaps.append(g)
+        S.robust_ylim(ax, gaps, floor=0.01)
+        ax.set_ylabel(f"e_{axis} gap [{unit}]")
     axes[-1].set_xlabel("t [s]")
-    fig.tight_layout()
-    return save(fig, fx["out"], f"{fx['scenario']}-plant-gap.png")
+    h, lab = handles_of(fx)
+    S.finish(fig, h, lab, f"{fx['scenario']}: tracking error on MuJoCo minus on the analytic plant")
+    return S.save(fig, fx["out"], f"{fx['scenario']}-plant-gap")
 
 
 def scenario_figures(sc_dir, scenario, out, lst):
-    """Every figure of one scenario; lst: `wmr list --json` (order and colours)."""
+    """Every figure of one scenario (the PNG paths); lst: `wmr list --json` (order and colours)."""
     runs, metrics, scns = load_scenario(sc_dir)
     if not runs:
         return []
-    plants = sorted({p for p, _ in runs}, key=lambda p: list(PLANT_STYLE).index(p) if p in PLANT_STYLE else 9)
+    plants = sorted({p for p, _ in runs}, key=lambda p: (PLANTS.index(p) if p in PLANTS else 9, p))
     controllers = order({c for _, c in runs}, wmr_list.names(lst))
     main_plant = "analytic" if "analytic" in plants else plants[0]
+    first = runs[(main_plant, next(c for c in controllers if (main_plant, c) in runs))]
+    duration = float(first["t"][-1]) if len(first["t"]) else 1.0
     fx = {"runs": runs, "metrics": metrics, "scns": scns, "plants": plants, "controllers": controllers,
-          "main_plant": main_plant, "t0": onset(runs[(main_plant, controllers[0])]), "scenario": scenario,
-          "out": out, "colours": wmr_list.colours(lst)}
-    written = [trajectory_figure(fx),
-               time_figure(fx, "states", ("x", "y", "theta"), ("x [m]", "y [m]", "theta [rad]")),
-               time_figure(fx, "errors", ("ex", "ey", "etheta"), ("e_x [m]", "e_y [m]", "e_theta [rad]")),
+          "main_plant": main_plant, "t0": onset(first), "windows": S.windows(first), "scenario": scenario,
+          "out": out, "styles": S.controller_styles(lst), "span": max(min(3.0, 0.15 * duration), 0.05)}
+    written = [trajectory_figure(fx), time_figure(fx, "states"), time_figure(fx, "errors"),
                inputs_figure(fx), observer_figure(fx), indices_figure(fx)]
     if "analytic" in plants and "mujoco" in plants:
         written.append(plant_gap_figure(fx))
@@ -266,7 +331,8 @@ def main():
             written += scenario_figures(d, scenario, a.out, lst)
     if not written:
         sys.exit(f"plots: no runs found under {a.compare_dir}")
-    print(f"plots: wrote {len(written)} figures to {a.out}")
+    print(f"plots: wrote {len(written)} figures (PDF and PNG) to {a.out}")
+    S.exit_on_defects("plots")
 
 
 if __name__ == "__main__":

@@ -8,6 +8,13 @@ time: {duration: 31.4, physics_step: 0.001, control_period: 0.001, log_period: 0
 disturbances:
   - {axis: theta, start: 10.0, end: 12.0, type: constant, value: 0.5}
 controller: hsmc
+# Every controller (pick one with --controller): the hierarchical laws turn their second-layer
+# weights with the reference heading, and the heading reference is steered towards the path
+# (guidance, 2.0 as in the tuned extended cells of configs/factorial/). Without them the constant
+# weights leave an offset the second layer cannot see (README, Controllers).
+guidance: {lateral_gain: 2.0}
 controllers:
-  hsmc:
-    second_layer: {heading_aligned: true}
+  ahftsmc: {second_layer: {heading_aligned: true}}
+  hfsmac: {second_layer: {heading_aligned: true}}
+  abhsmc: {second_layer: {heading_aligned: true}}
+  hsmc: {second_layer: {heading_aligned: true}}

@@ -12,6 +12,13 @@ disturbances:
   - {axis: x, start: 4.0, type: random_sines, seed: 7, count: 3, amplitude: 0.3, omega_min: 0.5, omega_max: 4.0}
   - {axis: y, start: 4.0, type: random_sines, seed: 8, count: 3, amplitude: 0.3, omega_min: 0.5, omega_max: 4.0}
 controller: hsmc
+# Every controller (pick one with --controller): the hierarchical laws turn their second-layer
+# weights with the reference heading, and the heading reference is steered towards the path
+# (guidance, 2.0 as in the tuned extended cells of configs/factorial/). Without them the constant
+# weights leave an offset the second layer cannot see (README, Controllers).
+guidance: {lateral_gain: 2.0}
 controllers:
-  hsmc:
-    second_layer: {heading_aligned: true}
+  ahftsmc: {second_layer: {heading_aligned: true}}
+  hfsmac: {second_layer: {heading_aligned: true}}
+  abhsmc: {second_layer: {heading_aligned: true}}
+  hsmc: {second_layer: {heading_aligned: true}}

@@ -1,0 +1,194 @@
+"""The figures' one style, shared by tools/plots.py and tools/sweep_plots.py.
+
+    import plot_style as S
+    styles = S.controller_styles(lst)        # lst: `wmr list --json`; {name: line keywords}
+    ax.plot(t, y, **S.line(styles, "ahftsmc"))
+    S.shade_windows(ax, S.windows(ts)); S.robust_ylim(ax, [y1, y2], floor=0.05)
+    S.onset_inset(ax, series, t0, span); S.finish(fig, handles, labels, title)
+    S.save(fig, out_dir, "paper-line-errors")   # PDF and PNG, checked by tools/figure_check.py
+
+Colours come from the controllers' kColor (Okabe-Ito, safe for colour-blind readers); each
+controller also has its own dash pattern and marker, so the figures read in greyscale. The
+proposed controller (report_lib.REFERENCE) is drawn solid, thicker and on top.
+"""
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+import figure_check  # noqa: E402
+import report_lib as L  # noqa: E402
+
+DPI = 150
+# Okabe and Ito (2008): the controllers' kColor values are taken from it; grey for the unknown.
+OKABE_ITO = ("#E69F00", "#56B4E9", "#009E73", "#F0E442", "#0072B2", "#D55E00", "#CC79A7", "#000000")
+DASHES = [(0, (5, 1.5)), (0, (4, 1.2, 1, 1.2)), (0, (1.2, 1.2)), (0, (6, 1.5, 1, 1.5, 1, 1.5)), (0, (3, 3))]
+MARKERS = ["s", "^", "D", "v", "P", "X"]
+REFERENCE_KW = {"color": "k", "lw": 1.0, "ls": (0, (2.5, 2.5)), "label": "reference", "zorder": 1}
+WINDOW_COLOUR = "0.9"
+PLANT_TITLE = {"analytic": "analytic plant", "mujoco": "MuJoCo plant"}
+# defects found by save(), reported by the scripts' main() (exit 1)
+DEFECTS = []
+
+plt.rcParams.update({"font.size": 8, "axes.titlesize": 9, "axes.labelsize": 8, "legend.fontsize": 7.5,
+                     "xtick.labelsize": 7, "ytick.labelsize": 7, "axes.grid": True, "grid.alpha": 0.3,
+                     "grid.linewidth": 0.5, "lines.solid_capstyle": "butt", "pdf.fonttype": 42})
+
+
+def controller_styles(lst):
+    """{controller: plot keywords}: kColor, a dash pattern and marker by display order; the
+    proposed controller solid, thick and on top."""
+    out, k = {}, 0
+    for c in lst["controllers"]:
+        name = c["name"]
+        if name == L.REFERENCE:
+            out[name] = {"color": c.get("color", OKABE_ITO[5]), "ls": "-", "lw": 1.8, "marker": "o", "zorder": 6}
+        else:
+            out[name] = {"color": c.get("color", "0.5"), "ls": DASHES[k % len(DASHES)], "lw": 1.1,
+                         "marker": MARKERS[k % len(MARKERS)], "zorder": 4}
+            k += 1
+    return out
+
+
+def line(styles, c, i=0, label=None):
+    """Keywords for ax.plot of controller c; i staggers the markers between controllers."""
+    s = dict(styles.get(c, {"color": "0.5", "ls": "-", "lw": 1.0, "marker": "o", "zorder": 3}))
+    s.update(markevery=(0.03 + 0.025 * i, 0.16), markersize=3.6, markerfacecolor="white", markeredgewidth=0.9,
+             label=c if label is None else label)
+    return s
+
+
+def windows(ts, gap=0.5):
+    """[(start, end)] where an injected disturbance acts (any of dx, dy, dtheta non-zero), merging
+    gaps shorter than `gap` seconds (a sine crossing zero)."""
+    t = np.asarray(ts["t"])
+    on = np.zeros(len(t), bool)
+    for k in ("dx", "dy", "dtheta"):
+        if k in ts:
+            on |= np.asarray(ts[k]) != 0
+    out = []
+    for i in np.flatnonzero(on):
+        if out and t[i] - out[-1][1] <= gap:
+            out[-1][1] = t[i]
+        else:
+            out.append([t[i], t[i]])
+    return [(a, b) for a, b in out]
+
+
+def shade_windows(ax, wins, label=True):
+    for i, (a, b) in enumerate(wins):
+        ax.axvspan(a, b, color=WINDOW_COLOUR, lw=0, zorder=0, label="disturbance acts" if label and i == 0 else None)
+
+
+def window_handle():
+    return matplotlib.patches.Patch(color=WINDOW_COLOUR, label="disturbance acts")
+
+
+def robust_ylim(ax, arrays, floor, pad=0.08):
+    """y limits from the data, but at least `floor` tall (centred on the data): a signal that only
+    chatters about zero (1e-4) is drawn as a flat line, not stretched into a solid block."""
+    vals = np.concatenate([np.asarray(a, float).ravel() for a in arrays]) if arrays else np.zeros(1)
+    vals = vals[np.isfinite(vals)]
+    lo, hi = (float(vals.min()), float(vals.max())) if vals.size else (0.0, 0.0)
+    span = hi - lo
+    if span < floor:
+        mid = 0.5 * (lo + hi)
+        lo, hi, span = mid - floor / 2, mid + floor / 2, floor
+    ax.set_ylim(lo - pad * span, hi + pad * span)
+
+
+def _display_points(ax, xs, ys):
+    pts = ax.transData.transform(np.column_stack([xs, ys]))
+    return ax.transAxes.inverted().transform(pts)
+
+
+def _box_cost(pts, box):
+    x0, y0, w, h = box
+    inside = (pts[:, 0] > x0) & (pts[:, 0] < x0 + w) & (pts[:, 1] > y0) & (pts[:, 1] < y0 + h)
+    return int(inside.sum())
+
+
+def emptiest_box(ax, series, w, h, avoid=None):
+    """The corner box (axes fraction x, y, w, h) that covers the fewest data points; `avoid` is an
+    (x0, x1) data range that must stay visible (the zoomed region)."""
+    pts = [_display_points(ax, x, y) for x, y in series]
+    pts = np.concatenate(pts) if pts else np.zeros((0, 2))
+    m = 0.03
+    boxes = [(1 - m - w, 1 - m - h, w, h), (1 - m - w, m, w, h), (m + 0.06, 1 - m - h, w, h), (m + 0.06, m, w, h),
+             (0.5 - w / 2, 1 - m - h, w, h), (0.5 - w / 2, m, w, h)]
+    if avoid is not None:
+        a0, a1 = (ax.transAxes.inverted().transform(ax.transData.transform((v, 0)))[0] for v in avoid)
+        boxes = [b for b in boxes if b[0] > a1 or b[0] + b[2] < a0] or boxes
+    return min(boxes, key=lambda b: _box_cost(pts, b)), pts
+
+
+def onset_inset(ax, series, styles_kw, t0, span, size=(0.34, 0.4)):
+    """A zoom on [t0 - span/8, t0 + span] like the paper's insets, in the emptiest corner; the y range
+    is opened up (up to twice) when every corner would hide data. series: [(x, y)] with their
+    plot keywords in styles_kw."""
+    x0, x1 = t0 - span / 8, t0 + span
+    box = None
+    for _ in range(3):
+        box, pts = emptiest_box(ax, series, *size, avoid=(x0, x1))
+        if _box_cost(pts, box) <= 0.002 * max(len(pts), 1):
+            break
+        lo, hi = ax.get_ylim()
+        grow = (hi - lo) * 0.55
+        ax.set_ylim(lo, hi + grow) if box[1] > 0.5 else ax.set_ylim(lo - grow, hi)
+    ins = ax.inset_axes(box)
+    sel = []
+    for (x, y), kw in zip(series, styles_kw):
+        x, y = np.asarray(x), np.asarray(y)
+        m = (x >= x0) & (x <= x1)
+        kw = {k: v for k, v in kw.items() if k not in ("label", "markevery", "marker")}
+        ins.plot(x[m], y[m], **kw)
+        sel.append(y[m])
+    ins.set_xlim(x0, x1)
+    robust_ylim(ins, sel, floor=1e-9, pad=0.12)
+    ins.axvline(t0, color="0.35", lw=0.7, ls=":")
+    ins.tick_params(labelsize=6, length=2, pad=1)
+    ins.grid(alpha=0.25)
+    ins.set_facecolor("white")
+    ins.patch.set_alpha(0.95)
+    _, connectors = ax.indicate_inset_zoom(ins, edgecolor="0.35", lw=0.7)
+    for c in connectors:  # the box alone: connectors would cross the data
+        c.set_visible(False)
+    return ins
+
+
+def finish(fig, handles, labels, title, ncol=None):
+    """Title and one legend above the panels, outside the data; then the layout."""
+    ncol = ncol or min(len(labels), 7)
+    fig.suptitle(title, y=0.995, fontsize=10)
+    leg = fig.legend(handles, labels, loc="upper center", ncol=ncol, frameon=False, bbox_to_anchor=(0.5, 0.965),
+                     handlelength=3.2, columnspacing=1.4)
+    fig.canvas.draw()
+    top = leg.get_window_extent().y0 / fig.bbox.height - 0.005
+    fig.tight_layout(rect=(0, 0, 1, top))
+    # tight_layout also leaves room for the suptitle: close the gap under the legend
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    used = max(ax.get_tightbbox(r).y1 for ax in fig.axes) / fig.bbox.height
+    if used < top:
+        fig.subplots_adjust(top=fig.subplotpars.top + (top - used))
+    return leg
+
+
+def save(fig, out_dir, stem):
+    """stem.pdf (vector) and stem.png (DPI), with no date or version in either file, so the same data
+    give the same bytes; the figure is checked first and its defects collected in DEFECTS."""
+    DEFECTS.extend(f"{stem}: {d}" for d in figure_check.check(fig))
+    png = os.path.join(out_dir, stem + ".png")
+    fig.savefig(png, dpi=DPI, metadata={"Software": None})
+    fig.savefig(os.path.join(out_dir, stem + ".pdf"),
+                metadata={"Creator": None, "Producer": None, "CreationDate": None, "ModDate": None})
+    plt.close(fig)
+    return png
+
+
+def exit_on_defects(prog):
+    if DEFECTS:
+        raise SystemExit(f"{prog}: figure defects (tools/figure_check.py):\n  " + "\n  ".join(DEFECTS))
