@@ -38,7 +38,7 @@ def box_data(lines):
 
 def label(k, fails):
     f, n = fails[k]
-    return f"{k[0]}\n{k[1]}\nfailed {100 * f / n:.0f} %" if n else f"{k[0]}\n{k[1]}"
+    return f"{k[0]} ({k[1]})\nfailed {100 * f / n:.0f} %" if n else f"{k[0]} ({k[1]})"
 
 
 def failure_marks(ax, keys, fails, rng):
@@ -62,7 +62,7 @@ def plot(lines, name, out, styles):
     import matplotlib.pyplot as plt
     import numpy as np
     keys, data, fails = box_data(lines)
-    fig, axes = plt.subplots(1, len(PANELS), figsize=(17, 5.2))
+    fig, axes = plt.subplots(1, len(PANELS), figsize=(17, 5.8))
     rng = np.random.default_rng(0)  # jitter of the failure markers, fixed
     for ax, (panel, ylabel) in zip(axes, PANELS):
         vals = data[panel]
@@ -77,7 +77,8 @@ def plot(lines, name, out, styles):
                 patch.set_hatch("////")
         failure_marks(ax, keys, fails, rng)
         ax.set_xticks(range(1, len(keys) + 1))
-        ax.set_xticklabels([label(k, fails) for k in keys], fontsize=6)
+        ax.set_xticklabels([label(k, fails) for k in keys], fontsize=6, rotation=50, ha="right",
+                           rotation_mode="anchor")
         ax.set_xlim(0.4, len(keys) + 0.6)
         ax.set_yscale("log")  # heavy tails (lost robots) would flatten the boxes
         ax.set_ylabel(f"{ylabel}, log scale", fontsize=8)

@@ -1,0 +1,145 @@
+#!/usr/bin/python3
+"""Every figure script renders clean figures, and the defect check finds planted defects.
+
+    /usr/bin/python3 tests/figure_check_test.py WMR     exit 1 on any failure
+
+Runs `wmr compare` of both paper scenarios on both plants, shortened to 10 s (both disturbance
+onsets inside), draws every tools/plots.py figure and a sweep box plot with failed draws, and
+checks: no defect (tools/figure_check.py), PDF and PNG for each, PNG at 150 dpi, and the same
+bytes when drawn again.
+"""
+import json
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import plot_style as S  # noqa: E402
+import figure_check as F  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import report_lib as L  # noqa: E402
+import wmr_list  # noqa: E402
+
+WMR = sys.argv.pop(1) if len(sys.argv) > 1 else os.path.join(ROOT, "build", "wmr")
+TMP = tempfile.TemporaryDirectory()
+
+
+def png_dpi(path):
+    """The PNG's pHYs resolution in dots per inch (None without the chunk)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    i = data.find(b"pHYs")
+    if i < 0:
+        return None
+    ppm, _, unit = struct.unpack(">IIB", data[i + 4:i + 13])
+    return round(ppm * 0.0254) if unit == 1 else None
+
+
+def chatter_figure(robust):
+    t = np.linspace(0, 20, 2001)
+    fig, ax = plt.subplots(figsize=(6, 2.5))
+    ax.plot(t, 1.2e-4 * np.where(np.arange(len(t)) % 2, 1, -1), color="#D55E00", label="estimate")
+    if robust:
+        S.robust_ylim(ax, [ax.get_lines()[0].get_ydata()], floor=0.1)
+    return fig
+
+
+class Check(unittest.TestCase):
+    """The check finds what it claims to find."""
+
+    def test_chatter_block_found_and_robust_limits_fix_it(self):
+        found = F.check(chatter_figure(robust=False))
+        self.assertTrue(any("as a block" in d for d in found), found)
+        self.assertEqual(F.check(chatter_figure(robust=True)), [])
+
+    def test_legend_over_data_found(self):
+        fig, ax = plt.subplots(figsize=(5, 3))
+        t = np.linspace(0, 1, 200)
+        ax.plot(t, np.ones_like(t), label="flat")  # autoscaled: the line runs through the middle
+        ax.legend(loc="center")
+        self.assertTrue(any("legend covers line 'flat'" in d for d in F.check(fig)))
+        fig2, ax2 = plt.subplots(figsize=(5, 3))
+        ax2.bar([0, 1], [1, 2], label="bars")
+        ax2.legend(loc="upper right")
+        self.assertTrue(any("legend covers bars" in d for d in F.check(fig2)))
+
+    def test_empty_panel_found(self):
+        fig, axes = plt.subplots(1, 2)
+        axes[0].plot([0, 1], [0, 1])
+        axes[1].set_title("nothing")
+        axes[1].axvline(0.5)  # a marker line is not data
+        self.assertEqual(F.check(fig), ["panel 'nothing' is empty"])
+
+
+def sweep_lines():
+    out = []
+    rng = np.random.default_rng(1)
+    for c in ("ahftsmc", "hsmc"):
+        for plant in ("analytic", "mujoco"):
+            for d in range(8):
+                failed = c == "hsmc" and d < 3
+                out.append({"sweep": "t", "controller": c, "plant": plant, "draw": d, "complete": not failed,
+                            "failure": "x is not finite" if failed else None,
+                            "axes": {a: {"rmse": float(rng.uniform(0.01, 0.1)), "settling_time": 1.0} for a in L.AXES}})
+    return out
+
+
+class Scripts(unittest.TestCase):
+    """Every figure of tools/plots.py and tools/sweep_plots.py, on real short runs."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.cmp = os.path.join(TMP.name, "cmp")
+        subprocess.run([WMR, "compare", os.path.join(ROOT, "configs/paper/line.yaml"),
+                        os.path.join(ROOT, "configs/paper/sine.yaml"), "--plants", "analytic,mujoco",
+                        "--set", "time.duration=10", "--out", cls.cmp], check=True, capture_output=True)
+        cls.lst = wmr_list.load(WMR)
+        L.set_controllers(wmr_list.controllers(cls.lst))
+
+    def draw(self, out, scenarios=("paper-line", "paper-sine")):
+        import plots as P
+        os.makedirs(out)
+        del S.DEFECTS[:]
+        written = []
+        for sc in scenarios:
+            written += P.scenario_figures(os.path.join(self.cmp, sc), sc, out, self.lst)
+        import sweep_plots as SP
+        SP.plot(sweep_lines(), "t", os.path.join(out, "sweep.png"), S.controller_styles(self.lst))
+        return written + [os.path.join(out, "sweep.png")]
+
+    def test_every_figure_clean_vector_and_raster_reproducible(self):
+        a = self.draw(os.path.join(TMP.name, "a"))
+        self.assertEqual(S.DEFECTS, [])
+        self.assertEqual(len(a), 15)
+        for png in a:
+            self.assertTrue(os.path.getsize(png[:-4] + ".pdf") > 0, png)
+            self.assertGreaterEqual(png_dpi(png), 150, png)
+        b = self.draw(os.path.join(TMP.name, "b"), ("paper-line",))  # one scenario again: the test stays short
+        a = [p for p in a if "paper-sine" not in p]
+        self.assertEqual([os.path.basename(p) for p in a], [os.path.basename(p) for p in b])
+        for pa, pb in zip(a, b):
+            for ext in (".png", ".pdf"):
+                with open(pa[:-4] + ext, "rb") as fa, open(pb[:-4] + ext, "rb") as fb:
+                    self.assertEqual(fa.read(), fb.read(), f"{os.path.basename(pa)[:-4]}{ext} differs between two draws")
+
+    def test_colours_from_wmr_list_and_distinct(self):
+        styles = S.controller_styles(self.lst)
+        self.assertEqual({c: s["color"] for c, s in styles.items()}, wmr_list.colours(self.lst))
+        self.assertEqual(len({s["color"] for s in styles.values()}), len(styles))
+        self.assertEqual(len({str(s["ls"]) for s in styles.values()}), len(styles))  # greyscale: dashes differ
+        self.assertTrue(all(s["color"].upper() in S.OKABE_ITO for s in styles.values()))
+        self.assertGreater(styles[L.REFERENCE]["lw"], max(s["lw"] for c, s in styles.items() if c != L.REFERENCE))
+
+
+if __name__ == "__main__":
+    suite = unittest.defaultTestLoader.loadTestsFromModule(sys.modules[__name__])
+    res = unittest.TextTestRunner(verbosity=2).run(suite)
+    failed = len(res.failures) + len(res.errors)
+    print(f"{res.testsRun - failed} passed, {failed} failed")
+    sys.exit(1 if failed or not res.wasSuccessful() else 0)
