@@ -126,13 +126,20 @@ def emptiest_box(ax, series, w, h, avoid=None):
 
 
 def onset_inset(ax, series, styles_kw, t0, span, size=(0.34, 0.4)):
-    """A zoom on [t0 - span/8, t0 + span] like the paper's insets, in the emptiest corner; the y range
-    is opened up (up to twice) when every corner would hide data. series: [(x, y)] with their
-    plot keywords in styles_kw."""
-    x0, x1 = t0 - span / 8, t0 + span
+    """A zoom on [t0 - span/8, t0 + span] like the paper's insets; series: [(t, y)] with their plot
+    keywords in styles_kw."""
+    ins = zoom_inset(ax, series, styles_kw, (t0 - span / 8, t0 + span), None, size)
+    ins.axvline(t0, color="0.35", lw=0.7, ls=":")
+    return ins
+
+
+def zoom_inset(ax, series, styles_kw, xlim, ylim, size):
+    """An inset redrawing `series` within xlim (and ylim; None: the data's range there), placed in
+    the emptiest corner; the panel's y range is opened up (up to twice) when every corner would
+    hide data."""
     box = None
     for _ in range(3):
-        box, pts = emptiest_box(ax, series, *size, avoid=(x0, x1))
+        box, pts = emptiest_box(ax, series, *size, avoid=xlim)
         if _box_cost(pts, box) <= 0.002 * max(len(pts), 1):
             break
         lo, hi = ax.get_ylim()
@@ -142,13 +149,17 @@ def onset_inset(ax, series, styles_kw, t0, span, size=(0.34, 0.4)):
     sel = []
     for (x, y), kw in zip(series, styles_kw):
         x, y = np.asarray(x), np.asarray(y)
-        m = (x >= x0) & (x <= x1)
+        m = (x >= xlim[0]) & (x <= xlim[1])
+        if ylim is not None:
+            m &= (y >= ylim[0]) & (y <= ylim[1])
         kw = {k: v for k, v in kw.items() if k not in ("label", "markevery", "marker")}
         ins.plot(x[m], y[m], **kw)
         sel.append(y[m])
-    ins.set_xlim(x0, x1)
-    robust_ylim(ins, sel, floor=1e-9, pad=0.12)
-    ins.axvline(t0, color="0.35", lw=0.7, ls=":")
+    ins.set_xlim(*xlim)
+    if ylim is None:
+        robust_ylim(ins, sel, floor=1e-9, pad=0.12)
+    else:
+        ins.set_ylim(*ylim)
     ins.tick_params(labelsize=6, length=2, pad=1)
     ins.grid(alpha=0.25)
     ins.set_facecolor("white")

@@ -120,7 +120,11 @@ def trajectory_figure(fx):
     """Path per plant; below it the distance to the reference point, where paths that lie on top
     of each other come apart."""
     n = len(fx["plants"])
-    fig, axes = plt.subplots(2, n, figsize=(5.0 * n + 0.6, 7.0), squeeze=False, gridspec_kw={"height_ratios": [2.3, 1]})
+    ref0 = next(fx["runs"][k] for k in sorted(fx["runs"]))
+    spans = [max(float(np.ptp(ref0[k])), 1e-3) if len(ref0[k]) else 1.0 for k in ("xd", "yd")]
+    path_h = min(max(4.4 * spans[1] / spans[0], 2.6), 4.6)  # the path's own aspect, not empty margins
+    fig, axes = plt.subplots(2, n, figsize=(5.0 * n + 0.6, path_h + 2.9), squeeze=False,
+                             gridspec_kw={"height_ratios": [path_h, 1.9]})
     for j, plant in enumerate(fx["plants"]):
         ax, ex = axes[0, j], axes[1, j]
         ref = next(fx["runs"][(plant, c)] for c in fx["controllers"] if (plant, c) in fx["runs"])
@@ -135,11 +139,14 @@ def trajectory_figure(fx):
                 dist.append(d)
         ax.set(title=S.PLANT_TITLE.get(plant, plant), xlabel="x [m]", ylabel="y [m]")
         ax.set_aspect("equal", adjustable="datalim")
+        if fx["t0"] is not None:
+            path_inset(ax, fx, plant, ref)
         S.shade_windows(ex, fx["windows"])
         S.robust_ylim(ex, dist, floor=0.01)
         ex.set(xlabel="t [s]", ylabel="distance to reference [m]")
     h, lab = handles_of(fx, [S.REFERENCE_KW])
-    S.finish(fig, h, lab, f"{fx['scenario']}: path, and distance to the reference point")
+    at = f" (inset: around the reference point at the disturbance onset, t = {fx['t0']:g} s, +)" if fx["t0"] is not None else ""
+    S.finish(fig, h, lab, f"{fx['scenario']}: path{at}, and distance to the reference point")
     return S.save(fig, fx["out"], f"{fx['scenario']}-trajectory")
 
 
@@ -150,6 +157,25 @@ def same_rows(axes):
         lims = [a.get_ylim() for a in row]
         for a in row:
             a.set_ylim(min(l[0] for l in lims), max(l[1] for l in lims))
+
+
+def path_inset(ax, fx, plant, ref):
+    """Zoom on the reference point at the disturbance onset, wide enough for every controller's
+    position there: paths that lie on top of each other at the panel's scale separate."""
+    i = int(np.searchsorted(ref["t"], fx["t0"]))
+    cx, cy = ref["xd"][min(i, len(ref["t"]) - 1)], ref["yd"][min(i, len(ref["t"]) - 1)]
+    series, kws, far = [(ref["xd"], ref["yd"])], [S.REFERENCE_KW], 0.0
+    for k, c in enumerate(fx["controllers"]):
+        r = fx["runs"].get((plant, c))
+        if r is not None and i < len(r["t"]):
+            far = max(far, abs(r["x"][i] - cx), abs(r["y"][i] - cy))
+            series.append((r["x"], r["y"]))
+            kws.append(S.line(fx["styles"], c, k))
+    half = 1.6 * max(far, 0.005)
+    ax.figure.canvas.draw()  # the equal aspect settles the panel's limits first
+    ins = S.zoom_inset(ax, series, kws, (cx - half, cx + half), (cy - half, cy + half), (0.36, 0.36))
+    ins.plot([cx], [cy], marker="+", color="k", ms=7, mew=1.0)
+    ins.set_aspect("equal", adjustable="box")
 
 
 def time_figure(fx, kind):
