@@ -98,7 +98,7 @@ class Scripts(unittest.TestCase):
         cls.cmp = os.path.join(TMP.name, "cmp")
         subprocess.run([WMR, "compare", os.path.join(ROOT, "configs/paper/line.yaml"),
                         os.path.join(ROOT, "configs/paper/sine.yaml"), "--plants", "analytic,mujoco",
-                        "--set", "time.duration=10", "--out", cls.cmp], check=True, capture_output=True)
+                        "--set", "time.duration=10", "--set", "time.log_period=0.02", "--out", cls.cmp], check=True, capture_output=True)
         cls.lst = wmr_list.load(WMR)
         L.set_controllers(wmr_list.controllers(cls.lst))
 

@@ -176,12 +176,10 @@ def finish(fig, handles, labels, title, ncol=None):
     fig.suptitle(title, y=0.995, fontsize=10)
     leg = fig.legend(handles, labels, loc="upper center", ncol=ncol, frameon=False, bbox_to_anchor=(0.5, 0.965),
                      handlelength=3.2, columnspacing=1.4)
-    fig.canvas.draw()
-    top = leg.get_window_extent().y0 / fig.bbox.height - 0.005
+    r = fig.canvas.get_renderer()  # extents need a renderer, not a full draw
+    top = leg.get_window_extent(r).y0 / fig.bbox.height - 0.005
     fig.tight_layout(rect=(0, 0, 1, top))
     # tight_layout also leaves room for the suptitle: close the gap under the legend
-    fig.canvas.draw()
-    r = fig.canvas.get_renderer()
     used = max(ax.get_tightbbox(r).y1 for ax in fig.axes) / fig.bbox.height
     if used < top:
         fig.subplots_adjust(top=fig.subplotpars.top + (top - used))
