@@ -4,7 +4,7 @@
     /usr/bin/python3 tests/figure_check_test.py WMR     exit 1 on any failure
 
 Runs `wmr compare` of both paper scenarios on both plants, shortened to 10 s (both disturbance
-onsets inside), draws every tools/plots.py figure and a sweep box plot with failed draws, and
+onsets inside) and logged at 50 Hz, draws every tools/plots.py figure and a sweep box plot with failed draws, and
 checks: no defect (tools/figure_check.py), PDF and PNG for each, PNG at 150 dpi, and the same
 bytes when drawn again.
 """
@@ -98,7 +98,8 @@ class Scripts(unittest.TestCase):
         cls.cmp = os.path.join(TMP.name, "cmp")
         subprocess.run([WMR, "compare", os.path.join(ROOT, "configs/paper/line.yaml"),
                         os.path.join(ROOT, "configs/paper/sine.yaml"), "--plants", "analytic,mujoco",
-                        "--set", "time.duration=10", "--set", "time.log_period=0.02", "--out", cls.cmp], check=True, capture_output=True)
+                        "--set", "time.duration=10", "--set", "time.log_period=0.02", "--out", cls.cmp],
+                       check=True, capture_output=True)
         cls.lst = wmr_list.load(WMR)
         L.set_controllers(wmr_list.controllers(cls.lst))
 
@@ -138,8 +139,4 @@ class Scripts(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    suite = unittest.defaultTestLoader.loadTestsFromModule(sys.modules[__name__])
-    res = unittest.TextTestRunner(verbosity=2).run(suite)
-    failed = len(res.failures) + len(res.errors)
-    print(f"{res.testsRun - failed} passed, {failed} failed")
-    sys.exit(1 if failed or not res.wasSuccessful() else 0)
+    unittest.main(verbosity=2)  # exit status 1 on any failure

@@ -28,10 +28,10 @@ SCEN = {"paper-line": "Scenario 1: straight line (section 3.1, Table 3)",
 # The proposed controller's published indices (the paper's Tables 3-4); the baselines' did not survive.
 PAPER = {"paper-line": {"rmse": (0.151, 0.095, 0.059), "ise": (0.456, 0.180, 0.109)},
          "paper-sine": {"rmse": (0.266, 0.189, 0.124), "ise": (0.471, 0.265, 0.214)}}
-FIGS = (("trajectory", "2D path (Fig. 4b / 8b)"), ("states", "x, y, theta (Fig. 5a / 9a)"),
-        ("errors", "tracking errors (Fig. 5b / 9b)"), ("inputs", "wheel torques (Fig. 6a / 10a)"),
-        ("observer", "FTDO estimate against the disturbance (Fig. 6b / 10b)"),
-        ("indices", "RMSE and ISE (Fig. 7 / 11)"), ("plant-gap", "analytic against MuJoCo"))
+FIGS = (("trajectory", "2D path and distance to the reference (Fig. 4b / 8b)"), ("states", "x, y, theta (Fig. 5a / 9a)"),
+        ("errors", "tracking errors (Fig. 5b / 9b)"), ("inputs", "wheel torques, both plants (Fig. 6a / 10a)"),
+        ("observer", "FTDO estimate against the disturbance, both plants (Fig. 6b / 10b)"),
+        ("indices", "RMSE and ISE (Fig. 7 / 11)"), ("plant-gap", "MuJoCo minus analytic tracking error"))
 
 
 # ---------------------------------------------------------------- pure sections
@@ -355,7 +355,7 @@ def build(a):
         out += scenario_table(sc, rows, runs)
         for fig, caption in FIGS:
             if os.path.exists(os.path.join(a.figures, f"{sc}-{fig}.png")):
-                out += [f"![{sc} {caption}]({rel_fig}/{sc}-{fig}.png)", ""]
+                out += [f"![{sc} {caption}]({rel_fig}/{sc}-{fig}.png)", f"([PDF]({rel_fig}/{sc}-{fig}.pdf))", ""]
     out += comparison_section(runs)
     if gaps:
         out += gap_section(gaps, runs)
