@@ -116,9 +116,9 @@ def emptiest_box(ax, series, w, h, avoid=None):
     (x0, x1) data range that must stay visible (the zoomed region)."""
     pts = [_display_points(ax, x, y) for x, y in series]
     pts = np.concatenate(pts) if pts else np.zeros((0, 2))
-    m = 0.03
-    boxes = [(1 - m - w, 1 - m - h, w, h), (1 - m - w, m, w, h), (m + 0.06, 1 - m - h, w, h), (m + 0.06, m, w, h),
-             (0.5 - w / 2, 1 - m - h, w, h), (0.5 - w / 2, m, w, h)]
+    m, b = 0.03, 0.1  # b: room under a bottom inset for its tick labels
+    boxes = [(1 - m - w, 1 - m - h, w, h), (1 - m - w, b, w, h), (m + 0.06, 1 - m - h, w, h), (m + 0.06, b, w, h),
+             (0.5 - w / 2, 1 - m - h, w, h), (0.5 - w / 2, b, w, h)]
     if avoid is not None:
         a0, a1 = (ax.transAxes.inverted().transform(ax.transData.transform((v, 0)))[0] for v in avoid)
         boxes = [b for b in boxes if b[0] > a1 or b[0] + b[2] < a0] or boxes

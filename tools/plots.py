@@ -198,8 +198,10 @@ def time_figure(fx, kind):
                 ax.set_ylabel(f"{axis if kind == 'states' else 'e_' + axis} [{unit}]")
             insets.append((ax, series, kws))
     same_rows(axes)
+    # states move along the reference: a short window keeps the offsets between them visible
+    span = fx["span"] / 8 if kind == "states" else fx["span"]
     for ax, series, kws in insets if fx["t0"] is not None else []:
-        S.onset_inset(ax, series, kws, fx["t0"], fx["span"])
+        S.onset_inset(ax, series, kws, fx["t0"], span)
     h, lab = handles_of(fx, [S.REFERENCE_KW] if kind == "states" else [])
     what = "position and heading" if kind == "states" else "tracking errors"
     S.finish(fig, h, lab, f"{fx['scenario']}: {what} (inset: the disturbance onset)")
