@@ -80,7 +80,7 @@ class Abhsmc final : public Controller {
   using Params = AbhsmcParams;
   static constexpr const char* kName = "abhsmc";
   static constexpr const char* kLabel = "ABHSMC";
-  static constexpr const char* kColor = "#009E73";  // Okabe-Ito bluish green
+  static constexpr const char* kColor = "#009e73";  // Okabe-Ito bluish green
   static constexpr const char* kSummary = "adaptive backstepping hierarchical SMC with an RBF network estimator (baseline)";
   // searched by tools/tune.py, log-uniform around each default (configs/TUNING.md)
   static constexpr const char* kTuned[] = {"c1", "c4", "second_layer.k1_s1", "second_layer.k2_s1", "cb1", "cb2", "ks", "gamma", "gamma_b"};

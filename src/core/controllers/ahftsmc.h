@@ -117,7 +117,7 @@ class Ahftsmc final : public Controller {
   using Params = AhftsmcParams;
   static constexpr const char* kName = "ahftsmc";
   static constexpr const char* kLabel = "AHFTSMC";
-  static constexpr const char* kColor = "#D55E00";  // Okabe-Ito vermillion: the proposed law
+  static constexpr const char* kColor = "#d55e00";  // Okabe-Ito vermillion: the proposed law
   static constexpr const char* kSummary = "the paper's neuro-adaptive hierarchical fast-terminal SMC with the FTDO (proposed)";
   // searched by tools/tune.py, log-uniform around each default (configs/TUNING.md)
   static constexpr const char* kTuned[] = {"c1", "c4", "kx", "ky", "second_layer.k1_s1", "second_layer.k2_s1", "c7", "c9", "k1_s2", "k_theta", "adaptation.rate"};

@@ -97,7 +97,7 @@ class Hfsmac final : public Controller {
   using Params = HfsmacParams;
   static constexpr const char* kName = "hfsmac";
   static constexpr const char* kLabel = "HFSMAC";
-  static constexpr const char* kColor = "#0072B2";  // Okabe-Ito blue
+  static constexpr const char* kColor = "#0072b2";  // Okabe-Ito blue
   static constexpr const char* kSummary = "hierarchical fuzzy sliding mode with a Fourier-series adaptive estimator (baseline)";
   // searched by tools/tune.py, log-uniform around each default (configs/TUNING.md)
   static constexpr const char* kTuned[] = {"lp_x", "li_x", "lp_y", "li_y", "second_layer.k1_s1", "second_layer.k2_s1", "lp_t", "li_t", "k1_s2", "k2_s2", "gamma", "leak"};

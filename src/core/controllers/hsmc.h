@@ -45,7 +45,7 @@ class Hsmc final : public Controller {
   using Params = HsmcParams;
   static constexpr const char* kName = "hsmc";
   static constexpr const char* kLabel = "HSMC";
-  static constexpr const char* kColor = "#CC79A7";  // Okabe-Ito reddish purple
+  static constexpr const char* kColor = "#cc79a7";  // Okabe-Ito reddish purple
   static constexpr const char* kSummary = "conventional hierarchical sliding mode control with linear surfaces (baseline)";
   // searched by tools/tune.py, log-uniform around each default (configs/TUNING.md)
   static constexpr const char* kTuned[] = {"c1", "c4", "second_layer.k1_s1", "second_layer.k2_s1", "c7", "k1_s2", "k_theta"};

@@ -100,7 +100,7 @@ class Kanayama final : public Controller {
   using Params = KanayamaParams;
   static constexpr const char* kName = "kanayama";
   static constexpr const char* kLabel = "Kanayama + backstepping";
-  static constexpr const char* kColor = "#E69F00";  // Okabe-Ito orange
+  static constexpr const char* kColor = "#e69f00";  // Okabe-Ito orange
   static constexpr const char* kSummary =
       "Kanayama's kinematic tracking law, backstepped to torques as Fierro and Lewis (no SMC)";
   static constexpr const char* kTuned[] = {"kx", "ky", "kth", "k4", "k5", "kc"};
