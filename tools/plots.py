@@ -293,7 +293,10 @@ def indices_figure(fx):
         ax.grid(False, axis="x")
         ax.set_title(key.upper())
     h, lab = axes[0].get_legend_handles_labels()
-    S.finish(fig, h, lab, f"{fx['scenario']}: performance indices (MuJoCo hatched)",
+    # the legend fills by column: one column per controller, one row per plant
+    key = {f"{c} ({p})": (i, j) for i, c in enumerate(fx["controllers"]) for j, p in enumerate(fx["plants"])}
+    pairs = sorted(zip(h, lab), key=lambda hl: key.get(hl[1], (99, 99)))
+    S.finish(fig, [x for x, _ in pairs], [y for _, y in pairs], f"{fx['scenario']}: performance indices (MuJoCo hatched)",
              ncol=len(fx["controllers"]))
     return S.save(fig, fx["out"], f"{fx['scenario']}-indices")
 
