@@ -104,6 +104,7 @@ class Scripts(unittest.TestCase):
         L.set_controllers(wmr_list.controllers(cls.lst))
 
     def draw(self, out, scenarios=("paper-line", "paper-sine")):
+        """Every figure of the scenarios and a sweep box plot into out; their PNG paths."""
         import plots as P
         os.makedirs(out)
         del S.DEFECTS[:]
@@ -121,9 +122,13 @@ class Scripts(unittest.TestCase):
         for png in a:
             self.assertTrue(os.path.getsize(png[:-4] + ".pdf") > 0, png)
             self.assertGreaterEqual(png_dpi(png), 150, png)
-        b = self.draw(os.path.join(TMP.name, "b"), ("paper-line",))  # one scenario again: the test stays short
-        a = [p for p in a if "paper-sine" not in p]
-        self.assertEqual([os.path.basename(p) for p in a], [os.path.basename(p) for p in b])
+        # three of them again (insets, a legend above, bars, the check's draws): the test stays short
+        import plots as P
+        out = os.path.join(TMP.name, "b")
+        os.makedirs(out)
+        fx = P.figure_context(os.path.join(self.cmp, "paper-sine"), "paper-sine", out, self.lst)
+        b = [P.trajectory_figure(fx), P.time_figure(fx, "errors"), P.indices_figure(fx)]
+        a = [os.path.join(TMP.name, "a", os.path.basename(p)) for p in b]
         for pa, pb in zip(a, b):
             for ext in (".png", ".pdf"):
                 with open(pa[:-4] + ext, "rb") as fa, open(pb[:-4] + ext, "rb") as fb:

@@ -324,11 +324,11 @@ def plant_gap_figure(fx):
     return S.save(fig, fx["out"], f"{fx['scenario']}-plant-gap")
 
 
-def scenario_figures(sc_dir, scenario, out, lst):
-    """Every figure of one scenario (the PNG paths); lst: `wmr list --json` (order and colours)."""
+def figure_context(sc_dir, scenario, out, lst):
+    """What every figure of one scenario draws from (None without runs); lst: `wmr list --json`."""
     runs, metrics, scns = load_scenario(sc_dir)
     if not runs:
-        return []
+        return None
     plants = sorted({p for p, _ in runs}, key=lambda p: (PLANTS.index(p) if p in PLANTS else 9, p))
     controllers = order({c for _, c in runs}, wmr_list.names(lst))
     main_plant = "analytic" if "analytic" in plants else plants[0]
@@ -337,6 +337,15 @@ def scenario_figures(sc_dir, scenario, out, lst):
     fx = {"runs": runs, "metrics": metrics, "scns": scns, "plants": plants, "controllers": controllers,
           "main_plant": main_plant, "t0": onset(first), "windows": S.windows(first), "scenario": scenario,
           "out": out, "styles": S.controller_styles(lst), "span": max(min(3.0, 0.15 * duration), 0.05)}
+    return fx
+
+
+def scenario_figures(sc_dir, scenario, out, lst):
+    """Every figure of one scenario (the PNG paths); lst: `wmr list --json` (order and colours)."""
+    fx = figure_context(sc_dir, scenario, out, lst)
+    if fx is None:
+        return []
+    plants = fx["plants"]
     written = [trajectory_figure(fx), time_figure(fx, "states"), time_figure(fx, "errors"),
                inputs_figure(fx), observer_figure(fx), indices_figure(fx)]
     if "analytic" in plants and "mujoco" in plants:
