@@ -36,6 +36,7 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # Core: model maths, references, controllers, observer, scenario, metrics, runner.
 # Depends on Eigen and yaml-cpp only, so it builds and tests without MuJoCo or OSMesa.
 add_library(wmr_core STATIC
+  src/core/actuator.cc
   src/core/analytic_plant.cc
   src/core/controllers/abhsmc.cc
   src/core/controllers/ahftsmc.cc
@@ -49,6 +50,7 @@ add_library(wmr_core STATIC
   src/core/reference.cc
   src/core/runner.cc
   src/core/scenario_yaml.cc
+  src/core/sensors.cc
   src/core/sweep_yaml.cc
   src/core/yaml_archive.cc
   src/core/yaml_text.cc

@@ -20,6 +20,7 @@ wmr_gtest(core_tests LINK wmr_core SOURCES
   kanayama_test.cc
   registry_test.cc
   metrics_test.cc
+  noise_delay_test.cc
   observer_test.cc
   reference_test.cc
   runner_test.cc
@@ -29,7 +30,7 @@ wmr_gtest(core_tests LINK wmr_core SOURCES
 
 add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_smoke.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
-wmr_gtest(mujoco_tests LINK wmr_mujoco SOURCES mujoco_plant_test.cc)
+wmr_gtest(mujoco_tests LINK wmr_mujoco SOURCES mujoco_plant_test.cc floor_test.cc)
 
 add_test(NAME mujoco_testxml COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testxml.sh ${PROJECT_SOURCE_DIR})
 

@@ -6,7 +6,7 @@ tools/report_lib.py); the only typed-in numbers are the paper's own.
 
     /usr/bin/python3 tools/report.py COMPARE_DIR [--wmr build/wmr] [--figures results/figures]
         [--out results/README.md] [--runs results/runs] [--sweep SWEEP_DIR]
-        [--factorial FACTORIAL_DIR] [--sign SIGN_DIR]
+        [--factorial FACTORIAL_DIR] [--sign SIGN_DIR] [--noise NOISE_SWEEP_DIR ...]
 """
 import argparse
 import csv
@@ -17,6 +17,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import report_lib as L  # noqa: E402
+import report_noise  # noqa: E402
 import wmr_list  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -371,7 +372,21 @@ def build(a):
         fig = os.path.join(a.figures, "robustness-boxplots.png")
         out += sweep_section(man, sweep_base(a.wmr, man), lines,
                              f"{rel_fig}/robustness-boxplots.png" if os.path.exists(fig) else None)
+    if a.noise:
+        out += noise_section(a, rel_fig)
     return "\n".join(out).rstrip("\n") + "\n"
+
+
+def noise_section(a, rel_fig):
+    sweeps = []
+    for d in a.noise:
+        try:
+            man, lines = report_noise.load(d)
+        except (OSError, ValueError) as e:
+            sys.exit(f"report: {d}: {e}")
+        sweeps.append((man, sweep_base(a.wmr, man), lines))
+    return report_noise.section(sweeps, os.path.join(a.figures, "noise-delay.png"), f"{rel_fig}/noise-delay.png",
+                                wmr_list.colours(wmr_list.load(a.wmr)))
 
 
 def main():
@@ -384,6 +399,7 @@ def main():
     ap.add_argument("--sweep", help="a `wmr sweep` directory to summarise (robustness section)")
     ap.add_argument("--factorial", help="a `wmr compare` directory of the controller x FTDO x structure factorial")
     ap.add_argument("--sign", help="a `wmr compare` directory of the paper's scenarios with sign switching")
+    ap.add_argument("--noise", nargs="+", help="`wmr sweep` directories of configs/sweeps/noise-delay*.yaml")
     a = ap.parse_args()
     L.set_controllers(wmr_list.controllers(wmr_list.load(a.wmr)))
     L.write_atomic(a.out, build(a))

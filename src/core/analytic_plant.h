@@ -8,7 +8,8 @@
 //   as_printed: lambda = -m thetadot v                  (d_lat makes the robot side-slip:
 //               w' = d_lat for w = xdot sin - ydot cos, d_lat = d_x sin - d_y cos)
 //   exact:      lambda = -m thetadot v - m d_lat        (wheels absorb d_lat; w' = 0)
-// v = xdot cos(theta) + ydot sin(theta). Mass and inertia include the scenario's uncertainty
+// v = xdot cos(theta) + ydot sin(theta). The wheel angles (for encoders) follow the rolling rates
+// and feed nothing back. Mass and inertia include the scenario's uncertainty
 // scale factors; the controller keeps the nominal values.
 #pragma once
 
@@ -37,6 +38,8 @@ class AnalyticPlant final : public Plant {
   // on xddot, yddot after the constraint (equal to d_x, d_y under as_printed).
   std::vector<std::string> ExtraColumns() const override { return {"v_lat", "dx_eff", "dy_eff"}; }
   void ExtraValues(const Vec3& d, double* out) const override;
+  // Integrated from the wheels' rolling rates (v +- L omega) / r, trapezoidal over each step.
+  std::array<double, 2> WheelAngles() const override { return wheels_; }
 
   using Vec6 = std::array<double, 6>;  // x, y, theta, xdot, ydot, thetadot
   Vec6 Derivative(const Vec6& s, const Inputs& u, const Vec3& d) const;
@@ -45,6 +48,7 @@ class AnalyticPlant final : public Plant {
   AnalyticPlantParams p_;
   double m_, J_;  // plant (perturbed) mass and inertia
   Vec6 s_;
+  std::array<double, 2> wheels_{0, 0};
 };
 
 }  // namespace wmr

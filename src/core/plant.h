@@ -2,6 +2,7 @@
 // controller; the runner owns time and calls Step once per physics step.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,8 @@ class Plant {
   // current state under disturbance d.
   virtual std::vector<std::string> ExtraColumns() const { return {}; }
   virtual void ExtraValues(const Vec3& /*d*/, double* /*out*/) const {}
+  // Wheel angles (right, left) [rad], for the encoders of the sensor model.
+  virtual std::array<double, 2> WheelAngles() const = 0;
   // Non-empty once the plant has failed (e.g. a physics engine warning); the run stops.
   virtual std::string Failure() const { return {}; }
 };

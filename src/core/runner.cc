@@ -6,11 +6,13 @@
 #include <cmath>
 #include <sstream>
 
+#include "actuator.h"
 #include "disturbance.h"
 #include "guidance.h"
 #include "mathutil.h"
 #include "observer.h"
 #include "reference.h"
+#include "sensors.h"
 
 namespace wmr {
 
@@ -133,7 +135,8 @@ class ClosedLoop {
         n_ctrl_(StepRatio(s.time.control_period, dt_)), n_log_(StepRatio(s.time.log_period, dt_)),
         tau_(n_ctrl_ * dt_), reference_(s.reference), disturbance_(s.disturbances), observer_(s.observer),
         metrics_(s.metrics.settling_band), window_(s.metrics.settling_band),
-        window_k_(std::lround(s.metrics.window_start / dt_)) {}
+        window_k_(std::lround(s.metrics.window_start / dt_)), sensing_(s.sensors.On()),
+        sensors_(s.sensors, s.robot, tau_), actuating_(s.actuation.On()), actuator_(s.actuation, dt_) {}
 
   RunResult Run() {
     const auto wall0 = std::chrono::steady_clock::now();
@@ -142,7 +145,6 @@ class ClosedLoop {
     res_.plant = plant_.Name();
     res_.has_window = s_.metrics.window_start > 0 && s_.metrics.window_start < s_.time.duration;
     res_.window_start = s_.metrics.window_start;
-    observer_.Reset(plant_.Measure());
     SetUpLog();
     for (long k = 0; k <= n_steps_; ++k)
       if (!Step(k)) break;
@@ -162,8 +164,15 @@ class ClosedLoop {
     const auto ctrl_cols = LogNames(controller_);
     n_ctrl_cols_ = ctrl_cols.size();
     const auto plant_cols = plant_.ExtraColumns();
+    n_plant_cols_ = plant_cols.size();
     res_.columns.insert(res_.columns.end(), ctrl_cols.begin(), ctrl_cols.end());
     res_.columns.insert(res_.columns.end(), plant_cols.begin(), plant_cols.end());
+    // only when on, so a default log keeps its columns
+    if (sensing_)
+      for (const char* c : {"x_meas", "y_meas", "theta_meas", "vx_meas", "vy_meas", "omega_meas"})
+        res_.columns.push_back(c);
+    if (actuating_)
+      for (const char* c : {"tau_r_act", "tau_l_act"}) res_.columns.push_back(c);
     n_cols_ = res_.columns.size();
     // in memory: the whole log reserved up front (bounded: a longer one grows); with a sink, one chunk
     const std::size_t total_rows = static_cast<std::size_t>(n_steps_ / n_log_ + 1);
@@ -183,6 +192,7 @@ class ClosedLoop {
     if (const int sig = StopRequested()) return Fail("interrupted by signal " + std::to_string(sig), t);
     if (std::string bad = CheckState(x, e, s_.limits); !bad.empty()) return Fail(bad, t);
     if (k % n_ctrl_ == 0 && k < n_steps_ && !Control(t, x, ref)) return false;
+    if (actuating_) at_wheels_ = actuator_.Step(applied_);
     const Vec3 d = disturbance_.At(t);
     const StepInfo info{t, x, ref, e, applied_, d};
     if (k % n_log_ == 0 && !LogRow({info, command_, saturated_, dhat_used_})) return false;
@@ -190,19 +200,24 @@ class ClosedLoop {
     if (k == n_steps_) return false;
     metrics_.Add(t, dt_, e, applied_, saturated_);
     if (res_.has_window && k >= window_k_) window_.Add(t, dt_, e, applied_, saturated_);
-    plant_.Step(applied_, d, dt_);
+    plant_.Step(actuating_ ? at_wheels_ : applied_, d, dt_);
     if (std::string f = plant_.Failure(); !f.empty()) return Fail(f, t + dt_);
     return true;
   }
 
   // The controller with the estimate from before this step's update; torques saturated and
-  // held; the observer then advances with the torques applied.
+  // held; the observer then advances with the torques commanded. Both see the measurement of
+  // the true state x (sensors.h), the observer starting from the first.
   bool Control(double t, const State& x, const RefSample& ref) {
+    if (sensing_) meas_ = sensors_.Read(x, plant_.WheelAngles());
+    const State& m = sensing_ ? meas_ : x;
+    if (!observer_started_) observer_.Reset(m);
+    observer_started_ = true;
     ControlContext c;
     c.t = t;
     c.dt = tau_;
-    c.state = x;
-    c.ref = LateralGuidance(ref, x, s_.guidance.lateral_gain);
+    c.state = m;
+    c.ref = LateralGuidance(ref, m, s_.guidance.lateral_gain);
     dhat_used_ = observer_.Estimate();
     if (controller_.UsesObserver()) c.dhat = dhat_used_;
     command_ = controller_.Compute(c);
@@ -215,7 +230,7 @@ class ClosedLoop {
     saturated_ = applied_.right != want.right || applied_.left != want.left;
     const Inputs u_applied = FromWheels(applied_);
     controller_.Applied(u_applied);
-    observer_.Update(s_.robot, x, u_applied, tau_);
+    observer_.Update(s_.robot, m, u_applied, tau_);
     return true;
   }
 
@@ -238,6 +253,13 @@ class ClosedLoop {
                   in.step.t);
     }
     plant_.ExtraValues(in.step.disturbance, row + n_ctrl_cols_);
+    row += n_ctrl_cols_ + n_plant_cols_;
+    if (sensing_)
+      for (const double v : {meas_.x, meas_.y, meas_.theta, meas_.xdot, meas_.ydot, meas_.thetadot}) *row++ = v;
+    if (actuating_) {
+      *row++ = at_wheels_.right;
+      *row++ = at_wheels_.left;
+    }
     return true;
   }
 
@@ -263,11 +285,18 @@ class ClosedLoop {
   MetricsAccumulator metrics_, window_;
   const long window_k_;
   RunResult res_;
-  std::size_t n_ctrl_cols_ = 0, n_cols_ = 0;
+  std::size_t n_ctrl_cols_ = 0, n_plant_cols_ = 0, n_cols_ = 0;
   Inputs command_;        // controller output (before saturation)
   WheelTorques applied_;  // held torques
   bool saturated_ = false;
   Vec3 dhat_used_{0, 0, 0};
+  bool observer_started_ = false;
+  const bool sensing_;
+  Sensors sensors_;
+  State meas_;            // what the controller saw last
+  const bool actuating_;
+  Actuator actuator_;
+  WheelTorques at_wheels_;  // after the actuator (actuation.h)
 };
 
 }  // namespace

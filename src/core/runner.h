@@ -8,6 +8,12 @@
 //                                buffer is handed over every kSinkChunk rows, so a long run
 //                                needs constant memory
 // The disturbance is evaluated at the start of each physics step and held over it.
+// Idealisations, off by default: with `sensors:` the controller and the FTDO see a noisy
+// measurement (sensors.h) taken at each control step, while the checks, the metrics and the
+// base columns stay on the true state; with `actuation:` the saturated command reaches the
+// wheels through a delay, a motor lag and a rate limit (actuator.h), and the controller, the
+// observer and the metrics (effort, chattering) keep the command. Columns x_meas .. omega_meas
+// and tau_r_act, tau_l_act follow the plant's only when the feature is on.
 #pragma once
 
 #include <limits>

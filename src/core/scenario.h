@@ -2,6 +2,8 @@
 // lists its keys in its Serialize (params.h); scenario_yaml.cc reads, checks and writes them.
 #pragma once
 
+#include <cstdint>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -14,6 +16,9 @@
 #include "types.h"
 
 namespace wmr {
+
+// Integer ratio of two periods, or 0 if `period` is not a whole multiple of `step`.
+long StepRatio(double period, double step);
 
 struct TimeSpec {
   double duration = 20.0;         // [s]
@@ -54,6 +59,11 @@ struct PlantSpec {
   // whose acceleration d is in eq. (5), as on the analytic plant; com: the chassis centre of
   // mass (adds a yaw moment the scenario does not have)
   enum class DisturbancePoint { kReference, kCom } disturbance_point = DisturbancePoint::kReference;
+  // mujoco plant: the floor. wheel_friction is the wheel-floor sliding coefficient (1: MuJoCo's
+  // default, the built-in model's); caster_rolling a rolling-resistance coefficient, a force
+  // caster_rolling * N against the caster's motion (0: the frictionless caster of models/wmr3.xml)
+  double wheel_friction = 1.0;
+  double caster_rolling = 0.0;
 
   template <class A>
   void Serialize(A& a) {
@@ -64,6 +74,8 @@ struct PlantSpec {
     a.Enum(WMR_NVP(constraint), constraints);
     a.Str(WMR_NVP(model));
     a.Enum(WMR_NVP(disturbance_point), points);
+    a.Num(WMR_NVP(wheel_friction), Positive(), "", "wheel-floor sliding friction coefficient, mujoco plant");
+    a.Num(WMR_NVP(caster_rolling), Between(0, 1), "", "caster rolling-resistance coefficient, mujoco plant; 0 = none");
   }
 };
 
@@ -76,6 +88,45 @@ struct UncertaintySpec {
   void Serialize(A& a) {
     a.Num(WMR_NVP(mass_scale), Positive(), "", "plant mass / nominal");
     a.Num(WMR_NVP(inertia_scale), Positive(), "", "plant yaw inertia / nominal");
+  }
+};
+
+// What the controller and the FTDO see (sensors.h); all off by default: the exact state. The
+// metrics stay on the true state.
+struct SensorsSpec {
+  double position_std = 0;   // [m] additive Gaussian noise on x and on y
+  double heading_std = 0;    // [rad]
+  double velocity_std = 0;   // [m/s] on each world-frame component xdot, ydot
+  double yaw_rate_std = 0;   // [rad/s]
+  int encoder_ticks = 0;     // per wheel revolution; > 0: speeds from quantised wheel angles
+  std::uint64_t seed = 1;
+  bool On() const {
+    return position_std > 0 || heading_std > 0 || velocity_std > 0 || yaw_rate_std > 0 || encoder_ticks > 0;
+  }
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Num(WMR_NVP(position_std), NonNegative(), "m", "on x and on y; 0 = exact");
+    a.Num(WMR_NVP(heading_std), NonNegative(), "rad", "0 = exact");
+    a.Num(WMR_NVP(velocity_std), NonNegative(), "m/s", "on each of xdot, ydot; 0 = exact");
+    a.Num(WMR_NVP(yaw_rate_std), NonNegative(), "rad/s", "0 = exact");
+    a.Int(WMR_NVP(encoder_ticks), 0, 1 << 30, "1/rev", "wheel encoders: speeds from tick counts; 0 = off");
+    a.Seed(WMR_NVP(seed), "of the noise");
+  }
+};
+
+// Between the controller's (saturated) command and the wheels (actuator.h); off by default.
+struct ActuationSpec {
+  double delay = 0;            // [s], a whole number of physics steps
+  double time_constant = 0;    // [s] first-order motor lag; 0 = none, else >= physics_step
+  double rate_limit = std::numeric_limits<double>::infinity();  // [N m/s] per wheel
+  bool On() const { return delay > 0 || time_constant > 0 || rate_limit < std::numeric_limits<double>::infinity(); }
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Num(WMR_NVP(delay), Between(0, 10), "s", "a whole number of physics steps; 0 = none");
+    a.Num(WMR_NVP(time_constant), Between(0, 10), "s", "first-order motor lag; 0 = none");
+    a.Num(WMR_NVP(rate_limit), PositiveOrInf(), "N m/s", "per wheel; .inf = none");
   }
 };
 
@@ -161,6 +212,8 @@ struct Scenario {
   PlantSpec plant;
   UncertaintySpec uncertainty;
   std::vector<DisturbanceWindow> disturbances;
+  SensorsSpec sensors;
+  ActuationSpec actuation;
   GuidanceSpec guidance;
   std::string controller = "hsmc";
   ControllersSpec controllers;
@@ -180,6 +233,9 @@ struct Scenario {
     a.Section(WMR_NVP(plant));
     a.Section(WMR_NVP(uncertainty));
     a.List(WMR_NVP(disturbances), [](auto& sub, DisturbanceWindow& w) { w.Serialize(sub); });
+    a.Section(WMR_NVP(sensors));
+    a.Section(WMR_NVP(actuation));
+    CheckActuation(a);
     a.Section(WMR_NVP(guidance));
     a.Str(WMR_NVP(controller));
     a.Map("controllers", [&](auto& sub) {
@@ -193,9 +249,23 @@ struct Scenario {
     a.Section(WMR_NVP(video));
     a.Section(WMR_NVP(limits));
   }
-};
 
-// Integer ratio of two periods, or 0 if `period` is not a whole multiple of `step`.
-long StepRatio(double period, double step);
+  // Checks of actuation against the physics step.
+  template <class A>
+  void CheckActuation(A& a) {
+    const double h = time.physics_step, d = actuation.delay, tc = actuation.time_constant;
+    const long steps = StepRatio(d, h);
+    a.Require(d == 0 || !(h > 0) || (d / h <= kMaxDelaySteps && steps > 0), "actuation.delay",
+              d / h > kMaxDelaySteps ? "gives more than 1000000 physics steps of delay"
+                                     : "must be a whole number of physics steps (time.physics_step " + FormatDouble(h) +
+                                           " s), got " + FormatDouble(d) + " s",
+              "time.physics_step");
+    a.Require(tc == 0 || !(h > 0) || tc >= h, "actuation.time_constant",
+              "must be 0 (no lag) or at least time.physics_step (" + FormatDouble(h) + " s), got " + FormatDouble(tc) +
+                  " s",
+              "time.physics_step");
+  }
+  static constexpr double kMaxDelaySteps = 1e6;
+};
 
 }  // namespace wmr

@@ -3,6 +3,7 @@
 #include <mujoco/mujoco.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -132,6 +133,7 @@ MujocoPlant::MujocoPlant(const Scenario& s) : m_(nullptr, mj_deleteModel), d_(nu
   CheckGeometry(s, path);
   SetPhysicsOptions(s);
   SetMassAndInertia(s, path);
+  SetFloor(s.plant, path);
   at_reference_ = s.plant.disturbance_point == PlantSpec::DisturbancePoint::kReference;
   SetInitialState(s.initial);
 }
@@ -156,6 +158,8 @@ void MujocoPlant::FindModelParts(const std::string& path) {
       m->site_pos[3 * site_ + 2] != 0)
     throw ModelError(path + ": site axle_mid must sit at the chassis body's origin");
   if (m->geom_type[geom_r] != mjGEOM_SPHERE) throw ModelError(path + ": geom wheel_r must be a sphere");
+  qpos_r_ = m->jnt_qposadr[wheel_r_];
+  qpos_l_ = m->jnt_qposadr[wheel_l_];
   qvel_r_ = m->jnt_dofadr[wheel_r_];
   qvel_l_ = m->jnt_dofadr[wheel_l_];
   radius_ = m->geom_size[3 * geom_r];
@@ -222,6 +226,24 @@ void MujocoPlant::SetTotals(mjData* scratch, double mass, double yaw_inertia, co
   for (int k = 0; k < 3; ++k) I[k] *= factor;
 }
 
+// Wheel-floor friction and caster rolling resistance (mujoco_plant.h).
+void MujocoPlant::SetFloor(const PlantSpec& p, const std::string& path) {
+  mjModel* m = m_.get();
+  int top = 0;
+  for (int g = 0; g < m->ngeom; ++g) top = std::max(top, m->geom_priority[g]);
+  for (const char* name : {"wheel_r", "wheel_l"}) {
+    const int g = Id(m, mjOBJ_GEOM, name, path);
+    m->geom_friction[3 * g] = p.wheel_friction;
+    m->geom_priority[g] = top + 1;
+  }
+  caster_rolling_ = p.caster_rolling;
+  if (caster_rolling_ > 0) {
+    caster_ = mj_name2id(m, mjOBJ_GEOM, "caster");
+    if (caster_ < 0 || m->geom_type[caster_] != mjGEOM_SPHERE || m->geom_bodyid[caster_] != chassis_)
+      throw ModelError("plant.caster_rolling", "plant.caster_rolling needs a sphere geom named caster on the chassis in " + path);
+  }
+}
+
 // Pose and body-frame speeds, wheels rolling without slip.
 void MujocoPlant::SetInitialState(const InitialSpec& i) {
   d_ = MakeData(m_.get());
@@ -267,6 +289,40 @@ State MujocoPlant::Measure() const {
   return {d_->qpos[0], d_->qpos[1], theta_unwrapped_, d_->qvel[0], d_->qvel[1], wz};
 }
 
+std::array<double, 2> MujocoPlant::WheelAngles() const { return {d_->qpos[qpos_r_], d_->qpos[qpos_l_]}; }
+
+// Adds the caster's rolling resistance to the chassis wrench (xfrc_applied: force, torque about
+// the centre of mass).
+void MujocoPlant::CasterRolling(mjData* d, double* f) const {
+  const double* R = d->xmat + 9 * chassis_;  // body -> world, row-major
+  const double* w = d->qvel + 3;             // body frame
+  const double wx = R[0] * w[0] + R[1] * w[1] + R[2] * w[2], wy = R[3] * w[0] + R[4] * w[1] + R[5] * w[2],
+               wz = R[6] * w[0] + R[7] * w[1] + R[8] * w[2];
+  const double* p = d->geom_xpos + 3 * caster_;
+  const double rx = p[0] - d->qpos[0], ry = p[1] - d->qpos[1], rz = p[2] - d->qpos[2];
+  const double vx = d->qvel[0] + wy * rz - wz * ry, vy = d->qvel[1] + wz * rx - wx * rz;
+  constexpr double kLinearBelow = 1e-3;  // [m/s]
+  const double k = caster_rolling_ * caster_load_ / std::max(std::hypot(vx, vy), kLinearBelow);
+  const double fx = -k * vx, fy = -k * vy;
+  const double* c = d->xipos + 3 * chassis_;
+  const double ax = p[0] - c[0], ay = p[1] - c[1], az = p[2] - m_->geom_size[3 * caster_] - c[2];
+  f[0] += fx;
+  f[1] += fy;
+  f[3] += -az * fy;
+  f[4] += az * fx;
+  f[5] += ax * fy - ay * fx;
+}
+
+double MujocoPlant::CasterLoad() const {
+  double n = 0, force[6];
+  for (int i = 0; i < d_->ncon; ++i) {
+    if (d_->contact[i].geom1 != caster_ && d_->contact[i].geom2 != caster_) continue;
+    mj_contactForce(m_.get(), d_.get(), i, force);
+    n += force[0];
+  }
+  return n;
+}
+
 void MujocoPlant::ApplyControl(const mjModel_* /*m*/, mjData_* d) {
   d->ctrl[0] = tau_.right;
   d->ctrl[1] = tau_.left;
@@ -288,6 +344,7 @@ void MujocoPlant::ApplyControl(const mjModel_* /*m*/, mjData_* d) {
     f[4] = rz * fx;
     f[5] += rx * fy - ry * fx;
   }
+  if (caster_rolling_ > 0) CasterRolling(d, f);
 }
 
 void MujocoPlant::Step(const WheelTorques& tau, const Vec3& d, double /*dt*/) {
@@ -307,6 +364,7 @@ void MujocoPlant::Step(const WheelTorques& tau, const Vec3& d, double /*dt*/) {
     failure_ = std::move(warning);
     return;
   }
+  if (caster_rolling_ > 0) caster_load_ = CasterLoad();
   const double th = Heading();
   theta_unwrapped_ += WrapAngle(th - theta_last_);
   theta_last_ = th;

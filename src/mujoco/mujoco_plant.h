@@ -20,6 +20,14 @@
 // applies them) and the torque J d_theta, with the plant's (perturbed) m and J, rebuilt every
 // step; plant.disturbance_point: com puts the force at the chassis' centre of mass instead.
 //
+// Floor: plant.wheel_friction is the sliding coefficient of both wheel geoms, which get a contact
+// priority above every other geom so that theirs is the one a wheel-floor contact uses (MuJoCo
+// otherwise takes the larger of the two geoms'). plant.caster_rolling > 0 adds rolling
+// resistance to the frictionless caster sphere (MuJoCo's own rolling friction resists the
+// rotation of a geom, and this one does not rotate): a horizontal force caster_rolling * N
+// against the caster's horizontal velocity (linear below 1 mm/s, so it vanishes at rest), at
+// its lowest point, with N the caster's normal force from the previous step.
+//
 // Failures: MuJoCo errors (mju_user_error) and warnings (mju_user_warning, d->warning) end the
 // run: Failure() names the time and the warning.
 #pragma once
@@ -85,6 +93,7 @@ class MujocoPlant final : public Plant {
   }
   void ExtraValues(const Vec3& d, double* out) const override;
   std::string Failure() const override { return failure_; }
+  std::array<double, 2> WheelAngles() const override;
 
   ModelTotals Totals() const;  // of the per-run (perturbed) model
   const mjModel_* model() const { return m_.get(); }
@@ -108,7 +117,10 @@ class MujocoPlant final : public Plant {
   void SetPhysicsOptions(const Scenario& s);
   void SetMassAndInertia(const Scenario& s, const std::string& path);
   void SetTotals(mjData_* scratch, double mass, double yaw_inertia, const std::string& path);
+  void SetFloor(const PlantSpec& p, const std::string& path);
   void SetInitialState(const InitialSpec& i);
+  void CasterRolling(mjData_* d, double* chassis_wrench) const;
+  double CasterLoad() const;  // [N] normal force on the caster, from the last step's contacts
 
   double Heading() const;  // wrapped yaw of the chassis
   // The MuJoCo warning the last step raised, as the failure message (empty: none).
@@ -117,7 +129,10 @@ class MujocoPlant final : public Plant {
   UniqueMjModel m_;
   UniqueMjData d_;
   int chassis_ = -1, site_ = -1, wheel_r_ = -1, wheel_l_ = -1;  // body, site, joint ids
-  int qvel_r_ = -1, qvel_l_ = -1;
+  int qvel_r_ = -1, qvel_l_ = -1, qpos_r_ = -1, qpos_l_ = -1;
+  int caster_ = -1;              // geom; looked up only with rolling resistance
+  double caster_rolling_ = 0;    // coefficient
+  double caster_load_ = 0;       // [N]
   double mass_ = 0, inertia_ = 0;  // plant (perturbed) totals for the disturbance wrench
   bool at_reference_ = true;       // disturbance force at the axle midpoint (else the COM)
   double radius_ = 0, half_track_ = 0;  // [m] model geometry

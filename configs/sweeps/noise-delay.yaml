@@ -1,0 +1,25 @@
+# Sensor noise and actuation delay for every controller around the paper's sine scenario (as
+# published: the paper's structure, each controller with its own observer setting and frozen
+# gains, configs/TUNING.md). Per draw: one noise standard deviation for position [m], heading
+# [rad], each velocity component [m/s] and yaw rate [rad/s] alike; a control-to-torque delay of
+# 0 to 20 physics steps; the noise seed; the paper's sign switching or the default tanh boundary
+# layer for every controller with a switching.type; and the disturbance (48) with every term's
+# phase drawn anew, so no two draws are the same run. The report's "noise and delay" section
+# reads the levels back from each draw's sets. No controllers: list: every controller takes part.
+name: noise-delay
+base: ../paper/sine.yaml
+plants: [analytic]
+draws: 200
+seed: 2027
+vary:
+  - keys: [sensors.position_std, sensors.heading_std, sensors.velocity_std, sensors.yaw_rate_std]
+    choice: [0, 0.002, 0.005, 0.01, 0.02]
+  - {key: actuation.delay, choice: [0, 0.005, 0.01, 0.02]}
+  - {key: sensors.seed, choice: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16]}
+  - keys: [controllers.ahftsmc.switching.type, controllers.hsmc.switching.type, controllers.abhsmc.switching.type]
+    choice: [tanh, sign]
+  - {key: disturbances.0.terms.0.phase, uniform: [0, 6.283185307179586]}
+  - {key: disturbances.0.terms.1.phase, uniform: [0, 6.283185307179586]}
+  - {key: disturbances.1.terms.0.phase, uniform: [0, 6.283185307179586]}
+  - {key: disturbances.1.terms.1.phase, uniform: [0, 6.283185307179586]}
+  - {key: disturbances.1.terms.2.phase, uniform: [0, 6.283185307179586]}

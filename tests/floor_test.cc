@@ -1,0 +1,83 @@
+// The MuJoCo floor: wheel-floor friction and the caster's rolling resistance (plant keys), and
+// noise and actuation on the contact plant.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "controller_registry.h"
+#include "mujoco_plant.h"
+#include "mujoco_support.h"
+#include "runner.h"
+#include "test_support.h"
+
+namespace wmr {
+namespace {
+
+using namespace test;  // Paper, MujocoTest
+
+class Floor : public MujocoTest {};
+
+RunResult RunMujoco(const Scenario& s) {
+  MujocoPlant p(s);
+  auto c = MakeController(s);
+  return Simulate(s, p, *c);
+}
+
+// Largest |v| over the rows from t0 on.
+double MaxAbsFrom(const std::vector<double>& t, const std::vector<double>& v, double t0) {
+  double m = 0;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (t[i] >= t0) m = std::max(m, std::abs(v[i]));
+  return m;
+}
+
+// The line's start: the controller drives at the torque limit, 3 N m a wheel, which takes
+// 3 / 0.0975 = 31 N of traction; each wheel carries about 31 N of the weight. The torque step
+// from rest makes even the default floor slip for a few hundredths of a second, so the slip is
+// measured after 0.5 s.
+TEST_F(Floor, LowFrictionMakesTheWheelsSlipAndHighFrictionDoesNot) {
+  auto slip = [](const char* mu) {
+    const RunResult r = RunMujoco(Paper("line", "ahftsmc", {"time.duration=3", std::string("plant.wheel_friction=") + mu}));
+    EXPECT_TRUE(r.complete) << r.failure;
+    const auto t = r.Column("t");
+    return std::max(MaxAbsFrom(t, r.Column("slip_r"), 0.5), MaxAbsFrom(t, r.Column("slip_l"), 0.5));
+  };
+  const double low = slip("0.05"), standard = slip("1.0"), high = slip("2.0");
+  EXPECT_GT(low, 0.1);         // [m/s] the wheels spin
+  EXPECT_LT(standard, 0.005);  // soft-contact creep only (models/README.md)
+  EXPECT_LT(high, 0.005);
+  EXPECT_LT(high, low / 20);
+}
+
+TEST_F(Floor, CasterRollingResistanceDeceleratesACoastingRobot) {
+  // no torque from 0.5 m/s for 1 s: deceleration Crr N / m_eff, N the caster's share of the
+  // weight (26 N, models/wmr3.xml), m_eff the mass with the wheels' spin inertia (models/README.md)
+  auto speed_after = [](double crr) {
+    Scenario s = Paper("line", {"initial.v=0.5", "initial.theta=0", "uncertainty.mass_scale=1",
+                                "uncertainty.inertia_scale=1", "plant.caster_rolling=" + std::to_string(crr)});
+    MujocoPlant p(s);
+    for (int i = 0; i < 1000; ++i) p.Step({0, 0}, {0, 0, 0}, s.time.physics_step);
+    EXPECT_EQ(p.Failure(), "");
+    return p.Measure().xdot;
+  };
+  const double free = speed_after(0), rolling = speed_after(0.05);
+  EXPECT_NEAR(free, 0.5, 0.005);
+  const double expected = 0.05 * 26.0 / (9.0 + 2 * (0.0014259375 + 0.0001) / (0.0975 * 0.0975));
+  EXPECT_NEAR(free - rolling, expected, 0.15 * expected);
+}
+
+TEST_F(Floor, TheContactPlantHonoursNoiseAndDelay) {
+  const RunResult r = RunMujoco(Paper("line", "hsmc", {"time.duration=2", "time.log_period=0.001",
+                                                      "sensors.position_std=0.01", "actuation.delay=0.004"}));
+  ASSERT_TRUE(r.complete) << r.failure;
+  const auto x = r.Column("x"), xm = r.Column("x_meas"), cmd = r.Column("tau_r"), act = r.Column("tau_r_act");
+  ASSERT_EQ(act.size(), cmd.size());
+  for (std::size_t i = 4; i < act.size(); ++i) ASSERT_EQ(act[i], cmd[i - 4]) << i;
+  double sq = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) sq += (xm[i] - x[i]) * (xm[i] - x[i]);
+  EXPECT_NEAR(std::sqrt(sq / x.size()), 0.01, 0.001);  // 2001 samples: 1.6 % per sigma
+}
+
+}  // namespace
+}  // namespace wmr
