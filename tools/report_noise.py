@@ -36,39 +36,57 @@ def switching_of(line, base_scn):
     return "tanh" if sw.startswith("tanh") else sw
 
 
-def groups(lines, man, base_scn):
-    """{(controller, switching, factor, level): [line]} for factor 'noise' and 'delay'; each line in
-    one group per factor (the other factor mixed in, every level of it equally likely)."""
+def cells(lines, man, base_scn):
+    """{(controller, switching): {(noise level, delay): [line]}}."""
     noise_keys, delay_key = factors(man)
     out = {}
     for ln in lines:
         s = _sets(ln)
-        sw = switching_of(ln, base_scn)
-        for factor, key in (("noise", noise_keys[0]), ("delay", delay_key)):
-            level = float(s.get(key, L.get(base_scn, key, 0.0)))
-            out.setdefault((ln["controller"], sw, factor, level), []).append(ln)
+        level = tuple(float(s.get(k, L.get(base_scn, k, 0.0))) for k in (noise_keys[0], delay_key))
+        out.setdefault((ln["controller"], switching_of(ln, base_scn)), {}).setdefault(level, []).append(ln)
     return out
 
 
-def summarise(lines):
-    """Medians with bootstrap 95 % CIs of the per-draw RMSE sum and of the chattering index over
-    the complete runs, and the failure count."""
-    ok = [x for x in lines if x["complete"]]
-    res = {"draws": len(lines), "failed": len(lines) - len(ok)}
-    for name, vals in (("rmse", [L.line_sum(x) for x in ok]), ("chattering", [x["chattering"] for x in ok])):
-        vals = [v for v in vals if v is not None and math.isfinite(v)]
-        res[name] = L.median(vals)
-        res[name + "_ci"] = L.bootstrap_median_ci(vals) if len(vals) > 1 else None
+def balanced_mean(groups):
+    """The mean of the groups' means, and its bootstrap 95 % CI (each group resampled on its own;
+    resamples and seed of report_lib); (None, None) without a group."""
+    import numpy as np
+    groups = [np.asarray(g, dtype=float) for g in groups if g]
+    if not groups:
+        return None, None
+    rng = np.random.default_rng(L.BOOT_SEED)
+    boot = sum(g[rng.integers(0, len(g), size=(L.BOOT_N, len(g)))].mean(axis=1) for g in groups) / len(groups)
+    point = sum(float(g.mean()) for g in groups) / len(groups)
+    return point, tuple(float(q) for q in np.percentile(boot, [2.5, 97.5]))
+
+
+INDICES = (("rmse", L.line_sum), ("chattering", lambda x: x["chattering"]))
+
+
+def summarise(by_other):
+    """by_other: {level of the other factor: [line]}. The main effect at this level: each index
+    averaged over the complete runs of each level of the other factor, then over those levels
+    (so a level the draws happened to favour weighs no more), with its CI; the failures; and how
+    many of the other factor's levels had a complete run."""
+    every = [x for ls in by_other.values() for x in ls]
+    res = {"draws": len(every), "failed": sum(1 for x in every if not x["complete"]), "levels": len(by_other)}
+    for name, value in INDICES:
+        groups = [[v for v in (value(x) for x in ls if x["complete"]) if v is not None and math.isfinite(v)]
+                  for ls in by_other.values()]
+        res[name], res[name + "_ci"] = balanced_mean(groups)
+        res[name + "_levels"] = sum(1 for g in groups if g)
     return res
 
 
 def curves(lines, man, base_scn):
-    """{(controller, switching, factor): [(level, summary)] by level}."""
+    """{(controller, switching, factor): [(level, summary)] by level}, factor 'noise' or 'delay'."""
     out = {}
-    for (c, sw, factor, level), ls in groups(lines, man, base_scn).items():
-        out.setdefault((c, sw, factor), []).append((level, summarise(ls)))
-    for v in out.values():
-        v.sort(key=lambda p: p[0])
+    for (c, sw), by_level in cells(lines, man, base_scn).items():
+        for factor, axis in (("noise", 0), ("delay", 1)):
+            split = {}
+            for level, ls in by_level.items():
+                split.setdefault(level[axis], {}).setdefault(level[1 - axis], []).extend(ls)
+            out[(c, sw, factor)] = sorted((lv, summarise(other)) for lv, other in split.items())
     return out
 
 
@@ -78,7 +96,8 @@ def curve_key(k):
 
 def _ci(s, name):
     ci = s[name + "_ci"]
-    return f"{L.fnum(s[name])} [{L.fnum(ci[0])}, {L.fnum(ci[1])}]" if ci else L.fnum(s[name])
+    gaps = "" if s[name + "_levels"] == s["levels"] else f" ({s[name + '_levels']} of {s['levels']} levels)"
+    return (f"{L.fnum(s[name])} [{L.fnum(ci[0])}, {L.fnum(ci[1])}]" if ci else L.fnum(s[name])) + gaps
 
 
 def table(cur, factor, unit):
@@ -98,21 +117,32 @@ def table(cur, factor, unit):
     return out + [""]
 
 
+def _resolved(a, b, name):
+    """Whether the CIs of two summaries are apart."""
+    ca, cb = a[name + "_ci"], b[name + "_ci"]
+    return bool(ca and cb and (ca[1] < cb[0] or cb[1] < ca[0]))
+
+
 def growth_statements(cur, factor, what):
-    """Per curve: the change of each index from the lowest to the highest level (ratio of medians)."""
+    """Per curve: the change of each index from the lowest to the highest level (ratio of the
+    main effects), and whether their CIs are apart."""
     out = []
     for k in sorted((k for k in cur if k[2] == factor), key=curve_key):
         lo, hi = cur[k][0], cur[k][-1]
         parts = []
         for name, label in (("rmse", "RMSE sum"), ("chattering", "chattering")):
             r = L.ratio(hi[1][name], lo[1][name])
-            parts.append(L.change_phrase(r, f"the {label}") if r is not None else f"the {label} not comparable")
+            if r is None:
+                parts.append(f"the {label} not comparable")
+                continue
+            parts.append(L.change_phrase(r, f"the {label}") + (" (CIs apart)" if _resolved(lo[1], hi[1], name)
+                                                                else " (CIs overlap: not resolved)"))
         out.append(f"- {k[0]} ({k[1]}), {what} {L.fmt(lo[0])} to {L.fmt(hi[0])}: " + "; ".join(parts) + ".")
     return out
 
 
 def sign_statements(cur):
-    """sign against tanh for the same controller at each noise level: ratio of the chattering medians."""
+    """sign against tanh for the same controller at each noise level: ratios of the main effects."""
     out = []
     for c in sorted({k[0] for k in cur}, key=L.order_key):
         if (c, "sign", "noise") not in cur or (c, "tanh", "noise") not in cur:
@@ -151,11 +181,12 @@ def plot(sweeps, out, colours):
                 ax.fill_between(x, lo, hi, color=colours.get(k[0], "0.5"), alpha=0.15, lw=0)
             ax.set_yscale("log")
             ax.set_xlabel(xlabel, fontsize=8)
-            ax.set_ylabel(f"{ylabel}, median, log scale", fontsize=8)
+            ax.set_ylabel(f"{ylabel}, log scale", fontsize=8)
             ax.set_title(name, fontsize=9)
             ax.grid(alpha=0.3)
         row[0].legend(fontsize=6, ncol=2)
-    fig.suptitle("Noise and delay: median over complete runs with bootstrap 95 % CI (band); dashed: sign switching",
+    fig.suptitle("Noise and delay: main effect (mean over the other factor's levels) with bootstrap 95 % CI (band); "
+                 "dashed: sign switching",
                  fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.96))
     fig.savefig(out, dpi=80, metadata={"Software": None})
@@ -176,11 +207,14 @@ def section(sweeps, fig_path, fig_rel, colours):
            "The paper feeds every controller the exact state and applies its torques at once. These sweeps add "
            "Gaussian sensor noise (one standard deviation on position [m], heading [rad], each velocity component "
            "[m/s] and yaw rate [rad/s]) and a control-to-torque delay, both drawn per draw from a few levels, with "
-           "the paper's sign switching or tanh drawn too for every controller that has the choice. Each level's "
-           "statistics are over the draws at that level, the other factor's levels mixed in (each equally likely). "
+           "the paper's sign switching or tanh drawn too for every controller that has the choice. The two factors are "
+           "crossed; each level's value is its main effect: the mean over the complete runs at each level of the other "
+           "factor, averaged over those levels (a level is flagged when some of the other factor's levels had no "
+           "complete run). "
            "The controller and the FTDO see the measurement; the indices are on the true state; chattering is the "
-           "total variation of the commanded (saturated) wheel torques per second. Median over complete runs with a "
-           f"bootstrap 95 % CI ({L.BOOT_N} resamples, seed {L.BOOT_SEED}).", ""]
+           "total variation of the commanded (saturated) wheel torques per second. In brackets: a bootstrap 95 % CI "
+           f"(each cell resampled on its own, {L.BOOT_N} resamples, seed {L.BOOT_SEED}); failed runs are counted "
+           "apart. A change is called resolved when the CIs of the two levels are apart.", ""]
     named = []
     for man, base_scn, lines in sweeps:
         cur = curves(lines, man, base_scn)

@@ -7,7 +7,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 tools/setup.sh
 # a sweep resumes into its directory; the main job starts it afresh
-rm -rf results/runs/sweep-paper-robustness results/runs/sweep-noise-delay
+rm -rf results/runs/sweep-paper-robustness results/runs/sweep-noise-delay results/runs/sweep-noise-delay-extended
 wmr="${BUILD_DIR:-build}/wmr"
 runs=results/runs/paper
 
@@ -22,13 +22,15 @@ read -r -a sign_sets <<< "$(/usr/bin/python3 tools/wmr_list.py --wmr "$wmr" --se
   "${sign_sets[@]}" > /dev/null || [ $? -eq 1 ]  # a failed run is a result
 "$wmr" sweep configs/sweeps/paper-robustness.yaml --out results/runs/sweep-paper-robustness
 # sensor noise x actuation delay x sign/tanh, every controller (the report's "noise and delay")
-"$wmr" sweep configs/sweeps/noise-delay.yaml --out results/runs/sweep-noise-delay > /dev/null
+for nd in noise-delay noise-delay-extended; do
+  "$wmr" sweep "configs/sweeps/$nd.yaml" --out "results/runs/sweep-$nd" > /dev/null
+done
 # the scripts read the controllers (order, colours) from `$wmr list --json`
 /usr/bin/python3 tools/plots.py "$runs" --out results/figures --wmr "$wmr"
 /usr/bin/python3 tools/sweep_plots.py results/runs/sweep-paper-robustness --out results/figures/robustness-boxplots.png \
   --wmr "$wmr"
 /usr/bin/python3 tools/report.py "$runs" --wmr "$wmr" --sweep results/runs/sweep-paper-robustness \
-  --factorial results/runs/factorial --sign results/runs/sign --noise results/runs/sweep-noise-delay
+  --factorial results/runs/factorial --sign results/runs/sign --noise results/runs/sweep-noise-delay results/runs/sweep-noise-delay-extended
 /usr/bin/python3 tools/report_ahftsmc.py --wmr "$wmr"
 echo
 echo "Report:  $here/results/README.md (figures in results/figures/, controller detail in results/ahftsmc.md)"
