@@ -18,6 +18,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(HERE), "tools"))
 import report_lib as L  # noqa: E402
 import report as R  # noqa: E402
 import report_ahftsmc as RA  # noqa: E402
+import report_noise as RN  # noqa: E402
 import sweep_plots as SP  # noqa: E402
 import tune as T  # noqa: E402
 import wmr_list  # noqa: E402
@@ -463,6 +464,52 @@ class ControllerList(unittest.TestCase):
                                                                                               wmr_list.names(lst))}
         self.assertEqual(fx["controllers"], ["abhsmc", "hsmc"])
         self.assertEqual(P.observer_controller(fx), "abhsmc")  # the one that compensates the estimate
+
+
+class NoiseDelay(unittest.TestCase):
+    MAN = {"sweep": "nd", "base": "b.yaml", "draws": 0, "seed": 1, "plants": ["analytic"], "sets": [],
+           "vary": [{"keys": ["sensors.position_std", "sensors.heading_std"], "choice": ["0", "0.01"]},
+                    {"keys": ["actuation.delay"], "choice": ["0", "0.02"]},
+                    {"keys": ["controllers.ahftsmc.switching.type"], "choice": ["tanh", "sign"]}]}
+
+    @staticmethod
+    def line(c, noise, delay, sw, rmse, chat, complete=True):
+        sets = [f"sensors.position_std={noise}", f"sensors.heading_std={noise}", f"actuation.delay={delay}",
+                f"controllers.ahftsmc.switching.type={sw}"]
+        return {"controller": c, "plant": "analytic", "draw": 0, "sets": sets, "complete": complete,
+                "axes": axes(rmse, 0, 0), "chattering": chat}
+
+    def test_main_effect_weighs_each_level_of_the_other_factor_equally(self):
+        # delay 0.02 doubles the RMSE; the draws favour it at noise 0 (3 of 4), not at noise 0.01 (1 of 4):
+        # a plain mean would make noise look helpful, the balanced one shows no noise effect
+        lines = ([self.line("ahftsmc", 0, 0, "tanh", 1.0, 10)] + [self.line("ahftsmc", 0, 0.02, "tanh", 2.0, 10)] * 3
+                 + [self.line("ahftsmc", 0.01, 0, "tanh", 1.0, 100)] * 3 + [self.line("ahftsmc", 0.01, 0.02, "tanh", 2.0, 100)])
+        cur = RN.curves(lines, self.MAN, scn())
+        noise = dict(cur[("ahftsmc", "tanh", "noise")])
+        self.assertAlmostEqual(noise[0.0]["rmse"], 1.5)
+        self.assertAlmostEqual(noise[0.01]["rmse"], 1.5)
+        self.assertAlmostEqual(noise[0.01]["chattering"], 100)
+        delay = dict(cur[("ahftsmc", "tanh", "delay")])
+        self.assertAlmostEqual(delay[0.02]["rmse"] / delay[0.0]["rmse"], 2.0)
+        text = "\n".join(RN.growth_statements(cur, "noise", "noise std"))
+        self.assertIn("RMSE sum by +0.0 %", text)
+        self.assertIn("raises the chattering by 10x (CIs apart)", text)
+
+    def test_sign_beside_tanh_and_failures_apart(self):
+        lines = [self.line("ahftsmc", n, d, sw, 1.0, 50 if sw == "sign" else 5) for n in (0, 0.01) for d in (0, 0.02)
+                 for sw in ("tanh", "sign")]
+        lines.append(self.line("ahftsmc", 0, 0, "sign", 1e9, 1e9, complete=False))
+        cur = RN.curves(lines, self.MAN, scn())
+        self.assertEqual(dict(cur[("ahftsmc", "sign", "noise")])[0.0]["failed"], 1)
+        self.assertEqual(dict(cur[("ahftsmc", "sign", "noise")])[0.0]["rmse"], 1.0)  # the failed run is not averaged
+        self.assertIn("chattering x 10 at 0, 10 at 0.01", "\n".join(RN.sign_statements(cur)))
+        # hfsmac has no switching.type: its switching is the base's, whatever the draw sets
+        self.assertTrue(RN.switching_of(self.line("hfsmac", 0, 0, "sign", 1, 1), scn()).startswith("fuzzy"))
+
+    def test_a_sweep_without_both_factors_is_refused(self):
+        man = dict(self.MAN, vary=self.MAN["vary"][:1])
+        with self.assertRaises(ValueError):
+            RN.factors(man)
 
 
 if __name__ == "__main__":
