@@ -56,6 +56,17 @@ TEST(Noise, IsReproducibleAndFollowsItsSeed) {
   EXPECT_NE(a.Column("x_meas"), c.Column("x_meas"));
 }
 
+TEST(Noise, TheResolvedScenarioRerunsBitForBit) {
+  const Scenario s = Paper("line", {"time.duration=2", "sensors.heading_std=0.01", "sensors.encoder_ticks=4096",
+                                    "sensors.seed=99", "actuation.delay=0.003", "actuation.time_constant=0.02",
+                                    "actuation.rate_limit=50"});
+  const Scenario back = ParseScenario(EmitScenario(s), "scenario.yaml");
+  EXPECT_EQ(back.sensors.seed, 99u);
+  EXPECT_EQ(back.actuation.rate_limit, 50);
+  EXPECT_EQ(RunAnalytic(s).rows, RunAnalytic(back).rows);
+  EXPECT_TRUE(std::isinf(ParseScenario(EmitScenario(Paper("line")), "s.yaml").actuation.rate_limit));
+}
+
 TEST(Noise, TheControllerSeesTheMeasurementAndTheMetricsTheTruth) {
   const RunResult exact = RunAnalytic(Paper("line", {"time.duration=5"}));
   const RunResult noisy = RunAnalytic(Paper("line", {"time.duration=5", "sensors.position_std=0.02"}));

@@ -36,12 +36,13 @@ void AnalyticPlant::Step(const WheelTorques& tau, const Vec3& d, double dt) {
     const double v = s[3] * std::cos(s[2]) + s[4] * std::sin(s[2]), w = p_.robot.half_track * s[5];
     return std::array<double, 2>{(v + w) / p_.robot.wheel_radius, (v - w) / p_.robot.wheel_radius};
   };
-  const std::array<double, 2> before = rates(s_);
+  const std::array<double, 2> before = p_.wheel_angles ? rates(s_) : std::array<double, 2>{};
   const Vec6 k1 = Derivative(s_, u, d);
   const Vec6 k2 = Derivative(add(s_, k1, 0.5 * dt), u, d);
   const Vec6 k3 = Derivative(add(s_, k2, 0.5 * dt), u, d);
   const Vec6 k4 = Derivative(add(s_, k3, dt), u, d);
   for (int i = 0; i < 6; ++i) s_[i] += dt / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+  if (!p_.wheel_angles) return;
   const std::array<double, 2> after = rates(s_);
   for (int w = 0; w < 2; ++w) wheels_[w] += 0.5 * dt * (before[w] + after[w]);
 }

@@ -26,6 +26,7 @@ struct AnalyticPlantParams {
   double mass_scale = 1.0;     // plant mass = scale * nominal
   double inertia_scale = 1.0;  // plant yaw inertia = scale * nominal
   Constraint constraint = Constraint::kExact;
+  bool wheel_angles = false;   // integrate the wheel angles (only encoders read them)
 };
 
 class AnalyticPlant final : public Plant {
@@ -38,7 +39,8 @@ class AnalyticPlant final : public Plant {
   // on xddot, yddot after the constraint (equal to d_x, d_y under as_printed).
   std::vector<std::string> ExtraColumns() const override { return {"v_lat", "dx_eff", "dy_eff"}; }
   void ExtraValues(const Vec3& d, double* out) const override;
-  // Integrated from the wheels' rolling rates (v +- L omega) / r, trapezoidal over each step.
+  // Integrated from the wheels' rolling rates (v +- L omega) / r, trapezoidal over each step,
+  // when params.wheel_angles (else zero).
   std::array<double, 2> WheelAngles() const override { return wheels_; }
 
   using Vec6 = std::array<double, 6>;  // x, y, theta, xdot, ydot, thetadot

@@ -96,6 +96,7 @@ std::unique_ptr<Plant> MakeAnalyticPlant(const Scenario& s) {
   p.mass_scale = s.uncertainty.mass_scale;
   p.inertia_scale = s.uncertainty.inertia_scale;
   p.constraint = s.plant.constraint;
+  p.wheel_angles = s.sensors.encoder_ticks > 0;
   return std::make_unique<AnalyticPlant>(p, InitialState(s));
 }
 
