@@ -56,15 +56,27 @@ add_library(wmr_core STATIC
 target_include_directories(wmr_core PUBLIC src/core src/core/controllers)
 target_link_libraries(wmr_core PUBLIC Eigen3::Eigen yaml-cpp)
 
-# MuJoCo-facing parts: the contact-physics plant, offscreen rendering and video encoding.
+# MuJoCo-facing parts: the contact-physics plant, the scene a picture shows, video encoding
+# and the loader of the renderer libraries. No GL driver: those come with the libraries.
 add_library(wmr_mujoco STATIC
   src/mujoco/encoder.cc
   src/mujoco/mujoco_plant.cc
+  src/mujoco/render_loader.cc
+  src/mujoco/scene.cc
   src/mujoco/video.cc
 )
 target_include_directories(wmr_mujoco PUBLIC src/mujoco)
-target_link_libraries(wmr_mujoco PUBLIC wmr_core mujoco::mujoco PkgConfig::OSMESA)
+target_link_libraries(wmr_mujoco PUBLIC wmr_core mujoco::mujoco ${CMAKE_DL_LIBS})
 target_compile_definitions(wmr_mujoco PRIVATE WMR_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
+
+# The offscreen renderer, dlopen()ed by a run that renders video (src/mujoco/render_plugin.h):
+# OSMesa maps LLVM, z3 and ICU (tens of MB) into any process that links it. It sits beside the
+# wmr binary, where the loader looks.
+add_library(wmr_render_osmesa MODULE src/mujoco/render_osmesa.cc)
+target_include_directories(wmr_render_osmesa PRIVATE src/mujoco)
+target_link_libraries(wmr_render_osmesa PRIVATE mujoco::mujoco PkgConfig::OSMESA)
+set_target_properties(wmr_render_osmesa PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_dependencies(wmr_mujoco wmr_render_osmesa)
 
 # Application layer: plant registry, run directories (JSON).
 add_library(wmr_app STATIC
