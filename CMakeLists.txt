@@ -30,6 +30,7 @@ find_package(GTest REQUIRED)
 # (tools/setup.sh installs it).
 find_package(mujoco REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
 # OSMesa only: libmujoco looks for eglGetProcAddress first, so nothing here may link libEGL.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
@@ -78,6 +79,21 @@ target_link_libraries(wmr_render_osmesa PRIVATE mujoco::mujoco PkgConfig::OSMESA
 set_target_properties(wmr_render_osmesa PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 add_dependencies(wmr_mujoco wmr_render_osmesa)
 
+# The `wmr view` window (src/mujoco/view_plugin.h): GLFW and GLX in their own library, never in
+# a process that renders offscreen through OSMesa. Built when GLFW is there (tools/setup.sh
+# installs libglfw3-dev); without it `wmr view` says the library is missing.
+find_package(glfw3 QUIET)
+if(glfw3_FOUND)
+  add_library(wmr_view_glfw MODULE src/mujoco/view_glfw.cc)
+  target_include_directories(wmr_view_glfw PRIVATE src/mujoco src/core src/core/controllers)
+  target_link_libraries(wmr_view_glfw PRIVATE mujoco::mujoco glfw Eigen3::Eigen)
+  set_target_properties(wmr_view_glfw PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  add_dependencies(wmr_mujoco wmr_view_glfw)
+else()
+  message(WARNING "GLFW not found (libglfw3-dev): `wmr view` is built without its window library")
+endif()
+find_package(ZLIB REQUIRED)
+
 # Application layer: plant registry, run directories (JSON).
 add_library(wmr_app STATIC
   src/app/bench.cc
@@ -87,11 +103,13 @@ add_library(wmr_app STATIC
   src/app/plants.cc
   src/app/safe_output.cc
   src/app/simulation.cc
+  src/app/png.cc
   src/app/sweep.cc
   src/app/video_run.cc
+  src/app/view.cc
 )
 target_include_directories(wmr_app PUBLIC src/app)
-target_link_libraries(wmr_app PUBLIC wmr_core wmr_mujoco nlohmann_json::nlohmann_json)
+target_link_libraries(wmr_app PUBLIC wmr_core wmr_mujoco nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
 
 add_executable(wmr src/cli/main.cc)
 target_link_libraries(wmr PRIVATE wmr_app CLI11::CLI11)

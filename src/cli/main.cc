@@ -14,6 +14,7 @@
 #include "compare.h"
 #include "controller_registry.h"
 #include "listing.h"
+#include "mujoco_plant.h"
 #include "output.h"
 #include "plants.h"
 #include "pool.h"
@@ -23,6 +24,7 @@
 #include "sweep.h"
 #include "encoder.h"
 #include "video_run.h"
+#include "view.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -349,8 +351,16 @@ int CmdMerge(const std::vector<std::string>& dirs, const std::string& out, bool 
 }
 
 // Every subcommand's options, filled by the parser.
+struct ViewArgs {
+  std::string target, plant, controller, screenshot;
+  std::vector<std::string> sets;
+  double at = 0;
+  bool force = false;
+};
+
 struct Args {
   RunArgs run;
+  ViewArgs view;
   std::string vconfig;
   std::vector<std::string> vsets;
   bool vprint = false;
@@ -365,6 +375,94 @@ struct Args {
   bool merge_force = false;
   bool list_json = false;
 };
+
+// The scenario `wmr view` shows: a run directory's own (replayed as it was), or a config with
+// overrides, on the mujoco plant. Returns false after printing why not.
+bool ViewScenario(const ViewArgs& a, wmr::ViewOptions& o) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(a.target, ec)) {
+    if (!a.sets.empty() || !a.plant.empty() || !a.controller.empty()) {
+      std::cerr << "wmr view: " << a.target << " is a run directory, replayed as it ran: --set, --plant and "
+                << "--controller apply to a scenario file\n";
+      return false;
+    }
+    const auto dir = std::filesystem::path(a.target);
+    o.replay_csv = dir / "timeseries.csv";
+    if (!std::filesystem::is_regular_file(dir / "scenario.yaml") || !std::filesystem::is_regular_file(o.replay_csv)) {
+      std::cerr << "wmr view: " << a.target << " is not a run directory (no scenario.yaml and timeseries.csv)\n";
+      return false;
+    }
+    o.scenario = wmr::LoadScenarioFile((dir / "scenario.yaml").string());
+  } else {
+    std::vector<std::string> sets = a.sets;
+    if (!a.controller.empty()) sets.push_back("controller=" + a.controller);
+    sets.push_back("plant.type=" + (a.plant.empty() ? std::string("mujoco") : a.plant));
+    o.scenario = wmr::LoadScenarioFile(a.target, sets);
+  }
+  if (o.scenario.plant.type != "mujoco") {
+    std::cerr << "wmr view: the window shows the mujoco plant; " << a.target << " runs on " << o.scenario.plant.type
+              << "\n";
+    return false;
+  }
+  return true;
+}
+
+int CmdView(const ViewArgs& a, bool at_given) {
+  if ((!a.controller.empty() && !KnownNames("wmr view", "controller", {a.controller}, wmr::ControllerNames())) ||
+      (!a.plant.empty() && !KnownNames("wmr view", "or unavailable plant", {a.plant}, wmr::PlantNames())))
+    return kUsage;
+  wmr::ViewOptions o;
+  try {
+    if (!ViewScenario(a, o)) return kUsage;
+  } catch (const wmr::ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return kUsage;
+  }
+  if (at_given != !a.screenshot.empty() || (at_given && !(a.at >= 0 && a.at <= o.scenario.time.duration))) {
+    std::cerr << "wmr view: --screenshot FILE and --at T go together, with 0 <= T <= time.duration ("
+              << o.scenario.time.duration << " s)\n";
+    return kUsage;
+  }
+  o.at = a.at;
+  o.force = a.force;
+  try {
+    if (!a.screenshot.empty()) {
+      o.screenshot = wmr::ResolveOutput(a.screenshot, "--screenshot");
+      wmr::CheckReplaceableFile(o.screenshot, a.force, a.screenshot);
+      if (!std::filesystem::is_directory(o.screenshot.parent_path()))
+        throw wmr::OutputError("the folder of --screenshot " + a.screenshot + " does not exist");
+    }
+  } catch (const wmr::OutputError& e) {
+    std::cerr << "wmr view: " << e.what() << "\n";
+    return kUsage;
+  }
+  if (const std::string why = wmr::NoDisplayReason(); !why.empty()) {
+    std::cerr << "wmr view: " << why << "\n";
+    return kUsage;
+  }
+  try {
+    return Interrupted(wmr::RunView(o));
+  } catch (const wmr::ModelError& e) {
+    std::cerr << a.target << ": " << e.what() << "\n";
+    return kUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "wmr view: " << e.what() << "\n";
+    return Interrupted(kRunFailed);
+  }
+}
+
+CLI::App* AddView(CLI::App& app, ViewArgs& v) {
+  auto* cmd = app.add_subcommand("view", "Watch a scenario live in a window (mujoco), or replay a run directory");
+  cmd->add_option("target", v.target, "Scenario YAML file (run live), or a run directory (replayed and checked)")
+      ->required();
+  cmd->add_option("--plant", v.plant, "Plant (the window shows mujoco, the default here)");
+  cmd->add_option("--controller", v.controller, "Controller: " + Join(wmr::ControllerNames()) + " (default: the scenario's)");
+  cmd->add_option("--set", v.sets, "Override a scenario key (repeatable)")->allow_extra_args(false);
+  cmd->add_option("--screenshot", v.screenshot, "Scripted: write a PNG of the window at --at T, then exit");
+  cmd->add_option("--at", v.at, "Simulated time [s] of the --screenshot");
+  cmd->add_flag("--force", v.force, "Replace an existing --screenshot file");
+  return cmd;
+}
 
 CLI::App* AddRun(CLI::App& app, RunArgs& run) {
   auto* cmd = app.add_subcommand("run", "Run one scenario and write its results directory");
@@ -464,6 +562,7 @@ int main(int argc, char** argv) {
   auto* cmd_sweep = AddSweep(app, a);
   auto* cmd_merge = AddMerge(app, a);
   auto* cmd_list = AddList(app, a);
+  auto* cmd_view = AddView(app, a.view);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -483,5 +582,6 @@ int main(int argc, char** argv) {
   if (*cmd_sweep) return CmdSweep(a.sweep, a.sweep_shard);
   if (*cmd_merge) return CmdMerge(a.merge_dirs, a.merge_out, a.merge_force);
   if (*cmd_list) return CmdList(a.list_json);
+  if (*cmd_view) return CmdView(a.view, cmd_view->count("--at") > 0);
   return kUsage;
 }

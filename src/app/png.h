@@ -1,0 +1,11 @@
+// PNG files of RGB pictures (zlib), for `wmr view --screenshot`.
+#pragma once
+
+#include <string>
+
+namespace wmr {
+
+// The PNG bytes of width * height * 3 bytes of RGB, top row first.
+std::string EncodePng(const unsigned char* rgb, int width, int height);
+
+}  // namespace wmr

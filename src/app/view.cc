@@ -1,0 +1,322 @@
+#include "view.h"
+
+#include <mujoco/mujoco.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "controller_registry.h"
+#include "mujoco_plant.h"
+#include "output.h"
+#include "png.h"
+#include "render_plugin.h"
+#include "runner.h"
+#include "safe_output.h"
+#include "view_plugin.h"
+
+namespace wmr {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// One kept sample: what the picture and the plot need, and the pose to draw the robot in.
+struct Sample {
+  SceneSample at;
+  WheelTorques tau;
+  std::vector<double> qpos;
+};
+
+// The first line (1-based) where two CSV texts differ, with both lines; 0 when equal.
+std::size_t FirstDifference(const std::string& a, const std::string& b, std::string* la, std::string* lb) {
+  std::istringstream sa(a), sb(b);
+  std::string x, y;
+  for (std::size_t n = 1;; ++n) {
+    const bool ga = static_cast<bool>(std::getline(sa, x)), gb = static_cast<bool>(std::getline(sb, y));
+    if (!ga && !gb) return 0;
+    if (ga != gb || x != y) {
+      *la = ga ? x : "(end of file)";
+      *lb = gb ? y : "(end of file)";
+      return n;
+    }
+  }
+}
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class ViewSession final : public ViewerHost, public StepListener {
+ public:
+  explicit ViewSession(const ViewOptions& o)
+      : o_(o), s_(o.scenario), plant_(s_), controller_(MakeController(s_)), scene_(s_, plant_.model(), Ghost()),
+        scratch_(mj_makeData(plant_.model()), mj_deleteData) {
+    // samples on a grid that holds every video frame time k / fps, at least 100 a second
+    const double per_frame = std::ceil(100.0 / s_.video.fps);
+    sample_dt_ = 1.0 / (s_.video.fps * per_frame);
+    replay_ = !o.replay_csv.empty();
+    until_ = replay_ ? std::numeric_limits<double>::infinity() : 0.0;
+  }
+
+  ~ViewSession() override { Finish(); }
+
+  void Start() {
+    sim_ = std::thread([this] {
+      RunResult r = Simulate(s_, plant_, *controller_, this);
+      std::lock_guard<std::mutex> lock(mu_);
+      result_ = std::move(r);
+      done_ = true;
+    });
+  }
+
+  // Lets the run end, then reports it (and a replay's comparison); returns the exit code.
+  int Finish() {
+    if (!sim_.joinable()) return code_;
+    RunUntil(std::numeric_limits<double>::infinity());
+    sim_.join();
+    if (!result_.complete) {
+      std::cerr << "wmr view: the run stopped at t = " << result_.failure_time << " s: " << result_.failure << "\n";
+      code_ = 1;
+    }
+    if (replay_ && !CheckReplay()) code_ = 1;
+    return code_;
+  }
+
+  // StepListener: keeps the samples on the grid, waits while the window is behind.
+  void OnStep(const StepInfo& info) override {
+    if (info.t + 1e-9 < next_sample_ * sample_dt_) return;
+    Sample smp{SceneSample::From(info), info.applied, {}};
+    const mjData* d = plant_.data();
+    smp.qpos.assign(d->qpos, d->qpos + plant_.model()->nq);
+    std::unique_lock<std::mutex> lock(mu_);
+    while (info.t + 1e-9 >= next_sample_ * sample_dt_) ++next_sample_;
+    history_.push_back(std::move(smp));
+    cv_.wait(lock, [&] { return info.t < until_; });
+  }
+
+  const mjModel* Model() const override { return plant_.model(); }
+  double Duration() const override { return s_.time.duration; }
+  double StepSize() const override { return s_.time.control_period; }
+  RunScene& Scene() override { return scene_; }
+  void AimCamera(const std::string& mode) override { scene_.AimCamera(mode); }
+
+  double Latest() override {
+    std::lock_guard<std::mutex> lock(mu_);
+    return history_.empty() ? 0.0 : history_.back().at.t;
+  }
+
+  void RunUntil(double t) override {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (t <= until_) return;
+    until_ = t;
+    cv_.notify_all();
+  }
+
+  mjvScene& Show(double t, std::string* labels, std::string* values) override;
+  void Plot(double t, double window, mjvFigure* errors, mjvFigure* torques) override;
+  std::string Status() override;
+  std::string SaveScreenshot(const unsigned char* rgb, int width, int height) override;
+
+ private:
+  GhostTrack Ghost() {
+    if (!s_.video.ghost) return {};
+    Scenario a = s_;
+    a.plant.type = "analytic";
+    auto plant = MakeAnalyticPlant(a);
+    auto controller = MakeController(a);
+    return GhostTrack::From(Simulate(a, *plant, *controller));
+  }
+
+  // Index of the last sample at or before t (history_ is not empty). Under mu_.
+  std::size_t At(double t) const {
+    auto it = std::upper_bound(history_.begin(), history_.end(), t + 1e-9,
+                               [](double v, const Sample& s) { return v < s.at.t; });
+    return it == history_.begin() ? 0 : static_cast<std::size_t>(it - history_.begin()) - 1;
+  }
+
+  // Index of the first sample at or after t, as the video takes frame k at the first step with
+  // t >= k / fps (the grid holds those times). Under mu_.
+  std::size_t AtOrAfter(double t) const {
+    auto it = std::lower_bound(history_.begin(), history_.end(), t - 1e-9,
+                               [](const Sample& s, double v) { return s.at.t < v; });
+    return std::min<std::size_t>(it - history_.begin(), history_.size() - 1);
+  }
+
+  bool CheckReplay();
+
+  const ViewOptions& o_;
+  const Scenario& s_;
+  MujocoPlant plant_;
+  std::unique_ptr<Controller> controller_;
+  RunScene scene_;
+  std::unique_ptr<mjData, void (*)(mjData*)> scratch_;  // the shown pose, apart from the run's data
+  double sample_dt_ = 0;
+  long next_sample_ = 0, next_frame_ = 0;
+  bool replay_ = false;
+  std::thread sim_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::vector<Sample> history_;
+  double until_ = 0;
+  bool done_ = false;
+  RunResult result_;
+  std::string mismatch_;
+  int code_ = 0;
+};
+
+// The trail as the video draws it (one point per frame time k / fps up to t), then the scene
+// at t in the scratch data (kinematics only: the run's control callback stays out of it).
+mjvScene& ViewSession::Show(double t, std::string* labels, std::string* values) {
+  std::lock_guard<std::mutex> lock(mu_);
+  const mjModel* m = plant_.model();
+  if (history_.empty()) {
+    mj_kinematics(m, scratch_.get());
+    scene_.Build(m, scratch_.get(), SceneSample{}, false);
+    return scene_.scene();
+  }
+  const long frame = static_cast<long>(std::floor(std::min(t, history_.back().at.t) * s_.video.fps + 1e-9));
+  if (frame + 1 < next_frame_) {  // scrubbed back
+    scene_.CutTrail(history_[AtOrAfter(frame / s_.video.fps)].at.t);
+    next_frame_ = frame + 1;
+  }
+  for (; next_frame_ <= frame; ++next_frame_) scene_.ExtendTrail(history_[AtOrAfter(next_frame_ / s_.video.fps)].at);
+  const Sample& smp = history_[At(t)];
+  std::copy(smp.qpos.begin(), smp.qpos.end(), scratch_->qpos);
+  mj_kinematics(m, scratch_.get());
+  mj_comPos(m, scratch_.get());
+  mj_camlight(m, scratch_.get());
+  mjvCamera& cam = scene_.camera();
+  if (cam.type == mjCAMERA_TRACKING)  // follow rigidly: MuJoCo eases towards the body frame by frame
+    std::copy(scratch_->subtree_com + 3 * cam.trackbodyid, scratch_->subtree_com + 3 * cam.trackbodyid + 3, cam.lookat);
+  scene_.Build(m, scratch_.get(), smp.at, false);
+  *labels = RunScene::OverlayLabels();
+  *values = scene_.OverlayValues(smp.at);
+  return scene_.scene();
+}
+
+// Errors (x, y, theta) and wheel torques over [t - window, t], at most mjMAXLINEPNT points a
+// line; the last line of each marks the disturbance window at the top of the other lines' range.
+void ViewSession::Plot(double t, double window, mjvFigure* errors, mjvFigure* torques) {
+  std::lock_guard<std::mutex> lock(mu_);
+  errors->linepnt[0] = errors->linepnt[1] = errors->linepnt[2] = errors->linepnt[3] = 0;
+  torques->linepnt[0] = torques->linepnt[1] = torques->linepnt[2] = 0;
+  if (history_.empty()) return;
+  const std::size_t end = At(t) + 1, begin = AtOrAfter(t - window);
+  if (end <= begin) return;
+  const std::size_t stride = (end - begin + mjMAXLINEPNT - 1) / mjMAXLINEPNT;
+  double emax = 1e-3, tmax = 1e-3;
+  for (std::size_t i = begin; i < end; i += stride) {
+    const Sample& s = history_[i];
+    for (int a = 0; a < 3; ++a) emax = std::max(emax, std::abs(s.at.error[a]));
+    tmax = std::max({tmax, std::abs(s.tau.right), std::abs(s.tau.left)});
+  }
+  auto put = [](mjvFigure* f, int line, double x, double y) {
+    const int k = f->linepnt[line]++;
+    f->linedata[line][2 * k] = static_cast<float>(x);
+    f->linedata[line][2 * k + 1] = static_cast<float>(y);
+  };
+  for (std::size_t i = begin; i < end; i += stride) {
+    const Sample& s = history_[i];
+    const bool on = std::hypot(s.at.disturbance[0], s.at.disturbance[1]) > 1e-9 || s.at.disturbance[2] != 0;
+    for (int a = 0; a < 3; ++a) put(errors, a, s.at.t, s.at.error[a]);
+    put(errors, 3, s.at.t, on ? emax : 0.0);
+    put(torques, 0, s.at.t, s.tau.right);
+    put(torques, 1, s.at.t, s.tau.left);
+    put(torques, 2, s.at.t, on ? tmax : 0.0);
+  }
+}
+
+std::string ViewSession::Status() {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::string mode = replay_ ? "replay of " + o_.replay_csv.parent_path().filename().string() : "live";
+  mode += "  " + s_.name + "  " + s_.controller + " on mujoco";
+  if (done_ && !result_.complete) mode += "  STOPPED: " + result_.failure;
+  if (!mismatch_.empty()) mode += "  MISMATCH: " + mismatch_;
+  return mode;
+}
+
+// Through a hidden temporary beside the checked target, renamed into place.
+std::string ViewSession::SaveScreenshot(const unsigned char* rgb, int width, int height) {
+  try {
+    const fs::path& target = o_.screenshot;
+    CheckReplaceableFile(target, o_.force, target.string());
+    const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".wmr-view-" +
+                                                 std::to_string(::getpid()) + ".png");
+    WriteFileAtomic(tmp.string(), EncodePng(rgb, width, height));
+    if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, target.c_str(), o_.force ? 0 : RENAME_NOREPLACE) != 0) {
+      const int err = errno;
+      ::unlink(tmp.c_str());
+      return "cannot write the screenshot " + target.string() + ": " + std::strerror(err);
+    }
+    return "";
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
+
+// The re-simulated log against the stored one, byte for byte; the first difference is reported.
+bool ViewSession::CheckReplay() {
+  std::string stored_line, ours_line;
+  const std::string stored = ReadFile(o_.replay_csv);
+  const std::size_t line = FirstDifference(stored, FormatCsv(result_), &stored_line, &ours_line);
+  std::lock_guard<std::mutex> lock(mu_);
+  if (line == 0) return true;
+  mismatch_ = o_.replay_csv.string() + " line " + std::to_string(line);
+  std::cerr << "wmr view: the replay differs from " << o_.replay_csv.string() << " at line " << line
+            << ":\n  stored:       " << stored_line << "\n  re-simulated: " << ours_line << "\n";
+  return false;
+}
+
+}  // namespace
+
+std::string NoDisplayReason() {
+  const char* d = std::getenv("DISPLAY");
+  if (d && *d) return "";
+  return "no display: DISPLAY is not set, so no window can open (a remote shell, a batch job); render the run "
+         "headless instead with `wmr run CONFIG --plant mujoco --video FILE.mp4`, or run under xvfb-run";
+}
+
+int RunView(const ViewOptions& o) {
+  auto entry = reinterpret_cast<ViewerEntry>(RendererSymbol(kGlfwLibrary, kGlfwEntry));
+  ViewSession session(o);
+  ViewerSettings vs;
+  if (!o.screenshot.empty()) {
+    vs.screenshot = true;
+    vs.at = o.at;
+    vs.width = o.scenario.video.width;  // the size of the video's frames, to compare with them
+    vs.height = o.scenario.video.height;
+  }
+  const std::string title = "wmr view: " + o.scenario.name + " (" + o.scenario.controller + ")";
+  vs.title = title.c_str();
+  session.Start();
+  char error[512] = "";
+  const int rc = entry(&session, &vs, error, sizeof error);
+  const int run_rc = session.Finish();
+  if (rc == 2) {
+    std::cerr << "wmr view: " << error << ": no window can open here; render the run headless instead with "
+              << "`wmr run CONFIG --plant mujoco --video FILE.mp4`\n";
+    return 2;
+  }
+  if (rc != 0) {
+    std::cerr << "wmr view: " << error << "\n";
+    return 1;
+  }
+  return run_rc;
+}
+
+}  // namespace wmr

@@ -1,0 +1,56 @@
+// The boundary between wmr and its window library, libwmr_view_glfw.so (view_glfw.cc), opened
+// only by `wmr view`: GLFW and the GLX driver stay out of every other process, and out of a
+// process that renders offscreen through OSMesa (one GL renderer per run).
+//
+// wmr owns the run (simulation, history, the scene of scene.h); the library owns the window:
+// events, camera moves, timing, drawing, the live plot, the help overlay, screenshots.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "scene.h"
+
+struct mjModel_;
+struct mjvScene_;
+struct mjvCamera_;
+struct mjvOption_;
+struct mjvFigure_;
+
+namespace wmr {
+
+class ViewerHost {
+ public:
+  virtual ~ViewerHost() = default;
+  virtual const mjModel_* Model() const = 0;
+  virtual double Duration() const = 0;  // [s] of the whole run
+  virtual double Latest() = 0;          // [s] simulated so far
+  virtual double StepSize() const = 0;  // [s] of a single step (one control period)
+  // Lets a live simulation run up to t (infinity: as fast as it goes); a replay ignores it.
+  virtual void RunUntil(double t) = 0;
+  // Builds the scene at t (at most Latest()) and the overlay's two columns.
+  virtual mjvScene_& Show(double t, std::string* labels, std::string* values) = 0;
+  // Fills the figures with the last `window` seconds before t: tracking errors, wheel torques.
+  virtual void Plot(double t, double window, mjvFigure_* errors, mjvFigure_* torques) = 0;
+  virtual RunScene& Scene() = 0;  // camera, option, toggles (inline accessors only: no symbols of wmr)
+  virtual void AimCamera(const std::string& mode) = 0;  // RunScene::AimCamera
+  // A line for the status bar: live, replaying, a replay mismatch.
+  virtual std::string Status() = 0;
+  // Writes a screenshot (width * height * 3 bytes, top row first); returns "" or an error.
+  virtual std::string SaveScreenshot(const unsigned char* rgb, int width, int height) = 0;
+};
+
+struct ViewerSettings {
+  int width = 1280, height = 800;  // [px] of the window
+  const char* title = "wmr view";
+  bool screenshot = false;  // scripted: show time `at`, save it, close
+  double at = 0;            // [s]
+};
+
+// extern "C" int NAME(ViewerHost*, const ViewerSettings*, char* error, size_t n): runs the window
+// until it is closed (or the screenshot is saved). 0 done, 2 no display, 1 other failure (error).
+using ViewerEntry = int (*)(ViewerHost*, const ViewerSettings*, char*, std::size_t);
+inline constexpr const char* kGlfwLibrary = "libwmr_view_glfw.so";
+inline constexpr const char* kGlfwEntry = "wmr_run_viewer";
+
+}  // namespace wmr

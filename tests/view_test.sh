@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# `wmr view` under Xvfb: the scripted screenshot (--screenshot FILE --at T) is close to the
+# offscreen video's frame at T (GLX and OSMesa rasterise apart, the MP4 is lossy: close, and
+# much closer than to the first frame), shows the reference path and the overlay;
+# a replay of a run directory matches its timeseries.csv and reports a doctored one; no
+# display is exit 2 pointing at --video; an existing screenshot is not replaced without --force.
+set -u
+wmr="$1"; src="$2"; sanitized="${3:-0}"
+tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
+fail=0; n=0
+ok() { n=$((n + 1)); if ! eval "$2"; then echo "FAIL $1"; fail=$((fail + 1)); fi; }
+line="$src/configs/paper/line.yaml"
+# T = 2 s is frame 20 at 10 fps; the overview camera does not depend on earlier frames
+small=(--set video.width=320 --set video.height=240 --set video.fps=10 --set time.duration=3 --set video.camera=overview)
+if [ "$sanitized" = 1 ]; then
+  # Mesa's GLX driver keeps allocations to process exit: the window library's, not ours
+  export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
+fi
+
+# no display
+env -u DISPLAY "$wmr" view "$line" "${small[@]}" 2> "$tmp/err"
+rc=$?
+ok "no DISPLAY exits 2 (got $rc)" "[ $rc -eq 2 ]"
+ok "no DISPLAY says so and points at --video" "grep -q 'no display' '$tmp/err' && grep -q -- '--video' '$tmp/err'"
+DISPLAY=:987 "$wmr" view "$line" "${small[@]}" 2> "$tmp/err"
+rc=$?
+ok "an unreachable display exits 2 (got $rc)" "[ $rc -eq 2 ] && grep -q -- '--video' '$tmp/err'"
+
+command -v xvfb-run > /dev/null || { echo "FAIL xvfb-run missing (tools/setup.sh installs xvfb)"; exit 1; }
+xview() { xvfb-run -a -s "-screen 0 1280x800x24" "$wmr" view "$@"; }
+xview "$line" "${small[@]}" --screenshot "$tmp/shot.png" --at 2 2> "$tmp/err"
+rc=$?
+ok "screenshot exits 0 (got $rc: $(head -c 300 "$tmp/err"))" "[ $rc -eq 0 ] && [ -s '$tmp/shot.png' ]"
+xview "$line" "${small[@]}" --set video.path=false --screenshot "$tmp/nopath.png" --at 2 2> /dev/null
+"$wmr" run "$line" --plant mujoco "${small[@]}" --video "$tmp/v.mp4" --out "$tmp/run" --quiet
+frame() { ffmpeg -v error -i "$tmp/v.mp4" -vf "select=eq(n\\,$1)" -vframes 1 "$tmp/frame$1.png"; }
+frame 20; frame 0
+/usr/bin/python3 - "$tmp" > "$tmp/stats" <<'PY'
+import subprocess, sys
+import numpy as np
+tmp = sys.argv[1]
+def load(name):
+    raw = subprocess.run(["ffmpeg", "-v", "error", "-i", f"{tmp}/{name}", "-f", "rawvideo", "-pix_fmt", "rgb24", "-"],
+                         capture_output=True, check=True).stdout
+    return np.frombuffer(raw, np.uint8).reshape(240, 320, 3).astype(float)
+shot, nopath, f20, f0 = (load(n) for n in ("shot.png", "nopath.png", "frame20.png", "frame0.png"))
+# the scene, left of the plot and above the time bar and status line
+scene = (slice(0, 240 - 40), slice(0, 170))
+d20 = np.abs(shot[scene] - f20[scene]).mean()
+d0 = np.abs(shot[scene] - f0[scene]).mean()
+path_px = int((np.abs(shot[scene] - nopath[scene]).max(axis=2) > 40).sum())
+grey = shot.mean(axis=2)
+box, floor = grey[5:70, 5:110], grey[150:190, 30:150]   # the overlay's box; floor below it
+text_px = int((box > 200).sum())
+print(f"{d20:.2f} {d0:.2f} {path_px} {text_px} {box.mean():.1f} {floor.mean():.1f}")
+PY
+read -r d20 d0 path_px text_px box floor < "$tmp/stats"
+echo "view: mean |screenshot - video frame at T| $d20, at t = 0 $d0; path pixels $path_px; overlay text pixels $text_px, box $box vs floor $floor"
+ok "screenshot close to the video frame at T ($d20 < 8 grey levels)" "/usr/bin/python3 -c 'import sys; sys.exit(not $d20 < 8)'"
+ok "and much closer than to the frame at t = 0 ($d20 < $d0 / 2)" "/usr/bin/python3 -c 'import sys; sys.exit(not $d20 < $d0 / 2)'"
+ok "reference path drawn ($path_px pixels)" "[ $path_px -gt 100 ]"
+ok "overlay drawn: text ($text_px pixels) on a dark box" \
+  "[ $text_px -gt 100 ] && /usr/bin/python3 -c 'import sys; sys.exit(not $box < 0.7 * $floor)'"
+
+# existing screenshot
+xview "$line" "${small[@]}" --screenshot "$tmp/shot.png" --at 1 2> "$tmp/err"
+ok "an existing screenshot is refused without --force (exit 2)" "[ $? -eq 2 ] && grep -q 'force' '$tmp/err'"
+
+# replay
+xview "$tmp/run" --screenshot "$tmp/replay.png" --at 1 2> "$tmp/err"
+rc=$?
+ok "replay of a run directory exits 0 and matches (got $rc)" "[ $rc -eq 0 ] && ! grep -q differs '$tmp/err' && [ -s '$tmp/replay.png' ]"
+/usr/bin/python3 - "$tmp/run/timeseries.csv" <<'PY'
+import sys
+p = sys.argv[1]
+lines = open(p).read().split("\n")
+cells = lines[49].split(",")
+cells[1] = repr(float(cells[1]) + 1e-6)
+lines[49] = ",".join(cells)
+open(p, "w").write("\n".join(lines))
+PY
+xview "$tmp/run" --screenshot "$tmp/replay2.png" --at 1 2> "$tmp/err"
+rc=$?
+ok "a doctored timeseries.csv is reported (exit 1, got $rc)" "[ $rc -eq 1 ] && grep -q 'differs from .*timeseries.csv at line 50' '$tmp/err'"
+xview "$tmp/run" --set time.duration=1 2> "$tmp/err"
+ok "a replay takes no overrides (exit 2)" "[ $? -eq 2 ]"
+
+echo "view: $((n - fail)) passed, $fail failed"
+[ "$fail" -eq 0 ]
