@@ -3,7 +3,8 @@
 # offscreen video's frame at T (GLX and OSMesa rasterise apart, the MP4 is lossy: close, and
 # much closer than to the first frame), shows the reference path and the overlay;
 # a replay of a run directory matches its timeseries.csv and reports a doctored one; no
-# display is exit 2 pointing at --video; an existing screenshot is not replaced without --force.
+# display is exit 2 pointing at --video; an existing screenshot is not replaced without --force;
+# the interactive window stays open until SIGTERM closes it.
 set -u
 wmr="$1"; src="$2"; sanitized="${3:-0}"
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
@@ -84,6 +85,22 @@ rc=$?
 ok "a doctored timeseries.csv is reported (exit 1, got $rc)" "[ $rc -eq 1 ] && grep -q 'differs from .*timeseries.csv at line 50' '$tmp/err'"
 xview "$tmp/run" --set time.duration=1 2> "$tmp/err"
 ok "a replay takes no overrides (exit 2)" "[ $? -eq 2 ]"
+
+# interactive, on an X server of its own: the window runs until SIGTERM, then wmr exits 143
+Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp 3> "$tmp/display" 2> /dev/null &
+xvfb=$!
+trap 'kill "$xvfb" 2> /dev/null; rm -rf "$tmp"' EXIT
+for _ in $(seq 50); do [ -s "$tmp/display" ] && break; sleep 0.1; done
+DISPLAY=":$(cat "$tmp/display")" "$wmr" view "$line" --set time.duration=30 2> "$tmp/err" &
+viewer=$!
+sleep 3
+ok "the interactive window is still open after 3 s" "kill -0 $viewer 2> /dev/null"
+kill -TERM "$viewer"
+for _ in $(seq 100); do kill -0 "$viewer" 2> /dev/null || break; sleep 0.1; done
+ok "SIGTERM closes the window within 10 s" "! kill -0 $viewer 2> /dev/null"
+wait "$viewer"
+rc=$?
+ok "and exits 143 (got $rc)" "[ $rc -eq 143 ]"
 
 echo "view: $((n - fail)) passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -120,6 +120,13 @@ class ViewSession final : public ViewerHost, public StepListener {
     return history_.empty() ? 0.0 : history_.back().at.t;
   }
 
+  bool Done() override {
+    std::lock_guard<std::mutex> lock(mu_);
+    return done_;
+  }
+
+  bool StopRequested() override { return wmr::StopRequested() != 0; }
+
   void RunUntil(double t) override {
     std::lock_guard<std::mutex> lock(mu_);
     if (t <= until_) return;

@@ -85,7 +85,7 @@ class Viewer {
 
   int Screenshot(double at, char* error, std::size_t n) {
     host_.RunUntil(at);
-    while (host_.Latest() + 1e-9 < at) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    while (host_.Latest() + 1e-9 < at && !host_.Done()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     const mjrRect vp = Draw(at);
     std::vector<unsigned char> rgb(static_cast<std::size_t>(vp.width) * vp.height * 3), top(rgb.size());
     mjr_readPixels(rgb.data(), nullptr, vp, &con_);
@@ -101,7 +101,7 @@ class Viewer {
 
   void Loop() {
     double last = glfwGetTime();
-    while (!glfwWindowShouldClose(win_)) {
+    while (!glfwWindowShouldClose(win_) && !host_.StopRequested()) {
       const double now = glfwGetTime();
       Advance(now - last);
       last = now;

@@ -25,6 +25,7 @@ class ViewerHost {
   virtual const mjModel_* Model() const = 0;
   virtual double Duration() const = 0;  // [s] of the whole run
   virtual double Latest() = 0;          // [s] simulated so far
+  virtual bool Done() = 0;              // the run ended (complete or not)
   virtual double StepSize() const = 0;  // [s] of a single step (one control period)
   // Lets a live simulation run up to t (infinity: as fast as it goes); a replay ignores it.
   virtual void RunUntil(double t) = 0;
@@ -34,6 +35,8 @@ class ViewerHost {
   virtual void Plot(double t, double window, mjvFigure_* errors, mjvFigure_* torques) = 0;
   virtual RunScene& Scene() = 0;  // camera, option, toggles (inline accessors only: no symbols of wmr)
   virtual void AimCamera(const std::string& mode) = 0;  // RunScene::AimCamera
+  // Ctrl-C or SIGTERM arrived: the window closes.
+  virtual bool StopRequested() = 0;
   // A line for the status bar: live, replaying, a replay mismatch.
   virtual std::string Status() = 0;
   // Writes a screenshot (width * height * 3 bytes, top row first); returns "" or an error.
