@@ -111,7 +111,7 @@ class ViewSession final : public ViewerHost, public StepListener {
 
   const mjModel* Model() const override { return plant_.model(); }
   double Duration() const override { return s_.time.duration; }
-  double StepSize() const override { return s_.time.control_period; }
+  double StepSize() const override { return sample_dt_; }
   RunScene& Scene() override { return scene_; }
   void AimCamera(const std::string& mode) override { scene_.AimCamera(mode); }
 

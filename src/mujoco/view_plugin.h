@@ -26,7 +26,7 @@ class ViewerHost {
   virtual double Duration() const = 0;  // [s] of the whole run
   virtual double Latest() = 0;          // [s] simulated so far
   virtual bool Done() = 0;              // the run ended (complete or not)
-  virtual double StepSize() const = 0;  // [s] of a single step (one control period)
+  virtual double StepSize() const = 0;  // [s] of a single step (one kept sample)
   // Lets a live simulation run up to t (infinity: as fast as it goes); a replay ignores it.
   virtual void RunUntil(double t) = 0;
   // Builds the scene at t (at most Latest()) and the overlay's two columns.
