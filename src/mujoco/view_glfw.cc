@@ -108,6 +108,9 @@ class Viewer {
       Draw(t_);
       glfwSwapBuffers(win_);
       glfwPollEvents();
+      // at most 60 frames a second: a display without vsync (Xvfb) would spin
+      const double spare = 1.0 / 60 - (glfwGetTime() - now);
+      if (spare > 0) std::this_thread::sleep_for(std::chrono::duration<double>(spare));
     }
   }
 
