@@ -1,7 +1,9 @@
 # Runs: the arrays, metrics and saved directory equal what `wmr run` writes for the same scenario,
 # bit for bit; the output rules of --out hold for save().
 import json
+import os
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -108,3 +110,20 @@ def test_video_is_moved_into_place_after_the_run(line, tmp_path):
     with pytest.raises(wmr.OutputError, match="force=True"):
         wmr.run(s, plant="mujoco", video=video)
     wmr.run(s, plant="mujoco", video=video, force=True)
+
+
+def test_the_renderer_is_mapped_only_by_a_video(source, tmp_path):
+    # a fresh interpreter: whether OSMesa's LLVM is in the process after a run without, then with video
+    code = f"""
+import wmr
+def llvm():
+    return any("libLLVM" in l for l in open("/proc/self/maps"))
+s = wmr.load_scenario({str(source / 'configs' / 'paper' / 'line.yaml')!r}, sets={{"time.duration": 0.4, "video.width": 64, "video.height": 48}})
+wmr.run(s, plant="mujoco")
+print(llvm())
+wmr.run(s, plant="mujoco", video={str(tmp_path / "v.mp4")!r})
+print(llvm())
+"""
+    env = dict(os.environ, PYTHONPATH=os.path.dirname(wmr.__file__))
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True, env=env).stdout.split()
+    assert out == ["False", "True"]
