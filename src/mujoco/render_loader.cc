@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <map>
+#include <string>
 #include <mutex>
 #include <vector>
 
@@ -31,9 +32,11 @@ std::vector<fs::path> SearchDirs() {
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) add(exe.parent_path());
   Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&SearchDirs), &info) && info.dli_fname && *info.dli_fname) {
+  // for code in the executable dladdr names argv[0], which may be relative to a PATH entry
+  if (dladdr(reinterpret_cast<void*>(&SearchDirs), &info) && info.dli_fname &&
+      std::string(info.dli_fname).find(".so") != std::string::npos) {
     const fs::path self = fs::weakly_canonical(info.dli_fname, ec);
-    if (!ec && self != exe) {
+    if (!ec) {
       add(self.parent_path());
       add(self.parent_path().parent_path());
     }

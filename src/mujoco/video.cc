@@ -1,7 +1,5 @@
 #include "video.h"
 
-#include <mujoco/mujoco.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
