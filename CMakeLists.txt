@@ -94,7 +94,7 @@ if(glfw3_FOUND)
 else()
   message(WARNING "GLFW not found (libglfw3-dev): `wmr view` is built without its window library")
 endif()
-find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
 
 # Application layer: plant registry, run directories (JSON).
 add_library(wmr_app STATIC
@@ -105,13 +105,13 @@ add_library(wmr_app STATIC
   src/app/plants.cc
   src/app/safe_output.cc
   src/app/simulation.cc
-  src/app/png.cc
+  src/app/png_file.cc
   src/app/sweep.cc
   src/app/video_run.cc
   src/app/view.cc
 )
 target_include_directories(wmr_app PUBLIC src/app)
-target_link_libraries(wmr_app PUBLIC wmr_core wmr_mujoco nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
+target_link_libraries(wmr_app PUBLIC wmr_core wmr_mujoco nlohmann_json::nlohmann_json PNG::PNG Threads::Threads)
 
 add_executable(wmr src/cli/main.cc)
 target_link_libraries(wmr PRIVATE wmr_app CLI11::CLI11)

@@ -20,7 +20,7 @@
 #include "controller_registry.h"
 #include "mujoco_plant.h"
 #include "output.h"
-#include "png.h"
+#include "png_file.h"
 #include "render_plugin.h"
 #include "runner.h"
 #include "safe_output.h"

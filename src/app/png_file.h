@@ -1,4 +1,4 @@
-// PNG files of RGB pictures (zlib), for `wmr view --screenshot`.
+// PNG files of RGB pictures (libpng), for `wmr view --screenshot`.
 #pragma once
 
 #include <string>
