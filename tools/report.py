@@ -17,6 +17,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import report_lib as L  # noqa: E402
+import plot_style  # noqa: E402
 import report_noise  # noqa: E402
 import wmr_list  # noqa: E402
 
@@ -386,7 +387,7 @@ def noise_section(a, rel_fig):
             sys.exit(f"report: {d}: {e}")
         sweeps.append((man, sweep_base(a.wmr, man), lines))
     return report_noise.section(sweeps, os.path.join(a.figures, "noise-delay.png"), f"{rel_fig}/noise-delay.png",
-                                wmr_list.colours(wmr_list.load(a.wmr)))
+                                plot_style.controller_styles(wmr_list.load(a.wmr)))
 
 
 def main():
@@ -404,6 +405,7 @@ def main():
     L.set_controllers(wmr_list.controllers(wmr_list.load(a.wmr)))
     L.write_atomic(a.out, build(a))
     print(f"report: wrote {os.path.relpath(os.path.abspath(a.out), ROOT)}")
+    plot_style.exit_on_defects("report")
 
 
 if __name__ == "__main__":

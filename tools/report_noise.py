@@ -156,16 +156,16 @@ def sign_statements(cur):
     return out
 
 
-def plot(sweeps, out, colours):
-    """sweeps: [(name, curves)]; rows: sweeps; columns: RMSE and chattering against noise and delay."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def plot(sweeps, out, styles):
+    """sweeps: [(name, curves)]; rows: sweeps; columns: RMSE and chattering against noise and delay.
+    A controller keeps its colour and marker from the shared style; tanh solid, sign dotted."""
+    import plot_style as S
     panels = (("noise", "rmse", "noise std (m, rad, m/s, rad/s)", "RMSE x + y + theta"),
               ("delay", "rmse", "delay [s]", "RMSE x + y + theta"),
               ("noise", "chattering", "noise std (m, rad, m/s, rad/s)", "chattering [N m/s]"),
               ("delay", "chattering", "delay [s]", "chattering [N m/s]"))
-    fig, axes = plt.subplots(len(sweeps), len(panels), figsize=(18, 4.2 * len(sweeps)), squeeze=False)
+    fig, axes = S.plt.subplots(len(sweeps), len(panels), figsize=(15, 3.6 * len(sweeps) + 0.9), squeeze=False)
+    handles = {}
     for row, (name, cur) in zip(axes, sweeps):
         for ax, (factor, index, xlabel, ylabel) in zip(row, panels):
             for k in sorted((k for k in cur if k[2] == factor), key=curve_key):
@@ -173,24 +173,23 @@ def plot(sweeps, out, colours):
                 if not pts:
                     continue
                 x = [lv for lv, _ in pts]
-                y = [s[index] for _, s in pts]
-                ls = "--" if k[1] == "sign" else "-"
-                ax.plot(x, y, ls, marker="o", ms=3, color=colours.get(k[0], "0.5"), label=f"{k[0]} ({k[1]})")
+                kw = dict(styles.get(k[0], {"color": "0.5", "marker": "o", "lw": 1.0}))
+                kw.update(ls=":" if k[1] == "sign" else "-", markersize=3.6, markeredgewidth=0.9,
+                          markerfacecolor="white" if k[1] == "sign" else kw["color"])
+                h, = ax.plot(x, [s[index] for _, s in pts], label=f"{k[0]} ({k[1]})", **kw)
+                handles.setdefault(k[:2], h)
                 lo = [s[index + "_ci"][0] if s[index + "_ci"] else s[index] for _, s in pts]
                 hi = [s[index + "_ci"][1] if s[index + "_ci"] else s[index] for _, s in pts]
-                ax.fill_between(x, lo, hi, color=colours.get(k[0], "0.5"), alpha=0.15, lw=0)
+                ax.fill_between(x, lo, hi, color=kw["color"], alpha=0.15, lw=0)
             ax.set_yscale("log")
-            ax.set_xlabel(xlabel, fontsize=8)
-            ax.set_ylabel(f"{ylabel}, log scale", fontsize=8)
-            ax.set_title(name, fontsize=9)
-            ax.grid(alpha=0.3)
-        row[0].legend(fontsize=6, ncol=2)
-    fig.suptitle("Noise and delay: main effect (mean over the other factor's levels) with bootstrap 95 % CI (band); "
-                 "dashed: sign switching",
-                 fontsize=10)
-    fig.tight_layout(rect=(0, 0, 1, 0.96))
-    fig.savefig(out, dpi=80, metadata={"Software": None})
-    plt.close(fig)
+            ax.set_xlabel(xlabel)
+            ax.set_ylabel(f"{ylabel}, log scale")
+            ax.set_title(name)
+    keys = sorted(handles, key=curve_key)
+    S.finish(fig, [handles[k] for k in keys], [f"{k[0]} ({k[1]})" for k in keys],
+             "Noise and delay: main effect (mean over the other factor's levels), bootstrap 95 % CI as band; "
+             "solid: tanh, dotted with open markers: sign switching", ncol=min(len(keys), 8))
+    S.save(fig, os.path.dirname(out) or ".", os.path.splitext(os.path.basename(out))[0])
 
 
 def structure(base_scn):
@@ -200,7 +199,7 @@ def structure(base_scn):
     return "extended" if aligned or (L.get(base_scn, "guidance.lateral_gain", 0) or 0) > 0 else "paper"
 
 
-def section(sweeps, fig_path, fig_rel, colours):
+def section(sweeps, fig_path, fig_rel, styles):
     """sweeps: [(sweep.json, resolved base scenario, results.jsonl lines)]. Draws the figure at
     fig_path (linked as fig_rel) and returns the section's lines."""
     out = ["## Noise and delay", "",
@@ -231,8 +230,9 @@ def section(sweeps, fig_path, fig_rel, colours):
         out += growth_statements(cur, "noise", "noise std") + growth_statements(cur, "delay", "delay [s]")
         out += sign_statements(cur) + [""]
     if named and fig_path:
-        plot(named, fig_path, colours)
-        out += [f"![RMSE and chattering against noise level and delay]({fig_rel})", ""]
+        plot(named, fig_path, styles)
+        out += [f"![RMSE and chattering against noise level and delay]({fig_rel})",
+                f"([PDF]({os.path.splitext(fig_rel)[0]}.pdf))", ""]
     return out
 
 
