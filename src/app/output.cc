@@ -95,8 +95,9 @@ void CsvFileWriter::Rows(const double* rows, std::size_t n_rows) {
     const double* row = rows + i * n_cols_;
     AppendCsvRow(buffer_, row, n_cols_);
     for (std::size_t c : keep_index_) kept_.push_back(row[c]);
+    // flushed by size, not by chunk: a short run's buffer peaks where a long run's does
+    if (buffer_.size() >= kFlushBytes) Flush();
   }
-  if (buffer_.size() >= (std::size_t{1} << 20)) Flush();
 }
 
 void CsvFileWriter::Flush() {

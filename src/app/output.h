@@ -46,6 +46,7 @@ class CsvFileWriter final : public RowSink {
   std::vector<std::size_t> keep_index_;
   std::vector<double> kept_;
   std::size_t n_cols_ = 0;
+  static constexpr std::size_t kFlushBytes = std::size_t{1} << 18;
   std::string buffer_;
   int fd_ = -1;
   int error_ = 0;  // errno of the first failed write

@@ -74,7 +74,7 @@ class RowSink {
   virtual void Columns(const std::vector<std::string>& names) = 0;
   virtual void Rows(const double* rows, std::size_t n_rows) = 0;  // row-major
 };
-inline constexpr std::size_t kSinkChunk = 4096;  // rows per hand-over
+inline constexpr std::size_t kSinkChunk = 512;  // rows per hand-over (a 20 s run at 10 ms has 2001)
 
 // Cooperative stop for signal handlers: RequestStop(sig) is async-signal-safe; every running
 // Simulate ends at its next step, incomplete, with failure "interrupted by signal N".
