@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <mujoco/mujoco.h>
 
 #include "controller_registry.h"
 #include "mujoco_plant.h"
@@ -48,6 +51,34 @@ TEST_F(Floor, LowFrictionMakesTheWheelsSlipAndHighFrictionDoesNot) {
   EXPECT_LT(standard, 0.005);  // soft-contact creep only (models/README.md)
   EXPECT_LT(high, 0.005);
   EXPECT_LT(high, low / 20);
+}
+
+// A model of the user's own keeps its wheel friction (and priority) unless plant.wheel_friction is
+// set: a copy of the built-in model with wheel friction 0.3 runs with 0.3, and the key overrides it.
+TEST_F(Floor, AModelKeepsItsOwnWheelFrictionUnlessTheKeyIsSet) {
+  const std::string dir = TempDir("floor-model");
+  auto copy = [&](const std::string& name, const std::string& from, const std::string& to) {
+    std::ifstream in(SourcePath("models/" + name));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!from.empty()) {
+      const auto at = text.find(from);
+      ASSERT_NE(at, std::string::npos) << from;
+      text.replace(at, from.size(), to);
+    }
+    std::ofstream(dir + "/" + name) << text;
+  };
+  copy("scene.xml", "", "");
+  copy("wmr3.xml", R"(<geom name="wheel_r" type="sphere")", R"(<geom name="wheel_r" friction="0.3 0.005 0.0001" type="sphere")");
+  auto friction = [&](std::vector<std::string> sets) {
+    sets.push_back("plant.model=" + dir + "/scene.xml");
+    MujocoPlant p(Paper("line", sets));
+    const int g = mj_name2id(p.model(), mjOBJ_GEOM, "wheel_r");
+    return std::make_pair(p.model()->geom_friction[3 * g], p.model()->geom_priority[g]);
+  };
+  EXPECT_EQ(friction({}).first, 0.3);
+  EXPECT_EQ(friction({}).second, 0);
+  EXPECT_EQ(friction({"plant.wheel_friction=0.7"}).first, 0.7);
+  EXPECT_GT(friction({"plant.wheel_friction=0.7"}).second, 0);
 }
 
 TEST_F(Floor, CasterRollingResistanceDeceleratesACoastingRobot) {

@@ -63,13 +63,13 @@ def balanced_mean(groups):
 INDICES = (("rmse", L.line_sum), ("chattering", lambda x: x["chattering"]))
 
 
-def summarise(by_other):
+def summarise(by_other, n_levels):
     """by_other: {level of the other factor: [line]}. The main effect at this level: each index
     averaged over the complete runs of each level of the other factor, then over those levels
     (so a level the draws happened to favour weighs no more), with its CI; the failures; and how
-    many of the other factor's levels had a complete run."""
+    many of the other factor's n_levels levels (the sweep's design) had a complete run."""
     every = [x for ls in by_other.values() for x in ls]
-    res = {"draws": len(every), "failed": sum(1 for x in every if not x["complete"]), "levels": len(by_other)}
+    res = {"draws": len(every), "failed": sum(1 for x in every if not x["complete"]), "levels": n_levels}
     for name, value in INDICES:
         groups = [[v for v in (value(x) for x in ls if x["complete"]) if v is not None and math.isfinite(v)]
                   for ls in by_other.values()]
@@ -78,15 +78,29 @@ def summarise(by_other):
     return res
 
 
+def design_levels(man, cell_map):
+    """(noise levels, delay levels) of the sweep's design: a factor's `choice` list in sweep.json,
+    else every level drawn for any controller."""
+    noise_keys, delay_key = factors(man)
+    out = []
+    for axis, key in enumerate((noise_keys[0], delay_key)):
+        item = next(v for v in man["vary"] if key in v["keys"])
+        seen = {level[axis] for by_level in cell_map.values() for level in by_level}
+        out.append(set(float(x) for x in item["choice"]) | seen if "choice" in item else seen)
+    return out
+
+
 def curves(lines, man, base_scn):
     """{(controller, switching, factor): [(level, summary)] by level}, factor 'noise' or 'delay'."""
     out = {}
-    for (c, sw), by_level in cells(lines, man, base_scn).items():
+    cell_map = cells(lines, man, base_scn)
+    design = design_levels(man, cell_map)
+    for (c, sw), by_level in cell_map.items():
         for factor, axis in (("noise", 0), ("delay", 1)):
             split = {}
             for level, ls in by_level.items():
                 split.setdefault(level[axis], {}).setdefault(level[1 - axis], []).extend(ls)
-            out[(c, sw, factor)] = sorted((lv, summarise(other)) for lv, other in split.items())
+            out[(c, sw, factor)] = sorted((lv, summarise(other, len(design[1 - axis]))) for lv, other in split.items())
     return out
 
 
@@ -104,7 +118,7 @@ def table(cur, factor, unit):
     keys = sorted((k for k in cur if k[2] == factor), key=curve_key)
     if not keys:
         return []
-    levels = [lv for lv, _ in cur[keys[0]]]
+    levels = sorted({lv for k in keys for lv, _ in cur[k]})  # every curve's, not the first's
     head = " | ".join(f"{L.fmt(lv)} {unit}" for lv in levels)
     out = [f"| controller | switching | index | {head} | failed |",
            "|---|---|---|" + "---|" * len(levels) + "---|"]

@@ -59,10 +59,12 @@ struct PlantSpec {
   // whose acceleration d is in eq. (5), as on the analytic plant; com: the chassis centre of
   // mass (adds a yaw moment the scenario does not have)
   enum class DisturbancePoint { kReference, kCom } disturbance_point = DisturbancePoint::kReference;
-  // mujoco plant: the floor. wheel_friction is the wheel-floor sliding coefficient (1: MuJoCo's
-  // default, the built-in model's); caster_rolling a rolling-resistance coefficient, a force
-  // caster_rolling * N against the caster's motion (0: the frictionless caster of models/wmr3.xml)
-  double wheel_friction = 1.0;
+  // mujoco plant: the floor. wheel_friction, when > 0, replaces the wheels' sliding friction
+  // coefficient and gives the wheel geoms contact priority, so it is the wheel-floor value; 0
+  // keeps the model's own (1 in models/wmr3.xml, MuJoCo's default). caster_rolling: a rolling-
+  // resistance coefficient, a force caster_rolling * N against the caster's motion (0: the
+  // frictionless caster of models/wmr3.xml)
+  double wheel_friction = 0.0;
   double caster_rolling = 0.0;
 
   template <class A>
@@ -74,7 +76,8 @@ struct PlantSpec {
     a.Enum(WMR_NVP(constraint), constraints);
     a.Str(WMR_NVP(model));
     a.Enum(WMR_NVP(disturbance_point), points);
-    a.Num(WMR_NVP(wheel_friction), Positive(), "", "wheel-floor sliding friction coefficient, mujoco plant");
+    a.Num(WMR_NVP(wheel_friction), Between(0, 10), "",
+          "wheel-floor sliding friction coefficient, mujoco plant; 0 = the model's own");
     a.Num(WMR_NVP(caster_rolling), Between(0, 1), "", "caster rolling-resistance coefficient, mujoco plant; 0 = none");
   }
 };
@@ -106,10 +109,10 @@ struct SensorsSpec {
 
   template <class A>
   void Serialize(A& a) {
-    a.Num(WMR_NVP(position_std), NonNegative(), "m", "on x and on y; 0 = exact");
-    a.Num(WMR_NVP(heading_std), NonNegative(), "rad", "0 = exact");
-    a.Num(WMR_NVP(velocity_std), NonNegative(), "m/s", "on each of xdot, ydot; 0 = exact");
-    a.Num(WMR_NVP(yaw_rate_std), NonNegative(), "rad/s", "0 = exact");
+    a.Num(WMR_NVP(position_std), Between(0, 10), "m", "on x and on y; 0 = exact");
+    a.Num(WMR_NVP(heading_std), Between(0, 3.141592653589793), "rad", "0 = exact");
+    a.Num(WMR_NVP(velocity_std), Between(0, 10), "m/s", "on each of xdot, ydot; 0 = exact");
+    a.Num(WMR_NVP(yaw_rate_std), Between(0, 10), "rad/s", "0 = exact");
     a.Int(WMR_NVP(encoder_ticks), 0, 1 << 30, "1/rev", "wheel encoders: speeds from tick counts; 0 = off");
     a.Seed(WMR_NVP(seed), "of the noise");
   }

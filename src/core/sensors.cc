@@ -1,6 +1,7 @@
 #include "sensors.h"
 
 #include <cmath>
+#include <limits>
 
 #include "numeric_text.h"
 
@@ -27,6 +28,12 @@ State Sensors::Read(const State& truth, const std::array<double, 2>& wheels) {
   if (spec_.encoder_ticks > 0) {
     const double per_tick = kTwoPi / spec_.encoder_ticks, r = robot_.wheel_radius;
     std::array<double, 2> rate{};
+    const bool finite = std::isfinite(wheels[0]) && std::isfinite(wheels[1]) && std::isfinite(truth.xdot) &&
+                        std::isfinite(truth.ydot) && std::isfinite(truth.thetadot) && std::isfinite(truth.theta);
+    if (!finite) {  // no tick count (and no UB casting one); the runner stops on the true state
+      m.xdot = m.ydot = m.thetadot = std::numeric_limits<double>::quiet_NaN();
+      return m;
+    }
     for (int w = 0; w < 2; ++w) {
       const long long now = static_cast<long long>(std::floor(wheels[w] / per_tick));
       // first read: the wheel as if it had turned at the true initial rate for one period

@@ -229,12 +229,14 @@ void MujocoPlant::SetTotals(mjData* scratch, double mass, double yaw_inertia, co
 // Wheel-floor friction and caster rolling resistance (mujoco_plant.h).
 void MujocoPlant::SetFloor(const PlantSpec& p, const std::string& path) {
   mjModel* m = m_.get();
-  int top = 0;
-  for (int g = 0; g < m->ngeom; ++g) top = std::max(top, m->geom_priority[g]);
-  for (const char* name : {"wheel_r", "wheel_l"}) {
-    const int g = Id(m, mjOBJ_GEOM, name, path);
-    m->geom_friction[3 * g] = p.wheel_friction;
-    m->geom_priority[g] = top + 1;
+  if (p.wheel_friction > 0) {  // 0: a user's model keeps its own wheel and floor friction
+    int top = 0;
+    for (int g = 0; g < m->ngeom; ++g) top = std::max(top, m->geom_priority[g]);
+    for (const char* name : {"wheel_r", "wheel_l"}) {
+      const int g = Id(m, mjOBJ_GEOM, name, path);
+      m->geom_friction[3 * g] = p.wheel_friction;
+      m->geom_priority[g] = top + 1;
+    }
   }
   caster_rolling_ = p.caster_rolling;
   if (caster_rolling_ > 0) {

@@ -29,10 +29,10 @@ std::vector<fs::path> SearchDirs() {
     dirs.push_back(p);
   };
   std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) add(exe.parent_path());
   Dl_info info{};
-  // for code in the executable dladdr names argv[0], which may be relative to a PATH entry
+  // Beside the shared object holding this code first (the Python module: /proc/self/exe is then
+  // the interpreter, whose folder is not ours). For code in the executable dladdr names argv[0],
+  // which may be relative to a PATH entry, so the executable's folder comes from /proc/self/exe.
   if (dladdr(reinterpret_cast<void*>(&SearchDirs), &info) && info.dli_fname &&
       std::string(info.dli_fname).find(".so") != std::string::npos) {
     const fs::path self = fs::weakly_canonical(info.dli_fname, ec);
@@ -41,6 +41,8 @@ std::vector<fs::path> SearchDirs() {
       add(self.parent_path().parent_path());
     }
   }
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) add(exe.parent_path());
   return dirs;
 }
 
