@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "controller_registry.h"
 #include "runner.h"
@@ -316,6 +317,71 @@ TEST(ScenarioYaml, StringsAreValidUtf8) {
   const auto ps = ProblemsFrom([&] { LoadSweepFile(dir + "/sweep.yaml"); });
   EXPECT_TRUE(Mentions(ps, ":2: sets[0]: not valid UTF-8")) << Fragment(ps);
   EXPECT_TRUE(Mentions(ps, ":4: vary[0].choice[1]: not valid UTF-8")) << Fragment(ps);
+  std::filesystem::remove_all(dir);
+}
+
+// controllers.*.KEY in a sweep: kept as written by the loader, expanded against the base in the
+// controller list's order, to the controllers that have KEY.
+TEST(SweepYaml, ControllerWildcardExpandsInListOrder) {
+  const std::string dir = TempDir("wmr-yaml");
+  Write(dir + "/base.yaml", "");
+  Write(dir + "/sweep.yaml",
+        "base: base.yaml\nvary:\n  - key: controllers.*.switching.type\n    choice: [tanh, sign]\n"
+        "  - keys: [robot.mass,\n           controllers.*.c1]\n    uniform: [1, 2]\n");
+  const SweepSpec written = LoadSweepFile(dir + "/sweep.yaml");
+  ASSERT_EQ(written.vary.size(), 2u);
+  EXPECT_EQ(written.vary[0].keys, std::vector<std::string>{"controllers.*.switching.type"});
+  EXPECT_EQ(written.vary[1].key_lines, (std::vector<int>{5, 6}));
+  const std::set<std::string> keys = {"controllers.b.switching.type", "controllers.a.switching.type",
+                                      "controllers.c.c1", "controllers.d.switching.type"};
+  auto has = [&](const std::string& k) { return keys.count(k) > 0; };
+  SweepSpec sw = written;
+  ExpandControllerKeys(sw, {"b", "c", "a"}, has);
+  EXPECT_EQ(sw.vary[0].keys, (std::vector<std::string>{"controllers.b.switching.type", "controllers.a.switching.type"}));
+  EXPECT_EQ(sw.vary[0].key_lines, (std::vector<int>{3, 3}));
+  EXPECT_EQ(sw.vary[1].keys, (std::vector<std::string>{"robot.mass", "controllers.c.c1"}));
+  // a controller added to the list joins (what sweep.json records, so resume sees the change)
+  SweepSpec more = written;
+  ExpandControllerKeys(more, {"b", "c", "a", "d"}, has);
+  EXPECT_EQ(more.vary[0].keys.size(), 3u);
+  EXPECT_EQ(more.vary[0].keys.back(), "controllers.d.switching.type");
+  // no controller has it
+  SweepSpec none = written;
+  const auto pn = ProblemsFrom([&] { ExpandControllerKeys(none, {"c"}, has); });
+  ASSERT_EQ(pn.size(), 1u) << Fragment(pn);
+  EXPECT_EQ(pn[0].line, 3);
+  EXPECT_EQ(pn[0].key, "vary[0].key");
+  EXPECT_NE(pn[0].message.find("'controllers.*.switching.type' matches no controller"), std::string::npos) << Fragment(pn);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SweepYaml, ControllerWildcardErrors) {
+  const std::string dir = TempDir("wmr-yaml");
+  Write(dir + "/base.yaml", "");
+  // '*' anywhere but the whole controller segment, each at its own line
+  Write(dir + "/sweep.yaml",
+        "base: base.yaml\nvary:\n  - keys: [controllers.*,\n           controllers.a*.c1,\n           sensors.*,\n"
+        "           controllers.*.switching.*,\n           \"*.c1\"]\n    uniform: [1, 2]\n");
+  const auto ps = ProblemsFrom([&] { LoadSweepFile(dir + "/sweep.yaml"); });
+  ASSERT_EQ(ps.size(), 5u) << Fragment(ps);
+  for (std::size_t k = 0; k < ps.size(); ++k) {
+    EXPECT_EQ(ps[k].line, static_cast<int>(3 + k)) << ps[k].ToString();
+    EXPECT_EQ(ps[k].key, "vary[0].keys[" + std::to_string(k) + "]");
+    EXPECT_NE(ps[k].message.find("'*' may stand only for the whole controller segment"), std::string::npos) << ps[k].ToString();
+  }
+  // the same key twice: an expansion and an explicit key, or one key in two items
+  Write(dir + "/sweep.yaml",
+        "base: base.yaml\nvary:\n  - {key: controllers.*.c1, uniform: [1, 2]}\n  - {key: controllers.a.c1, uniform: [1, 2]}\n"
+        "  - {keys: [robot.mass, robot.mass], uniform: [1, 2]}\n");
+  SweepSpec sw = LoadSweepFile(dir + "/sweep.yaml");
+  const auto pt = ProblemsFrom([&] { ExpandControllerKeys(sw, {"a", "b"}, [](const std::string& k) { return k != "controllers.b.c1"; }); });
+  ASSERT_EQ(pt.size(), 2u) << Fragment(pt);
+  EXPECT_EQ(pt[0].line, 4);
+  EXPECT_EQ(pt[0].key, "vary[1].key");
+  EXPECT_NE(pt[0].message.find("'controllers.a.c1' is reached twice (first by vary[0].key)"), std::string::npos) << Fragment(pt);
+  EXPECT_EQ(pt[1].line, 5);
+  EXPECT_EQ(pt[1].key, "vary[2].keys[1]");
+  EXPECT_NE(pt[1].message.find("'robot.mass' is reached twice (first by vary[2].keys[0])"), std::string::npos) << Fragment(pt);
   std::filesystem::remove_all(dir);
 }
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # wmr sweep / merge: sharded-then-merged equals unsharded bit for bit; a resumed sweep
 # completes without repeating finished runs; a draw reproduced alone with `wmr run` equals its
-# line; bad sweep files and bad draws are configuration errors.
+# line; bad sweep files and bad draws are configuration errors; controllers.*.KEY expands to
+# every controller with KEY, and resume and merge refuse a sweep expanded over another list.
 set -u
 wmr="$1"; src="$(cd "$2" && pwd)"
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
@@ -65,5 +66,37 @@ printf 'base: %s\nvary:\n  - {key: robot.mass, uniform: [-2, -1]}\n' "$src/confi
 ok "a draw that does not validate names the draw and key" "[ $? -eq 2 ] && grep -q 'baddraw.yaml:3: robot.mass: draw 0 (robot.mass=-[0-9.]*): must be > 0' $tmp/err && [ ! -e $tmp/x3 ]"
 "$wmr" sweep "$sw" --shard 3/2 --out "$tmp/x4" 2> "$tmp/err"
 ok "bad --shard is a usage error" "[ $? -eq 2 ]"
+
+# controllers.*.KEY: every controller that has KEY, in the list's order (as `wmr list --json` says)
+read -r -a sign_sets <<< "$(/usr/bin/python3 "$src/tools/wmr_list.py" --wmr "$wmr" --set-for switching.type=sign)"
+want="$(printf '%s\n' "${sign_sets[@]}" | sed -n 's/=sign$//p' | paste -sd, -)"
+nd=(--draws 2 --controllers hsmc --plants analytic)
+"$wmr" sweep "$src/configs/sweeps/noise-delay.yaml" "${nd[@]}" --out "$tmp/nd" > /dev/null
+ok "controllers.*.switching.type expands to $want" "[ \"\$(/usr/bin/python3 -c \"import json; print(','.join(json.load(open('$tmp/nd/sweep.json'))['vary'][3]['keys']))\")\" = '$want' ]"
+ok "every line sets each expanded key" "/usr/bin/python3 -c \"
+import json,sys
+want = '$want'.split(',')
+sys.exit(not all([s.split('=')[0] for s in json.loads(l)['sets'] if s.split('=')[0] in want] == want for l in open('$tmp/nd/results.jsonl')))\""
+# sweep.json stores the expansion: the same sweep spelt out resumes; a changed list is refused
+{ printf 'name: glob\nbase: %s\ndraws: 2\ncontrollers: [hsmc]\nplants: [analytic]\nvary:\n' "$src/configs/paper/sine.yaml"
+  printf '  - {key: controllers.*.switching.type, choice: [tanh, sign]}\n'; } > "$tmp/glob.yaml"
+sed "s/key: controllers.\*.switching.type/keys: [$want]/" "$tmp/glob.yaml" > "$tmp/spelt.yaml"
+"$wmr" sweep "$tmp/glob.yaml" --out "$tmp/glob" > /dev/null
+"$wmr" sweep "$tmp/spelt.yaml" --out "$tmp/glob" > "$tmp/out"
+ok "the expansion spelt out resumes the pattern's sweep" "[ $? -eq 0 ] && grep -q '2 already done, 0 run now' $tmp/out"
+/usr/bin/python3 -c "import json,sys; m=json.load(open(sys.argv[1])); m['vary'][0]['keys'].pop(); json.dump(m, open(sys.argv[1], 'w'), indent=2)" "$tmp/glob/sweep.json"
+"$wmr" sweep "$tmp/glob.yaml" --out "$tmp/glob" 2> "$tmp/err"
+ok "resume refuses a sweep expanded over another controller list" "[ $? -eq 2 ] && grep -q 'differs in vary' $tmp/err"
+for k in 0 1; do "$wmr" sweep "$tmp/glob.yaml" --shard $k/2 --out "$tmp/g$k" > /dev/null; done
+/usr/bin/python3 -c "import json,sys; m=json.load(open(sys.argv[1])); m['vary'][0]['keys'].pop(); json.dump(m, open(sys.argv[1], 'w'), indent=2)" "$tmp/g1/sweep.json"
+"$wmr" merge "$tmp/g0" "$tmp/g1" --out "$tmp/gm" 2> "$tmp/err"
+ok "merge refuses shards expanded over different controller lists" "[ $? -ne 0 ] && grep -q 'differs in vary' $tmp/err && [ ! -e $tmp/gm ]"
+# bad wildcards (tests/bad_sweeps/, each with its "# expect:" message): exit 2, nothing written
+for f in "$src"/tests/bad_sweeps/*.yaml; do
+  expect="$(sed -n 's/^# expect: //p' "$f" | head -1)"
+  b="$(basename "$f")"
+  "$wmr" sweep "$f" --out "$tmp/bad-$b" 2> "$tmp/err"; rc=$?
+  ok "$b: exit 2 (got $rc), '$expect'" "[ $rc -eq 2 ] && grep -qF -- '$f' $tmp/err && grep -qF -- \"\$expect\" $tmp/err && [ ! -e $tmp/bad-$b ]"
+done
 echo "sweep: $((n - fail)) passed, $fail failed"
 [ "$fail" -eq 0 ]

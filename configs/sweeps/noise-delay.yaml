@@ -21,7 +21,7 @@ vary:
     choice: [0, 0.002, 0.006, 0.02]
   - {key: actuation.delay, choice: [0, 0.02, 0.05, 0.08]}
   - {key: sensors.seed, choice: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16]}
-  - keys: [controllers.ahftsmc.switching.type, controllers.hsmc.switching.type, controllers.abhsmc.switching.type]
+  - key: controllers.*.switching.type
     choice: [tanh, sign]
   - {key: disturbances.0.terms.0.phase, uniform: [0, 6.283185307179586]}
   - {key: disturbances.0.terms.1.phase, uniform: [0, 6.283185307179586]}

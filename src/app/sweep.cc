@@ -57,9 +57,9 @@ std::uint64_t DrawSeed(std::uint64_t seed, std::uint64_t index) {
 }
 
 
-// Value at a dotted path (list items by index) of a YAML tree, or nullopt.
-bool Lookup(const YAML::Node& root, const std::string& key, double& out) {
-  YAML::Node cur = root;
+// The node at a dotted path (list items by index) of a YAML tree, if there is one.
+bool Find(const YAML::Node& root, const std::string& key, YAML::Node& cur) {
+  cur.reset(root);
   std::stringstream ss(key);
   for (std::string part; std::getline(ss, part, '.');) {
     YAML::Node next;
@@ -75,7 +75,13 @@ bool Lookup(const YAML::Node& root, const std::string& key, double& out) {
     }
     cur.reset(next);
   }
-  return cur.IsScalar() && YAML::convert<double>::decode(cur, out);
+  return true;
+}
+
+// The number at a dotted path of a YAML tree.
+bool Lookup(const YAML::Node& root, const std::string& key, double& out) {
+  YAML::Node cur;
+  return Find(root, key, cur) && cur.IsScalar() && YAML::convert<double>::decode(cur, out);
 }
 
 std::vector<std::string> Draw(const SweepSpec& spec, int index, const YAML::Node& base) {
@@ -469,7 +475,14 @@ SweepOutcome RunSweep(const SweepOptions& o) {
   const std::string base_resolved = EmitScenario(base);
   std::vector<int> draws;
   for (int i = o.shard; i < spec.draws; i += o.shards) draws.push_back(i);
-  const DrawMap scenarios = ValidateDraws(spec, draws, base_text, base, YAML::Load(base_resolved));
+  const YAML::Node resolved = YAML::Load(base_resolved);
+  // controllers.*.KEY: the manifest stores the expansion, so a changed controller list is a
+  // different sweep to resume and merge
+  ExpandControllerKeys(spec, ControllerNames(), [&](const std::string& key) {
+    YAML::Node n;
+    return Find(resolved, key, n);
+  });
+  const DrawMap scenarios = ValidateDraws(spec, draws, base_text, base, resolved);
 
   const json manifest = Manifest(spec, base_resolved, o.shard, o.shards);
   const DirLock lock = OpenSweepDir(dir, out.out, manifest);

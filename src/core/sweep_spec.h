@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,8 @@ namespace wmr {
 
 struct VaryItem {
   std::vector<std::string> keys;       // one drawn value applies to each
+  std::string keys_field = "keys";     // "key" or "keys", as written, for messages
+  std::vector<int> key_lines;          // of each key in the sweep file
   enum class Kind { kUniform, kNormal, kChoice } kind = Kind::kUniform;
   double a = 0, b = 0;                 // uniform [a, b]; normal mean a, standard deviation b
   std::vector<std::string> choices;    // choice: YAML scalars
@@ -30,7 +33,15 @@ struct SweepSpec {
   std::vector<VaryItem> vary;
 };
 
-// Throws ConfigError naming file, line and key.
+// Throws ConfigError naming file, line and key. A vary key may be `controllers.*.REST`; it is
+// kept as written until ExpandControllerKeys.
 SweepSpec LoadSweepFile(const std::string& path);
+
+// Replaces each `controllers.*.REST` vary key by controllers.NAME.REST for every NAME of
+// `controllers` (in that order) for which has(that key) holds in the resolved base scenario.
+// Throws ConfigError (file, line, key) on a pattern that reaches no controller and on a key
+// reached twice, by two vary keys or by one pattern and an explicit key.
+void ExpandControllerKeys(SweepSpec& spec, const std::vector<std::string>& controllers,
+                          const std::function<bool(const std::string&)>& has);
 
 }  // namespace wmr

@@ -1,11 +1,71 @@
 // Sweep files (sweep_spec.h): read with the scenario loader's archive, every problem reported.
 #include <algorithm>
+#include <map>
+#include <utility>
 
 #include "controller_registry.h"
 #include "sweep_spec.h"
 #include "yaml_archive.h"
 
 namespace wmr {
+
+namespace {
+
+const std::string kControllers = "controllers.", kPattern = "controllers.*.";
+
+bool IsPattern(const std::string& key) { return key.rfind(kPattern, 0) == 0; }
+
+// `*` is the whole controller segment, with a key below it, or nowhere.
+std::string WildcardProblem(const std::string& key) {
+  if (key.find('*') == std::string::npos) return "";
+  if (IsPattern(key) && key.size() > kPattern.size() && key.find('*', kPattern.size()) == std::string::npos) return "";
+  return "'" + key + "': '*' may stand only for the whole controller segment, as in controllers.*.switching.type";
+}
+
+// The path of keys[k] of vary item i, as the file spells it.
+std::string KeyPath(std::size_t i, const VaryItem& item, std::size_t k) {
+  const std::string at = "vary[" + std::to_string(i) + "]." + item.keys_field;
+  return item.keys_field == "key" ? at : at + "[" + std::to_string(k) + "]";
+}
+
+}  // namespace
+
+void ExpandControllerKeys(SweepSpec& spec, const std::vector<std::string>& controllers,
+                          const std::function<bool(const std::string&)>& has) {
+  std::vector<Problem> problems;
+  std::map<std::string, std::string> reached;  // key -> the vary key that reached it first
+  for (std::size_t i = 0; i < spec.vary.size(); ++i) {
+    VaryItem& item = spec.vary[i];
+    std::vector<std::string> expanded;
+    std::vector<int> lines;
+    for (std::size_t k = 0; k < item.keys.size(); ++k) {
+      const std::string& key = item.keys[k];
+      const std::string where = KeyPath(i, item, k);
+      const int line = k < item.key_lines.size() ? item.key_lines[k] : item.line;
+      std::vector<std::string> keys;
+      if (IsPattern(key)) {
+        const std::string rest = key.substr(kPattern.size());
+        for (const auto& c : controllers)
+          if (has(kControllers + c + "." + rest)) keys.push_back(kControllers + c + "." + rest);
+        if (keys.empty())
+          problems.push_back({spec.file, line, where, "'" + key + "' matches no controller (none has " + rest + ")"});
+      } else {
+        keys = {key};
+      }
+      for (auto& one : keys) {
+        const auto [it, fresh] = reached.emplace(one, where);
+        if (!fresh)
+          problems.push_back({spec.file, line, where,
+                              "'" + one + "' is reached twice (first by " + it->second + "): one value per key and draw"});
+        expanded.push_back(std::move(one));
+        lines.push_back(line);
+      }
+    }
+    item.keys = std::move(expanded);
+    item.key_lines = std::move(lines);
+  }
+  if (!problems.empty()) throw ConfigError(problems);
+}
 
 SweepSpec LoadSweepFile(const std::string& path) {
   const std::string text = ReadConfigFile(path);
@@ -28,7 +88,10 @@ SweepSpec LoadSweepFile(const std::string& path) {
     }
     std::string one;
     v.Str("key", one);
-    if (!one.empty()) item.keys = {one};
+    if (!one.empty()) {
+      item.keys = {one};
+      item.keys_field = "key";
+    }
     v.Scalars("keys", item.keys);
     const int kinds = v.Has("uniform") + v.Has("normal") + v.Has("choice");
     if (kinds != 1) v.ctx().Add(v.path(), nullptr, "give exactly one of uniform: [lo, hi], normal: [mean, std], choice: [...]");
@@ -57,7 +120,18 @@ SweepSpec LoadSweepFile(const std::string& path) {
       v.ctx().Add(v.path() + ".mode", nullptr, "choice values are absolute");
   });
   r.Finish();
-  for (std::size_t i = 0; i < sw.vary.size(); ++i) sw.vary[i].line = ctx.LineOf("vary[" + std::to_string(i) + "]");
+  for (std::size_t i = 0; i < sw.vary.size(); ++i) {
+    VaryItem& item = sw.vary[i];
+    const std::string at = "vary[" + std::to_string(i) + "]";
+    item.line = ctx.LineOf(at);
+    const YAML::Node items = std::as_const(root)["vary"], entry = items[i], field = entry[item.keys_field];
+    for (std::size_t k = 0; k < item.keys.size(); ++k) {
+      const bool listed = field.IsSequence() && k < field.size() && field[k].Mark().line >= 0;
+      item.key_lines.push_back(listed ? field[k].Mark().line + 1 : ctx.LineOf(at + "." + item.keys_field));
+      if (const std::string why = WildcardProblem(item.keys[k]); !why.empty())
+        ctx.Add({path, item.key_lines[k], KeyPath(i, item, k), why});
+    }
+  }
   if (sw.base.empty()) ctx.Add("base", nullptr, "the base scenario is required");
   if (ValidUtf8(sw.name))  // else Str has said so
     if (const std::string why = NameProblem(sw.name); !why.empty()) ctx.Add("name", nullptr, why);
