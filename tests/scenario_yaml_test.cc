@@ -322,12 +322,23 @@ TEST(ScenarioYaml, StringsAreValidUtf8) {
 
 // controllers.*.KEY in a sweep: kept as written by the loader, expanded against the base in the
 // controller list's order, to the controllers that have KEY.
-TEST(SweepYaml, ControllerWildcardExpandsInListOrder) {
+void ExpectProblem(const Problem& p, int line, const std::string& key, const std::string& fragment) {
+  EXPECT_EQ(p.line, line) << p.ToString();
+  EXPECT_EQ(p.key, key) << p.ToString();
+  EXPECT_NE(p.message.find(fragment), std::string::npos) << p.ToString();
+}
+
+// A folder with an empty base.yaml and sweep.yaml holding `vary`.
+std::string SweepDir(const std::string& vary) {
   const std::string dir = TempDir("wmr-yaml");
   Write(dir + "/base.yaml", "");
-  Write(dir + "/sweep.yaml",
-        "base: base.yaml\nvary:\n  - key: controllers.*.switching.type\n    choice: [tanh, sign]\n"
-        "  - keys: [robot.mass,\n           controllers.*.c1]\n    uniform: [1, 2]\n");
+  Write(dir + "/sweep.yaml", "base: base.yaml\nvary:\n" + vary);
+  return dir;
+}
+
+TEST(SweepYaml, ControllerWildcardExpandsInListOrder) {
+  const std::string dir = SweepDir("  - key: controllers.*.switching.type\n    choice: [tanh, sign]\n"
+                                   "  - keys: [robot.mass,\n           controllers.*.c1]\n    uniform: [1, 2]\n");
   const SweepSpec written = LoadSweepFile(dir + "/sweep.yaml");
   ASSERT_EQ(written.vary.size(), 2u);
   EXPECT_EQ(written.vary[0].keys, std::vector<std::string>{"controllers.*.switching.type"});
@@ -349,26 +360,19 @@ TEST(SweepYaml, ControllerWildcardExpandsInListOrder) {
   SweepSpec none = written;
   const auto pn = ProblemsFrom([&] { ExpandControllerKeys(none, {"c"}, has); });
   ASSERT_EQ(pn.size(), 1u) << Fragment(pn);
-  EXPECT_EQ(pn[0].line, 3);
-  EXPECT_EQ(pn[0].key, "vary[0].key");
-  EXPECT_NE(pn[0].message.find("'controllers.*.switching.type' matches no controller"), std::string::npos) << Fragment(pn);
+  ExpectProblem(pn[0], 3, "vary[0].key", "'controllers.*.switching.type' matches no controller");
   std::filesystem::remove_all(dir);
 }
 
 TEST(SweepYaml, ControllerWildcardErrors) {
-  const std::string dir = TempDir("wmr-yaml");
-  Write(dir + "/base.yaml", "");
   // '*' anywhere but the whole controller segment, each at its own line
-  Write(dir + "/sweep.yaml",
-        "base: base.yaml\nvary:\n  - keys: [controllers.*,\n           controllers.a*.c1,\n           sensors.*,\n"
-        "           controllers.*.switching.*,\n           \"*.c1\"]\n    uniform: [1, 2]\n");
+  const std::string dir = SweepDir("  - keys: [controllers.*,\n           controllers.a*.c1,\n           sensors.*,\n"
+                                   "           controllers.*.switching.*,\n           \"*.c1\"]\n    uniform: [1, 2]\n");
   const auto ps = ProblemsFrom([&] { LoadSweepFile(dir + "/sweep.yaml"); });
   ASSERT_EQ(ps.size(), 5u) << Fragment(ps);
-  for (std::size_t k = 0; k < ps.size(); ++k) {
-    EXPECT_EQ(ps[k].line, static_cast<int>(3 + k)) << ps[k].ToString();
-    EXPECT_EQ(ps[k].key, "vary[0].keys[" + std::to_string(k) + "]");
-    EXPECT_NE(ps[k].message.find("'*' may stand only for the whole controller segment"), std::string::npos) << ps[k].ToString();
-  }
+  for (std::size_t k = 0; k < ps.size(); ++k)
+    ExpectProblem(ps[k], static_cast<int>(3 + k), "vary[0].keys[" + std::to_string(k) + "]",
+                  "'*' may stand only for the whole controller segment");
   // the same key twice: an expansion and an explicit key, or one key in two items
   Write(dir + "/sweep.yaml",
         "base: base.yaml\nvary:\n  - {key: controllers.*.c1, uniform: [1, 2]}\n  - {key: controllers.a.c1, uniform: [1, 2]}\n"
@@ -376,12 +380,8 @@ TEST(SweepYaml, ControllerWildcardErrors) {
   SweepSpec sw = LoadSweepFile(dir + "/sweep.yaml");
   const auto pt = ProblemsFrom([&] { ExpandControllerKeys(sw, {"a", "b"}, [](const std::string& k) { return k != "controllers.b.c1"; }); });
   ASSERT_EQ(pt.size(), 2u) << Fragment(pt);
-  EXPECT_EQ(pt[0].line, 4);
-  EXPECT_EQ(pt[0].key, "vary[1].key");
-  EXPECT_NE(pt[0].message.find("'controllers.a.c1' is reached twice (first by vary[0].key)"), std::string::npos) << Fragment(pt);
-  EXPECT_EQ(pt[1].line, 5);
-  EXPECT_EQ(pt[1].key, "vary[2].keys[1]");
-  EXPECT_NE(pt[1].message.find("'robot.mass' is reached twice (first by vary[2].keys[0])"), std::string::npos) << Fragment(pt);
+  ExpectProblem(pt[0], 4, "vary[1].key", "'controllers.a.c1' is reached twice (first by vary[0].key)");
+  ExpectProblem(pt[1], 5, "vary[2].keys[1]", "'robot.mass' is reached twice (first by vary[2].keys[0])");
   std::filesystem::remove_all(dir);
 }
 

@@ -412,6 +412,15 @@ DrawMap ValidateDraws(const SweepSpec& spec, const std::vector<int>& draws, cons
   return scenarios;
 }
 
+// controllers.*.KEY over the controllers whose section in the resolved base has KEY. The
+// manifest stores the expansion: a changed controller list is another sweep to resume or merge.
+void ExpandAgainst(SweepSpec& spec, const YAML::Node& resolved) {
+  ExpandControllerKeys(spec, ControllerNames(), [&](const std::string& key) {
+    YAML::Node n;
+    return Find(resolved, key, n);
+  });
+}
+
 struct Task {
   int draw;
   std::string controller, plant;
@@ -476,12 +485,7 @@ SweepOutcome RunSweep(const SweepOptions& o) {
   std::vector<int> draws;
   for (int i = o.shard; i < spec.draws; i += o.shards) draws.push_back(i);
   const YAML::Node resolved = YAML::Load(base_resolved);
-  // controllers.*.KEY: the manifest stores the expansion, so a changed controller list is a
-  // different sweep to resume and merge
-  ExpandControllerKeys(spec, ControllerNames(), [&](const std::string& key) {
-    YAML::Node n;
-    return Find(resolved, key, n);
-  });
+  ExpandAgainst(spec, resolved);
   const DrawMap scenarios = ValidateDraws(spec, draws, base_text, base, resolved);
 
   const json manifest = Manifest(spec, base_resolved, o.shard, o.shards);

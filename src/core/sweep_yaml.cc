@@ -1,7 +1,6 @@
 // Sweep files (sweep_spec.h): read with the scenario loader's archive, every problem reported.
 #include <algorithm>
 #include <map>
-#include <utility>
 
 #include "controller_registry.h"
 #include "sweep_spec.h"
@@ -26,6 +25,22 @@ std::string WildcardProblem(const std::string& key) {
 std::string KeyPath(std::size_t i, const VaryItem& item, std::size_t k) {
   const std::string at = "vary[" + std::to_string(i) + "]." + item.keys_field;
   return item.keys_field == "key" ? at : at + "[" + std::to_string(k) + "]";
+}
+
+// Each vary item's line and each key's, and a misplaced `*` in a key.
+void NoteVaryLines(Ctx& ctx, const YAML::Node& root, SweepSpec& sw) {
+  for (std::size_t i = 0; i < sw.vary.size(); ++i) {
+    VaryItem& item = sw.vary[i];
+    const std::string at = "vary[" + std::to_string(i) + "]";
+    item.line = ctx.LineOf(at);
+    const YAML::Node items = root["vary"], entry = items[i], field = entry[item.keys_field];
+    for (std::size_t k = 0; k < item.keys.size(); ++k) {
+      const bool listed = field.IsSequence() && k < field.size() && field[k].Mark().line >= 0;
+      item.key_lines.push_back(listed ? field[k].Mark().line + 1 : ctx.LineOf(at + "." + item.keys_field));
+      if (const std::string why = WildcardProblem(item.keys[k]); !why.empty())
+        ctx.Add({sw.file, item.key_lines[k], KeyPath(i, item, k), why});
+    }
+  }
 }
 
 }  // namespace
@@ -120,18 +135,7 @@ SweepSpec LoadSweepFile(const std::string& path) {
       v.ctx().Add(v.path() + ".mode", nullptr, "choice values are absolute");
   });
   r.Finish();
-  for (std::size_t i = 0; i < sw.vary.size(); ++i) {
-    VaryItem& item = sw.vary[i];
-    const std::string at = "vary[" + std::to_string(i) + "]";
-    item.line = ctx.LineOf(at);
-    const YAML::Node items = std::as_const(root)["vary"], entry = items[i], field = entry[item.keys_field];
-    for (std::size_t k = 0; k < item.keys.size(); ++k) {
-      const bool listed = field.IsSequence() && k < field.size() && field[k].Mark().line >= 0;
-      item.key_lines.push_back(listed ? field[k].Mark().line + 1 : ctx.LineOf(at + "." + item.keys_field));
-      if (const std::string why = WildcardProblem(item.keys[k]); !why.empty())
-        ctx.Add({path, item.key_lines[k], KeyPath(i, item, k), why});
-    }
-  }
+  NoteVaryLines(ctx, root, sw);
   if (sw.base.empty()) ctx.Add("base", nullptr, "the base scenario is required");
   if (ValidUtf8(sw.name))  // else Str has said so
     if (const std::string why = NameProblem(sw.name); !why.empty()) ctx.Add("name", nullptr, why);
