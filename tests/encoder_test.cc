@@ -1,17 +1,23 @@
 // VideoEncoder's writer thread: what reaches ffmpeg is every frame, in order, byte for byte,
 // though the caller reuses its buffer at once; an ffmpeg that stops reading is an error that
-// leaves no file. ffmpeg is replaced (WMR_FFMPEG) by a script that stores its input raw.
+// leaves no file, and so is one that writes nothing; a stop request ends a wait on an ffmpeg
+// that hangs, killing it. ffmpeg is replaced (WMR_FFMPEG) by a script that stores its input raw.
 #include <gtest/gtest.h>
 #include <stdlib.h>
 #include <sys/stat.h>
 
+#include <signal.h>
+
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "encoder.h"
+#include "runner.h"
 #include "test_support.h"
 
 namespace wmr {
@@ -68,6 +74,61 @@ TEST(Encoder, FfmpegThatStopsReadingIsAnErrorAndLeavesNoFile) {
   EXPECT_TRUE(threw);
   EXPECT_FALSE(fs::exists(dir + "/v.mp4"));
   for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().string().find("partial"), std::string::npos);
+}
+
+void ExpectNoVideo(const std::string& dir) {
+  EXPECT_FALSE(fs::exists(dir + "/v.mp4"));
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().string().find("partial"), std::string::npos);
+}
+
+TEST(Encoder, FfmpegThatWritesNothingIsAnError) {
+  const std::string dir = test::TempDir("encoder");
+  ::setenv("WMR_FFMPEG", FakeFfmpeg(dir, "eats", "cat > /dev/null").c_str(), 1);
+  std::vector<unsigned char> frame(64 * 48 * 3, 7);
+  std::string what;
+  try {
+    VideoEncoder enc(dir + "/v.mp4", 64, 48, 10, 23);
+    for (int k = 0; k < 5; ++k) enc.Write(frame.data());
+    enc.Finish();
+  } catch (const VideoError& e) {
+    what = e.what();
+  }
+  ::unsetenv("WMR_FFMPEG");
+  EXPECT_NE(what.find("wrote nothing"), std::string::npos) << what;
+  ExpectNoVideo(dir);
+}
+
+TEST(Encoder, StopRequestEndsTheWaitOnAHungFfmpegAndKillsIt) {
+  const std::string dir = test::TempDir("encoder");
+  // never reads: Write blocks once the pipe and the queue are full
+  ::setenv("WMR_FFMPEG", FakeFfmpeg(dir, "hangs", "echo $$ > \"${0%/*}/pid\"; exec sleep 40").c_str(), 1);
+  std::vector<unsigned char> frame(64 * 48 * 3, 7);
+  std::string what;
+  std::thread stopper([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    RequestStop(SIGINT);
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    VideoEncoder enc(dir + "/v.mp4", 64, 48, 10, 23);
+    for (int k = 0; k < 10000; ++k) enc.Write(frame.data());  // far more than the pipe holds
+    enc.Finish();
+  } catch (const VideoError& e) {
+    what = e.what();
+  }
+  stopper.join();
+  ClearStop();
+  ::unsetenv("WMR_FFMPEG");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_NE(what.find("interrupted"), std::string::npos) << what;
+  EXPECT_LT(seconds, 10.0);  // against a 40 s hang: the stop was seen, not waited out
+  std::ifstream pid_file(dir + "/pid");
+  pid_t pid = -1;
+  pid_file >> pid;
+  ASSERT_GT(pid, 0);
+  EXPECT_NE(::kill(pid, 0), 0);  // killed and reaped
+  fs::remove(dir + "/pid");
+  ExpectNoVideo(dir);
 }
 
 }  // namespace

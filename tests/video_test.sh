@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Headless video: a short render is H.264/yuv420p with the expected frame count and duration,
 # its frames are not blank, the robot moves, the ghost changes the picture, the run's numbers
-# do not depend on rendering, and a missing ffmpeg is an error (exit 1, no file).
+# do not depend on rendering, a missing, failing or empty-handed ffmpeg is an error (exit 1, no
+# file), and one SIGINT ends a run whose ffmpeg hangs (exit 130, ffmpeg killed, no file).
 set -u
 wmr="$1"; src="$2"
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
@@ -63,6 +64,35 @@ rc=$?
 ok "failing ffmpeg exits 1 (got $rc)" "[ $rc -eq 1 ]"
 ok "failing ffmpeg is reported" "grep -q 'ffmpeg' $tmp/err"
 ok "failing ffmpeg leaves no video" "[ ! -e $tmp/e.mp4 ]"
+# an ffmpeg that exits 0 without writing anything: a failure like the others
+printf '#!/bin/sh\ncat > /dev/null\n' > "$tmp/eatffmpeg"; chmod +x "$tmp/eatffmpeg"
+WMR_FFMPEG="$tmp/eatffmpeg" "$wmr" run "$line" --plant mujoco --video "$tmp/g.mp4" --out "$tmp/g" "${small[@]}" 2> "$tmp/err"
+rc=$?
+ok "empty-output ffmpeg exits 1 (got $rc)" "[ $rc -eq 1 ]"
+ok "empty-output ffmpeg is reported" "grep -q 'wrote nothing' $tmp/err"
+ok "empty-output ffmpeg leaves no video" "[ ! -e $tmp/g.mp4 ] && [ -z \"\$(ls -a $tmp | grep mp4.partial)\" ]"
+# an ffmpeg that never reads: one SIGINT ends the run promptly (10 s against a 40 s hang), kills
+# ffmpeg and leaves no video
+printf '#!/bin/sh\necho $$ > "${0%%/*}/hang.pid"\nexec sleep 40\n' > "$tmp/hangffmpeg"; chmod +x "$tmp/hangffmpeg"
+WMR_FFMPEG="$tmp/hangffmpeg" "$wmr" run "$line" --plant mujoco --video "$tmp/h.mp4" --out "$tmp/h" \
+  "${small[@]}" --set time.duration=5 2> "$tmp/err" &
+wpid=$!
+for _ in $(seq 100); do [ -s "$tmp/hang.pid" ] && break; sleep 0.1; done
+sleep 1  # the run is now blocked on the full pipe
+kill -INT "$wpid"
+for _ in $(seq 100); do kill -0 "$wpid" 2> /dev/null || break; sleep 0.1; done
+if kill -0 "$wpid" 2> /dev/null; then
+  ok "one SIGINT ends a run on a hung ffmpeg within 10 s" false
+  kill -KILL "$wpid"
+fi
+wait "$wpid"
+rc=$?
+ok "interrupted run exits 130 (got $rc)" "[ $rc -eq 130 ]"
+ok "interrupted run says so" "grep -q 'interrupted' $tmp/err && grep -q 'no video written' $tmp/err"
+hpid="$(cat "$tmp/hang.pid" 2> /dev/null)"
+ok "hung ffmpeg is killed (pid $hpid)" "[ -n \"$hpid\" ] && ! kill -0 $hpid 2> /dev/null"
+[ -n "$hpid" ] && kill -KILL "$hpid" 2> /dev/null
+ok "interrupted run leaves no video" "[ ! -e $tmp/h.mp4 ] && [ -z \"\$(ls -a $tmp | grep mp4.partial)\" ]"
 # --video on the analytic plant is a usage error
 "$wmr" run "$line" --plant analytic --video "$tmp/f.mp4" --out "$tmp/f" "${small[@]}" 2> "$tmp/err"
 ok "video needs mujoco (exit 2)" "[ $? -eq 2 ] && grep -q 'needs the mujoco plant' $tmp/err"

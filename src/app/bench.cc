@@ -21,6 +21,7 @@
 #include "controller_registry.h"
 #include "mujoco_plant.h"
 #include "observer.h"
+#include "pool.h"
 #include "plants.h"
 #include "runner.h"
 #include "scenario_yaml.h"
@@ -345,10 +346,14 @@ class ScopedEnv {
   std::string old_;
 };
 
-// An "ffmpeg" that takes the frames and discards them: separates encoding from rendering.
+// every parallel job's video must fit the encoder's registry of temporaries (second Ctrl-C)
+static_assert(kMaxVideosAtOnce > kMaxJobs, "encoder registry smaller than the job limit");
+
+// An "ffmpeg" that takes the frames and discards them (a one-byte video: an empty one is an
+// encoder failure): separates encoding from rendering.
 fs::path WriteDiscardingFfmpeg(const fs::path& dir) {
   const fs::path discard = dir / "discard-ffmpeg";
-  std::ofstream(discard) << "#!/bin/sh\nfor a; do last=\"$a\"; done\ncat > /dev/null\n: > \"$last\"\n";
+  std::ofstream(discard) << "#!/bin/sh\nfor a; do last=\"$a\"; done\ncat > /dev/null\nprintf x > \"$last\"\n";
   fs::permissions(discard, fs::perms::owner_all);
   return discard;
 }
@@ -395,26 +400,38 @@ std::vector<BenchFigure> RenderFigures(const RenderRates& r) {
   return figs;
 }
 
-// An "ffmpeg" that stores the raw frames in `raw` (and writes an empty video).
-fs::path WriteCapturingFfmpeg(const fs::path& dir, const fs::path& raw) {
+// An "ffmpeg" that stores the raw frames in `dir`/frames.rgb (and writes a one-byte video). The
+// script finds that file from its own path ($0), so no path is ever quoted into shell code.
+fs::path WriteCapturingFfmpeg(const fs::path& dir) {
   const fs::path capture = dir / "capture-ffmpeg";
-  std::ofstream(capture) << "#!/bin/sh\nfor a; do last=\"$a\"; done\ncat > '" << raw.string() << "'\n: > \"$last\"\n";
+  std::ofstream(capture) << "#!/bin/sh\nfor a; do last=\"$a\"; done\ncat > \"${0%/*}/frames.rgb\"\nprintf x > \"$last\"\n";
   fs::permissions(capture, fs::perms::owner_all);
   return capture;
+}
+
+// The ffmpeg the encoder would run: $WMR_FFMPEG, else the one on PATH (a bare name is looked up
+// there, as posix_spawnp does). Throws when there is none.
+std::string BenchFfmpeg() {
+  const char* env = std::getenv("WMR_FFMPEG");
+  const std::string name = env && *env ? env : "ffmpeg";
+  const std::string found = name.find('/') != std::string::npos ? name : FindOnPath(name);
+  if (found.empty() || ::access(found.c_str(), X_OK) != 0)
+    throw std::runtime_error("bench: cannot run ffmpeg ('" + name + "'): install ffmpeg, or set WMR_FFMPEG");
+  return found;
 }
 
 // x264 presets around the one in use: encoding rate of the same raw frames by ffmpeg alone
 // (all cores, nothing else running) and the file size, at the encoder's crf.
 std::vector<BenchFigure> BenchPresets(const Scenario& s, const fs::path& dir, long frames) {
+  const std::string ffmpeg = BenchFfmpeg();
   const fs::path raw = dir / "frames.rgb";
   {
-    const ScopedEnv capture("WMR_FFMPEG", WriteCapturingFfmpeg(dir, raw).string());
+    const ScopedEnv capture("WMR_FFMPEG", WriteCapturingFfmpeg(dir).string());
     RunWithVideo(s, (dir / "capture.mp4").string(), false);
   }
   const std::string size = std::to_string(s.video.width) + "x" + std::to_string(s.video.height);
   char fps[32];
   std::snprintf(fps, sizeof fps, "%g", s.video.fps);
-  const std::string ffmpeg = FindOnPath("ffmpeg");
   std::vector<BenchFigure> figs;
   for (const char* preset : {"ultrafast", "superfast", "veryfast", "faster", "medium"}) {
     StopPoint();

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,33 +18,44 @@
 #include <string>
 #include <vector>
 
+#include "runner.h"  // StopRequested
+
 extern char** environ;
 
 namespace wmr {
 
 namespace {
-// Temporary videos in the making, for UnlinkPartialVideos() from a signal handler: fixed slots,
-// no allocation, lock-free.
-constexpr int kSlots = 16;
+// Temporary videos in the making and their ffmpeg process groups, for UnlinkPartialVideos()
+// from a signal handler: fixed slots, no allocation, lock-free.
+constexpr int kSlots = kMaxVideosAtOnce;
 std::atomic<bool> g_used[kSlots], g_ready[kSlots];
+std::atomic<pid_t> g_pids[kSlots];
 char g_paths[kSlots][4096];
 
 int RegisterPartial(const std::string& path) {
-  if (path.size() >= sizeof g_paths[0]) return -1;
+  if (path.size() >= sizeof g_paths[0]) throw VideoError("video: path too long: " + path);
   for (int i = 0; i < kSlots; ++i)
     if (!g_used[i].exchange(true)) {
       std::memcpy(g_paths[i], path.c_str(), path.size() + 1);
+      g_pids[i].store(-1);
       g_ready[i].store(true);
       return i;
     }
-  return -1;
+  throw VideoError("video: more than " + std::to_string(kSlots) + " videos in the making at once");
 }
 
 void UnregisterPartial(int& slot) {
   if (slot < 0) return;
   g_ready[slot].store(false);
+  g_pids[slot].store(-1);
   g_used[slot].store(false);
   slot = -1;
+}
+
+// ffmpeg runs in a process group of its own (pgid = pid): killing the group also ends any child
+// a wrapper script started that still holds the pipe, so a write blocked on it fails at once.
+void KillGroup(pid_t pid) {
+  if (pid > 0) ::kill(-pid, SIGKILL);
 }
 
 std::string Fps(double fps) {
@@ -65,7 +77,10 @@ std::vector<std::string> FfmpegArgs(const std::string& ffmpeg, int width, int he
 
 void UnlinkPartialVideos() {
   for (int i = 0; i < kSlots; ++i)
-    if (g_ready[i].load()) ::unlink(g_paths[i]);
+    if (g_ready[i].load()) {
+      KillGroup(g_pids[i].load());
+      ::unlink(g_paths[i]);
+    }
 }
 
 VideoEncoder::VideoEncoder(const std::string& path, int width, int height, double fps, int crf)
@@ -100,7 +115,12 @@ void VideoEncoder::CreatePartial() {
   const int fd = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) throw VideoError("video: cannot create " + partial_ + ": " + std::strerror(errno));
   ::close(fd);
-  slot_ = RegisterPartial(partial_);
+  try {
+    slot_ = RegisterPartial(partial_);
+  } catch (const VideoError&) {
+    Abandon();
+    throw;
+  }
 }
 
 // ffmpeg reading frames from the pipe fd_; abandons the partial file if it cannot start.
@@ -117,7 +137,12 @@ void VideoEncoder::StartFfmpeg(const std::string& ffmpeg, std::vector<std::strin
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_adddup2(&fa, pipefd[0], STDIN_FILENO);
-  const int rc = posix_spawnp(&pid_, ffmpeg.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
+  const int rc = posix_spawnp(&pid_, ffmpeg.c_str(), &fa, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&fa);
   close(pipefd[0]);
   if (rc != 0) {
@@ -128,6 +153,7 @@ void VideoEncoder::StartFfmpeg(const std::string& ffmpeg, std::vector<std::strin
                      (rc == ENOENT ? " (install ffmpeg, or set WMR_FFMPEG)" : ""));
   }
   fd_ = pipefd[1];
+  if (slot_ >= 0) g_pids[slot_].store(pid_);
 }
 
 VideoEncoder::~VideoEncoder() { Abandon(); }
@@ -136,6 +162,12 @@ VideoEncoder::~VideoEncoder() { Abandon(); }
 // a failed write (kept in error_; it stops taking frames).
 void VideoEncoder::WriterLoop() {
   std::unique_lock<std::mutex> lock(mu_);
+  WriterQueue(lock);
+  writer_done_ = true;
+  cv_.notify_all();
+}
+
+void VideoEncoder::WriterQueue(std::unique_lock<std::mutex>& lock) {
   for (;;) {
     cv_.wait(lock, [this] { return !ready_.empty() || closing_; });
     if (ready_.empty()) return;
@@ -173,42 +205,58 @@ bool VideoEncoder::WriteFrame(const unsigned char* rgb) {
 }
 
 // Ends the writer thread: after the queued frames, or at once dropping them (ffmpeg must then be
-// gone already, so that a write in progress fails).
+// gone already, so that a write in progress fails). A stop request while the queue drains kills
+// ffmpeg, so a hung one cannot hold the run.
 void VideoEncoder::StopWriter(bool drop_queued) {
   if (!writer_.joinable()) return;
   {
-    const std::lock_guard<std::mutex> lock(mu_);
+    std::unique_lock<std::mutex> lock(mu_);
     closing_ = true;
     if (drop_queued) ready_.clear();
+    cv_.notify_all();
+    while (!writer_done_ && !StopRequested()) cv_.wait_for(lock, kStopPoll);
   }
-  cv_.notify_all();
+  if (StopRequested()) KillGroup(pid_);
   writer_.join();
 }
 
+// Waits for ffmpeg; a stop request meanwhile kills it. The wait status, or -1.
+int VideoEncoder::ReapFfmpeg() {
+  int status = -1;
+  while (pid_ > 0 && waitpid(pid_, &status, 0) < 0) {
+    if (errno != EINTR) break;
+    if (StopRequested()) KillGroup(pid_);
+  }
+  if (slot_ >= 0) g_pids[slot_].store(-1);
+  pid_ = -1;
+  return status;
+}
+
 void VideoEncoder::Abandon() {
-  if (pid_ > 0) kill(pid_, SIGTERM);  // a write blocked on the full pipe then fails
+  KillGroup(pid_);  // a write blocked on the full pipe then fails
   StopWriter(true);
   if (fd_ >= 0) close(fd_);
   fd_ = -1;
-  if (pid_ > 0) {
-    int status;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-  }
+  ReapFfmpeg();
   if (!partial_.empty()) std::remove(partial_.c_str());
   partial_.clear();
   UnregisterPartial(slot_);
 }
 
+void VideoEncoder::Fail(const std::string& why) {
+  Abandon();
+  throw VideoError(why);
+}
+
 void VideoEncoder::Write(const unsigned char* rgb) {
   if (fd_ < 0) throw VideoError("video: encoder is closed");
   std::unique_lock<std::mutex> lock(mu_);
-  cv_.wait(lock, [this] { return !free_.empty() || !error_.empty(); });
-  if (!error_.empty()) {
-    const std::string why = error_;
+  // polled: a stop request (a signal handler) cannot notify the condition
+  while (free_.empty() && error_.empty() && !StopRequested()) cv_.wait_for(lock, kStopPoll);
+  if (!error_.empty() || StopRequested()) {
+    const std::string why = error_.empty() ? std::string(kInterrupted) : error_;
     lock.unlock();
-    Abandon();
-    throw VideoError(why);
+    Fail(why);
   }
   const int b = free_.front();
   free_.pop_front();
@@ -222,29 +270,22 @@ void VideoEncoder::Write(const unsigned char* rgb) {
 
 void VideoEncoder::Finish() {
   StopWriter(false);
-  if (!error_.empty()) {
-    const std::string why = error_;
-    Abandon();
-    throw VideoError(why);
-  }
+  if (StopRequested()) Fail(kInterrupted);
+  if (!error_.empty()) Fail(error_);
   if (fd_ >= 0) close(fd_);
   fd_ = -1;
-  int status = 0;
-  while (pid_ > 0 && waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
-  }
-  pid_ = -1;
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    Abandon();
-    throw VideoError("video: ffmpeg failed (" +
-                     (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
-                                        : "signal " + std::to_string(WTERMSIG(status))) +
-                     "); no file written");
-  }
-  if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    Abandon();
-    throw VideoError("video: cannot move the video to " + path_ + ": " + why);
-  }
+  const int status = ReapFfmpeg();
+  if (StopRequested()) Fail(kInterrupted);
+  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    Fail("video: ffmpeg failed (" +
+         (status == -1          ? std::string("lost")
+          : WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
+                              : "signal " + std::to_string(WTERMSIG(status))) +
+         "); no file written");
+  struct stat st {};
+  if (::stat(partial_.c_str(), &st) != 0 || st.st_size == 0)
+    Fail("video: ffmpeg exited 0 but wrote nothing after " + std::to_string(frames_) + " frames; no file written");
+  if (std::rename(partial_.c_str(), path_.c_str()) != 0) Fail("video: cannot move the video to " + path_ + ": " + std::strerror(errno));
   partial_.clear();
   UnregisterPartial(slot_);
 }

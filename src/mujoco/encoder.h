@@ -4,11 +4,13 @@
 // frame while ffmpeg takes the previous ones; it waits only when every buffer is queued. The
 // bytes ffmpeg reads, and so the MP4, are those of a direct write. The file appears only when
 // ffmpeg finished successfully: frames go to a fresh hidden .NAME.partial-PID-N.mp4 beside
-// PATH, renamed on success, removed on failure.
+// PATH, renamed on success, removed on failure (also an empty one: ffmpeg wrote nothing). A stop
+// request (RequestStop) makes Write and Finish kill ffmpeg and throw rather than wait on it.
 #pragma once
 
 #include <sys/types.h>
 
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
@@ -18,6 +20,10 @@
 #include <vector>
 
 namespace wmr {
+
+// Videos that can be in the making at once: one per parallel job (kMaxJobs, checked in bench.cc)
+// and one more. More is a VideoError, never a temporary file the second Ctrl-C cannot remove.
+inline constexpr int kMaxVideosAtOnce = 257;
 
 class VideoError : public std::runtime_error {
  public:
@@ -47,11 +53,17 @@ class VideoEncoder {
   // x264 preset (chosen by measurement: README, "Video") and frame buffers in the queue.
   static constexpr const char* kPreset = "veryfast";
   static constexpr int kQueue = 3;
+  // how often a wait for ffmpeg looks at the stop flag (a signal handler cannot notify)
+  static constexpr std::chrono::milliseconds kStopPoll{50};
+  static constexpr const char* kInterrupted = "video: interrupted; no file written";
 
  private:
   void CreatePartial();
   void StartFfmpeg(const std::string& ffmpeg, std::vector<std::string> args);
   void WriterLoop();
+  void WriterQueue(std::unique_lock<std::mutex>& lock);
+  int ReapFfmpeg();
+  [[noreturn]] void Fail(const std::string& why);
   bool WriteFrame(const unsigned char* rgb);
   void StopWriter(bool drop_queued);
   void Abandon();
@@ -66,7 +78,7 @@ class VideoEncoder {
   std::condition_variable cv_;
   std::vector<std::vector<unsigned char>> buffers_;
   std::deque<int> ready_, free_;
-  bool closing_ = false;
+  bool closing_ = false, writer_done_ = false;
   std::string error_;  // the writer's failure, reported by the next Write or Finish
   long written_ = 0;
   std::thread writer_;
