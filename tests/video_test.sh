@@ -51,26 +51,20 @@ ok "rendering does not change the run" "cmp -s $tmp/a/timeseries.csv $tmp/b/time
 "$wmr" run "$line" --plant mujoco --controller ahftsmc --out "$tmp/c" --quiet "${small[@]}"
 ok "same run without video" "cmp -s $tmp/a/timeseries.csv $tmp/c/timeseries.csv"
 
-# missing ffmpeg
-WMR_FFMPEG=/nonexistent/ffmpeg "$wmr" run "$line" --plant mujoco --video "$tmp/d.mp4" --out "$tmp/d" "${small[@]}" 2> "$tmp/err"
-rc=$?
-ok "missing ffmpeg exits 1 (got $rc)" "[ $rc -eq 1 ]"
-ok "missing ffmpeg says so" "grep -q 'cannot start.*ffmpeg' $tmp/err"
-ok "missing ffmpeg leaves no video" "[ ! -e $tmp/d.mp4 ] && [ ! -e $tmp/d.partial.mp4 ]"
-# an ffmpeg that dies at once
+# an ffmpeg that is missing, fails, or exits 0 without writing anything: exit 1, the reason on
+# stderr, no video and no temporary
+failing_ffmpeg() {  # WHAT FFMPEG NAME STDERR-PATTERN
+  WMR_FFMPEG="$2" "$wmr" run "$line" --plant mujoco --video "$tmp/$3.mp4" --out "$tmp/$3" "${small[@]}" 2> "$tmp/err"
+  local rc=$?
+  ok "$1 ffmpeg exits 1 (got $rc)" "[ $rc -eq 1 ]"
+  ok "$1 ffmpeg is reported" "grep -q '$4' $tmp/err"
+  ok "$1 ffmpeg leaves no video" "[ ! -e $tmp/$3.mp4 ] && [ -z \"\$(ls -a $tmp | grep mp4.partial)\" ]"
+}
+failing_ffmpeg missing /nonexistent/ffmpeg d 'cannot start.*ffmpeg'
 printf '#!/bin/sh\nexit 3\n' > "$tmp/badffmpeg"; chmod +x "$tmp/badffmpeg"
-WMR_FFMPEG="$tmp/badffmpeg" "$wmr" run "$line" --plant mujoco --video "$tmp/e.mp4" --out "$tmp/e" "${small[@]}" 2> "$tmp/err"
-rc=$?
-ok "failing ffmpeg exits 1 (got $rc)" "[ $rc -eq 1 ]"
-ok "failing ffmpeg is reported" "grep -q 'ffmpeg' $tmp/err"
-ok "failing ffmpeg leaves no video" "[ ! -e $tmp/e.mp4 ]"
-# an ffmpeg that exits 0 without writing anything: a failure like the others
+failing_ffmpeg failing "$tmp/badffmpeg" e 'ffmpeg'
 printf '#!/bin/sh\ncat > /dev/null\n' > "$tmp/eatffmpeg"; chmod +x "$tmp/eatffmpeg"
-WMR_FFMPEG="$tmp/eatffmpeg" "$wmr" run "$line" --plant mujoco --video "$tmp/g.mp4" --out "$tmp/g" "${small[@]}" 2> "$tmp/err"
-rc=$?
-ok "empty-output ffmpeg exits 1 (got $rc)" "[ $rc -eq 1 ]"
-ok "empty-output ffmpeg is reported" "grep -q 'wrote nothing' $tmp/err"
-ok "empty-output ffmpeg leaves no video" "[ ! -e $tmp/g.mp4 ] && [ -z \"\$(ls -a $tmp | grep mp4.partial)\" ]"
+failing_ffmpeg empty-output "$tmp/eatffmpeg" g 'wrote nothing'
 # an ffmpeg that never reads: one SIGINT ends the run promptly (10 s against a 40 s hang), kills
 # ffmpeg and leaves no video
 printf '#!/bin/sh\necho $$ > "${0%%/*}/hang.pid"\nexec sleep 40\n' > "$tmp/hangffmpeg"; chmod +x "$tmp/hangffmpeg"
