@@ -220,12 +220,15 @@ void VideoEncoder::StopWriter(bool drop_queued) {
   writer_.join();
 }
 
-// Waits for ffmpeg; a stop request meanwhile kills it. The wait status, or -1.
+// Waits for ffmpeg; a stop request meanwhile kills it. Polled: the signal may land on another
+// thread and not interrupt a blocking waitpid. The wait status, or -1.
 int VideoEncoder::ReapFfmpeg() {
   int status = -1;
-  while (pid_ > 0 && waitpid(pid_, &status, 0) < 0) {
-    if (errno != EINTR) break;
+  while (pid_ > 0) {
+    const pid_t r = waitpid(pid_, &status, WNOHANG);
+    if (r == pid_ || (r < 0 && errno != EINTR)) break;
     if (StopRequested()) KillGroup(pid_);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   if (slot_ >= 0) g_pids[slot_].store(-1);
   pid_ = -1;
