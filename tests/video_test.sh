@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Headless video: a short render is H.264/yuv420p with the expected frame count and duration,
 # its frames are not blank, the robot moves, the ghost changes the picture, the run's numbers
-# do not depend on rendering, and a missing ffmpeg is an error (exit 1, no file).
+# do not depend on rendering, a missing, failing or empty-handed ffmpeg is an error (exit 1, no
+# file), and one SIGINT ends a run whose ffmpeg hangs (exit 130, ffmpeg killed, no file).
 set -u
 wmr="$1"; src="$2"
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
@@ -50,19 +51,42 @@ ok "rendering does not change the run" "cmp -s $tmp/a/timeseries.csv $tmp/b/time
 "$wmr" run "$line" --plant mujoco --controller ahftsmc --out "$tmp/c" --quiet "${small[@]}"
 ok "same run without video" "cmp -s $tmp/a/timeseries.csv $tmp/c/timeseries.csv"
 
-# missing ffmpeg
-WMR_FFMPEG=/nonexistent/ffmpeg "$wmr" run "$line" --plant mujoco --video "$tmp/d.mp4" --out "$tmp/d" "${small[@]}" 2> "$tmp/err"
-rc=$?
-ok "missing ffmpeg exits 1 (got $rc)" "[ $rc -eq 1 ]"
-ok "missing ffmpeg says so" "grep -q 'cannot start.*ffmpeg' $tmp/err"
-ok "missing ffmpeg leaves no video" "[ ! -e $tmp/d.mp4 ] && [ ! -e $tmp/d.partial.mp4 ]"
-# an ffmpeg that dies at once
+# an ffmpeg that is missing, fails, or exits 0 without writing anything: exit 1, the reason on
+# stderr, no video and no temporary
+failing_ffmpeg() {  # WHAT FFMPEG NAME STDERR-PATTERN
+  WMR_FFMPEG="$2" "$wmr" run "$line" --plant mujoco --video "$tmp/$3.mp4" --out "$tmp/$3" "${small[@]}" 2> "$tmp/err"
+  local rc=$?
+  ok "$1 ffmpeg exits 1 (got $rc)" "[ $rc -eq 1 ]"
+  ok "$1 ffmpeg is reported" "grep -q '$4' $tmp/err"
+  ok "$1 ffmpeg leaves no video" "[ ! -e $tmp/$3.mp4 ] && [ -z \"\$(ls -a $tmp | grep mp4.partial)\" ]"
+}
+failing_ffmpeg missing /nonexistent/ffmpeg d 'cannot start.*ffmpeg'
 printf '#!/bin/sh\nexit 3\n' > "$tmp/badffmpeg"; chmod +x "$tmp/badffmpeg"
-WMR_FFMPEG="$tmp/badffmpeg" "$wmr" run "$line" --plant mujoco --video "$tmp/e.mp4" --out "$tmp/e" "${small[@]}" 2> "$tmp/err"
+failing_ffmpeg failing "$tmp/badffmpeg" e 'ffmpeg'
+printf '#!/bin/sh\ncat > /dev/null\n' > "$tmp/eatffmpeg"; chmod +x "$tmp/eatffmpeg"
+failing_ffmpeg empty-output "$tmp/eatffmpeg" g 'wrote nothing'
+# an ffmpeg that never reads: one SIGINT ends the run promptly (10 s against a 40 s hang), kills
+# ffmpeg and leaves no video
+printf '#!/bin/sh\necho $$ > "${0%%/*}/hang.pid"\nexec sleep 40\n' > "$tmp/hangffmpeg"; chmod +x "$tmp/hangffmpeg"
+WMR_FFMPEG="$tmp/hangffmpeg" "$wmr" run "$line" --plant mujoco --video "$tmp/h.mp4" --out "$tmp/h" \
+  "${small[@]}" --set time.duration=5 2> "$tmp/err" &
+wpid=$!
+for _ in $(seq 100); do [ -s "$tmp/hang.pid" ] && break; sleep 0.1; done
+sleep 1  # the run is now blocked on the full pipe
+kill -INT "$wpid"
+for _ in $(seq 100); do kill -0 "$wpid" 2> /dev/null || break; sleep 0.1; done
+if kill -0 "$wpid" 2> /dev/null; then
+  ok "one SIGINT ends a run on a hung ffmpeg within 10 s" false
+  kill -KILL "$wpid"
+fi
+wait "$wpid"
 rc=$?
-ok "failing ffmpeg exits 1 (got $rc)" "[ $rc -eq 1 ]"
-ok "failing ffmpeg is reported" "grep -q 'ffmpeg' $tmp/err"
-ok "failing ffmpeg leaves no video" "[ ! -e $tmp/e.mp4 ]"
+ok "interrupted run exits 130 (got $rc)" "[ $rc -eq 130 ]"
+ok "interrupted run says so" "grep -q 'interrupted' $tmp/err && grep -q 'no video written' $tmp/err"
+hpid="$(cat "$tmp/hang.pid" 2> /dev/null)"
+ok "hung ffmpeg is killed (pid $hpid)" "[ -n \"$hpid\" ] && ! kill -0 $hpid 2> /dev/null"
+[ -n "$hpid" ] && kill -KILL "$hpid" 2> /dev/null
+ok "interrupted run leaves no video" "[ ! -e $tmp/h.mp4 ] && [ -z \"\$(ls -a $tmp | grep mp4.partial)\" ]"
 # --video on the analytic plant is a usage error
 "$wmr" run "$line" --plant analytic --video "$tmp/f.mp4" --out "$tmp/f" "${small[@]}" 2> "$tmp/err"
 ok "video needs mujoco (exit 2)" "[ $? -eq 2 ] && grep -q 'needs the mujoco plant' $tmp/err"
