@@ -27,6 +27,23 @@ DISPLAY=:987 "$wmr" view "$line" "${small[@]}" 2> "$tmp/err"
 rc=$?
 ok "an unreachable display exits 2 (got $rc)" "[ $rc -eq 2 ] && grep -q -- '--video' '$tmp/err'"
 
+# an unreachable display stops the simulation at once: exit 2 well before the run (> 8 s) could end
+start=$(date +%s.%N)
+DISPLAY=:987 "$wmr" view "$line" --set time.duration=1200 --set limits.max_position_error=1e6 2> "$tmp/err"
+rc=$?
+secs=$(/usr/bin/python3 -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1]):.2f}')" "$start" "$(date +%s.%N)")
+echo "view: unreachable display on a 1200 s run: exit $rc after $secs s"
+ok "an unreachable display on a long run exits 2 within 3 s (got $rc after $secs s)" \
+  "[ $rc -eq 2 ] && /usr/bin/python3 -c 'import sys; sys.exit(not $secs < 3)'"
+
+# usage: --force needs --screenshot; --plant analytic is named as the cause
+env -u DISPLAY "$wmr" view "$line" --force 2> "$tmp/err"
+rc=$?
+ok "--force without --screenshot exits 2 naming it (got $rc)" "[ $rc -eq 2 ] && grep -q -- '--force.*--screenshot' '$tmp/err'"
+env -u DISPLAY "$wmr" view "$line" --plant analytic 2> "$tmp/err"
+rc=$?
+ok "--plant analytic exits 2 naming --plant (got $rc)" "[ $rc -eq 2 ] && grep -q -- '--plant analytic chose analytic' '$tmp/err'"
+
 command -v xvfb-run > /dev/null || { echo "FAIL xvfb-run missing (tools/setup.sh installs xvfb)"; exit 1; }
 xview() { xvfb-run -a -s "-screen 0 1280x800x24" "$wmr" view "$@"; }
 xview "$line" "${small[@]}" --screenshot "$tmp/shot.png" --at 2 2> "$tmp/err"
@@ -63,6 +80,22 @@ ok "reference path drawn ($path_px pixels)" "[ $path_px -gt 100 ]"
 ok "overlay drawn: text ($text_px pixels) on a dark box" \
   "[ $text_px -gt 100 ] && /usr/bin/python3 -c 'import sys; sys.exit(not $box < 0.7 * $floor)'"
 
+# a run that ends before T writes no screenshot (exit 1); a screenshot stops the run at T, so a
+# failure after T does not count
+xview "$line" "${small[@]}" --set plant.wheel_friction=1e300 --screenshot "$tmp/never.png" --at 0.5 2> "$tmp/err"
+rc=$?
+ok "a run ending before --at writes no screenshot (exit 1, got $rc)" \
+  "[ $rc -eq 1 ] && [ ! -e '$tmp/never.png' ] && grep -q 'ended before --at 0.5 s.*no screenshot written' '$tmp/err'"
+xview "$line" "${small[@]}" --set disturbances.0.start=1 --set disturbances.0.end=2 \
+  --set disturbances.0.value=10000 --screenshot "$tmp/early.png" --at 0.5 2> "$tmp/err"
+rc=$?
+"$wmr" run "$line" --plant mujoco "${small[@]}" --set disturbances.0.start=1 --set disturbances.0.end=2 \
+  --set disturbances.0.value=10000 --out "$tmp/late" --quiet 2> /dev/null
+late_rc=$?
+ok "the same run fails after 0.5 s without the view (exit 1, got $late_rc)" \
+  "[ $late_rc -eq 1 ] && grep -q '\"complete\": false' '$tmp/late/metrics.json'"
+ok "the screenshot at 0.5 s stops there: exit 0 (got $rc: $(head -c 200 "$tmp/err"))" "[ $rc -eq 0 ] && [ -s '$tmp/early.png' ]"
+
 # existing screenshot
 xview "$line" "${small[@]}" --screenshot "$tmp/shot.png" --at 1 2> "$tmp/err"
 ok "an existing screenshot is refused without --force (exit 2)" "[ $? -eq 2 ] && grep -q 'force' '$tmp/err'"
@@ -71,6 +104,21 @@ ok "an existing screenshot is refused without --force (exit 2)" "[ $? -eq 2 ] &&
 xview "$tmp/run" --screenshot "$tmp/replay.png" --at 1 2> "$tmp/err"
 rc=$?
 ok "replay of a run directory exits 0 and matches (got $rc)" "[ $rc -eq 0 ] && ! grep -q differs '$tmp/err' && [ -s '$tmp/replay.png' ]"
+cp -r "$tmp/run" "$tmp/cut"; rm "$tmp/cut/.wmr-output" 2> /dev/null
+/usr/bin/python3 - "$tmp/cut" <<'PY'
+import json, sys
+d = sys.argv[1]
+lines = open(f"{d}/timeseries.csv").read().split("\n")
+open(f"{d}/timeseries.csv", "w").write("\n".join(lines[:60]) + "\n")
+m = json.load(open(f"{d}/metrics.json"))
+m["complete"], m["failure"], m["failure_time"] = False, "interrupted by signal 2", 0.59
+json.dump(m, open(f"{d}/metrics.json", "w"))
+PY
+xview "$tmp/cut" --screenshot "$tmp/cut.png" --at 2 2> "$tmp/err"
+rc=$?
+ok "an interrupted stored run is reported as incomplete, matching its 60 lines (got $rc: $(head -c 300 "$tmp/err"))" \
+  "[ $rc -eq 0 ] && grep -q 'stored run is incomplete.*interrupted by signal 2.*matches its 60 lines' '$tmp/err' && ! grep -q 'end of file' '$tmp/err'"
+ok "a replay screenshot says it compared up to T" "xview '$tmp/run' --screenshot '$tmp/r3.png' --at 1 2>&1 | grep -q 'up to t = 1.* where the view stopped'"
 /usr/bin/python3 - "$tmp/run/timeseries.csv" <<'PY'
 import sys
 p = sys.argv[1]

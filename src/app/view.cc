@@ -4,7 +4,10 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
@@ -61,6 +64,48 @@ std::string ReadFile(const fs::path& p) {
   return s.str();
 }
 
+// The first `lines` lines of text (all of it when shorter).
+std::string FirstLines(const std::string& text, std::size_t lines) {
+  std::size_t pos = 0;
+  for (std::size_t i = 0; i < lines && pos != std::string::npos; ++i) {
+    pos = text.find('\n', pos);
+    if (pos != std::string::npos) ++pos;
+  }
+  return pos == std::string::npos ? text : text.substr(0, pos);
+}
+
+// A stored run's metrics.json says it is incomplete: its failure ("" when complete or unreadable).
+std::string StoredFailure(const fs::path& metrics) {
+  const auto j = nlohmann::json::parse(ReadFile(metrics), nullptr, false);
+  if (!j.is_object() || !j.contains("complete") || j["complete"] != false) return "";
+  return j.contains("failure") && j["failure"].is_string() ? j["failure"].get<std::string>() : "unknown reason";
+}
+
+// The law, except that once asked to stop it gives a non-finite output: the runner then ends the
+// run at that control step through its own failure path, keeping the log so far (the runner has
+// no other way to stop one run). Everything else is forwarded unchanged.
+class StoppableController final : public Controller {
+ public:
+  explicit StoppableController(std::unique_ptr<Controller> c) : c_(std::move(c)) {}
+  void Stop() { stop_ = true; }
+  bool Fired() const { return fired_; }
+  std::string Name() const override { return c_->Name(); }
+  Inputs Compute(const ControlContext& c) override {
+    if (!stop_) return c_->Compute(c);
+    fired_ = true;
+    return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  }
+  bool UsesObserver() const override { return c_->UsesObserver(); }
+  void Applied(const Inputs& u) override { c_->Applied(u); }
+  double SecondLayerDenominator() const override { return c_->SecondLayerDenominator(); }
+  void Log(LogWriter& w) const override { c_->Log(w); }
+
+ private:
+  std::unique_ptr<Controller> c_;
+  std::atomic<bool> stop_{false};
+  bool fired_ = false;  // the simulation thread's only
+};
+
 class ViewSession final : public ViewerHost, public StepListener {
  public:
   explicit ViewSession(const ViewOptions& o)
@@ -70,26 +115,41 @@ class ViewSession final : public ViewerHost, public StepListener {
     const double per_frame = std::ceil(100.0 / s_.video.fps);
     sample_dt_ = 1.0 / (s_.video.fps * per_frame);
     replay_ = !o.replay_csv.empty();
-    until_ = replay_ ? std::numeric_limits<double>::infinity() : 0.0;
+    // a screenshot needs the run up to T only (a replay then compares up to T)
+    until_ = replay_ && o.screenshot.empty() ? std::numeric_limits<double>::infinity() : 0.0;
   }
 
-  ~ViewSession() override { Finish(); }
+  ~ViewSession() override { Stop(); }
 
   void Start() {
     sim_ = std::thread([this] {
-      RunResult r = Simulate(s_, plant_, *controller_, this);
+      RunResult r;
+      std::string error;
+      try {
+        r = Simulate(s_, plant_, controller_, this);
+      } catch (const std::exception& e) {
+        error = e.what();
+      } catch (...) {
+        error = "unknown exception";
+      }
       std::lock_guard<std::mutex> lock(mu_);
       result_ = std::move(r);
+      sim_error_ = std::move(error);
       done_ = true;
     });
   }
 
-  // Lets the run end, then reports it (and a replay's comparison); returns the exit code.
+  // Stops the run at its next control step (the window closed, the screenshot is written), then
+  // reports it (and a replay's comparison of what was simulated); returns the exit code.
   int Finish() {
     if (!sim_.joinable()) return code_;
-    RunUntil(std::numeric_limits<double>::infinity());
-    sim_.join();
-    if (!result_.complete) {
+    Stop();
+    if (!sim_error_.empty()) {
+      std::cerr << "wmr view: the simulation failed: " << sim_error_ << "\n";
+      return code_ = 1;
+    }
+    stopped_ = !result_.complete && controller_.Fired() && result_.failure == "controller output u1 is not finite";
+    if (!result_.complete && !stopped_) {
       std::cerr << "wmr view: the run stopped at t = " << result_.failure_time << " s: " << result_.failure << "\n";
       code_ = 1;
     }
@@ -106,7 +166,7 @@ class ViewSession final : public ViewerHost, public StepListener {
     std::unique_lock<std::mutex> lock(mu_);
     while (info.t + 1e-9 >= next_sample_ * sample_dt_) ++next_sample_;
     history_.push_back(std::move(smp));
-    cv_.wait(lock, [&] { return info.t < until_; });
+    cv_.wait(lock, [&] { return info.t < until_ || stopping_; });
   }
 
   const mjModel* Model() const override { return plant_.model(); }
@@ -166,10 +226,22 @@ class ViewSession final : public ViewerHost, public StepListener {
 
   bool CheckReplay();
 
+  // Ends the simulation thread at its next control step (a waiting one at once).
+  void Stop() {
+    if (!sim_.joinable()) return;
+    controller_.Stop();
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stopping_ = true;
+      cv_.notify_all();
+    }
+    sim_.join();
+  }
+
   const ViewOptions& o_;
   const Scenario& s_;
   MujocoPlant plant_;
-  std::unique_ptr<Controller> controller_;
+  StoppableController controller_;
   RunScene scene_;
   std::unique_ptr<mjData, void (*)(mjData*)> scratch_;  // the shown pose, apart from the run's data
   double sample_dt_ = 0;
@@ -180,8 +252,9 @@ class ViewSession final : public ViewerHost, public StepListener {
   std::condition_variable cv_;
   std::vector<Sample> history_;
   double until_ = 0;
-  bool done_ = false;
+  bool done_ = false, stopping_ = false, stopped_ = false;  // stopped_: by Finish, before the end
   RunResult result_;
+  std::string sim_error_;
   std::string mismatch_;
   int code_ = 0;
 };
@@ -252,7 +325,8 @@ std::string ViewSession::Status() {
   std::lock_guard<std::mutex> lock(mu_);
   std::string mode = replay_ ? "replay of " + o_.replay_csv.parent_path().filename().string() : "live";
   mode += "  " + s_.name + "  " + s_.controller + " on mujoco";
-  if (done_ && !result_.complete) mode += "  STOPPED: " + result_.failure;
+  if (!sim_error_.empty()) mode += "  FAILED: " + sim_error_;
+  if (done_ && !result_.complete && !stopping_) mode += "  STOPPED: " + result_.failure;
   if (!mismatch_.empty()) mode += "  MISMATCH: " + mismatch_;
   return mode;
 }
@@ -276,15 +350,31 @@ std::string ViewSession::SaveScreenshot(const unsigned char* rgb, int width, int
   }
 }
 
-// The re-simulated log against the stored one, byte for byte; the first difference is reported.
+// The re-simulated log against the stored one, byte for byte, as far as it was simulated; the
+// first difference is reported, and a stored run that ends early because it was incomplete.
 bool ViewSession::CheckReplay() {
   std::string stored_line, ours_line;
-  const std::string stored = ReadFile(o_.replay_csv);
-  const std::size_t line = FirstDifference(stored, FormatCsv(result_), &stored_line, &ours_line);
+  const std::string ours = FormatCsv(result_);
+  std::string stored = ReadFile(o_.replay_csv);
+  const std::size_t ours_lines = static_cast<std::size_t>(std::count(ours.begin(), ours.end(), '\n'));
+  if (stopped_) stored = FirstLines(stored, ours_lines);
+  const std::size_t line = FirstDifference(stored, ours, &stored_line, &ours_line);
+  const std::string csv = o_.replay_csv.string();
+  std::ostringstream upto;
+  if (stopped_) upto << " up to t = " << result_.failure_time << " s, where the view stopped (the rest was not simulated)";
   std::lock_guard<std::mutex> lock(mu_);
-  if (line == 0) return true;
-  mismatch_ = o_.replay_csv.string() + " line " + std::to_string(line);
-  std::cerr << "wmr view: the replay differs from " << o_.replay_csv.string() << " at line " << line
+  if (line == 0) {
+    if (stopped_) std::cerr << "wmr view: the replay matches " << csv << upto.str() << "\n";
+    return true;
+  }
+  const std::string failure = StoredFailure(o_.replay_csv.parent_path() / "metrics.json");
+  if (stored_line == "(end of file)" && !failure.empty()) {
+    std::cerr << "wmr view: the stored run is incomplete (its metrics.json says complete false: " << failure
+              << "); the replay matches its " << line - 1 << " lines of " << csv << upto.str() << "\n";
+    return true;
+  }
+  mismatch_ = csv + " line " + std::to_string(line);
+  std::cerr << "wmr view: the replay differs from " << csv << " at line " << line << upto.str()
             << ":\n  stored:       " << stored_line << "\n  re-simulated: " << ours_line << "\n";
   return false;
 }
@@ -313,12 +403,12 @@ int RunView(const ViewOptions& o) {
   session.Start();
   char error[512] = "";
   const int rc = entry(&session, &vs, error, sizeof error);
-  const int run_rc = session.Finish();
-  if (rc == 2) {
+  if (rc == 2) {  // the destructor stops the run at once, reporting nothing
     std::cerr << "wmr view: " << error << ": no window can open here; render the run headless instead with "
               << "`wmr run CONFIG --plant mujoco --video FILE.mp4`\n";
     return 2;
   }
+  const int run_rc = session.Finish();
   if (rc != 0) {
     std::cerr << "wmr view: " << error << "\n";
     return 1;

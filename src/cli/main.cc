@@ -400,7 +400,8 @@ bool ViewScenario(const ViewArgs& a, wmr::ViewOptions& o) {
     o.scenario = wmr::LoadScenarioFile(a.target, sets);
   }
   if (o.scenario.plant.type != "mujoco") {
-    std::cerr << "wmr view: the window shows the mujoco plant; " << a.target << " runs on " << o.scenario.plant.type
+    const std::string who = a.plant.empty() ? a.target : "--plant " + a.plant;
+    std::cerr << "wmr view: the window shows the mujoco plant only; " << who << " chose " << o.scenario.plant.type
               << "\n";
     return false;
   }
@@ -421,6 +422,10 @@ int CmdView(const ViewArgs& a, bool at_given) {
   if (at_given != !a.screenshot.empty() || (at_given && !(a.at >= 0 && a.at <= o.scenario.time.duration))) {
     std::cerr << "wmr view: --screenshot FILE and --at T go together, with 0 <= T <= time.duration ("
               << o.scenario.time.duration << " s)\n";
+    return kUsage;
+  }
+  if (a.force && a.screenshot.empty()) {
+    std::cerr << "wmr view: --force replaces an existing --screenshot file; it takes --screenshot FILE --at T\n";
     return kUsage;
   }
   o.at = a.at;

@@ -86,6 +86,11 @@ class Viewer {
   int Screenshot(double at, char* error, std::size_t n) {
     host_.RunUntil(at);
     while (host_.Latest() + 1e-9 < at && !host_.Done()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (host_.Latest() + 1e-9 < at) {  // a picture of a time the run never reached would mislead
+      std::snprintf(error, n, "the run ended before --at %g s (its last kept sample is at t = %g s): no screenshot written", at,
+                    host_.Latest());
+      return 1;
+    }
     const mjrRect vp = Draw(at);
     std::vector<unsigned char> rgb(static_cast<std::size_t>(vp.width) * vp.height * 3), top(rgb.size());
     mjr_readPixels(rgb.data(), nullptr, vp, &con_);
