@@ -27,14 +27,16 @@ DISPLAY=:987 "$wmr" view "$line" "${small[@]}" 2> "$tmp/err"
 rc=$?
 ok "an unreachable display exits 2 (got $rc)" "[ $rc -eq 2 ] && grep -q -- '--video' '$tmp/err'"
 
-# an unreachable display stops the simulation at once: exit 2 well before the run (> 8 s) could end
+# an unreachable display stops the simulation at once: exit 2 well before the run (> 8 s) could end;
+# the analytic ghost is still simulated up front (about 1 s here), slower under the sanitizers
+limit=3; [ "$sanitized" = 1 ] && limit=6
 start=$(date +%s.%N)
 DISPLAY=:987 "$wmr" view "$line" --set time.duration=1200 --set limits.max_position_error=1e6 2> "$tmp/err"
 rc=$?
 secs=$(/usr/bin/python3 -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1]):.2f}')" "$start" "$(date +%s.%N)")
 echo "view: unreachable display on a 1200 s run: exit $rc after $secs s"
-ok "an unreachable display on a long run exits 2 within 3 s (got $rc after $secs s)" \
-  "[ $rc -eq 2 ] && /usr/bin/python3 -c 'import sys; sys.exit(not $secs < 3)'"
+ok "an unreachable display on a long run exits 2 within $limit s (got $rc after $secs s)" \
+  "[ $rc -eq 2 ] && /usr/bin/python3 -c 'import sys; sys.exit(not $secs < $limit)'"
 
 # usage: --force needs --screenshot; --plant analytic is named as the cause
 env -u DISPLAY "$wmr" view "$line" --force 2> "$tmp/err"
