@@ -3,7 +3,9 @@
 # offscreen video's frame at T (GLX and OSMesa rasterise apart, the MP4 is lossy: close, and
 # much closer than to the first frame), shows the reference path and the overlay;
 # a replay of a run directory matches its timeseries.csv and reports a doctored one; no
-# display is exit 2 pointing at --video; an existing screenshot is not replaced without --force;
+# display is exit 2 pointing at --video, at once even on a long run; an existing screenshot is not
+# replaced without --force, and --force needs --screenshot; a run ending before T writes no
+# screenshot, and a failure after T does not count; an incomplete stored run is named as such;
 # the interactive window stays open until SIGTERM closes it.
 set -u
 wmr="$1"; src="$2"; sanitized="${3:-0}"
