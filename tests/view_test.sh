@@ -86,7 +86,7 @@ ok "overlay drawn: text ($text_px pixels) on a dark box" \
 
 # a run that ends before T writes no screenshot (exit 1); a screenshot stops the run at T, so a
 # failure after T does not count
-xview "$line" "${small[@]}" --set plant.wheel_friction=1e300 --screenshot "$tmp/never.png" --at 0.5 2> "$tmp/err"
+xview "$line" "${small[@]}" --set limits.max_position_error=0.05 --screenshot "$tmp/never.png" --at 0.5 2> "$tmp/err"
 rc=$?
 ok "a run ending before --at writes no screenshot (exit 1, got $rc)" \
   "[ $rc -eq 1 ] && [ ! -e '$tmp/never.png' ] && grep -q 'ended before --at 0.5 s.*no screenshot written' '$tmp/err'"

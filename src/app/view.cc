@@ -81,31 +81,6 @@ std::string StoredFailure(const fs::path& metrics) {
   return j.contains("failure") && j["failure"].is_string() ? j["failure"].get<std::string>() : "unknown reason";
 }
 
-// The law, except that once asked to stop it gives a non-finite output: the runner then ends the
-// run at that control step through its own failure path, keeping the log so far (the runner has
-// no other way to stop one run). Everything else is forwarded unchanged.
-class StoppableController final : public Controller {
- public:
-  explicit StoppableController(std::unique_ptr<Controller> c) : c_(std::move(c)) {}
-  void Stop() { stop_ = true; }
-  bool Fired() const { return fired_; }
-  std::string Name() const override { return c_->Name(); }
-  Inputs Compute(const ControlContext& c) override {
-    if (!stop_) return c_->Compute(c);
-    fired_ = true;
-    return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
-  }
-  bool UsesObserver() const override { return c_->UsesObserver(); }
-  void Applied(const Inputs& u) override { c_->Applied(u); }
-  double SecondLayerDenominator() const override { return c_->SecondLayerDenominator(); }
-  void Log(LogWriter& w) const override { c_->Log(w); }
-
- private:
-  std::unique_ptr<Controller> c_;
-  std::atomic<bool> stop_{false};
-  bool fired_ = false;  // the simulation thread's only
-};
-
 class ViewSession final : public ViewerHost, public StepListener {
  public:
   explicit ViewSession(const ViewOptions& o)
@@ -126,7 +101,7 @@ class ViewSession final : public ViewerHost, public StepListener {
       RunResult r;
       std::string error;
       try {
-        r = Simulate(s_, plant_, controller_, this);
+        r = Simulate(s_, plant_, *controller_, this);
       } catch (const std::exception& e) {
         error = e.what();
       } catch (...) {
@@ -148,7 +123,7 @@ class ViewSession final : public ViewerHost, public StepListener {
       std::cerr << "wmr view: the simulation failed: " << sim_error_ << "\n";
       return code_ = 1;
     }
-    stopped_ = !result_.complete && controller_.Fired() && result_.failure == "controller output u1 is not finite";
+    stopped_ = !result_.complete && result_.failure == kStoppedByListener;
     if (!result_.complete && !stopped_) {
       std::cerr << "wmr view: the run stopped at t = " << result_.failure_time << " s: " << result_.failure << "\n";
       code_ = 1;
@@ -156,6 +131,8 @@ class ViewSession final : public ViewerHost, public StepListener {
     if (replay_ && !CheckReplay()) code_ = 1;
     return code_;
   }
+
+  bool WantsStop() const override { return stop_; }
 
   // StepListener: keeps the samples on the grid, waits while the window is behind.
   void OnStep(const StepInfo& info) override {
@@ -229,7 +206,7 @@ class ViewSession final : public ViewerHost, public StepListener {
   // Ends the simulation thread at its next control step (a waiting one at once).
   void Stop() {
     if (!sim_.joinable()) return;
-    controller_.Stop();
+    stop_ = true;
     {
       std::lock_guard<std::mutex> lock(mu_);
       stopping_ = true;
@@ -241,7 +218,8 @@ class ViewSession final : public ViewerHost, public StepListener {
   const ViewOptions& o_;
   const Scenario& s_;
   MujocoPlant plant_;
-  StoppableController controller_;
+  std::unique_ptr<Controller> controller_;
+  std::atomic<bool> stop_{false};  // the window asked the run to end (WantsStop)
   RunScene scene_;
   std::unique_ptr<mjData, void (*)(mjData*)> scratch_;  // the shown pose, apart from the run's data
   double sample_dt_ = 0;

@@ -191,6 +191,7 @@ class ClosedLoop {
     const Vec3 e{x.x - ref.x, x.y - ref.y, WrapAngle(x.theta - ref.theta)};
 
     if (const int sig = StopRequested()) return Fail("interrupted by signal " + std::to_string(sig), t);
+    if (listener_ && listener_->WantsStop()) return Fail(kStoppedByListener, t);
     if (std::string bad = CheckState(x, e, s_.limits); !bad.empty()) return Fail(bad, t);
     if (k % n_ctrl_ == 0 && k < n_steps_ && !Control(t, x, ref)) return false;
     if (actuating_) at_wheels_ = actuator_.Step(applied_);

@@ -65,7 +65,11 @@ class StepListener {
  public:
   virtual ~StepListener() = default;
   virtual void OnStep(const StepInfo& info) = 0;
+  // Checked every step: true ends this run there, incomplete, with failure kStoppedByListener
+  // (the viewer's window closed); any thread may make it true.
+  virtual bool WantsStop() const { return false; }
 };
+inline constexpr const char* kStoppedByListener = "stopped by its listener";
 
 // Takes the log in chunks instead of RunResult::rows (which then stays empty).
 class RowSink {
