@@ -153,7 +153,7 @@ TEST(Actuation, BadValuesNameTheirKey) {
             "test.yaml:2: actuation.delay: must be a whole number of physics steps (time.physics_step 0.001 s), got 0.0025 s");
   EXPECT_EQ(one("actuation: {time_constant: 0.0005}\n"),
             "test.yaml:2: actuation.time_constant: must be 0 (no lag) or at least time.physics_step (0.001 s), got 5e-04 s");
-  EXPECT_EQ(one("sensors: {heading_std: -0.1}\n"), "test.yaml:2: sensors.heading_std: must be >= 0.0, got -0.1");
+  EXPECT_EQ(one("sensors: {heading_std: -0.1}\n"), "test.yaml:2: sensors.heading_std: must be >= 0.0 and <= 3.141592653589793, got -0.1");
   EXPECT_EQ(one("actuation: {rate_limit: 0}\n"), "test.yaml:2: actuation.rate_limit: must be > 0.0, got 0");
   EXPECT_TRUE(ProblemsOf(base + "actuation: {delay: 0.003, time_constant: 0.001}\n").empty());
   // an override of the physics step is blamed for the delay it breaks
