@@ -125,6 +125,39 @@ TEST(Actuation, ADelayOfKStepsShiftsTheAppliedTorqueByExactlyKSteps) {
   }
 }
 
+// RMS of the observer's estimate over t >= t0, all three axes.
+double DhatRms(const RunResult& r, double t0) {
+  const auto t = r.Column("t"), x = r.Column("dhat_x"), y = r.Column("dhat_y"), th = r.Column("dhat_theta");
+  double sq = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= t0) sq += x[i] * x[i] + y[i] * y[i] + th[i] * th[i], ++n;
+  return std::sqrt(sq / n);
+}
+
+// observer.input applied (an oracle) feeds the FTDO the torque at the wheels. Without actuation
+// that is the command, bit for bit. Under a delay, on the nominal model before any disturbance,
+// the commanded input leaves the observer a phantom disturbance g (u(t - D) - u(t)) while the
+// initial turn's torques change; the applied input does not.
+TEST(Actuation, TheObserverFedTheAppliedTorqueLearnsNoPhantomDisturbanceUnderDelay) {
+  const std::vector<std::string> base = {"time.duration=4", "time.log_period=0.001"};  // onset at 5 s
+  auto run = [&](std::vector<std::string> extra) {
+    extra.insert(extra.begin(), base.begin(), base.end());
+    const RunResult r = RunAnalytic(Paper("line", extra));
+    EXPECT_TRUE(r.complete) << r.failure;
+    return r;
+  };
+  EXPECT_EQ(run({}).rows, run({"observer.input=applied"}).rows);
+  const RunResult cmd = run({"actuation.delay=0.02"}), app = run({"actuation.delay=0.02", "observer.input=applied"});
+  const double phantom = DhatRms(cmd, 0.2), oracle = DhatRms(app, 0.2);
+  EXPECT_GT(phantom, 20 * oracle) << "commanded " << phantom << ", applied " << oracle;
+  EXPECT_EQ(ParseScenario(EmitScenario(Paper("line", {"observer.input=applied"})), "s.yaml").observer.input,
+            FtdoInput::kApplied);
+  const auto bad = ProblemsOf("observer: {input: torque}\n");
+  ASSERT_EQ(bad.size(), 1u);
+  EXPECT_NE(bad[0].ToString().find("test.yaml:1: observer.input"), std::string::npos) << bad[0].ToString();
+}
+
 TEST(Actuation, MotorLagAndRateLimit) {
   ActuationSpec lag;
   lag.time_constant = 0.01;

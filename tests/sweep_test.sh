@@ -91,6 +91,31 @@ for k in 0 1; do "$wmr" sweep "$tmp/glob.yaml" --shard $k/2 --out "$tmp/g$k" > /
 /usr/bin/python3 -c "import json,sys; m=json.load(open(sys.argv[1])); m['vary'][0]['keys'].pop(); json.dump(m, open(sys.argv[1], 'w'), indent=2)" "$tmp/g1/sweep.json"
 "$wmr" merge "$tmp/g0" "$tmp/g1" --out "$tmp/gm" 2> "$tmp/err"
 ok "merge refuses shards expanded over different controller lists" "[ $? -ne 0 ] && grep -q 'differs in vary' $tmp/err && [ ! -e $tmp/gm ]"
+# levels: a full factorial, every cell the same number of replicates, no generator draw taken
+# (the uniform item draws as it would alone); draw_index: a distinct integer per draw
+{ printf 'name: lv\nbase: %s\ndraws: 12\ncontrollers: [kanayama]\nplants: [analytic]\nsets: [time.duration=0.5]\nvary:\n' "$src/configs/paper/sine.yaml"
+  printf '  - {key: actuation.delay, levels: [0, 0.002]}\n  - {key: sensors.seed, draw_index: 5}\n'
+  printf '  - {key: sensors.position_std, levels: [0, 0.001, 0.002]}\n  - {key: initial.x, uniform: [0, 0.1]}\n'; } > "$tmp/lv.yaml"
+sed -e '/levels/d' -e '/draw_index/d' "$tmp/lv.yaml" > "$tmp/lv-alone.yaml"
+"$wmr" sweep "$tmp/lv.yaml" --out "$tmp/lv" > /dev/null
+"$wmr" sweep "$tmp/lv-alone.yaml" --out "$tmp/lv-alone" > /dev/null
+ok "levels: each of the 6 cells twice, the first item slowest; draw_index 5 + i" "/usr/bin/python3 -c \"
+import json,sys
+ls = sorted((json.loads(l) for l in open('$tmp/lv/results.jsonl')), key=lambda j: j['draw'])
+sets = [dict(s.split('=', 1) for s in j['sets']) for j in ls]
+want = [(d, p) for d in ('0', '0.002') for p in ('0', '0.001', '0.002')] * 2
+sys.exit([(s['actuation.delay'], s['sensors.position_std']) for s in sets] != want
+         or [s['sensors.seed'] for s in sets] != [str(5 + i) for i in range(12)])\""
+ok "levels and draw_index leave the other items' draws as they were" "/usr/bin/python3 -c \"
+import json,sys
+x = lambda d: sorted((j['draw'], [s for s in j['sets'] if s.startswith('initial.x=')]) for j in map(json.loads, open(d + '/results.jsonl')))
+sys.exit(x('$tmp/lv') != x('$tmp/lv-alone'))\""
+ok "sweep.json records levels and draw_index" "/usr/bin/python3 -c \"
+import json,sys
+v = json.load(open('$tmp/lv/sweep.json'))['vary']
+sys.exit(v[0].get('levels') != ['0', '0.002'] or v[1].get('draw_index') != 5)\""
+"$wmr" sweep "$tmp/lv.yaml" --draws 7 --out "$tmp/lv7" 2> "$tmp/err"
+ok "--draws that leaves cells unequal is a usage error" "[ $? -eq 2 ] && grep -q 'whole multiple of the 6 cells' $tmp/err && [ ! -e $tmp/lv7 ]"
 # bad wildcards (tests/bad_sweeps/, each with its "# expect:" message): exit 2, nothing written
 for f in "$src"/tests/bad_sweeps/*.yaml; do
   expect="$(sed -n 's/^# expect: //p' "$f" | head -1)"

@@ -105,9 +105,16 @@ std::vector<std::string> Draw(const SweepSpec& spec, int index, const YAML::Node
         choice = item.choices[std::min(item.choices.size() - 1,
                                        static_cast<std::size_t>(Uniform01(gen) * item.choices.size()))];
         break;
+      case VaryItem::Kind::kLevels:  // no generator draw: the other items' values stay as they were
+        choice = item.choices[LevelOf(spec, v, index)];
+        break;
+      case VaryItem::Kind::kDrawIndex:
+        choice = std::to_string(item.first + static_cast<std::uint64_t>(index));
+        break;
     }
+    const bool literal = item.kind != VaryItem::Kind::kUniform && item.kind != VaryItem::Kind::kNormal;
     for (const auto& key : item.keys) {
-      if (item.kind == VaryItem::Kind::kChoice) {
+      if (literal) {
         sets.push_back(key + "=" + choice);
         continue;
       }
@@ -139,13 +146,15 @@ std::string Fnv1a64(const std::string& text) {
 }
 
 json VaryJson(const std::vector<VaryItem>& vary) {
-  static const char* kinds[] = {"uniform", "normal", "choice"};
+  static const char* kinds[] = {"uniform", "normal", "choice", "levels", "draw_index"};
   static const char* modes[] = {"absolute", "relative", "offset"};
   json out = json::array();
   for (const auto& v : vary) {
     json j{{"keys", v.keys}, {"mode", modes[static_cast<int>(v.mode)]}};
-    if (v.kind == VaryItem::Kind::kChoice) j["choice"] = v.choices;
-    else j[kinds[static_cast<int>(v.kind)]] = {v.a, v.b};
+    const char* kind = kinds[static_cast<int>(v.kind)];
+    if (v.kind == VaryItem::Kind::kChoice || v.kind == VaryItem::Kind::kLevels) j[kind] = v.choices;
+    else if (v.kind == VaryItem::Kind::kDrawIndex) j["draw_index"] = v.first;
+    else j[kind] = {v.a, v.b};
     out.push_back(j);
   }
   return out;
@@ -463,6 +472,7 @@ RunResult RunOne(Scenario s, const std::string& controller_name, const std::stri
 SweepOutcome RunSweep(const SweepOptions& o) {
   SweepSpec spec = LoadSweepFile(o.file);
   if (o.draws > 0) spec.draws = o.draws;
+  if (const std::string why = LevelsProblem(spec); !why.empty()) throw std::invalid_argument("--draws: " + why);
   if (!o.controllers.empty()) spec.controllers = o.controllers;
   if (!o.plants.empty()) spec.plants = o.plants;
   if (spec.controllers.empty()) spec.controllers = ControllerNames();

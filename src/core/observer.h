@@ -24,6 +24,11 @@
 namespace wmr {
 
 enum class FtdoDiscretization { kEuler, kHomogeneous };
+// The torque fed forward as g u: the saturated command (default; what a real controller knows)
+// or, an oracle for ablation, the torque at the wheels after actuation delay, lag and rate
+// limit. Under a delay D the commanded input makes the observer learn g (u(t - D) - u(t)) as
+// disturbance; the applied input removes that term and leaves the law's own delay sensitivity.
+enum class FtdoInput { kCommanded, kApplied };
 
 struct FtdoParams {
   // Levant (2003) gains {1.1, 1.5, 2} for the second-order differentiator.
@@ -35,17 +40,20 @@ struct FtdoParams {
   double lq = 30.0;
   FtdoDiscretization discretization = FtdoDiscretization::kEuler;
   int substeps = 1;
+  FtdoInput input = FtdoInput::kCommanded;
 
   template <class A>
   void Serialize(A& a) {
     static const Names<FtdoDiscretization> kinds = {{"euler", FtdoDiscretization::kEuler},
                                                     {"homogeneous", FtdoDiscretization::kHomogeneous}};
+    static const Names<FtdoInput> inputs = {{"commanded", FtdoInput::kCommanded}, {"applied", FtdoInput::kApplied}};
     a.Num(WMR_NVP(xi1), Positive());
     a.Num(WMR_NVP(xi2), Positive());
     a.Num(WMR_NVP(xi3), Positive());
     a.Num(WMR_NVP(lq), Positive(), "m/s^4 or rad/s^4", "bound on |d''|");
     a.Enum(WMR_NVP(discretization), kinds);
     a.Int(WMR_NVP(substeps), 1, 1000);
+    a.Enum(WMR_NVP(input), inputs, "torque fed forward: commanded, or applied (after actuation; an oracle)");
   }
 };
 

@@ -195,6 +195,10 @@ class ClosedLoop {
     if (std::string bad = CheckState(x, e, s_.limits); !bad.empty()) return Fail(bad, t);
     if (k % n_ctrl_ == 0 && k < n_steps_ && !Control(t, x, ref)) return false;
     if (actuating_) at_wheels_ = actuator_.Step(applied_);
+    if (observe_applied_) {  // the oracle: the torque that acts over this control period (observer.h)
+      observer_.Update(s_.robot, sensing_ ? meas_ : x, FromWheels(actuating_ ? at_wheels_ : applied_), tau_);
+      observe_applied_ = false;
+    }
     const Vec3 d = disturbance_.At(t);
     const StepInfo info{t, x, ref, e, applied_, d};
     if (k % n_log_ == 0 && !LogRow({info, command_, saturated_, dhat_used_})) return false;
@@ -208,7 +212,8 @@ class ClosedLoop {
   }
 
   // The controller with the estimate from before this step's update; torques saturated and
-  // held; the observer then advances with the torques commanded. Both see the measurement of
+  // held; the observer then advances with the torques commanded (or, observer.input applied,
+  // with the torques at the wheels, once the actuator has stepped). Both see the measurement of
   // the true state x (sensors.h), the observer starting from the first.
   bool Control(double t, const State& x, const RefSample& ref) {
     if (sensing_) meas_ = sensors_.Read(x, plant_.WheelAngles());
@@ -232,7 +237,8 @@ class ClosedLoop {
     saturated_ = applied_.right != want.right || applied_.left != want.left;
     const Inputs u_applied = FromWheels(applied_);
     controller_.Applied(u_applied);
-    observer_.Update(s_.robot, m, u_applied, tau_);
+    if (s_.observer.input == FtdoInput::kApplied) observe_applied_ = true;  // once the actuator has stepped
+    else observer_.Update(s_.robot, m, u_applied, tau_);
     return true;
   }
 
@@ -293,6 +299,7 @@ class ClosedLoop {
   bool saturated_ = false;
   Vec3 dhat_used_{0, 0, 0};
   bool observer_started_ = false;
+  bool observe_applied_ = false;  // observer.input applied: update after the actuator's step
   const bool sensing_;
   Sensors sensors_;
   State meas_;            // what the controller saw last

@@ -15,9 +15,12 @@ struct VaryItem {
   std::vector<std::string> keys;       // one drawn value applies to each
   std::string keys_field = "keys";     // "key" or "keys", as written, for messages
   std::vector<int> key_lines;          // of each key in the sweep file
-  enum class Kind { kUniform, kNormal, kChoice } kind = Kind::kUniform;
+  // levels: a full factorial over every levels item (sweep_yaml.cc, LevelOf); draw_index: the
+  // integer first + i for draw i (a distinct noise seed per draw)
+  enum class Kind { kUniform, kNormal, kChoice, kLevels, kDrawIndex } kind = Kind::kUniform;
   double a = 0, b = 0;                 // uniform [a, b]; normal mean a, standard deviation b
-  std::vector<std::string> choices;    // choice: YAML scalars
+  std::vector<std::string> choices;    // choice and levels: YAML scalars
+  std::uint64_t first = 0;             // draw_index
   enum class Mode { kAbsolute, kRelative, kOffset } mode = Mode::kAbsolute;  // value, base x value, base + value
   int line = 0;                        // in the sweep file, for messages
 };
@@ -41,6 +44,13 @@ SweepSpec LoadSweepFile(const std::string& path);
 // `controllers` (in that order) for which has(that key) holds in the resolved base scenario.
 // Throws ConfigError (file, line, key) on a pattern that reaches no controller and on a key
 // reached twice, by two vary keys or by one pattern and an explicit key.
+// The level (index into choices) of levels item `item` for draw `index`: draw i is cell
+// i mod (product of the levels items' sizes), the first levels item varying slowest.
+std::size_t LevelOf(const SweepSpec& spec, std::size_t item, int index);
+
+// Empty, or why `draws` does not fit the levels items (not a whole number of replicates).
+std::string LevelsProblem(const SweepSpec& spec);
+
 void ExpandControllerKeys(SweepSpec& spec, const std::vector<std::string>& controllers,
                           const std::function<bool(const std::string&)>& has);
 

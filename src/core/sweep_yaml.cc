@@ -1,5 +1,6 @@
 // Sweep files (sweep_spec.h): read with the scenario loader's archive, every problem reported.
 #include <algorithm>
+#include <limits>
 #include <map>
 
 #include "controller_registry.h"
@@ -43,7 +44,32 @@ void NoteVaryLines(Ctx& ctx, const YAML::Node& root, SweepSpec& sw) {
   }
 }
 
+// The number of factorial cells of the levels items, capped just above `cap` (no overflow).
+long long LevelCells(const SweepSpec& spec, long long cap) {
+  long long cells = 1;
+  for (const auto& item : spec.vary)
+    if (item.kind == VaryItem::Kind::kLevels && !item.choices.empty())
+      cells = std::min(cap + 1, cells * static_cast<long long>(item.choices.size()));
+  return cells;
+}
+
 }  // namespace
+
+std::size_t LevelOf(const SweepSpec& spec, std::size_t item, int index) {
+  long long stride = 1;  // of this item: the product of the later levels items' sizes
+  for (std::size_t k = item + 1; k < spec.vary.size(); ++k)
+    if (spec.vary[k].kind == VaryItem::Kind::kLevels) stride *= static_cast<long long>(spec.vary[k].choices.size());
+  const long long n = static_cast<long long>(spec.vary[item].choices.size());
+  return static_cast<std::size_t>((index / stride) % n);
+}
+
+std::string LevelsProblem(const SweepSpec& spec) {
+  const long long cells = LevelCells(spec, spec.draws);
+  if (spec.draws % cells == 0) return "";
+  return "draws (" + std::to_string(spec.draws) + ") must be a whole multiple of the " +
+         (cells > spec.draws ? "more than " + std::to_string(spec.draws) : std::to_string(cells)) +
+         " cells of the levels items (each cell the same number of replicates)";
+}
 
 void ExpandControllerKeys(SweepSpec& spec, const std::vector<std::string>& controllers,
                           const std::function<bool(const std::string&)>& has) {
@@ -108,8 +134,10 @@ SweepSpec LoadSweepFile(const std::string& path) {
       item.keys_field = "key";
     }
     v.Scalars("keys", item.keys);
-    const int kinds = v.Has("uniform") + v.Has("normal") + v.Has("choice");
-    if (kinds != 1) v.ctx().Add(v.path(), nullptr, "give exactly one of uniform: [lo, hi], normal: [mean, std], choice: [...]");
+    const int kinds = v.Has("uniform") + v.Has("normal") + v.Has("choice") + v.Has("levels") + v.Has("draw_index");
+    if (kinds != 1)
+      v.ctx().Add(v.path(), nullptr,
+                  "give exactly one of uniform: [lo, hi], normal: [mean, std], choice: [...], levels: [...], draw_index: N");
     std::vector<double> ab;
     if (v.Numbers("uniform", ab, 2)) {
       item.kind = VaryItem::Kind::kUniform;
@@ -127,13 +155,25 @@ SweepSpec LoadSweepFile(const std::string& path) {
       item.kind = VaryItem::Kind::kChoice;
       if (item.choices.empty()) v.ctx().Add(v.path() + ".choice", nullptr, "needs at least one value");
     }
+    if (v.Scalars("levels", item.choices)) {
+      item.kind = VaryItem::Kind::kLevels;
+      if (item.choices.empty()) v.ctx().Add(v.path() + ".levels", nullptr, "needs at least one value");
+    }
+    if (v.Has("draw_index")) {
+      item.kind = VaryItem::Kind::kDrawIndex;
+      v.Seed("draw_index", item.first);
+    }
     static const Names<VaryItem::Mode> modes = {{"absolute", VaryItem::Mode::kAbsolute},
                                                 {"relative", VaryItem::Mode::kRelative},
                                                 {"offset", VaryItem::Mode::kOffset}};
     v.Enum("mode", item.mode, modes);
-    if (item.kind == VaryItem::Kind::kChoice && item.mode != VaryItem::Mode::kAbsolute)
-      v.ctx().Add(v.path() + ".mode", nullptr, "choice values are absolute");
+    if (item.kind != VaryItem::Kind::kUniform && item.kind != VaryItem::Kind::kNormal &&
+        item.mode != VaryItem::Mode::kAbsolute)
+      v.ctx().Add(v.path() + ".mode", nullptr, "choice, levels and draw_index values are absolute");
+    if (item.kind == VaryItem::Kind::kDrawIndex && item.first > std::numeric_limits<std::uint64_t>::max() - 10000000)
+      v.ctx().Add(v.path() + ".draw_index", nullptr, "leaves no room for the draws' integers");
   });
+  if (const std::string why = LevelsProblem(sw); !why.empty()) ctx.Add("draws", nullptr, why);
   r.Finish();
   NoteVaryLines(ctx, root, sw);
   if (sw.base.empty()) ctx.Add("base", nullptr, "the base scenario is required");
