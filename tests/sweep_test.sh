@@ -70,9 +70,9 @@ ok "bad --shard is a usage error" "[ $? -eq 2 ]"
 # controllers.*.KEY: every controller that has KEY, in the list's order (as `wmr list --json` says)
 read -r -a sign_sets <<< "$(/usr/bin/python3 "$src/tools/wmr_list.py" --wmr "$wmr" --set-for switching.type=sign)"
 want="$(printf '%s\n' "${sign_sets[@]}" | sed -n 's/=sign$//p' | paste -sd, -)"
-nd=(--draws 2 --controllers hsmc --plants analytic)
+nd=(--draws 32 --controllers hsmc --plants analytic)
 "$wmr" sweep "$src/configs/sweeps/noise-delay.yaml" "${nd[@]}" --out "$tmp/nd" > /dev/null
-ok "controllers.*.switching.type expands to $want" "[ \"\$(/usr/bin/python3 -c \"import json; print(','.join(json.load(open('$tmp/nd/sweep.json'))['vary'][3]['keys']))\")\" = '$want' ]"
+ok "controllers.*.switching.type expands to $want" "[ \"\$(/usr/bin/python3 -c \"import json; print(','.join(json.load(open('$tmp/nd/sweep.json'))['vary'][2]['keys']))\")\" = '$want' ]"
 ok "every line sets each expanded key" "/usr/bin/python3 -c \"
 import json,sys
 want = '$want'.split(',')
