@@ -11,17 +11,23 @@ tools/report_lib.py); the only typed-in numbers are the paper's own.
 import argparse
 import csv
 import json
+import math
 import os
+import re
 import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import report_lib as L  # noqa: E402
+import report_stats as St  # noqa: E402
 import plot_style  # noqa: E402
 import report_noise  # noqa: E402
+import report_suite  # noqa: E402
 import wmr_list  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+TUNING_RECORD = os.path.join(ROOT, "configs", "tuning", "record.json")
+SEEDS_DIR = os.path.join(ROOT, "configs", "tuning", "seeds")
 AXES = L.AXES
 # The paper's proposed controller: the published row, the side-slip runs and the paired tests are about it.
 PROPOSED = L.REFERENCE
@@ -63,33 +69,33 @@ def config_line(runs_sc):
 
 def scenario_table(sc, rows, runs):
     """rows: table.csv rows of one scenario; runs: load_compare output."""
-    out = ["| plant | controller | switching | settling x / y / theta [s] | RMSE x / y / theta | sum | "
-           "window RMSE x / y / theta | window sum | ISE x / y / theta | status |",
-           "|---|---|---|---|---|---|---|---|---|---|"]
+    out = ["| plant | controller | switching | primary [m] | position RMSE [m] | heading RMSE [rad] | "
+           "settling x / y / theta [s] | RMSE x / y / theta | window RMSE x / y / theta | ISE x / y / theta | status |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
     if sc in PAPER:
         p = PAPER[sc]
-        out.append(f"| paper (MATLAB), published | {PROPOSED} | not published | not available | "
-                   f"{' / '.join(map(str, p['rmse']))} | {sum(p['rmse']):.3f} | not published | | "
+        out.append(f"| paper (MATLAB), published | {PROPOSED} | not published | not published | not published | "
+                   f"not published | not available | {' / '.join(map(str, p['rmse']))} | not published | "
                    f"{' / '.join(map(str, p['ise']))} | |")
     for r in sorted(rows, key=lambda r: (L.plant_key(r["plant"]), L.order_key(r["controller"]))):
         run = runs.get((sc, r["plant"], r["controller"]))
         m = run["metrics"] if run else None
         sw = L.switching(run["scn"], r["controller"]) if run and run["scn"] else "unknown"
         if m is None:
-            out.append(f"| {r['plant']} | {r['controller']} | {sw} | | | | | | | {r['status']} |")
+            out.append(f"| {r['plant']} | {r['controller']} | {sw} | | | | | | | | {r['status']} |")
             continue
         ax, w = m["axes"], L.window_axes(m)
         out.append(f"| {r['plant']} | {r['controller']} | {sw} | "
+                   + " | ".join(L.fmt(L.index(m, k)) for k in ("primary", "position", "heading")) + " | "
                    f"{' / '.join(L.fmt(ax[a]['settling_time']) for a in AXES)} | "
-                   f"{' / '.join(L.fmt(ax[a]['rmse']) for a in AXES)} | {L.fmt(L.rmse_sum(ax))} | "
+                   f"{' / '.join(L.fmt(ax[a]['rmse']) for a in AXES)} | "
                    f"{' / '.join(L.fmt(w[a]['rmse']) for a in AXES) if w else 'n/a'} | "
-                   f"{L.fmt(L.rmse_sum(w)) if w else 'n/a'} | {' / '.join(L.fmt(ax[a]['ise']) for a in AXES)} | "
-                   f"{r['status']} |")
+                   f"{' / '.join(L.fmt(ax[a]['ise']) for a in AXES)} | {r['status']} |")
     starts = sorted({m["window"]["start"] for (s, _, _), x in runs.items() if s == sc
                      for m in [x["metrics"]] if m and m.get("window")})
-    out += ["", "Units: m and rad, ISE in m^2 s. Window: the indices from the disturbance onset, t >= "
-            + (" or ".join(L.fmt(s) for s in starts) if starts else "(none)") + " s (metrics.json `window`)."
-            " Sum: RMSE x + y + theta.", ""]
+    out += ["", "Units: m and rad, ISE in m^2 s and rad^2 s. Position RMSE: of the Euclidean position error. Window: "
+            "the indices from the disturbance onset, t >= " + (" or ".join(L.fmt(s) for s in starts) if starts else "(none)")
+            + " s (metrics.json `window`).", ""]
     return out
 
 
@@ -97,20 +103,21 @@ def comparison_section(runs, ref=PROPOSED):
     cells = {}
     for (sc, p, c), r in runs.items():
         cells.setdefault((sc, p), {})
-        if r["metrics"] and r["metrics"].get("complete"):
+        if r["metrics"]:
             cells[(sc, p)][c] = r["metrics"]
     bullets, verdict = L.comparison_statements(cells, ref)
-    out = ["## What the comparison shows", ""] + bullets + [""]
-    ms = [m for cs in cells.values() for m in cs.values()]
+    out = ["## What the paper's scenarios show", ""] + bullets + [""]
+    ms = [m for cs in cells.values() for m in cs.values() if m.get("complete")]
     out.append("- " + L.transient_statement(L.transient_share(ms)))
     for sc in sorted({k[0] for k in cells}):
         m = cells.get((sc, "analytic"), {}).get(ref)
         if m and sc in PAPER:
             out.append(f"- {sc}, {ref} on the analytic plant against the paper's published RMSE: "
                        + L.paper_statements(m["axes"], PAPER[sc]["rmse"]) + ".")
-    out += ["", verdict + " Caveats that bear on this: the baselines are rebuilt from their published descriptions "
-            "(their equations and gains are not available; docs/model.md, Controllers), every controller got the same tuning "
-            "budget, and the robot parameters and initial poses are our choices.", ""]
+    out += ["", verdict + " These are the scenarios the gains were tuned on; the benchmark's verdict is the held-out "
+            "test suite's (top of this report). Caveats that bear on this: the baselines are rebuilt from their published "
+            "descriptions (their equations and gains are not available; docs/model.md, Controllers), and the robot "
+            "parameters and initial poses are our choices.", ""]
     return out
 
 
@@ -125,11 +132,11 @@ def gap_section(gaps, runs):
                    f"{float(g['gap_theta']):.4g} | {float(g['d_rmse_x']):+.4g} / {float(g['d_rmse_y']):+.4g} / "
                    f"{float(g['d_rmse_theta']):+.4g} |")
     out.append("")
-    pos = lambda g: float(g["gap_x"]) + float(g["gap_y"])
+    # the RMS of the Euclidean gap: sqrt(gap_x^2 + gap_y^2), both in m
+    pos = lambda g: math.hypot(float(g["gap_x"]), float(g["gap_y"]))
     worst, best = max(gaps, key=pos), min(gaps, key=pos)
-    out.append(f"- The largest position gap (RMS x + y) is {worst['controller']} on {worst['scenario']} "
-               f"({float(worst['gap_x']):.3g} / {float(worst['gap_y']):.3g} m RMS), the smallest "
-               f"{best['controller']} on {best['scenario']} ({float(best['gap_x']):.3g} / {float(best['gap_y']):.3g} m).")
+    out.append(f"- The largest position gap (RMS of the Euclidean gap) is {worst['controller']} on {worst['scenario']} "
+               f"({pos(worst):.3g} m), the smallest {best['controller']} on {best['scenario']} ({pos(best):.3g} m).")
     per = {}
     for g in gaps:
         per.setdefault(g["scenario"], []).append(g)
@@ -167,11 +174,16 @@ def sideslip_section(vals, disturbance):
 def describe_vary(vary):
     out = []
     for v in vary:
-        dist = next(k for k in ("uniform", "normal", "choice") if k in v)
+        dist = next(k for k in ("uniform", "normal", "choice", "levels", "draw_index") if k in v)
         keys = v["keys"]
         kt = keys[0] if len(keys) == 1 else f"{keys[0]} and {len(keys) - 1} more keys (one value)"
         out.append(f"`{kt}` {dist} {v[dist]}" + ("" if v.get("mode", "absolute") == "absolute" else f" ({v['mode']})"))
     return "; ".join(out)
+
+
+def _q(s, key, q):
+    v = s["indices"][key][q]
+    return "failed" if v == math.inf else L.fnum(v)
 
 
 def sweep_section(man, base_scn, lines, fig_rel):
@@ -187,26 +199,22 @@ def sweep_section(man, base_scn, lines, fig_rel):
            f"drawn (sweep.json): {describe_vary(man['vary'])}. " + L.switching_note([(c, base_scn) for c in man["controllers"]],
                                                                    "the sweep's resolved base scenario, its hash checked against sweep.json")
            + (f" Varied controller keys: {', '.join(varied_ctrl)}." if varied_ctrl else ""),
-           "", "Per-draw RMSE x + y + theta (the sum of one draw's three RMSEs, then its quantiles; p95: nearest rank). "
-           "Failed draws are counted by cause: divergence (position error, speed, yaw rate, not finite), engine "
-           "(MuJoCo warning or error), other.", "",
-           "| controller | plant | switching | draws | failed: divergence / engine / other | sum median / p95 / worst, complete runs | sum median / p95, failures ranked worst |",
-           "|---|---|---|---|---|---|---|"]
+           "", "Per draw: the primary index, the position RMSE and the heading RMSE, never summed; their median and p95 "
+           "(nearest rank) over every draw with a failed draw ranked worst ('failed' when it decides the quantile), and "
+           "over the complete runs. Failed draws are counted by cause: divergence (position error, speed, yaw rate, not "
+           "finite), engine (MuJoCo warning or error), other.", "",
+           "| controller | plant | switching | draws | failed: divergence / engine / other | primary [m] median / p95, "
+           "every draw | primary median / p95 / worst, complete runs | position RMSE [m] median / p95, every draw | "
+           "heading RMSE [rad] median / p95, every draw |", "|---|---|---|---|---|---|---|---|---|"]
     keys = sorted(summ, key=L.sweep_key)
     for k in keys:
         s = summ[k]
         cl = s["classes"]
         out.append(f"| {k[0]} | {k[1]} | {sw(k[0])} | {s['draws']} | {s['failed']}: {cl['divergence']} / {cl['engine']} / "
-                   f"{cl['other']} | {L.fnum(s['sum_median'])} / {L.fnum(s['sum_p95'])} / {L.fnum(s['sum_worst'])} | "
-                   f"{L.fnum(s['sum_median_all'])} / {'failed' if s['sum_p95_all'] == float('inf') else L.fnum(s['sum_p95_all'])} |")
-    out += ["", "Per axis, complete runs (settling never reached counts as infinite):", "",
-            "| controller | plant | switching | complete | RMSE x [m] median / p95 / worst | RMSE y [m] | RMSE theta [rad] | settling theta [s] median / p95 |",
-            "|---|---|---|---|---|---|---|---|"]
-    for k in keys:
-        s = summ[k]
-        ax = " | ".join(" / ".join(L.fnum(v) for v in s["axes"][a]) for a in AXES)
-        out.append(f"| {k[0]} | {k[1]} | {sw(k[0])} | {s['complete']} of {s['draws']} | {ax} | "
-                   f"{' / '.join(L.fnum(v) for v in s['settling_theta'])} |")
+                   f"{cl['other']} | {_q(s, 'primary', 'median_all')} / {_q(s, 'primary', 'p95_all')} | "
+                   f"{_q(s, 'primary', 'median')} / {_q(s, 'primary', 'p95')} / {_q(s, 'primary', 'worst')} | "
+                   f"{_q(s, 'position', 'median_all')} / {_q(s, 'position', 'p95_all')} | "
+                   f"{_q(s, 'heading', 'median_all')} / {_q(s, 'heading', 'p95_all')} |")
     fails = [k for k in keys if summ[k]["failed"]]
     out.append("")
     if fails:
@@ -216,33 +224,37 @@ def sweep_section(man, base_scn, lines, fig_rel):
     else:
         out.append("Failures: none.")
     out += [""] + L.sweep_rank_statements(summ) + [""]
+    n_fam = len(paired)
     out += [f"**Paired against {ref}** (the paper's controller): every controller sees the same draws, so each draw "
-            f"gives one difference of the per-draw RMSE sum, controller minus {ref}, on the same plant. A draw where "
-            f"either run failed is excluded from the paired statistics (counted below, and in the failure table above). "
-            f"Median difference with a bootstrap 95 % CI ({L.BOOT_N} resamples, seed {L.BOOT_SEED}) and a two-sided "
-            f"Wilcoxon signed-rank p; a difference is stated when p < {L.ALPHA} and the CI excludes 0.", "",
-            f"| controller | plant | switching | pairs | excluded: it failed / {ref} failed / both | median difference [95 % CI] | Wilcoxon p | verdict |",
-            "|---|---|---|---|---|---|---|---|"]
+            f"compares the controller's primary index with {ref}'s on the same plant. Nothing is dropped: a failed run "
+            f"loses to a complete one, two failures tie, and values within {L.pct(L.TIE_REL)} or {L.fmt(L.TIE_ABS['m'])} m "
+            f"tie. The ratio controller / {ref}: its median over the draws with a distribution-free 95 % CI (order "
+            f"statistics); a two-sided Wilcoxon signed-rank p (failures as the largest losses, ties ranked and then neutral, Pratt), "
+            f"Holm-corrected over the {n_fam} tests of this table; a difference is stated when the Holm p < {L.ALPHA} "
+            f"and the CI excludes 1.", "",
+            f"| controller | plant | switching | draws | wins / ties / losses | failed: it / {ref} | median ratio [95 % CI] | "
+            f"Wilcoxon p | Holm p | verdict |", "|---|---|---|---|---|---|---|---|---|---|"]
     for k in sorted(paired, key=L.sweep_key):
         r = paired[k]
-        ci = f"[{r['ci'][0]:+.3g}, {r['ci'][1]:+.3g}]" if r["ci"] else ""
-        out.append(f"| {k[0]} | {k[1]} | {sw(k[0])} | {r['pairs']} | {r['excl_c']} / {r['excl_ref']} / {r['excl_both']} | "
-                   f"{L.fnum(r['median'])} {ci} | {L.fnum(r['p'], 2)} | {L.paired_verdict(k[0], ref, r)} |")
+        out.append(f"| {k[0]} | {k[1]} | {sw(k[0])} | {r['n']} | {r['wins']} / {r['ties']} / {r['losses']} | "
+                   f"{r['a_failed']} / {r['b_failed']} | {St.fmt_ratio(r['ratio'])} {St.fmt_ci(r['ci'])} | "
+                   f"{L.fnum(r['p'], 2)} | {L.fnum(r['p_holm'], 2)} | {L.paired_verdict(k[0], ref, r)} |")
     out.append("")
     if fig_rel:
-        out += [f"![RMSE per axis and per-draw sum over the sweep, failures marked]({fig_rel})", ""]
+        out += [f"![Primary index, position and heading RMSE over the sweep, failures marked]({fig_rel})", ""]
     return out
 
 
 def factorial_section(cells):
-    out = ["## Main results: controller x FTDO x structure x plant", "",
+    out = ["## Controller x FTDO x structure x plant, on the paper's scenarios", "",
            "Each scenario with the FTDO on and off and the second layer as published (`paper`) or with the "
            "heading-aligned weights and lateral guidance (`extended`); every cell's configuration is checked against "
            "its name (use_observer, second_layer.heading_aligned, guidance.lateral_gain in its scenario.yaml). "
-           "Sum: RMSE x + y + theta; window: from the disturbance onset. "
+           "Window: from the disturbance onset. "
            + L.switching_note([(k[4], r["scn"]) for k, r in sorted(cells.items())]), ""]
     out += L.factorial_tables(cells)
-    out += [f"Effects (ratios of the RMSE sum; within 1 +- {L.pct(L.NEGLIGIBLE)} counts as no change):", ""]
+    out += [f"Effects, cell by cell (ratio of the primary index; within 1 +- {L.pct(L.NEGLIGIBLE)} counts as no change, "
+            "a failed side as 0 or infinite; a direction is given only where no cell points the other way):", ""]
     out += L.factorial_statements(cells) + [""]
     return out
 
@@ -315,43 +327,115 @@ def sweep_base(wmr, man):
     return L.parse_yaml(res.stdout)
 
 
-def build(a):
-    table = read_csv(os.path.join(a.compare_dir, "table.csv"))
-    runs = L.load_compare(a.compare_dir)
-    gap_path = os.path.join(a.compare_dir, "gap.csv")
-    gaps = read_csv(gap_path) if os.path.exists(gap_path) else []
-    rel_fig = os.path.relpath(a.figures, os.path.dirname(os.path.abspath(a.out)))
-    factorial = None
+def paper_verdict_line(runs):
+    """The paper's two scenarios in one line of the verdict: best by the primary index per cell."""
+    cells = {}
+    for (sc, p, c), r in runs.items():
+        if r["metrics"]:
+            cells.setdefault((sc, p), {})[c] = r["metrics"]
+    parts = []
+    for (sc, p) in sorted(cells, key=lambda k: (k[0], L.plant_key(k[1]))):
+        top = St.best(dict(L.ranking(cells[(sc, p)])), "m")
+        parts.append(f"{sc} on {p}: {' = '.join(top) if top else 'every run failed'}")
+    return ("The paper's two scenarios (the tuning's, reported below as the paper's, beside its published numbers), "
+            "best by the primary index: " + "; ".join(parts) + ".")
+
+
+def seeds_part(a):
+    """(seed verdicts, reason when there are none)."""
+    if a.suite_seeds:
+        try:
+            return report_suite.seed_verdicts(a.suite_seeds, "m"), None
+        except (OSError, ValueError) as e:
+            sys.exit(f"report: {e}")
+    have = os.path.isdir(SEEDS_DIR) and any(f.startswith("benchmark-seed") for f in os.listdir(SEEDS_DIR))
+    return {}, ("the test suite was not run with the tuning seeds' gains (--suite-seeds)" if have else
+                f"no {os.path.relpath(SEEDS_DIR, ROOT)}/benchmark-seed<N>.yaml: tools/tune.py writes them")
+
+
+def suite_parts(a, runs, rel_fig, styles):
+    """(verdict lines, the suite's section, the README's sentence or None)."""
+    if not a.suite:
+        return (["## Verdict", "", "No held-out test suite in this report (`tools/report.py --suite DIR`): without one "
+                 "there is no verdict, only the paper's scenarios below.", ""], [], None)
+    suite = L.load_compare(a.suite)
+    if not suite:
+        sys.exit(f"report: {a.suite} holds no runs")
+    try:
+        by = report_suite.tables(suite, "primary")
+        label = report_suite.primary_label(suite)
+    except ValueError as e:
+        sys.exit(f"report: {a.suite}: {e}")
+    v = report_suite.verdicts(by, "m")
+    seeds, why = seeds_part(a)
+    n_comp = sum(len(x["tests"]) for x in v.values())
+    report_suite.scorecard(by, "m", os.path.join(a.figures, "scorecard.png"),
+                           "Held-out test suite: primary index / the scenario's best")
+    head = report_suite.summary_lines(v, label, n_comp, report_suite.seeds_sentence(v, seeds, why),
+                                      paper_verdict_line(runs), f"{rel_fig}/scorecard.png")
+    report_suite.tradeoff(suite, os.path.join(a.figures, "tradeoff.png"), styles,
+                          "Held-out test suite: primary index against effort and chattering")
+    body = suite_section(a, suite, by, v, seeds, why, rel_fig)
+    return head, body, report_suite.readme_sentence(v, "results/README.md#verdict")
+
+
+def suite_section(a, suite, by, v, seeds, why, rel_fig):
+    scns = {sc: r["scn"] for (sc, _, _), r in suite.items() if r["scn"]}
+    out = ["## The held-out test suite", "",
+           f"`{os.path.relpath(os.path.abspath(a.suite), ROOT)}`: {len(scns)} scenarios, every controller on "
+           f"{', '.join(sorted(by, key=L.plant_key))}, each with its benchmark gains (the overlay "
+           "`configs/tuning/benchmark.yaml`: the extended structure, each controller with its published observer "
+           "setting); none of the scenarios is in the tuning suite.", "",
+           "| scenario | description (its scenario.yaml) |", "|---|---|"]
+    out += [f"| {sc} | {scns[sc].get('description', '')} |" for sc in sorted(scns)] + [""]
+    for p in sorted(by, key=L.plant_key):
+        out += [f"### Primary index [m], {p} plant", ""]
+        out += report_suite.primary_table(by[p], "m", f"{len(by[p])} scenarios")
+    out += ["### Each controller against the best", ""] + report_suite.tests_table(v)
+    out += ["### Secondary indices", "",
+            "Each ranked like the primary (mean rank over the scenarios, failures last, ties within "
+            f"{L.pct(L.TIE_REL)} of the larger value or the unit's floor).", ""]
+    out += report_suite.secondary_lines(suite, v)
+    out += [f"![Primary index against control effort and chattering]({rel_fig}/tradeoff.png)",
+            f"([PDF]({rel_fig}/tradeoff.pdf))", "", "### The verdict for each tuning seed", ""]
+    if seeds:
+        plants = sorted({p for s in seeds.values() for p in s}, key=L.plant_key)
+        out += ["| gains | " + " | ".join(f"best on {p}" for p in plants) + " |", "|---|" + "---|" * len(plants),
+                "| benchmark (configs/tuning/benchmark.yaml) | " + " | ".join(v[p]["best"] for p in plants) + " |"]
+        out += [f"| tuning seed {s} | " + " | ".join(b.get(p, "n/a") for p in plants) + " |" for s, b in seeds.items()]
+        out.append("")
+    else:
+        out += [f"Not checked: {why}.", ""]
+    return out
+
+
+def tuning_part(rel_fig):
+    """report_tuning.section(record, fig_rel) when the tuning record exists."""
+    if not os.path.exists(TUNING_RECORD):
+        return ["## Tuning", "", f"No tuning record ({os.path.relpath(TUNING_RECORD, ROOT)}): tools/tune.py writes it.", ""]
+    try:
+        import report_tuning
+    except ImportError:
+        return ["## Tuning", "", "No tools/report_tuning.py to summarise the tuning record.", ""]
+    with open(TUNING_RECORD) as f:
+        record = json.load(f)
+    return report_tuning.section(record, rel_fig)
+
+
+def paper_parts(a, runs, table, rel_fig):
+    """The paper's scenarios: factorial, tables and figures, comparison, gap, side-slip, sign."""
+    out = ["# The paper's two scenarios", "",
+           "The scenarios the paper reports and the gains were tuned on (configs/paper/), kept as the paper's: beside "
+           "its published numbers; the benchmark's verdict is the held-out suite's, above.", ""]
     if a.factorial:
         try:
-            factorial = L.factorial_cells(L.load_compare(a.factorial))
+            out += factorial_section(L.factorial_cells(L.load_compare(a.factorial)))
         except ValueError as e:
             sys.exit(f"report: {a.factorial}: {e}")
-    sign_rows = None
-    if a.sign:
-        try:
-            sign_rows = L.sign_rows(runs, L.load_compare(a.sign))
-        except ValueError as e:
-            sys.exit(f"report: {a.sign}: {e}")
-        if not sign_rows:
-            sys.exit(f"report: {a.sign} has no run matching {a.compare_dir}")
-
-    out = ["# Reproduction report", "",
-           "Generated by `tools/run.sh` (the main job): `wmr compare` of `configs/paper/line.yaml` and",
-           "`configs/paper/sine.yaml` with every controller on both plants, then `tools/plots.py` and",
-           "`tools/report.py`. Every number and every conclusion below is computed from those runs (the thresholds",
-           "are in `tools/report_lib.py`); only the paper's published values are typed in, labelled as such. Gains:",
-           "tuned for every controller by one procedure and budget, then frozen ([configs/TUNING.md](../configs/TUNING.md)).",
-           "The proposed controller in depth, with its ablation: [ahftsmc.md](ahftsmc.md). The robot model and what the",
-           "analytic model neglects: [models/README.md](../models/README.md).", ""]
-    if factorial:
-        out += factorial_section(factorial)
     for sc in sorted({r["scenario"] for r in table}, key=lambda s: (s not in SCEN, s)):
         rows = [r for r in table if r["scenario"] == sc]
-        out += [f"## {SCEN.get(sc, sc)}", ""]
-        runs_sc = {k: v for k, v in runs.items() if k[0] == sc}
-        out += config_line(runs_sc)
-        if factorial:
+        out += [f"## {SCEN.get(sc, sc)}", ""] + config_line({k: v for k, v in runs.items() if k[0] == sc})
+        if a.factorial:
             out += ["As published (each controller with its own observer setting, `" + os.path.basename(
                 os.path.normpath(a.compare_dir)) + "`):", ""]
         out += scenario_table(sc, rows, runs)
@@ -359,12 +443,37 @@ def build(a):
             if os.path.exists(os.path.join(a.figures, f"{sc}-{fig}.png")):
                 out += [f"![{sc} {caption}]({rel_fig}/{sc}-{fig}.png)", f"([PDF]({rel_fig}/{sc}-{fig}.pdf))", ""]
     out += comparison_section(runs)
-    if gaps:
-        out += gap_section(gaps, runs)
-        vals, dist = sideslip(a.wmr, a.runs)
-        out += sideslip_section(vals, dist)
-    if sign_rows:
-        out += sign_section(sign_rows)
+    gap_path = os.path.join(a.compare_dir, "gap.csv")
+    if os.path.exists(gap_path):
+        out += gap_section(read_csv(gap_path), runs)
+        out += sideslip_section(*sideslip(a.wmr, a.runs))
+    if a.sign:
+        try:
+            rows = L.sign_rows(runs, L.load_compare(a.sign))
+        except ValueError as e:
+            sys.exit(f"report: {a.sign}: {e}")
+        if not rows:
+            sys.exit(f"report: {a.sign} has no run matching {a.compare_dir}")
+        out += sign_section(rows)
+    return out
+
+
+def build(a):
+    """(results/README.md's text, the main README's verdict sentence or None)."""
+    table = read_csv(os.path.join(a.compare_dir, "table.csv"))
+    runs = L.load_compare(a.compare_dir)
+    rel_fig = os.path.relpath(a.figures, os.path.dirname(os.path.abspath(a.out)))
+    styles = plot_style.controller_styles(wmr_list.load(a.wmr))
+    head, suite_body, sentence = suite_parts(a, runs, rel_fig, styles)
+    out = ["# Benchmark report", ""] + head
+    out += ["Generated by `tools/run.sh` (the main job): `wmr compare` of the held-out test suite and of the paper's two",
+            "scenarios with every controller on both plants, the sweeps, then `tools/plots.py` and `tools/report.py`.",
+            "Every number and every conclusion here is computed from those runs (the thresholds are in",
+            "`tools/report_lib.py`, the primary index is declared in [docs/benchmark.md](../docs/benchmark.md)); only the",
+            "paper's published values are typed in, labelled as such. Gains: tuned on the tuning suite for every",
+            "controller by one procedure, then frozen ([configs/TUNING.md](../configs/TUNING.md)). The proposed",
+            "controller in depth: [ahftsmc.md](ahftsmc.md). The robot model: [models/README.md](../models/README.md).", ""]
+    out += suite_body + tuning_part(rel_fig) + paper_parts(a, runs, table, rel_fig)
     if a.sweep:
         with open(os.path.join(a.sweep, "sweep.json")) as f:
             man = json.load(f)
@@ -375,7 +484,7 @@ def build(a):
                              f"{rel_fig}/robustness-boxplots.png" if os.path.exists(fig) else None)
     if a.noise:
         out += noise_section(a, rel_fig)
-    return "\n".join(out).rstrip("\n") + "\n"
+    return "\n".join(out).rstrip("\n") + "\n", sentence
 
 
 def noise_section(a, rel_fig):
@@ -386,8 +495,22 @@ def noise_section(a, rel_fig):
         except (OSError, ValueError) as e:
             sys.exit(f"report: {d}: {e}")
         sweeps.append((man, sweep_base(a.wmr, man), lines))
-    return report_noise.section(sweeps, os.path.join(a.figures, "noise-delay.png"), f"{rel_fig}/noise-delay.png",
-                                plot_style.controller_styles(wmr_list.load(a.wmr)))
+    return report_noise.section(sweeps, a.figures, rel_fig)
+
+
+VERDICT_RE = re.compile(r"(<!-- verdict: written by tools/report.py -->\n).*?(\n<!-- /verdict -->)", re.S)
+
+
+def update_readme(path, sentence):
+    """Rewrites the one line between the README's verdict markers."""
+    with open(path) as f:
+        text = f.read()
+    if not VERDICT_RE.search(text):
+        sys.exit(f"report: {path} has no '<!-- verdict: written by tools/report.py -->' ... '<!-- /verdict -->' "
+                 "lines for the verdict sentence")
+    new = VERDICT_RE.sub(lambda m: m.group(1) + sentence + m.group(2), text, count=1)
+    if new != text:
+        L.write_atomic(path, new)
 
 
 def main():
@@ -401,10 +524,16 @@ def main():
     ap.add_argument("--factorial", help="a `wmr compare` directory of the controller x FTDO x structure factorial")
     ap.add_argument("--sign", help="a `wmr compare` directory of the paper's scenarios with sign switching")
     ap.add_argument("--noise", nargs="+", help="`wmr sweep` directories of configs/sweeps/noise-delay*.yaml")
+    ap.add_argument("--suite", help="a `wmr compare` directory of the held-out test suite: the verdict")
+    ap.add_argument("--suite-seeds", nargs="+", help="the test suite run with each tuning seed's gains (DIR ending seed<N>)")
+    ap.add_argument("--readme", default=os.path.join(ROOT, "README.md"), help="the README whose verdict line is rewritten")
     a = ap.parse_args()
     L.set_controllers(wmr_list.controllers(wmr_list.load(a.wmr)))
-    L.write_atomic(a.out, build(a))
+    text, sentence = build(a)
+    L.write_atomic(a.out, text)
     print(f"report: wrote {os.path.relpath(os.path.abspath(a.out), ROOT)}")
+    if sentence:
+        update_readme(a.readme, sentence)
     plot_style.exit_on_defects("report")
 
 

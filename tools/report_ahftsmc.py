@@ -130,13 +130,13 @@ def adaptation_discussion(abl, rates, tuned_rate):
             if L.window_axes(abl[(sc, st, True, ad)]["m"]) and L.window_axes(abl[(sc, st, False, ad)]["m"])]
     mw, mn, mf = L.max_change(whole), L.max_change(win), L.max_factor(ftdo)
     verdict = ("within" if mw <= 100 * L.NEGLIGIBLE else "beyond") + f" the {L.pct(L.NEGLIGIBLE)} threshold"
-    best = min(rates, key=lambda k: (L.rmse_sum(L.window_axes(rates[k]["m"])), k))
-    bw = L.rmse_sum(L.window_axes(rates[best]["m"]))
-    tw = L.rmse_sum(L.window_axes(abl[("sine", "guidance", True, True)]["m"]))
+    best = min(rates, key=lambda k: (L.index(rates[k]["m"], "primary"), k))
+    bw = L.index(rates[best]["m"], "primary")
+    tw = L.index(abl[("sine", "guidance", True, True)]["m"], "primary")
     return (f"- **Adaptation on against off** at the tuned rate omega = {L.fmt(tuned_rate)} (scenario.yaml): it changes "
             f"every whole-run RMSE by at most {mw:.2g} % ({verdict}) and the window RMSE x, y by at most {mn:.2g} %; "
             f"switching the FTDO on or off changes the window RMSE x, y by up to a factor {L.xf(mf)}. In the learning-rate sweep "
-            f"(sine, guidance) the lowest window RMSE sum is at omega = {L.fmt(best[0])} ({best[1]} Jacobian): "
+            f"(sine, guidance) the lowest primary index is at omega = {L.fmt(best[0])} ({best[1]} Jacobian): "
             f"{bw:.3g} against {tw:.3g} at the tuned rate ({L.change_phrase(L.ratio(bw, tw), 'it')}).")
 
 
@@ -176,11 +176,13 @@ def build(d):
         out.append(f"| {sc} | {st} | {'on' if obs else 'off'} | {'on' if ad else 'off'} | {cells(r['m'], 'rmse')} | "
                    f"{cells(r['m'], 'rmse', 'window')} |")
     out += ["", "## Learning rate omega (sine scenario, guidance extension)", "", sw_note(rates.values()), "",
-            "| omega | Jacobian | RMSE x / y / theta | window RMSE x / y / theta | chattering [N m/s] |",
-            "|---|---|---|---|---|"]
+            "| omega | Jacobian | primary [m] | RMSE x / y / theta | window RMSE x / y / theta | chattering [N m/s] |",
+            "|---|---|---|---|---|---|"]
     for (rate, jac), r in rates.items():
-        out.append(f"| {L.fmt(rate)} | {jac} | {cells(r['m'], 'rmse')} | {cells(r['m'], 'rmse', 'window')} | "
-                   f"{r['m']['chattering']:.3g} |")
+        out.append(f"| {L.fmt(rate)} | {jac} | {L.fmt(L.index(r['m'], 'primary'))} | {cells(r['m'], 'rmse')} | "
+                   f"{cells(r['m'], 'rmse', 'window')} | {r['m']['chattering']:.3g} |")
+    out += ["", f"Primary index: the benchmark's ({L.primary_info(next(iter(rates.values()))['m'])['name']}, "
+            "docs/benchmark.md)."]
     out += ["", "## Discussion", "",
             paper_discussion(base),
             offset_discussion(bs, d["offsets"]),

@@ -6,6 +6,8 @@ import math
 import os
 import re
 
+import report_stats as St  # noqa: E402  (it imports this module back: used at call time only)
+
 AXES = ("x", "y", "theta")
 PLANTS = ["analytic", "mujoco"]
 # The paper's proposed controller, by design the one the paired tests and its published indices are about.
@@ -16,10 +18,27 @@ CONTROLLERS = None             # `wmr list --json`'s controller entries, in disp
 NEGLIGIBLE = 0.05              # a ratio within 1 +- 5 % is "no change"
 CLOSE_FACTOR = 2.0             # "within a factor N of the paper's" only if N <= 2
 DOMINATED = 0.5                # "dominated by the start-up transient": > 50 % of ISE before onset
-ALPHA = 0.05                   # significance of the paired tests
-BOOT_N = 10000                 # bootstrap resamples
-BOOT_SEED = 20260              # fixed: the report is deterministic
+ALPHA = 0.05                   # significance of the paired tests, after Holm's correction per family
+EXACT_PAIRS = 16               # Wilcoxon p exact (all 2^n sign flips) up to this many pairs, normal approximation beyond
 P95 = 0.95
+# Ties, declared once: two values of one index tie when they differ by at most TIE_REL of the
+# larger or by at most their unit's floor TIE_ABS. 2 %: the tuning's convergence target
+# (configs/TUNING.md: 100 further local samples improve no controller's objective by more than
+# 2 %), so a smaller difference is within what more tuning could move. The floors, 0.1 mm and
+# 0.1 mrad: below a wheel odometer's resolution and a tenth of the analytic model's RMS gap to
+# contact physics on the paper's scenarios, so two errors below them are both zero in practice
+# (3.1e-15 against 1.3e-10 rad is a tie, not a win). A failed run ranks below every complete
+# run; failures tie with each other.
+TIE_REL = 0.02
+TIE_ABS = {"m": 1e-4, "rad": 1e-4}
+# The benchmark's indices, lower is better: the primary (metrics.json "primary", declared in the
+# C++ metrics with its reason, docs/benchmark.md) and the secondary ones shown beside it.
+# (key, label, unit); their values: index().
+INDICES = (("primary", "primary index", "m"), ("position", "whole-run position RMSE", "m"),
+           ("heading", "whole-run heading RMSE", "rad"), ("settling", "position settling time", "s"),
+           ("effort", "control effort", "N^2 m^2 s"), ("chattering", "chattering", "N m/s"),
+           ("saturation", "saturation fraction", ""))
+SECONDARY = INDICES[1:]
 
 
 # ---------------------------------------------------------------- scenario.yaml (wmr's subset)
@@ -214,11 +233,43 @@ def observer_users(pairs):
 
 # ---------------------------------------------------------------- metrics helpers
 
-def rmse_sum(axes):
-    if not axes:
-        return None
-    vals = [axes[a]["rmse"] for a in AXES]
-    return None if any(v is None for v in vals) else sum(vals)
+def primary_info(m):
+    """metrics.json's (or a sweep line's) primary index object; ValueError naming what is missing."""
+    p = m.get("primary") if m else None
+    if not isinstance(p, dict) or "value" not in p:
+        raise ValueError("no \"primary\" index in the run's metrics (written by a wmr older than the benchmark's "
+                         "primary index? rerun it)")
+    return p
+
+
+def index(m, key):
+    """The value of index `key` (INDICES) in metrics.json or a sweep line. Position RMSE is the
+    Euclidean one (sqrt(rmse_x^2 + rmse_y^2), the same number); settling is the later of x and y,
+    and a run that never settles counts as settling at its end."""
+    if key == "primary":
+        return primary_info(m)["value"]
+    ax = m["axes"]
+    if key == "position":
+        pos = m.get("position")
+        if isinstance(pos, dict) and pos.get("rmse") is not None:
+            return pos["rmse"]
+        return None if ax["x"]["rmse"] is None or ax["y"]["rmse"] is None else math.hypot(ax["x"]["rmse"], ax["y"]["rmse"])
+    if key == "heading":
+        h = m.get("heading")
+        return h["rmse"] if isinstance(h, dict) and "rmse" in h else ax["theta"]["rmse"]
+    if key == "settling":
+        end = m.get("simulated_time")
+        ts = [ax[a]["settling_time"] for a in ("x", "y")]
+        return max(end if t is None else t for t in ts) if end is not None or None not in ts else None
+    return m[{"effort": "control_effort", "chattering": "chattering", "saturation": "saturation_fraction"}[key]]
+
+
+def unit_of(key):
+    return next(u for k, _, u in INDICES if k == key)
+
+
+def label_of(key):
+    return next(lb for k, lb, _ in INDICES if k == key)
 
 
 def window_axes(m):
@@ -273,15 +324,20 @@ def max_factor(ratios):
 
 
 def ratio_summary(ratios):
-    """ratios: list of new/old. Median, range and counts of lower / higher / within NEGLIGIBLE."""
+    """ratios: new / old per cell (a failure: 0 or inf). Counts of lower / higher / within
+    NEGLIGIBLE, and the median and range; the median's direction is stated only when no cell
+    points the other way."""
     rs = sorted(r for r in ratios if r is not None)
     if not rs:
         return "no cells"
     med = median(rs)
     lo = sum(1 for r in rs if r < 1 - NEGLIGIBLE)
     hi = sum(1 for r in rs if r > 1 + NEGLIGIBLE)
-    return (f"median ratio {med:.3g} (range {rs[0]:.3g}-{rs[-1]:.3g} over {len(rs)} cells; lower in {lo}, "
-            f"higher in {hi}, within +-{pct(NEGLIGIBLE)} in {len(rs) - lo - hi})")
+    counts = f"lower in {lo}, higher in {hi}, within +-{pct(NEGLIGIBLE)} in {len(rs) - lo - hi} of {len(rs)} cells"
+    rng = f"median ratio {St.fmt_ratio(med)}, range {St.fmt_ratio(rs[0])}-{St.fmt_ratio(rs[-1])}"
+    if lo and hi:
+        return f"no consistent direction ({counts}; {rng})"
+    return f"{counts} ({rng})"
 
 
 def median(v):
@@ -302,76 +358,96 @@ def nearest_rank(v, q):
 
 # ---------------------------------------------------------------- comparison (one scenario, one plant)
 
-INDEX_COLUMNS = ([("settling", a) for a in AXES] + [("rmse", a) for a in AXES] + [("ise", a) for a in AXES]
-                 + [("window_rmse", a) for a in AXES])
+# The paper's own indices (its Tables 3-4), per axis. ISE is left out of the count: for runs of one
+# length it orders them exactly as the RMSE does (ISE = RMSE^2 T), so it would count twice.
+INDEX_COLUMNS = ([("settling", a) for a in AXES] + [("rmse", a) for a in AXES] + [("window_rmse", a) for a in AXES])
+
+
+def column_unit(kind, axis):
+    return "s" if kind == "settling" else ("rad" if axis == "theta" else "m")
 
 
 def index_value(m, kind, axis):
-    """Lower is better; None (never settles) counts as infinite; a missing window as None."""
+    """Lower is better; a run that never settles counts as settling at its end; a missing window as None."""
     if kind == "window_rmse":
         w = window_axes(m)
         return None if w is None else w[axis]["rmse"]
     v = m["axes"][axis]["settling_time" if kind == "settling" else kind]
-    return math.inf if v is None else v
+    return m.get("simulated_time", math.inf) if v is None else v
 
 
 def firsts(runs):
-    """runs: {controller: metrics} (complete runs). {controller: number of index columns where it is
-    best or tied}, and the number of columns that could be compared."""
-    counts = {c: 0 for c in runs}
-    used = 0
+    """runs: {controller: metrics} (every run, failed ones too: they rank last). Per controller the
+    number of the paper's index columns where it is best alone and where it shares the best place
+    (ties within report_lib's tolerance), the columns that separate the controllers, and those
+    where every controller ties (they credit nobody)."""
+    alone, tied = {c: 0 for c in runs}, {c: 0 for c in runs}
+    used, all_tie = 0, 0
     for kind, axis in INDEX_COLUMNS:
-        vals = {c: index_value(m, kind, axis) for c, m in runs.items()}
-        vals = {c: v for c, v in vals.items() if v is not None}
-        if not vals:
+        vals = {c: (St.FAIL if not m.get("complete") else index_value(m, kind, axis)) for c, m in runs.items()}
+        if any(v is None for v in vals.values()):
+            continue
+        unit = column_unit(kind, axis)
+        best = St.best(vals, unit)
+        if not best:
+            continue
+        if len(best) == len(vals):
+            all_tie += 1
             continue
         used += 1
-        best = min(vals.values())
-        for c, v in vals.items():
-            if v <= best:
-                counts[c] += 1
-    return counts, used
+        for c in best:
+            (alone if len(best) == 1 else tied)[c] += 1
+    return {"alone": alone, "tied": tied, "used": used, "all_tie": all_tie}
 
 
-def ranking(runs, window=False):
-    """[(controller, sum)] sorted by whole-run (or window) RMSE sum; runs without the value are left out."""
-    vals = {c: rmse_sum(window_axes(m) if window else m["axes"]) for c, m in runs.items()}
-    return sorted(((c, v) for c, v in vals.items() if v is not None), key=lambda cv: (cv[1], order_key(cv[0])))
+def ranking(runs, key="primary"):
+    """[(controller, value or None for a failure)] by index `key` (failures last, ties by list order)."""
+    vals = {c: St.outcome(bool(m.get("complete")), index(m, key) if m.get("complete") else None) for c, m in runs.items()}
+    return [(c, vals[c]) for g in St.groups(vals, unit_of(key)) for c in sorted(g, key=order_key)]
+
+
+def ranking_text(rk, unit):
+    out, prev = [], None
+    for c, v in rk:
+        sep = "" if prev is None else (" = " if St.compare(prev, v, unit) == 0 else " < ")
+        out.append(f"{sep}{c} ({'failed' if v is None else fmt(v, 3)})")
+        prev = v
+    return "".join(out)
 
 
 def comparison_statements(cells, ref=REFERENCE):
-    """cells: {(scenario, plant): {controller: metrics of a complete run}}. Computed bullet lines and
-    the verdict on the paper's claim (ref best on every index)."""
+    """cells: {(scenario, plant): {controller: metrics}} (failed runs included). Computed bullet lines
+    and the verdict on the paper's claim (ref first on every index of its tables)."""
     out = []
-    every, sum_first, win_first, n = 0, 0, 0, 0
+    every, prim_first, n = 0, 0, 0
     for (sc, plant) in sorted(cells, key=lambda k: (k[0], plant_key(k[1]))):
         runs = cells[(sc, plant)]
         if not runs:
             continue
         n += 1
-        counts, used = firsts(runs)
-        rk, rw = ranking(runs), ranking(runs, window=True)
-        if rk and rk[0][0] == ref:
-            sum_first += 1
-        if rw and rw[0][0] == ref:
-            win_first += 1
-        if ref in counts and counts[ref] == used:
+        f = firsts(runs)
+        rk = ranking(runs)
+        if ref in St.best(dict(rk), "m"):
+            prim_first += 1
+        if f["alone"].get(ref, 0) + f["tied"].get(ref, 0) == f["used"]:
             every += 1
-        rank_txt = ", ".join(f"{c} ({v:.4f})" for c, v in rk)
-        win_txt = ", ".join(f"{c} ({v:.4f})" for c, v in rw) if rw else "no window"
-        first_txt = ", ".join(f"{c} {counts[c]}" for c in sorted(counts, key=lambda c: (-counts[c], order_key(c))))
-        out.append(f"- {sc}, {plant}: ranked by whole-run RMSE x + y + theta: {rank_txt}; by window RMSE sum: "
-                   f"{win_txt}. Ranks first (or tied) on, of {used} indices: {first_txt}.")
+        cnt = ", ".join(f"{c} {f['alone'][c]} + {f['tied'][c]} tied" for c in
+                        sorted(runs, key=lambda c: (-f["alone"][c] - f["tied"][c], order_key(c))))
+        out.append(f"- {sc}, {plant}: by the primary index {ranking_text(rk, 'm')} ('=': a tie within "
+                   f"{pct(TIE_REL)} or {fmt(TIE_ABS['m'])} m). First on the paper's indices (settling, RMSE, window RMSE "
+                   f"per axis), alone + tied, of the {f['used']} that separate the controllers ({f['all_tie']} where all tie "
+                   f"credit nobody): {cnt}.")
     if n:
+        claim = f"**The paper's claim that {ref} beats the baselines on every index is "
         if every == n:
-            verdict = (f"**The paper's claim that {ref} beats the baselines on every index is reproduced**: it is first "
-                       f"(or tied) on every index in all {n} scenario-plant cells.")
+            verdict = claim + (f"reproduced** on its two scenarios: it is first (alone or tied) on every index that "
+                               f"separates the controllers in all {n} scenario-plant cells.")
         else:
-            verdict = (f"**The paper's claim that {ref} beats the baselines on every index is not reproduced here**: it "
-                       f"is first on every index in {every} of {n} scenario-plant cells, has the lowest whole-run RMSE "
-                       f"sum in {sum_first} of {n} and the lowest window RMSE sum in {win_first} of {n}.")
+            verdict = claim + (f"not reproduced here**: on its two scenarios it is first (alone or tied) on every index "
+                               f"that separates the controllers in {every} of {n} scenario-plant cells, and first by the "
+                               f"primary index in {prim_first} of {n}.")
     else:
-        verdict = "No complete runs to compare."
+        verdict = "No runs to compare."
     return out, verdict
 
 
@@ -423,8 +499,12 @@ def classify_failure(text):
     return "other"
 
 
-def line_sum(line):
-    return rmse_sum(line["axes"]) if line.get("complete") else None
+SWEEP_INDICES = ("primary", "position", "heading")
+
+
+def line_value(line, key="primary"):
+    """A sweep line's outcome of index `key` (report_stats: a failure is FAIL)."""
+    return St.outcome(bool(line.get("complete")), index(line, key) if line.get("complete") else None)
 
 
 def sweep_groups(lines):
@@ -443,105 +523,69 @@ def sweep_key(k):
     return (plant_key(k[1]), order_key(k[0]))
 
 
+def _worst_first(vals):
+    return [math.inf if v is St.FAIL else v for v in vals]
+
+
 def sweep_summary(lines):
-    """Per (controller, plant): draws, failures by class, and statistics of the per-draw RMSE sum
-    and of each axis over complete runs; p95_all counts a failure as worse than any complete run."""
+    """Per (controller, plant): draws, failures by class, and per index (SWEEP_INDICES) the median
+    and p95 over every draw with a failure ranked worst (inf), and median / p95 / worst over the
+    complete runs."""
     out = {}
     for k, draws in sweep_groups(lines).items():
-        ok = [draws[d] for d in sorted(draws) if draws[d]["complete"]]
         failed = [draws[d] for d in sorted(draws) if not draws[d]["complete"]]
         classes = {c: 0 for c in FAILURE_CLASSES}
         for f in failed:
             classes[classify_failure(f.get("failure"))] += 1
-        sums = [line_sum(x) for x in ok]
-        allv = sums + [math.inf] * len(failed)
-        axes = {}
-        for a in AXES:
-            v = [x["axes"][a]["rmse"] for x in ok]
-            axes[a] = (median(v), nearest_rank(v, P95), max(v) if v else None)
-        st = [x["axes"]["theta"]["settling_time"] for x in ok]
-        st = [math.inf if s is None else s for s in st]
-        out[k] = {"draws": len(draws), "complete": len(ok), "failed": len(failed), "classes": classes,
-                  "examples": [f"draw {f['draw']}: {f.get('failure')}" for f in failed[:2]],
-                  "sum_median": median(sums), "sum_p95": nearest_rank(sums, P95), "sum_worst": max(sums) if sums else None,
-                  "sum_p95_all": nearest_rank(allv, P95), "sum_median_all": median(allv) if allv else None,
-                  "axes": axes, "settling_theta": (median(st), nearest_rank(st, P95))}
+        idx = {}
+        for key in SWEEP_INDICES:
+            vals = [line_value(draws[d], key) for d in sorted(draws)]
+            ok = [v for v in vals if v is not St.FAIL]
+            allv = _worst_first(vals)
+            idx[key] = {"median_all": median(allv), "p95_all": nearest_rank(allv, P95), "median": median(ok),
+                        "p95": nearest_rank(ok, P95), "worst": max(ok) if ok else None}
+        out[k] = {"draws": len(draws), "complete": len(draws) - len(failed), "failed": len(failed), "classes": classes,
+                  "examples": [f"draw {f['draw']}: {f.get('failure')}" for f in failed[:2]], "indices": idx}
     return out
 
 
-def bootstrap_median_ci(d, seed=BOOT_SEED, n_boot=BOOT_N):
-    import numpy as np
-    d = np.asarray(d, dtype=float)
-    rng = np.random.default_rng(seed)
-    meds = np.median(d[rng.integers(0, len(d), size=(n_boot, len(d)))], axis=1)
-    lo, hi = np.percentile(meds, [2.5, 97.5])
-    return float(lo), float(hi)
-
-
-def wilcoxon_p(d):
-    from scipy.stats import wilcoxon
-    if len(d) == 0:
-        return None
-    if all(x == 0 for x in d):
-        return 1.0
-    return float(wilcoxon(d).pvalue)
-
-
-def paired_differences(lines, ref=REFERENCE):
-    """Per (controller, plant), controller != ref: per-draw RMSE sum of controller minus ref's over the
-    draws where both completed. A draw where either failed is excluded from the paired statistics
-    and counted (it is in the failure counts)."""
+def paired_differences(lines, ref=REFERENCE, key="primary"):
+    """Per (controller, plant), controller != ref: the controller against ref draw by draw
+    (report_stats.paired: a failure counts as a loss, a tie within tolerance as a tie, nothing is
+    dropped), Holm-corrected over the family of every (controller, plant)."""
     g = sweep_groups(lines)
     out = {}
-    for (c, p), draws in g.items():
+    for (c, p), draws in sorted(g.items(), key=lambda kv: sweep_key(kv[0])):
         if c == ref or (ref, p) not in g:
             continue
-        rd = g[(ref, p)]
-        common = sorted(set(draws) & set(rd))
-        both, only_c, only_r, neither = [], 0, 0, 0
-        for d in common:
-            a, b = draws[d]["complete"], rd[d]["complete"]
-            if a and b:
-                both.append(line_sum(draws[d]) - line_sum(rd[d]))
-            elif not a and not b:
-                neither += 1
-            elif not a:
-                only_c += 1
-            else:
-                only_r += 1
-        res = {"pairs": len(both), "unpaired": len(set(draws) ^ set(rd)), "excl_c": only_c, "excl_ref": only_r,
-               "excl_both": neither, "median": median(both), "ci": None, "p": wilcoxon_p(both)}
-        if both:
-            res["ci"] = bootstrap_median_ci(both)
-        out[(c, p)] = res
-    return out
+        val = lambda ds: {d: line_value(ln, key) for d, ln in ds.items()}
+        out[(c, p)] = St.paired(val(draws), val(g[(ref, p)]), unit_of(key))
+    return St.add_holm(out)
 
 
 def paired_verdict(c, ref, r):
-    """Differ only if the Wilcoxon p < ALPHA and the bootstrap CI of the median excludes 0."""
-    if not r["pairs"]:
-        return f"{c}: no draw where both {c} and {ref} completed"
-    lo, hi = r["ci"]
-    sig, excl = r["p"] is not None and r["p"] < ALPHA, hi < 0 or lo > 0
-    if sig and excl:
-        side = "lower" if r["median"] < 0 else "higher"
-        return f"{c}'s RMSE sum is {side} than {ref}'s (Wilcoxon p {r['p']:.2g} < {ALPHA}, CI excludes 0)"
-    if not sig and not excl:
-        return f"no difference between {c} and {ref} at the {ALPHA} level (p {r['p']:.2g}, CI contains 0)"
-    return (f"{c} against {ref}: the tests disagree (Wilcoxon p {r['p']:.2g}, CI of the median "
-            f"{'excludes' if excl else 'contains'} 0), no conclusion")
+    """A difference needs the Holm-corrected p < ALPHA and a CI of the median ratio excluding 1."""
+    v = St.verdict(r)
+    if not r["n"]:
+        return f"{c}: no draw both ran"
+    if v in ("lower", "higher"):
+        return (f"{c}'s primary index is {v} than {ref}'s (Holm p {r['p_holm']:.2g} < {ALPHA}, CI excludes 1)")
+    if v == "same":
+        return f"no difference between {c} and {ref} at the {ALPHA} level (Holm p {r['p_holm']:.2g}, CI contains 1)"
+    return (f"{c} against {ref}: the test and the CI disagree (Holm p {r['p_holm']:.2g}), no conclusion")
 
 
 def sweep_rank_statements(summary):
     out = []
     for p in sorted({k[1] for k in summary}, key=plant_key):
         ks = [k for k in summary if k[1] == p]
-        by_med = sorted(ks, key=lambda k: (summary[k]["sum_median_all"], order_key(k[0])))
-        by_p95 = sorted(ks, key=lambda k: (summary[k]["sum_p95_all"], order_key(k[0])))
+        ix = lambda k, q: summary[k]["indices"]["primary"][q]
+        by_med = sorted(ks, key=lambda k: (ix(k, "median_all"), order_key(k[0])))
+        by_p95 = sorted(ks, key=lambda k: (ix(k, "p95_all"), order_key(k[0])))
         fails = ", ".join(f"{k[0]} {summary[k]['failed']}/{summary[k]['draws']}" for k in sorted(ks, key=sweep_key))
-        out.append(f"- {p}: ranked by the median of the per-draw RMSE x + y + theta (failures ranked worst): "
-                   + ", ".join(f"{k[0]} ({fmt(summary[k]['sum_median_all'], 3)})" for k in by_med)
-                   + "; by its p95: " + ", ".join(f"{k[0]} ({fmt(summary[k]['sum_p95_all'], 3)})" for k in by_p95)
+        out.append(f"- {p}: ranked by the median of the per-draw primary index (failures ranked worst): "
+                   + ", ".join(f"{k[0]} ({fmt(ix(k, 'median_all'), 3)})" for k in by_med)
+                   + "; by its p95: " + ", ".join(f"{k[0]} ({fmt(ix(k, 'p95_all'), 3)})" for k in by_p95)
                    + f"; failed draws {fails}.")
     return out
 
@@ -623,48 +667,57 @@ def _ok(r):
     return r is not None and r["metrics"] is not None and r["metrics"].get("complete")
 
 
+def _idx(m, key):
+    return fmt(index(m, key)) if m else "n/a"
+
+
 def factorial_tables(cells):
     """Markdown lines: one table per (base scenario, plant)."""
     out = []
     keys = sorted({(b, p) for b, p, _, _, _ in cells}, key=lambda k: (k[0], plant_key(k[1])))
     for b, p in keys:
         sub = {k: v for k, v in cells.items() if k[0] == b and k[1] == p}
-        out.append(f"### {b}, {p}")
-        out.append("")
-        out.append("| controller | structure | FTDO | switching | RMSE x / y / theta | sum | window RMSE x / y / theta | window sum | status |")
-        out.append("|---|---|---|---|---|---|---|---|---|")
+        out += [f"### {b}, {p}", "",
+                "| controller | structure | FTDO | switching | primary [m] | position RMSE [m] | heading RMSE [rad] | "
+                "window RMSE x / y [m] | window RMSE theta [rad] | status |", "|---|---|---|---|---|---|---|---|---|---|"]
         for k in sorted(sub, key=lambda k: (order_key(k[4]), k[2] != "paper", not k[3])):
             r = sub[k]
             m = r["metrics"]
             sw = switching(r["scn"], k[4])
             if m is None:
-                out.append(f"| {k[4]} | {k[2]} | {'on' if k[3] else 'off'} | {sw} | not run | | | | not run |")
+                out.append(f"| {k[4]} | {k[2]} | {'on' if k[3] else 'off'} | {sw} | not run | | | | | not run |")
                 continue
             w = window_axes(m)
             status = "ok" if m.get("complete") else f"failed: {m.get('failure')}"
-            out.append(f"| {k[4]} | {k[2]} | {'on' if k[3] else 'off'} | {sw} | "
-                       f"{' / '.join(fmt(m['axes'][a]['rmse']) for a in AXES)} | {fmt(rmse_sum(m['axes']))} | "
-                       f"{' / '.join(fmt(w[a]['rmse']) for a in AXES) if w else 'n/a'} | {fmt(rmse_sum(w)) if w else 'n/a'} | {status} |")
+            out.append(f"| {k[4]} | {k[2]} | {'on' if k[3] else 'off'} | {sw} | {_idx(m, 'primary')} | {_idx(m, 'position')} | "
+                       f"{_idx(m, 'heading')} | {' / '.join(fmt(w[a]['rmse']) for a in ('x', 'y')) if w else 'n/a'} | "
+                       f"{fmt(w['theta']['rmse']) if w else 'n/a'} | {status} |")
         out.append("")
     return out
 
 
-def factorial_effects(cells):
-    """{controller: {"ftdo": (whole ratios, window ratios), "structure": (...)}}: per-cell ratios of
-    the RMSE sum, FTDO on / off and extended / paper, over complete pairs."""
+def _cell_ratio(on, off, key):
+    """on / off of index `key` for two factorial runs, failures as in report_stats.ratio_of."""
+    if on is None or off is None or on["metrics"] is None or off["metrics"] is None:
+        return None
+    val = lambda r: St.outcome(bool(r["metrics"].get("complete")), index(r["metrics"], key) if r["metrics"].get("complete") else None)
+    return St.ratio_of(val(on), val(off), unit_of(key))
+
+
+def factorial_effects(cells, key="primary"):
+    """{controller: {"ftdo": [ratios on/off], "structure": [extended/paper]}}: per cell, of index
+    `key`; a failed side gives 0 or inf (never dropped)."""
     eff = {}
     for (b, p, s, f, c), r in cells.items():
-        e = eff.setdefault(c, {"ftdo": ([], []), "structure": ([], [])})
-        if f and s in ("paper", "extended"):
-            off = cells.get((b, p, s, False, c))
-            if _ok(r) and _ok(off):
-                e["ftdo"][0].append(ratio(rmse_sum(r["metrics"]["axes"]), rmse_sum(off["metrics"]["axes"])))
-                e["ftdo"][1].append(ratio(rmse_sum(window_axes(r["metrics"])), rmse_sum(window_axes(off["metrics"]))))
+        e = eff.setdefault(c, {"ftdo": [], "structure": []})
+        if f:
+            rr = _cell_ratio(r, cells.get((b, p, s, False, c)), key)
+            if rr is not None:
+                e["ftdo"].append(rr)
         if s == "extended":
-            pap = cells.get((b, p, "paper", f, c))
-            if _ok(r) and _ok(pap):
-                e["structure"][0].append(ratio(rmse_sum(r["metrics"]["axes"]), rmse_sum(pap["metrics"]["axes"])))
-                e["structure"][1].append(ratio(rmse_sum(window_axes(r["metrics"])), rmse_sum(window_axes(pap["metrics"]))))
+            rr = _cell_ratio(r, cells.get((b, p, "paper", f, c)), key)
+            if rr is not None:
+                e["structure"].append(rr)
     return eff
 
 
@@ -673,51 +726,53 @@ def factorial_statements(cells):
     eff = factorial_effects(cells)
     for c in sorted(eff, key=order_key):
         e = eff[c]
-        out.append(f"- {c}, FTDO on / off, whole-run RMSE sum: {ratio_summary(e['ftdo'][0])}; window sum: "
-                   f"{ratio_summary(e['ftdo'][1])}.")
-        out.append(f"- {c}, extended / paper structure, whole-run RMSE sum: {ratio_summary(e['structure'][0])}; "
-                   f"window sum: {ratio_summary(e['structure'][1])}.")
-    wins, wwins, n = {}, {}, 0
+        out.append(f"- {c}, FTDO on / off, primary index: {ratio_summary(e['ftdo'])}.")
+        out.append(f"- {c}, extended / paper structure, primary index: {ratio_summary(e['structure'])}.")
+    wins, n = {}, 0
     groups = sorted({k[:4] for k in cells}, key=lambda k: (k[0], plant_key(k[1]), k[2] != "paper", not k[3]))
     lines = []
     for g in groups:
-        runs = {k[4]: r["metrics"] for k, r in cells.items() if k[:4] == g and _ok(r)}
-        rk, rw = ranking(runs), ranking(runs, window=True)
+        runs = {k[4]: r["metrics"] for k, r in cells.items() if k[:4] == g and r["metrics"]}
+        rk = ranking(runs)
         if not rk:
             continue
         n += 1
-        wins[rk[0][0]] = wins.get(rk[0][0], 0) + 1
-        if rw:
-            wwins[rw[0][0]] = wwins.get(rw[0][0], 0) + 1
-        lines.append(f"  - {g[0]}, {g[1]}, {g[2]}, FTDO {'on' if g[3] else 'off'}: first {rk[0][0]} "
-                     f"({rk[0][1]:.4f}); by window sum {rw[0][0] + f' ({rw[0][1]:.4f})' if rw else 'n/a'}")
+        top = St.best(dict(rk), "m")
+        for c in top:
+            wins[c] = wins.get(c, 0) + 1
+        lines.append(f"  - {g[0]}, {g[1]}, {g[2]}, FTDO {'on' if g[3] else 'off'}: {ranking_text(rk, 'm')}")
     if n:
-        out.append("- First by whole-run RMSE sum in " + ", ".join(
-            f"{c} {wins[c]}" for c in sorted(wins, key=lambda c: (-wins[c], order_key(c)))) + f" of {n} cells; by window "
-                   "sum " + ", ".join(f"{c} {wwins[c]}" for c in sorted(wwins, key=lambda c: (-wwins[c], order_key(c))))
-                   + f" of {n}. Per cell:")
+        out.append("- First (alone or tied) by the primary index in " + ", ".join(
+            f"{c} {wins[c]}" for c in sorted(wins, key=lambda c: (-wins[c], order_key(c)))) + f" of {n} cells. Per cell "
+                   f"('=': a tie within {pct(TIE_REL)} or {fmt(TIE_ABS['m'])} m):")
         out.extend(lines)
     out.extend(plant_sensitivity(cells))
     return out
 
 
 def plant_sensitivity(cells):
-    """Per controller and FTDO setting: median |MuJoCo - analytic| of the whole-run RMSE sum."""
-    acc = {}
-    for (b, p, s, f, c), r in cells.items():
-        if p != "mujoco":
-            continue
-        a = cells.get((b, "analytic", s, f, c))
-        if _ok(r) and _ok(a):
-            acc.setdefault((c, f), []).append(abs(rmse_sum(r["metrics"]["axes"]) - rmse_sum(a["metrics"]["axes"])))
+    """Per controller: cell by cell, whether the FTDO makes the plant gap |MuJoCo - analytic| of the
+    primary index larger or smaller; a direction is stated only when every cell agrees."""
     out = []
-    for c in sorted({k[0] for k in acc}, key=order_key):
-        on, off = acc.get((c, True)), acc.get((c, False))
-        if on and off:
-            mo, mf = median(on), median(off)
-            out.append(f"- {c}: median |MuJoCo - analytic| of the whole-run RMSE sum {mo:.3g} with the FTDO, "
-                       f"{mf:.3g} without; the FTDO {change_phrase(ratio(mo, mf), 'the plant gap')}.")
+    per = {}
+    for (b, p, s, f, c), r in cells.items():
+        if p != "mujoco" or not f:
+            continue
+        gap = lambda obs: _gap(cells.get((b, "mujoco", s, obs, c)), cells.get((b, "analytic", s, obs, c)))
+        on, off = gap(True), gap(False)
+        if on is not None and off is not None:
+            per.setdefault(c, []).append(St.ratio_of(on, off, "m"))
+    for c in sorted(per, key=order_key):
+        out.append(f"- {c}: plant gap |MuJoCo - analytic| of the primary index, FTDO on / off, cell by cell: "
+                   f"{ratio_summary(per[c])}.")
     return out
+
+
+def _gap(mj, an):
+    ok = lambda r: r is not None and r["metrics"] is not None and r["metrics"].get("complete")
+    if not ok(mj) or not ok(an):
+        return None
+    return abs(index(mj["metrics"], "primary") - index(an["metrics"], "primary"))
 
 
 # ---------------------------------------------------------------- sign ablation
@@ -745,15 +800,16 @@ def sign_rows(base_runs, sign_runs):
 
 
 def sign_table(rows):
-    out = ["| controller | scenario | plant | switching: base / ablation | RMSE sum | chattering [N m/s] | saturation fraction | status |",
-           "|---|---|---|---|---|---|---|---|"]
+    out = ["| controller | scenario | plant | switching: base / ablation | primary [m] | position RMSE [m] | "
+           "heading RMSE [rad] | chattering [N m/s] | saturation fraction | status |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
     for (sc, p, c), b, s in rows:
         bm, sm = b["metrics"], s["metrics"]
         cell = lambda f: f"{f(bm)} / {f(sm)}"
         st = "ok" if _ok(b) and _ok(s) else "; ".join(
             f"{n} failed: {r['metrics'].get('failure') if r['metrics'] else 'not run'}" for n, r in (("base", b), ("sign", s)) if not _ok(r))
         out.append(f"| {c} | {sc} | {p} | {switching(b['scn'], c)} / {switching(s['scn'], c)} | "
-                   f"{cell(lambda m: fmt(rmse_sum(m['axes'])) if m else 'n/a')} | "
+                   + " | ".join(cell(lambda m, k=k: _idx(m, k)) for k in ("primary", "position", "heading")) + " | "
                    f"{cell(lambda m: fmt(m['chattering'], 3) if m else 'n/a')} | "
                    f"{cell(lambda m: fmt(m['saturation_fraction'], 3) if m else 'n/a')} | {st} |")
     return out
@@ -762,18 +818,18 @@ def sign_table(rows):
 def sign_statements(rows):
     per = {}
     for (sc, p, c), b, s in rows:
+        e = per.setdefault(c, ([], [], []))
+        e[0].append(_cell_ratio(s, b, "primary"))
+        e[1].append(_cell_ratio(s, b, "chattering"))
         if _ok(b) and _ok(s):
-            e = per.setdefault(c, ([], [], []))
-            e[0].append(ratio(rmse_sum(s["metrics"]["axes"]), rmse_sum(b["metrics"]["axes"])))
-            e[1].append(ratio(s["metrics"]["chattering"], b["metrics"]["chattering"]))
             e[2].append((b["metrics"]["saturation_fraction"], s["metrics"]["saturation_fraction"]))
     out = []
     for c in sorted(per, key=order_key):
         e = per[c]
         sat = e[2]
-        out.append(f"- {c}, ablation / base: RMSE sum {ratio_summary(e[0])}; chattering {ratio_summary(e[1])}; "
-                   f"saturation fraction {min(x for x, _ in sat):.3g}-{max(x for x, _ in sat):.3g} base, "
-                   f"{min(y for _, y in sat):.3g}-{max(y for _, y in sat):.3g} ablation.")
+        out.append(f"- {c}, ablation / base: primary index {ratio_summary(e[0])}; chattering {ratio_summary(e[1])}"
+                   + (f"; saturation fraction {min(x for x, _ in sat):.3g}-{max(x for x, _ in sat):.3g} base, "
+                      f"{min(y for _, y in sat):.3g}-{max(y for _, y in sat):.3g} ablation" if sat else "") + ".")
     return out
 
 

@@ -1,24 +1,40 @@
-"""The report's "noise and delay" section and its figure, from `wmr sweep` directories of
-configs/sweeps/noise-delay*.yaml: every controller under sensor noise and actuation delay, with
-the paper's sign switching beside tanh. Called by tools/report.py (`--noise DIR ...`); pure
-except for the figure it draws. Thresholds: tools/report_lib.py."""
+"""The report's "noise and delay" section and its heat maps, from `wmr sweep` directories of
+configs/sweeps/noise-delay*.yaml: every controller under sensor noise and actuation delay (a full
+factorial, the paper's sign switching beside tanh), and the observer ablation (the FTDO fed the
+applied torque instead of the commanded one). Per cell: the median of the primary index over
+every run (a failure ranks worst), its n and failures; per controller: a model of log(primary)
+with the interaction, and a main-effect statement only where no level of the other factor
+reverses the effect. Called by tools/report.py (`--noise DIR ...`); pure except for the figures.
+Statistics: tools/report_stats.py; thresholds: tools/report_lib.py."""
 import math
 import os
 
 import report_lib as L
+import report_stats as St
 
 NOISE_PREFIX = "sensors."   # the noise level: the value of the vary item over the sensors' *_std keys
 DELAY_KEY = "actuation.delay"
+INPUT_KEY = "observer.input"
+
+
+def _item(man, pred):
+    return next((v for v in man["vary"] if pred(v["keys"])), None)
 
 
 def factors(man):
-    """(noise keys, delay key) that the sweep varies; ValueError if it varies neither."""
-    noise = next((v["keys"] for v in man["vary"] if all(k.startswith(NOISE_PREFIX) and k.endswith("_std")
-                                                         for k in v["keys"])), None)
-    delay = next((DELAY_KEY for v in man["vary"] if DELAY_KEY in v["keys"]), None)
-    if not noise or not delay:
-        raise ValueError(f"sweep {man['sweep']} does not vary both the sensors' *_std keys and {DELAY_KEY}")
-    return noise, delay
+    """(first factor's keys, delay key) that the sweep varies: the noise keys, or for the observer
+    ablation observer.input; ValueError if it varies neither with the delay."""
+    first = _item(man, lambda ks: all(k.startswith(NOISE_PREFIX) and k.endswith("_std") for k in ks)) \
+        or _item(man, lambda ks: ks == [INPUT_KEY])
+    delay = _item(man, lambda ks: DELAY_KEY in ks)
+    if not first or not delay:
+        raise ValueError(f"sweep {man['sweep']} does not vary the delay ({DELAY_KEY}) with the sensors' *_std keys "
+                         f"or {INPUT_KEY}")
+    return first["keys"], DELAY_KEY
+
+
+def is_ablation(man):
+    return factors(man)[0] == [INPUT_KEY]
 
 
 def _sets(line):
@@ -36,173 +52,181 @@ def switching_of(line, base_scn):
     return "tanh" if sw.startswith("tanh") else sw
 
 
-def cells(lines, man, base_scn):
-    """{(controller, switching): {(noise level, delay): [line]}}."""
-    noise_keys, delay_key = factors(man)
+def _level(v):
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return str(v)
+
+
+def design(lines, man, base_scn, index="primary"):
+    """{(controller, switching): [(first factor's level, delay, outcome of `index`)]}; a failed
+    run is St.FAIL and stays in."""
+    first, delay = factors(man)
     out = {}
     for ln in lines:
         s = _sets(ln)
-        level = tuple(float(s.get(k, L.get(base_scn, k, 0.0))) for k in (noise_keys[0], delay_key))
-        out.setdefault((ln["controller"], switching_of(ln, base_scn)), {}).setdefault(level, []).append(ln)
+        a = _level(s.get(first[0], L.get(base_scn, first[0], 0.0)))
+        d = float(s.get(delay, L.get(base_scn, delay, 0.0)))
+        v = St.outcome(ln["complete"], L.index(ln, index) if ln["complete"] else None)
+        out.setdefault((ln["controller"], switching_of(ln, base_scn)), []).append((a, d, v))
     return out
 
 
-def balanced_mean(groups):
-    """The mean of the groups' means, and its bootstrap 95 % CI (each group resampled on its own;
-    resamples and seed of report_lib); (None, None) without a group."""
-    import numpy as np
-    groups = [np.asarray(g, dtype=float) for g in groups if g]
-    if not groups:
-        return None, None
-    rng = np.random.default_rng(L.BOOT_SEED)
-    boot = sum(g[rng.integers(0, len(g), size=(L.BOOT_N, len(g)))].mean(axis=1) for g in groups) / len(groups)
-    point = sum(float(g.mean()) for g in groups) / len(groups)
-    return point, tuple(float(q) for q in np.percentile(boot, [2.5, 97.5]))
-
-
-INDICES = (("rmse", L.line_sum), ("chattering", lambda x: x["chattering"]))
-
-
-def summarise(by_other, n_levels):
-    """by_other: {level of the other factor: [line]}. The main effect at this level: each index
-    averaged over the complete runs of each level of the other factor, then over those levels
-    (so a level the draws happened to favour weighs no more), with its CI; the failures; and how
-    many of the other factor's n_levels levels (the sweep's design) had a complete run."""
-    every = [x for ls in by_other.values() for x in ls]
-    res = {"draws": len(every), "failed": sum(1 for x in every if not x["complete"]), "levels": n_levels}
-    for name, value in INDICES:
-        groups = [[v for v in (value(x) for x in ls if x["complete"]) if v is not None and math.isfinite(v)]
-                  for ls in by_other.values()]
-        res[name], res[name + "_ci"] = balanced_mean(groups)
-        res[name + "_levels"] = sum(1 for g in groups if g)
-    return res
-
-
-def design_levels(man, cell_map):
-    """(noise levels, delay levels) of the sweep's design: a factor's `choice` list in sweep.json,
-    else every level drawn for any controller."""
-    noise_keys, delay_key = factors(man)
-    out = []
-    for axis, key in enumerate((noise_keys[0], delay_key)):
-        item = next(v for v in man["vary"] if key in v["keys"])
-        seen = {level[axis] for by_level in cell_map.values() for level in by_level}
-        out.append(set(float(x) for x in item["choice"]) | seen if "choice" in item else seen)
-    return out
-
-
-def curves(lines, man, base_scn):
-    """{(controller, switching, factor): [(level, summary)] by level}, factor 'noise' or 'delay'."""
-    out = {}
-    cell_map = cells(lines, man, base_scn)
-    design = design_levels(man, cell_map)
-    for (c, sw), by_level in cell_map.items():
-        for factor, axis in (("noise", 0), ("delay", 1)):
-            split = {}
-            for level, ls in by_level.items():
-                split.setdefault(level[axis], {}).setdefault(level[1 - axis], []).extend(ls)
-            out[(c, sw, factor)] = sorted((lv, summarise(other, len(design[1 - axis]))) for lv, other in split.items())
-    return out
-
-
-def curve_key(k):
+def design_key(k):
     return (L.order_key(k[0]), k[1] != "tanh", k[1])
 
 
-def _ci(s, name):
-    ci = s[name + "_ci"]
-    gaps = "" if s[name + "_levels"] == s["levels"] else f" ({s[name + '_levels']} of {s['levels']} levels)"
-    return (f"{L.fnum(s[name])} [{L.fnum(ci[0])}, {L.fnum(ci[1])}]" if ci else L.fnum(s[name])) + gaps
+def listed(man, axis_keys):
+    """A factor's `levels` (or `choice`) list in sweep.json, in its order."""
+    item = _item(man, lambda ks: ks == axis_keys or axis_keys[0] in ks)
+    return [_level(x) for x in item.get("levels") or item.get("choice") or []]
 
 
-def table(cur, factor, unit):
-    keys = sorted((k for k in cur if k[2] == factor), key=curve_key)
-    if not keys:
-        return []
-    levels = sorted({lv for k in keys for lv, _ in cur[k]})  # every curve's, not the first's
-    head = " | ".join(f"{L.fmt(lv)} {unit}" for lv in levels)
-    out = [f"| controller | switching | index | {head} | failed |",
-           "|---|---|---|" + "---|" * len(levels) + "---|"]
-    for k in keys:
-        pts = dict(cur[k])
-        for name, label in (("rmse", "RMSE sum"), ("chattering", "chattering [N m/s]")):
-            cells = " | ".join(_ci(pts[lv], name) if lv in pts else "" for lv in levels)
-            fails = sum(pts[lv]["failed"] for lv in pts)
-            out.append(f"| {k[0]} | {k[1]} | {label} | {cells} | {fails} of {sum(pts[lv]['draws'] for lv in pts)} |")
-    return out + [""]
+def levels_of(man, axis_keys, rows):
+    """A factor's levels: numbers sorted, names in the sweep file's order; with every level drawn."""
+    return St.level_order(set(listed(man, axis_keys)) | set(rows), [v for v in listed(man, axis_keys) if isinstance(v, str)])
 
 
-def _resolved(a, b, name):
-    """Whether the CIs of two summaries are apart."""
-    ca, cb = a[name + "_ci"], b[name + "_ci"]
-    return bool(ca and cb and (ca[1] < cb[0] or cb[1] < ca[0]))
+def cell_text(c):
+    if c is None:
+        return "not drawn"
+    med = "failed" if math.isinf(c["median"]) else L.fmt(c["median"], 3)
+    return f"{med} ({c['failed']}/{c['n']})" if c["failed"] else f"{med} (n {c['n']})"
 
 
-def growth_statements(cur, factor, what):
-    """Per curve: the change of each index from the lowest to the highest level (ratio of the
-    main effects), and whether their CIs are apart."""
+def cell_table(des, man, first_label, unit):
+    """Rows (controller, switching, first factor's level), columns the delay levels."""
+    first, delay = factors(man)
+    all_rows = [r for rows in des.values() for r in rows]
+    fl = levels_of(man, first, {a for a, _, _ in all_rows})
+    dl = levels_of(man, [delay], {d for _, d, _ in all_rows})
+    out = [f"| controller | switching | {first_label} | " + " | ".join(f"delay {L.fmt(d)} s" for d in dl) + " |",
+           "|---|---|---|" + "---|" * len(dl)]
+    for k in sorted(des, key=design_key):
+        cm = St.cells(des[k])
+        for a in fl:
+            out.append(f"| {k[0]} | {k[1]} | {a if isinstance(a, str) else L.fmt(a)} | "
+                       + " | ".join(cell_text(cm.get((a, d))) for d in dl) + " |")
+    return out + ["", f"Each cell: the median of the primary index [{unit}] over every run of the cell, a failed run "
+                  "ranked worst (\"failed\" when half or more failed), and (failed/n) or (n runs).", ""]
+
+
+def effect_text(what, lo, hi, res, other, other_unit):
+    """One main-effect sentence, or the reason there is none."""
+    ratio, eff = res
+    per = ", ".join(f"x{St.fmt_ratio(r)} at {other} {L.fmt(o) if not isinstance(o, str) else o}{other_unit}"
+                    for o, r in eff)
+    lo, hi = (v if isinstance(v, str) else L.fmt(v) for v in (lo, hi))
+    if ratio is None:
+        return (f"{what} {lo} to {hi}: no main-effect statement, the effect reverses with the {other} ({per})")
+    return f"{what} {lo} to {hi}: {L.change_phrase(ratio, 'the primary index')} (no {other} reverses it: {per})"
+
+
+def model_text(mod, p_holm, first_label):
+    if mod is None:
+        return "too few complete runs for the model"
+    parts = [f"{name} F({mod[t][1]}, {mod['df_resid']}) = {mod[t][0]:.3g}, p {L.fnum(mod[t][2], 2)}" for t, name in
+             (("a", first_label), ("b", "delay"), ("a:b", "interaction")) if t in mod]
+    return (f"OLS of log(primary) on both factors and their interaction over the {mod['used']} complete runs "
+            f"({mod['failed']} failed, in the table, not in the model): " + "; ".join(parts)
+            + f"; interaction p Holm-corrected over this sweep's models {L.fnum(p_holm, 2)}")
+
+
+def statements(des, first_label, ablation, order=None):
+    """Per (controller, switching): the model and the two main effects (or why there is none);
+    order: the first factor's levels when they are names (the sweep file's order)."""
+    keys = sorted(des, key=design_key)
+    models = {k: St.interaction_model(des[k]) for k in keys}
+    holm = St.holm([m["a:b"][2] if m and "a:b" in m else None for m in models.values()])
     out = []
-    for k in sorted((k for k in cur if k[2] == factor), key=curve_key):
-        lo, hi = cur[k][0], cur[k][-1]
-        parts = []
-        for name, label in (("rmse", "RMSE sum"), ("chattering", "chattering")):
-            r = L.ratio(hi[1][name], lo[1][name])
-            if r is None:
-                parts.append(f"the {label} not comparable")
-                continue
-            parts.append(L.change_phrase(r, f"the {label}") + (" (CIs apart)" if _resolved(lo[1], hi[1], name)
-                                                                else " (CIs overlap: not resolved)"))
-        out.append(f"- {k[0]} ({k[1]}), {what} {L.fmt(lo[0])} to {L.fmt(hi[0])}: " + "; ".join(parts) + ".")
+    for k, p_h in zip(keys, holm):
+        cm = St.cells(des[k])
+        n = sorted({c["n"] for c in cm.values()})
+        fl = St.level_order({a for a, _ in cm}, order)
+        dl = sorted({d for _, d in cm})
+        lead = f"- {k[0]} ({k[1]}), {min(n)}-{max(n)} runs per cell" if len(n) > 1 else f"- {k[0]} ({k[1]}), {n[0]} runs per cell"
+        a_txt = effect_text(first_label, fl[0], fl[-1], St.main_effect(cm, 0, order), "delay", " s")
+        d_txt = effect_text("delay", f"{L.fmt(dl[0])} s", f"{L.fmt(dl[-1])} s", St.main_effect(cm, 1, None, order),
+                            "observer input" if ablation else "noise level", "")
+        out.append(f"{lead}: {a_txt}; {d_txt}. {model_text(models[k], p_h, first_label)}.")
     return out
 
 
-def sign_statements(cur):
-    """sign against tanh for the same controller at each noise level: ratios of the main effects."""
+def sign_statements(des):
+    """sign against tanh for the same controller, cell by cell (ratio of the cell medians)."""
     out = []
-    for c in sorted({k[0] for k in cur}, key=L.order_key):
-        if (c, "sign", "noise") not in cur or (c, "tanh", "noise") not in cur:
+    for c in sorted({k[0] for k in des}, key=L.order_key):
+        if (c, "sign") not in des or (c, "tanh") not in des:
             continue
-        tanh = dict(cur[(c, "tanh", "noise")])
-        ratios = [(lv, L.ratio(s["chattering"], tanh[lv]["chattering"]), L.ratio(s["rmse"], tanh[lv]["rmse"]))
-                  for lv, s in cur[(c, "sign", "noise")] if lv in tanh]
-        out.append(f"- {c}, sign against tanh, by noise level: chattering x "
-                   + ", ".join(f"{L.xf(r) if r is not None else 'n/a'} at {L.fmt(lv)}" for lv, r, _ in ratios)
-                   + "; RMSE sum x " + ", ".join(f"{L.xf(q) if q is not None else 'n/a'}" for _, _, q in ratios) + ".")
+        s, t = St.cells(des[(c, "sign")]), St.cells(des[(c, "tanh")])
+        rs = [St._median_ratio(s[k]["median"], t[k]["median"]) for k in sorted(set(s) & set(t))]
+        dirs = [St.direction(r) for r in rs]
+        out.append(f"- {c}, sign against tanh, primary index cell by cell ({len(rs)} cells): higher in {dirs.count(1)}, "
+                   f"lower in {dirs.count(-1)}, within +-{L.pct(L.NEGLIGIBLE)} in {dirs.count(0)}"
+                   + (f" (median ratio x{St.fmt_ratio(sorted(rs)[len(rs) // 2])})" if rs else "") + ".")
     return out
 
 
-def plot(sweeps, out, styles):
-    """sweeps: [(name, curves)]; rows: sweeps; columns: RMSE and chattering against noise and delay.
-    A controller keeps its colour and marker from the shared style; tanh solid, sign dotted."""
+def heatmap(named, out, order=None):
+    """named: [(title, des, first_label)]; one figure per call: a panel per (controller,
+    switching), first factor down, delay across, coloured by the cell's median primary index
+    (log, shared scale), the value and failures written in each cell."""
+    import numpy as np
     import plot_style as S
-    panels = (("noise", "rmse", "noise std (m, rad, m/s, rad/s)", "RMSE x + y + theta"),
-              ("delay", "rmse", "delay [s]", "RMSE x + y + theta"),
-              ("noise", "chattering", "noise std (m, rad, m/s, rad/s)", "chattering [N m/s]"),
-              ("delay", "chattering", "delay [s]", "chattering [N m/s]"))
-    fig, axes = S.plt.subplots(len(sweeps), len(panels), figsize=(15, 3.6 * len(sweeps) + 0.9), squeeze=False)
-    handles = {}
-    for row, (name, cur) in zip(axes, sweeps):
-        for ax, (factor, index, xlabel, ylabel) in zip(row, panels):
-            for k in sorted((k for k in cur if k[2] == factor), key=curve_key):
-                pts = [(lv, s) for lv, s in cur[k] if s[index] is not None]
-                if not pts:
+    from matplotlib.colors import LogNorm
+    panels = [(t, k, des[k], fl) for t, des, fl in named for k in sorted(des, key=design_key)]
+    vals = [c["median"] for _, _, rows, _ in panels for c in St.cells(rows).values() if math.isfinite(c["median"])]
+    norm = LogNorm(max(min(vals), 1e-6), max(vals)) if vals else None
+    ncol = 4
+    nrow = math.ceil(len(panels) / ncol)
+    fig, axes = S.plt.subplots(nrow, ncol, figsize=(7.16, 0.7 + 1.9 * nrow), squeeze=False, sharex=True, sharey=True,
+                               layout="constrained")
+    cmap = S.plt.get_cmap("viridis").copy()
+    im = None
+    for ax, (title, k, rows, fl_label) in zip(axes.ravel(), panels):
+        cm = St.cells(rows)
+        fl = St.level_order({a for a, _ in cm}, order)
+        dl = sorted({d for _, d in cm})
+        grid = np.full((len(fl), len(dl)), np.nan)
+        for i, a in enumerate(fl):
+            for j, d in enumerate(dl):
+                c = cm.get((a, d))
+                if c and math.isfinite(c["median"]):
+                    grid[i, j] = max(c["median"], norm.vmin)
+        im = ax.pcolormesh(np.arange(len(dl) + 1) - 0.5, np.arange(len(fl) + 1) - 0.5, np.ma.masked_invalid(grid),
+                           cmap=cmap, norm=norm)
+        for i, a in enumerate(fl):
+            for j, d in enumerate(dl):
+                c = cm.get((a, d))
+                if c is None:
                     continue
-                x = [lv for lv, _ in pts]
-                kw = dict(styles.get(k[0], {"color": "0.5", "marker": "o", "lw": 1.0}))
-                kw.update(ls=":" if k[1] == "sign" else "-", markersize=3.6, markeredgewidth=0.9,
-                          markerfacecolor="white" if k[1] == "sign" else kw["color"])
-                h, = ax.plot(x, [s[index] for _, s in pts], label=f"{k[0]} ({k[1]})", **kw)
-                handles.setdefault(k[:2], h)
-                lo = [s[index + "_ci"][0] if s[index + "_ci"] else s[index] for _, s in pts]
-                hi = [s[index + "_ci"][1] if s[index + "_ci"] else s[index] for _, s in pts]
-                ax.fill_between(x, lo, hi, color=kw["color"], alpha=0.15, lw=0)
-            ax.set_yscale("log")
-            ax.set_xlabel(xlabel)
-            ax.set_ylabel(f"{ylabel}, log scale")
-            ax.set_title(name)
-    keys = sorted(handles, key=curve_key)
-    S.finish(fig, [handles[k] for k in keys], [f"{k[0]} ({k[1]})" for k in keys],
-             "Noise and delay: main effect (mean over the other factor's levels), bootstrap 95 % CI as band; "
-             "solid: tanh, dotted with open markers: sign switching", ncol=min(len(keys), 8))
+                txt = ("failed" if math.isinf(c["median"]) else f"{c['median']:.2g}") + (f"\n{c['failed']} f" if c["failed"] else "")
+                light = math.isfinite(c["median"]) and norm(max(c["median"], norm.vmin)) > 0.6
+                ax.text(j, i, txt, ha="center", va="center", fontsize=7, color="black" if light else "white")
+        ax.set_xticks(range(len(dl)))
+        ax.set_xticklabels([L.fmt(d) for d in dl], fontsize=7)
+        ax.set_yticks(range(len(fl)))
+        ax.set_yticklabels([a if isinstance(a, str) else L.fmt(a) for a in fl], fontsize=7)
+        if ax in axes[-1]:
+            ax.set_xlabel("delay [s]", fontsize=7)
+        if ax is axes[ax.get_subplotspec().rowspan.start][0]:
+            ax.set_ylabel(fl_label, fontsize=7)
+        ax.grid(False)
+        ax.set_title(f"{k[0]} ({k[1] if len(k[1]) < 8 else 'own law'})", fontsize=8)
+    for ax in axes.ravel()[len(panels):]:
+        ax.set_visible(False)
+    for ax in axes[-1]:
+        if not ax.get_visible():  # the panel above an empty slot keeps the delay axis' labels
+            above = axes[nrow - 2][list(axes[-1]).index(ax)] if nrow > 1 else None
+            if above is not None:
+                above.xaxis.set_tick_params(labelbottom=True)
+                above.set_xlabel("delay [s]", fontsize=7)
+    if im is not None:
+        cb = fig.colorbar(im, ax=axes.ravel().tolist(), fraction=0.02, pad=0.01)
+        cb.set_label("median primary index [m], log", fontsize=7)
+        cb.ax.tick_params(labelsize=7)
+    fig.suptitle((named[0][0] if len(named) == 1 else "noise and delay") + "; 'n f': n runs failed", fontsize=9)
     S.save(fig, os.path.dirname(out) or ".", os.path.splitext(os.path.basename(out))[0])
 
 
@@ -213,40 +237,58 @@ def structure(base_scn):
     return "extended" if aligned or (L.get(base_scn, "guidance.lateral_gain", 0) or 0) > 0 else "paper"
 
 
-def section(sweeps, fig_path, fig_rel, styles):
-    """sweeps: [(sweep.json, resolved base scenario, results.jsonl lines)]. Draws the figure at
-    fig_path (linked as fig_rel) and returns the section's lines."""
+def describe(man):
+    parts = []
+    for v in man["vary"]:
+        kind = next(d for d in ("uniform", "normal", "choice", "levels", "draw_index") if d in v)
+        keys = f"`{v['keys'][0]}`" + (f" and {len(v['keys']) - 1} more keys" if len(v["keys"]) > 1 else "")
+        what = {"levels": "levels", "draw_index": "draw index from", "choice": "drawn from"}.get(kind, kind)
+        parts.append(f"{keys} {what} {v[kind]}")
+    return "; ".join(parts)
+
+
+def sweep_lines(man, base_scn, lines, fig_path, fig_rel):
+    ablation = is_ablation(man)
+    first_label = "observer input" if ablation else "noise std"
+    des = design(lines, man, base_scn)
+    users = L.observer_users([(c, base_scn) for c in man.get("controllers") or [k[0] for k in des]])
+    role = ("the observer ablation: every controller with the FTDO, fed the commanded or the applied torque"
+            if ablation else
+            ("the controlled comparison: every controller with the FTDO" if len(users) == len({k[0] for k in des})
+             else f"as published: only {', '.join(users) or 'no controller'} uses the FTDO, so law and observer are "
+                  "confounded here"))
+    out = [f"### `{man['sweep']}`: {structure(base_scn)} structure, {role}", "",
+           f"Base `{man['base']}`, {man['draws']} draws (seed {man['seed']}), plants {', '.join(man['plants'])}; fixed sets "
+           f"{man['sets'] or 'none'}; sweep.json: {describe(man)}. Observer used by (resolved base): "
+           f"{', '.join(users) or 'none'}.", ""]
+    out += cell_table(des, man, first_label, "m")
+    order = [v for v in listed(man, factors(man)[0]) if isinstance(v, str)]
+    out += statements(des, first_label, ablation, order) + sign_statements(des) + [""]
+    if fig_path:
+        heatmap([(f"{man['sweep']} ({structure(base_scn)} structure): median primary index per cell", des, first_label)],
+                fig_path, order)
+        out += [f"![{man['sweep']}: median primary index per cell]({fig_rel})",
+                f"([PDF]({os.path.splitext(fig_rel)[0]}.pdf))", ""]
+    return out
+
+
+def section(sweeps, fig_dir, fig_rel_dir):
+    """sweeps: [(sweep.json, resolved base scenario, results.jsonl lines)]. Draws one heat map per
+    sweep into fig_dir (linked under fig_rel_dir) and returns the section's lines."""
     out = ["## Noise and delay", "",
            "The paper feeds every controller the exact state and applies its torques at once. These sweeps add "
            "Gaussian sensor noise (one standard deviation on position [m], heading [rad], each velocity component "
-           "[m/s] and yaw rate [rad/s]) and a control-to-torque delay, both drawn per draw from a few levels, with "
-           "the paper's sign switching or tanh drawn too for every controller that has the choice. The two factors are "
-           "crossed; each level's value is its main effect: the mean over the complete runs at each level of the other "
-           "factor, averaged over those levels (a level is flagged when some of the other factor's levels had no "
-           "complete run). "
-           "The controller and the FTDO see the measurement; the indices are on the true state; chattering is the "
-           "total variation of the commanded (saturated) wheel torques per second. In brackets: a bootstrap 95 % CI "
-           f"(each cell resampled on its own, {L.BOOT_N} resamples, seed {L.BOOT_SEED}); failed runs are counted "
-           "apart. A change is called resolved when the CIs of the two levels are apart.", ""]
-    named = []
+           "[m/s] and yaw rate [rad/s]) and a control-to-torque delay as a full factorial (every cell the same number "
+           "of runs, each run its own noise seed), with the paper's sign switching beside tanh for every controller "
+           "that has the choice. The controller and the FTDO see the measurement; the indices are on the true state. "
+           "A main effect (lowest to highest level) is stated only where it points the same way at every level of "
+           f"the other factor (beyond +-{L.pct(L.NEGLIGIBLE)}); otherwise the simple effects are given instead. "
+           "Which sweep is the controlled comparison of the laws under delay: the one where every controller has the "
+           "FTDO (the extended structure); in the paper-structure sweep only the proposed controller has it.", ""]
     for man, base_scn, lines in sweeps:
-        cur = curves(lines, man, base_scn)
-        name = f"{man['sweep']} ({structure(base_scn)} structure)"
-        named.append((name, cur))
-        out += [f"### `{man['sweep']}`: {structure(base_scn)} structure", "",
-                f"Base `{man['base']}`, {man['draws']} draws (seed {man['seed']}), plants {', '.join(man['plants'])}; "
-                f"fixed sets {man['sets'] or 'none'}; drawn (sweep.json): "
-                + "; ".join(f"`{v['keys'][0]}`" + (f" and {len(v['keys']) - 1} more keys" if len(v['keys']) > 1 else "")
-                            + f" {next(d for d in ('uniform', 'normal', 'choice') if d in v)} "
-                            + str(v[next(d for d in ('uniform', 'normal', 'choice') if d in v)]) for v in man["vary"])
-                + ".", "", "Against the noise level:", ""]
-        out += table(cur, "noise", "") + ["Against the delay:", ""] + table(cur, "delay", "s")
-        out += growth_statements(cur, "noise", "noise std") + growth_statements(cur, "delay", "delay [s]")
-        out += sign_statements(cur) + [""]
-    if named and fig_path:
-        plot(named, fig_path, styles)
-        out += [f"![RMSE and chattering against noise level and delay]({fig_rel})",
-                f"([PDF]({os.path.splitext(fig_rel)[0]}.pdf))", ""]
+        stem = f"noise-{man['sweep']}"
+        out += sweep_lines(man, base_scn, lines, os.path.join(fig_dir, stem + ".png") if fig_dir else None,
+                           f"{fig_rel_dir}/{stem}.png")
     return out
 
 

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""Box plots of a sweep's RMSE per axis and of the per-draw RMSE sum, one box per controller and
-plant. Boxes are over complete runs; each failed draw is marked above the axis (red x) and every
+"""Box plots of a sweep's primary index, position RMSE and heading RMSE, one box per controller
+and plant. Boxes are over complete runs; each failed draw is marked above the axis (red x) and every
 box's label gives its failure rate, and every panel states the failures it leaves out, so a
 controller that fails is not drawn as a tight box.
 
@@ -19,7 +19,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import report_lib as L  # noqa: E402
 import wmr_list  # noqa: E402
 
-PANELS = (("x", "RMSE x [m]"), ("y", "RMSE y [m]"), ("theta", "RMSE theta [rad]"), ("sum", "RMSE x + y + theta, per draw"))
+PANELS = (("primary", "primary index [m]"), ("position", "position RMSE [m]"), ("heading", "heading RMSE [rad]"))
 
 
 def box_data(lines):
@@ -31,7 +31,7 @@ def box_data(lines):
     for k in keys:
         ok = [groups[k][d] for d in sorted(groups[k]) if groups[k][d]["complete"]]
         for p, _ in PANELS:
-            data[p].append([L.line_sum(r) if p == "sum" else r["axes"][p]["rmse"] for r in ok])
+            data[p].append([L.index(r, p) for r in ok])
         fails[k] = (len(groups[k]) - len(ok), len(groups[k]))
     return keys, data, fails
 

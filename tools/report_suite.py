@@ -1,0 +1,309 @@
+"""The report's verdict, from `wmr compare` runs of the held-out test suite (configs/suites/test/
+with the benchmark gains, configs/tuning/benchmark.yaml): per plant the best controller by the
+primary index, its ratio to each other controller with a CI and a Holm-corrected p, in how many
+scenarios it is best; the secondary indices beside it and whether they rank otherwise; the
+scorecard and trade-off figures; and the same verdict for each tuning seed's gains. Called by
+tools/report.py; pure except for the figures it draws. Statistics: tools/report_stats.py."""
+import math
+import os
+import re
+
+import report_lib as L
+import report_stats as St
+
+SEED_RE = re.compile(r"seed(\d+)$")
+
+
+def tables(runs, key):
+    """runs: report_lib.load_compare of a suite. {plant: {scenario: {controller: outcome}}} of
+    index `key`; a run that failed or left no metrics is a failure (ranked last, never dropped)."""
+    out = {}
+    for (sc, p, c), r in runs.items():
+        m = r["metrics"]
+        ok = bool(m and m.get("complete"))
+        out.setdefault(p, {}).setdefault(sc, {})[c] = St.outcome(ok, L.index(m, key) if ok else None)
+    return out
+
+
+def plant_verdict(table, unit):
+    """table: {scenario: {controller: outcome}} of one plant. The best controller (lowest mean
+    rank), every mean rank, in how many scenarios it is best alone / tied, and its paired
+    comparisons (other against best, per scenario)."""
+    mr = St.mean_ranks(table, unit)
+    top = min(mr, key=lambda c: (mr[c], L.order_key(c)))
+    alone, tied, n = St.firsts(table, unit)
+    col = lambda c: {sc: v.get(c, St.FAIL) for sc, v in table.items()}
+    tests = {c: St.paired(col(c), col(top), unit) for c in sorted(mr, key=L.order_key) if c != top}
+    shared = [c for c in sorted(mr, key=L.order_key) if c != top and abs(mr[c] - mr[top]) < 1e-9]
+    return {"best": top, "shared": shared, "ranks": mr, "alone": alone.get(top, 0), "tied": tied.get(top, 0), "with_best": n,
+            "scenarios": len(table), "tests": tests}
+
+
+def verdicts(by_plant, unit):
+    """{plant: plant_verdict}; the comparisons of every plant are one family (Holm)."""
+    out = {p: plant_verdict(t, unit) for p, t in sorted(by_plant.items(), key=lambda kv: L.plant_key(kv[0]))}
+    fam = {(p, c): r for p, v in out.items() for c, r in v["tests"].items()}
+    St.add_holm(fam)
+    return out
+
+
+def outcome_words(best, r):
+    v = St.verdict(r)
+    if v == "higher":
+        return f"{best} better"
+    if v == "lower":
+        return f"{best} worse"
+    return "no difference shown" if v == "same" else "not resolved (p and CI disagree)"
+
+
+def comparison_text(best, c, r):
+    fails = (f"; {r['a_failed']} of its runs failed" if r["a_failed"] else "") + \
+            (f"; {r['b_failed']} of {best}'s failed" if r["b_failed"] else "")
+    return (f"{c} x{St.fmt_ratio(r['ratio'])} {St.fmt_ci(r['ci'])}, p {L.fnum(r['p_holm'], 2)}"
+            f"{fails}: {outcome_words(best, r)}")
+
+
+def primary_label(runs):
+    """'NAME [m] from T s', from the runs' metrics (the C++ metrics declare it)."""
+    infos = {(p["name"], p.get("unit", "m"), p.get("from")) for r in runs.values() if r["metrics"]
+             for p in [L.primary_info(r["metrics"])]}
+    if len(infos) != 1:
+        raise ValueError(f"the runs disagree on the primary index: {sorted(map(str, infos))}")
+    name, unit, start = infos.pop()
+    return f"{name} [{unit}]" + (f" from t = {L.fmt(start)} s" if start is not None else "")
+
+
+def summary_lines(v, label, n_comp, seeds_line, paper_line, fig_rel):
+    """At most 15 lines, the report's opening: the verdict per plant, seeds, the paper's scenarios."""
+    n = max(x["scenarios"] for x in v.values())
+    out = ["## Verdict", "",
+           f"On the held-out test suite ({n} scenarios the tuning never saw, both plants, each controller with its "
+           f"benchmark gains), ranked by the primary index, {label}; a failed run ranks last. Best: the lowest mean "
+           f"rank (values within {L.pct(L.TIE_REL)} or {L.fmt(L.TIE_ABS['m'])} m tie). Against it: the median over the "
+           f"scenarios of the ratio other / best [95 % CI], Wilcoxon p Holm-corrected over these {n_comp} comparisons.", ""]
+    for p, x in v.items():
+        b = x["best"]
+        share = f", shared with {', '.join(x['shared'])}" if x["shared"] else ""
+        out.append(f"- **{p}: {b}** (mean rank {x['ranks'][b]:.2g} among {len(x['ranks'])} controllers{share}; best in {x['alone']} and tied "
+                   f"for best in {x['tied']} of {x['scenarios']} scenarios). "
+                   + "; ".join(comparison_text(b, c, r) for c, r in x["tests"].items()) + ".")
+    out += [f"- {seeds_line}", f"- {paper_line}", "", f"![Scorecard: primary index relative to the best, per test "
+            f"scenario and plant]({fig_rel})", ""]
+    return out
+
+
+def readme_sentence(v, link):
+    """The main README's one computed sentence."""
+    parts = []
+    for p, x in v.items():
+        res = [c for c, r in x["tests"].items() if St.verdict(r) == "higher"]
+        rest = [c for c in x["tests"] if c not in res]
+        parts.append(f"{x['best']} on the {p} plant" + (f" (resolved against {', '.join(res)}" if res else " (resolved against none")
+                     + (f"; not against {', '.join(rest)})" if rest and res else ")"))
+    n = max(x["scenarios"] for x in v.values())
+    return (f"On the held-out test suite ({n} scenarios nobody tuned for), the best controller by the primary index "
+            f"is {' and '.join(parts)}, Holm-corrected: [the verdict]({link}).")
+
+
+def seed_verdicts(seed_dirs, unit):
+    """{seed: {plant: best}} for each seed's suite directory (named ...seed<N>)."""
+    out = {}
+    for d in seed_dirs:
+        m = SEED_RE.search(os.path.basename(os.path.normpath(d)))
+        if not m:
+            raise ValueError(f"{d}: a tuning seed's suite directory ends in seed<N>")
+        v = {p: plant_verdict(t, unit) for p, t in tables(L.load_compare(d), "primary").items()}
+        out[int(m.group(1))] = {p: x["best"] for p, x in v.items()}
+    return dict(sorted(out.items()))
+
+
+def seeds_sentence(main, seeds, missing_reason):
+    """Whether the best controller per plant is the same for every tuning seed's gains."""
+    if not seeds:
+        return f"Tuning seeds: not checked ({missing_reason})."
+    want = {p: x["best"] for p, x in main.items()}
+    differ = {s: {p: b for p, b in v.items() if want.get(p) != b} for s, v in seeds.items()}
+    differ = {s: d for s, d in differ.items() if d}
+    names = ", ".join(str(s) for s in seeds)
+    if not differ:
+        return (f"Tuning seeds: with each of the {len(seeds)} tuning seeds' own gains (seeds {names}) the best "
+                f"controller per plant is the same: the verdict does not depend on the tuning seed.")
+    return (f"Tuning seeds: the verdict depends on the tuning seed: of seeds {names}, "
+            + "; ".join(f"seed {s} makes " + ", ".join(f"{b} best on {p}" for p, b in d.items()) for s, d in differ.items())
+            + ".")
+
+
+# ---------------------------------------------------------------- the section's tables
+
+def primary_table(table, unit, runs_label):
+    """One plant: rows scenarios, columns controllers, the primary index; best (and tied) bold."""
+    names = sorted({c for v in table.values() for c in v}, key=L.order_key)
+    out = [f"| scenario | {' | '.join(names)} |", "|---|" + "---|" * len(names)]
+    for sc in sorted(table):
+        b = set(St.best(table[sc], unit))
+        cell = lambda c: ("failed" if table[sc].get(c, St.FAIL) is St.FAIL else
+                          (f"**{L.fmt(table[sc][c], 3)}**" if c in b else L.fmt(table[sc][c], 3)))
+        out.append(f"| {sc} | " + " | ".join(cell(c) for c in names) + " |")
+    mr = St.mean_ranks(table, unit)
+    out.append("| mean rank | " + " | ".join(f"{mr[c]:.2f}" for c in names) + " |")
+    return out + ["", f"{runs_label}; bold: best or tied for best in the scenario.", ""]
+
+
+def tests_table(v):
+    out = ["| plant | controller against the best | scenarios | wins / ties / losses | its failures / the best's | "
+           "median ratio [95 % CI] | Wilcoxon p | Holm p | outcome |", "|---|---|---|---|---|---|---|---|---|"]
+    for p, x in v.items():
+        for c, r in x["tests"].items():
+            out.append(f"| {p} | {c} against {x['best']} | {r['n']} | {r['wins']} / {r['ties']} / {r['losses']} | "
+                       f"{r['a_failed']} / {r['b_failed']} | {St.fmt_ratio(r['ratio'])} {St.fmt_ci(r['ci'])} | "
+                       f"{L.fnum(r['p'], 2)} | {L.fnum(r['p_holm'], 2)} | {outcome_words(x['best'], r)} |")
+    return out + [""]
+
+
+def ranking(table, unit):
+    """(controllers by mean rank, the mean ranks, the set sharing the first place)."""
+    mr = St.mean_ranks(table, unit)
+    order = sorted(mr, key=lambda c: (mr[c], L.order_key(c)))
+    return order, mr, {c for c in order if abs(mr[c] - mr[order[0]]) < 1e-9}
+
+
+def secondary_lines(runs, v):
+    """Per secondary index and plant: the ranking by mean rank, and whether it differs from the
+    primary's (first place and order)."""
+    out = ["| index | unit | plant | ranking (mean rank over the scenarios) | against the primary index's ranking |",
+           "|---|---|---|---|---|"]
+    changes = []
+    primary = tables(runs, "primary")
+    names = lambda cs: " = ".join(sorted(cs, key=L.order_key))
+    for key, label, unit in L.SECONDARY:
+        for p, t in sorted(tables(runs, key).items(), key=lambda kv: L.plant_key(kv[0])):
+            order, mr, first = ranking(t, unit)
+            prim, _, pfirst = ranking(primary[p], "m")
+            what = ("same order" if order == prim else
+                    ("same first, order changes" if first == pfirst else f"first {names(first)} instead of {names(pfirst)}"))
+            if first != pfirst:
+                changes.append(f"{label} on {p} ({names(first)} first)")
+            out.append(f"| {label} | {unit or '-'} | {p} | " + ", ".join(f"{c} {mr[c]:.2f}" for c in order) + f" | {what} |")
+    out += ["", ("- The best controller changes under " + "; ".join(changes) + "." if changes else
+                 "- No secondary index changes the best controller on either plant."), ""]
+    return out
+
+
+# ---------------------------------------------------------------- figures
+
+SCORE_CAP = 10.0  # the scorecard's colour scale ends at 10x the best (a larger ratio is drawn as 10x, labelled)
+
+
+def score_matrix(table, unit):
+    """(controllers, scenarios, ratios[c][s], tied-best flags): each run's primary index over the
+    scenario's best (floored at the tie floor); a failure is None."""
+    names = sorted({c for v in table.values() for c in v}, key=L.order_key)
+    scs = sorted(table)
+    ratios, best = [], []
+    for c in names:
+        row, brow = [], []
+        for sc in scs:
+            vals = table[sc]
+            b = St.best(vals, unit)
+            v = vals.get(c, St.FAIL)
+            row.append(None if v is St.FAIL or not b else St.ratio_of(v, vals[b[0]], unit))
+            brow.append(c in b)
+        ratios.append(row)
+        best.append(brow)
+    return names, scs, ratios, best
+
+
+def scorecard(by_plant, unit, out, title):
+    """Controllers x test scenarios, one panel per plant, coloured by the primary index relative to
+    the scenario's best (log scale, 1 to SCORE_CAP), the ratio written in each cell, the best (and
+    tied) framed, failures marked."""
+    import numpy as np
+    import plot_style as S
+    from matplotlib.colors import LogNorm
+    from matplotlib.patches import Rectangle
+    plants = sorted(by_plant, key=L.plant_key)
+    mats = [score_matrix(by_plant[p], unit) for p in plants]
+    n_sc = max(len(m[1]) for m in mats)
+    n_c = max(len(m[0]) for m in mats)
+    fig, axes = S.plt.subplots(len(plants), 1, figsize=(7.16, 1.5 + len(plants) * (0.3 * n_c + 0.35)), squeeze=False,
+                               sharex=True, layout="constrained")
+    cmap = S.plt.get_cmap("YlOrRd").copy()
+    norm = LogNorm(1.0, SCORE_CAP)
+    im = None
+    for ax, p, (names, scs, ratios, best) in zip(axes[:, 0], plants, mats):
+        grid = np.array([[np.nan if r is None else min(max(r, 1.0), SCORE_CAP) for r in row] for row in ratios])
+        im = ax.pcolormesh(np.arange(len(scs) + 1) - 0.5, np.arange(len(names) + 1) - 0.5, np.ma.masked_invalid(grid),
+                           cmap=cmap, norm=norm)
+        ax.set_xlim(-0.5, len(scs) - 0.5)
+        ax.set_ylim(len(names) - 0.5, -0.5)  # first controller on top
+        for i, row in enumerate(ratios):
+            for j, r in enumerate(row):
+                if r is None:
+                    ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, color="0.25", lw=0))
+                    ax.text(j, i, "failed", ha="center", va="center", fontsize=7, color="white")
+                    continue
+                dark = r > 4
+                ax.text(j, i, "best" if best[i][j] else (f"{r:.2g}" if r < SCORE_CAP else f">{SCORE_CAP:g}"),
+                        ha="center", va="center", fontsize=7, color="white" if dark else "black")
+                if best[i][j]:
+                    ax.add_patch(Rectangle((j - 0.45, i - 0.45), 0.9, 0.9, fill=False, ec="k", lw=1.2))
+        ax.set_xticks(range(len(scs)))
+        ax.set_xticklabels(scs, rotation=35, ha="right", rotation_mode="anchor", fontsize=7)
+        ax.tick_params(axis="x", labelbottom=ax is axes[-1, 0])
+        ax.set_yticks(range(len(names)))
+        ax.set_yticklabels(names, fontsize=7)
+        ax.grid(False)
+        ax.set_title(S.PLANT_TITLE.get(p, p))
+    cb = fig.colorbar(im, ax=axes[:, 0].tolist(), fraction=0.03, pad=0.01)
+    cb.set_ticks([1, 2, 4, SCORE_CAP], labels=["1", "2", "4", f">={SCORE_CAP:g}"])
+    cb.minorticks_off()
+    cb.set_label("primary index / best in the scenario", fontsize=7)
+    cb.ax.tick_params(labelsize=7)
+    fig.suptitle(title + "; framed: best or tied within tolerance", fontsize=9)
+    S.save(fig, os.path.dirname(out) or ".", os.path.splitext(os.path.basename(out))[0])
+
+
+def _gmean(v):
+    v = [x for x in v if x is not None and x > 0]
+    return math.exp(sum(math.log(x) for x in v) / len(v)) if v else None
+
+
+def tradeoff(runs, out, styles, title):
+    """Primary index against control effort and against chattering: every run of the suite (small,
+    filled on the analytic plant, open on MuJoCo) and each controller's geometric mean over the
+    scenarios (large); failed runs are left out of the points and counted in the legend."""
+    import plot_style as S
+    from matplotlib.lines import Line2D
+    panels = (("effort", "control effort [N^2 m^2 s]"), ("chattering", "chattering [N m/s]"))
+    fig, axes = S.plt.subplots(1, 2, figsize=(7.16, 3.5))
+    names = sorted({c for _, _, c in runs}, key=L.order_key)
+    plants = sorted({p for _, p, _ in runs}, key=L.plant_key)
+    ok = lambda r: bool(r["metrics"] and r["metrics"].get("complete"))
+    for ax, (key, xlabel) in zip(axes, panels):
+        for c in names:
+            kw = styles.get(c, {"color": "0.5", "marker": "o"})
+            for p in plants:
+                pts = [(L.index(r["metrics"], key), L.index(r["metrics"], "primary")) for (_, pp, cc), r in runs.items()
+                       if cc == c and pp == p and ok(r)]
+                face = kw["color"] if p == "analytic" else "white"
+                ax.scatter([x for x, _ in pts], [y for _, y in pts], s=9, marker=kw["marker"], facecolor=face,
+                           edgecolor=kw["color"], lw=0.6, alpha=0.55, zorder=3)
+                gx, gy = _gmean([x for x, _ in pts]), _gmean([y for _, y in pts])
+                if gx and gy:
+                    ax.scatter([gx], [gy], s=60, marker=kw["marker"], facecolor=face, edgecolor=kw["color"], lw=1.4, zorder=5)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(f"{xlabel}, log scale")
+        ax.set_ylabel("primary index [m], log scale")
+    handles, labels = [], []
+    for c in names:
+        kw = styles.get(c, {"color": "0.5", "marker": "o"})
+        fails = sum(1 for (_, _, cc), r in runs.items() if cc == c and not ok(r))
+        handles.append(Line2D([], [], ls="", marker=kw["marker"], color=kw["color"], markersize=6))
+        labels.append(c + (f" ({fails} failed)" if fails else ""))
+    for p in plants:
+        handles.append(Line2D([], [], ls="", marker="o", color="0.3", markerfacecolor="0.3" if p == "analytic" else "white",
+                              markersize=6))
+        labels.append(S.PLANT_TITLE.get(p, p))
+    S.finish(fig, handles, labels, title + " (large: geometric mean)", ncol=min(len(labels), 4))
+    S.save(fig, os.path.dirname(out) or ".", os.path.splitext(os.path.basename(out))[0])
