@@ -19,6 +19,8 @@ import report_lib as L  # noqa: E402
 import report as R  # noqa: E402
 import report_ahftsmc as RA  # noqa: E402
 import report_noise as RN  # noqa: E402
+import report_stats as St  # noqa: E402
+import report_suite as RS  # noqa: E402
 import sweep_plots as SP  # noqa: E402
 import tune as T  # noqa: E402
 import wmr_list  # noqa: E402
@@ -77,10 +79,15 @@ def axes(x, y, th, ise=None, settle=0.0):
                 "settling_time": settle} for a, v in zip(L.AXES, (x, y, th))}
 
 
-def metrics(x, y, th, win=None, complete=True, chattering=1.0, sat=0.0, failure=None):
+def metrics(x, y, th, win=None, complete=True, chattering=1.0, sat=0.0, failure=None, primary=None, effort=1.0):
+    """A metrics.json; the primary index defaults to the Euclidean position RMSE of the window
+    (or of the whole run)."""
     m = {"axes": axes(x, y, th), "complete": complete, "failure": failure, "chattering": chattering,
-         "saturation_fraction": sat}
+         "saturation_fraction": sat, "control_effort": effort, "simulated_time": 20.0}
     m["window"] = None if win is None else {"axes": axes(*win), "start": 5.0}
+    src = win or (x, y, th)
+    m["primary"] = {"name": "position RMS after settling", "unit": "m", "from": 5.0,
+                    "value": primary if primary is not None else (src[0] ** 2 + src[1] ** 2) ** 0.5}
     return m
 
 
@@ -162,12 +169,31 @@ class Statements(unittest.TestCase):
                                           "hsmc": metrics(.01, .01, .01, (.01, .01, .01))}}
         la, va = L.comparison_statements(a)
         lb, vb = L.comparison_statements(b)
-        self.assertIn("ranked by whole-run RMSE x + y + theta: ahftsmc", la[0])
-        self.assertIn("ranked by whole-run RMSE x + y + theta: hsmc", lb[0])
-        self.assertIn("ahftsmc 12", la[0])
+        self.assertIn("by the primary index ahftsmc (0.0141) < hsmc (0.0283)", la[0])
+        self.assertIn("by the primary index hsmc (0.0141) < ahftsmc", lb[0])
+        self.assertIn("of the 6 that separate the controllers (3 where all tie credit nobody): ahftsmc 6 + 0 tied", la[0])
         self.assertIn("is reproduced", va)
         self.assertIn("not reproduced", vb)
-        self.assertIn("first on every index in 0 of 1", vb)
+        self.assertIn("in 0 of 1 scenario-plant cells, and first by the primary index in 0 of 1", vb)
+
+    def test_ties_credit_nobody_and_numerical_zeros_tie(self):
+        """hsmc's 3.1e-15 against ahftsmc's 1.3e-10 rad is no win, and an index where all tie is
+        left out of the count."""
+        a = metrics(.01, .01, .05, (.01, .01, 1.3e-10))
+        h = metrics(.02, .02, .05, (.02, .02, 3.1e-15))
+        lines, _ = L.comparison_statements({("paper-line", "analytic"): {"ahftsmc": a, "hsmc": h}})
+        f = L.firsts({"ahftsmc": a, "hsmc": h})
+        self.assertEqual(f["all_tie"], 5)  # settling x, y, theta, RMSE theta, window RMSE theta
+        self.assertEqual((f["alone"]["hsmc"], f["tied"]["hsmc"]), (0, 0))
+        self.assertEqual(f["alone"]["ahftsmc"], f["used"])
+        self.assertIn("(5 where all tie credit nobody)", lines[0])
+
+    def test_a_failed_run_ranks_last_in_the_paper_cells(self):
+        a = metrics(.5, .5, .5, (.5, .5, .5))
+        h = metrics(.01, .01, .01, (.01, .01, .01), complete=False, failure="x is not finite")
+        lines, verdict = L.comparison_statements({("paper-line", "analytic"): {"ahftsmc": a, "hsmc": h}})
+        self.assertIn("ahftsmc (0.707) < hsmc (failed)", lines[0])
+        self.assertIn("is reproduced", verdict)
 
     def test_cuts_by_factor(self):
         self.assertEqual(L.change_phrase(0.1, "it"), "cuts it by 10x")
@@ -218,64 +244,68 @@ class Statements(unittest.TestCase):
         self.assertIn("lateral_gain = 3 /m", t)
 
 
-def sweep_lines(sums_by_ctrl, plant="analytic", fail=None):
-    """sums_by_ctrl: {controller: [per-axis triples per draw]}; fail: {controller: {draw: text}}."""
+def sweep_lines(draws_by_ctrl, plant="analytic", fail=None):
+    """draws_by_ctrl: {controller: [per-axis RMSE triples per draw]} (primary: the position RMSE);
+    fail: {controller: {draw: text}}."""
     out = []
-    for c, draws in sums_by_ctrl.items():
+    for c, draws in draws_by_ctrl.items():
         for i, (x, y, th) in enumerate(draws):
             f = (fail or {}).get(c, {}).get(i)
             out.append({"controller": c, "plant": plant, "draw": i, "complete": f is None, "failure": f,
-                        "axes": {a: {"rmse": v, "settling_time": 0.3} for a, v in zip(L.AXES, (x, y, th))}})
+                        "axes": {a: {"rmse": v, "settling_time": 0.3} for a, v in zip(L.AXES, (x, y, th))},
+                        "primary": {"name": "p", "unit": "m", "from": 5.0, "value": (x * x + y * y) ** 0.5}})
     return out
 
 
 class Sweep(unittest.TestCase):
-    def test_p95_of_sum_not_sum_of_p95(self):
-        # the axes peak on different draws: sum of per-axis p95 = 3, p95 of the sum = 12
-        draws = [(1, 1, 1)] * 17 + [(10, 1, 1), (1, 10, 1), (1, 1, 10)]
-        s = L.sweep_summary(sweep_lines({"ahftsmc": draws}))[("ahftsmc", "analytic")]
-        self.assertEqual(s["sum_p95"], 12)
-        self.assertEqual(sum(s["axes"][a][1] for a in L.AXES), 3)
-        text = "\n".join(L.sweep_rank_statements({("ahftsmc", "analytic"): s}))
-        self.assertIn("by its p95: ahftsmc (12)", text)
-
-    def test_failures_counted_by_class(self):
+    def test_failures_counted_by_class_ranked_worst_and_never_dropped(self):
         draws = [(1, 1, 1)] * 10
         fail = {"hfsmac": {2: "position error 20.1 m exceeds limits.max_position_error 20",
                            3: "MuJoCo warning at t = 3 s: bad qacc (NaN/Inf/huge)", 4: "interrupted by signal 2",
                            5: "x is not finite"}}
-        lines = sweep_lines({"ahftsmc": draws, "hfsmac": draws}, fail=fail)
+        lines = sweep_lines({"ahftsmc": draws, "hfsmac": [(0.5, 0.5, 1)] * 10}, fail=fail)
         s = L.sweep_summary(lines)[("hfsmac", "analytic")]
         self.assertEqual(s["failed"], 4)
         self.assertEqual(s["classes"], {"divergence": 2, "engine": 1, "other": 1})
-        self.assertEqual(s["sum_p95_all"], float("inf"))
+        self.assertEqual(s["indices"]["primary"]["p95_all"], float("inf"))  # 4 of 10 failed: the p95 is a failure
+        self.assertAlmostEqual(s["indices"]["primary"]["median"], 0.5 ** 0.5)  # complete runs only, said so
         p = L.paired_differences(lines)[("hfsmac", "analytic")]
-        self.assertEqual((p["pairs"], p["excl_c"], p["excl_ref"]), (6, 4, 0))
+        # every draw counts: 6 wins (half the error) and 4 losses (its failures)
+        self.assertEqual((p["n"], p["wins"], p["losses"], p["ties"], p["a_failed"]), (10, 6, 4, 0, 4))
         keys, data, fails = SP.box_data(lines)
         self.assertEqual(fails[("hfsmac", "analytic")], (4, 10))
         self.assertIn("failed 40 %", SP.label(("hfsmac", "analytic"), fails))
         man = {"sweep": "t", "base": "b.yaml", "draws": 10, "seed": 1, "controllers": ["ahftsmc", "hfsmac"],
                "plants": ["analytic"], "sets": [], "vary": [{"keys": ["initial.x"], "uniform": [0, 1], "mode": "offset"}]}
         text = "\n".join(R.sweep_section(man, scn(), lines, None))
-        self.assertIn("| hfsmac | analytic | fuzzy (phi_s1 0.1, phi_s2 0.2) | 10 | 4: 2 / 1 / 1 |", text)
-        self.assertIn("| 6 | 4 / 0 / 0 |", text)
+        self.assertIn("| hfsmac | analytic | fuzzy (phi_s1 0.1, phi_s2 0.2) | 10 | 4: 2 / 1 / 1 | 0.707 / failed |", text)
+        self.assertIn("| 10 | 6 / 0 / 4 | 4 / 0 |", text)
+        self.assertNotIn(" + ", text.split("## Robustness")[1].split("Paired")[0])  # no sum of axes
 
-    def test_paired_effect_and_none(self):
+    def test_a_failure_ranks_worst_even_against_a_large_error(self):
+        """A controller that fails on 30 % of the draws is not better than one that is 10x worse on
+        every draw it completes: its failures are losses."""
+        lines = sweep_lines({"ahftsmc": [(1, 1, 1)] * 10, "hsmc": [(0.1, 0.1, 1)] * 10},
+                            fail={"hsmc": {0: "x is not finite", 1: "x is not finite", 2: "x is not finite"}})
+        p = L.paired_differences(lines)[("hsmc", "analytic")]
+        self.assertEqual((p["wins"], p["losses"]), (7, 3))
+        self.assertEqual(p["ci"][1], float("inf"))  # the upper end of the ratio's CI is a failure
+        self.assertNotIn(St.verdict(p), ("lower",))
+
+    def test_paired_effect_none_and_holm(self):
         rnd = random.Random(1)
         base = [(0.1 + 0.05 * rnd.random(), 0.1, 0.1) for _ in range(40)]
         better = [(x - 0.02 - 0.005 * rnd.random(), y, t) for x, y, t in base]
-        # no effect: differences +-0.01 alternating
-        same = [(x + (0.01 if i % 2 else -0.01), y, t) for i, (x, y, t) in enumerate(base)]
+        # no effect: +-10 % alternating
+        same = [(x * (1.1 if i % 2 else 1 / 1.1), y, t) for i, (x, y, t) in enumerate(base)]
         p = L.paired_differences(sweep_lines({"ahftsmc": base, "hsmc": better, "abhsmc": same}))
         eff, none = p[("hsmc", "analytic")], p[("abhsmc", "analytic")]
-        self.assertLess(eff["p"], 0.05)
-        self.assertLess(eff["ci"][1], 0)
+        self.assertLess(eff["p_holm"], 0.05)
+        self.assertLess(eff["ci"][1], 1)
+        self.assertEqual(eff["family"], 2)
         self.assertIn("lower than ahftsmc", L.paired_verdict("hsmc", "ahftsmc", eff))
-        self.assertGreater(none["p"], 0.05)
+        self.assertGreater(none["p_holm"], 0.05)
         self.assertIn("no difference", L.paired_verdict("abhsmc", "ahftsmc", none))
-        # deterministic
-        self.assertEqual(L.paired_differences(sweep_lines({"ahftsmc": base, "hsmc": better}))[("hsmc", "analytic")]["ci"],
-                         eff["ci"])
 
 
 def write_run(root, sc, plant, c, m, text):
@@ -310,12 +340,30 @@ class Factorial(unittest.TestCase):
             factorial_dir(t, obs_gain=0.1)
             cells = L.factorial_cells(L.load_compare(t))
             text = "\n".join(R.factorial_section(cells))
-        self.assertIn("ahftsmc, FTDO on / off, whole-run RMSE sum: median ratio 0.1 (range 0.1-0.1 over 8 cells; lower in 8", text)
-        self.assertIn("hfsmac, FTDO on / off, whole-run RMSE sum: median ratio 1 ", text)
-        self.assertIn("extended / paper structure, whole-run RMSE sum: median ratio 0.5", text)
-        self.assertIn("paper-line, analytic, paper, FTDO on: first ahftsmc", text)
-        self.assertIn("paper-line, analytic, paper, FTDO off: first hfsmac", text)
+        self.assertIn("ahftsmc, FTDO on / off, primary index: lower in 8, higher in 0, within +-5 % in 0 of 8 cells "
+                      "(median ratio 0.1, range 0.1-0.1)", text)
+        self.assertIn("hfsmac, FTDO on / off, primary index: lower in 0, higher in 0, within +-5 % in 8 of 8", text)
+        self.assertIn("ahftsmc, extended / paper structure, primary index: lower in 8, higher in 0, within +-5 % in 0 "
+                      "of 8 cells (median ratio 0.5", text)
+        self.assertIn("paper-line, analytic, paper, FTDO on: ahftsmc (0.00283) < hfsmac (0.0255)", text)
+        self.assertIn("paper-line, analytic, paper, FTDO off: hfsmac (0.0255) < ahftsmc (0.0283)", text)
         self.assertIn("| ahftsmc | extended | on | tanh(s/0.05) |", text)
+        self.assertNotIn("sum", text.lower().replace("summar", ""))
+
+    def test_no_direction_from_cells_that_split(self):
+        """The FTDO's effect on the plant gap in cells that split 2 : 2 gets no 'raises' or 'cuts'."""
+        with tempfile.TemporaryDirectory() as t:
+            factorial_dir(t, obs_gain=1.0)
+            runs = L.load_compare(t)
+            # MuJoCo 20 % above the analytic plant without the FTDO; with it, 40 % on the line, 10 % on the sine
+            for (sc, p, c), r in runs.items():
+                if p == "mujoco" and c == "ahftsmc":
+                    r["metrics"]["primary"]["value"] *= 1.2 if sc.endswith("noftdo") else (1.4 if "line" in sc else 1.1)
+            text = "\n".join(L.plant_sensitivity(L.factorial_cells(runs)))
+        self.assertIn("ahftsmc: plant gap |MuJoCo - analytic| of the primary index, FTDO on / off, cell by cell: no "
+                      "consistent direction (lower in 2, higher in 2", text)
+        self.assertNotIn("raises", text)
+        self.assertNotIn("cuts", text)
 
     def test_mismatch_fails_loudly(self):
         with tempfile.TemporaryDirectory() as t:
@@ -333,7 +381,8 @@ class Factorial(unittest.TestCase):
             rows = L.sign_rows(L.load_compare(os.path.join(t, "base")), L.load_compare(os.path.join(t, "sign")))
             text = "\n".join(R.sign_section(rows))
             self.assertIn("| ahftsmc | paper-line | analytic | tanh(s/0.05) / sign |", text)
-            self.assertIn("chattering median ratio 4 ", text)
+            self.assertIn("chattering lower in 0, higher in 2, within +-5 % in 0 of 2 cells (median ratio 4, range 4-4)", text)
+            self.assertIn("primary index lower in 0, higher in 0, within +-5 % in 2 of 2 cells", text)
             with self.assertRaises(ValueError):
                 L.sign_rows(L.load_compare(os.path.join(t, "base")), L.load_compare(os.path.join(t, "base")))
 
@@ -420,7 +469,7 @@ class ControllerList(unittest.TestCase):
         L.set_controllers([KANAYAMA] + list(reversed(TODAY)))
         cells = {("paper-line", "analytic"): {"ahftsmc": metrics(.01, .01, .01), "hsmc": metrics(.01, .01, .01)}}
         lines, _ = L.comparison_statements(cells)
-        self.assertIn("hsmc (0.0300), ahftsmc (0.0300)", lines[0])
+        self.assertIn("hsmc (0.0141) = ahftsmc (0.0141)", lines[0])  # a tie in the list's order
         with tempfile.TemporaryDirectory() as t:
             factorial_dir(t)
             cells = L.factorial_cells(L.load_compare(t))
@@ -466,50 +515,232 @@ class ControllerList(unittest.TestCase):
         self.assertEqual(P.observer_controller(fx), "abhsmc")  # the one that compensates the estimate
 
 
+class Stats(unittest.TestCase):
+    """tools/report_stats.py on contrived numbers."""
+
+    def test_holm_against_a_hand_computation(self):
+        # sorted 0.005, 0.01, 0.03, 0.04 times 4, 3, 2, 1: 0.02, 0.03, 0.06, 0.04 -> monotone 0.02, 0.03, 0.06, 0.06
+        self.assertEqual([round(p, 12) for p in St.holm([0.01, 0.04, 0.03, 0.005])], [0.03, 0.06, 0.06, 0.02])
+        self.assertEqual(St.holm([0.2, None, 0.9]), [0.4, None, 0.9])  # a test not made is not in the family
+        fam = St.add_holm({"a": {"p": 0.01}, "b": {"p": 0.02}})
+        self.assertEqual((fam["a"]["p_holm"], fam["b"]["p_holm"], fam["a"]["family"]), (0.02, 0.02, 2))
+
+    def test_ties_within_the_declared_tolerance(self):
+        self.assertEqual(St.compare(0.100, 0.1019, "m"), 0)     # 1.9 % apart: a tie
+        self.assertEqual(St.compare(0.100, 0.1021, "m"), -1)    # 2.1 %: a win
+        self.assertEqual(St.compare(3.1e-15, 1.3e-10, "rad"), 0)  # both below the 0.1 mrad floor
+        self.assertEqual(St.compare(None, None, "m"), 0)        # two failures tie
+        vals = {"ahftsmc": 0.100, "hfsmac": 0.1015, "abhsmc": 0.2, "hsmc": None}
+        self.assertEqual(St.groups(vals, "m"), [["ahftsmc", "hfsmac"], ["abhsmc"], ["hsmc"]])
+        self.assertEqual(St.ranks(vals, "m"), {"ahftsmc": 1.5, "hfsmac": 1.5, "abhsmc": 3, "hsmc": 4})
+        self.assertEqual(St.best(vals, "m"), ["ahftsmc", "hfsmac"])
+        alone, tied, n = St.firsts({"s1": vals, "s2": {"ahftsmc": 1.0, "hfsmac": 2.0}}, "m")
+        self.assertEqual((alone, tied, n), ({"ahftsmc": 1}, {"ahftsmc": 1, "hfsmac": 1}, 2))
+
+    def test_a_failure_ranks_worst_and_is_counted(self):
+        """However large a complete run's error, a failure ranks below it; the failure stays in n."""
+        table = {f"s{i}": {"ahftsmc": 50.0, "hsmc": (None if i < 3 else 0.01)} for i in range(10)}
+        mr = St.mean_ranks(table, "m")
+        self.assertEqual(mr, {"ahftsmc": 1.7, "hsmc": 1.3})
+        r = St.paired({k: v["hsmc"] for k, v in table.items()}, {k: v["ahftsmc"] for k, v in table.items()}, "m")
+        self.assertEqual((r["n"], r["wins"], r["losses"], r["a_failed"]), (10, 7, 3, 3))
+        self.assertEqual(St.ratio_of(None, 50.0, "m"), float("inf"))
+        self.assertEqual(St.ratio_of(50.0, None, "m"), 0.0)
+        self.assertEqual(St.cell_summary([0.1, None, None, 0.2])["median"], float("inf"))  # half failed
+        self.assertEqual(St.cell_summary([0.1, 0.3, None])["median"], 0.3)  # the failure is the worst of three
+        scores = St.signed_scores([(None, 1.0), (2.0, 1.0), (1.0, 1.0)], "m")
+        self.assertGreater(scores[0], scores[1])
+        self.assertEqual(scores[2], 0.0)
+
+    def test_median_ci_is_the_sign_tests_order_statistics(self):
+        # n = 12: P(Bin(12, 1/2) <= 2) = 0.0193, so [x_(3), x_(10)] covers 96 %
+        med, ci = St.median_ci(list(range(1, 13)))
+        self.assertEqual((med, ci), (6.5, (3, 10)))
+        self.assertEqual(St.median_ci([1, 2, 3, 4, 5]), (3, None))  # too few for 95 %
+        self.assertEqual(St.median_ci([1.0] * 6 + [float("inf")] * 6)[0], float("inf"))
+
+    def test_wilcoxon_exact_and_ties_neutral(self):
+        # 10 wins of 10 with distinct magnitudes: exact p = 2 / 2^10
+        self.assertAlmostEqual(St.wilcoxon_p([float(i) for i in range(1, 11)]), 2 / 1024)
+        self.assertEqual(St.wilcoxon_p([0.0, 0.0]), 1.0)
+        # a tie counts for neither side: ten wins and five ties weigh as ten wins
+        self.assertAlmostEqual(St.wilcoxon_p([float(i) for i in range(1, 11)] + [0.0] * 5), 2 / 1024)
+        # 1.5 % better in 8 scenarios is 8 ties, not 8 wins; 30 % worse in 4 is 4 losses
+        a = {i: (0.985 if i < 8 else 1.3) for i in range(12)}
+        r = St.paired(a, {i: 1.0 for i in range(12)}, "m")
+        self.assertEqual((r["wins"], r["ties"], r["losses"]), (0, 8, 4))
+        self.assertAlmostEqual(r["p"], 2 / 16)
+
+    def test_an_interaction_that_flips_a_main_effect_gets_no_main_effect_sentence(self):
+        """Noise raises the index at three delays and cuts it at the fourth, by far: the pooled
+        'main effect' would say 'cuts'; the report must not."""
+        rows = []
+        for d, (lo, hi) in {0: (0.18, 0.21), 0.02: (0.18, 0.21), 0.05: (0.18, 0.20), 0.08: (2.0, 0.5)}.items():
+            for i in range(20):
+                j = 1 + 0.01 * (i - 10)
+                rows += [(0.0, d, lo * j), (0.02, d, hi * j)]
+        cm = St.cells(rows)
+        pooled = (sum(v for a, _, v in rows if a == 0.02) / sum(v for a, _, v in rows if a == 0.0))
+        self.assertLess(pooled, 1)  # what a main effect over the interaction would have said
+        ratio, eff = St.main_effect(cm, 0)
+        self.assertIsNone(ratio)
+        self.assertEqual([St.direction(r) for _, r in eff], [1, 1, 1, -1])
+        mod = St.interaction_model(rows)
+        self.assertLess(mod["a:b"][2], 1e-6)
+        self.assertEqual((mod["a:b"][1], mod["used"], mod["failed"]), (3, 160, 0))
+        # where every delay agrees, the sentence is written
+        ratio, _ = St.main_effect(St.cells([(a, d, v * (1.2 if a else 1.0)) for a, d, v in rows if a == 0.0]
+                                           + [(0.02, d, v * 1.2) for a, d, v in rows if a == 0.0]), 0)
+        self.assertAlmostEqual(ratio, 1.2)
+
+
 class NoiseDelay(unittest.TestCase):
     MAN = {"sweep": "nd", "base": "b.yaml", "draws": 0, "seed": 1, "plants": ["analytic"], "sets": [],
-           "vary": [{"keys": ["sensors.position_std", "sensors.heading_std"], "choice": ["0", "0.01"]},
-                    {"keys": ["actuation.delay"], "choice": ["0", "0.02"]},
-                    {"keys": ["controllers.ahftsmc.switching.type"], "choice": ["tanh", "sign"]}]}
+           "vary": [{"keys": ["sensors.position_std", "sensors.heading_std"], "levels": ["0", "0.01"]},
+                    {"keys": ["actuation.delay"], "levels": ["0", "0.02"]},
+                    {"keys": ["controllers.ahftsmc.switching.type"], "levels": ["tanh", "sign"]},
+                    {"keys": ["sensors.seed"], "draw_index": 1}]}
 
     @staticmethod
-    def line(c, noise, delay, sw, rmse, chat, complete=True):
+    def line(c, noise, delay, sw, prim, complete=True, draw=0):
         sets = [f"sensors.position_std={noise}", f"sensors.heading_std={noise}", f"actuation.delay={delay}",
-                f"controllers.ahftsmc.switching.type={sw}"]
-        return {"controller": c, "plant": "analytic", "draw": 0, "sets": sets, "complete": complete,
-                "axes": axes(rmse, 0, 0), "chattering": chat}
+                f"controllers.ahftsmc.switching.type={sw}", f"sensors.seed={draw + 1}"]
+        return {"controller": c, "plant": "analytic", "draw": draw, "sets": sets, "complete": complete,
+                "axes": axes(prim, 0, 0), "chattering": 1.0, "failure": None if complete else "x is not finite",
+                "primary": {"name": "p", "unit": "m", "from": 5.0, "value": prim}}
 
-    def test_main_effect_weighs_each_level_of_the_other_factor_equally(self):
-        # delay 0.02 doubles the RMSE; the draws favour it at noise 0 (3 of 4), not at noise 0.01 (1 of 4):
-        # a plain mean would make noise look helpful, the balanced one shows no noise effect
-        lines = ([self.line("ahftsmc", 0, 0, "tanh", 1.0, 10)] + [self.line("ahftsmc", 0, 0.02, "tanh", 2.0, 10)] * 3
-                 + [self.line("ahftsmc", 0.01, 0, "tanh", 1.0, 100)] * 3 + [self.line("ahftsmc", 0.01, 0.02, "tanh", 2.0, 100)])
-        cur = RN.curves(lines, self.MAN, scn())
-        noise = dict(cur[("ahftsmc", "tanh", "noise")])
-        self.assertAlmostEqual(noise[0.0]["rmse"], 1.5)
-        self.assertAlmostEqual(noise[0.01]["rmse"], 1.5)
-        self.assertAlmostEqual(noise[0.01]["chattering"], 100)
-        delay = dict(cur[("ahftsmc", "tanh", "delay")])
-        self.assertAlmostEqual(delay[0.02]["rmse"] / delay[0.0]["rmse"], 2.0)
-        text = "\n".join(RN.growth_statements(cur, "noise", "noise std"))
-        self.assertIn("RMSE sum by +0.0 %", text)
-        self.assertIn("raises the chattering by 10x (CIs apart)", text)
+    def lines(self, value, fail=()):
+        out, k = [], 0
+        for n in (0, 0.01):
+            for d in (0, 0.02):
+                for sw in ("tanh", "sign"):
+                    for i in range(20):
+                        out.append(self.line("ahftsmc", n, d, sw, value(n, d, sw) * (1 + 0.01 * i),
+                                             complete=(n, d, sw, i) not in fail, draw=k))
+                        k += 1
+        return out
 
-    def test_sign_beside_tanh_and_failures_apart(self):
-        lines = [self.line("ahftsmc", n, d, sw, 1.0, 50 if sw == "sign" else 5) for n in (0, 0.01) for d in (0, 0.02)
-                 for sw in ("tanh", "sign")]
-        lines.append(self.line("ahftsmc", 0, 0, "sign", 1e9, 1e9, complete=False))
-        cur = RN.curves(lines, self.MAN, scn())
-        self.assertEqual(dict(cur[("ahftsmc", "sign", "noise")])[0.0]["failed"], 1)
-        self.assertEqual(dict(cur[("ahftsmc", "sign", "noise")])[0.0]["rmse"], 1.0)  # the failed run is not averaged
-        self.assertIn("chattering x 10 at 0, 10 at 0.01", "\n".join(RN.sign_statements(cur)))
+    def test_the_interaction_suppresses_the_main_effect_sentence(self):
+        # noise raises the index without delay and cuts it with: no "noise cuts/raises" sentence
+        lines = self.lines(lambda n, d, sw: (1.2 if n else 1.0) if d == 0 else (0.5 if n else 1.0))
+        text = "\n".join(RN.sweep_lines(self.MAN, scn(), lines, None, None))
+        self.assertIn("ahftsmc (tanh), 20 runs per cell: noise std 0 to 0.01: no main-effect statement, the effect "
+                      "reverses with the delay (x1.2 at delay 0 s, x0.5 at delay 0.02 s)", text)
+        self.assertNotIn("noise std 0 to 0.01: cuts", text)
+        self.assertNotIn("noise std 0 to 0.01: raises", text)
+        self.assertIn("| ahftsmc | tanh | 0.01 | 1.31 (n 20) | 0.548 (n 20) |", text)
+
+    def test_failures_stay_in_the_cells(self):
+        fail = {(0, 0.02, "sign", i) for i in range(12)}  # 12 of 20 failed: the cell's median is a failure
+        lines = self.lines(lambda n, d, sw: 1.0, fail)
+        des = RN.design(lines, self.MAN, scn())
+        cm = St.cells(des[("ahftsmc", "sign")])
+        self.assertEqual((cm[(0.0, 0.02)]["n"], cm[(0.0, 0.02)]["failed"]), (20, 12))
+        text = "\n".join(RN.cell_table(des, self.MAN, "noise std", "m"))
+        self.assertIn("| ahftsmc | sign | 0 | 1.1 (n 20) | failed (12/20) |", text)
+        # the model leaves the failures out and says how many
+        self.assertIn("over the 68 complete runs (12 failed, in the table, not in the model)",
+                      "\n".join(RN.statements(des, "noise std", False)))
+
+    def test_sign_against_tanh_cell_by_cell(self):
+        lines = self.lines(lambda n, d, sw: 3.0 if sw == "sign" else 1.0)
+        text = "\n".join(RN.sign_statements(RN.design(lines, self.MAN, scn())))
+        self.assertIn("ahftsmc, sign against tanh, primary index cell by cell (4 cells): higher in 4, lower in 0", text)
         # hfsmac has no switching.type: its switching is the base's, whatever the draw sets
-        self.assertTrue(RN.switching_of(self.line("hfsmac", 0, 0, "sign", 1, 1), scn()).startswith("fuzzy"))
+        self.assertTrue(RN.switching_of(self.line("hfsmac", 0, 0, "sign", 1), scn()).startswith("fuzzy"))
 
     def test_a_sweep_without_both_factors_is_refused(self):
         man = dict(self.MAN, vary=self.MAN["vary"][:1])
         with self.assertRaises(ValueError):
             RN.factors(man)
+        abl = dict(self.MAN, vary=[{"keys": ["observer.input"], "levels": ["commanded", "applied"]},
+                                   {"keys": ["actuation.delay"], "levels": ["0", "0.08"]}])
+        self.assertTrue(RN.is_ablation(abl))
+
+
+def suite_dir(root, values, plants=("analytic", "mujoco")):
+    """values: {scenario: {controller: primary or None (failed)}}, the same on every plant."""
+    for sc, vs in values.items():
+        for p in plants:
+            for c, v in vs.items():
+                m = metrics(.01, .01, .01, primary=v if v is not None else 1.0, complete=v is not None,
+                            failure=None if v is not None else "x is not finite")
+                write_run(root, sc, p, c, m, f'name: "{sc}"\ndescription: "test scenario {sc}"\n')
+
+
+class Suite(unittest.TestCase):
+    """The verdict from a contrived test suite."""
+
+    def values(self, n=12):
+        # kanayama best in every scenario but one (where hsmc fails and ahftsmc ties with it)
+        out = {}
+        for i in range(n):
+            k = 0.010 * (1 + 0.1 * i)
+            out[f"test-{i:02d}"] = {"ahftsmc": k * (1.01 if i == 0 else 1.5), "hsmc": None if i == 0 else k * 3,
+                                    "kanayama": k}
+        return out
+
+    def test_verdict_summary_and_readme_sentence(self):
+        with tempfile.TemporaryDirectory() as t:
+            suite_dir(t, self.values())
+            runs = L.load_compare(t)
+        by = RS.tables(runs, "primary")
+        v = RS.verdicts(by, "m")
+        x = v["analytic"]
+        self.assertEqual(x["best"], "kanayama")
+        self.assertEqual((x["alone"], x["tied"], x["scenarios"]), (11, 1, 12))
+        self.assertEqual(x["tests"]["hsmc"]["a_failed"], 1)
+        self.assertEqual(x["tests"]["hsmc"]["family"], 4)  # 2 comparisons x 2 plants, one family
+        lines = RS.summary_lines(v, RS.primary_label(runs), 4, "seeds line", "paper line", "figures/scorecard.png")
+        self.assertLessEqual(len(lines), 15)
+        self.assertTrue(lines[0] == "## Verdict" and not any(ln.startswith("|") for ln in lines))
+        text = "\n".join(lines)
+        self.assertIn("**analytic: kanayama** (mean rank 1 among 3 controllers; best in 11 and tied for best in 1 of "
+                      "12 scenarios)", text)
+        self.assertIn("hsmc x3 [3, 3], p 0.002; 1 of its runs failed: kanayama better", text)  # 12 losses: 4 x 2/4096
+        self.assertIn("position RMS after settling [m] from t = 5 s", text)
+        sentence = RS.readme_sentence(v, "results/README.md#verdict")
+        self.assertIn("kanayama on the analytic plant (resolved against ahftsmc, hsmc)", sentence)
+        self.assertIn("12 scenarios", sentence)
+
+    def test_readme_line_rewritten_between_markers_only(self):
+        with tempfile.TemporaryDirectory() as t:
+            p = os.path.join(t, "README.md")
+            with open(p, "w") as f:
+                f.write("# x\n\n<!-- verdict: written by tools/report.py -->\nold\n<!-- /verdict -->\n\nrest\n")
+            R.update_readme(p, "new sentence.")
+            with open(p) as f:
+                self.assertEqual(f.read(), "# x\n\n<!-- verdict: written by tools/report.py -->\nnew sentence.\n"
+                                           "<!-- /verdict -->\n\nrest\n")
+            with open(p, "w") as f:
+                f.write("# no markers\n")
+            with self.assertRaises(SystemExit):
+                R.update_readme(p, "x")
+
+    def test_seeds_and_secondary_rankings(self):
+        with tempfile.TemporaryDirectory() as t:
+            suite_dir(t, self.values(6))
+            for s, flip in ((1, False), (2, True)):
+                vals = self.values(6)
+                if flip:
+                    for sc in vals:
+                        vals[sc]["ahftsmc"] = vals[sc]["kanayama"] / 2
+                suite_dir(os.path.join(t, f"x-seed{s}"), vals)
+            main = RS.verdicts(RS.tables(L.load_compare(t), "primary"), "m")
+            seeds = RS.seed_verdicts([os.path.join(t, "x-seed1"), os.path.join(t, "x-seed2")], "m")
+            runs = L.load_compare(t)
+        self.assertEqual(seeds, {1: {"analytic": "kanayama", "mujoco": "kanayama"},
+                                 2: {"analytic": "ahftsmc", "mujoco": "ahftsmc"}})
+        self.assertIn("depends on the tuning seed: of seeds 1, 2, seed 2 makes ahftsmc best on analytic",
+                      RS.seeds_sentence(main, seeds, None))
+        self.assertIn("not checked (no seeds)", RS.seeds_sentence(main, {}, "no seeds"))
+        text = "\n".join(RS.secondary_lines(runs, main))
+        self.assertIn("| whole-run position RMSE | m | analytic |", text)
+        self.assertNotIn("+", text)
+        names, scs, ratios, best = RS.score_matrix(RS.tables(runs, "primary")["analytic"], "m")
+        self.assertEqual(names, ["ahftsmc", "hsmc", "kanayama"])
+        self.assertIsNone(ratios[1][0])  # hsmc failed in test-00: marked, not coloured
+        self.assertTrue(best[0][0] and best[2][0])  # ahftsmc ties kanayama within 2 % there
 
 
 if __name__ == "__main__":

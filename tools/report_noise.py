@@ -286,7 +286,7 @@ def section(sweeps, fig_dir, fig_rel_dir):
            "Which sweep is the controlled comparison of the laws under delay: the one where every controller has the "
            "FTDO (the extended structure); in the paper-structure sweep only the proposed controller has it.", ""]
     for man, base_scn, lines in sweeps:
-        stem = f"noise-{man['sweep']}"
+        stem = man["sweep"]
         out += sweep_lines(man, base_scn, lines, os.path.join(fig_dir, stem + ".png") if fig_dir else None,
                            f"{fig_rel_dir}/{stem}.png")
     return out
