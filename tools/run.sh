@@ -1,15 +1,30 @@
 #!/usr/bin/env bash
-# The main job: set up (packages, build), then reproduce the paper's comparison on both plants
-# and regenerate the committed report (results/README.md, results/ahftsmc.md, results/figures/).
+# The main job: set up (packages, build), then run the benchmark (the held-out test suite, the
+# paper's comparison on both plants, the sweeps) and regenerate the committed report
+# (results/README.md, results/ahftsmc.md, results/figures/) and the README's verdict line.
 # Usage: tools/run.sh
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 tools/setup.sh
 # a sweep resumes into its directory; the main job starts it afresh
-rm -rf results/runs/sweep-paper-robustness results/runs/sweep-noise-delay results/runs/sweep-noise-delay-extended
+rm -rf results/runs/sweep-paper-robustness results/runs/sweep-noise-delay results/runs/sweep-noise-delay-extended \
+  results/runs/sweep-noise-delay-observer results/runs/test-suite-seed*
 wmr="${BUILD_DIR:-build}/wmr"
 runs=results/runs/paper
+
+# the verdict: the held-out test suite, every controller with its benchmark gains (docs/benchmark.md),
+# then the same suite with each tuning seed's own gains (is the verdict the same for every seed?)
+"$wmr" compare configs/suites/test/*.yaml --overlay configs/tuning/benchmark.yaml --plants analytic,mujoco \
+  --out results/runs/test-suite --force > /dev/null || [ $? -eq 1 ]  # a failed run is a result
+seed_suites=()
+for f in configs/tuning/seeds/benchmark-seed*.yaml; do
+  [ -e "$f" ] || continue  # no seeds tuned: the report says so
+  n="${f##*benchmark-seed}"; n="${n%.yaml}"
+  "$wmr" compare configs/suites/test/*.yaml --overlay "$f" --plants analytic,mujoco \
+    --out "results/runs/test-suite-seed$n" --force > /dev/null || [ $? -eq 1 ]
+  seed_suites+=("results/runs/test-suite-seed$n")
+done
 
 "$wmr" compare configs/paper/line.yaml configs/paper/sine.yaml --plants analytic,mujoco --video-for ahftsmc \
   --out "$runs" --force
@@ -21,8 +36,9 @@ read -r -a sign_sets <<< "$(/usr/bin/python3 tools/wmr_list.py --wmr "$wmr" --se
 "$wmr" compare configs/paper/line.yaml configs/paper/sine.yaml --plants analytic,mujoco --out results/runs/sign --force \
   "${sign_sets[@]}" > /dev/null || [ $? -eq 1 ]  # a failed run is a result
 "$wmr" sweep configs/sweeps/paper-robustness.yaml --out results/runs/sweep-paper-robustness
-# sensor noise x actuation delay x sign/tanh, every controller (the report's "noise and delay")
-for nd in noise-delay noise-delay-extended; do
+# sensor noise x actuation delay x sign/tanh, every controller, and the observer fed the applied
+# torque under delay (the report's "noise and delay")
+for nd in noise-delay noise-delay-extended noise-delay-observer; do
   "$wmr" sweep "configs/sweeps/$nd.yaml" --out "results/runs/sweep-$nd" > /dev/null
 done
 # the scripts read the controllers (order, colours) from `$wmr list --json`
@@ -30,7 +46,9 @@ done
 /usr/bin/python3 tools/sweep_plots.py results/runs/sweep-paper-robustness --out results/figures/robustness-boxplots.png \
   --wmr "$wmr"
 /usr/bin/python3 tools/report.py "$runs" --wmr "$wmr" --sweep results/runs/sweep-paper-robustness \
-  --factorial results/runs/factorial --sign results/runs/sign --noise results/runs/sweep-noise-delay results/runs/sweep-noise-delay-extended
+  --factorial results/runs/factorial --sign results/runs/sign \
+  --noise results/runs/sweep-noise-delay results/runs/sweep-noise-delay-extended results/runs/sweep-noise-delay-observer \
+  --suite results/runs/test-suite ${seed_suites[@]:+--suite-seeds "${seed_suites[@]}"}
 /usr/bin/python3 tools/report_ahftsmc.py --wmr "$wmr"
 echo
 echo "Report:  $here/results/README.md (figures in results/figures/, controller detail in results/ahftsmc.md)"

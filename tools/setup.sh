@@ -12,7 +12,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libmujoco-dev libmujoco-samples libqhull-dev libosmesa6-dev libglfw3-dev xvfb xauth
-  libpng-dev ffmpeg python3 python3-matplotlib python3-numpy python3-scipy
+  libpng-dev ffmpeg python3 python3-matplotlib python3-numpy python3-scipy python3-statsmodels python3-pandas
   python3-dev pybind11-dev python3-pybind11 python3-pytest
   clang valgrind time
   slurm-wlm munge parallel

@@ -53,6 +53,58 @@ long long LevelCells(const SweepSpec& spec, long long cap) {
   return cells;
 }
 
+// One vary item: its keys and exactly one distribution.
+void ReadVaryItem(Reader& v, VaryItem& item) {
+  if (v.Has("key") == v.Has("keys")) {
+    v.ctx().Add(v.path(), nullptr, "give either key or keys");
+  }
+  std::string one;
+  v.Str("key", one);
+  if (!one.empty()) {
+    item.keys = {one};
+    item.keys_field = "key";
+  }
+  v.Scalars("keys", item.keys);
+  const int kinds = v.Has("uniform") + v.Has("normal") + v.Has("choice") + v.Has("levels") + v.Has("draw_index");
+  if (kinds != 1)
+    v.ctx().Add(v.path(), nullptr,
+                "give exactly one of uniform: [lo, hi], normal: [mean, std], choice: [...], levels: [...], draw_index: N");
+  std::vector<double> ab;
+  if (v.Numbers("uniform", ab, 2)) {
+    item.kind = VaryItem::Kind::kUniform;
+    item.a = ab[0];
+    item.b = ab[1];
+    if (ab[1] < ab[0]) v.ctx().Add(v.path() + ".uniform", nullptr, "upper bound below lower bound");
+  }
+  if (v.Numbers("normal", ab, 2)) {
+    item.kind = VaryItem::Kind::kNormal;
+    item.a = ab[0];
+    item.b = ab[1];
+    if (ab[1] < 0) v.ctx().Add(v.path() + ".normal", nullptr, "standard deviation must be >= 0");
+  }
+  if (v.Scalars("choice", item.choices)) {
+    item.kind = VaryItem::Kind::kChoice;
+    if (item.choices.empty()) v.ctx().Add(v.path() + ".choice", nullptr, "needs at least one value");
+  }
+  if (v.Scalars("levels", item.choices)) {
+    item.kind = VaryItem::Kind::kLevels;
+    if (item.choices.empty()) v.ctx().Add(v.path() + ".levels", nullptr, "needs at least one value");
+  }
+  if (v.Has("draw_index")) {
+    item.kind = VaryItem::Kind::kDrawIndex;
+    v.Seed("draw_index", item.first);
+  }
+  static const Names<VaryItem::Mode> modes = {{"absolute", VaryItem::Mode::kAbsolute},
+                                              {"relative", VaryItem::Mode::kRelative},
+                                              {"offset", VaryItem::Mode::kOffset}};
+  v.Enum("mode", item.mode, modes);
+  if (item.kind != VaryItem::Kind::kUniform && item.kind != VaryItem::Kind::kNormal &&
+      item.mode != VaryItem::Mode::kAbsolute)
+    v.ctx().Add(v.path() + ".mode", nullptr, "choice, levels and draw_index values are absolute");
+  if (item.kind == VaryItem::Kind::kDrawIndex && item.first > std::numeric_limits<std::uint64_t>::max() - 10000000)
+    v.ctx().Add(v.path() + ".draw_index", nullptr, "leaves no room for the draws' integers");
+}
+
 }  // namespace
 
 std::size_t LevelOf(const SweepSpec& spec, std::size_t item, int index) {
@@ -123,56 +175,7 @@ SweepSpec LoadSweepFile(const std::string& path) {
   r.Int("draws", sw.draws, 1, 10000000);
   r.Seed("seed", sw.seed);
   r.Scalars("sets", sw.sets);
-  r.List("vary", sw.vary, [](Reader& v, VaryItem& item) {
-    if (v.Has("key") == v.Has("keys")) {
-      v.ctx().Add(v.path(), nullptr, "give either key or keys");
-    }
-    std::string one;
-    v.Str("key", one);
-    if (!one.empty()) {
-      item.keys = {one};
-      item.keys_field = "key";
-    }
-    v.Scalars("keys", item.keys);
-    const int kinds = v.Has("uniform") + v.Has("normal") + v.Has("choice") + v.Has("levels") + v.Has("draw_index");
-    if (kinds != 1)
-      v.ctx().Add(v.path(), nullptr,
-                  "give exactly one of uniform: [lo, hi], normal: [mean, std], choice: [...], levels: [...], draw_index: N");
-    std::vector<double> ab;
-    if (v.Numbers("uniform", ab, 2)) {
-      item.kind = VaryItem::Kind::kUniform;
-      item.a = ab[0];
-      item.b = ab[1];
-      if (ab[1] < ab[0]) v.ctx().Add(v.path() + ".uniform", nullptr, "upper bound below lower bound");
-    }
-    if (v.Numbers("normal", ab, 2)) {
-      item.kind = VaryItem::Kind::kNormal;
-      item.a = ab[0];
-      item.b = ab[1];
-      if (ab[1] < 0) v.ctx().Add(v.path() + ".normal", nullptr, "standard deviation must be >= 0");
-    }
-    if (v.Scalars("choice", item.choices)) {
-      item.kind = VaryItem::Kind::kChoice;
-      if (item.choices.empty()) v.ctx().Add(v.path() + ".choice", nullptr, "needs at least one value");
-    }
-    if (v.Scalars("levels", item.choices)) {
-      item.kind = VaryItem::Kind::kLevels;
-      if (item.choices.empty()) v.ctx().Add(v.path() + ".levels", nullptr, "needs at least one value");
-    }
-    if (v.Has("draw_index")) {
-      item.kind = VaryItem::Kind::kDrawIndex;
-      v.Seed("draw_index", item.first);
-    }
-    static const Names<VaryItem::Mode> modes = {{"absolute", VaryItem::Mode::kAbsolute},
-                                                {"relative", VaryItem::Mode::kRelative},
-                                                {"offset", VaryItem::Mode::kOffset}};
-    v.Enum("mode", item.mode, modes);
-    if (item.kind != VaryItem::Kind::kUniform && item.kind != VaryItem::Kind::kNormal &&
-        item.mode != VaryItem::Mode::kAbsolute)
-      v.ctx().Add(v.path() + ".mode", nullptr, "choice, levels and draw_index values are absolute");
-    if (item.kind == VaryItem::Kind::kDrawIndex && item.first > std::numeric_limits<std::uint64_t>::max() - 10000000)
-      v.ctx().Add(v.path() + ".draw_index", nullptr, "leaves no room for the draws' integers");
-  });
+  r.List("vary", sw.vary, ReadVaryItem);
   if (const std::string why = LevelsProblem(sw); !why.empty()) ctx.Add("draws", nullptr, why);
   r.Finish();
   NoteVaryLines(ctx, root, sw);
