@@ -171,7 +171,7 @@ class Statements(unittest.TestCase):
         lb, vb = L.comparison_statements(b)
         self.assertIn("by the primary index ahftsmc (0.0141) < hsmc (0.0283)", la[0])
         self.assertIn("by the primary index hsmc (0.0141) < ahftsmc", lb[0])
-        self.assertIn("of the 6 that separate the controllers (3 where all tie credit nobody): ahftsmc 6 + 0 tied", la[0])
+        self.assertIn("of the 6 that separate the controllers (not counted: 3 where every controller ties): ahftsmc 6 + 0 tied", la[0])
         self.assertIn("is reproduced", va)
         self.assertIn("not reproduced", vb)
         self.assertIn("in 0 of 1 scenario-plant cells, and first by the primary index in 0 of 1", vb)
@@ -186,7 +186,7 @@ class Statements(unittest.TestCase):
         self.assertEqual(f["all_tie"], 5)  # settling x, y, theta, RMSE theta, window RMSE theta
         self.assertEqual((f["alone"]["hsmc"], f["tied"]["hsmc"]), (0, 0))
         self.assertEqual(f["alone"]["ahftsmc"], f["used"])
-        self.assertIn("(5 where all tie credit nobody)", lines[0])
+        self.assertIn("(not counted: 5 where every controller ties)", lines[0])
 
     def test_a_failed_run_ranks_last_in_the_paper_cells(self):
         a = metrics(.5, .5, .5, (.5, .5, .5))
@@ -700,7 +700,7 @@ class Suite(unittest.TestCase):
         self.assertIn("hsmc x3 [3, 3], p 0.002; 1 of its runs failed: kanayama better", text)  # 12 losses: 4 x 2/4096
         self.assertIn("position RMS after settling [m] from t = 5 s", text)
         sentence = RS.readme_sentence(v, "results/README.md#verdict")
-        self.assertIn("kanayama on the analytic plant (resolved against ahftsmc, hsmc)", sentence)
+        self.assertIn("kanayama on the analytic plant (resolved better than ahftsmc, hsmc)", sentence)
         self.assertIn("12 scenarios", sentence)
 
     def test_readme_line_rewritten_between_markers_only(self):

@@ -403,7 +403,7 @@ def firsts(runs):
 def ranking(runs, key="primary"):
     """[(controller, value or None for a failure)] by index `key` (failures last, ties by list order)."""
     vals = {c: St.outcome(bool(m.get("complete")), index(m, key) if m.get("complete") else None) for c, m in runs.items()}
-    return [(c, vals[c]) for g in St.groups(vals, unit_of(key)) for c in sorted(g, key=order_key)]
+    return [(c, vals[c]) for g in St.groups(vals, unit_of(key)) for c in g]
 
 
 def ranking_text(rk, unit):
@@ -435,8 +435,8 @@ def comparison_statements(cells, ref=REFERENCE):
                         sorted(runs, key=lambda c: (-f["alone"][c] - f["tied"][c], order_key(c))))
         out.append(f"- {sc}, {plant}: by the primary index {ranking_text(rk, 'm')} ('=': a tie within "
                    f"{pct(TIE_REL)} or {fmt(TIE_ABS['m'])} m). First on the paper's indices (settling, RMSE, window RMSE "
-                   f"per axis), alone + tied, of the {f['used']} that separate the controllers ({f['all_tie']} where all tie "
-                   f"credit nobody): {cnt}.")
+                   f"per axis), alone + tied, of the {f['used']} that separate the controllers (not counted: "
+                   f"{f['all_tie']} where every controller ties): {cnt}.")
     if n:
         claim = f"**The paper's claim that {ref} beats the baselines on every index is "
         if every == n:
@@ -452,8 +452,8 @@ def comparison_statements(cells, ref=REFERENCE):
 
 
 def transient_share(metrics_list):
-    """Share of the position ISE (x + y) accrued before the window start, over runs with a window:
-    (min, max) or None."""
+    """Share of the position ISE (of the Euclidean error: ISE x + ISE y, both m^2 s) accrued before
+    the window start, over runs with a window: (min, max) or None."""
     shares = []
     for m in metrics_list:
         w = window_axes(m)
@@ -471,7 +471,7 @@ def transient_statement(share):
         return "No run has a window, so the start-up transient's share of the indices is not measured."
     lo, hi = share
     s = (f"Before the disturbance onset the runs accrue {100 * lo:.0f}-{100 * hi:.0f} % of their whole-run position "
-         f"ISE (x + y)")
+         f"ISE (of the Euclidean position error)")
     if lo > DOMINATED:
         return s + f": more than {pct(DOMINATED)} in every run, so the whole-run indices are dominated by the start-up transient."
     if hi <= DOMINATED:

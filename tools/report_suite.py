@@ -98,11 +98,15 @@ def readme_sentence(v, link):
     for p, x in v.items():
         res = [c for c, r in x["tests"].items() if St.verdict(r) == "higher"]
         rest = [c for c in x["tests"] if c not in res]
-        parts.append(f"{x['best']} on the {p} plant" + (f" (resolved against {', '.join(res)}" if res else " (resolved against none")
-                     + (f"; not against {', '.join(rest)})" if rest and res else ")"))
+        why = ([f"resolved better than {', '.join(res)}"] if res else []) + \
+              ([f"not resolved against {', '.join(rest)}"] if rest else [])
+        parts.append(f"{x['best']} on the {S_PLANT.get(p, p)} ({'; '.join(why)})")
     n = max(x["scenarios"] for x in v.values())
     return (f"On the held-out test suite ({n} scenarios nobody tuned for), the best controller by the primary index "
-            f"is {' and '.join(parts)}, Holm-corrected: [the verdict]({link}).")
+            f"is {' and '.join(parts)}, with Holm-corrected p < {L.ALPHA}: [the verdict]({link}).")
+
+
+S_PLANT = {"analytic": "analytic plant", "mujoco": "MuJoCo plant"}
 
 
 def seed_verdicts(seed_dirs, unit):
