@@ -21,7 +21,10 @@ def tables(runs, key):
     for (sc, p, c), r in runs.items():
         m = r["metrics"]
         ok = bool(m and m.get("complete"))
-        out.setdefault(p, {}).setdefault(sc, {})[c] = St.outcome(ok, L.index(m, key) if ok else None)
+        try:
+            out.setdefault(p, {}).setdefault(sc, {})[c] = St.outcome(ok, L.index(m, key) if ok else None)
+        except ValueError as e:
+            raise ValueError(f"{sc}/{p}/{c}: {L.label_of(key)}: {e} (does the run end before the index starts?)")
     return out
 
 
