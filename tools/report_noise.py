@@ -176,11 +176,12 @@ def heatmap(named, out, order=None):
     import plot_style as S
     from matplotlib.colors import LogNorm
     panels = [(t, k, des[k], fl) for t, des, fl in named for k in sorted(des, key=design_key)]
-    vals = [c["median"] for _, _, rows, _ in panels for c in St.cells(rows).values() if math.isfinite(c["median"])]
-    norm = LogNorm(max(min(vals), 1e-6), max(vals)) if vals else None
-    ncol = 4
+    # in mm: a cell holds "0.39" or "1100", not "0.00039"
+    vals = [1e3 * c["median"] for _, _, rows, _ in panels for c in St.cells(rows).values() if math.isfinite(c["median"])]
+    norm = LogNorm(max(min(vals), 1e-3), max(vals)) if vals else None
+    ncol = len(panels) if len(panels) <= 5 else 4
     nrow = math.ceil(len(panels) / ncol)
-    fig, axes = S.plt.subplots(nrow, ncol, figsize=(7.16, 0.7 + 1.9 * nrow), squeeze=False, sharex=True, sharey=True,
+    fig, axes = S.plt.subplots(nrow, ncol, figsize=(7.16, 0.7 + (1.9 if ncol == 4 else 1.6) * nrow), squeeze=False, sharex=True, sharey=True,
                                layout="constrained")
     cmap = S.plt.get_cmap("viridis").copy()
     im = None
@@ -193,7 +194,7 @@ def heatmap(named, out, order=None):
             for j, d in enumerate(dl):
                 c = cm.get((a, d))
                 if c and math.isfinite(c["median"]):
-                    grid[i, j] = max(c["median"], norm.vmin)
+                    grid[i, j] = max(1e3 * c["median"], norm.vmin)
         im = ax.pcolormesh(np.arange(len(dl) + 1) - 0.5, np.arange(len(fl) + 1) - 0.5, np.ma.masked_invalid(grid),
                            cmap=cmap, norm=norm)
         for i, a in enumerate(fl):
@@ -201,8 +202,10 @@ def heatmap(named, out, order=None):
                 c = cm.get((a, d))
                 if c is None:
                     continue
-                txt = ("failed" if math.isinf(c["median"]) else f"{c['median']:.2g}") + (f"\n{c['failed']} f" if c["failed"] else "")
-                light = math.isfinite(c["median"]) and norm(max(c["median"], norm.vmin)) > 0.6
+                mm = 1e3 * c["median"]
+                txt = ("failed" if math.isinf(mm) else (f"{mm:.0f}" if mm >= 100 else f"{mm:.2g}")) + \
+                    (f"\n{c['failed']} f" if c["failed"] else "")
+                light = math.isfinite(mm) and norm(max(mm, norm.vmin)) > 0.6
                 ax.text(j, i, txt, ha="center", va="center", fontsize=7, color="black" if light else "white")
         ax.set_xticks(range(len(dl)))
         ax.set_xticklabels([L.fmt(d) for d in dl], fontsize=7)
@@ -224,9 +227,9 @@ def heatmap(named, out, order=None):
                 above.set_xlabel("delay [s]", fontsize=7)
     if im is not None:
         cb = fig.colorbar(im, ax=axes.ravel().tolist(), fraction=0.02, pad=0.01)
-        cb.set_label("median primary index [m], log", fontsize=7)
+        cb.set_label("median primary index [mm], log", fontsize=7)
         cb.ax.tick_params(labelsize=7)
-    fig.suptitle((named[0][0] if len(named) == 1 else "noise and delay") + "; 'n f': n runs failed", fontsize=9)
+    fig.suptitle((named[0][0] if len(named) == 1 else "noise and delay") + " [mm]; 'n f': n runs failed", fontsize=9)
     S.save(fig, os.path.dirname(out) or ".", os.path.splitext(os.path.basename(out))[0])
 
 
