@@ -690,14 +690,15 @@ class Suite(unittest.TestCase):
         self.assertEqual(x["best"], "kanayama")
         self.assertEqual((x["alone"], x["tied"], x["scenarios"]), (11, 1, 12))
         self.assertEqual(x["tests"]["hsmc"]["a_failed"], 1)
-        self.assertEqual(x["tests"]["hsmc"]["family"], 4)  # 2 comparisons x 2 plants, one family
-        lines = RS.summary_lines(v, RS.primary_label(runs), 4, "seeds line", "paper line", "figures/scorecard.png")
+        self.assertEqual(x["tests"]["hsmc"]["family"], 6)  # every pair of 3 controllers on 2 plants: one family
+        lines = RS.summary_lines(v, RS.primary_label(runs), 6, "seeds line", "paper line", "figures/scorecard.png")
         self.assertLessEqual(len(lines), 15)
         self.assertTrue(lines[0] == "## Verdict" and not any(ln.startswith("|") for ln in lines))
         text = "\n".join(lines)
         self.assertIn("**analytic: kanayama** (mean rank 1 among 3 controllers; best in 11 and tied for best in 1 of "
                       "12 scenarios)", text)
-        self.assertIn("hsmc x3 [3, 3], p 0.002; 1 of its runs failed: kanayama better", text)  # 12 losses: 4 x 2/4096
+        # 12 losses: exact p 2/4096, and Holm over 6 pairs, the smallest four tied at it: 6 x 2/4096
+        self.assertIn("hsmc x3 [3, 3], p 0.0029; 1 of its runs failed: kanayama better", text)
         self.assertIn("position RMS after settling [m] from t = 5 s", text)
         sentence = RS.readme_sentence(v, "results/README.md#verdict")
         self.assertIn("kanayama on the analytic plant (resolved better than ahftsmc, hsmc)", sentence)

@@ -368,7 +368,7 @@ def suite_parts(a, runs, rel_fig, styles):
         sys.exit(f"report: {a.suite}: {e}")
     v = report_suite.verdicts(by, "m")
     seeds, why = seeds_part(a)
-    n_comp = sum(len(x["tests"]) for x in v.values())
+    n_comp = sum(len(x["pairs"]) for x in v.values())
     report_suite.scorecard(by, "m", os.path.join(a.figures, "scorecard.png"),
                            "Held-out test suite: primary index / the scenario's best")
     head = report_suite.summary_lines(v, label, n_comp, report_suite.seeds_sentence(v, seeds, why),
@@ -392,6 +392,8 @@ def suite_section(a, suite, by, v, seeds, why, rel_fig):
         out += [f"### Primary index [m], {p} plant", ""]
         out += report_suite.primary_table(by[p], "m", f"{len(by[p])} scenarios")
     out += ["### Each controller against the best", ""] + report_suite.tests_table(v)
+    out += ["### Every pair", "", "The family the Holm correction runs over: every pair of controllers on both plants.",
+            ""] + report_suite.pairs_table(v)
     out += ["### Secondary indices", "",
             "Each ranked like the primary (mean rank over the scenarios, failures last, ties within "
             f"{L.pct(L.TIE_REL)} of the larger value or the unit's floor).", ""]

@@ -42,11 +42,25 @@ def plant_verdict(table, unit):
             "scenarios": len(table), "tests": tests}
 
 
+def all_pairs(table, unit):
+    """{(a, b): a against b} for every pair of controllers (a before b in the list's order)."""
+    names = sorted({c for v in table.values() for c in v}, key=L.order_key)
+    col = lambda c: {sc: v.get(c, St.FAIL) for sc, v in table.items()}
+    return {(a, b): St.paired(col(a), col(b), unit) for i, a in enumerate(names) for b in names[i + 1:]}
+
+
 def verdicts(by_plant, unit):
-    """{plant: plant_verdict}; the comparisons of every plant are one family (Holm)."""
+    """{plant: plant_verdict}, each with "pairs" (every pair of controllers). The best is chosen
+    from the data, so its comparisons are corrected as part of the family of every pair on every
+    plant (Holm): the correction then holds whichever pair the selection picks."""
     out = {p: plant_verdict(t, unit) for p, t in sorted(by_plant.items(), key=lambda kv: L.plant_key(kv[0]))}
-    fam = {(p, c): r for p, v in out.items() for c, r in v["tests"].items()}
-    St.add_holm(fam)
+    for p, v in out.items():
+        v["pairs"] = all_pairs(by_plant[p], unit)
+    St.add_holm({(p, k): r for p, v in out.items() for k, r in v["pairs"].items()})
+    for v in out.values():
+        for c, r in v["tests"].items():
+            twin = v["pairs"].get((c, v["best"])) or v["pairs"][(v["best"], c)]
+            r["p_holm"], r["family"] = twin["p_holm"], twin["family"]
     return out
 
 
@@ -83,7 +97,8 @@ def summary_lines(v, label, n_comp, seeds_line, paper_line, fig_rel):
            f"On the held-out test suite ({n} scenarios the tuning never saw, both plants, each controller with its "
            f"benchmark gains), ranked by the primary index, {label}; a failed run ranks last. Best: the lowest mean "
            f"rank (values within {L.pct(L.TIE_REL)} or {L.fmt(L.TIE_ABS['m'])} m tie). Against it: the median over the "
-           f"scenarios of the ratio other / best [95 % CI], Wilcoxon p Holm-corrected over these {n_comp} comparisons.", ""]
+           f"scenarios of the ratio other / best [95 % CI], Wilcoxon p Holm-corrected over all {n_comp} pairs of "
+           "controllers on both plants (the best is chosen from the data).", ""]
     for p, x in v.items():
         b = x["best"]
         share = f", shared with {', '.join(x['shared'])}" if x["shared"] else ""
@@ -154,6 +169,17 @@ def primary_table(table, unit, runs_label):
     mr = St.mean_ranks(table, unit)
     out.append("| mean rank | " + " | ".join(f"{mr[c]:.2f}" for c in names) + " |")
     return out + ["", f"{runs_label}; bold: best or tied for best in the scenario.", ""]
+
+
+def pairs_table(v):
+    out = ["| plant | a against b | scenarios | a wins / ties / b wins | failures a / b | median ratio a / b [95 % CI] | "
+           "Holm p | outcome |", "|---|---|---|---|---|---|---|---|"]
+    for p, x in v.items():
+        for (a, b), r in x["pairs"].items():
+            out.append(f"| {p} | {a} against {b} | {r['n']} | {r['wins']} / {r['ties']} / {r['losses']} | "
+                       f"{r['a_failed']} / {r['b_failed']} | {St.fmt_ratio(r['ratio'])} {St.fmt_ci(r['ci'])} | "
+                       f"{L.fnum(r['p_holm'], 2)} | {outcome_words(b, r)} |")
+    return out + [""]
 
 
 def tests_table(v):
