@@ -671,6 +671,21 @@ def suite_dir(root, values, plants=("analytic", "mujoco")):
 class Suite(unittest.TestCase):
     """The verdict from a contrived test suite."""
 
+    def test_figures_pass_the_figure_check(self):
+        import plot_style as PS
+        before = len(PS.DEFECTS)
+        with tempfile.TemporaryDirectory() as t:
+            suite_dir(os.path.join(t, "s"), self.values())
+            runs = L.load_compare(os.path.join(t, "s"))
+            styles = PS.controller_styles(LIST)
+            RS.scorecard(RS.tables(runs, "primary"), "m", os.path.join(t, "scorecard.png"), "scorecard")
+            RS.tradeoff(runs, os.path.join(t, "tradeoff.png"), styles, "trade-off")
+            lines = NoiseDelay.lines(NoiseDelay(), lambda n, d, sw: 0.01 * (1 + 10 * d), {(0, 0.02, "sign", 1)})
+            RN.sweep_lines(NoiseDelay.MAN, scn(), lines, os.path.join(t, "nd.png"), "nd.png")
+            self.assertTrue(all(os.path.exists(os.path.join(t, f)) for f in
+                                ("scorecard.png", "scorecard.pdf", "tradeoff.png", "nd.png", "nd.pdf")))
+        self.assertEqual(PS.DEFECTS[before:], [])
+
     def values(self, n=12):
         # kanayama best in every scenario but one (where hsmc fails and ahftsmc ties with it)
         out = {}
