@@ -1,12 +1,16 @@
 #!/usr/bin/python3
-"""Writes results/README.md, the reproduction report, from a `wmr compare` directory of the
-paper's two scenarios (all controllers, both plants) plus two side-slip runs it makes itself.
-Every number and every conclusion in it is computed from those runs (thresholds in
-tools/report_lib.py); the only typed-in numbers are the paper's own.
+"""Writes results/README.md, the benchmark report: the verdict first, from a `wmr compare`
+directory of the held-out test suite (and the same suite with each tuning seed's gains), then
+the paper's two scenarios from COMPARE_DIR (all controllers, both plants, plus two side-slip runs
+it makes itself), the factorial, the sign ablation and the sweeps; and rewrites the one verdict
+line of README.md between its markers. Every number and every conclusion is computed from those
+runs (thresholds in tools/report_lib.py, statistics in tools/report_stats.py); the only typed-in
+numbers are the paper's own.
 
     /usr/bin/python3 tools/report.py COMPARE_DIR [--wmr build/wmr] [--figures results/figures]
         [--out results/README.md] [--runs results/runs] [--sweep SWEEP_DIR]
         [--factorial FACTORIAL_DIR] [--sign SIGN_DIR] [--noise NOISE_SWEEP_DIR ...]
+        [--suite SUITE_DIR] [--suite-seeds SUITE_DIR_seedN ...] [--readme README.md]
 """
 import argparse
 import csv
