@@ -710,7 +710,7 @@ class Suite(unittest.TestCase):
         self.assertLessEqual(len(lines), 15)
         self.assertTrue(lines[0] == "## Verdict" and not any(ln.startswith("|") for ln in lines))
         text = "\n".join(lines)
-        self.assertIn("**analytic: kanayama** (mean rank 1 among 3 controllers; best in 11 and tied for best in 1 of "
+        self.assertIn("**analytic plant: kanayama** (mean rank 1 among 3 controllers; best in 11 and tied for best in 1 of "
                       "12 scenarios)", text)
         # 12 losses: exact p 2/4096, and Holm over 6 pairs, the smallest four tied at it: 6 x 2/4096
         self.assertIn("hsmc x3 [3, 3], p 0.0029; 1 of its runs failed: kanayama better", text)

@@ -96,13 +96,13 @@ def summary_lines(v, label, n_comp, seeds_line, paper_line, fig_rel):
     out = ["## Verdict", "",
            f"On the held-out test suite ({n} scenarios the tuning never saw, both plants, each controller with its "
            f"benchmark gains), ranked by the primary index, {label}; a failed run ranks last. Best: the lowest mean "
-           f"rank (values within {L.pct(L.TIE_REL)} or {L.fmt(L.TIE_ABS['m'])} m tie). Against it: the median over the "
-           f"scenarios of the ratio other / best [95 % CI], Wilcoxon p Holm-corrected over all {n_comp} pairs of "
-           "controllers on both plants (the best is chosen from the data).", ""]
+           f"rank (values within {L.pct(L.TIE_REL)} or {L.fmt(L.TIE_ABS['m'])} m tie). Against it: each other controller's "
+           f"index as a multiple of the best's, the median over the scenarios [95 % CI], and a Wilcoxon p "
+           f"Holm-corrected over all {n_comp} pairs of controllers on both plants (the best is chosen from the data).", ""]
     for p, x in v.items():
         b = x["best"]
         share = f", shared with {', '.join(x['shared'])}" if x["shared"] else ""
-        out.append(f"- **{p}: {b}** (mean rank {x['ranks'][b]:.2g} among {len(x['ranks'])} controllers{share}; best in {x['alone']} and tied "
+        out.append(f"- **{S_PLANT.get(p, p)}: {b}** (mean rank {x['ranks'][b]:.2g} among {len(x['ranks'])} controllers{share}; best in {x['alone']} and tied "
                    f"for best in {x['tied']} of {x['scenarios']} scenarios). "
                    + "; ".join(comparison_text(b, c, r) for c, r in x["tests"].items()) + ".")
     out += [f"- {seeds_line}", f"- {paper_line}", "", f"![Scorecard: primary index relative to the best, per test "
