@@ -118,8 +118,7 @@ def comparison_section(runs, ref=PROPOSED):
         if m and sc in PAPER:
             out.append(f"- {sc}, {ref} on the analytic plant against the paper's published RMSE: "
                        + L.paper_statements(m["axes"], PAPER[sc]["rmse"]) + ".")
-    out += ["", verdict + " These are the scenarios the gains were tuned on; the benchmark's verdict is the held-out "
-            "test suite's (top of this report). Caveats that bear on this: the baselines are rebuilt from their published "
+    out += ["", verdict + " The benchmark's verdict is the held-out test suite's (top of this report). Caveats that bear on this: the baselines are rebuilt from their published "
             "descriptions (their equations and gains are not available; docs/model.md, Controllers), and the robot "
             "parameters and initial poses are our choices.", ""]
     return out
@@ -341,7 +340,7 @@ def paper_verdict_line(runs):
     for (sc, p) in sorted(cells, key=lambda k: (k[0], L.plant_key(k[1]))):
         top = St.best(dict(L.ranking(cells[(sc, p)])), "m")
         parts.append(f"{sc} on {p}: {' = '.join(top) if top else 'every run failed'}")
-    return ("The paper's two scenarios (the tuning's, reported below as the paper's, beside its published numbers), "
+    return ("The paper's two scenarios (reported below as the paper's, beside its published numbers), "
             "best by the primary index: " + "; ".join(parts) + ".")
 
 
@@ -431,7 +430,7 @@ def tuning_part(rel_fig):
 def paper_parts(a, runs, table, rel_fig):
     """The paper's scenarios: factorial, tables and figures, comparison, gap, side-slip, sign."""
     out = ["# The paper's two scenarios", "",
-           "The scenarios the paper reports and the gains were tuned on (configs/paper/), kept as the paper's: beside "
+           "The scenarios the paper reports (configs/paper/, each with its own tuned gains), kept as the paper's: beside "
            "its published numbers; the benchmark's verdict is the held-out suite's, above.", ""]
     if a.factorial:
         try:
@@ -476,8 +475,8 @@ def build(a):
             "scenarios with every controller on both plants, the sweeps, then `tools/plots.py` and `tools/report.py`.",
             "Every number and every conclusion here is computed from those runs (the thresholds are in",
             "`tools/report_lib.py`, the primary index is declared in [docs/benchmark.md](../docs/benchmark.md)); only the",
-            "paper's published values are typed in, labelled as such. Gains: tuned on the tuning suite for every",
-            "controller by one procedure, then frozen ([configs/TUNING.md](../configs/TUNING.md)). The proposed",
+            "paper's published values are typed in, labelled as such. Gains: the overlays under `configs/tuning/`, how",
+            "they were tuned: [configs/TUNING.md](../configs/TUNING.md). The proposed",
             "controller in depth: [ahftsmc.md](ahftsmc.md). The robot model: [models/README.md](../models/README.md).", ""]
     out += suite_body + tuning_part(rel_fig) + paper_parts(a, runs, table, rel_fig)
     if a.sweep:

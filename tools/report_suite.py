@@ -73,6 +73,13 @@ def outcome_words(best, r):
     return "no difference shown" if v == "same" else "not resolved (p and CI disagree)"
 
 
+def pair_words(a, b, r):
+    v = St.verdict(r)
+    if v in ("lower", "higher"):
+        return f"{a if v == 'lower' else b} better"
+    return "no difference shown" if v == "same" else "not resolved (p and CI disagree)"
+
+
 def comparison_text(best, c, r):
     fails = (f"; {r['a_failed']} of its runs failed" if r["a_failed"] else "") + \
             (f"; {r['b_failed']} of {best}'s failed" if r["b_failed"] else "")
@@ -178,7 +185,7 @@ def pairs_table(v):
         for (a, b), r in x["pairs"].items():
             out.append(f"| {p} | {a} against {b} | {r['n']} | {r['wins']} / {r['ties']} / {r['losses']} | "
                        f"{r['a_failed']} / {r['b_failed']} | {St.fmt_ratio(r['ratio'])} {St.fmt_ci(r['ci'])} | "
-                       f"{L.fnum(r['p_holm'], 2)} | {outcome_words(b, r)} |")
+                       f"{L.fnum(r['p_holm'], 2)} | {pair_words(a, b, r)} |")
     return out + [""]
 
 
@@ -276,7 +283,8 @@ def scorecard(by_plant, unit, out, title):
                     ax.text(j, i, "failed", ha="center", va="center", fontsize=7, color="white")
                     continue
                 dark = r > 4
-                ax.text(j, i, "best" if best[i][j] else (f"{r:.2g}" if r < SCORE_CAP else f">{SCORE_CAP:g}"),
+                label = f"{r:.3g}" if r < 2 else (f"{r:.2g}" if r < SCORE_CAP else f">{SCORE_CAP:g}")
+                ax.text(j, i, "best" if best[i][j] else label,
                         ha="center", va="center", fontsize=7, color="white" if dark else "black")
                 if best[i][j]:
                     ax.add_patch(Rectangle((j - 0.45, i - 0.45), 0.9, 0.9, fill=False, ec="k", lw=1.2))
@@ -307,6 +315,7 @@ def tradeoff(runs, out, styles, title):
     scenarios (large); failed runs are left out of the points and counted in the legend."""
     import plot_style as S
     from matplotlib.lines import Line2D
+    from matplotlib.ticker import FuncFormatter
     panels = (("effort", "control effort [N^2 m^2 s]"), ("chattering", "chattering [N m/s]"))
     fig, axes = S.plt.subplots(1, 2, figsize=(7.16, 3.5))
     names = sorted({c for _, _, c in runs}, key=L.order_key)
@@ -326,6 +335,10 @@ def tradeoff(runs, out, styles, title):
                     ax.scatter([gx], [gy], s=60, marker=kw["marker"], facecolor=face, edgecolor=kw["color"], lw=1.4, zorder=5)
         ax.set_xscale("log")
         ax.set_yscale("log")
+        for axis in (ax.xaxis, ax.yaxis):  # 0.6, 1, 2 rather than 6 x 10^-1
+            axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+        ax.xaxis.set_minor_formatter(FuncFormatter(lambda v, _: f"{v:g}" if f"{v:g}".lstrip("0.")[:1] in "25" else ""))
+        ax.yaxis.set_minor_formatter(FuncFormatter(lambda v, _: ""))
         ax.set_xlabel(f"{xlabel}, log scale")
         ax.set_ylabel("primary index [m], log scale")
     handles, labels = [], []

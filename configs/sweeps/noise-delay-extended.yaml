@@ -2,20 +2,19 @@
 # comparison of the laws under noise and delay (every controller has the same observer), with the
 # factorial cell's tuned gains (configs/factorial/sine-extended-ftdo.yaml: heading-aligned
 # second-layer weights, lateral guidance, use_observer true; configs/TUNING.md).
-# The same full factorial as noise-delay.yaml: noise (4 levels) x delay (4 levels) x sign or tanh,
-# 20 runs per cell (640 draws), every draw its own noise seed and disturbance phases. Analytic
-# plant only (640 draws x 5 controllers). No controllers: list: every controller takes part.
+# The same full factorial as noise-delay.yaml, noise (4 levels) x delay (4 levels), with the
+# default tanh switching only (sign against tanh is noise-delay.yaml's question), 20 runs per cell
+# (320 draws), every draw its own noise seed and disturbance phases. Analytic plant only
+# (320 draws x 5 controllers). No controllers: list: every controller takes part.
 name: noise-delay-extended
 base: ../factorial/sine-extended-ftdo.yaml
 plants: [analytic]
-draws: 640
+draws: 320
 seed: 2027
 vary:
   - keys: [sensors.position_std, sensors.heading_std, sensors.velocity_std, sensors.yaw_rate_std]
     levels: [0, 0.002, 0.006, 0.02]
   - {key: actuation.delay, levels: [0, 0.02, 0.05, 0.08]}
-  - key: controllers.*.switching.type
-    levels: [tanh, sign]
   - {key: sensors.seed, draw_index: 1}
   - {key: disturbances.0.terms.0.phase, uniform: [0, 6.283185307179586]}
   - {key: disturbances.0.terms.1.phase, uniform: [0, 6.283185307179586]}
