@@ -719,6 +719,30 @@ class Suite(unittest.TestCase):
         self.assertIn("kanayama on the analytic plant (resolved better than ahftsmc, hsmc)", sentence)
         self.assertIn("12 scenarios", sentence)
 
+    def test_the_factorial_cells_on_the_suite(self):
+        with tempfile.TemporaryDirectory() as t:
+            dirs = []
+            for st in ("paper", "extended"):
+                for ftdo in (True, False):
+                    vals = self.values()
+                    for sc in vals:
+                        vals[sc]["ahftsmc"] *= (0.5 if ftdo else 1.0) * (0.1 if st == "extended" else 1.0)
+                    if st == "paper" and not ftdo:
+                        vals["test-03"]["ahftsmc"] = None  # a failure is the worse side, kept
+                    d = os.path.join(t, f"suite-cell-{st}-{'ftdo' if ftdo else 'noftdo'}")
+                    suite_dir(d, vals)
+                    dirs.append(d)
+            cells = RS.cell_tables(dirs)
+            eff = RS.cell_effects(cells, "m")
+            text = "\n".join(RS.cell_lines(cells, "m"))
+        r = eff[("ahftsmc", "FTDO on / off", "paper structure")]
+        self.assertEqual((r["n"], r["wins"], r["b_failed"], r["ratio"]), (24, 24, 2, 0.5))
+        self.assertEqual(eff[("kanayama", "FTDO on / off", "extended structure")]["ties"], 24)
+        self.assertIn("| ahftsmc | extended / paper structure | FTDO on | 24 | 24 / 0 / 0 | 0 / 0 | 0.1 [0.1, 0.1] |", text)
+        self.assertIn("Holm over the 12 tests", text)
+        with self.assertRaises(ValueError):
+            RS.cell_tables([t + "/not-a-cell"])
+
     def test_readme_line_rewritten_between_markers_only(self):
         with tempfile.TemporaryDirectory() as t:
             p = os.path.join(t, "README.md")

@@ -10,7 +10,8 @@ numbers are the paper's own.
     /usr/bin/python3 tools/report.py COMPARE_DIR [--wmr build/wmr] [--figures results/figures]
         [--out results/README.md] [--runs results/runs] [--sweep SWEEP_DIR]
         [--factorial FACTORIAL_DIR] [--sign SIGN_DIR] [--noise NOISE_SWEEP_DIR ...]
-        [--suite SUITE_DIR] [--suite-seeds SUITE_DIR_seedN ...] [--readme README.md]
+        [--suite SUITE_DIR] [--suite-seeds SUITE_DIR_seedN ...] [--suite-cells SUITE_DIR_CELL ...]
+        [--readme README.md]
 """
 import argparse
 import csv
@@ -397,6 +398,11 @@ def suite_section(a, suite, by, v, seeds, why, rel_fig):
     out += ["### Each controller against the best", ""] + report_suite.tests_table(v)
     out += ["### Every pair", "", "The family the Holm correction runs over: every pair of controllers on both plants.",
             ""] + report_suite.pairs_table(v)
+    if a.suite_cells:
+        try:
+            out += report_suite.cell_lines(report_suite.cell_tables(a.suite_cells), "m")
+        except (OSError, ValueError) as e:
+            sys.exit(f"report: {e}")
     out += ["### Secondary indices", "",
             "Each ranked like the primary (mean rank over the scenarios, failures last, ties within "
             f"{L.pct(L.TIE_REL)} of the larger value or the unit's floor).", ""]
@@ -531,6 +537,7 @@ def main():
     ap.add_argument("--noise", nargs="+", help="`wmr sweep` directories of configs/sweeps/noise-delay*.yaml")
     ap.add_argument("--suite", help="a `wmr compare` directory of the held-out test suite: the verdict")
     ap.add_argument("--suite-seeds", nargs="+", help="the test suite run with each tuning seed's gains (DIR ending seed<N>)")
+    ap.add_argument("--suite-cells", nargs="+", help="the test suite run in each factorial cell (DIR ending <structure>-<ftdo|noftdo>)")
     ap.add_argument("--readme", default=os.path.join(ROOT, "README.md"), help="the README whose verdict line is rewritten")
     a = ap.parse_args()
     L.set_controllers(wmr_list.controllers(wmr_list.load(a.wmr)))

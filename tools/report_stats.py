@@ -218,7 +218,8 @@ def verdict(r):
 
 
 def fmt_ratio(r):
-    return "failed" if r is None or math.isinf(r) else ("0 (it never failed, the other did)" if r == 0 else f"{r:.3g}")
+    """A ratio a / b; inf ('failed'): only a failed; 0: only b failed."""
+    return "failed" if r is None or math.isinf(r) else f"{r:.3g}"
 
 
 def fmt_ci(ci):

@@ -353,3 +353,64 @@ def tradeoff(runs, out, styles, title):
         labels.append(S.PLANT_TITLE.get(p, p))
     S.finish(fig, handles, labels, title + " (large: geometric mean)", ncol=min(len(labels), 4))
     S.save(fig, os.path.dirname(out) or ".", os.path.splitext(os.path.basename(out))[0])
+
+
+# ---------------------------------------------------------------- the factorial cells on the suite
+
+CELL_RE = re.compile(r"(paper|extended)-(ftdo|noftdo)$")
+CELL_EFFECTS = (("FTDO on / off", "extended structure", ("extended", True), ("extended", False)),
+                ("FTDO on / off", "paper structure", ("paper", True), ("paper", False)),
+                ("extended / paper structure", "FTDO on", ("extended", True), ("paper", True)),
+                ("extended / paper structure", "FTDO off", ("extended", False), ("paper", False)))
+
+
+def cell_tables(cell_dirs):
+    """{(structure, ftdo): {plant: {scenario: {controller: outcome}}}} of the suite run in each
+    factorial cell (a directory named ...<paper|extended>-<ftdo|noftdo>)."""
+    out = {}
+    for d in cell_dirs:
+        m = CELL_RE.search(os.path.basename(os.path.normpath(d)))
+        if not m:
+            raise ValueError(f"{d}: a factorial cell's suite directory ends in <paper|extended>-<ftdo|noftdo>")
+        out[(m.group(1), m.group(2) == "ftdo")] = tables(L.load_compare(d), "primary")
+    return out
+
+
+def cell_effects(cells, unit):
+    """{(controller, effect, within): a against b paired over every (plant, scenario)}, Holm over
+    the family; effects whose two cells were not both run are left out."""
+    out = {}
+    names = sorted({c for t in cells.values() for sc in t.values() for v in sc.values() for c in v}, key=L.order_key)
+    col = lambda cell, c: {(p, sc): v.get(c, St.FAIL) for p, t in cells[cell].items() for sc, v in t.items()}
+    for c in names:
+        for effect, within, a, b in CELL_EFFECTS:
+            if a in cells and b in cells:
+                out[(c, effect, within)] = St.paired(col(a, c), col(b, c), unit)
+    return St.add_holm(out)
+
+
+def cell_lines(cells, unit):
+    """The factorial on the held-out suite: the controlled comparison (every controller with the
+    FTDO) and each factor's effect per controller."""
+    out = ["### The factorial on the held-out suite", "",
+           "The test suite run in each factorial cell (`configs/tuning/cells/`: structure paper or extended x FTDO "
+           "on or off, every controller with its gains for that cell). Each effect pairs a controller with itself "
+           "scenario by scenario on both plants; a failure counts as the worse side (its ratio is 'failed', or 0 "
+           "when only the other side failed); Holm over the "
+           f"{len(cell_effects(cells, unit))} tests of the table.", ""]
+    ctrl = ("extended", True)
+    if ctrl in cells:
+        v = verdicts(cells[ctrl], unit)
+        out += ["The controlled comparison, every controller with the FTDO (the extended-ftdo cell): best by mean rank "
+                + "; ".join(f"{S_PLANT.get(p, p)} {x['best']} (best in {x['alone']} and tied in {x['tied']} of "
+                            f"{x['scenarios']} scenarios)" for p, x in v.items()) + ".", ""]
+    out += ["| controller | effect | within | pairs | lower / ties / higher | failures a / b | median ratio [95 % CI] | "
+            "Holm p | outcome |", "|---|---|---|---|---|---|---|---|---|"]
+    for (c, effect, within), r in cell_effects(cells, unit).items():
+        v = St.verdict(r)
+        words = {"lower": "lowers the index", "higher": "raises the index", "same": "no difference shown"}.get(
+            v, "not resolved (p and CI disagree)")
+        out.append(f"| {c} | {effect} | {within} | {r['n']} | {r['wins']} / {r['ties']} / {r['losses']} | "
+                   f"{r['a_failed']} / {r['b_failed']} | {St.fmt_ratio(r['ratio'])} {St.fmt_ci(r['ci'])} | "
+                   f"{L.fnum(r['p_holm'], 2)} | {words} |")
+    return out + [""]

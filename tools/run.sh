@@ -9,7 +9,7 @@ cd "$here"
 tools/setup.sh
 # a sweep resumes into its directory; the main job starts it afresh
 rm -rf results/runs/sweep-paper-robustness results/runs/sweep-noise-delay results/runs/sweep-noise-delay-extended \
-  results/runs/sweep-noise-delay-observer results/runs/test-suite-seed*
+  results/runs/sweep-noise-delay-observer results/runs/test-suite-seed* results/runs/test-suite-cell-*
 wmr="${BUILD_DIR:-build}/wmr"
 runs=results/runs/paper
 
@@ -24,6 +24,14 @@ for f in configs/tuning/seeds/benchmark-seed*.yaml; do
   "$wmr" compare configs/suites/test/*.yaml --overlay "$f" --plants analytic,mujoco \
     --out "results/runs/test-suite-seed$n" --force > /dev/null || [ $? -eq 1 ]
   seed_suites+=("results/runs/test-suite-seed$n")
+done
+# the factorial (structure x FTDO, each cell with its own gains) on the held-out suite
+cell_suites=()
+for f in configs/tuning/cells/*.yaml; do
+  c="$(basename "$f" .yaml)"
+  "$wmr" compare configs/suites/test/*.yaml --overlay "$f" --plants analytic,mujoco \
+    --out "results/runs/test-suite-cell-$c" --force > /dev/null || [ $? -eq 1 ]
+  cell_suites+=("results/runs/test-suite-cell-$c")
 done
 
 "$wmr" compare configs/paper/line.yaml configs/paper/sine.yaml --plants analytic,mujoco --video-for ahftsmc \
@@ -48,7 +56,7 @@ done
 /usr/bin/python3 tools/report.py "$runs" --wmr "$wmr" --sweep results/runs/sweep-paper-robustness \
   --factorial results/runs/factorial --sign results/runs/sign \
   --noise results/runs/sweep-noise-delay results/runs/sweep-noise-delay-extended results/runs/sweep-noise-delay-observer \
-  --suite results/runs/test-suite ${seed_suites[@]:+--suite-seeds "${seed_suites[@]}"}
+  --suite results/runs/test-suite ${seed_suites[@]:+--suite-seeds "${seed_suites[@]}"} --suite-cells "${cell_suites[@]}"
 /usr/bin/python3 tools/report_ahftsmc.py --wmr "$wmr"
 echo
 echo "Report:  $here/results/README.md (figures in results/figures/, controller detail in results/ahftsmc.md)"
