@@ -86,7 +86,8 @@ def sweep_lines():
                 failed = c == "hsmc" and d < 3
                 out.append({"sweep": "t", "controller": c, "plant": plant, "draw": d, "complete": not failed,
                             "failure": "x is not finite" if failed else None,
-                            "axes": {a: {"rmse": float(rng.uniform(0.01, 0.1)), "settling_time": 1.0} for a in L.AXES}})
+                            "axes": {a: {"rmse": float(rng.uniform(0.01, 0.1)), "settling_time": 1.0} for a in L.AXES},
+                            "primary": {"name": "p", "unit": "m", "from": 5.0, "value": float(rng.uniform(0.001, 0.05))}})
     return out
 
 
