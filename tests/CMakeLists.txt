@@ -39,7 +39,7 @@ wmr_gtest(encoder_tests LINK wmr_mujoco SOURCES encoder_test.cc)
 
 add_test(NAME mujoco_testxml COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testxml.sh ${PROJECT_SOURCE_DIR})
 
-wmr_gtest(app_tests LINK wmr_app SOURCES compare_test.cc model_check_test.cc)
+wmr_gtest(app_tests LINK wmr_app SOURCES compare_test.cc model_check_test.cc robot_model_test.cc)
 
 add_test(NAME video COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/video_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
@@ -64,6 +64,7 @@ add_test(NAME memory_bounded COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_test.sh 
 add_test(NAME full_disk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
 add_test(NAME report_scripts COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py)
+add_test(NAME report_robots COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_robots_test.py $<TARGET_FILE:wmr>)
 add_test(NAME function_length COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/function_length_test.py)
 # the cluster recipes of docs/sweeps.md, run as written (tests/recipe_support.sh)
 add_test(NAME parallel_recipe COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
