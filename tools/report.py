@@ -11,7 +11,7 @@ numbers are the paper's own.
         [--out results/README.md] [--runs results/runs] [--sweep SWEEP_DIR]
         [--factorial FACTORIAL_DIR] [--sign SIGN_DIR] [--noise NOISE_SWEEP_DIR ...]
         [--suite SUITE_DIR] [--suite-seeds SUITE_DIR_seedN ...] [--suite-cells SUITE_DIR_CELL ...]
-        [--readme README.md]
+        [--robots ROBOTS_COMPARE_DIR] [--readme README.md]
 """
 import argparse
 import csv
@@ -27,6 +27,7 @@ import report_lib as L  # noqa: E402
 import report_stats as St  # noqa: E402
 import plot_style  # noqa: E402
 import report_noise  # noqa: E402
+import report_robots  # noqa: E402
 import report_suite  # noqa: E402
 import wmr_list  # noqa: E402
 
@@ -420,8 +421,8 @@ def suite_section(a, suite, by, v, seeds, why, rel_fig):
     return out
 
 
-def tuning_part(rel_fig):
-    """report_tuning.section(record, fig_rel) when the tuning record exists."""
+def tuning_part(a, rel_fig):
+    """report_tuning's figure (draw) and section when the tuning record exists."""
     if not os.path.exists(TUNING_RECORD):
         return ["## Tuning", "", f"No tuning record ({os.path.relpath(TUNING_RECORD, ROOT)}): tools/tune.py writes it.", ""]
     try:
@@ -430,6 +431,7 @@ def tuning_part(rel_fig):
         return ["## Tuning", "", "No tools/report_tuning.py to summarise the tuning record.", ""]
     with open(TUNING_RECORD) as f:
         record = json.load(f)
+    report_tuning.draw(record, a.figures, wmr_list.load(a.wmr))
     return report_tuning.section(record, rel_fig)
 
 
@@ -484,7 +486,9 @@ def build(a):
             "paper's published values are typed in, labelled as such. Gains: the overlays under `configs/tuning/`, how",
             "they were tuned: [configs/TUNING.md](../configs/TUNING.md). The proposed",
             "controller in depth: [ahftsmc.md](ahftsmc.md). The robot model: [models/README.md](../models/README.md).", ""]
-    out += suite_body + tuning_part(rel_fig) + paper_parts(a, runs, table, rel_fig)
+    out += suite_body + tuning_part(a, rel_fig) + paper_parts(a, runs, table, rel_fig)
+    if a.robots:
+        out += report_robots.section(a.robots, [c["name"] for c in L._entries()])
     if a.sweep:
         with open(os.path.join(a.sweep, "sweep.json")) as f:
             man = json.load(f)
@@ -537,6 +541,7 @@ def main():
     ap.add_argument("--noise", nargs="+", help="`wmr sweep` directories of configs/sweeps/noise-delay*.yaml")
     ap.add_argument("--suite", help="a `wmr compare` directory of the held-out test suite: the verdict")
     ap.add_argument("--suite-seeds", nargs="+", help="the test suite run with each tuning seed's gains (DIR ending seed<N>)")
+    ap.add_argument("--robots", help="a `wmr compare` directory of the zoo (configs/examples/robots/): the robots section")
     ap.add_argument("--suite-cells", nargs="+", help="the test suite run in each factorial cell (DIR ending <structure>-<ftdo|noftdo>)")
     ap.add_argument("--readme", default=os.path.join(ROOT, "README.md"), help="the README whose verdict line is rewritten")
     a = ap.parse_args()

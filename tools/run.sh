@@ -59,7 +59,8 @@ done
 /usr/bin/python3 tools/report.py "$runs" --wmr "$wmr" --sweep results/runs/sweep-paper-robustness \
   --factorial results/runs/factorial --sign results/runs/sign \
   --noise results/runs/sweep-noise-delay results/runs/sweep-noise-delay-extended results/runs/sweep-noise-delay-observer \
-  --suite results/runs/test-suite ${seed_suites[@]:+--suite-seeds "${seed_suites[@]}"} --suite-cells "${cell_suites[@]}"
+  --suite results/runs/test-suite ${seed_suites[@]:+--suite-seeds "${seed_suites[@]}"} --suite-cells "${cell_suites[@]}" \
+  --robots results/runs/robots
 /usr/bin/python3 tools/report_ahftsmc.py --wmr "$wmr"
 echo
 echo "Report:  $here/results/README.md (figures in results/figures/, controller detail in results/ahftsmc.md)"
