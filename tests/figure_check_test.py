@@ -21,6 +21,7 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 import plot_style as S  # noqa: E402
 import figure_check as F  # noqa: E402
+import matplotlib  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import report_lib as L  # noqa: E402
@@ -68,6 +69,94 @@ class Check(unittest.TestCase):
         ax2.bar([0, 1], [1, 2], label="bars")
         ax2.legend(loc="upper right")
         self.assertTrue(any("legend covers bars" in d for d in F.check(fig2)))
+
+    def test_overlapping_tick_labels_found(self):
+        fig, ax = S.figure("one", 2.2)
+        ax.plot([0, 0.01], [0, 1])
+        ax.set_xticks(np.linspace(0, 0.01, 9))
+        ax.xaxis.set_major_formatter("{x:.4f}")  # "0.00000.00250.0050..." as noise-delay had it
+        fig.tight_layout()
+        found = F.check(fig)
+        self.assertTrue(any("x tick label '0.0000' and x tick label '0.0013' overlap" in d for d in found), found)
+        ax.set_xticks(np.linspace(0, 0.01, 3))
+        self.assertEqual(F.check(fig), [])
+
+    def test_rotated_labels_judged_by_their_outline(self):
+        fig, ax = S.figure("one", 2.4)
+        ax.bar(range(6), np.arange(1, 7))
+        ax.set_xticks(range(6))
+        # axis-aligned boxes of these overlap; the rotated text does not
+        ax.set_xticklabels([f"controller {i}" for i in range(6)], rotation=45, ha="right", rotation_mode="anchor")
+        fig.tight_layout()
+        self.assertEqual(F.check(fig), [])
+        ax.set_xticklabels([f"a much longer controller name {i}" for i in range(6)], rotation=10, ha="right",
+                           rotation_mode="anchor")
+        fig.tight_layout()
+        self.assertTrue(any("overlap" in d for d in F.check(fig)))
+
+    def test_text_into_text_and_under_legend_found(self):
+        fig, ax = S.figure("one", 2.4)
+        ax.plot([0, 1], [0, 1], label="line")
+        ax.text(0.5, 0.1, "a note", transform=ax.transAxes)
+        ax.text(0.52, 0.1, "another note", transform=ax.transAxes)
+        fig.tight_layout()
+        self.assertTrue(any("text 'a note' and text 'another note' overlap" in d for d in F.check(fig)))
+
+    def test_small_text_and_wide_figure_found(self):
+        fig, ax = S.figure("one", 2.4)
+        ax.plot([0, 1], [0, 1])
+        ax.set_title("tiny", fontsize=5)
+        fig.tight_layout()
+        found = F.check(fig)
+        self.assertTrue(any("of 5 pt at the final size" in d and "'tiny'" in d for d in found), found)
+        wide, ax = plt.subplots(figsize=(14, 3))  # 8 pt text, printed at 7.16 in: about 4 pt
+        ax.plot([0, 1], [0, 1])
+        ax.set_xlabel("t [s]", fontsize=8)
+        wide.tight_layout()
+        found = F.check(wide)
+        self.assertTrue(any("14.00 in wide" in d for d in found), found)
+        self.assertTrue(any("4.1 pt at the final size" in d and "'t [s]'" in d for d in found), found)
+        fig7, ax = S.figure("two", 2.4)
+        ax.plot([0, 1], [0, 1])
+        ax.set_xlabel("6.5 pt", fontsize=6.5)
+        fig7.tight_layout()
+        self.assertEqual(F.check(fig7), [])  # the defect is below 6 pt; the presets' own floor is 7
+        self.assertTrue(any("6.5 pt" in d for d in F.check(fig7, min_pt=7)))
+
+    def test_cut_off_text_found(self):
+        fig, ax = S.figure("one", 2.4)
+        ax.plot([0, 1], [0, 1])
+        ax.set_xlabel("t [s]")  # no layout: the label hangs below the edge
+        self.assertIn("x axis label 't [s]' is cut off by the figure's edge", F.check(fig))
+
+    def test_legend_swatch_unlike_its_curve_found(self):
+        t = np.linspace(0, 1, 50)
+
+        def fig_with(handle):
+            fig, ax = S.figure("one", 2.4)
+            ax.plot(t, t, color="#E69F00", lw=1.0, label="FTDO estimate")
+            ax.plot(t, 1 - t, color="k", ls=(0, (4, 2)), label="acting d")
+            fig.legend([handle], [handle.get_label()], loc="upper center")
+            fig.tight_layout(rect=(0, 0, 1, 0.85))
+            return F.check(fig)
+
+        self.assertEqual(fig_with(plt.Line2D([], [], color="#E69F00", lw=1.0, label="FTDO estimate")), [])
+        found = fig_with(plt.Line2D([], [], color="0.2", lw=1.0, label="FTDO estimate"))
+        self.assertTrue(any("legend entry 'FTDO estimate': swatch colour #333333" in d and "#e69f00" in d
+                            for d in found), found)
+        found = fig_with(plt.Line2D([], [], color="k", label="acting d"))  # solid, the curve is dashed
+        self.assertTrue(any("legend entry 'acting d'" in d and "dashes" in d for d in found), found)
+        found = fig_with(plt.Line2D([], [], color="0.2", label="FTDO estimate (controller's colour)"))
+        self.assertTrue(any("matches no curve" in d for d in found), found)
+        fig, ax = S.figure("one", 2.4)
+        ax.bar([0, 1], [1, 2], color="#0072B2", hatch="//", label="bars")
+        ax.axvspan(0.2, 0.4, color="0.9", label="window")
+        ax.legend(handles=[matplotlib.patches.Patch(color="0.9", label="window"),
+                           matplotlib.patches.Patch(facecolor="#0072B2", hatch="//", label="bars")],
+                  loc="upper left")
+        ax.set_ylim(0, 4)
+        fig.tight_layout()
+        self.assertEqual(F.check(fig), [])
 
     def test_empty_panel_found(self):
         fig, axes = plt.subplots(1, 2)

@@ -1,6 +1,8 @@
 """The figures' one style, shared by tools/plots.py and tools/sweep_plots.py.
 
     import plot_style as S
+    fig, axes = S.figure("two", 4.0, 3, 2)   # 7.16 in wide (two columns); "one": 3.5 in
+    ax.set_ylabel(S.quantity("e_x", "m"))     # mathtext with its unit: $e_x$ [m]
     styles = S.controller_styles(lst)        # lst: `wmr list --json`; {name: line keywords}
     ax.plot(t, y, **S.line(styles, "ahftsmc"))
     S.shade_windows(ax, S.windows(ts)); S.robust_ylim(ax, [y1, y2], floor=0.05)
@@ -23,6 +25,10 @@ import figure_check  # noqa: E402
 import report_lib as L  # noqa: E402
 
 DPI = 150
+ONE_COLUMN = 3.5  # in: one column of a two-column journal page
+TWO_COLUMN = 7.16  # in: the text width across both columns
+WIDTHS = {"one": ONE_COLUMN, "two": TWO_COLUMN}
+MIN_PT = 7  # the smallest text of these figures, as printed
 # Okabe and Ito (2008): the controllers' kColor values are taken from it; grey for the unknown.
 OKABE_ITO = ("#E69F00", "#56B4E9", "#009E73", "#F0E442", "#0072B2", "#D55E00", "#CC79A7", "#000000")
 DASHES = [(0, (5, 1.5)), (0, (4, 1.2, 1, 1.2)), (0, (1.2, 1.2)), (0, (6, 1.5, 1, 1.5, 1, 1.5)), (0, (3, 3))]
@@ -33,9 +39,33 @@ PLANT_TITLE = {"analytic": "analytic plant", "mujoco": "MuJoCo plant"}
 # defects found by save(), reported by the scripts' main() (exit 1)
 DEFECTS = []
 
-plt.rcParams.update({"font.size": 8, "axes.titlesize": 9, "axes.labelsize": 8, "legend.fontsize": 7.5,
-                     "xtick.labelsize": 7, "ytick.labelsize": 7, "axes.grid": True, "grid.alpha": 0.3,
-                     "grid.linewidth": 0.5, "lines.solid_capstyle": "butt", "pdf.fonttype": 42})
+plt.rcParams.update({"font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "legend.fontsize": 7,
+                     "xtick.labelsize": 7, "ytick.labelsize": 7, "figure.titlesize": 8.5, "axes.grid": True,
+                     "grid.alpha": 0.3, "grid.linewidth": 0.5, "lines.solid_capstyle": "butt", "pdf.fonttype": 42,
+                     "axes.linewidth": 0.6, "xtick.major.width": 0.6, "ytick.major.width": 0.6,
+                     "xtick.major.size": 2.5, "ytick.major.size": 2.5, "xtick.minor.size": 1.5,
+                     "ytick.minor.size": 1.5, "axes.titlepad": 3, "axes.labelpad": 2, "legend.handlelength": 2.6,
+                     "mathtext.fontset": "dejavusans"})
+# units as mathtext, so "m/s^2" prints as m s^-2 with a real superscript
+UNITS = {"m": "m", "rad": "rad", "s": "s", "N m": r"N$\,$m", "m/s": r"m$\,$s$^{-1}$", "rad/s": r"rad$\,$s$^{-1}$",
+         "m/s^2": r"m$\,$s$^{-2}$", "rad/s^2": r"rad$\,$s$^{-2}$", "N m/s": r"N$\,$m$\,$s$^{-1}$",
+         "m^2 s": r"m$^2\,$s", "rad^2 s": r"rad$^2\,$s"}
+
+
+def figure(width, height, nrows=1, ncols=1, **kw):
+    """plt.subplots at the printed size: width "one" (3.5 in) or "two" (7.16 in) columns, height
+    in inches."""
+    return plt.subplots(nrows, ncols, figsize=(WIDTHS[width], height), **kw)
+
+
+def unit(u):
+    """A unit in mathtext ("m/s^2" -> m s^-2); one it does not know as written."""
+    return UNITS.get(u, u)
+
+
+def quantity(symbol, u=None):
+    """An axis label: the symbol in mathtext ("e_x", r"\hat d_x") and its unit in brackets."""
+    return f"${symbol}$" + (f" [{unit(u)}]" if u else "")
 
 
 def controller_styles(lst):
