@@ -4,9 +4,10 @@
     /usr/bin/python3 tests/figure_check_test.py WMR     exit 1 on any failure
 
 Runs `wmr compare` of both paper scenarios on both plants, shortened to 10 s (both disturbance
-onsets inside) and logged at 50 Hz, draws every tools/plots.py figure and a sweep box plot with failed draws, and
-checks: no defect (tools/figure_check.py), PDF and PNG for each, PNG at 150 dpi, and the same
-bytes when drawn again.
+onsets inside) and logged at 50 Hz, draws every tools/plots.py figure and a sweep box plot with
+failed draws, and checks: no defect (tools/figure_check.py), text of at least 7 pt as printed,
+PDF and PNG for each, PNG at 150 dpi, and the same bytes when drawn again; the README's
+two-controller compare draws clean too. The check itself is tested on planted defects.
 """
 import json
 import os
@@ -205,8 +206,18 @@ class Scripts(unittest.TestCase):
         return written + [os.path.join(out, "sweep.png")]
 
     def test_every_figure_clean_vector_and_raster_reproducible(self):
-        a = self.draw(os.path.join(TMP.name, "a"))
+        strict, check = [], F.check
+
+        def check_7pt(fig, min_pt=F.MIN_PT):  # the presets' own floor: 7 pt as printed
+            strict.extend(d for d in check(fig, min_pt=S.MIN_PT) if " pt at the final size" in d)
+            return check(fig, min_pt)
+        F.check = check_7pt
+        try:
+            a = self.draw(os.path.join(TMP.name, "a"))
+        finally:
+            F.check = check
         self.assertEqual(S.DEFECTS, [])
+        self.assertEqual(strict, [])
         self.assertEqual(len(a), 15)
         for png in a:
             self.assertTrue(os.path.getsize(png[:-4] + ".pdf") > 0, png)
@@ -222,6 +233,30 @@ class Scripts(unittest.TestCase):
             for ext in (".png", ".pdf"):
                 with open(pa[:-4] + ext, "rb") as fa, open(pb[:-4] + ext, "rb") as fb:
                     self.assertEqual(fa.read(), fb.read(), f"{os.path.basename(pa)[:-4]}{ext} differs between two draws")
+
+    def test_readme_two_controller_example_clean(self):
+        """The README's compare of two controllers: an onset inset of rounding noise (e_theta on the
+        line, about 1e-10 rad) is left out rather than drawn as a block."""
+        cmp2 = os.path.join(TMP.name, "cmp2")
+        subprocess.run([WMR, "compare", os.path.join(ROOT, "configs/paper/line.yaml"), "--controllers",
+                        "ahftsmc,hsmc", "--set", "time.duration=10", "--set", "time.log_period=0.02", "--out", cmp2],
+                       check=True, capture_output=True)
+        import plots as P
+        out = os.path.join(TMP.name, "two")
+        os.makedirs(out)
+        del S.DEFECTS[:]
+        self.assertEqual(len(P.scenario_figures(os.path.join(cmp2, "paper-line"), "paper-line", out, self.lst)), 7)
+        self.assertEqual(S.DEFECTS, [])
+
+    def test_noise_inset_left_out(self):
+        fig, ax = S.figure("one", 2.0)
+        t = np.linspace(0, 10, 1001)
+        y = np.where(t < 1, -0.5 * (1 - t), 0) + 1e-11 * np.sin(40 * t)
+        ax.plot(t, y)
+        self.assertTrue(S.is_noise(ax, [(t, y)], (4.5, 7)))
+        self.assertIsNone(S.onset_inset(ax, [(t, y)], [{}], 5.0, 2.0))
+        self.assertFalse(S.is_noise(ax, [(t, y + 1e-3 * (t > 5))], (4.5, 7)))
+        self.assertIsNotNone(S.onset_inset(ax, [(t, y + 1e-3 * (t > 5))], [{}], 5.0, 2.0))
 
     def test_colours_from_wmr_list_and_distinct(self):
         styles = S.controller_styles(self.lst)

@@ -253,7 +253,7 @@ class Sweep(unittest.TestCase):
         self.assertEqual((p["pairs"], p["excl_c"], p["excl_ref"]), (6, 4, 0))
         keys, data, fails = SP.box_data(lines)
         self.assertEqual(fails[("hfsmac", "analytic")], (4, 10))
-        self.assertIn("failed 40 %", SP.label(("hfsmac", "analytic"), fails))
+        self.assertEqual(SP.failure_text(keys, fails), "failed (x, not in the boxes): hfsmac 4 of 10")
         man = {"sweep": "t", "base": "b.yaml", "draws": 10, "seed": 1, "controllers": ["ahftsmc", "hfsmac"],
                "plants": ["analytic"], "sets": [], "vary": [{"keys": ["initial.x"], "uniform": [0, 1], "mode": "offset"}]}
         text = "\n".join(R.sweep_section(man, scn(), lines, None))

@@ -170,7 +170,9 @@ def _texts(fig):
         out += [(t, "title", ax) for t in titles] + [(t, "text", ax) for t in ax.texts]
     sup = [getattr(fig, a, None) for a in ("_suptitle", "_supxlabel", "_supylabel")]
     out += [(t, "figure title", fig) for t in sup if t is not None] + [(t, "text", fig) for t in fig.texts]
-    return [(t, kind, o) for t, kind, o in out if t.get_visible() and t.get_text().strip()]
+    seen = set()  # the suptitle is among fig.texts too
+    return [(t, kind, o) for t, kind, o in out
+            if t.get_visible() and t.get_text().strip() and not (id(t) in seen or seen.add(id(t)))]
 
 
 def _legend_texts(fig):
@@ -233,6 +235,11 @@ def _overlap(p, q, gap):
             if a.max() + gap <= b.min() or b.max() + gap <= a.min():
                 return False
     return True
+
+
+def texts_overlap(a, b, r):
+    """Two drawn texts closer than GAP_PT (r: the figure's renderer)."""
+    return _overlap(_outline(a, r), _outline(b, r), GAP_PT * a.figure.dpi / 72)
 
 
 def _overlapping_text(fig, r, limit=6):

@@ -14,6 +14,7 @@ controller also has its own dash pattern and marker, so the figures read in grey
 proposed controller (report_lib.REFERENCE) is drawn solid, thicker and on top.
 """
 import os
+import textwrap
 
 import matplotlib
 
@@ -75,9 +76,9 @@ def controller_styles(lst):
     for c in lst["controllers"]:
         name = c["name"]
         if name == L.REFERENCE:
-            out[name] = {"color": c.get("color", OKABE_ITO[5]), "ls": "-", "lw": 1.8, "marker": "o", "zorder": 6}
+            out[name] = {"color": c.get("color", OKABE_ITO[5]), "ls": "-", "lw": 1.5, "marker": "o", "zorder": 6}
         else:
-            out[name] = {"color": c.get("color", "0.5"), "ls": DASHES[k % len(DASHES)], "lw": 1.1,
+            out[name] = {"color": c.get("color", "0.5"), "ls": DASHES[k % len(DASHES)], "lw": 0.9,
                          "marker": MARKERS[k % len(MARKERS)], "zorder": 4}
             k += 1
     return out
@@ -86,7 +87,7 @@ def controller_styles(lst):
 def line(styles, c, i=0, label=None):
     """Keywords for ax.plot of controller c; i staggers the markers between controllers."""
     s = dict(styles.get(c, {"color": "0.5", "ls": "-", "lw": 1.0, "marker": "o", "zorder": 3}))
-    s.update(markevery=(0.03 + 0.025 * i, 0.16), markersize=3.6, markerfacecolor="white", markeredgewidth=0.9,
+    s.update(markevery=(0.03 + 0.025 * i, 0.16), markersize=3.0, markerfacecolor="white", markeredgewidth=0.7,
              label=c if label is None else label)
     return s
 
@@ -146,21 +147,43 @@ def emptiest_box(ax, series, w, h, avoid=None):
     (x0, x1) data range that must stay visible (the zoomed region)."""
     pts = [_display_points(ax, x, y) for x, y in series]
     pts = np.concatenate(pts) if pts else np.zeros((0, 2))
-    m, b = 0.03, 0.1  # b: room under a bottom inset for its tick labels
-    boxes = [(1 - m - w, 1 - m - h, w, h), (1 - m - w, b, w, h), (m + 0.06, 1 - m - h, w, h), (m + 0.06, b, w, h),
-             (0.5 - w / 2, 1 - m - h, w, h), (0.5 - w / 2, b, w, h)]
+    # m: side margin; t: room above a top inset for half its top tick label; b: under a bottom
+    # inset for its x tick labels; l: left of a left inset for its y tick labels
+    m, t, b, l = 0.02, 0.06, 0.15, 0.14
+    boxes = [(1 - m - w, 1 - t - h, w, h), (1 - m - w, b, w, h), (l, 1 - t - h, w, h), (l, b, w, h),
+             (0.5 - w / 2, 1 - t - h, w, h), (0.5 - w / 2, b, w, h)]
     if avoid is not None:
         a0, a1 = (ax.transAxes.inverted().transform(ax.transData.transform((v, 0)))[0] for v in avoid)
         boxes = [b for b in boxes if b[0] > a1 or b[0] + b[2] < a0] or boxes
     return min(boxes, key=lambda b: _box_cost(pts, b)), pts
 
 
-def onset_inset(ax, series, styles_kw, t0, span, size=(0.34, 0.4)):
+def onset_inset(ax, series, styles_kw, t0, span, size=(0.4, 0.42)):
     """A zoom on [t0 - span/8, t0 + span] like the paper's insets; series: [(t, y)] with their plot
-    keywords in styles_kw."""
-    ins = zoom_inset(ax, series, styles_kw, (t0 - span / 8, t0 + span), None, size)
+    keywords in styles_kw. None (no inset) where the data there only differ by numerical noise."""
+    xlim = (t0 - span / 8, t0 + span)
+    if is_noise(ax, series, xlim):
+        return None
+    ins = zoom_inset(ax, series, styles_kw, xlim, None, size)
     ins.axvline(t0, color="0.35", lw=0.7, ls=":")
     return ins
+
+
+NOISE = 1e-6  # of the panel's y range: a zoom on less shows rounding, not the signal
+
+
+def is_noise(ax, series, xlim):
+    """True when every series within xlim spans less than NOISE of the panel's y range (or 1e-9 in
+    the data's unit): an inset would stretch rounding errors into a block."""
+    vals = []
+    for x, y in series:
+        x, y = np.asarray(x), np.asarray(y)
+        vals.append(y[(x >= xlim[0]) & (x <= xlim[1]) & np.isfinite(y)])
+    vals = np.concatenate(vals) if vals else np.zeros(0)
+    if vals.size == 0:
+        return True
+    lo, hi = ax.get_ylim()
+    return float(np.ptp(vals)) < max(NOISE * abs(hi - lo), 1e-9)
 
 
 def zoom_inset(ax, series, styles_kw, xlim, ylim, size):
@@ -190,7 +213,10 @@ def zoom_inset(ax, series, styles_kw, xlim, ylim, size):
         robust_ylim(ins, sel, floor=1e-9, pad=0.12)
     else:
         ins.set_ylim(*ylim)
-    ins.tick_params(labelsize=6, length=2, pad=1)
+    ins.tick_params(labelsize=MIN_PT, length=2, pad=1)
+    # few ticks, the lowest y one dropped: labels at the inset's corner would run together
+    ins.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(3))
+    ins.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(3, prune="lower"))
     ins.grid(alpha=0.25)
     ins.set_facecolor("white")
     ins.patch.set_alpha(0.95)
@@ -200,14 +226,35 @@ def zoom_inset(ax, series, styles_kw, xlim, ylim, size):
     return ins
 
 
+def _title(fig, title, r):
+    """The suptitle at the top, wrapped to the figure's width; its lower edge (figure fraction)."""
+    if not title:
+        return 1.0
+    words = title.split()
+    width = len(title)
+    while True:
+        t = fig.suptitle(textwrap.fill(title, width), y=0.995, va="top")
+        if t.get_window_extent(r).width <= 0.98 * fig.bbox.width or width <= 20 or len(words) < 2:
+            return t.get_window_extent(r).y0 / fig.bbox.height
+        width = int(width * 0.9)
+
+
 def finish(fig, handles, labels, title, ncol=None):
-    """Title and one legend above the panels, outside the data; then the layout."""
-    ncol = ncol or min(len(labels), 7)
-    fig.suptitle(title, y=0.995, fontsize=10)
-    leg = fig.legend(handles, labels, loc="upper center", ncol=ncol, frameon=False, bbox_to_anchor=(0.5, 0.965),
-                     handlelength=3.2, columnspacing=1.4)
+    """Title (wrapped to the width) and one legend above the panels, outside the data, in as many
+    columns as fit the width (at most ncol); then the layout."""
     r = fig.canvas.get_renderer()  # extents need a renderer, not a full draw
-    top = leg.get_window_extent(r).y0 / fig.bbox.height - 0.005
+    below = _title(fig, title, r)
+    ncol = min(ncol or len(labels), len(labels))
+    leg = None
+    while labels:
+        leg = fig.legend(handles, labels, loc="upper center", ncol=ncol, frameon=False,
+                         bbox_to_anchor=(0.5, below - 0.004), handlelength=2.6, columnspacing=1.0,
+                         handletextpad=0.5, borderaxespad=0.2)
+        if ncol == 1 or leg.get_window_extent(r).width <= 0.98 * fig.bbox.width:
+            break
+        leg.remove()
+        ncol -= 1
+    top = (leg.get_window_extent(r).y0 if leg else below * fig.bbox.height) / fig.bbox.height - 0.005
     fig.tight_layout(rect=(0, 0, 1, top))
     # tight_layout also leaves room for the suptitle: close the gap under the legend
     used = max(ax.get_tightbbox(r).y1 for ax in fig.axes) / fig.bbox.height
@@ -216,9 +263,47 @@ def finish(fig, handles, labels, title, ncol=None):
     return leg
 
 
+def log_ticks(ax, axis="y"):
+    """At least three labelled ticks on a log axis that spans under two decades (where the default
+    labels one or two powers of ten): the coarsest of 1-2-5, 1-1.5-2-3-4-5-6-8 and every
+    integer multiple per decade that gives three, written plainly."""
+    a = ax.yaxis if axis == "y" else ax.xaxis
+    lo, hi = sorted(ax.get_ylim() if axis == "y" else ax.get_xlim())
+    if lo <= 0 or hi / lo >= 100:
+        return
+    decades = 10.0 ** np.arange(np.floor(np.log10(lo)) - 1, np.ceil(np.log10(hi)) + 1)
+    # labels at least two text heights apart, at the panel's height now (the layout shrinks it a little)
+    size = (a.get_ticklabels() or [matplotlib.text.Text(fontsize=MIN_PT)])[0].get_fontsize()
+    height = (ax.get_window_extent().height if axis == "y" else ax.get_window_extent().width) * 72 / ax.figure.dpi
+    gap = 2.0 * size / max(height, 1.0) * np.log10(hi / lo)
+    for subs in ((1.0, 2.0, 5.0), (1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0), tuple(range(1, 10))):
+        ticks = []
+        for v in sorted(d * m for d in decades for m in subs if lo <= d * m <= hi):
+            if not ticks or np.log10(v / ticks[-1]) >= gap:
+                ticks.append(v)
+        if len(ticks) >= 3:
+            break
+    a.set_major_locator(matplotlib.ticker.FixedLocator(ticks))
+    a.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:.3g}"))
+    a.set_minor_formatter(matplotlib.ticker.NullFormatter())
+
+
+def _declutter_insets(fig):
+    """An inset's y tick label that runs into an x tick label at its corner is left out."""
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        for ins in ax.child_axes:
+            xs = [t for t in ins.get_xticklabels() if t.get_visible() and t.get_text()]
+            for y in ins.get_yticklabels():
+                if y.get_visible() and y.get_text() and any(figure_check.texts_overlap(y, x, r) for x in xs):
+                    y.set_visible(False)
+
+
 def save(fig, out_dir, stem):
     """stem.pdf (vector) and stem.png (DPI), with no date or version in either file, so the same data
     give the same bytes; the figure is checked first and its defects collected in DEFECTS."""
+    _declutter_insets(fig)
     DEFECTS.extend(f"{stem}: {d}" for d in figure_check.check(fig))
     png = os.path.join(out_dir, stem + ".png")
     fig.savefig(png, dpi=DPI, metadata={"Software": None})

@@ -9,11 +9,15 @@ plant where the figure has time on its axis:
                          reference point against time, where overlapping paths separate
   <scenario>-states      x, y, theta against time, zoom inset at the disturbance onset (Fig. 5a, 9a)
   <scenario>-errors      tracking errors, zoom inset at the onset (Fig. 5b, 9b)
-  <scenario>-inputs      applied wheel torques (Fig. 6a, 10a)
+  <scenario>-inputs      applied wheel torques (Fig. 6a, 10a); where the controllers' torques
+                         coincide over most of the run, also each one minus the best
+                         controller's (lowest RMSE sum) from before the disturbance onset on
   <scenario>-observer    FTDO estimate against the injected and the acting disturbance (Fig. 6b, 10b)
   <scenario>-indices     RMSE and ISE bar charts per axis (Fig. 7, 11)
   <scenario>-plant-gap   MuJoCo minus analytic tracking error of every controller
-each as .pdf (vector) and .png (150 dpi). Disturbance windows are shaded. Style (palette, dashes,
+each as .pdf (vector) and .png (150 dpi), two journal columns wide (7.16 in; the plant gap one
+column, 3.5 in) with text of at least 7 pt as printed. Disturbance windows are shaded; an onset
+inset is left out where the data there differ only by rounding. Style (palette, dashes,
 markers, the proposed controller emphasised): tools/plot_style.py; every figure passes
 tools/figure_check.py or the script exits 1 naming the defects. Controllers' order and colours:
 `wmr list --json` (tools/wmr_list.py).
@@ -24,6 +28,7 @@ import json
 import os
 import sys
 
+import matplotlib.ticker
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -34,6 +39,8 @@ import wmr_list  # noqa: E402
 
 PLANTS = ("analytic", "mujoco")
 AXES = (("x", "m"), ("y", "m"), ("theta", "rad"))
+SYMBOL = {"x": "x", "y": "y", "theta": r"\theta"}
+T_LABEL = S.quantity("t", "s")
 
 
 def load(path):
@@ -83,14 +90,19 @@ def observer_controller(fx, plant=None):
     return next((c for c in fx["controllers"] if (plant, c) in fx["runs"]), fx["controllers"][0])
 
 
-def grid(fx, rows, height=2.1, sharey="row"):
-    """rows x plants panels, time shared down each column, y shared along each row."""
+def width(fx):
+    """Two columns for two plants side by side, one column for one."""
+    return "two" if len(fx["plants"]) > 1 else "one"
+
+
+def grid(fx, rows, height=1.45, sharey="row"):
+    """rows x plants panels, time shared down each column, y shared along each row; height: of a
+    row [in], at the printed size."""
     n = len(fx["plants"])
-    fig, axes = plt.subplots(rows, n, figsize=(5.0 * n + 0.6, height * rows + 0.9), sharex="col", sharey=sharey,
-                             squeeze=False)
+    fig, axes = S.figure(width(fx), height * rows + 0.85, rows, n, sharex="col", sharey=sharey, squeeze=False)
     for j, plant in enumerate(fx["plants"]):
         axes[0, j].set_title(S.PLANT_TITLE.get(plant, plant))
-        axes[-1, j].set_xlabel("t [s]")
+        axes[-1, j].set_xlabel(T_LABEL)
     return fig, axes
 
 
@@ -122,9 +134,9 @@ def trajectory_figure(fx):
     n = len(fx["plants"])
     ref0 = next(fx["runs"][k] for k in sorted(fx["runs"]))
     spans = [max(float(np.ptp(ref0[k])), 1e-3) if len(ref0[k]) else 1.0 for k in ("xd", "yd")]
-    path_h = min(max(4.4 * spans[1] / spans[0], 2.6), 4.6)  # the path's own aspect, not empty margins
-    fig, axes = plt.subplots(2, n, figsize=(5.0 * n + 0.6, path_h + 2.9), squeeze=False,
-                             gridspec_kw={"height_ratios": [path_h, 1.9]})
+    w = S.WIDTHS[width(fx)] / n
+    path_h = min(max(0.85 * w * spans[1] / spans[0] + 0.8, 1.3), 2.8)  # the path's own aspect and room for the inset
+    fig, axes = S.figure(width(fx), path_h + 2.3, 2, n, squeeze=False, gridspec_kw={"height_ratios": [path_h, 1.2]})
     for j, plant in enumerate(fx["plants"]):
         ax, ex = axes[0, j], axes[1, j]
         ref = next(fx["runs"][(plant, c)] for c in fx["controllers"] if (plant, c) in fx["runs"])
@@ -137,16 +149,16 @@ def trajectory_figure(fx):
                 d = np.hypot(r["ex"], r["ey"])
                 ex.plot(r["t"], d, **S.line(fx["styles"], c, i))
                 dist.append(d)
-        ax.set(title=S.PLANT_TITLE.get(plant, plant), xlabel="x [m]", ylabel="y [m]")
+        ax.set(title=S.PLANT_TITLE.get(plant, plant), xlabel=S.quantity("x", "m"), ylabel=S.quantity("y", "m"))
         ax.set_aspect("equal", adjustable="datalim")
         if fx["t0"] is not None:
             path_inset(ax, fx, plant, ref)
         S.shade_windows(ex, fx["windows"])
         S.robust_ylim(ex, dist, floor=0.01)
-        ex.set(xlabel="t [s]", ylabel="distance to reference [m]")
+        ex.set(xlabel=T_LABEL, ylabel="distance [m]")
     h, lab = handles_of(fx, [S.REFERENCE_KW])
-    at = f" (inset: around the reference point at the disturbance onset, t = {fx['t0']:g} s, +)" if fx["t0"] is not None else ""
-    S.finish(fig, h, lab, f"{fx['scenario']}: path{at}, and distance to the reference point")
+    at = f" (inset: at the disturbance onset, t = {fx['t0']:g} s, reference point +)" if fx["t0"] is not None else ""
+    S.finish(fig, h, lab, f"{fx['scenario']}: path{at}; below, distance to the reference point")
     return S.save(fig, fx["out"], f"{fx['scenario']}-trajectory")
 
 
@@ -173,9 +185,11 @@ def path_inset(ax, fx, plant, ref):
             kws.append(S.line(fx["styles"], c, k))
     half = 1.6 * max(far, 0.005)
     ax.figure.canvas.draw()  # the equal aspect settles the panel's limits first
-    ins = S.zoom_inset(ax, series, kws, (cx - half, cx + half), (cy - half, cy + half), (0.36, 0.36))
+    ins = S.zoom_inset(ax, series, kws, (cx - half, cx + half), (cy - half, cy + half), (0.4, 0.4))
     ins.plot([cx], [cy], marker="+", color="k", ms=7, mew=1.0)
     ins.set_aspect("equal", adjustable="box")
+    for a in (ins.xaxis, ins.yaxis):  # the square inset is narrow: two ticks a side
+        a.set_major_locator(matplotlib.ticker.MaxNLocator(2))
 
 
 def time_figure(fx, kind):
@@ -195,7 +209,7 @@ def time_figure(fx, kind):
                 series.append((ref["t"], ref[axis + "d"]))
                 kws.append(S.REFERENCE_KW)
             if j == 0:
-                ax.set_ylabel(f"{axis if kind == 'states' else 'e_' + axis} [{unit}]")
+                ax.set_ylabel(S.quantity(SYMBOL[axis] if kind == "states" else f"e_{{{SYMBOL[axis]}}}", unit))
             insets.append((ax, series, kws))
     same_rows(axes)
     # states move along the reference: a short window keeps the offsets between them visible
@@ -208,34 +222,104 @@ def time_figure(fx, kind):
     return S.save(fig, fx["out"], f"{fx['scenario']}-{kind}")
 
 
+TORQUES = (("tau_r", r"\tau_r"), ("tau_l", r"\tau_l"))
+COINCIDE = 0.01  # of the panel's range: curves closer than this are drawn on top of each other
+
+
+def coincide(runs, key, frac=0.5):
+    """True when, over more than `frac` of the run, every controller's `key` lies within COINCIDE
+    of the curves' range of the others: one line is all a reader sees."""
+    ys = [r[key] for r in runs]
+    n = min(len(y) for y in ys) if ys else 0
+    if len(ys) < 2 or n == 0:
+        return False
+    y = np.array([v[:n] for v in ys])
+    span = float(np.nanmax(y) - np.nanmin(y)) or 1.0
+    return float(np.mean(np.ptp(y, axis=0) < COINCIDE * span)) > frac
+
+
+def best_controller(fx, plant):
+    """The controller of lowest RMSE sum among the plant's complete runs (None without one)."""
+    sums = [(L.rmse_sum(m["axes"]), c) for (p, c), m in fx["metrics"].items() if p == plant and m.get("complete")]
+    sums = [(v, c) for v, c in sums if v is not None]
+    return min(sums)[1] if sums else None
+
+
+def difference_lines(ax, fx, plant, key, best, t_from):
+    """From t_from on, every controller's `key` minus the best controller's (the best itself is
+    the zero line), on the differences' own scale but at least 0.01 N m tall (a chatter of 1e-4
+    N m stays a flat line)."""
+    b, arrays = fx["runs"][(plant, best)], []
+    ax.axhline(0, **{**fx["styles"].get(best, {}), "lw": 0.9, "label": best, "marker": None, "zorder": 2})
+    for i, c in enumerate(fx["controllers"]):
+        r = fx["runs"].get((plant, c))
+        if r is None or c == best:
+            continue
+        n = min(len(r["t"]), len(b["t"]))
+        d = r[key][:n] - b[key][:n]
+        ax.plot(r["t"][:n], d, **S.line(fx["styles"], c, i))
+        arrays.append(d[r["t"][:n] >= t_from])
+    ax.set_xlim(t_from, float(b["t"][-1]) if len(b["t"]) else t_from + 1)
+    S.robust_ylim(ax, arrays, floor=0.01)
+
+
 def inputs_figure(fx):
-    fig, axes = grid(fx, 2, height=2.4)
+    """Applied wheel torques; where the controllers' torques coincide over most of the run, two
+    more rows from before the disturbance onset on: each controller's torque minus the best
+    controller's (lowest RMSE sum), on their own scale."""
+    runs = {p: [fx["runs"][(p, c)] for c in fx["controllers"] if (p, c) in fx["runs"]] for p in fx["plants"]}
+    best = {p: best_controller(fx, p) for p in fx["plants"]}
+    diff = all(best.values()) and any(coincide(runs[p], k) for p in fx["plants"] for k, _ in TORQUES)
+    rows = 4 if diff else 2
+    fig, axes = S.figure(width(fx), (1.2 if diff else 1.6) * rows + 0.85, rows, len(fx["plants"]), squeeze=False)
+    t_from = fx["t0"] - fx["span"] / 2 if fx["t0"] is not None else 0.25 * fx["duration"]
     for j, plant in enumerate(fx["plants"]):
-        for row, (key, label) in enumerate((("tau_r", "right wheel torque [N m]"), ("tau_l", "left wheel torque [N m]"))):
+        axes[0, j].set_title(S.PLANT_TITLE.get(plant, plant))
+        for row, (key, sym) in enumerate(TORQUES):
             ax = axes[row, j]
             S.shade_windows(ax, fx["windows"])
             controller_lines(ax, fx, plant, key)
-            if j == 0:
-                ax.set_ylabel(label)
+            ax.set_ylabel(S.quantity(sym, "N m") if j == 0 else "")
+            if diff:
+                dx = axes[row + 2, j]
+                S.shade_windows(dx, fx["windows"])
+                difference_lines(dx, fx, plant, key, best[plant], t_from)
+                dx.set_ylabel(S.quantity(rf"{sym} - {sym}^{{\rm {best[plant]}}}", "N m"))
+        axes[1, j].sharex(axes[0, j])
+        axes[0, j].tick_params(labelbottom=False)
+        if diff:
+            axes[3, j].sharex(axes[2, j])
+            axes[2, j].tick_params(labelbottom=False)
+        axes[-1, j].set_xlabel(T_LABEL)
+    same_rows(axes[:2])
     h, lab = handles_of(fx)
-    S.finish(fig, h, lab, f"{fx['scenario']}: applied wheel torques")
+    below = f"; below, from t = {t_from:g} s, minus the best controller's (lowest RMSE sum)" if diff else ""
+    S.finish(fig, h, lab, f"{fx['scenario']}: applied wheel torques{below}")
     return S.save(fig, fx["out"], f"{fx['scenario']}-inputs")
 
 
-def observer_panel(ax, r, axis, colour, floor):
+INJECTED_KW = {"color": "0.6", "lw": 2.0, "label": "injected $d$", "zorder": 2}
+ACTING_KW = {"color": "k", "lw": 0.8, "ls": (0, (4, 2)), "label": "acting $d$ (after the wheels)", "zorder": 3}
+
+
+def estimate_kw(fx, c):
+    """The FTDO estimate of controller c: in its colour, solid."""
+    return {"color": fx["styles"].get(c, {}).get("color", "k"), "lw": 1.0, "label": f"FTDO estimate ({c})", "zorder": 4}
+
+
+def observer_panel(ax, r, axis, est_kw, floor):
     """Injected, acting and estimated disturbance on one axis; returns the plotted arrays."""
-    ax.plot(r["t"], r["d" + axis], color="0.55", lw=2.4, label="injected d", zorder=2)
+    ax.plot(r["t"], r["d" + axis], **INJECTED_KW)
     arrays = [r["d" + axis], r["dhat_" + axis]]
     if axis != "theta" and ("d" + axis + "_eff") in r:
-        ax.plot(r["t"], r["d" + axis + "_eff"], color="k", lw=1.0, ls=(0, (4, 2)), label="acting d (after the wheels)",
-                zorder=3)
+        ax.plot(r["t"], r["d" + axis + "_eff"], **ACTING_KW)
         arrays.append(r["d" + axis + "_eff"])
-    ax.plot(r["t"], r["dhat_" + axis], color=colour, lw=1.0, label="FTDO estimate", zorder=4)
+    ax.plot(r["t"], r["dhat_" + axis], **est_kw)
     S.robust_ylim(ax, arrays, floor=floor)
     peak = float(np.max(np.abs(r["dhat_" + axis]))) if len(r["t"]) else 0.0
     if peak < 0.05 * floor:  # a flat line at this scale: say how small it is
         ax.text(0.99, 0.95, f"max |estimate| = {peak:.2g}", transform=ax.transAxes, ha="right", va="top",
-                fontsize=7, color="0.25", bbox={"fc": "white", "ec": "none", "pad": 1})
+                fontsize=S.MIN_PT, color="0.25", bbox={"fc": "white", "ec": "none", "pad": 1})
 
 
 def observer_figure(fx):
@@ -252,12 +336,12 @@ def observer_figure(fx):
         for row, (axis, unit) in enumerate((("x", "m/s^2"), ("y", "m/s^2"), ("theta", "rad/s^2"))):
             ax = axes[row, j]
             S.shade_windows(ax, fx["windows"])
-            observer_panel(ax, r, axis, fx["styles"].get(c, {}).get("color", "k"), floor=max(0.1 * peak, 0.05))
-            ax.set_ylabel(f"d_{axis} [{unit}]")
+            observer_panel(ax, r, axis, estimate_kw(fx, c), floor=max(0.1 * peak, 0.05))
+            if j == 0:
+                ax.set_ylabel(S.quantity(f"d_{{{SYMBOL[axis]}}}", unit))
         axes[0, j].set_title(f"{S.PLANT_TITLE.get(plant, plant)}: {c}")
-    h = [plt.Line2D([], [], color="0.55", lw=2.4, label="injected d"),
-         plt.Line2D([], [], color="k", lw=1.0, ls=(0, (4, 2)), label="acting d (after the wheels)"),
-         plt.Line2D([], [], color="0.2", lw=1.0, label="FTDO estimate (controller's colour)")]
+    h = [plt.Line2D([], [], **INJECTED_KW), plt.Line2D([], [], **ACTING_KW)]
+    h += [plt.Line2D([], [], **estimate_kw(fx, c)) for c in sorted(set(names), key=fx["controllers"].index)]
     if fx["windows"]:
         h.append(S.window_handle())
     S.finish(fig, h, [x.get_label() for x in h], f"{fx['scenario']}: FTDO estimate ({', '.join(sorted(set(names)))})")
@@ -282,12 +366,13 @@ def index_bars(ax, fx, key, width):
 
 
 def indices_figure(fx):
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.4))
-    width = 0.8 / (len(fx["controllers"]) * len(fx["plants"]))
-    for ax, key, label in zip(axes, ("rmse", "ise"), ("RMSE [m, m, rad]", "ISE [m^2 s, m^2 s, rad^2 s]")):
-        index_bars(ax, fx, key, width)
+    fig, axes = S.figure("two", 2.9, 1, 2)
+    bar = 0.8 / (len(fx["controllers"]) * len(fx["plants"]))
+    for ax, key, label in zip(axes, ("rmse", "ise"), ("RMSE [m, m, rad]", f"ISE [{S.unit('m^2 s')}, {S.unit('m^2 s')}, "
+                                                                          f"{S.unit('rad^2 s')}]")):
+        index_bars(ax, fx, key, bar)
         ax.set_xticks(range(3))
-        ax.set_xticklabels(["x", "y", "theta"])
+        ax.set_xticklabels(["$x$", "$y$", r"$\theta$"])
         ax.set_ylabel(label)
         ax.grid(alpha=0.3, axis="y")
         ax.grid(False, axis="x")
@@ -304,7 +389,7 @@ def indices_figure(fx):
 def plant_gap_figure(fx):
     """MuJoCo minus analytic tracking error per controller (the gap itself, which vanishes when
     two error curves are overlaid)."""
-    fig, axes = plt.subplots(3, 1, figsize=(8, 7.2), sharex=True)
+    fig, axes = S.figure("one", 4.9, 3, 1, sharex=True)
     for ax, (axis, unit) in zip(axes, AXES):
         S.shade_windows(ax, fx["windows"])
         gaps = []
@@ -317,8 +402,8 @@ def plant_gap_figure(fx):
             ax.plot(a["t"][:n], g, **S.line(fx["styles"], c, i))
             gaps.append(g)
         S.robust_ylim(ax, gaps, floor=0.01)
-        ax.set_ylabel(f"e_{axis} gap [{unit}]")
-    axes[-1].set_xlabel("t [s]")
+        ax.set_ylabel(S.quantity(rf"\Delta e_{{{SYMBOL[axis]}}}", unit))
+    axes[-1].set_xlabel(T_LABEL)
     h, lab = handles_of(fx)
     S.finish(fig, h, lab, f"{fx['scenario']}: tracking error on MuJoCo minus on the analytic plant")
     return S.save(fig, fx["out"], f"{fx['scenario']}-plant-gap")
@@ -336,7 +421,8 @@ def figure_context(sc_dir, scenario, out, lst):
     duration = float(first["t"][-1]) if len(first["t"]) else 1.0
     fx = {"runs": runs, "metrics": metrics, "scns": scns, "plants": plants, "controllers": controllers,
           "main_plant": main_plant, "t0": onset(first), "windows": S.windows(first), "scenario": scenario,
-          "out": out, "styles": S.controller_styles(lst), "span": max(min(3.0, 0.15 * duration), 0.05)}
+          "out": out, "styles": S.controller_styles(lst), "span": max(min(3.0, 0.15 * duration), 0.05),
+          "duration": duration}
     return fx
 
 

@@ -1,14 +1,14 @@
 #!/usr/bin/python3
-"""Box plots of a sweep's RMSE per axis and of the per-draw RMSE sum, one box per controller and
-plant. Boxes are over complete runs; each failed draw is marked above the axis (red x) and every
-box's label gives its failure rate, and every panel states the failures it leaves out, so a
-controller that fails is not drawn as a tight box.
+"""Box plots of a sweep's RMSE per axis and of the per-draw RMSE sum: one row per index, one
+column per plant, one box per controller. Boxes are over complete runs; each failed draw is
+marked at the top of its controller's column (x), and each plant's column says once which runs
+it leaves out, so a controller that fails is not drawn as a tight box.
 
     /usr/bin/python3 tools/sweep_plots.py SWEEP_DIR [--out FILE.png] [--wmr build/wmr]
 
-writes FILE.png (150 dpi) and FILE.pdf (default SWEEP_DIR/boxplots.*), in tools/plot_style.py's
-style and checked by tools/figure_check.py (exit 1 on a defect). Controllers' order and colours:
-`wmr list --json` (tools/wmr_list.py).
+writes FILE.png (150 dpi) and FILE.pdf (default SWEEP_DIR/boxplots.*), two columns wide (one
+for one plant) in tools/plot_style.py's style and checked by tools/figure_check.py (exit 1 on a
+defect). Controllers' order and colours: `wmr list --json` (tools/wmr_list.py).
 """
 import argparse
 import json
@@ -19,7 +19,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import report_lib as L  # noqa: E402
 import wmr_list  # noqa: E402
 
-PANELS = (("x", "RMSE x [m]"), ("y", "RMSE y [m]"), ("theta", "RMSE theta [rad]"), ("sum", "RMSE x + y + theta, per draw"))
+PANELS = (("x", "RMSE $x$ [m]"), ("y", "RMSE $y$ [m]"), ("theta", r"RMSE $\theta$ [rad]"),
+          ("sum", "RMSE sum per draw"))
+HEADROOM = 0.16  # of a panel's log height, above the data: the failure marks
 
 
 def box_data(lines):
@@ -36,58 +38,83 @@ def box_data(lines):
     return keys, data, fails
 
 
-def label(k, fails):
-    f, n = fails[k]
-    return f"{k[0]} ({k[1]})\nfailed {100 * f / n:.0f} %" if n else f"{k[0]} ({k[1]})"
-
-
-def failure_marks(ax, keys, fails, rng):
-    """One x per failed draw above the axis and its count; the panel's total in its corner."""
+def failure_note(ax, keys, fails, rng):
+    """One x per failed draw at the top of its controller's column; the panel's count once."""
     trans = ax.get_xaxis_transform()  # x in data, y in axes fraction
     for i, k in enumerate(keys):
         f = fails[k][0]
         if f:
-            ax.scatter(i + 1 + rng.uniform(-0.25, 0.25, f), 1.03 + rng.uniform(-0.015, 0.015, f), marker="x",
-                       color="k", s=12, lw=0.8, transform=trans, clip_on=False)
-            ax.text(i + 1, 1.07, f"{f} failed", transform=trans, ha="center", fontsize=6)
-    total = sum(f for f, _ in fails.values())
-    runs = sum(n for _, n in fails.values())
-    ax.set_title(f"{total} of {runs} runs failed, not in the boxes", fontsize=7, pad=22)
+            ax.scatter(i + 1 + rng.uniform(-0.22, 0.22, f), 0.94 + rng.uniform(-0.02, 0.02, f), marker="x",
+                       color="k", s=9, lw=0.7, transform=trans, zorder=5)
+    return failure_text(keys, fails)
+
+
+def failure_text(keys, fails):
+    """Which of these boxes leave failed draws out, in one line."""
+    failed = [f"{k[0]} {fails[k][0]} of {fails[k][1]}" for k in keys if fails[k][0]]
+    if not failed:
+        return f"all {sum(fails[k][1] for k in keys)} runs complete"
+    if len(failed) > 3:
+        failed = [f"{sum(fails[k][0] for k in keys)} of {sum(fails[k][1] for k in keys)} runs"]
+    return "failed (x, not in the boxes): " + ", ".join(failed)
+
+
+def log_limits(ax, vals):
+    """Log y limits around the data, with HEADROOM above it for the failure marks."""
+    import numpy as np
+    v = np.array([x for b in vals for x in b if x is not None and x > 0])
+    if not v.size:
+        return
+    lo, hi = np.log10(v.min()), np.log10(v.max())
+    span = max(hi - lo, 0.3)
+    ax.set_ylim(10 ** (lo - 0.06 * span), 10 ** (hi + span * HEADROOM / (1 - HEADROOM)))
+
+
+def panel(ax, keys, vals, fails, styles, rng):
+    """One index on one plant: a box per controller; returns the panel's failure note."""
+    filled = [i for i, v in enumerate(vals) if v]
+    box = ax.boxplot([vals[i] for i in filled], positions=[i + 1 for i in filled], patch_artist=True, widths=0.6,
+                     flierprops={"markersize": 2, "markeredgewidth": 0.5}, boxprops={"lw": 0.6},
+                     whiskerprops={"lw": 0.6}, capprops={"lw": 0.6},
+                     medianprops={"color": "k", "lw": 0.9})  # black: a coloured median would vanish in its box
+    for patch, i in zip(box["boxes"], filled):
+        patch.set_facecolor(styles.get(keys[i][0], {}).get("color", "0.7"))
+        if keys[i][1] != "analytic":
+            patch.set_alpha(0.55)
+            patch.set_hatch("////")
+    ax.set_xticks(range(1, len(keys) + 1))
+    ax.set_xticklabels([k[0] for k in keys], rotation=30, ha="right", rotation_mode="anchor")
+    ax.set_xlim(0.4, len(keys) + 0.6)
+    ax.set_yscale("log")  # heavy tails (lost robots) would flatten the boxes
+    ax.grid(alpha=0.3, axis="y", which="major")
+    ax.grid(False, axis="x")
+    return failure_note(ax, keys, fails, rng)
 
 
 def plot(lines, name, out, styles):
     """styles: plot_style.controller_styles(); a controller without one is grey. out: the PNG
     path (its PDF beside it)."""
     import plot_style as S
-    import matplotlib.pyplot as plt
     import numpy as np
     keys, data, fails = box_data(lines)
-    fig, axes = plt.subplots(1, len(PANELS), figsize=(17, 5.8))
+    plants = sorted({k[1] for k in keys}, key=L.plant_key)
+    fig, axes = S.figure("two" if len(plants) > 1 else "one", 1.3 * len(PANELS) + 0.9, len(PANELS), len(plants),
+                         squeeze=False, sharex="col", sharey="row")
     rng = np.random.default_rng(0)  # jitter of the failure markers, fixed
-    for ax, (panel, ylabel) in zip(axes, PANELS):
-        vals = data[panel]
-        pos = [i + 1 for i, v in enumerate(vals) if v]
-        box = ax.boxplot([v for v in vals if v], positions=pos, patch_artist=True, widths=0.6,
-                         showfliers=True, flierprops={"markersize": 3},
-                         medianprops={"color": "k"})  # black: a coloured median would vanish in its box
-        for patch, i in zip(box["boxes"], [i for i, v in enumerate(vals) if v]):
-            patch.set_facecolor(styles.get(keys[i][0], {}).get("color", "0.7"))
-            if keys[i][1] != "analytic":
-                patch.set_alpha(0.55)
-                patch.set_hatch("////")
-        failure_marks(ax, keys, fails, rng)
-        ax.set_xticks(range(1, len(keys) + 1))
-        ax.set_xticklabels([label(k, fails) for k in keys], fontsize=6, rotation=50, ha="right",
-                           rotation_mode="anchor")
-        ax.set_xlim(0.4, len(keys) + 0.6)
-        ax.set_yscale("log")  # heavy tails (lost robots) would flatten the boxes
-        ax.set_ylabel(f"{ylabel}, log scale", fontsize=8)
-        ax.grid(alpha=0.3, axis="y")
-        ax.grid(False, axis="x")
+    for j, plant in enumerate(plants):
+        cols = [i for i, k in enumerate(keys) if k[1] == plant]
+        for row, (index, ylabel) in enumerate(PANELS):
+            ax = axes[row, j]
+            note = panel(ax, [keys[i] for i in cols], [data[index][i] for i in cols], fails, styles, rng)
+            if row == 0:  # a failed draw fails every index: said once per plant
+                ax.set_title(f"{S.PLANT_TITLE.get(plant, plant)}; {note}", fontsize=S.MIN_PT)
+            ax.set_ylabel(ylabel if j == 0 else "")
+    for row, (index, _) in enumerate(PANELS):  # one scale along a row: plants compared at a glance
+        log_limits(axes[row, 0], data[index])
+        S.log_ticks(axes[row, 0], "y")
     n = max((v[1] for v in fails.values()), default=0)
-    fig.suptitle(f"{name}: {n} draws per controller and plant; boxes over complete runs (MuJoCo hatched), "
-                 f"x above the axis: one per failed draw", fontsize=10)
-    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    hatched = ", MuJoCo hatched" if any(p != "analytic" for p in plants) else ""
+    S.finish(fig, [], [], f"{name}: {n} draws per controller and plant, log scales; boxes over complete runs{hatched}")
     S.save(fig, os.path.dirname(os.path.abspath(out)), os.path.splitext(os.path.basename(out))[0])
 
 
