@@ -48,6 +48,7 @@ add_library(wmr_core STATIC
   src/core/disturbance.cc
   src/core/metrics.cc
   src/core/observer.cc
+  src/core/progress.cc
   src/core/reference.cc
   src/core/runner.cc
   src/core/scenario_yaml.cc

@@ -29,6 +29,7 @@ wmr_gtest(core_tests LINK wmr_core SOURCES
 )
 
 add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_smoke.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_conventions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_conventions_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 # every example with every controller on both plants, full length, final error bounded
 add_test(NAME examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/examples_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 # renders every figure script on short real runs; the defect check catches planted defects

@@ -20,10 +20,11 @@ runs=results/runs/paper
 read -r -a sign_sets <<< "$(/usr/bin/python3 tools/wmr_list.py --wmr "$wmr" --set-for switching.type=sign)"
 "$wmr" compare configs/paper/line.yaml configs/paper/sine.yaml --plants analytic,mujoco --out results/runs/sign --force \
   "${sign_sets[@]}" > /dev/null || [ $? -eq 1 ]  # a failed run is a result
-"$wmr" sweep configs/sweeps/paper-robustness.yaml --out results/runs/sweep-paper-robustness
+# a sweep's failed runs are results too (exit 1, counted in the report)
+"$wmr" sweep configs/sweeps/paper-robustness.yaml --out results/runs/sweep-paper-robustness || [ $? -eq 1 ]
 # sensor noise x actuation delay x sign/tanh, every controller (the report's "noise and delay")
 for nd in noise-delay noise-delay-extended; do
-  "$wmr" sweep "configs/sweeps/$nd.yaml" --out "results/runs/sweep-$nd" > /dev/null
+  "$wmr" sweep "configs/sweeps/$nd.yaml" --out "results/runs/sweep-$nd" > /dev/null || [ $? -eq 1 ]
 done
 # the scripts read the controllers (order, colours) from `$wmr list --json`
 /usr/bin/python3 tools/plots.py "$runs" --out results/figures --wmr "$wmr"

@@ -601,7 +601,40 @@ std::vector<BenchFigure> BenchSweep(const BenchOptions& o) {
            true, "target 0.9 x " + std::to_string(n) + " jobs on " + std::to_string(cores) + " cores; interleaved"}};
 }
 
-// 8. One Python controller call per step (python/, tools/bench_python.py): the 20 s paper line
+double FigureValue(const std::vector<BenchFigure>& figs, const std::string& name) {
+  for (const auto& f : figs)
+    if (f.name == name) return f.value;
+  return std::nan("");
+}
+
+// 8. Progress lines: the cost of one update (an atomic add and a clock read; a redraw at most
+// ten times a second) against what it counts, a sweep run and a rendered frame.
+std::vector<BenchFigure> BenchProgress(const BenchOptions& o, int reps, const std::vector<BenchFigure>& so_far) {
+  std::FILE* null = std::fopen("/dev/null", "w");
+  if (!null) throw std::runtime_error("bench: cannot open /dev/null");
+  const long n = o.quick ? 100000 : 2000000;
+  std::vector<double> terminal, lines;
+  for (int r = 0; r < reps; ++r)
+    for (const auto mode : {Progress::Mode::kTerminal, Progress::Mode::kLines}) {
+      Progress p("bench", "items", mode, false, null);
+      p.Start(n + 1);
+      const auto t0 = Clock::now();
+      for (long i = 0; i < n; ++i) p.Done();
+      (mode == Progress::Mode::kTerminal ? terminal : lines).push_back(Seconds(t0, Clock::now()) * 1e9 / n);
+    }
+  std::fclose(null);
+  const double ns = Median(terminal);
+  const double run_rate = FigureValue(so_far, "sweep, --jobs 1");
+  const double frame_rate = FigureValue(so_far, "render + encode, ours, with path, trail, ghost");
+  return {{"progress update, live terminal line", ns, "ns", 0, false, "one per finished run or rendered frame"},
+          {"progress update, log lines", Median(lines), "ns", 0, false, "stderr not a terminal: a line every 5 s"},
+          {"progress update / one sweep run", 100 * ns * 1e-9 * run_rate, "%", 0.01, false,
+           "against the single-run rate of the sweep above"},
+          {"progress update / one rendered frame", 100 * ns * 1e-9 * frame_rate, "%", 0.01, false,
+           "against the full scene's render + encode rate above"}};
+}
+
+// 9. One Python controller call per step (python/, tools/bench_python.py): the 20 s paper line
 // with a trivial Python law against hsmc in C++. Skipped when the module is not built.
 std::vector<BenchFigure> BenchPython(int reps) {
   const std::string dir = WMR_PYTHON_DIR;
@@ -626,25 +659,31 @@ std::vector<BenchFigure> RunBench(const BenchOptions& o) {
   const int reps = o.quick ? 1 : 5;
   const Scenario sine = Paper("sine", o.quick ? std::vector<std::string>{"time.duration=2"} : std::vector<std::string>{});
   std::vector<BenchFigure> figs;
-  const auto add = [&figs](const std::vector<BenchFigure>& section) {
+  if (o.progress) o.progress->Start(9);
+  const auto add = [&figs, &o](const char* what, const std::vector<BenchFigure>& section) {
     figs.insert(figs.end(), section.begin(), section.end());
+    if (!o.progress) return;
+    o.progress->Done();
+    o.progress->Note(std::string("bench: ") + what + " measured");
   };
   StopPoint();
-  add(BenchControllers(sine, reps, o.quick));
+  add("controllers", BenchControllers(sine, reps, o.quick));
   StopPoint();
-  add(BenchAnalyticLoop(sine, reps));
+  add("analytic loop", BenchAnalyticLoop(sine, reps));
   StopPoint();
-  add(BenchMujoco(sine, reps));
+  add("MuJoCo loop", BenchMujoco(sine, reps));
   StopPoint();
-  add(BenchRendering(reps, o.quick));
+  add("rendering", BenchRendering(reps, o.quick));
   StopPoint();
-  add(BenchCompare(o));
+  add("compare", BenchCompare(o));
   StopPoint();
-  add(BenchProcesses(sine, o.quick ? 1 : 7));
+  add("whole processes", BenchProcesses(sine, o.quick ? 1 : 7));
   StopPoint();
-  add(BenchSweep(o));
+  add("sweep", BenchSweep(o));
   StopPoint();
-  add(BenchPython(o.quick ? 1 : 2 * reps + 1));
+  add("progress lines", BenchProgress(o, reps, figs));
+  StopPoint();
+  add("Python", BenchPython(o.quick ? 1 : 2 * reps + 1));
   return figs;
 }
 

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "progress.h"
+
 namespace wmr {
 
 struct BenchFigure {
@@ -21,6 +23,7 @@ struct BenchFigure {
 struct BenchOptions {
   bool quick = false;  // a few seconds: every figure produced, none meaningful
   int jobs = 0;        // compare speed-up against this many jobs (0: one per core)
+  Progress* progress = nullptr;  // sections done (and a note per section); null: none
 };
 
 // Throws std::runtime_error when a measurement cannot be made at all.

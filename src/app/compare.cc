@@ -112,6 +112,20 @@ void RunCell(Scenario s, bool video, const fs::path& dir, CompareRun& run) {
   }
 }
 
+// One finished cell: counted, and with --verbose its line.
+void ReportRun(Progress& progress, const CompareRun& run) {
+  const bool failed = !(run.ok && run.result.complete);
+  progress.Done(failed);
+  if (!progress.WantsNotes()) return;
+  const auto& a = run.result.metrics.axis;
+  progress.Note("compare: " + run.dir + ": " +
+                (!run.ok ? "failed: " + run.failure
+                         : (failed ? "stopped at t = " + Short(run.result.failure_time) + " s: " + run.result.failure
+                                   : "rmse x " + Short(a[0].rmse) + ", y " + Short(a[1].rmse) + ", theta " +
+                                         Short(a[2].rmse)) +
+                               ", " + Short(run.result.wall_time) + " s"));
+}
+
 }  // namespace
 
 CompareResult RunCompare(const CompareOptions& o) {
@@ -166,6 +180,7 @@ CompareResult RunCompare(const CompareOptions& o) {
       }
 
   const auto wall0 = std::chrono::steady_clock::now();
+  if (o.progress) o.progress->Start(static_cast<long>(res.runs.size()));
   RunPool(o.jobs, res.runs.size(), [&](std::size_t k) {
     CompareRun& run = res.runs[k];
     if (const int sig = StopRequested()) {
@@ -175,6 +190,7 @@ CompareResult RunCompare(const CompareOptions& o) {
     const bool video = run.plant == "mujoco" &&
                        std::find(o.video_for.begin(), o.video_for.end(), run.controller) != o.video_for.end();
     RunCell(scenarios[k / (plants.size() * controllers.size())], video, stage.dir() / run.dir, run);
+    if (o.progress) ReportRun(*o.progress, run);
   });
   res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 

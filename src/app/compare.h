@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "progress.h"
 #include "runner.h"
 #include "scenario.h"
 
@@ -22,6 +23,7 @@ struct CompareOptions {
   std::vector<std::string> video_for;    // controllers whose mujoco runs also write video.mp4
   int jobs = 0;                          // 0: one per core
   bool force = false;
+  Progress* progress = nullptr;          // runs done (and a note per run); null: none
 };
 
 struct CompareRun {

@@ -41,7 +41,8 @@ std::vector<PlantInfo> PlantInfos() {
   return {{"analytic", "the paper's model, eq. (5), integrated with RK4 (exact or as-printed constraint force)",
            {"plant.type", "plant.constraint", "uncertainty.mass_scale", "uncertainty.inertia_scale"}},
           {"mujoco", "MuJoCo contact physics: wheels on a floor with friction, a passive caster",
-           {"plant.type", "plant.model", "plant.disturbance_point", "uncertainty.mass_scale", "uncertainty.inertia_scale"}}};
+           {"plant.type", "plant.model", "plant.disturbance_point", "plant.wheel_friction", "plant.caster_rolling",
+            "uncertainty.mass_scale", "uncertainty.inertia_scale"}}};
 }
 
 std::unique_ptr<Plant> MakePlant(const Scenario& s) {

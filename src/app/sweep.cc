@@ -431,7 +431,10 @@ std::vector<Task> PendingTasks(const SweepSpec& spec, const std::vector<int>& dr
                                const fs::path& results, SweepOutcome& out) {
   std::set<std::string> done;
   std::size_t n = 0;
-  for (const json& line : ReadLines(results, true)) done.insert(CheckedKey(line, manifest, results, ++n));
+  for (const json& line : ReadLines(results, true)) {
+    done.insert(CheckedKey(line, manifest, results, ++n));
+    if (line.value("complete", true) != true) ++out.failed_before;
+  }
   out.done_before = static_cast<long>(done.size());
   std::vector<Task> tasks;
   for (int i : draws)
@@ -456,6 +459,16 @@ RunResult RunOne(Scenario s, const std::string& controller_name, const std::stri
     r.failure = e.what();
   }
   return r;
+}
+
+// One finished run: counted, and with --verbose its line.
+void ReportRun(Progress& progress, int draw, const std::string& c, const std::string& p, const RunResult& r) {
+  progress.Done(!r.complete);
+  if (!progress.WantsNotes()) return;
+  char b[96];
+  std::snprintf(b, sizeof b, r.complete ? "rmse sum %.4g" : "stopped at t = %.4g s: ",
+                r.complete ? r.metrics.axis[0].rmse + r.metrics.axis[1].rmse + r.metrics.axis[2].rmse : r.failure_time);
+  progress.Note("sweep: draw " + std::to_string(draw) + " " + c + " " + p + ": " + b + (r.complete ? "" : r.failure));
 }
 
 }  // namespace
@@ -503,6 +516,7 @@ SweepOutcome RunSweep(const SweepOptions& o) {
   std::mutex io;
   std::atomic<long> ran{0}, failed{0};
   std::atomic<bool> interrupted{false};
+  if (o.progress) o.progress->Start(static_cast<long>(tasks.size()));
   std::string write_error;
   std::atomic<bool> cannot_write{false};
   RunPool(o.jobs, tasks.size(), [&](std::size_t k) {
@@ -527,6 +541,7 @@ SweepOutcome RunSweep(const SweepOptions& o) {
     }
     ++ran;
     if (!r.complete) ++failed;
+    if (o.progress) ReportRun(*o.progress, t.draw, t.controller, t.plant, r);
   });
   std::fclose(f);
   if (!write_error.empty()) throw std::runtime_error(write_error);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "progress.h"
 #include "sweep_spec.h"
 
 namespace wmr {
@@ -25,11 +26,13 @@ struct SweepOptions {
   std::string out;                       // empty: results/runs/sweep-NAME[-shardK-of-N]
   int jobs = 0;
   int shard = 0, shards = 1;
+  Progress* progress = nullptr;          // runs done (and a note per run); null: none
 };
 
 struct SweepOutcome {
   std::string out;
   long total = 0, done_before = 0, ran = 0, failed = 0;
+  long failed_before = 0;  // failed runs among done_before
   bool interrupted = false;
 };
 

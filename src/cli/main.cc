@@ -1,12 +1,18 @@
 // wmr: the thin command line. Parse, load, call the library, print.
-// Exit codes: 0 success, 1 a run that failed (divergence, I/O), 2 usage or configuration error.
+// Exit codes, the same for every verb (docs/cli.md): 0 success; 1 a run that failed (divergence,
+// a limit, an engine error) or an I/O error while working; 2 usage or configuration error
+// (nothing run); 128 + N interrupted by signal N.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
+#include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -18,6 +24,7 @@
 #include "output.h"
 #include "plants.h"
 #include "pool.h"
+#include "progress.h"
 #include "runner.h"
 #include "safe_output.h"
 #include "scenario_yaml.h"
@@ -78,21 +85,27 @@ bool KnownNames(const std::string& where, const std::string& what, const std::ve
   return true;
 }
 
+// -q / -v of every verb.
+struct Common {
+  bool quiet = false, verbose = false;
+};
+
 struct RunArgs {
   std::string config, plant, controller, out, video;
   std::vector<std::string> sets;
-  bool force = false, quiet = false, out_given = false;
+  bool force = false, out_given = false;
 };
 
-int CmdValidate(const std::string& config, const std::vector<std::string>& sets, bool print) {
+int CmdValidate(const std::string& config, const std::vector<std::string>& sets, bool print, const Common& c) {
   try {
     const wmr::Scenario s = wmr::LoadScenarioFile(config, sets);
     if (print) {
       std::cout << wmr::EmitScenario(s);
       return kOk;
     }
-    std::cout << config << ": ok (" << s.name << ", controller " << s.controller << ", plant "
-              << s.plant.type << ")\n";
+    if (!c.quiet)
+      std::cout << config << ": ok (" << s.name << ", controller " << s.controller << ", plant " << s.plant.type
+                << ")\n";
     return kOk;
   } catch (const wmr::ConfigError& e) {
     std::cerr << e.what() << "\n";
@@ -100,17 +113,28 @@ int CmdValidate(const std::string& config, const std::vector<std::string>& sets,
   }
 }
 
-void PrintRun(const wmr::Scenario& s, const wmr::RunResult& r, const std::string& out, const std::string& video) {
+void PrintRun(const wmr::Scenario& s, const wmr::RunResult& r, const std::string& out, const std::string& video,
+              bool verbose) {
   std::printf("%s: %s on %s, %.3g s simulated in %.3g s -> %s\n", s.name.c_str(), s.controller.c_str(),
               s.plant.type.c_str(), r.metrics.duration, r.wall_time, out.c_str());
   if (!video.empty()) std::printf("  video -> %s\n", video.c_str());
+  if (!(r.metrics.duration > 0)) {  // indices over no time are no indices
+    std::printf("  no indices: the run stopped before its first step\n");
+    return;
+  }
+  const char* over = r.complete ? "" : " (incomplete run: indices over the time simulated)";
   static const char* axes[3] = {"x", "y", "theta"};
   for (int i = 0; i < 3; ++i) {
     const auto& m = r.metrics.axis[i];
     char settling[32] = "never";
     if (m.settling_time) std::snprintf(settling, sizeof settling, "%.4g s", *m.settling_time);
-    std::printf("  %-5s rmse %.4g  ise %.4g  settling %s\n", axes[i], m.rmse, m.ise, settling);
+    std::printf("  %-5s rmse %.4g  ise %.4g  settling %s", axes[i], m.rmse, m.ise, settling);
+    if (verbose) std::printf("  iae %.4g  max |e| %.4g", m.iae, m.max_abs);
+    std::printf("%s\n", i == 0 ? over : "");
   }
+  if (verbose)
+    std::printf("  chattering %.4g N m/s  control effort %.4g N^2 m^2 s  saturated %.3g %% of steps\n", r.metrics.chattering,
+                r.metrics.control_effort, 100 * r.metrics.saturation_fraction);
 }
 
 // Every output check of `wmr run`, before any work. Throws wmr::OutputError.
@@ -134,7 +158,7 @@ void CheckRunOutputs(const RunArgs& a, const std::string& out, std::filesystem::
 int RunAndCommit(const RunArgs& a, const wmr::Scenario& s, std::unique_ptr<wmr::Plant> plant,
                  wmr::Controller& controller, const std::filesystem::path& target,
                  const std::filesystem::path& video, const std::string& out, wmr::RunResult& r,
-                 bool& video_written) {
+                 bool& video_written, bool quiet) {
   // the video is finished under a hidden name and moved to --video only once the run directory
   // is in place: a run that fails to commit leaves no video and overwrites none
   const std::filesystem::path video_tmp =
@@ -147,7 +171,7 @@ int RunAndCommit(const RunArgs& a, const wmr::Scenario& s, std::unique_ptr<wmr::
       r = wmr::Simulate(s, *plant, controller, nullptr, &csv);
     } else {
       plant.reset();
-      r = wmr::RunWithVideo(s, video_tmp.string(), isatty(STDERR_FILENO), &csv);
+      r = wmr::RunWithVideo(s, video_tmp.string(), !quiet, &csv);
     }
     csv.Close();
     wmr::WriteRunFiles(stage.dir().string(), s, r);
@@ -169,7 +193,7 @@ int RunAndCommit(const RunArgs& a, const wmr::Scenario& s, std::unique_ptr<wmr::
   return -1;
 }
 
-int CmdRun(const RunArgs& a) {
+int CmdRun(const RunArgs& a, const Common& c) {
   if ((!a.controller.empty() && !KnownNames("wmr run", "controller", {a.controller}, wmr::ControllerNames())) ||
       (!a.plant.empty() && !KnownNames("wmr run", "or unavailable plant", {a.plant}, wmr::PlantNames())))
     return kUsage;
@@ -215,9 +239,10 @@ int CmdRun(const RunArgs& a) {
 
   wmr::RunResult r;
   bool video_written = false;
-  if (const int code = RunAndCommit(a, s, std::move(plant), *controller, target, video, out, r, video_written); code >= 0)
+  if (const int code = RunAndCommit(a, s, std::move(plant), *controller, target, video, out, r, video_written, c.quiet);
+      code >= 0)
     return code;
-  if (!a.quiet) PrintRun(s, r, out, video_written ? a.video : std::string());
+  if (!c.quiet) PrintRun(s, r, out, video_written ? a.video : std::string(), c.verbose);
   if (!r.complete) {
     std::cerr << "wmr run: " << s.name << " stopped at t = " << r.failure_time << " s: " << r.failure
               << " (results so far in " << out << ", marked incomplete"
@@ -227,14 +252,17 @@ int CmdRun(const RunArgs& a) {
   return kOk;
 }
 
-int CmdCompare(wmr::CompareOptions o) {
+int CmdCompare(wmr::CompareOptions o, const Common& c) {
   if (!KnownNames("wmr compare", "controller", o.controllers, wmr::ControllerNames()) ||
       !KnownNames("wmr compare: --video-for", "controller", o.video_for, wmr::ControllerNames()) ||
       !KnownNames("wmr compare", "or unavailable plant", o.plants, wmr::PlantNames()))
     return kUsage;
+  wmr::Progress progress("compare", "runs", wmr::Progress::ModeFor(c.quiet), c.verbose);
+  o.progress = &progress;
   wmr::CompareResult r;
   try {
     r = wmr::RunCompare(o);
+    progress.Finish();
   } catch (const wmr::ConfigError& e) {
     std::cerr << e.what() << "\n";
     return kUsage;
@@ -260,13 +288,15 @@ int CmdCompare(wmr::CompareOptions o) {
                 << "\n";
     }
   }
-  std::printf("%s", wmr::FormatTableMd(r).c_str());
-  std::printf("\ncompare: %zu runs (%d complete, %d failed) in %.3g s -> %s/table.md\n", r.runs.size(), complete,
-              failed, r.wall_time, o.out.c_str());
+  if (!c.quiet) {
+    std::printf("%s", wmr::FormatTableMd(r).c_str());
+    std::printf("\ncompare: %zu runs (%d complete, %d failed) in %.3g s -> %s/table.md\n", r.runs.size(), complete,
+                failed, r.wall_time, o.out.c_str());
+  }
   return Interrupted(failed ? kRunFailed : kOk);
 }
 
-int CmdBench(const wmr::BenchOptions& o, const std::string& json, bool force) {
+int CmdBench(wmr::BenchOptions o, const std::string& json, bool force, const Common& c) {
   std::filesystem::path json_path;
   if (!json.empty()) {
     try {  // checked before the minutes of measuring
@@ -278,13 +308,17 @@ int CmdBench(const wmr::BenchOptions& o, const std::string& json, bool force) {
     }
   }
   std::vector<wmr::BenchFigure> figs;
+  wmr::Progress progress("bench", "parts", wmr::Progress::ModeFor(c.quiet), c.verbose);
+  o.progress = &progress;
   try {
     figs = wmr::RunBench(o);
+    progress.Finish();
   } catch (const std::exception& e) {
+    progress.Finish();
     std::cerr << "wmr bench: " << e.what() << "\n";
     return Interrupted(kRunFailed);
   }
-  std::printf("%s", wmr::FormatBenchTable(figs).c_str());
+  if (!c.quiet) std::printf("%s", wmr::FormatBenchTable(figs).c_str());
   if (!json.empty()) {
     try {
       wmr::WriteFileAtomic(json_path.string(), wmr::FormatBenchJson(figs, o));
@@ -296,7 +330,7 @@ int CmdBench(const wmr::BenchOptions& o, const std::string& json, bool force) {
   return kOk;
 }
 
-int CmdSweep(wmr::SweepOptions o, const std::string& shard) {
+int CmdSweep(wmr::SweepOptions o, const std::string& shard, const Common& c) {
   if (!shard.empty()) {
     int k = -1, n = 0;
     char extra;
@@ -310,9 +344,12 @@ int CmdSweep(wmr::SweepOptions o, const std::string& shard) {
   if (!KnownNames("wmr sweep", "controller", o.controllers, wmr::ControllerNames()) ||
       !KnownNames("wmr sweep", "or unavailable plant", o.plants, wmr::PlantNames()))
     return kUsage;
+  wmr::Progress progress("sweep", "runs", wmr::Progress::ModeFor(c.quiet), c.verbose);
+  o.progress = &progress;
   wmr::SweepOutcome r;
   try {
     r = wmr::RunSweep(o);
+    progress.Finish();
   } catch (const wmr::ConfigError& e) {
     std::cerr << e.what() << "\n";
     return kUsage;
@@ -326,17 +363,24 @@ int CmdSweep(wmr::SweepOptions o, const std::string& shard) {
     std::cerr << "wmr sweep: " << e.what() << "\n";
     return kRunFailed;
   }
-  std::printf("sweep: %ld runs in this shard, %ld already done, %ld run now (%ld failed) -> %s/results.jsonl\n",
-              r.total, r.done_before, r.ran, r.failed, r.out.c_str());
+  if (!c.quiet)
+    std::printf("sweep: %ld runs in this shard, %ld already done, %ld run now (%ld failed) -> %s/results.jsonl\n",
+                r.total, r.done_before, r.ran, r.failed, r.out.c_str());
   if (r.interrupted) {
     std::printf("sweep: interrupted; run the same command again to resume\n");
     return Interrupted(kRunFailed);
   }
-  std::printf("sweep: summary in %s/table.md\n", r.out.c_str());
+  if (!c.quiet) std::printf("sweep: summary in %s/table.md\n", r.out.c_str());
+  // the rule of every verb: a failed run is exit 1 (its line is in results.jsonl all the same)
+  if (const long failed = r.failed + r.failed_before; failed > 0) {
+    std::cerr << "wmr sweep: " << failed << " of " << r.total << " runs failed (\"complete\": false in "
+              << r.out << "/results.jsonl; failure rates in table.md)\n";
+    return kRunFailed;
+  }
   return kOk;
 }
 
-int CmdMerge(const std::vector<std::string>& dirs, const std::string& out, bool force) {
+int CmdMerge(const std::vector<std::string>& dirs, const std::string& out, bool force, const Common& c) {
   try {
     wmr::MergeSweeps(dirs, out, force);
   } catch (const wmr::OutputError& e) {
@@ -346,7 +390,9 @@ int CmdMerge(const std::vector<std::string>& dirs, const std::string& out, bool 
     std::cerr << "wmr merge: " << e.what() << "\n";
     return kRunFailed;
   }
-  std::printf("merge: %zu shard directories -> %s/results.jsonl, %s/table.md\n", dirs.size(), out.c_str(), out.c_str());
+  if (!c.quiet)
+    std::printf("merge: %zu shard directories -> %s/results.jsonl, %s/table.md\n", dirs.size(), out.c_str(),
+                out.c_str());
   return kOk;
 }
 
@@ -374,6 +420,7 @@ struct Args {
   std::string merge_out;
   bool merge_force = false;
   bool list_json = false;
+  Common common;  // -q / -v: only the one verb that runs sets them
 };
 
 // The scenario `wmr view` shows: a run directory's own (replayed as it was), or a config with
@@ -456,6 +503,22 @@ int CmdView(const ViewArgs& a, bool at_given) {
   }
 }
 
+// -q and -v, on every verb.
+void AddCommon(CLI::App* cmd, Common& c) {
+  auto* q = cmd->add_flag("-q,--quiet", c.quiet, "Print nothing but errors and failed runs (no progress, no summary)");
+  cmd->add_flag("-v,--verbose", c.verbose, "Say more: every index (run), a line per finished run (compare, sweep), "
+                                           "a line per part (bench)")
+      ->excludes(q);
+}
+
+// A list option of names, comma- or space-separated (see JoinLists).
+CLI::Option* AddNames(CLI::App* cmd, const std::string& name, std::vector<std::string>& v, const std::string& help) {
+  return cmd->add_option(name, v, help + "; comma- or space-separated")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->type_name("NAME[,NAME...]");
+}
+
 CLI::App* AddView(CLI::App& app, ViewArgs& v) {
   auto* cmd = app.add_subcommand("view", "Watch a scenario live in a window (mujoco), or replay a run directory");
   cmd->add_option("target", v.target, "Scenario YAML file (run live), or a run directory (replayed and checked)")
@@ -475,12 +538,11 @@ CLI::App* AddRun(CLI::App& app, RunArgs& run) {
   cmd->add_option("--plant", run.plant, "Plant: " + Join(wmr::PlantNames()) + " (default: the scenario's)");
   cmd->add_option("--controller", run.controller,
                   "Controller: " + Join(wmr::ControllerNames()) + " (default: the scenario's)");
-  cmd->add_option("--out", run.out, "Output directory (default: results/runs/NAME-CONTROLLER-PLANT)");
+  cmd->add_option("-o,--out", run.out, "Output directory (default: results/runs/NAME-CONTROLLER-PLANT)");
   cmd->add_option("--set", run.sets, "Override a scenario key, e.g. --set time.duration=5 (repeatable)")
       ->allow_extra_args(false);
   cmd->add_option("--video", run.video, "Render the run to this MP4 (mujoco plant; settings: scenario's video:)");
   cmd->add_flag("--force", run.force, "Replace an existing output directory");
-  cmd->add_flag("--quiet", run.quiet, "Print nothing on success");
   return cmd;
 }
 
@@ -497,14 +559,11 @@ CLI::App* AddCompare(CLI::App& app, wmr::CompareOptions& cmp) {
   auto* cmd = app.add_subcommand(
       "compare", "Run scenarios x controllers x plants in parallel and write table.md, table.csv (and gap.md)");
   cmd->add_option("configs", cmp.configs, "Scenario YAML files")->required();
-  cmd->add_option("--controllers", cmp.controllers, "Comma-separated (default: all: " + Join(wmr::ControllerNames()) + ")")
-      ->delimiter(',')->allow_extra_args(false);
-  cmd->add_option("--plants", cmp.plants, "Comma-separated (default: all: " + Join(wmr::PlantNames()) + ")")
-      ->delimiter(',')->allow_extra_args(false);
-  cmd->add_option("--out", cmp.out, "Output directory (default: results/runs/compare)");
-  cmd->add_option("--video-for", cmp.video_for, "Comma-separated controllers whose mujoco runs also write video.mp4")
-      ->delimiter(',')->allow_extra_args(false);
-  cmd->add_option("--jobs", cmp.jobs, "Parallel runs (default: one per core)")->check(CLI::Range(0, wmr::kMaxJobs));
+  AddNames(cmd, "--controllers", cmp.controllers, "Controllers (default: all: " + Join(wmr::ControllerNames()) + ")");
+  AddNames(cmd, "--plants", cmp.plants, "Plants (default: all: " + Join(wmr::PlantNames()) + ")");
+  cmd->add_option("-o,--out", cmp.out, "Output directory (default: results/runs/compare)");
+  AddNames(cmd, "--video-for", cmp.video_for, "Controllers whose mujoco runs also write video.mp4");
+  cmd->add_option("-j,--jobs", cmp.jobs, "Parallel runs (default: one per core)")->check(CLI::Range(0, wmr::kMaxJobs));
   cmd->add_option("--set", cmp.sets, "Override a key in every scenario (repeatable)")->allow_extra_args(false);
   cmd->add_flag("--force", cmp.force, "Replace an existing output directory");
   return cmd;
@@ -515,7 +574,7 @@ CLI::App* AddBench(CLI::App& app, Args& a) {
   cmd->add_option("--json", a.bench_json, "Also write the figures to this JSON file");
   cmd->add_flag("--force", a.bench_force, "Replace an existing --json file");
   cmd->add_flag("--quick", a.bench.quick, "A few seconds: every figure produced, none meaningful (smoke test)");
-  cmd->add_option("--jobs", a.bench.jobs, "Parallel jobs for the compare speed-up (default: one per core)")
+  cmd->add_option("-j,--jobs", a.bench.jobs, "Parallel jobs for the compare speed-up (default: one per core)")
       ->check(CLI::Range(0, wmr::kMaxJobs));
   return cmd;
 }
@@ -525,10 +584,10 @@ CLI::App* AddSweep(CLI::App& app, Args& a) {
   wmr::SweepOptions& s = a.sweep;
   cmd->add_option("sweep", s.file, "Sweep YAML file (configs/sweeps/)")->required();
   cmd->add_option("--draws", s.draws, "Number of draws (default: the file's)")->check(CLI::PositiveNumber);
-  cmd->add_option("--controllers", s.controllers, "Comma-separated (default: the file's)")->delimiter(',')->allow_extra_args(false);
-  cmd->add_option("--plants", s.plants, "Comma-separated (default: the file's)")->delimiter(',')->allow_extra_args(false);
-  cmd->add_option("--out", s.out, "Output directory (default: results/runs/sweep-NAME); reused to resume");
-  cmd->add_option("--jobs", s.jobs, "Parallel runs (default: one per core)")->check(CLI::Range(0, wmr::kMaxJobs));
+  AddNames(cmd, "--controllers", s.controllers, "Controllers (default: the file's)");
+  AddNames(cmd, "--plants", s.plants, "Plants (default: the file's)");
+  cmd->add_option("-o,--out", s.out, "Output directory (default: results/runs/sweep-NAME); reused to resume");
+  cmd->add_option("-j,--jobs", s.jobs, "Parallel runs (default: one per core)")->check(CLI::Range(0, wmr::kMaxJobs));
   cmd->add_option("--shard", a.sweep_shard, "Run only draws with index % N == K (K/N)");
   return cmd;
 }
@@ -536,7 +595,7 @@ CLI::App* AddSweep(CLI::App& app, Args& a) {
 CLI::App* AddMerge(CLI::App& app, Args& a) {
   auto* cmd = app.add_subcommand("merge", "Combine sweep shard directories, checking nothing is missing or doubled");
   cmd->add_option("dirs", a.merge_dirs, "Shard directories")->required();
-  cmd->add_option("--out", a.merge_out, "Merged output directory")->required();
+  cmd->add_option("-o,--out", a.merge_out, "Merged output directory")->required();
   cmd->add_flag("--force", a.merge_force, "Replace an existing merged directory (one wmr wrote)");
   return cmd;
 }
@@ -551,6 +610,54 @@ int CmdList(bool json) {
   if (json) std::cout << wmr::ListJson().dump(2) << "\n";
   else std::cout << wmr::ListText();
   return kOk;
+}
+
+bool EndsWith(const std::string& s, const std::string& end) {
+  return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
+}
+
+// The arguments with every list option's names joined by commas: `--controllers hsmc kanayama
+// a.yaml` is `--controllers hsmc,kanayama a.yaml`. A list takes the words after it up to an
+// option (-...) or a file argument: after its first name, a word that is not a known name and
+// ends in .yaml or .yml or names an existing file or folder ends the list. An unknown name is
+// kept, so that it is reported with the valid ones.
+std::vector<std::string> JoinLists(int argc, char** argv) {
+  const std::map<std::string, std::function<std::vector<std::string>()>> lists = {
+      {"--controllers", wmr::ControllerNames}, {"--video-for", wmr::ControllerNames}, {"--plants", wmr::PlantNames}};
+  std::vector<std::string> out;
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    const std::string opt = arg.substr(0, arg.find('='));
+    const auto list = lists.find(opt);
+    if (list == lists.end() || (opt == arg && (i + 1 >= argc || argv[i + 1][0] == '-'))) {
+      out.push_back(arg);
+      continue;
+    }
+    const auto names = list->second();
+    const auto known = [&](const std::string& w) {
+      std::stringstream parts(w);
+      std::string p;
+      while (std::getline(parts, p, ','))
+        if (std::find(names.begin(), names.end(), p) == names.end()) return false;
+      return true;
+    };
+    std::string value = opt == arg ? argv[++i] : arg.substr(opt.size() + 1);
+    std::error_code ec;
+    while (i + 1 < argc && argv[i + 1][0] != '-' &&
+           (known(argv[i + 1]) || !(EndsWith(argv[i + 1], ".yaml") || EndsWith(argv[i + 1], ".yml") ||
+                                    std::filesystem::exists(argv[i + 1], ec))))
+      value += std::string(",") + argv[++i];
+    out.push_back(opt + "=" + value);
+  }
+  return out;
+}
+
+// `wmr NAME` with no such verb: say which there are.
+bool KnownVerb(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return true;
+  std::vector<std::string> verbs;
+  for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; })) verbs.push_back(sub->get_name());
+  return KnownNames("wmr", "verb", {argv[1]}, verbs);
 }
 
 }  // namespace
@@ -568,8 +675,13 @@ int main(int argc, char** argv) {
   auto* cmd_merge = AddMerge(app, a);
   auto* cmd_list = AddList(app, a);
   auto* cmd_view = AddView(app, a.view);
+  for (auto* cmd : {cmd_run, cmd_validate, cmd_compare, cmd_bench, cmd_sweep, cmd_merge, cmd_list, cmd_view})
+    AddCommon(cmd, a.common);
+  if (!KnownVerb(app, argc, argv)) return kUsage;
+  std::vector<std::string> args = JoinLists(argc, argv);
+  std::reverse(args.begin(), args.end());  // CLI11 takes a vector last argument first
   try {
-    app.parse(argc, argv);
+    app.parse(args);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -580,12 +692,13 @@ int main(int argc, char** argv) {
   }
   InstallSignalHandlers();
   a.run.out_given = cmd_run->count("--out") > 0;
-  if (*cmd_run) return CmdRun(a.run);
-  if (*cmd_validate) return CmdValidate(a.vconfig, a.vsets, a.vprint);
-  if (*cmd_compare) return CmdCompare(a.cmp);
-  if (*cmd_bench) return CmdBench(a.bench, a.bench_json, a.bench_force);
-  if (*cmd_sweep) return CmdSweep(a.sweep, a.sweep_shard);
-  if (*cmd_merge) return CmdMerge(a.merge_dirs, a.merge_out, a.merge_force);
+  const Common& c = a.common;
+  if (*cmd_run) return CmdRun(a.run, c);
+  if (*cmd_validate) return CmdValidate(a.vconfig, a.vsets, a.vprint, c);
+  if (*cmd_compare) return CmdCompare(a.cmp, c);
+  if (*cmd_bench) return CmdBench(a.bench, a.bench_json, a.bench_force, c);
+  if (*cmd_sweep) return CmdSweep(a.sweep, a.sweep_shard, c);
+  if (*cmd_merge) return CmdMerge(a.merge_dirs, a.merge_out, a.merge_force, c);
   if (*cmd_list) return CmdList(a.list_json);
   if (*cmd_view) return CmdView(a.view, cmd_view->count("--at") > 0);
   return kUsage;

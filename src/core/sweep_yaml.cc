@@ -140,8 +140,11 @@ SweepSpec LoadSweepFile(const std::string& path) {
   if (ValidUtf8(sw.name))  // else Str has said so
     if (const std::string why = NameProblem(sw.name); !why.empty()) ctx.Add("name", nullptr, why);
   const auto names = ControllerNames();
+  std::string valid;
+  for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
   for (const auto& c : sw.controllers)
-    if (std::find(names.begin(), names.end(), c) == names.end()) ctx.Add("controllers", nullptr, "unknown controller '" + c + "'");
+    if (std::find(names.begin(), names.end(), c) == names.end())
+      ctx.Add("controllers", nullptr, "unknown controller '" + c + "' (valid: " + valid + ")");
   for (const auto& p : sw.plants)
     if (p != "analytic" && p != "mujoco") ctx.Add("plants", nullptr, "unknown plant '" + p + "' (valid: analytic, mujoco)");
   // the base is relative to the sweep file

@@ -1,24 +1,19 @@
 #include "video.h"
 
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 
 namespace wmr {
 
-namespace {
-double Now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-}  // namespace
-
 VideoRecorder::VideoRecorder(const Scenario& s, MujocoPlant& plant, const std::string& path, GhostTrack ghost,
                              bool progress)
-    : s_(s), plant_(plant), scene_(s, plant.model(), std::move(ghost)), progress_(progress) {
+    : s_(s), plant_(plant), scene_(s, plant.model(), std::move(ghost)) {
   renderer_ = MakeOffscreenRenderer(plant.mutable_model(), RenderSettings{s.video.width, s.video.height, s.video.multisample});
   encoder_ = std::make_unique<VideoEncoder>(path, s.video.width, s.video.height, s.video.fps, s.video.crf);
   total_frames_ = static_cast<long>(std::floor(s.time.duration * s.video.fps + 1e-9)) + 1;
-  wall_start_ = Now();
+  if (progress) {
+    progress_ = std::make_unique<Progress>("video", "frames", Progress::ModeFor(false));
+    progress_->Start(total_frames_);
+  }
 }
 
 VideoRecorder::~VideoRecorder() = default;
@@ -44,21 +39,14 @@ void VideoRecorder::Frame(const StepInfo& info) {
       renderer_->Render(scene_.scene(), RunScene::OverlayLabels(), scene_.OverlayValues(at).c_str(), error, sizeof error);
   if (!frame) throw VideoError(std::string("video: ") + error);
   encoder_->Write(frame);
-  if (progress_) ReportProgress();
-}
-
-// After two seconds of wall time, on stderr.
-void VideoRecorder::ReportProgress() const {
-  if (Now() - wall_start_ <= 2.0) return;
-  std::fprintf(stderr, "\rvideo: %3ld%% (%ld/%ld frames)", 100 * (next_frame_ + 1) / total_frames_, next_frame_ + 1,
-               total_frames_);
-  if (next_frame_ + 1 == total_frames_) std::fprintf(stderr, "\n");
+  if (progress_) progress_->Done();
 }
 
 void VideoRecorder::Finish() {
   if (!error_.empty()) throw VideoError(error_);
   if (!encoder_) throw VideoError("video: nothing recorded");
   encoder_->Finish();
+  if (progress_) progress_->Finish();
 }
 
 }  // namespace wmr

@@ -10,6 +10,7 @@
 
 #include "encoder.h"
 #include "mujoco_plant.h"
+#include "progress.h"
 #include "render_plugin.h"
 #include "runner.h"
 #include "scenario.h"
@@ -20,7 +21,7 @@ namespace wmr {
 class VideoRecorder final : public StepListener {
  public:
   VideoRecorder(const Scenario& s, MujocoPlant& plant, const std::string& path, GhostTrack ghost,
-                bool progress);
+                bool progress);  // progress: frames done, rate and ETA on stderr
   ~VideoRecorder() override;
   void OnStep(const StepInfo& info) override;
   // Ends encoding; throws VideoError (also for an error raised while recording).
@@ -28,7 +29,6 @@ class VideoRecorder final : public StepListener {
 
  private:
   void Frame(const StepInfo& info);
-  void ReportProgress() const;
 
   const Scenario& s_;
   MujocoPlant& plant_;
@@ -36,8 +36,7 @@ class VideoRecorder final : public StepListener {
   std::unique_ptr<FrameRenderer> renderer_;
   std::unique_ptr<VideoEncoder> encoder_;
   long next_frame_ = 0, total_frames_ = 0;
-  bool progress_;
-  double wall_start_ = 0;
+  std::unique_ptr<Progress> progress_;  // frames rendered, on stderr (null: none)
   std::string error_;
 };
 
