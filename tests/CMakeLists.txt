@@ -22,6 +22,7 @@ wmr_gtest(core_tests LINK wmr_core SOURCES
   metrics_test.cc
   noise_delay_test.cc
   observer_test.cc
+  progress_test.cc
   reference_test.cc
   runner_test.cc
   scenario_yaml_test.cc
@@ -30,6 +31,7 @@ wmr_gtest(core_tests LINK wmr_core SOURCES
 
 add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_smoke.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_conventions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_conventions_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+add_test(NAME progress_lines COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/progress_lines_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 # every example with every controller on both plants, full length, final error bounded
 add_test(NAME examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/examples_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 # renders every figure script on short real runs; the defect check catches planted defects

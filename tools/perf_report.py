@@ -172,6 +172,11 @@ def other_targets(get, bench):
     sw = get("sweep throughput")
     if sw:
         w(f"- **Sweep throughput: {sw['value']:.2f}x** the single-run rate ({sw['note']}; {'met' if sw['met'] else 'missed'}).")
+    pr, pf, pn = get("progress update / one sweep run"), get("progress update / one rendered frame"), get("progress update, live")
+    if pr and pf and pn:
+        w(f"- **Progress lines: {pr['value']:.2g} % of a sweep run, {pf['value']:.2g} % of a rendered frame** (target at most")
+        w(f"  0.01 % each, {'met' if pr['met'] and pf['met'] else 'missed'}): one update (an atomic add and a clock read, the line redrawn at")
+        w(f"  most ten times a second) takes {pn['value']:.0f} ns, once per finished run or frame.")
     s = get("compare speed-up")
     w(f"- **compare speed-up: {s['value']:.2f}x** ({s['note']}; {'met' if s['met'] else 'missed'}). The 16 runs are")
     w("  independent; what remains is the uneven length of the runs (a MuJoCo run is several analytic")
