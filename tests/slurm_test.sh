@@ -2,12 +2,13 @@
 # docs/sweeps.md's Slurm recipe (tools/slurm/sweep.sbatch) on a real single-node Slurm that this
 # test starts in a scratch folder and stops by PID: its own munge key and munged, slurmctld and
 # slurmd for this host with its CPUs, on free ports of 127.0.0.1. A 4-task array of a small sweep, the merge
-# job after it (afterok), and the merged table and JSON lines byte-compared with the unsharded
-# sweep. Needs root (slurmd launches the jobs) and Debian's slurm-wlm and munge (tools/setup.sh).
+# job after it (afterok) and the plot job after that, every job completed, the logs named, and the
+# merged table and JSON lines byte-compared with the unsharded sweep. Needs root (slurmd launches
+# the jobs) and Debian's slurm-wlm and munge (tools/setup.sh --tests); ctest label "slurm".
 set -u
 wmr="$(realpath "$1")"; src="$(cd "$2" && pwd)"
 for b in munged mungekey slurmctld slurmd sbatch squeue sinfo scontrol; do
-  command -v "$b" > /dev/null || { echo "FAIL $b is not installed (tools/setup.sh installs slurm-wlm and munge)"; exit 1; }
+  command -v "$b" > /dev/null || { echo "FAIL $b is not installed (tools/setup.sh --tests installs slurm-wlm and munge)"; exit 1; }
 done
 [ "$(id -u)" -eq 0 ] || { echo "FAIL slurmd must start as root to launch jobs"; exit 1; }
 tmp="$(mktemp -d)"
@@ -84,16 +85,22 @@ cmds="$(recipe "Slurm")"
 [ -n "$cmds" ] || die "no '# Slurm:' recipe in docs/sweeps.md"
 (cd "$tmp/ws" && sweep=small.yaml n=4 bash -euo pipefail -c "$cmds") > "$tmp/submit.out" 2>&1 ||
   { cat "$tmp/submit.out"; die "the recipe failed"; }
-merge_job="$(sed -n 's/^Submitted batch job \([0-9]*\)$/\1/p' "$tmp/submit.out" | tail -1)"
-[ -n "$merge_job" ] || { cat "$tmp/submit.out"; die "no merge job id in the recipe's output"; }
+last_job="$(sed -n 's/^Submitted batch job \([0-9]*\)$/\1/p' "$tmp/submit.out" | tail -1)"
+[ -n "$last_job" ] || { cat "$tmp/submit.out"; die "no job id in the recipe's output"; }
 for _ in $(seq 300); do
   [ -z "$(squeue -h -o %i 2> /dev/null)" ] && break
   sleep 0.2
 done
 [ -z "$(squeue -h -o %i)" ] || { squeue; die "jobs still queued after 60 s"; }
-state="$(scontrol show job "$merge_job" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p')"
+# every job of the recipe completed: 4 array tasks, the merge and the plots
+states="$(scontrol -o show job | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p' | sort | uniq -c | xargs)"
 fail=0
-[ "$state" = COMPLETED ] || { echo "FAIL merge job $merge_job ended $state"; cat "$tmp"/ws/slurm-*.out; fail=1; }
+[ "$states" = "6 COMPLETED" ] || { echo "FAIL jobs ended: $states (want 6 COMPLETED)"; cat "$tmp"/ws/slurm-*.out; fail=1; }
+# the merge's and the plots' logs are named without an array index
+ls "$tmp"/ws/slurm-wmr-sweep-merge-*.out "$tmp"/ws/slurm-wmr-sweep-report-*.out > /dev/null 2>&1 ||
+  { echo "FAIL no slurm-wmr-sweep-merge-JOB.out and -report-JOB.out:"; ls "$tmp/ws"; fail=1; }
+ls "$tmp"/ws/slurm-*_4294967294.out > /dev/null 2>&1 && { echo "FAIL a log named with %a outside an array"; fail=1; }
+[ -s "$tmp/ws/sweep/merged/boxplots.png" ] || { echo "FAIL the report job drew no sweep/merged/boxplots.png"; fail=1; }
 # the array's tasks ran (one job record each) and every shard is there
 [ "$(ls -d "$tmp/ws"/sweep/shard-* 2> /dev/null | wc -l)" -eq 4 ] || { echo "FAIL not 4 shard directories"; fail=1; }
 [ -d "$tmp/ws/sweep/merged" ] && { same_as_unsharded "$tmp/ws/sweep/merged" || fail=1; }
