@@ -25,7 +25,9 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(GTest REQUIRED)
+# Test-only: tools/setup.sh --tests installs GoogleTest and Google Benchmark; without them the
+# main job builds wmr, its libraries and the Python module, and no tests.
+find_package(GTest QUIET)
 # Debian's mujoco target lists /usr/include/libqhull_r/, which only libqhull-dev provides
 # (tools/setup.sh installs it).
 find_package(mujoco REQUIRED)
@@ -156,7 +158,11 @@ if(TARGET mujoco_record_osmesa)
 endif()
 
 enable_testing()
-add_subdirectory(tests)
+if(GTest_FOUND)
+  add_subdirectory(tests)
+else()
+  message(STATUS "GoogleTest not found: no tests built (tools/setup.sh --tests installs the test packages)")
+endif()
 add_subdirectory(bench)
 # The Python module (python/): not in sanitizer or fuzz builds, whose runtime python3 lacks.
 if(WMR_SANITIZE OR WMR_FUZZ)

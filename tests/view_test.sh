@@ -48,7 +48,7 @@ env -u DISPLAY "$wmr" view "$line" --plant analytic 2> "$tmp/err"
 rc=$?
 ok "--plant analytic exits 2 naming --plant (got $rc)" "[ $rc -eq 2 ] && grep -q -- '--plant analytic chose analytic' '$tmp/err'"
 
-command -v xvfb-run > /dev/null || { echo "FAIL xvfb-run missing (tools/setup.sh installs xvfb)"; exit 1; }
+command -v xvfb-run > /dev/null || { echo "FAIL xvfb-run missing (tools/setup.sh --tests installs xvfb)"; exit 1; }
 xview() { xvfb-run -a -s "-screen 0 1280x800x24" "$wmr" view "$@"; }
 xview "$line" "${small[@]}" --screenshot "$tmp/shot.png" --at 2 2> "$tmp/err"
 rc=$?

@@ -9,7 +9,7 @@ seconds="${1:-60}"
 command -v clang++ >/dev/null || { echo "fuzz: clang++ is needed (apt-get install clang)" >&2; exit 2; }
 BUILD_DIR=build-fuzz BUILD_TYPE=RelWithDebInfo \
   CMAKE_ARGS="-DWMR_FUZZ=ON -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++" \
-  WMR_SETUP_TARGET=scenario_fuzz tools/setup.sh
+  WMR_SETUP_TARGET=scenario_fuzz tools/setup.sh --tests --no-slurm
 corpus="$(mktemp -d)"; trap 'rm -rf "$corpus"' EXIT
 cp configs/paper/*.yaml configs/examples/*.yaml tests/bad_configs/*.yaml "$corpus"/
 cp tests/fuzz/regressions/* "$corpus"/ 2>/dev/null || true

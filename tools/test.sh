@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Set up (packages, build), then run every test through ctest.
-#   tools/test.sh              the Release build in build/
+# Set up (the main job's and the test-only packages, build), then run every test through ctest.
+#   tools/test.sh              the Release build in build/; the Slurm recipe's test starts a
+#                              throw-away Slurm (munged, slurmctld, slurmd) and needs root
+#   tools/test.sh --no-slurm   the same without Slurm: not installed, not started (ctest -LE slurm)
 #   tools/test.sh --sanitize   the whole suite again under AddressSanitizer + UBSan (build-sanitize/)
 #   tools/test.sh --fuzz [S]   the scenario-loader fuzzer for S seconds (default 60; build-fuzz/)
 set -euo pipefail
@@ -9,13 +11,17 @@ cd "$here"
 mode="${1:-}"
 case "$mode" in
   "")
-    tools/setup.sh
+    tools/setup.sh --tests
     ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j"$(nproc)"
+    ;;
+  --no-slurm)
+    tools/setup.sh --tests --no-slurm
+    ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j"$(nproc)" -LE slurm
     ;;
   --sanitize)
     # MuJoCo, Mesa and the other system libraries are not instrumented; leaks they keep for
     # the process lifetime are suppressed in tests/lsan.supp, errors in our code are not.
-    BUILD_DIR=build-sanitize BUILD_TYPE=RelWithDebInfo CMAKE_ARGS="-DWMR_SANITIZE=ON" tools/setup.sh
+    BUILD_DIR=build-sanitize BUILD_TYPE=RelWithDebInfo CMAKE_ARGS="-DWMR_SANITIZE=ON" tools/setup.sh --tests
     export ASAN_OPTIONS="abort_on_error=0:halt_on_error=1:detect_leaks=1"
     export LSAN_OPTIONS="suppressions=$here/tests/lsan.supp:print_suppressions=0"
     export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
@@ -25,7 +31,7 @@ case "$mode" in
     tools/fuzz.sh "${2:-60}"
     ;;
   *)
-    echo "usage: tools/test.sh [--sanitize | --fuzz [SECONDS]]" >&2
+    echo "usage: tools/test.sh [--no-slurm | --sanitize | --fuzz [SECONDS]]" >&2
     exit 2
     ;;
 esac
