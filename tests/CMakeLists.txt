@@ -71,6 +71,13 @@ add_test(NAME function_length COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DI
 add_test(NAME parallel_recipe COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 add_test(NAME slurm_recipe COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 set_tests_properties(parallel_recipe slurm_recipe PROPERTIES TIMEOUT 120)
+# starts munged, slurmctld and slurmd as root: `ctest -LE slurm` (tools/test.sh --no-slurm) leaves it out
+set_tests_properties(slurm_recipe PROPERTIES LABELS "slurm")
+# tools/setup.sh's two layers: the main job's packages, and the tests' on top
+add_test(NAME setup_layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/setup_layers_test.sh ${PROJECT_SOURCE_DIR})
+# every command block of README.md and docs/*.md, as written, from a fresh copy of the tree
+add_test(NAME readme_commands COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands_test.py ${CMAKE_BINARY_DIR})
+set_tests_properties(readme_commands PROPERTIES TIMEOUT 3600)
 
 add_test(NAME render_split COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_split_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR} $<BOOL:${WMR_SANITIZE}>)
 add_test(NAME view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR} $<BOOL:${WMR_SANITIZE}>)

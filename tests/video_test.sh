@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Headless video: a short render is H.264/yuv420p with the expected frame count and duration,
-# its frames are not blank, the robot moves, the ghost changes the picture, the run's numbers
-# do not depend on rendering, a missing, failing or empty-handed ffmpeg is an error (exit 1, no
+# its frames are not blank, the robot moves, the ghost changes the picture, the reference-point
+# marker is drawn, the overlay box is opaque, the run's numbers do not depend on rendering, a missing, failing or empty-handed ffmpeg is an error (exit 1, no
 # file), and one SIGINT ends a run whose ffmpeg hangs (exit 130, ffmpeg killed, no file).
 set -u
 wmr="$1"; src="$2"
@@ -50,6 +50,34 @@ ok "ghost changes the picture" "! cmp -s $tmp/a.gray $tmp/b.gray"
 ok "rendering does not change the run" "cmp -s $tmp/a/timeseries.csv $tmp/b/timeseries.csv"
 "$wmr" run "$line" --plant mujoco --controller ahftsmc --out "$tmp/c" --quiet "${small[@]}"
 ok "same run without video" "cmp -s $tmp/a/timeseries.csv $tmp/c/timeseries.csv"
+
+# the reference-point marker and the overlay, at 640x480 (the overlay's size): the marker adds
+# dark pixels; the overlay box is opaque, so that nothing of the moving scene (path, trails,
+# floor) shows through it: its background is the same dark grey in the first and the last frame
+big=(--set video.fps=10 --set time.duration=2 --set initial.x=0.15)  # the robot off the reference
+"$wmr" run "$line" --plant mujoco --controller hsmc --video "$tmp/m1.mp4" --out "$tmp/m1" --quiet "${big[@]}"
+"$wmr" run "$line" --plant mujoco --controller hsmc --video "$tmp/m0.mp4" --out "$tmp/m0" --quiet "${big[@]}" \
+  --set video.marker=false
+ok "the marker does not change the run" "cmp -s $tmp/m1/timeseries.csv $tmp/m0/timeseries.csv"
+frames "$tmp/m1.mp4" > "$tmp/m1.gray"
+frames "$tmp/m0.mp4" > "$tmp/m0.gray"
+/usr/bin/python3 - "$tmp/m1.gray" "$tmp/m0.gray" <<'PY' > "$tmp/stats"
+import sys
+import numpy as np
+on, off = (np.frombuffer(open(p, "rb").read(), np.uint8).reshape(-1, 480, 640).astype(float) for p in sys.argv[1:3])
+darker = int(((off[10] - on[10]) > 60).sum())  # frame 10, t = 1 s: pixels the marker darkens
+box = (slice(12, 130), slice(12, 240))         # inside the overlay's box
+bg = (on[0][box] < 90) & (on[-1][box] < 90)    # not text
+change = float(np.abs(on[0][box] - on[-1][box])[bg].mean())
+level = float(np.median(on[-1][box][bg]))
+floor_change = float(np.abs(on[0][300:, :] - on[-1][300:, :]).mean())  # the scene below does move
+print(darker, f"{change:.2f}", f"{level:.1f}", f"{floor_change:.2f}")
+PY
+read -r darker change level floor_change < "$tmp/stats"
+echo "video: marker darkens $darker px; overlay background changes $change grey levels (level $level) while the floor changes $floor_change"
+ok "the reference-point marker is drawn ($darker pixels darker with it)" "[ $darker -gt 150 ]"
+ok "the overlay box is opaque: its background does not change with the scene ($change < 3, floor $floor_change)" \
+  "/usr/bin/python3 -c 'import sys; sys.exit(not ($change < 3 and $floor_change > 5 and $level < 40))'"
 
 # an ffmpeg that is missing, fails, or exits 0 without writing anything: exit 1, the reason on
 # stderr, no video and no temporary

@@ -53,7 +53,10 @@ xview() { xvfb-run -a -s "-screen 0 1280x800x24" "$wmr" view "$@"; }
 xview "$line" "${small[@]}" --screenshot "$tmp/shot.png" --at 2 2> "$tmp/err"
 rc=$?
 ok "screenshot exits 0 (got $rc: $(head -c 300 "$tmp/err"))" "[ $rc -eq 0 ] && [ -s '$tmp/shot.png' ]"
-xview "$line" "${small[@]}" --set video.path=false --screenshot "$tmp/nopath.png" --at 2 2> /dev/null
+# the path with and without, at 640x480: at 320x240 the overlay box covers where it runs
+xview "$line" "${small[@]}" --set video.width=640 --set video.height=480 --screenshot "$tmp/path.png" --at 2 2> /dev/null
+xview "$line" "${small[@]}" --set video.width=640 --set video.height=480 --set video.path=false --screenshot "$tmp/nopath.png" \
+  --at 2 2> /dev/null
 "$wmr" run "$line" --plant mujoco "${small[@]}" --video "$tmp/v.mp4" --out "$tmp/run" --quiet
 frame() { ffmpeg -v error -i "$tmp/v.mp4" -vf "select=eq(n\\,$1)" -vframes 1 "$tmp/frame$1.png"; }
 frame 20; frame 0
@@ -61,16 +64,17 @@ frame 20; frame 0
 import subprocess, sys
 import numpy as np
 tmp = sys.argv[1]
-def load(name):
+def load(name, h=240, w=320):
     raw = subprocess.run(["ffmpeg", "-v", "error", "-i", f"{tmp}/{name}", "-f", "rawvideo", "-pix_fmt", "rgb24", "-"],
                          capture_output=True, check=True).stdout
-    return np.frombuffer(raw, np.uint8).reshape(240, 320, 3).astype(float)
-shot, nopath, f20, f0 = (load(n) for n in ("shot.png", "nopath.png", "frame20.png", "frame0.png"))
+    return np.frombuffer(raw, np.uint8).reshape(h, w, 3).astype(float)
+shot, f20, f0 = (load(n) for n in ("shot.png", "frame20.png", "frame0.png"))
+path, nopath = (load(n, 480, 640) for n in ("path.png", "nopath.png"))
 # the scene, left of the plot and above the time bar and status line
 scene = (slice(0, 240 - 40), slice(0, 170))
 d20 = np.abs(shot[scene] - f20[scene]).mean()
 d0 = np.abs(shot[scene] - f0[scene]).mean()
-path_px = int((np.abs(shot[scene] - nopath[scene]).max(axis=2) > 40).sum())
+path_px = int((np.abs(path[:440] - nopath[:440]).max(axis=2) > 40).sum())  # above the status line
 grey = shot.mean(axis=2)
 box, floor = grey[5:70, 5:110], grey[150:190, 30:150]   # the overlay's box; floor below it
 text_px = int((box > 200).sum())

@@ -183,6 +183,7 @@ struct VideoSpec {
   bool ghost = true;              // draw the analytic plant's robot, translucent
   bool trail = true;              // the robot's travelled path
   bool path = true;               // the reference path on the floor
+  bool marker = true;             // the current reference point: a pole with a ball on top
   int crf = 23;                   // x264 quality (lower = better, larger)
 
   template <class A>
@@ -201,6 +202,7 @@ struct VideoSpec {
     a.Bool(WMR_NVP(ghost), "the analytic plant's robot, translucent");
     a.Bool(WMR_NVP(trail), "the robot's travelled path");
     a.Bool(WMR_NVP(path), "the reference path on the floor");
+    a.Bool(WMR_NVP(marker), "the current reference point: a pole with a ball on top");
     a.Int(WMR_NVP(crf), 0, 51, "", "x264 quality: lower = better, larger");
   }
 };

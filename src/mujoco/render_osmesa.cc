@@ -11,6 +11,7 @@
 #include <mutex>
 #include <vector>
 
+#include "overlay_box.h"
 #include "render_plugin.h"
 
 namespace wmr {
@@ -58,6 +59,7 @@ class OsMesaRenderer final : public FrameRenderer {
     mjr_setBuffer(mjFB_OFFSCREEN, &con_);
     const mjrRect viewport{0, 0, w_, h_};
     mjr_render(viewport, &scn, &con_);
+    OverlayBackground(con_, viewport, labels, values);
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, labels, values, &con_);
     mjr_readPixels(rgb_.data(), nullptr, viewport, &con_);
     const std::size_t row = static_cast<std::size_t>(w_) * 3;

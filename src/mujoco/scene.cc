@@ -100,6 +100,7 @@ RunScene::RunScene(const Scenario& s, const mjModel* m, GhostTrack ghost)
   toggles_.path = s.video.path;
   toggles_.trail = s.video.trail;
   toggles_.ghost = s.video.ghost;
+  toggles_.marker = s.video.marker;
   mjv_defaultCamera(cam_.get());
   mjv_defaultOption(opt_.get());
   scn_.reset(new mjvScene());
@@ -177,6 +178,7 @@ void RunScene::Build(const mjModel* m, mjData* d, const SceneSample& at, bool ex
   if (extend) ExtendTrail(at);
   mjv_updateScene(m, d, opt_.get(), nullptr, cam_.get(), mjCAT_ALL, scn_.get());
   AddPathAndTrail();
+  if (toggles_.marker) AddReferenceMarker(at);
   if (!ghost_.empty()) {
     static const float kGhostTrail[4] = {0.2f, 0.45f, 0.95f, 0.6f};
     if (toggles_.ghost && toggles_.trail) Polyline(*scn_, ghost_trail_, kGhostTrail, 2.0, 0.005, 200);
@@ -193,6 +195,25 @@ void RunScene::AddPathAndTrail() {
   if (toggles_.trail) Polyline(*scn_, trail_, kTrail, 3.0, 0.004, 200);
 }
 
+// The reference point at t (the robot's position minus its error): a black pole reaching above the
+// chassis with a ball on top, so that an offset of a few centimetres shows even from above.
+void RunScene::AddReferenceMarker(const SceneSample& at) {
+  static const float kMarker[4] = {0.05f, 0.05f, 0.05f, 1.0f};
+  const double x = at.x - at.error[0], y = at.y - at.error[1], top = 0.36;
+  if (mjvGeom* pole = AddGeom(*scn_)) {
+    std::copy(kMarker, kMarker + 4, pole->rgba);
+    mjv_makeConnector(pole, mjGEOM_CYLINDER, 0.006, x, y, 0.0, x, y, top);
+  }
+  if (mjvGeom* ball = AddGeom(*scn_)) {
+    ball->type = mjGEOM_SPHERE;
+    std::fill(ball->size, ball->size + 3, 0.025f);
+    ball->pos[0] = static_cast<float>(x);
+    ball->pos[1] = static_cast<float>(y);
+    ball->pos[2] = static_cast<float>(top);
+    std::copy(kMarker, kMarker + 4, ball->rgba);
+  }
+}
+
 // The analytic run's pose at t, linearly interpolated between its log samples.
 RunScene::Pose RunScene::GhostPose(double t) const {
   const auto it = std::lower_bound(ghost_.t.begin(), ghost_.t.end(), t);
@@ -207,7 +228,8 @@ RunScene::Pose RunScene::GhostPose(double t) const {
   return p;
 }
 
-// The robot's own scene geoms (every body but the world's) moved to the ghost's pose, translucent.
+// The robot's own scene geoms (every body but the world's) moved to the ghost's pose, translucent
+// and 8 % larger: where the two robots coincide the ghost shows as a blue shell around the other.
 void RunScene::AddGhost(const mjModel* m, const mjData* d, const Pose& ghost) {
   mjvScene& scn = *scn_;
   const double* pc = d->xpos + 3 * chassis_;
@@ -227,6 +249,7 @@ void RunScene::AddGhost(const mjModel* m, const mjData* d, const Pose& ghost) {
     g->category = mjCAT_DECOR;
     g->segid = -1;
     MoveToGhost(src, pc, Rc, pg, Rg, g);
+    for (float& v : g->size) v *= 1.08f;
     g->rgba[0] = 0.55f * g->rgba[0] + 0.45f * 0.3f;
     g->rgba[1] = 0.55f * g->rgba[1] + 0.45f * 0.55f;
     g->rgba[2] = 0.55f * g->rgba[2] + 0.45f * 1.0f;

@@ -1,6 +1,6 @@
 // What a picture of a MuJoCo run shows, for the offscreen video and the viewer window alike:
-// the robot (MuJoCo's own scene of the model and data), the reference path on the floor, the
-// travelled trail, the analytic plant's robot as a translucent ghost (pose interpolated from an
+// the robot (MuJoCo's own scene of the model and data), the reference path on the floor with a
+// marker at the current reference point, the travelled trail, the analytic plant's robot as a translucent ghost (pose interpolated from an
 // analytic run of the same scenario and controller) with its own trail, an arrow for the
 // disturbance force while it acts, and the text overlay. No GL here: a FrameRenderer or the
 // viewer's window draws the mjvScene this builds.
@@ -39,7 +39,7 @@ struct SceneSample {
 
 // What is drawn; starts from the scenario's video: section (path, trail, ghost).
 struct SceneToggles {
-  bool path = true, trail = true, ghost = true, arrow = true, overlay = true;
+  bool path = true, trail = true, ghost = true, arrow = true, overlay = true, marker = true;
 };
 
 class RunScene {
@@ -74,6 +74,7 @@ class RunScene {
   void AddPathAndTrail();
   Pose GhostPose(double t) const;
   void AddGhost(const mjModel_* m, const mjData_* d, const Pose& ghost);
+  void AddReferenceMarker(const SceneSample& at);
   void AddDisturbanceArrow(const SceneSample& at);
 
   const Scenario& s_;

@@ -5,7 +5,9 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <initializer_list>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -15,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "overlay_box.h"
 #include "view_plugin.h"
 
 namespace wmr {
@@ -30,11 +33,11 @@ constexpr int kBarHeight = 14;                                 // [px] of the ti
 
 const char* kHelpKeys =
     "Space\nRight / Left\n+ / -\n0\nHome / End\n[ / ]\nclick/drag bar\nF / V / T / O\nmouse L / R / wheel\n"
-    "1 2 3 4 5 6\nF1 or H\nEsc or Q";
+    "1 2 3 4 5 6 7\nF1 or H\nEsc or Q";
 const char* kHelpText =
     "play / pause\nstep forward / back\nspeed x2 / x0.5 (0.1x - 10x)\nas fast as possible\nstart / latest\n"
     "back / ahead 1 s\nscrub along the time axis\nfollow / free / top / overview camera\nrotate / move / zoom\n"
-    "path, trail, arrow, ghost, overlay, plot\nthis help\nquit";
+    "path, trail, arrow, ghost, overlay, plot, marker\nthis help\nquit";
 
 struct Window {
   GLFWwindow* w = nullptr;
@@ -49,8 +52,8 @@ class Viewer {
   Viewer(ViewerHost& host, GLFWwindow* w) : host_(host), win_(w), err_(new mjvFigure()), tau_(new mjvFigure()) {
     mjr_defaultContext(&con_);
     mjr_makeContext(host.Model(), &con_, mjFONTSCALE_100);
-    SetUpFigure(*err_, "errors: x red, y green, theta blue", 4);
-    SetUpFigure(*tau_, "torques [N m]: right red, left green", 3);
+    SetUpFigure(*err_, "errors: x orange, y blue, theta green", {kOrange, kSkyBlue, kGreen});
+    SetUpFigure(*tau_, "torques [N m]: right blue, left red", {kBlue, kVermillion});
     glfwSetWindowUserPointer(w, this);
     glfwSetKeyCallback(w, [](GLFWwindow* w, int key, int, int act, int mods) {
       if (act != GLFW_RELEASE) static_cast<Viewer*>(glfwGetWindowUserPointer(w))->Key(key, mods);
@@ -76,7 +79,10 @@ class Viewer {
     mjvScene& scn = host_.Show(t, &labels, &values);
     mjr_setBuffer(mjFB_WINDOW, &con_);
     mjr_render(vp, &scn, &con_);
-    if (host_.Scene().toggles().overlay) mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, vp, labels.c_str(), values.c_str(), &con_);
+    if (host_.Scene().toggles().overlay) {
+      OverlayBackground(con_, vp, labels.c_str(), values.c_str());
+      mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, vp, labels.c_str(), values.c_str(), &con_);
+    }
     if (plot_) DrawPlot(vp, t);
     if (help_) mjr_overlay(mjFONT_NORMAL, mjGRID_TOPRIGHT, vp, kHelpKeys, kHelpText, &con_);
     DrawBar(vp, t);
@@ -120,22 +126,25 @@ class Viewer {
   }
 
  private:
-  // The last of `lines` marks the disturbance window.
-  static void SetUpFigure(mjvFigure& f, const char* title, int lines) {
+  // Okabe and Ito's colours, safe for colour-blind readers (the figures' palette too).
+  using Rgb = std::array<float, 3>;
+  static constexpr Rgb kOrange{0.902f, 0.624f, 0.0f}, kSkyBlue{0.337f, 0.706f, 0.914f}, kGreen{0.0f, 0.620f, 0.451f},
+      kYellow{0.941f, 0.894f, 0.259f}, kBlue{0.0f, 0.447f, 0.698f}, kVermillion{0.835f, 0.369f, 0.0f};
+
+  // One line per colour, then a yellow one marking the disturbance window.
+  static void SetUpFigure(mjvFigure& f, const char* title, std::initializer_list<Rgb> colours) {
     mjv_defaultFigure(&f);
     std::snprintf(f.title, sizeof f.title, "%s", title);
-    std::snprintf(f.xlabel, sizeof f.xlabel, "t [s]");
+    // no x label: the ticks are seconds, and the height goes to the lines
     std::snprintf(f.xformat, sizeof f.xformat, "%%.1f");
-    static const float kRgb[][3] = {{0.95f, 0.35f, 0.2f}, {0.3f, 0.8f, 0.3f}, {0.35f, 0.55f, 1.0f}, {0.9f, 0.9f, 0.2f}};
-    for (int i = 0; i < lines; ++i) {
-      const float* c = i + 1 == lines ? kRgb[3] : kRgb[i];
-      std::copy(c, c + 3, f.linergb[i]);
-    }
+    int i = 0;
+    for (const Rgb& c : colours) std::copy(c.begin(), c.end(), f.linergb[i++]);
+    std::copy(kYellow.begin(), kYellow.end(), f.linergb[i]);
     f.flg_extend = 0;
     f.range[1][0] = f.range[1][1] = 0;  // y automatic
     f.figurergba[3] = 0.6f;
     f.gridsize[0] = 6;
-    f.gridsize[1] = 5;
+    f.gridsize[1] = 3;  // three y labels: more run into each other at this height
   }
 
   void DrawPlot(const mjrRect& vp, double t) {
@@ -144,10 +153,17 @@ class Viewer {
       f->range[0][0] = static_cast<float>(std::max(0.0, t - kPlotWindow));
       f->range[0][1] = static_cast<float>(std::max(t, kPlotWindow));
     }
-    const int w = vp.width * 2 / 5, h = (vp.height - kBarHeight) * 3 / 10;
-    mjr_figure({vp.width - w, kBarHeight + h, w, h}, err_.get(), &con_);
-    mjr_figure({vp.width - w, kBarHeight, w, h}, tau_.get(), &con_);
+    // at the right, above the status line (which keeps the whole width), wide enough for the
+    // titles (280 px) and clear of the overlay box at the top left (250 px)
+    const int bottom = kBarHeight + StatusHeight();
+    const int w = std::min(std::max(vp.width / 3, 280), vp.width - 260), h = std::max(vp.height - bottom, 0) * 3 / 10;
+    if (w < 200 || h < 80) return;  // a window too small for a readable plot shows the scene alone
+    mjr_figure({vp.width - w, bottom + h, w, h}, err_.get(), &con_);
+    mjr_figure({vp.width - w, bottom, w, h}, tau_.get(), &con_);
   }
+
+  // [px] of the one-line status overlay above the time bar (mjr_overlay's margins and box)
+  int StatusHeight() const { return con_.charHeight + 15; }
 
   // The time bar: the whole run, what is simulated, and where the view is.
   void DrawBar(const mjrRect& vp, double t) {
@@ -192,6 +208,7 @@ class Viewer {
       case GLFW_KEY_4: tg.ghost = !tg.ghost; break;
       case GLFW_KEY_5: tg.overlay = !tg.overlay; break;
       case GLFW_KEY_6: plot_ = !plot_; break;
+      case GLFW_KEY_7: tg.marker = !tg.marker; break;
       case GLFW_KEY_F1: case GLFW_KEY_H: help_ = !help_; break;
       case GLFW_KEY_ESCAPE: case GLFW_KEY_Q: glfwSetWindowShouldClose(win_, 1); break;
       default: (void)mods;
