@@ -21,7 +21,7 @@ struct BenchFigure {
 };
 
 struct BenchOptions {
-  bool quick = false;  // a few seconds: every figure produced, none meaningful
+  bool quick = false;  // short (half a minute on 2 cores): every figure produced, none meaningful
   int jobs = 0;        // compare speed-up against this many jobs (0: one per core)
   Progress* progress = nullptr;  // sections done (and a note per section); null: none
 };

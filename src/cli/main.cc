@@ -573,7 +573,7 @@ CLI::App* AddBench(CLI::App& app, Args& a) {
   auto* cmd = app.add_subcommand("bench", "Measure speed as ratios in one run (see results/PERFORMANCE.md)");
   cmd->add_option("--json", a.bench_json, "Also write the figures to this JSON file");
   cmd->add_flag("--force", a.bench_force, "Replace an existing --json file");
-  cmd->add_flag("--quick", a.bench.quick, "A few seconds: every figure produced, none meaningful (smoke test)");
+  cmd->add_flag("--quick", a.bench.quick, "Short (about half a minute on 2 cores): every figure produced, none meaningful (smoke test)");
   cmd->add_option("-j,--jobs", a.bench.jobs, "Parallel jobs for the compare speed-up (default: one per core)")
       ->check(CLI::Range(0, wmr::kMaxJobs));
   return cmd;
