@@ -27,6 +27,7 @@ struct SweepOptions {
   int jobs = 0;
   int shard = 0, shards = 1;
   Progress* progress = nullptr;          // runs done (and a note per run); null: none
+  std::vector<std::string> overlays;     // merged over the base scenario, before the file's sets
 };
 
 struct SweepOutcome {

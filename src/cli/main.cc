@@ -92,13 +92,14 @@ struct Common {
 
 struct RunArgs {
   std::string config, plant, controller, out, video;
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, overlays;
   bool force = false, out_given = false;
 };
 
-int CmdValidate(const std::string& config, const std::vector<std::string>& sets, bool print, const Common& c) {
+int CmdValidate(const std::string& config, const std::vector<std::string>& sets,
+                const std::vector<std::string>& overlays, bool print, const Common& c) {
   try {
-    const wmr::Scenario s = wmr::LoadScenarioFile(config, sets);
+    const wmr::Scenario s = wmr::LoadScenarioFile(config, sets, overlays);
     if (print) {
       std::cout << wmr::EmitScenario(s);
       return kOk;
@@ -132,6 +133,11 @@ void PrintRun(const wmr::Scenario& s, const wmr::RunResult& r, const std::string
     if (verbose) std::printf("  iae %.4g  max |e| %.4g", m.iae, m.max_abs);
     std::printf("%s\n", i == 0 ? over : "");
   }
+  std::printf("  position rmse %.4g m (whole run)\n", r.metrics.position.rmse);
+  if (r.metrics.primary)
+    std::printf("  primary: %s %.4g %s\n", wmr::kPrimaryIndex.label, *r.metrics.primary, wmr::kPrimaryIndex.unit);
+  else
+    std::printf("  primary: %s n/a (the run ended before %g s)\n", wmr::kPrimaryIndex.label, wmr::kPrimaryIndex.from);
   if (verbose)
     std::printf("  chattering %.4g N m/s  control effort %.4g N^2 m^2 s  saturated %.3g %% of steps\n", r.metrics.chattering,
                 r.metrics.control_effort, 100 * r.metrics.saturation_fraction);
@@ -203,7 +209,7 @@ int CmdRun(const RunArgs& a, const Common& c) {
   if (!a.plant.empty()) sets.push_back("plant.type=" + a.plant);
   wmr::Scenario s;
   try {
-    s = wmr::LoadScenarioFile(a.config, sets);
+    s = wmr::LoadScenarioFile(a.config, sets, a.overlays);
   } catch (const wmr::ConfigError& e) {
     std::cerr << e.what() << "\n";
     return kUsage;
@@ -408,7 +414,7 @@ struct Args {
   RunArgs run;
   ViewArgs view;
   std::string vconfig;
-  std::vector<std::string> vsets;
+  std::vector<std::string> vsets, voverlays;
   bool vprint = false;
   wmr::CompareOptions cmp;
   wmr::BenchOptions bench;
@@ -532,6 +538,9 @@ CLI::App* AddView(CLI::App& app, ViewArgs& v) {
   return cmd;
 }
 
+constexpr const char* kOverlayHelp =
+    "YAML merged over the scenario before --set: maps key by key, scalars and lists replace (repeatable, in order)";
+
 CLI::App* AddRun(CLI::App& app, RunArgs& run) {
   auto* cmd = app.add_subcommand("run", "Run one scenario and write its results directory");
   cmd->add_option("config", run.config, "Scenario YAML file")->required();
@@ -541,6 +550,7 @@ CLI::App* AddRun(CLI::App& app, RunArgs& run) {
   cmd->add_option("-o,--out", run.out, "Output directory (default: results/runs/NAME-CONTROLLER-PLANT)");
   cmd->add_option("--set", run.sets, "Override a scenario key, e.g. --set time.duration=5 (repeatable)")
       ->allow_extra_args(false);
+  cmd->add_option("--overlay", run.overlays, kOverlayHelp)->allow_extra_args(false);
   cmd->add_option("--video", run.video, "Render the run to this MP4 (mujoco plant; settings: scenario's video:)");
   cmd->add_flag("--force", run.force, "Replace an existing output directory");
   return cmd;
@@ -550,6 +560,7 @@ CLI::App* AddValidate(CLI::App& app, Args& a) {
   auto* cmd = app.add_subcommand("validate", "Check a scenario file without running it");
   cmd->add_option("config", a.vconfig, "Scenario YAML file")->required();
   cmd->add_option("--set", a.vsets, "Override a scenario key (repeatable)")->allow_extra_args(false);
+  cmd->add_option("--overlay", a.voverlays, kOverlayHelp)->allow_extra_args(false);
   cmd->add_flag("--print", a.vprint, "Print the fully resolved scenario: every key, its value and unit");
   return cmd;
 }
@@ -565,6 +576,7 @@ CLI::App* AddCompare(CLI::App& app, wmr::CompareOptions& cmp) {
   AddNames(cmd, "--video-for", cmp.video_for, "Controllers whose mujoco runs also write video.mp4");
   cmd->add_option("-j,--jobs", cmp.jobs, "Parallel runs (default: one per core)")->check(CLI::Range(0, wmr::kMaxJobs));
   cmd->add_option("--set", cmp.sets, "Override a key in every scenario (repeatable)")->allow_extra_args(false);
+  cmd->add_option("--overlay", cmp.overlays, kOverlayHelp)->allow_extra_args(false);
   cmd->add_flag("--force", cmp.force, "Replace an existing output directory");
   return cmd;
 }
@@ -589,6 +601,7 @@ CLI::App* AddSweep(CLI::App& app, Args& a) {
   cmd->add_option("-o,--out", s.out, "Output directory (default: results/runs/sweep-NAME); reused to resume");
   cmd->add_option("-j,--jobs", s.jobs, "Parallel runs (default: one per core)")->check(CLI::Range(0, wmr::kMaxJobs));
   cmd->add_option("--shard", a.sweep_shard, "Run only draws with index % N == K (K/N)");
+  cmd->add_option("--overlay", s.overlays, kOverlayHelp)->allow_extra_args(false);
   return cmd;
 }
 
@@ -694,7 +707,7 @@ int main(int argc, char** argv) {
   a.run.out_given = cmd_run->count("--out") > 0;
   const Common& c = a.common;
   if (*cmd_run) return CmdRun(a.run, c);
-  if (*cmd_validate) return CmdValidate(a.vconfig, a.vsets, a.vprint, c);
+  if (*cmd_validate) return CmdValidate(a.vconfig, a.vsets, a.voverlays, a.vprint, c);
   if (*cmd_compare) return CmdCompare(a.cmp, c);
   if (*cmd_bench) return CmdBench(a.bench, a.bench_json, a.bench_force, c);
   if (*cmd_sweep) return CmdSweep(a.sweep, a.sweep_shard, c);
