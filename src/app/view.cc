@@ -342,7 +342,7 @@ bool ViewSession::CheckReplay() {
   if (stopped_) upto << " up to t = " << result_.failure_time << " s, where the view stopped (the rest was not simulated)";
   std::lock_guard<std::mutex> lock(mu_);
   if (line == 0) {
-    if (stopped_) std::cerr << "wmr view: the replay matches " << csv << upto.str() << "\n";
+    if (stopped_ && !o_.quiet) std::cerr << "wmr view: the replay matches " << csv << upto.str() << "\n";
     return true;
   }
   const std::string failure = StoredFailure(o_.replay_csv.parent_path() / "metrics.json");

@@ -19,6 +19,7 @@ struct ViewOptions {
   std::filesystem::path screenshot;    // resolved and checked (safe_output.h); empty: interactive
   bool force = false;                  // the screenshot may replace a file
   double at = 0;                       // [s] of the screenshot
+  bool quiet = false;                  // no notes, only errors (-q)
 };
 
 // Opens the window library and runs until the window closes or the screenshot is written.

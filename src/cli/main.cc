@@ -461,7 +461,7 @@ bool ViewScenario(const ViewArgs& a, wmr::ViewOptions& o) {
   return true;
 }
 
-int CmdView(const ViewArgs& a, bool at_given) {
+int CmdView(const ViewArgs& a, bool at_given, bool quiet) {
   if ((!a.controller.empty() && !KnownNames("wmr view", "controller", {a.controller}, wmr::ControllerNames())) ||
       (!a.plant.empty() && !KnownNames("wmr view", "or unavailable plant", {a.plant}, wmr::PlantNames())))
     return kUsage;
@@ -483,6 +483,7 @@ int CmdView(const ViewArgs& a, bool at_given) {
   }
   o.at = a.at;
   o.force = a.force;
+  o.quiet = quiet;
   try {
     if (!a.screenshot.empty()) {
       o.screenshot = wmr::ResolveOutput(a.screenshot, "--screenshot");
@@ -713,6 +714,6 @@ int main(int argc, char** argv) {
   if (*cmd_sweep) return CmdSweep(a.sweep, a.sweep_shard, c);
   if (*cmd_merge) return CmdMerge(a.merge_dirs, a.merge_out, a.merge_force, c);
   if (*cmd_list) return CmdList(a.list_json);
-  if (*cmd_view) return CmdView(a.view, cmd_view->count("--at") > 0);
+  if (*cmd_view) return CmdView(a.view, cmd_view->count("--at") > 0, c.quiet);
   return kUsage;
 }
