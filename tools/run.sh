@@ -46,11 +46,12 @@ read -r -a sign_sets <<< "$(/usr/bin/python3 tools/wmr_list.py --wmr "$wmr" --se
 # the zoo of robots (models/robots/), the paper's scenarios scaled to each (tools/report_robots.py)
 "$wmr" compare configs/examples/robots/*.yaml --plants analytic,mujoco --out results/runs/robots --force > /dev/null \
   || [ $? -eq 1 ]
-"$wmr" sweep configs/sweeps/paper-robustness.yaml --out results/runs/sweep-paper-robustness
+# a sweep's failed runs are results too (exit 1, counted in the report)
+"$wmr" sweep configs/sweeps/paper-robustness.yaml --out results/runs/sweep-paper-robustness || [ $? -eq 1 ]
 # sensor noise x actuation delay x sign/tanh, every controller, and the observer fed the applied
 # torque under delay (the report's "noise and delay")
 for nd in noise-delay noise-delay-extended noise-delay-observer; do
-  "$wmr" sweep "configs/sweeps/$nd.yaml" --out "results/runs/sweep-$nd" > /dev/null
+  "$wmr" sweep "configs/sweeps/$nd.yaml" --out "results/runs/sweep-$nd" > /dev/null || [ $? -eq 1 ]
 done
 # the scripts read the controllers (order, colours) from `$wmr list --json`
 /usr/bin/python3 tools/plots.py "$runs" --out results/figures --wmr "$wmr"
