@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "actuator.h"
 #include "disturbance.h"
@@ -127,7 +128,10 @@ std::string CheckState(const State& s, const Vec3& e, const LimitsSpec& lim) {
 
 namespace {
 
-// One run of the closed loop (runner.h): the state the loop carries between steps.
+// One run of the closed loop (runner.h): the state the loop carries between steps. A physics
+// step k is split where the controller runs: BeginStep (measure, check), PrepareControl (what the
+// controller sees), then, with the inputs, CompleteControl (saturate, hold, observe) and EndStep
+// (log, accumulate, step the plant).
 class ClosedLoop {
  public:
   ClosedLoop(const Scenario& s, Plant& plant, Controller& controller, StepListener* listener, RowSink* sink)
@@ -139,27 +143,57 @@ class ClosedLoop {
         window_k_(std::lround(s.metrics.window_start / dt_)), sensing_(s.sensors.On()),
         sensors_(s.sensors, s.robot, tau_), actuating_(s.actuation.On()), actuator_(s.actuation, dt_) {}
 
-  RunResult Run() {
-    const auto wall0 = std::chrono::steady_clock::now();
+  void Start() {
+    wall0_ = std::chrono::steady_clock::now();
     res_.scenario = s_.name;
     res_.controller = controller_.Name();
     res_.plant = plant_.Name();
     res_.has_window = s_.metrics.window_start > 0 && s_.metrics.window_start < s_.time.duration;
     res_.window_start = s_.metrics.window_start;
     SetUpLog();
-    for (long k = 0; k <= n_steps_; ++k)
-      if (!Step(k)) break;
+    Advance();
+  }
+
+  bool Pending() const { return pending_; }
+  const ControlContext& Context() const { return context_; }
+
+  void Apply(const Inputs& u) {
+    pending_ = false;
+    if (!CompleteControl(u) || !EndStep(k_)) return;
+    ++k_;
+    Advance();
+  }
+
+  RunResult Finish() {
     if (sink_) {
       sink_->Rows(res_.rows.data(), res_.RowCount());
       res_.rows = {};
     }
     res_.metrics = metrics_.Finish();
     if (res_.has_window) res_.window = window_.Finish();
-    res_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    res_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
     return std::move(res_);
   }
 
+  SteppedRun::Now Snapshot() const {
+    return {t_, x_, sensing_ && observer_started_ ? meas_ : x_, ref_, e_, dhat_used_, command_, applied_,
+            saturated_, res_.complete, res_.failure, res_.failure_time};
+  }
+
  private:
+  // Physics steps from k_ on, until a control instant waits for its inputs or the run ends.
+  void Advance() {
+    for (; k_ <= n_steps_; ++k_) {
+      if (!BeginStep(k_)) return;
+      if (k_ % n_ctrl_ == 0 && k_ < n_steps_) {
+        PrepareControl();
+        pending_ = true;
+        return;
+      }
+      if (!EndStep(k_)) return;
+    }
+  }
+
   void SetUpLog() {
     res_.columns = BaseColumns();
     const auto ctrl_cols = LogNames(controller_);
@@ -169,11 +203,8 @@ class ClosedLoop {
     res_.columns.insert(res_.columns.end(), ctrl_cols.begin(), ctrl_cols.end());
     res_.columns.insert(res_.columns.end(), plant_cols.begin(), plant_cols.end());
     // only when on, so a default log keeps its columns
-    if (sensing_)
-      for (const char* c : {"x_meas", "y_meas", "theta_meas", "vx_meas", "vy_meas", "omega_meas"})
-        res_.columns.push_back(c);
-    if (actuating_)
-      for (const char* c : {"tau_r_act", "tau_l_act"}) res_.columns.push_back(c);
+    if (sensing_) res_.columns.insert(res_.columns.end(), kSensorColumns.begin(), kSensorColumns.end());
+    if (actuating_) res_.columns.insert(res_.columns.end(), kActuatorColumns.begin(), kActuatorColumns.end());
     n_cols_ = res_.columns.size();
     // in memory: the whole log reserved up front (bounded: a longer one grows); with a sink, one chunk
     const std::size_t total_rows = static_cast<std::size_t>(n_steps_ / n_log_ + 1);
@@ -182,60 +213,67 @@ class ClosedLoop {
     if (sink_) sink_->Columns(res_.columns);
   }
 
-  // One physics step k; false when the run ends here.
-  bool Step(long k) {
-    const double t = k * dt_;
-    const State x = plant_.Measure();
-    RefSample ref = reference_.Sample(t);
-    ref.theta = unwrap_(ref.theta);
-    const Vec3 e{x.x - ref.x, x.y - ref.y, WrapAngle(x.theta - ref.theta)};
+  // The start of physics step k: measure and check; false when the run ends here.
+  bool BeginStep(long k) {
+    t_ = k * dt_;
+    x_ = plant_.Measure();
+    ref_ = reference_.Sample(t_);
+    ref_.theta = unwrap_(ref_.theta);
+    e_ = {x_.x - ref_.x, x_.y - ref_.y, WrapAngle(x_.theta - ref_.theta)};
 
-    if (const int sig = StopRequested()) return Fail("interrupted by signal " + std::to_string(sig), t);
-    if (listener_ && listener_->WantsStop()) return Fail(kStoppedByListener, t);
-    if (std::string bad = CheckState(x, e, s_.limits); !bad.empty()) return Fail(bad, t);
-    if (k % n_ctrl_ == 0 && k < n_steps_ && !Control(t, x, ref)) return false;
-    if (actuating_) at_wheels_ = actuator_.Step(applied_);
-    const Vec3 d = disturbance_.At(t);
-    const StepInfo info{t, x, ref, e, applied_, d};
-    if (k % n_log_ == 0 && !LogRow({info, command_, saturated_, dhat_used_})) return false;
-    if (listener_) listener_->OnStep(info);
-    if (k == n_steps_) return false;
-    metrics_.Add(t, dt_, e, applied_, saturated_);
-    if (res_.has_window && k >= window_k_) window_.Add(t, dt_, e, applied_, saturated_);
-    plant_.Step(actuating_ ? at_wheels_ : applied_, d, dt_);
-    if (std::string f = plant_.Failure(); !f.empty()) return Fail(f, t + dt_);
+    if (const int sig = StopRequested()) return Fail("interrupted by signal " + std::to_string(sig), t_);
+    if (listener_ && listener_->WantsStop()) return Fail(kStoppedByListener, t_);
+    if (std::string bad = CheckState(x_, e_, s_.limits); !bad.empty()) return Fail(bad, t_);
     return true;
   }
 
-  // The controller with the estimate from before this step's update; torques saturated and
-  // held; the observer then advances with the torques commanded. Both see the measurement of
-  // the true state x (sensors.h), the observer starting from the first.
-  bool Control(double t, const State& x, const RefSample& ref) {
-    if (sensing_) meas_ = sensors_.Read(x, plant_.WheelAngles());
-    const State& m = sensing_ ? meas_ : x;
+  // The rest of step k once its inputs are held; false when the run ends here.
+  bool EndStep(long k) {
+    if (actuating_) at_wheels_ = actuator_.Step(applied_);
+    const Vec3 d = disturbance_.At(t_);
+    const StepInfo info{t_, x_, ref_, e_, applied_, d};
+    if (k % n_log_ == 0 && !LogRow({info, command_, saturated_, dhat_used_})) return false;
+    if (listener_) listener_->OnStep(info);
+    if (k == n_steps_) return false;
+    metrics_.Add(t_, dt_, e_, applied_, saturated_);
+    if (res_.has_window && k >= window_k_) window_.Add(t_, dt_, e_, applied_, saturated_);
+    plant_.Step(actuating_ ? at_wheels_ : applied_, d, dt_);
+    if (std::string f = plant_.Failure(); !f.empty()) return Fail(f, t_ + dt_);
+    return true;
+  }
+
+  // What the controller sees: the measurement of the true state (sensors.h), the guided
+  // reference, and the estimate from before this step's update (the observer starts from the
+  // first measurement).
+  void PrepareControl() {
+    if (sensing_) meas_ = sensors_.Read(x_, plant_.WheelAngles());
+    const State& m = sensing_ ? meas_ : x_;
     if (!observer_started_) observer_.Reset(m);
     observer_started_ = true;
-    ControlContext c;
-    c.t = t;
-    c.dt = tau_;
-    c.state = m;
-    c.ref = LateralGuidance(ref, m, s_.guidance.lateral_gain);
+    context_.t = t_;
+    context_.dt = tau_;
+    context_.state = m;
+    context_.ref = LateralGuidance(ref_, m, s_.guidance.lateral_gain);
     dhat_used_ = observer_.Estimate();
-    if (controller_.UsesObserver()) c.dhat = dhat_used_;
-    command_ = controller_.Compute(c);
+    if (controller_.UsesObserver()) context_.dhat = dhat_used_;
+  }
+
+  // The controller's inputs saturated and held; the observer then advances with the torques
+  // commanded.
+  bool CompleteControl(const Inputs& u) {
+    command_ = u;
     res_.second_layer_den_min = std::fmin(res_.second_layer_den_min, controller_.SecondLayerDenominator());
     if (!std::isfinite(command_.u1) || !std::isfinite(command_.u2))
-      return Fail(std::string("controller output ") + (std::isfinite(command_.u1) ? "u2" : "u1") + " is not finite", t);
+      return Fail(std::string("controller output ") + (std::isfinite(command_.u1) ? "u2" : "u1") + " is not finite", t_);
     const double lim = s_.robot.torque_limit;
     const WheelTorques want = ToWheels(command_);
     applied_ = {Clamp(want.right, -lim, lim), Clamp(want.left, -lim, lim)};
     saturated_ = applied_.right != want.right || applied_.left != want.left;
     const Inputs u_applied = FromWheels(applied_);
     controller_.Applied(u_applied);
-    observer_.Update(s_.robot, m, u_applied, tau_);
+    observer_.Update(s_.robot, sensing_ ? meas_ : x_, u_applied, tau_);
     return true;
   }
-
   // False (the run stops, the row dropped) when the controller logs other than its columns.
   bool LogRow(const RowInputs& in) {
     if (sink_ && res_.rows.size() == kSinkChunk * n_cols_) {
@@ -287,6 +325,14 @@ class ClosedLoop {
   MetricsAccumulator metrics_, window_;
   const long window_k_;
   RunResult res_;
+  std::chrono::steady_clock::time_point wall0_;
+  long k_ = 0;               // the physics step under way
+  bool pending_ = false;     // step k_ waits for its inputs
+  double t_ = 0;             // of step k_: time, true state, reference (theta unwrapped), error
+  State x_;
+  RefSample ref_;
+  Vec3 e_{0, 0, 0};
+  ControlContext context_;
   std::size_t n_ctrl_cols_ = 0, n_plant_cols_ = 0, n_cols_ = 0;
   Inputs command_;        // controller output (before saturation)
   WheelTorques applied_;  // held torques
@@ -303,9 +349,31 @@ class ClosedLoop {
 
 }  // namespace
 
+class SteppedRun::Loop : public ClosedLoop {
+ public:
+  using ClosedLoop::ClosedLoop;
+};
+
+SteppedRun::SteppedRun(const Scenario& s, Plant& plant, Controller& controller, StepListener* listener, RowSink* sink)
+    : loop_(std::make_unique<Loop>(s, plant, controller, listener, sink)) {}
+SteppedRun::~SteppedRun() = default;
+void SteppedRun::Start() { loop_->Start(); }
+bool SteppedRun::Pending() const { return loop_->Pending(); }
+const ControlContext& SteppedRun::Context() const { return loop_->Context(); }
+void SteppedRun::Apply(const Inputs& u) {
+  if (!loop_->Pending()) throw std::logic_error("SteppedRun::Apply: no control instant is pending");
+  loop_->Apply(u);
+}
+SteppedRun::Now SteppedRun::Snapshot() const { return loop_->Snapshot(); }
+RunResult SteppedRun::Finish() { return loop_->Finish(); }
+
+// The closed loop is the stepped run driven by its own controller.
 RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller, StepListener* listener,
                    RowSink* sink) {
-  return ClosedLoop(s, plant, controller, listener, sink).Run();
+  ClosedLoop loop(s, plant, controller, listener, sink);
+  loop.Start();
+  while (loop.Pending()) loop.Apply(controller.Compute(loop.Context()));
+  return loop.Finish();
 }
 
 }  // namespace wmr

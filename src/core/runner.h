@@ -49,6 +49,11 @@ struct RunResult {
 
 // The base column contract of timeseries.csv (controller and plant columns follow).
 const std::vector<std::string>& BaseColumns();
+// The columns that follow the plant's when `sensors:` (the measurement) or `actuation:` (the
+// torques at the wheels) is on.
+inline const std::vector<std::string> kSensorColumns = {"x_meas", "y_meas", "theta_meas",
+                                                        "vx_meas", "vy_meas", "omega_meas"};
+inline const std::vector<std::string> kActuatorColumns = {"tau_r_act", "tau_l_act"};
 
 // Called once per physics step (before the step), for recorders that need more than the log:
 // the video renderer. It must not change the simulation.
@@ -92,5 +97,50 @@ std::unique_ptr<Plant> MakeAnalyticPlant(const Scenario& s);
 
 RunResult Simulate(const Scenario& s, Plant& plant, Controller& controller, StepListener* listener = nullptr,
                    RowSink* sink = nullptr);
+
+// The same run one control period at a time: Simulate is Start, then
+// Apply(controller.Compute(Context())) while Pending(), then Finish. A caller that computes the
+// inputs itself (the Python module's Simulation) drives the same object; `controller` then gives
+// the name, the log columns and whether the context carries the estimate, and its Compute is
+// never called (Applied and Log are, as in a closed run).
+class SteppedRun {
+ public:
+  SteppedRun(const Scenario& s, Plant& plant, Controller& controller, StepListener* listener = nullptr,
+             RowSink* sink = nullptr);
+  ~SteppedRun();
+  SteppedRun(const SteppedRun&) = delete;
+  SteppedRun& operator=(const SteppedRun&) = delete;
+
+  // Runs to the first control instant, or to the end when the run fails before it.
+  void Start();
+  // True while a control instant waits for its inputs (false once the run has ended).
+  bool Pending() const;
+  // What the controller sees at the pending instant.
+  const ControlContext& Context() const;
+  // The inputs (u1, u2) of this control period, before saturation; runs to the next control
+  // instant or to the end. Throws std::logic_error when nothing is pending.
+  void Apply(const Inputs& u);
+  // The step under way (the pending instant, or the last one once ended).
+  struct Now {
+    double t;
+    State state, measured;  // true; what the controller saw last (the true state without sensors:)
+    RefSample ref;          // the scenario's reference, heading unwrapped (before guidance)
+    Vec3 error;             // true state - reference, heading wrapped
+    Vec3 dhat;              // FTDO estimate before this step's update
+    Inputs command;         // the last inputs given, before saturation
+    WheelTorques applied;   // held torques
+    bool saturated;
+    bool complete;  // false once the run has failed
+    std::string failure;
+    double failure_time;
+  };
+  Now Snapshot() const;
+  // The result, once the run has ended (metrics finished, the last rows handed to the sink).
+  RunResult Finish();
+
+ private:
+  class Loop;
+  std::unique_ptr<Loop> loop_;
+};
 
 }  // namespace wmr
