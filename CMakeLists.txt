@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.20)
-project(wmr LANGUAGES CXX)
+# The one version string: `wmr --version` and wmr.__version__ (the Python module)
+project(wmr VERSION 1.0.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -46,6 +47,7 @@ add_library(wmr_core STATIC
   src/core/controllers/kanayama.cc
   src/core/controller_registry.cc
   src/core/disturbance.cc
+  src/core/linearise.cc
   src/core/metrics.cc
   src/core/observer.cc
   src/core/reference.cc
@@ -115,6 +117,7 @@ target_link_libraries(wmr_app PUBLIC wmr_core wmr_mujoco nlohmann_json::nlohmann
 
 add_executable(wmr src/cli/main.cc)
 target_link_libraries(wmr PRIVATE wmr_app CLI11::CLI11)
+target_compile_definitions(wmr PRIVATE WMR_VERSION="${PROJECT_VERSION}")
 
 # MuJoCo's own record sample, built for OSMesa, as the yardstick for `wmr bench`'s rendering
 # ratio. The installed sample (libmujoco-samples) is compiled from a copy in the build folder,

@@ -13,14 +13,30 @@ endif()
 set_target_properties(wmr_core wmr_mujoco wmr_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 pybind11_add_module(wmr_python MODULE NO_EXTRAS
+  bind_batch.cc
   bind_compare.cc
+  bind_model.cc
   bind_run.cc
   bind_scenario.cc
+  bind_simulation.cc
+  cells.cc
   py_controller.cc
   wmr_module.cc
 )
 set_target_properties(wmr_python PROPERTIES OUTPUT_NAME wmr LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_link_libraries(wmr_python PRIVATE wmr_app)
+# which Python the module is built for, so that another one importing it hears which and how
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sys; print(sys.base_prefix, end='')"
+                OUTPUT_VARIABLE wmr_python_base)
+target_compile_definitions(wmr_python PRIVATE
+  WMR_VERSION="${PROJECT_VERSION}"
+  WMR_PYTHON_EXECUTABLE="${Python3_EXECUTABLE}"
+  WMR_PYTHON_VERSION="${Python3_VERSION}"
+  WMR_PYTHON_BASE="${wmr_python_base}"
+  WMR_PYTHON_MODULE_DIR="${CMAKE_BINARY_DIR}/python")
+# A Python of another version finds no compiled module of its own in build/python and imports this
+# file instead, which says which Python the module is for and how to use it.
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/wmr_other_python.py.in ${CMAKE_BINARY_DIR}/python/wmr.py @ONLY)
 # `wmr bench` times a Python controller through it (tools/bench_python.py)
 target_compile_definitions(wmr_app PRIVATE WMR_PYTHON_DIR="${CMAKE_BINARY_DIR}/python")
 

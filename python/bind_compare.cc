@@ -12,7 +12,7 @@
 #include "controller_registry.h"
 #include "output.h"
 #include "plants.h"
-#include "pool.h"
+#include "cells.h"
 #include "py_controller.h"
 #include "safe_output.h"
 #include "scenario_yaml.h"
@@ -27,12 +27,6 @@ struct PyCompare {
   std::shared_ptr<wmr::CompareResult> r;
   std::vector<ScenarioPtr> as_run;  // per run, in r->runs' order
   py::list runs;                    // wmr.Result per run
-};
-
-// One cell: its scenario as run and, for a Python law, its own controller instance.
-struct Cell {
-  ScenarioPtr scenario;
-  std::unique_ptr<PyController> python;
 };
 
 py::list AsList(const py::object& v) {
@@ -53,7 +47,7 @@ std::vector<ScenarioPtr> LoadAll(const py::list& configs, const std::vector<std:
     try {
       ScenarioPtr s = py::isinstance<PyScenario>(c)
                           ? c.cast<const PyScenario&>().With(sets)
-                          : LoadScenario(py::str(py::module_::import("os").attr("fspath")(c)), sets);
+                          : LoadScenario(PathArg(c, "configs"), sets);
       if (mujoco) s->With({"plant.type=mujoco"});
       auto [it, fresh] = seen.emplace(s->s.name, s->file);
       if (!fresh)
@@ -74,31 +68,6 @@ std::string ValidName(const std::string& name, const std::vector<std::string>& v
   return name;
 }
 
-void RunCell(Cell& cell, wmr::CompareRun& run) {
-  if (const int sig = wmr::StopRequested()) {
-    run.failure = "interrupted by signal " + std::to_string(sig) + " before it started";
-    return;
-  }
-  try {
-    const wmr::Scenario& s = cell.scenario->s;
-    auto plant = wmr::MakePlant(s);
-    if (!cell.python) {
-      auto controller = wmr::MakeController(s);
-      run.result = wmr::Simulate(s, *plant, *controller);
-    } else {  // its log columns were checked against the plant's in BuildCells
-      // this thread's Python state lives for the whole run, not one controller call
-      py::gil_scoped_acquire hold;
-      py::gil_scoped_release free;
-      run.result = wmr::Simulate(s, *plant, *cell.python);
-    }
-    run.ok = true;
-  } catch (const std::exception& e) {
-    run.failure = e.what();
-  } catch (...) {
-    run.failure = "unknown error";
-  }
-}
-
 // The matrix in the CLI's order (config, plant, controller) with one Cell per run.
 void BuildCells(const std::vector<ScenarioPtr>& scenarios, const std::vector<std::string>& plants,
                 const py::list& controllers, wmr::CompareResult& res, std::vector<Cell>& cells) {
@@ -114,7 +83,7 @@ void BuildCells(const std::vector<ScenarioPtr>& scenarios, const std::vector<std
       for (std::size_t c = 0; c < names.size(); ++c) {
         const bool python = IsPythonController(controllers[c]);
         std::vector<std::string> sets{"plant.type=" + p};
-        if (!python) sets.push_back("controller=" + names[c]);
+        sets.push_back("controller=" + (python ? PythonControllerRef(controllers[c]) : names[c]));
         Cell cell;
         cell.scenario = sc->With(sets);
         if (python) {
@@ -153,25 +122,34 @@ void SaveCompareDir(const PyCompare& c, const std::string& out, bool force) {
   stage.Commit(force);
 }
 
-// After the pool: a Python controller's error is its run's failure; a run that did not start
-// shows its reason as a failure too; every run becomes a wmr.Result.
+// Every run becomes a wmr.Result (aliasing into the matrix), with its scenario as run.
 void Finish(PyCompare& c, const std::vector<Cell>& cells) {
+  SettleFailures(cells, c.r->runs);
   for (std::size_t k = 0; k < cells.size(); ++k) {
-    wmr::CompareRun& run = c.r->runs[k];
-    if (run.ok && cells[k].python && cells[k].python->failed()) {
-      if (run.result.complete) run.result.failure_time = run.result.metrics.duration;
-      run.result.complete = false;
-      run.result.failure = cells[k].python->error_text();
-    }
-    if (!run.ok) {
-      run.result.complete = false;
-      run.result.failure = "not run: " + run.failure;
-      run.result.controller = run.controller;
-      run.result.plant = run.plant;
-    }
+    const wmr::CompareRun& run = c.r->runs[k];
     c.as_run.push_back(cells[k].scenario);
     c.runs.append(MakeResult(std::shared_ptr<const wmr::RunResult>(c.r, &run.result), cells[k].scenario, run.ok));
   }
+}
+
+// compare(out=...) that cannot write its directory (a full disk): nothing is written there, and
+// the runs are not lost: wmr.OutputError carries the Comparison.
+void SaveOrKeep(const PyCompare& c, const std::string& out_dir, bool force) {
+  std::string why;
+  try {
+    py::gil_scoped_release nogil;
+    SaveCompareDir(c, out_dir, force);
+    return;
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  const py::object err = py::module_::import("wmr").attr("OutputError")(
+      MessageText("compare: nothing is written to " + out_dir + " (" + why + "); the " +
+                  std::to_string(c.r->runs.size()) + " runs are kept in this error's .comparison (its save(dir) "
+                  "writes them elsewhere)"));
+  err.attr("comparison") = py::cast(c);
+  PyErr_SetObject(err.get_type().ptr(), err.ptr());
+  throw py::error_already_set();
 }
 
 PyCompare Compare(const py::object& configs, const py::object& controllers, const py::object& plants,
@@ -184,7 +162,7 @@ PyCompare Compare(const py::object& configs, const py::object& controllers, cons
   py::list laws = AsList(controllers);
   if (laws.empty())
     for (const auto& n : wmr::ControllerNames()) laws.append(n);
-  const std::string out_dir = out.is_none() ? "" : py::str(py::module_::import("os").attr("fspath")(out)).cast<std::string>();
+  const std::string out_dir = out.is_none() ? "" : PathArg(out, "out");
   if (!out_dir.empty()) wmr::CheckReplaceable(wmr::ResolveOutput(out_dir, "out"), force, out_dir);  // before any work
 
   PyCompare c;
@@ -194,22 +172,15 @@ PyCompare Compare(const py::object& configs, const py::object& controllers, cons
   bool interrupted = false;
   {
     InterruptGuard guard;
-    py::gil_scoped_release nogil;
-    const auto wall0 = std::chrono::steady_clock::now();
-    wmr::RunPool(jobs, cells.size(), [&](std::size_t k) { RunCell(cells[k], c.r->runs[k]); });
-    c.r->wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    interrupted = wmr::StopRequested() != 0;
+    c.r->wall_time = RunCells(cells, c.r->runs, jobs);
+    interrupted = ReraiseInterrupts(cells);
   }
-  for (const auto& cell : cells)
-    if (cell.python && cell.python->interrupted()) cell.python->Reraise();
-  if (interrupted) RaisePendingInterrupt();  // returns when a SIGINT handler of the user's does not raise
   Finish(c, cells);
   if (!out_dir.empty() && interrupted) {  // nothing is written after Ctrl-C
-    py::module_::import("warnings").attr("warn")("compare was interrupted: " + out_dir +
-                                                  " is not written (save() writes what ran)");
+    py::module_::import("warnings").attr("warn")(MessageText("compare was interrupted: " + out_dir +
+                                                             " is not written (save() writes what ran)"));
   } else if (!out_dir.empty()) {
-    py::gil_scoped_release nogil;
-    SaveCompareDir(c, out_dir, force);
+    SaveOrKeep(c, out_dir, force);
   }
   return c;
 }
@@ -220,25 +191,28 @@ void BindCompare(py::module_& m) {
   py::class_<PyCompare>(m, "Comparison", "The runs of a compare matrix, the CLI's tables, save(dir).")
       .def_readonly("runs", &PyCompare::runs, "wmr.Result per run, in matrix order (config, plant, controller)")
       .def_property_readonly("wall_time", [](const PyCompare& c) { return c.r->wall_time; })
-      .def("table", [](const PyCompare& c) { return wmr::FormatTableMd(*c.r); }, "table.md: the CLI's comparison table")
-      .def("table_csv", [](const PyCompare& c) { return wmr::FormatTableCsv(*c.r); })
-      .def("gap", [](const PyCompare& c) { return wmr::FormatGapMd(*c.r); }, "gap.md (empty unless both plants ran)")
-      .def("gap_csv", [](const PyCompare& c) { return wmr::FormatGapCsv(*c.r); })
+      .def("table", [](const PyCompare& c) { return wmr::FormatTableMd(*c.r); }, "table(self)\n--\n\ntable.md: the CLI's comparison table")
+      .def("table_csv", [](const PyCompare& c) { return wmr::FormatTableCsv(*c.r); }, "table_csv(self)\n--\n\ntable.csv")
+      .def("gap", [](const PyCompare& c) { return wmr::FormatGapMd(*c.r); }, "gap(self)\n--\n\ngap.md (empty unless both plants ran)")
+      .def("gap_csv", [](const PyCompare& c) { return wmr::FormatGapCsv(*c.r); }, "gap_csv(self)\n--\n\ngap.csv")
       .def("save", [](const PyCompare& c, const py::object& dir, bool force) {
-        const std::string out = py::str(py::module_::import("os").attr("fspath")(dir));
+        const std::string out = PathArg(dir, "dir");
         py::gil_scoped_release nogil;
         SaveCompareDir(c, out, force);
-      }, py::arg("dir"), py::arg("force") = false, "Writes the directory `wmr compare --out DIR` writes.")
+      }, py::arg("dir"), py::arg("force") = false, "save(self, dir, force=False)\n--\n\nWrites the directory `wmr compare --out DIR` writes.")
       .def("__repr__", [](const PyCompare& c) {
         return "<wmr.Comparison of " + std::to_string(c.r->runs.size()) + " runs>";
-      });
+      }, "__repr__(self)\n--\n\n");
 
   m.def("compare", &Compare, py::arg("configs"), py::arg("controllers") = py::none(), py::arg("plants") = py::none(),
         py::arg("sets") = py::none(), py::arg("jobs") = 0, py::arg("out") = py::none(), py::arg("force") = false,
+        "compare(configs, controllers=None, plants=None, sets=None, jobs=0, out=None, force=False)\n--\n\n"
         "Runs configs x plants x controllers in parallel like `wmr compare` (default: every listed controller on "
         "every plant). configs: paths or wmr.Scenario objects; controllers: names and wmr.Controller classes or "
-        "instances (copied per run); out: also write the compare directory (not after Ctrl-C). Raises "
-        "wmr.ConfigError (a config) or ValueError (a name, a Python controller's log column) before any run.");
+        "instances (copied per run; they run one after another on this thread, the C++ ones on `jobs` threads); "
+        "out: also write the compare directory (not after Ctrl-C; when it cannot be written, wmr.OutputError "
+        "carries the runs as .comparison). Raises wmr.ConfigError (a config) or ValueError (a name, a Python "
+        "controller's log column) before any run.");
 }
 
 }  // namespace wmrpy

@@ -11,10 +11,12 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <optional>
 #include <filesystem>
 #include <mutex>
 
 #include "controller_registry.h"
+#include "numeric_text.h"
 #include "output.h"
 #include "plants.h"
 #include "py_controller.h"
@@ -80,6 +82,12 @@ std::string NameArg(const py::handle& v, const char* what, const std::vector<std
   throw py::value_error(std::string("unknown ") + what + " '" + name + "' (valid: " + list + ")");
 }
 
+}  // namespace
+
+std::string PlantName(const py::handle& v) { return NameArg(v, "plant", wmr::PlantNames()); }
+
+namespace {
+
 // What one run needs: the scenario as run and its controller (a listed law or a Python one,
 // plus a fresh copy of the Python one for the video's analytic ghost).
 struct RunPlan {
@@ -92,10 +100,11 @@ struct RunPlan {
 RunPlan Plan(const PyScenario& sc, const py::object& plant, const py::object& controller, bool video) {
   // plant and controller names are overrides, as --plant and --controller: validation sees them
   std::vector<std::string> sets;
-  if (!plant.is_none()) sets.push_back("plant.type=" + NameArg(plant, "plant", wmr::PlantNames()));
+  if (!plant.is_none()) sets.push_back("plant.type=" + PlantName(plant));
   const bool python = !controller.is_none() && IsPythonController(controller);
   if (!controller.is_none() && !python)
     sets.push_back("controller=" + NameArg(controller, "controller", wmr::ControllerNames()));
+  if (python) sets.push_back("controller=" + PythonControllerRef(controller));  // the scenario as run names it
   RunPlan p;
   p.scenario = sc.With(sets);
   if (!python) {
@@ -127,7 +136,7 @@ VideoTarget CheckVideo(const py::object& video, bool force, const wmr::Scenario&
   if (s.plant.type != "mujoco")
     throw py::value_error("a video needs the mujoco plant (plant='mujoco'); the scenario's plant is " + s.plant.type);
   static std::atomic<unsigned> counter{0};
-  v.typed = py::str(py::module_::import("os").attr("fspath")(video));
+  v.typed = PathArg(video, "video");
   v.force = force;
   v.path = wmr::ResolveOutput(v.typed, "video");
   wmr::CheckReplaceableFile(v.path, force, v.typed);
@@ -165,9 +174,21 @@ wmr::RunResult Simulate(RunPlan& p, const VideoTarget& v) {
   return r;
 }
 
-py::object Run(const PyScenario& sc, const py::object& plant, const py::object& controller, const py::object& video,
-               bool force) {
-  RunPlan p = Plan(sc, plant, controller, !video.is_none());
+// wmr.RunFailed for a run that did not complete, when the caller asked for check=True.
+[[noreturn]] void RaiseRunFailed(const py::object& result) {
+  const PyResult& res = result.cast<const PyResult&>();
+  const wmr::RunResult& r = *res.r;
+  const std::string msg = res.scenario->s.name + ": " + r.controller + " on " + r.plant + " stopped at t = " +
+                          wmr::ShortestDouble(r.failure_time) + " s: " + LastLine(r.failure);
+  const py::object err = py::module_::import("wmr").attr("RunFailed")(MessageText(msg), result);
+  PyErr_SetObject(err.get_type().ptr(), err.ptr());
+  throw py::error_already_set();
+}
+
+py::object Run(const py::object& scenario, const py::object& plant, const py::object& controller,
+               const py::object& video, bool force, bool check) {
+  const ScenarioPtr sc = ScenarioArg(scenario);
+  RunPlan p = Plan(*sc, plant, controller, !video.is_none());
   const VideoTarget v = CheckVideo(video, force, p.scenario->s);
   wmr::RunResult r;
   bool interrupted = false;
@@ -199,7 +220,9 @@ py::object Run(const PyScenario& sc, const py::object& plant, const py::object& 
     r.complete = false;
     r.failure = p.python->error_text();
   }
-  return MakeResult(std::make_shared<const wmr::RunResult>(std::move(r)), p.scenario);
+  py::object result = MakeResult(std::make_shared<const wmr::RunResult>(std::move(r)), p.scenario);
+  if (check && !result.cast<const PyResult&>().r->complete) RaiseRunFailed(result);
+  return result;
 }
 
 }  // namespace
@@ -261,6 +284,90 @@ py::object MakeResult(std::shared_ptr<const wmr::RunResult> r, ScenarioPtr scena
   return py::cast(std::move(res));
 }
 
+namespace {
+
+py::object Opt(const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::object(py::none()); }
+
+py::tuple PickleMetrics(const wmr::Metrics& m) {
+  py::list axes;
+  for (const auto& a : m.axis) axes.append(py::make_tuple(a.rmse, a.ise, a.iae, a.max_abs, Opt(a.settling_time)));
+  return py::make_tuple(axes, m.control_effort, m.chattering, m.saturation_fraction, m.steps, m.duration);
+}
+
+wmr::Metrics UnpickleMetrics(const py::tuple& t) {
+  wmr::Metrics m;
+  const py::list axes = t[0];
+  for (int i = 0; i < 3; ++i) {
+    const py::tuple a = axes[i];
+    m.axis[i] = {a[0].cast<double>(), a[1].cast<double>(), a[2].cast<double>(), a[3].cast<double>(), std::nullopt};
+    if (!a[4].is_none()) m.axis[i].settling_time = a[4].cast<double>();
+  }
+  m.control_effort = t[1].cast<double>();
+  m.chattering = t[2].cast<double>();
+  m.saturation_fraction = t[3].cast<double>();
+  m.steps = t[4].cast<long>();
+  m.duration = t[5].cast<double>();
+  return m;
+}
+
+// Every field of the run: a Result pickles whole (multiprocessing, caches) and compares equal.
+py::tuple PickleResult(const PyResult& res) {
+  const wmr::RunResult& r = *res.r;
+  py::list columns;
+  for (const auto& c : r.columns) columns.append(py::bytes(c));
+  const py::bytes rows(reinterpret_cast<const char*>(r.rows.data()), r.rows.size() * sizeof(double));
+  return py::make_tuple(py::cast(res.scenario), res.ran, py::bytes(r.scenario), py::bytes(r.controller),
+                        py::bytes(r.plant), columns, rows, PickleMetrics(r.metrics), PickleMetrics(r.window),
+                        r.has_window, r.window_start, r.complete, py::bytes(r.failure), r.failure_time, r.wall_time,
+                        r.second_layer_den_min);
+}
+
+PyResult UnpickleResult(const py::tuple& t) {
+  if (t.size() != 16) throw std::runtime_error("wmr.Result: not a pickled result");
+  auto r = std::make_shared<wmr::RunResult>();
+  r->scenario = t[2].cast<std::string>();
+  r->controller = t[3].cast<std::string>();
+  r->plant = t[4].cast<std::string>();
+  for (const auto& c : t[5]) r->columns.push_back(c.cast<std::string>());
+  const std::string rows = t[6].cast<std::string>();
+  r->rows.resize(rows.size() / sizeof(double));
+  std::memcpy(r->rows.data(), rows.data(), r->rows.size() * sizeof(double));
+  r->metrics = UnpickleMetrics(t[7]);
+  r->window = UnpickleMetrics(t[8]);
+  r->has_window = t[9].cast<bool>();
+  r->window_start = t[10].cast<double>();
+  r->complete = t[11].cast<bool>();
+  r->failure = t[12].cast<std::string>();
+  r->failure_time = t[13].cast<double>();
+  r->wall_time = t[14].cast<double>();
+  r->second_layer_den_min = t[15].cast<double>();
+  PyResult res;
+  res.r = std::move(r);
+  res.scenario = t[0].cast<ScenarioPtr>();
+  res.ran = t[1].cast<bool>();
+  return res;
+}
+
+std::string Repr(const PyResult& res) {
+  const wmr::RunResult& r = *res.r;
+  std::string why = LastLine(r.failure);
+  if (why.size() > 100) why = why.substr(0, 96) + " ...";
+  return "<wmr.Result " + res.scenario->s.name + ": " + r.controller + " on " + r.plant + ", " +
+         std::to_string(r.RowCount()) + " rows, " +
+         (r.complete ? std::string("complete") : "incomplete at t = " + wmr::ShortestDouble(r.failure_time) + " s: " + why) +
+         ">";
+}
+
+void Save(const PyResult& res, const py::object& dir, bool force) {
+  if (!res.ran)
+    throw py::value_error("this run never started (" + res.r->failure + "): there is no run directory to save");
+  const std::string out = PathArg(dir, "dir");
+  py::gil_scoped_release nogil;
+  SaveRunDir(out, force, res.scenario->s, *res.r);
+}
+
+}  // namespace
+
 void BindRun(py::module_& m) {
   py::class_<PyResult>(m, "Result", "One run: columns, metrics, complete/failure; save(dir) writes its run directory.")
       .def_property_readonly("columns", [](PyResult& res) {
@@ -276,7 +383,7 @@ void BindRun(py::module_& m) {
       }, "metrics.json as a dict")
       .def_property_readonly("complete", [](const PyResult& res) { return res.r->complete; })
       .def_property_readonly("failure", [](const PyResult& res) -> py::object {
-        return res.r->complete ? py::object(py::none()) : py::object(py::str(res.r->failure));
+        return res.r->complete ? py::object(py::none()) : py::object(MessageText(res.r->failure));
       }, "why the run stopped early (a Python controller's traceback), None when complete")
       .def_property_readonly("failure_time", [](const PyResult& res) -> py::object {
         return res.r->complete ? py::object(py::none()) : py::object(py::float_(res.r->failure_time));
@@ -285,29 +392,24 @@ void BindRun(py::module_& m) {
       .def_property_readonly("plant", [](const PyResult& res) { return res.r->plant; })
       .def_property_readonly("scenario", [](const PyResult& res) { return res.scenario; }, "the scenario as run")
       .def_property_readonly("wall_time", [](const PyResult& res) { return res.r->wall_time; }, "[s] in the loop")
-      .def("save", [](const PyResult& res, const py::object& dir, bool force) {
-        if (!res.ran)
-          throw py::value_error("this run never started (" + res.r->failure + "): there is no run directory to save");
-        const std::string out = py::str(py::module_::import("os").attr("fspath")(dir));
-        py::gil_scoped_release nogil;
-        SaveRunDir(out, force, res.scenario->s, *res.r);
-      }, py::arg("dir"), py::arg("force") = false,
+      .def("save", &Save, py::arg("dir"), py::arg("force") = false,
+           "save(self, dir, force=False)\n--\n\n"
            "Writes timeseries.csv, metrics.json, scenario.yaml as `wmr run --out DIR` (same bytes; staged, atomic; "
-           "an existing DIR only with force and only if wmr wrote it). A compare cell that never started (failure "
-           "'not run: ...') has none: ValueError.")
-      .def("__repr__", [](const PyResult& res) {
-        return "<wmr.Result " + res.scenario->s.name + ": " + res.r->controller + " on " + res.r->plant + ", " +
-               std::to_string(res.r->RowCount()) + " rows, " +
-               (res.r->complete ? std::string("complete")
-                                : "incomplete: " + LastLine(res.r->failure).substr(0, 80)) + ">";
-      });
+           "an existing DIR only with force and only if wmr wrote it); dir: str, bytes or os.PathLike. A compare "
+           "cell that never started (failure 'not run: ...') has none: ValueError.")
+      .def("to_pandas", [](const py::object& self) { return py::module_::import("wmr").attr("_to_pandas")(self); },
+           "to_pandas(self)\n--\n\nThe columns as a pandas.DataFrame (a copy; pandas is imported on this call).")
+      .def(py::pickle(&PickleResult, &UnpickleResult))
+      .def("__repr__", [](const PyResult& res) { return MessageText(Repr(res)); }, "__repr__(self)\n--\n\n");
 
   m.def("run", &Run, py::arg("scenario"), py::arg("plant") = py::none(), py::arg("controller") = py::none(),
-        py::arg("video") = py::none(), py::arg("force") = false,
-        "Runs a scenario (without the GIL). plant: 'analytic' | 'mujoco' (default: the scenario's); controller: a "
-        "listed name, or a wmr.Controller (instance or class); video: an MP4 path (mujoco; force replaces a file). "
-        "Ctrl-C (or a KeyboardInterrupt raised in a Python controller) stops the run and raises KeyboardInterrupt; "
-        "nothing is written.");
+        py::arg("video") = py::none(), py::arg("force") = false, py::arg("check") = false,
+        "run(scenario, plant=None, controller=None, video=None, force=False, check=False)\n--\n\n"
+        "Runs a scenario (a wmr.Scenario or a path) without the GIL and returns its wmr.Result. plant: 'analytic' | "
+        "'mujoco' (default: the scenario's); controller: a listed name, or a wmr.Controller (instance or class); "
+        "video: an MP4 path (mujoco; force replaces a file); check: raise wmr.RunFailed (carrying the result) "
+        "when the run does not complete. Ctrl-C (or a KeyboardInterrupt or SystemExit raised in a Python "
+        "controller) stops the run and is raised; nothing is written.");
 }
 
 }  // namespace wmrpy

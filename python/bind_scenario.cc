@@ -155,7 +155,49 @@ ScenarioPtr ParseNew(std::string text, std::string file, std::vector<std::string
   return Parse(std::move(text), std::move(file), std::move(base), std::move(sets), parse);
 }
 
-std::string FsPath(const py::handle& path) { return py::str(py::module_::import("os").attr("fspath")(path)); }
+}  // namespace
+
+std::string PathArg(const py::handle& v, const char* what) {
+  const py::module_ os = py::module_::import("os");
+  if (!py::isinstance<py::str>(v) && !py::isinstance<py::bytes>(v) && !py::hasattr(v, "__fspath__"))
+    throw py::type_error(std::string(what) + " must be a path (str, bytes or os.PathLike), got " +
+                         std::string(py::str(py::type::of(v).attr("__name__"))));
+  return os.attr("fsencode")(os.attr("fspath")(v)).cast<std::string>();
+}
+
+py::str PathText(const std::string& s) {
+  return py::reinterpret_steal<py::str>(PyUnicode_DecodeUTF8(s.data(), static_cast<Py_ssize_t>(s.size()), "surrogateescape"));
+}
+
+py::str MessageText(const std::string& s) {
+  return py::reinterpret_steal<py::str>(PyUnicode_DecodeUTF8(s.data(), static_cast<Py_ssize_t>(s.size()), "backslashreplace"));
+}
+
+ScenarioPtr ScenarioArg(const py::handle& v) {
+  if (py::isinstance<PyScenario>(v)) return v.cast<ScenarioPtr>();
+  return LoadScenario(PathArg(v, "scenario"), {});
+}
+
+namespace {
+
+// Pickled as its source, overrides and the plant.model it resolved; unpickled by parsing them
+// again (validated again, a relative plant.model kept as first resolved).
+py::tuple PickleScenario(const PyScenario& p) {
+  py::list sets;
+  for (const auto& x : p.sets) sets.append(py::bytes(x));
+  return py::make_tuple(py::bytes(p.text), py::bytes(p.file), py::bytes(p.base), sets, py::bytes(p.s.plant.model));
+}
+
+ScenarioPtr UnpickleScenario(const py::tuple& t) {
+  if (t.size() != 5) throw std::runtime_error("wmr.Scenario: not a pickled scenario");
+  PyScenario p;
+  p.text = t[0].cast<std::string>();
+  p.file = t[1].cast<std::string>();
+  p.base = t[2].cast<std::string>();
+  for (const auto& x : t[3]) p.sets.push_back(x.cast<std::string>());
+  p.s.plant.model = t[4].cast<std::string>();
+  return p.With({});
+}
 
 }  // namespace
 
@@ -190,21 +232,25 @@ void BindScenario(py::module_& m) {
       .def_property_readonly("name", [](const PyScenario& p) { return p.s.name; })
       .def_property_readonly("controller", [](const PyScenario& p) { return p.s.controller; })
       .def_property_readonly("plant", [](const PyScenario& p) { return p.s.plant.type; })
-      .def_property_readonly("file", [](const PyScenario& p) { return p.file; }, "the file it was read from")
+      .def_property_readonly("file", [](const PyScenario& p) { return PathText(p.file); }, "the file it was read from")
       .def_property_readonly("sets", [](const PyScenario& p) { return p.sets; }, "the overrides, KEY=VALUE")
       .def("to_yaml", [](const PyScenario& p) { return wmr::EmitScenario(p.s); },
-           "The fully resolved scenario, as scenario.yaml and `wmr validate --print` write it.")
-      .def("to_dict", [](const PyScenario& p) { return ToDict(p.s); }, "Every key as a fresh nested dict.")
+           "to_yaml(self)\n--\n\nThe fully resolved scenario, as scenario.yaml and `wmr validate --print` write it.")
+      .def("to_dict", [](const PyScenario& p) { return ToDict(p.s); }, "to_dict(self)\n--\n\nEvery key as a fresh nested dict.")
       .def("with_sets", [](const PyScenario& p, const py::object& sets) { return p.With(SetsFrom(sets)); },
-           py::arg("sets"), "A copy with more overrides, validated again (raises wmr.ConfigError).")
-      .def("__getitem__", [](const PyScenario& p, const std::string& key) { return Lookup(p.s, key); })
+           py::arg("sets"),
+           "with_sets(self, sets)\n--\n\nA copy with more overrides ({key: value} or ['key=value']), validated "
+           "again (raises wmr.ConfigError).")
+      .def("__getitem__", [](const PyScenario& p, const std::string& key) { return Lookup(p.s, key); },
+           "__getitem__(self, key)\n--\n\ns['time'] (a fresh dict) or s['time.duration'] (a dotted path); KeyError.")
       .def("get", [](const PyScenario& p, const std::string& key, py::object dflt) {
              try {
                return Lookup(p.s, key);
              } catch (const py::key_error&) {
                return dflt;
              }
-           }, py::arg("key"), py::arg("default") = py::none())
+           }, py::arg("key"), py::arg("default") = py::none(),
+           "get(self, key, default=None)\n--\n\ns[key], or default when there is no such key.")
       .def("__contains__", [](const PyScenario& p, const std::string& key) {
         try {
           Lookup(p.s, key);
@@ -212,28 +258,29 @@ void BindScenario(py::module_& m) {
         } catch (const py::key_error&) {
           return false;
         }
-      })
-      .def("keys", [](const PyScenario& p) { return ToDict(p.s).attr("keys")(); })
-      .def("values", [](const PyScenario& p) { return ToDict(p.s).attr("values")(); })
-      .def("items", [](const PyScenario& p) { return ToDict(p.s).attr("items")(); })
-      .def("__iter__", [](const PyScenario& p) { return ToDict(p.s).attr("__iter__")(); })
-      .def("__len__", [](const PyScenario& p) { return py::len(ToDict(p.s)); })
+      }, "__contains__(self, key)\n--\n\n")
+      .def("keys", [](const PyScenario& p) { return ToDict(p.s).attr("keys")(); }, "keys(self)\n--\n\n")
+      .def("values", [](const PyScenario& p) { return ToDict(p.s).attr("values")(); }, "values(self)\n--\n\n")
+      .def("items", [](const PyScenario& p) { return ToDict(p.s).attr("items")(); }, "items(self)\n--\n\n")
+      .def("__iter__", [](const PyScenario& p) { return ToDict(p.s).attr("__iter__")(); }, "__iter__(self)\n--\n\n")
+      .def("__len__", [](const PyScenario& p) { return py::len(ToDict(p.s)); }, "__len__(self)\n--\n\n")
+      .def(py::pickle(&PickleScenario, &UnpickleScenario))
       .def("__repr__", [](const PyScenario& p) {
-        return "<wmr.Scenario '" + p.s.name + "' from " + p.file + ": controller " + p.s.controller + ", plant " +
-               p.s.plant.type + ">";
+        return MessageText("<wmr.Scenario '" + p.s.name + "' from " + p.file + ": controller " + p.s.controller +
+                           ", plant " + p.s.plant.type + ">");
       });
 
   m.def("load_scenario",
-        [](const py::object& path, const py::object& sets) { return LoadScenario(FsPath(path), SetsFrom(sets)); },
+        [](const py::object& path, const py::object& sets) { return LoadScenario(PathArg(path, "path"), SetsFrom(sets)); },
         py::arg("path"), py::arg("sets") = py::none(),
-        "Loads and validates a scenario file like `wmr validate`; sets: {key: value} or ['key=value'] as --set. "
+        "load_scenario(path, sets=None)\n--\n\nLoads and validates a scenario file like `wmr validate`; sets: {key: value} or ['key=value'] as --set. "
         "Raises wmr.ConfigError listing every problem.");
   m.def("parse_scenario",
         [](const std::string& text, const std::string& file, const py::object& sets) {
           return ParseNew(text, file, SetsFrom(sets));
         },
         py::arg("text"), py::arg("file") = "<string>", py::arg("sets") = py::none(),
-        "The same from YAML text; `file` names it in messages and resolves a relative plant.model.");
+        "parse_scenario(text, file='<string>', sets=None)\n--\n\nThe same as load_scenario from YAML text; `file` names it in messages and resolves a relative plant.model.");
 }
 
 }  // namespace wmrpy

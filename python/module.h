@@ -28,6 +28,19 @@ struct PyScenario {
 };
 using ScenarioPtr = std::shared_ptr<PyScenario>;
 
+// A path argument (str, bytes or os.PathLike) as the bytes the file system sees: os.fsencode,
+// so a str that os.fsdecode made of a non-UTF-8 name gives that name's bytes back. Raises
+// TypeError naming `what` for anything else.
+std::string PathArg(const py::handle& v, const char* what);
+// Text from C++ for Python: a path as os.fsdecode gives it (undecodable bytes as surrogates,
+// so the str opens the same file), and a message (undecodable bytes as \x escapes).
+py::str PathText(const std::string& s);
+py::str MessageText(const std::string& s);
+// A scenario argument: a wmr.Scenario, or a path loaded as load_scenario(path).
+ScenarioPtr ScenarioArg(const py::handle& v);
+// A plant name: a str naming a listed plant (TypeError, ValueError).
+std::string PlantName(const py::handle& v);
+
 // Overrides from None, a dict {key: value} or a list of "key=value" strings.
 std::vector<std::string> SetsFrom(const py::handle& sets);
 // Loads a scenario file like `wmr validate` (throws wmr::ConfigError).
@@ -71,5 +84,7 @@ void BindScenario(py::module_& m);
 void BindController(py::module_& m);
 void BindRun(py::module_& m);
 void BindCompare(py::module_& m);
+void BindSimulation(py::module_& m);
+void BindModel(py::module_& m);
 
 }  // namespace wmrpy

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cctype>
 #include <set>
 
 #include "controller_registry.h"
@@ -35,27 +36,45 @@ py::object Override(const py::object& obj, const char* method) {
   return obj.attr(method);
 }
 
-std::vector<std::string> CheckedLogNames(const py::object& obj, const std::string& who) {
-  if (!py::hasattr(obj, "log_columns")) return {};
+}  // namespace
+
+std::vector<std::string> CheckedLogNames(const py::handle& columns, const std::string& who) {
   std::vector<std::string> names;
-  for (const auto& n : obj.attr("log_columns")()) {
-    if (!py::isinstance<py::str>(n)) throw py::type_error(who + ".log_columns() must give strings");
+  for (const auto& n : columns) {
+    if (!py::isinstance<py::str>(n)) throw py::type_error(who + ": log columns must be strings");
     names.push_back(n.cast<std::string>());
   }
   std::set<std::string> seen(wmr::BaseColumns().begin(), wmr::BaseColumns().end());
+  std::set<std::string> runner(wmr::kSensorColumns.begin(), wmr::kSensorColumns.end());
+  runner.insert(wmr::kActuatorColumns.begin(), wmr::kActuatorColumns.end());
   for (const auto& n : names) {
     if (!GoodName(n)) throw py::value_error(who + ": log column '" + n + "' must be letters, digits, _ - . +");
+    if (runner.count(n))
+      throw py::value_error(who + ": log column '" + n + "' is a column the runner logs with sensors: or actuation:");
     if (!seen.insert(n).second) throw py::value_error(who + ": log column '" + n + "' is named twice or is a base column");
   }
   return names;
 }
 
-// The two numbers compute() returned, or false with a Python error set: a TypeError naming
-// what it returned, or the error a conversion raised that is not a TypeError (an
-// OverflowError, a KeyboardInterrupt in a __float__, ...).
-bool ReadPair(PyObject* out, wmr::Inputs& u, const std::string& who) {
-  PyObject* seq = PyTuple_Check(out) ? (Py_INCREF(out), out) : PySequence_Fast(out, "");
-  bool ok = seq && PySequence_Fast_GET_SIZE(seq) == 2;
+namespace {
+
+// True for a numpy array (it has ndim) whose shape is not (2,).
+bool NotAPairArray(PyObject* out) {
+  if (!PyObject_HasAttrString(out, "ndim") || !PyObject_HasAttrString(out, "shape")) return false;
+  const py::object a = py::reinterpret_borrow<py::object>(out);
+  return py::int_(a.attr("ndim")).cast<long>() != 1;
+}
+
+}  // namespace
+
+bool ReadInputs(PyObject* out, wmr::Inputs& u, const std::string& who) {
+  // a tuple or a list (the common case, checked first), else a sequence (a numpy array of
+  // shape (2,)); never a mapping or a set, whose iteration would give keys, nor text
+  const bool plain = PyTuple_Check(out) || PyList_Check(out);
+  bool ok = plain || (PySequence_Check(out) && !PyUnicode_Check(out) && !PyBytes_Check(out) &&
+                      !PyByteArray_Check(out) && !NotAPairArray(out));
+  PyObject* seq = ok ? PySequence_Fast(out, "") : nullptr;
+  ok = seq && PySequence_Fast_GET_SIZE(seq) == 2;
   if (ok) {
     u.u1 = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(seq, 0));
     ok = !(u.u1 == -1.0 && PyErr_Occurred());  // item 1 only once item 0 converted
@@ -68,22 +87,38 @@ bool ReadPair(PyObject* out, wmr::Inputs& u, const std::string& who) {
   if (ok) return true;
   if (PyErr_Occurred() && !PyErr_ExceptionMatches(PyExc_TypeError)) return false;
   PyErr_Clear();
-  PyErr_Format(PyExc_TypeError, "%s.compute() must return two numbers (u1, u2), got %R", who.c_str(), out);
+  PyErr_Format(PyExc_TypeError,
+               "%s must give two numbers (u1, u2): a tuple, a list or a numpy array of shape (2,), got %R",
+               who.c_str(), out);
   return false;
 }
 
-}  // namespace
-
-std::string ControllerName(const py::handle& spec) {
-  const py::object cls = PyType_Check(spec.ptr()) ? py::reinterpret_borrow<py::object>(spec) : py::type::of(spec);
-  const py::object name = py::getattr(spec, "name", py::none());
-  const std::string n = py::str(name.is_none() ? cls.attr("__name__") : name);
+void CheckControllerName(const std::string& n) {
   if (!GoodName(n)) throw py::value_error("controller name '" + n + "' must be letters, digits, _ - . + (set the class's name)");
   const auto listed = wmr::ControllerNames();
   if (std::find(listed.begin(), listed.end(), n) != listed.end())
     throw py::value_error("controller name '" + n +
                           "' is the name of a listed controller: a Python controller needs its own (set the class's "
                           "name)");
+}
+
+std::string PythonControllerRef(const py::handle& spec) {
+  const py::object cls = PyType_Check(spec.ptr()) ? py::reinterpret_borrow<py::object>(spec) : py::type::of(spec);
+  auto clean = [](std::string t) {
+    for (char& ch : t)
+      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '.' && ch != '<' && ch != '>') ch = '_';
+    return t.empty() ? std::string("_") : t.substr(0, 120);
+  };
+  const std::string module = py::str(py::getattr(cls, "__module__", py::str("_")));
+  const std::string qualname = py::str(py::getattr(cls, "__qualname__", cls.attr("__name__")));
+  return wmr::kPythonControllerPrefix + clean(module) + ":" + clean(qualname);
+}
+
+std::string ControllerName(const py::handle& spec) {
+  const py::object cls = PyType_Check(spec.ptr()) ? py::reinterpret_borrow<py::object>(spec) : py::type::of(spec);
+  const py::object name = py::getattr(spec, "name", py::none());
+  const std::string n = py::str(name.is_none() ? cls.attr("__name__") : name);
+  CheckControllerName(n);
   return n;
 }
 
@@ -97,7 +132,7 @@ PyController::PyController(py::object obj, const ScenarioPtr& scenario) : obj_(s
   // reset first: it may choose uses_observer and the log columns from the scenario
   if (py::hasattr(obj_, "reset")) obj_.attr("reset")(scenario);
   uses_observer_ = py::bool_(py::getattr(obj_, "uses_observer", py::bool_(false)));
-  log_names_ = CheckedLogNames(obj_, name_);
+  if (py::hasattr(obj_, "log_columns")) log_names_ = CheckedLogNames(obj_.attr("log_columns")(), name_);
   if (!log_names_.empty()) log_values_ = obj_.attr("log_values");
   log_row_.assign(log_names_.size(), 0.0);
   ctx_obj_ = py::cast(PyContext{});
@@ -110,8 +145,10 @@ void PyController::Catch() const {
   py::error_already_set e;
   if (failed_) return;  // the first error is the cause; later ones follow from it
   failed_ = true;
-  interrupted_ = e.matches(PyExc_KeyboardInterrupt);
-  if (interrupted_) wmr::RequestStop(SIGINT);  // as Ctrl-C: every run stops, the caller re-raises
+  // KeyboardInterrupt, SystemExit: a BaseException that is not an Exception is not the
+  // controller's failure but the program's; as Ctrl-C, every run stops and the caller re-raises
+  interrupted_ = !e.matches(PyExc_Exception);
+  if (interrupted_) wmr::RequestStop(SIGINT);
   try {
     const py::object tb = e.trace() ? e.trace() : py::none();
     error_text_ = py::module_::import("wmr").attr("_format_traceback")(e.type(), e.value(), tb).cast<std::string>();
@@ -129,7 +166,7 @@ wmr::Inputs PyController::Compute(const wmr::ControlContext& c) {
   ctx_->c = c;
   PyObject* out = PyObject_CallOneArg(compute_.ptr(), ctx_obj_.ptr());
   wmr::Inputs u;
-  if (!out || !ReadPair(out, u, name_)) {
+  if (!out || !ReadInputs(out, u, name_ + ".compute()")) {
     Catch();
     u = {kNaN, kNaN};
   }

@@ -32,8 +32,9 @@ class PyController final : public wmr::Controller {
 
   const std::vector<std::string>& log_names() const { return log_names_; }
   // The first exception the Python code raised (then every later Compute returns NaN, which
-  // stops the run), its traceback text, and whether it was a KeyboardInterrupt (which also
-  // requests a stop of every run, as Ctrl-C: run and compare re-raise it).
+  // stops the run), its traceback text, and whether it was a KeyboardInterrupt or a SystemExit
+  // (a BaseException that is not an Exception, which also requests a stop of every run, as
+  // Ctrl-C: run and compare re-raise it).
   bool failed() const { return failed_; }
   const std::string& error_text() const { return error_text_; }
   bool interrupted() const { return interrupted_; }
@@ -54,6 +55,20 @@ class PyController final : public wmr::Controller {
   mutable std::string error_text_;
   mutable std::unique_ptr<py::error_already_set> error_;
 };
+
+// The names of an iterable of log columns, checked: strings, letters, digits, _ - . +, none named
+// twice, none a base column or a column the runner adds with sensors: or actuation:. Raises
+// TypeError or ValueError naming `who`.
+std::vector<std::string> CheckedLogNames(const py::handle& columns, const std::string& who);
+// The inputs (u1, u2) from what `who` gave: a tuple or list of two numbers, or a sequence of two
+// such as a numpy array of shape (2,); never a mapping, a set or text. False with a Python error
+// set (a TypeError naming `who` and what it gave, or what a conversion raised).
+bool ReadInputs(PyObject* out, wmr::Inputs& u, const std::string& who);
+// Raises ValueError unless `name` is fit for a controller's name in results (and not listed).
+void CheckControllerName(const std::string& name);
+// "python:MODULE:QUALNAME" of an instance's or a class's class: the scenario's controller as run
+// (controller_registry.h).
+std::string PythonControllerRef(const py::handle& spec);
 
 // Throws ValueError when one of the controller's log columns is a column of the plant.
 void CheckLogColumns(const PyController& c, const wmr::Plant& plant);

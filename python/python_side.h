@@ -31,7 +31,51 @@ class ConfigError(ValueError):
 
 
 class OutputError(OSError):
-    """An output path refused by the rules of the CLI's --out (docs/cli.md: outputs are safe)."""
+    """An output path refused by the rules of the CLI's --out (docs/cli.md: outputs are safe), or
+    an output that could not be written (compare(out=...) on a full disk: .comparison then holds
+    the runs, which save(dir) writes elsewhere)."""
+
+
+class RunFailed(RuntimeError):
+    """A run that did not complete, raised by run(..., check=True): .result is its wmr.Result
+    (the columns up to the failure), .failure the reason (a Python controller's traceback)."""
+
+    def __init__(self, message, result):
+        super().__init__(message)
+        self.result = result
+        self.failure = result.failure
+
+    def __reduce__(self):
+        return (type(self), (str(self), self.result))
+
+
+def _to_pandas(result):
+    import pandas
+    return pandas.DataFrame({n: result.columns[n] for n in result.column_names}, copy=True)
+
+
+def _check_interpreter(built_exe, built_version, built_base, here):
+    # the module loads in any CPython of its ABI, but finds its packages (numpy) only in the one it
+    # was built for: say which, and how to use it
+    import os
+    import sys
+    try:
+        same = os.path.realpath(sys.base_prefix) == os.path.realpath(built_base)
+    except OSError:
+        same = False
+    if same:
+        return
+    try:
+        import numpy  # noqa: F401
+        return
+    except ImportError as e:
+        raise ImportError(
+            "wmr is built for %s (Python %s, prefix %s); this is %s (Python %s, prefix %s), which cannot "
+            "import numpy (%s). Run it with the Python it is built for: PYTHONPATH=%s %s your_script.py; or "
+            "install numpy for this Python; or build the module for this one: cmake -B build "
+            "-DPython3_EXECUTABLE=%s (it also needs pybind11)"
+            % (built_exe, built_version, built_base, sys.executable, sys.version.split()[0], sys.base_prefix,
+               e, here, built_exe, sys.executable)) from None
 
 
 class Controller:
@@ -39,6 +83,7 @@ class Controller:
 
     Implement compute(ctx) -> (u1, u2): ctx.t, ctx.dt, ctx.state, ctx.ref, ctx.dhat (the FTDO
     estimate, zeros unless uses_observer), ctx.e1, ctx.e2 (tracking errors, heading wrapped).
+    (u1, u2) is a tuple or list of two numbers, or a numpy array of shape (2,).
     The ctx object is reused from call to call: copy what you keep. Optional:
       name           the name in results and tables (default: the class name)
       uses_observer  True to receive the FTDO estimate in ctx.dhat (default False)
@@ -46,7 +91,8 @@ class Controller:
                                uses_observer and log_columns() are read)
       applied(u1, u2)          the inputs after saturation, every control step
       log_columns() / log_values()   extra timeseries columns: names once, values per row
-    An exception in any of them stops the run: incomplete, the traceback as its failure.
+    An exception in any of them stops the run: incomplete, the traceback as its failure; a
+    KeyboardInterrupt or SystemExit stops every run and is raised by run() and compare().
     """
 
     name = None

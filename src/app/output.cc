@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "controller_registry.h"
 #include "numeric_text.h"
 #include "safe_output.h"
 #include "scenario_yaml.h"
@@ -128,6 +129,11 @@ std::string FormatMetricsJson(const Scenario& s, const RunResult& r) {
   json j;
   j["scenario"] = s.name;
   j["controller"] = r.controller;
+  if (IsPythonController(s.controller)) {  // the class that ran, as scenario.yaml records it
+    const std::string ref = s.controller.substr(std::char_traits<char>::length(kPythonControllerPrefix));
+    const std::size_t colon = ref.find(':');
+    j["python_controller"] = {{"module", ref.substr(0, colon)}, {"class", ref.substr(colon + 1)}};
+  }
   j["plant"] = r.plant;
   j["complete"] = r.complete;
   j["failure"] = r.complete ? json(nullptr) : json(r.failure);

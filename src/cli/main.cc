@@ -190,6 +190,12 @@ int CmdRun(const RunArgs& a) {
               << s.plant.type << "\n";
     return kUsage;
   }
+  if (wmr::IsPythonController(s.controller)) {  // a run directory a Python controller wrote
+    std::cerr << a.config << ": controller: " << s.controller << " is " << wmr::DescribePythonController(s.controller)
+              << ", which only Python can run (wmr.run(scenario, controller=...)); --controller NAME runs a listed "
+              << "one (" << Join(wmr::ControllerNames()) << ")\n";
+    return kUsage;
+  }
   std::unique_ptr<wmr::Plant> plant;
   std::unique_ptr<wmr::Controller> controller;
   try {
@@ -393,6 +399,12 @@ bool ViewScenario(const ViewArgs& a, wmr::ViewOptions& o) {
       return false;
     }
     o.scenario = wmr::LoadScenarioFile((dir / "scenario.yaml").string());
+    if (wmr::IsPythonController(o.scenario.controller)) {
+      std::cerr << "wmr view: " << a.target << " is a run of " << wmr::DescribePythonController(o.scenario.controller)
+                << ", which the viewer cannot replay (it runs listed controllers only); its files are the record of "
+                << "the run: plot them, or view its scenario.yaml with --controller NAME\n";
+      return false;
+    }
   } else {
     std::vector<std::string> sets = a.sets;
     if (!a.controller.empty()) sets.push_back("controller=" + a.controller);
@@ -559,6 +571,7 @@ int main(int argc, char** argv) {
   CLI::App app{"wmr: hierarchical sliding-mode control of a three-wheeled mobile robot, on the "
                "paper's analytic model and on MuJoCo contact physics"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("wmr ") + WMR_VERSION);
   Args a;
   auto* cmd_run = AddRun(app, a.run);
   auto* cmd_validate = AddValidate(app, a);
@@ -573,6 +586,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

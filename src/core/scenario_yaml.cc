@@ -120,7 +120,9 @@ void CrossCheck(const Scenario& s, Ctx& ctx) {
   }
 
   const auto names = ControllerNames();
-  if (std::find(names.begin(), names.end(), s.controller) == names.end()) {
+  if (IsPythonController(s.controller)) {
+    if (const std::string why = PythonControllerProblem(s.controller); !why.empty()) add("controller", why);
+  } else if (std::find(names.begin(), names.end(), s.controller) == names.end()) {
     std::string valid;
     for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
     add("controller", "unknown controller '" + s.controller + "' (valid: " + valid + ")");

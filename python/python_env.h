@@ -1,0 +1,206 @@
+// wmr.Env, written in Python over wmr.Simulation and run into the module's namespace at import:
+// Gymnasium's API (a subclass of gymnasium.Env with its spaces where gymnasium is importable;
+// the same API and a Box of the same interface otherwise).
+#pragma once
+
+namespace wmrpy {
+
+inline constexpr const char* kPythonEnv = R"py(
+import math as _math
+
+import numpy as _np
+
+try:
+    import gymnasium as _gym
+    _EnvBase = _gym.Env
+except ImportError:
+    _gym = None
+    _EnvBase = object
+
+
+class Box:
+    """A box in R^n as Gymnasium's spaces.Box: low, high, shape, dtype, contains(x), sample()
+    (used where gymnasium is not installed; wmr.Env's spaces are gymnasium's where it is)."""
+
+    def __init__(self, low, high, shape, dtype):
+        self.dtype = _np.dtype(dtype)
+        self.shape = tuple(shape)
+        self.low = _np.broadcast_to(_np.asarray(low, dtype=self.dtype), self.shape).copy()
+        self.high = _np.broadcast_to(_np.asarray(high, dtype=self.dtype), self.shape).copy()
+        self._rng = None
+
+    @property
+    def np_random(self):
+        if self._rng is None:
+            self._rng = _np.random.default_rng()
+        return self._rng
+
+    def seed(self, seed=None):
+        self._rng = _np.random.default_rng(seed)
+        return [seed]
+
+    def sample(self):
+        low = _np.where(_np.isfinite(self.low), self.low, -1e3)
+        high = _np.where(_np.isfinite(self.high), self.high, 1e3)
+        return self.np_random.uniform(low, high).astype(self.dtype)
+
+    def contains(self, x):
+        if not isinstance(x, _np.ndarray):
+            try:
+                x = _np.asarray(x, dtype=self.dtype)
+            except (ValueError, TypeError):
+                return False
+        return bool(x.shape == self.shape and _np.can_cast(x.dtype, self.dtype) and _np.all(x >= self.low)
+                    and _np.all(x <= self.high))
+
+    def __contains__(self, x):
+        return self.contains(x)
+
+    def __eq__(self, other):
+        return (isinstance(other, Box) and self.shape == other.shape and self.dtype == other.dtype
+                and _np.array_equal(self.low, other.low) and _np.array_equal(self.high, other.high))
+
+    def __repr__(self):
+        return "Box(%s, %s, %s, %s)" % (self.low.min(), self.high.max(), self.shape, self.dtype)
+
+
+def _box(low, high, shape, dtype):
+    if _gym is not None:
+        return _gym.spaces.Box(low=_np.asarray(low, dtype=dtype), high=_np.asarray(high, dtype=dtype),
+                               shape=shape, dtype=dtype)
+    return Box(low, high, shape, dtype)
+
+
+class Env(_EnvBase):
+    """A scenario as a Gymnasium environment (reset/step), over wmr.Simulation.
+
+    env = wmr.Env(scenario, plant=None, sets=None, action="wheels", render_mode=None)
+    obs, info = env.reset(seed=None, options=None)     # options={"sets": {...}}: overrides this episode
+    obs, reward, terminated, truncated, info = env.step(action)
+
+    action: "wheels" (tau_r, tau_l) in [-torque_limit, torque_limit] (float32), or "inputs"
+    (u1, u2) in [-2 torque_limit, 2 torque_limit]; the runner saturates each wheel at the limit.
+    One step is one control period. The observation (float64, names in observation_names) is what
+    a controller sees: the tracking errors of the measurement from the reference, the measured
+    heading as cos/sin, the reference's velocity, acceleration and heading rates, and the FTDO
+    estimate. reward = -(ex^2 + ey^2) tau / (T - t0) at the end of each control period from
+    t0 = reward_start on (tau the control period, T the duration, e the true position error): the
+    return is minus the mean squared position error over [t0, T], the square of the position
+    RMSE. truncated at the scenario's end; terminated when the run stops early (divergence, a
+    limit, a non-finite input), with info["failure"] its reason, and the rest of the run counted
+    at the error where it stopped (at most limits.max_position_error), so that stopping early
+    never pays. The seed (reset's, else the
+    environment's generator) draws the sensor noise's seed: seeded resets repeat exactly.
+    render_mode "rgb_array": render() is MuJoCo's offscreen picture (video: settings; plant
+    mujoco only).
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
+    observation_names = ("ex", "ey", "etheta", "evx", "evy", "eomega", "cos_theta", "sin_theta",
+                         "xd_dot", "yd_dot", "xd_ddot", "yd_ddot", "thetad_dot", "thetad_ddot",
+                         "dhat_x", "dhat_y", "dhat_theta")
+    reward_start = 0.0
+    """[s] from which the reward counts the position error (t0 above)."""
+
+    def __init__(self, scenario, plant=None, sets=None, action="wheels", render_mode=None):
+        if action not in ("wheels", "inputs"):
+            raise ValueError("action must be 'wheels' or 'inputs', got %r" % (action,))
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError("render_mode must be None or 'rgb_array', got %r" % (render_mode,))
+        self._sim = Simulation(scenario, plant=plant, sets=sets, name="env")
+        if render_mode is not None and self._sim.plant != "mujoco":
+            raise ValueError("render_mode='rgb_array' draws the MuJoCo plant: plant='mujoco'")
+        self._wheels = action == "wheels"
+        self.render_mode = render_mode
+        s = self._sim.scenario
+        lim = float(s["robot.torque_limit"]) * (1.0 if self._wheels else 2.0)
+        self.action_space = _box(-lim, lim, (2,), _np.float32)
+        low = _np.full(len(self.observation_names), -_np.inf)
+        high = _np.full(len(self.observation_names), _np.inf)
+        low[2], high[2] = -_math.pi, _math.pi
+        low[6:8], high[6:8] = -1.0, 1.0
+        self.observation_space = _box(low, high, (len(self.observation_names),), _np.float64)
+        self.metadata = dict(self.metadata, render_fps=float(s["video.fps"]))
+        self.spec = None
+        self._np_random = None
+        self._duration = float(s["time.duration"])
+        self._span = self._duration - self.reward_start
+        self._weight = float(s["time.control_period"]) / self._span
+        self._max_e2 = float(s["limits.max_position_error"]) ** 2
+
+    @property
+    def np_random(self):
+        """The environment's generator (numpy Generator), seeded by reset(seed=...)."""
+        if self._np_random is None:
+            self._np_random = _np.random.default_rng()
+        return self._np_random
+
+    @np_random.setter
+    def np_random(self, value):
+        self._np_random = value
+
+    @property
+    def unwrapped(self):
+        return self
+
+    @property
+    def simulation(self):
+        """The wmr.Simulation under the environment (its result() once an episode ends)."""
+        return self._sim
+
+    def _observation(self):
+        sim = self._sim
+        m, r, dhat = sim.measurement, sim.reference, sim.dhat
+        e = (m.x - r.x, m.y - r.y, _math.remainder(m.theta - r.theta, 2.0 * _math.pi))
+        return _np.array([e[0], e[1], min(max(e[2], -_math.pi), _math.pi), m.xdot - r.dx, m.ydot - r.dy,
+                          m.thetadot - r.dtheta, _math.cos(m.theta), _math.sin(m.theta), r.dx, r.dy, r.ddx, r.ddy,
+                          r.dtheta, r.ddtheta, dhat[0], dhat[1], dhat[2]], dtype=_np.float64)
+
+    def _info(self):
+        sim = self._sim
+        info = {"t": sim.time, "position_error": _math.hypot(sim.errors[0], sim.errors[1])}
+        if not sim.complete:
+            info["failure"] = sim.failure
+        return info
+
+    def reset(self, *, seed=None, options=None):
+        """Starts an episode: (observation, info). seed: seeds the environment's generator, which
+        draws the sensor noise's seed; options: {"sets": {key: value}} overrides for this episode."""
+        if _gym is not None:
+            super().reset(seed=seed)
+        elif seed is not None:
+            self._np_random = _np.random.default_rng(seed)
+        options = dict(options or {})
+        sets = options.pop("sets", None)
+        if options:
+            raise ValueError("unknown reset option(s) %s (known: sets)" % sorted(options))
+        self._sim.reset(seed=int(self.np_random.integers(0, 2**63)), sets=sets)
+        return self._observation(), self._info()
+
+    def step(self, action):
+        """One control period: (observation, reward, terminated, truncated, info)."""
+        self._sim.step(_np.asarray(action, dtype=_np.float64).reshape(2), wheels=self._wheels)
+        sim = self._sim
+        terminated = not sim.complete
+        truncated = sim.done and sim.complete
+        ex, ey = sim.errors[0], sim.errors[1]
+        e2 = ex * ex + ey * ey
+        if terminated:  # the rest of the run counted at the error where it stopped (at most the limit)
+            e2 = min(e2, self._max_e2) if _math.isfinite(e2) else self._max_e2
+            reward = -e2 * max(self._duration - max(sim.time, self.reward_start), 0.0) / self._span
+        else:
+            counts = sim.time > self.reward_start or _math.isclose(sim.time, self.reward_start)
+            reward = -e2 * self._weight if counts else 0.0
+        return self._observation(), float(reward), bool(terminated), bool(truncated), self._info()
+
+    def render(self):
+        """The MuJoCo plant now as an RGB array (height, width, 3) uint8, when render_mode is 'rgb_array'."""
+        if self.render_mode is None:
+            return None
+        return self._sim.render()
+
+    def close(self):
+        pass
+)py";
+
+}  // namespace wmrpy
