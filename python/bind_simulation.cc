@@ -116,7 +116,7 @@ std::string Ended(const PySimulation& sim) {
 py::object Step(PySimulation& sim, const py::handle& u, bool wheels, const py::object& log) {
   if (!sim.run->Pending()) throw py::value_error(Ended(sim) + "; reset() starts another");
   wmr::Inputs in;
-  if (!ReadInputs(u.ptr(), in, wheels ? "step(u, wheels=True)" : "step(u)")) throw py::error_already_set();
+  if (!ReadInputs(u.ptr(), in, wheels ? "step(u, wheels=True) takes" : "step(u) takes")) throw py::error_already_set();
   if (wheels) in = wmr::FromWheels({in.u1, in.u2});
   const std::size_t n = sim.log_names.size();
   if (log.is_none() != (n == 0))

@@ -88,7 +88,7 @@ bool ReadInputs(PyObject* out, wmr::Inputs& u, const std::string& who) {
   if (PyErr_Occurred() && !PyErr_ExceptionMatches(PyExc_TypeError)) return false;
   PyErr_Clear();
   PyErr_Format(PyExc_TypeError,
-               "%s must give two numbers (u1, u2): a tuple, a list or a numpy array of shape (2,), got %R",
+               "%s two numbers (u1, u2): a tuple, a list or a numpy array of shape (2,), got %R",
                who.c_str(), out);
   return false;
 }
@@ -166,7 +166,7 @@ wmr::Inputs PyController::Compute(const wmr::ControlContext& c) {
   ctx_->c = c;
   PyObject* out = PyObject_CallOneArg(compute_.ptr(), ctx_obj_.ptr());
   wmr::Inputs u;
-  if (!out || !ReadInputs(out, u, name_ + ".compute()")) {
+  if (!out || !ReadInputs(out, u, name_ + ".compute() must return")) {
     Catch();
     u = {kNaN, kNaN};
   }

@@ -62,7 +62,7 @@ class PyController final : public wmr::Controller {
 std::vector<std::string> CheckedLogNames(const py::handle& columns, const std::string& who);
 // The inputs (u1, u2) from what `who` gave: a tuple or list of two numbers, or a sequence of two
 // such as a numpy array of shape (2,); never a mapping, a set or text. False with a Python error
-// set (a TypeError naming `who` and what it gave, or what a conversion raised).
+// set (a TypeError "WHO two numbers ..." with what it gave, or what a conversion raised).
 bool ReadInputs(PyObject* out, wmr::Inputs& u, const std::string& who);
 // Raises ValueError unless `name` is fit for a controller's name in results (and not listed).
 void CheckControllerName(const std::string& name);

@@ -172,12 +172,15 @@ class ClosedLoop {
     res_.metrics = metrics_.Finish();
     if (res_.has_window) res_.window = window_.Finish();
     res_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+    outcome_ = {res_.complete, res_.failure, res_.failure_time};
+    finished_ = true;
     return std::move(res_);
   }
 
   SteppedRun::Now Snapshot() const {
+    const Outcome o = finished_ ? outcome_ : Outcome{res_.complete, res_.failure, res_.failure_time};
     return {t_, x_, sensing_ && observer_started_ ? meas_ : x_, ref_, e_, dhat_used_, command_, applied_,
-            saturated_, res_.complete, res_.failure, res_.failure_time};
+            saturated_, o.complete, o.failure, o.failure_time};
   }
 
  private:
@@ -325,6 +328,12 @@ class ClosedLoop {
   MetricsAccumulator metrics_, window_;
   const long window_k_;
   RunResult res_;
+  struct Outcome {
+    bool complete;
+    std::string failure;
+    double failure_time;
+  } outcome_{true, {}, 0};  // res_'s, once Finish has handed it over
+  bool finished_ = false;
   std::chrono::steady_clock::time_point wall0_;
   long k_ = 0;               // the physics step under way
   bool pending_ = false;     // step k_ waits for its inputs

@@ -281,6 +281,10 @@ std::string EmitScenario(const Scenario& scenario) {
   Writer w(out);
   s.Serialize(w);
   out << YAML::EndMap;
+  if (IsPythonController(s.controller))  // only Python can run it again
+    return "# Fully resolved scenario written by wmr, run with " + DescribePythonController(s.controller) +
+           ": Python runs it again (wmr.run(scenario, controller=...)); `wmr run` with --controller NAME.\n" +
+           out.c_str() + "\n";
   return std::string("# Fully resolved scenario written by wmr; `wmr run` accepts it back.\n") +
          out.c_str() + "\n";
 }

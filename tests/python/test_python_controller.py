@@ -21,6 +21,8 @@ def test_python_hsmc_gives_hsmc_time_series(sine, plant, sets):
     assert mine.complete and mine.controller == "pyhsmc"
     assert_same_series(mine, ref)
     m, r = dict(mine.metrics), dict(ref.metrics)
+    assert m.pop("python_controller") == {"module": "hsmc_law", "class": "PyHsmc"}  # what ran, recorded
+    assert mine.scenario.controller == "python:hsmc_law:PyHsmc"
     for d in (m, r):
         del d["timing"], d["controller"], d["second_layer_denominator_min"]
     assert m == r
