@@ -96,7 +96,7 @@ struct PyReference {
 // `width` values of t: shape (width,) for a number t, (n, width) for a 1-D array of n times.
 template <class Fn>
 py::array OverTimes(const py::handle& t, int width, Fn&& fn) {
-  const auto ts = py::array_t<double, py::array::forcecast>::ensure(t);
+  const auto ts = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(t);
   if (!ts || ts.ndim() > 1) throw py::type_error("t must be a number or a 1-D array of times [s]");
   const py::ssize_t n = ts.ndim() == 0 ? 1 : ts.shape(0);
   std::vector<double> out(static_cast<std::size_t>(n * width));

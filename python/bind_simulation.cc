@@ -272,6 +272,9 @@ through wmr.run, bit for bit. step() returns the next observation, or None once 
                              "(ex, ey, etheta): true state - reference, heading wrapped")
       .def_property_readonly("dhat", [](const PySimulation& s) { return Tuple3(s.run->Snapshot().dhat); },
                              "the FTDO estimate (x, y, theta) before this step's update (the observer always runs)")
+      .def_property_readonly("disturbance", [](const PySimulation& s) {
+        return Tuple3(s.disturbance->At(s.run->Snapshot().t));
+      }, "(d_x, d_y, d_theta): the scenario's disturbance accelerations over the current step")
       .def_property_readonly("applied", [](const PySimulation& s) {
         const auto a = s.run->Snapshot().applied;
         return py::make_tuple(a.right, a.left);

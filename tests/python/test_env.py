@@ -1,0 +1,138 @@
+# wmr.Env follows Gymnasium's API. Gymnasium is not a Debian package: these tests make the checks
+# its env_checker (gymnasium.utils.env_checker.check_env and the passive checker) makes, and run
+# check_env itself where gymnasium is importable.
+import copy
+import inspect
+import math
+
+import numpy as np
+import pytest
+
+import wmr
+
+NOISY = {"time.duration": 0.5, "sensors.position_std": 0.01, "sensors.velocity_std": 0.01}
+
+
+@pytest.fixture
+def env(line):
+    return wmr.Env(line.with_sets(NOISY))
+
+
+def assert_box(space, shape, dtype):
+    assert space.shape == shape and space.dtype == np.dtype(dtype)
+    assert space.low.shape == shape and space.high.shape == shape
+    assert np.all(space.low < space.high)
+
+
+def test_spaces(env, line):
+    assert_box(env.action_space, (2,), np.float32)
+    lim = line["robot.torque_limit"]
+    assert np.all(env.action_space.low == -lim) and np.all(env.action_space.high == lim)
+    assert_box(env.observation_space, (len(wmr.Env.observation_names),), np.float64)
+    assert wmr.Env(line, action="inputs").action_space.high[0] == 2 * lim
+
+
+def test_reset_returns_observation_and_info(env):
+    result = env.reset()
+    assert isinstance(result, tuple) and len(result) == 2
+    obs, info = result
+    assert isinstance(obs, np.ndarray) and obs.dtype == env.observation_space.dtype
+    assert obs in env.observation_space and isinstance(info, dict)
+    env.reset(options={})
+    with pytest.raises(ValueError, match="unknown reset option"):
+        env.reset(options={"speed": 2})
+
+
+def test_reset_signature():
+    sig = inspect.signature(wmr.Env.reset)
+    assert sig.parameters["seed"].default is None and "options" in sig.parameters
+    assert not callable(getattr(wmr.Env, "seed", None))  # no deprecated seed()
+
+
+def test_seeded_reset_determinism(env):
+    # check_reset_seed_determinism: reset(seed=123) twice gives the same observation and generator
+    # state, reset() after each the same again, another seed another generator
+    obs_1, _ = env.reset(seed=123)
+    rng_1 = copy.deepcopy(env.np_random)
+    obs_2, _ = env.reset()
+    obs_3, _ = env.reset(seed=123)
+    rng_3 = copy.deepcopy(env.np_random)
+    obs_4, _ = env.reset()
+    assert all(o in env.observation_space for o in (obs_1, obs_2, obs_3, obs_4))
+    assert np.array_equal(obs_1, obs_3) and np.array_equal(obs_2, obs_4)
+    assert rng_1.bit_generator.state == rng_3.bit_generator.state
+    assert not np.array_equal(obs_1, obs_2)  # the noise is the generator's: a new draw
+    env.reset(seed=456)
+    assert env.np_random.bit_generator.state != rng_1.bit_generator.state
+
+
+def test_step_returns_and_determinism(env):
+    # env_step_passive_checker and check_step_determinism
+    env.action_space.seed(123)
+    action = env.action_space.sample()
+    assert action in env.action_space
+    env.reset(seed=123)
+    first = env.step(action)
+    rng = copy.deepcopy(env.np_random)
+    env.reset(seed=123)
+    second = env.step(action)
+    assert env.np_random.bit_generator.state == rng.bit_generator.state
+    for result in (first, second):
+        assert isinstance(result, tuple) and len(result) == 5
+        obs, reward, terminated, truncated, info = result
+        assert isinstance(obs, np.ndarray) and obs.dtype == np.float64 and obs in env.observation_space
+        assert isinstance(reward, float) and math.isfinite(reward)
+        assert isinstance(terminated, bool) and isinstance(truncated, bool) and not truncated
+        assert isinstance(info, dict)
+    assert np.array_equal(first[0], second[0]) and first[1:] == second[1:]
+
+
+def test_an_episode_truncates_at_the_end_and_the_return_is_minus_the_mean_square(line):
+    env = wmr.Env(line.with_sets({"time.duration": 0.2, "initial.y": 0.05}))
+    env.reset(seed=0)
+    total, steps, done = 0.0, 0, False
+    while not done:
+        _, reward, terminated, truncated, info = env.step(np.zeros(2, dtype=np.float32))
+        total += reward
+        steps += 1
+        done = terminated or truncated
+    assert truncated and not terminated and steps == 200 and "failure" not in info
+    r = env.simulation.result()
+    mse = r.metrics["axes"]["x"]["rmse"] ** 2 + r.metrics["axes"]["y"]["rmse"] ** 2  # over t_0 .. t_(N-1)
+    e2 = r.columns["ex"] ** 2 + r.columns["ey"] ** 2  # the rewards sample t_1 .. t_N: one step later
+    assert total == pytest.approx(-mse - (e2[-1] - e2[0]) * 0.001 / 0.2, rel=1e-9)
+
+
+def test_divergence_terminates_with_the_reason(line):
+    env = wmr.Env(line.with_sets({"limits.max_speed": 0.2}))
+    env.reset(seed=0)
+    for _ in range(10000):
+        _, reward, terminated, truncated, info = env.step(np.array([3.0, 3.0], dtype=np.float32))
+        if terminated or truncated:
+            break
+    assert terminated and not truncated and "exceeds limits.max_speed" in info["failure"]
+    assert reward < 0 and math.isfinite(reward)
+
+
+def test_render_rgb_array(line):
+    env = wmr.Env(line.with_sets({"time.duration": 0.1, "video.width": 64, "video.height": 48}), plant="mujoco",
+                  render_mode="rgb_array")
+    env.reset(seed=0)
+    env.step(env.action_space.sample())
+    frame = env.render()
+    assert isinstance(frame, np.ndarray) and frame.dtype == np.uint8 and frame.shape == (48, 64, 3)
+    assert frame.std() > 0  # a picture, not a blank
+    env.close()
+    env.close()  # closing twice is allowed
+    with pytest.raises(ValueError, match="plant='mujoco'"):
+        wmr.Env(line, render_mode="rgb_array")
+    assert wmr.Env(line).render() is None
+
+
+def test_gymnasium_check_env(line):
+    gymnasium = pytest.importorskip("gymnasium", reason="gymnasium is not installed (not a Debian package): the "
+                                    "checks above are the ones its env_checker makes")
+    from gymnasium.utils.env_checker import check_env
+    env = wmr.Env(line.with_sets(NOISY))
+    assert isinstance(env, gymnasium.Env)
+    check_env(env, skip_render_check=True)
