@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <unistd.h>
@@ -34,7 +35,15 @@ int g_guards = 0;
 bool g_installed = false;  // false: the process ignores SIGINT or takes its default action
 struct sigaction g_old_sigint;
 
+pthread_t g_caller;  // the thread that called run or compare: the Python controllers run there
+
 extern "C" void OnSigint(int sig) {
+  // a signal another thread took (one sent from inside the process goes to the sender) is passed
+  // on, so that a Python compute() blocked in a system call on the caller's thread is interrupted
+  if (!pthread_equal(pthread_self(), g_caller)) {
+    pthread_kill(g_caller, sig);  // async-signal-safe
+    return;
+  }
   wmr::RequestStop(sig);      // every run ends at its next step
   PyErr_SetInterruptEx(sig);  // async-signal-safe: Python runs its SIGINT handler when it can
 }
@@ -45,6 +54,7 @@ InterruptGuard::InterruptGuard() {
   std::lock_guard<std::mutex> lock(g_guard_mutex);
   if (g_guards++ > 0) return;
   wmr::ClearStop();
+  g_caller = pthread_self();
   // SIG_IGN (a multiprocessing worker, a background job, signal.SIG_IGN) stays ignored and
   // SIG_DFL (signal.SIG_DFL) still terminates: only a handler is stood in for
   sigaction(SIGINT, nullptr, &g_old_sigint);

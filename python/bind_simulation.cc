@@ -12,6 +12,7 @@
 
 #include "disturbance.h"
 #include "mujoco_plant.h"
+#include "numeric_text.h"
 #include "plants.h"
 #include "py_controller.h"
 #include "render_plugin.h"
@@ -109,8 +110,8 @@ py::object Reset(PySimulation& sim, const py::object& seed, const py::object& se
 
 std::string Ended(const PySimulation& sim) {
   const auto now = sim.run->Snapshot();
-  return now.complete ? "the run is over (t = " + std::to_string(now.t) + " s, the scenario's end)"
-                      : "the run stopped at t = " + std::to_string(now.failure_time) + " s: " + LastLine(now.failure);
+  return now.complete ? "the run is over (t = " + wmr::ShortestDouble(now.t) + " s, the scenario's end)"
+                      : "the run stopped at t = " + wmr::ShortestDouble(now.failure_time) + " s: " + LastLine(now.failure);
 }
 
 py::object Step(PySimulation& sim, const py::handle& u, bool wheels, const py::object& log) {
@@ -135,7 +136,7 @@ py::object Step(PySimulation& sim, const py::handle& u, bool wheels, const py::o
 
 py::object TakeResult(PySimulation& sim) {
   if (sim.run->Pending())
-    throw py::value_error("the run is not over (t = " + std::to_string(sim.run->Snapshot().t) +
+    throw py::value_error("the run is not over (t = " + wmr::ShortestDouble(sim.run->Snapshot().t) +
                           " s): step() until done, then result()");
   if (!sim.result) sim.result = MakeResult(std::make_shared<const wmr::RunResult>(sim.run->Finish()), sim.scenario);
   return sim.result;
@@ -299,7 +300,7 @@ through wmr.run, bit for bit. step() returns the next observation, or None once 
       .def("render", &Render, "render(self)\n--\n\nAn RGB picture (height, width, 3) uint8 of the MuJoCo plant now (the scenario's video: settings).")
       .def("__repr__", [](const PySimulation& s) {
         return "<wmr.Simulation '" + s.scenario->s.name + "' on " + s.plant->Name() + ", t = " +
-               std::to_string(s.run->Snapshot().t) + " s of " + std::to_string(s.scenario->s.time.duration) + " s" +
+               wmr::ShortestDouble(s.run->Snapshot().t) + " s of " + wmr::ShortestDouble(s.scenario->s.time.duration) + " s" +
                (s.run->Pending() ? "" : ", done") + ">";
       }, "__repr__(self)\n--\n\n");
 }

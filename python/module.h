@@ -61,8 +61,10 @@ void SaveRunDir(const std::string& out, bool force, const wmr::Scenario& s, cons
 void SaveRunFiles(const std::string& dir, const wmr::Scenario& s, const wmr::RunResult& r);
 
 // Ctrl-C while runs go on without the GIL: the first guard installs a C handler that asks every
-// run to stop (RequestStop) and tells Python (PyErr_SetInterruptEx); the last one restores the
-// previous handler and clears the stop request. A SIGINT the process ignores (SIG_IGN) or leaves
+// run to stop (RequestStop) and tells Python (PyErr_SetInterruptEx), on the thread that made the
+// guard (a signal another thread takes is passed on to it, where it interrupts a Python
+// controller blocked in a system call); the last one restores the previous handler and clears
+// the stop request. A SIGINT the process ignores (SIG_IGN) or leaves
 // to its default action (SIG_DFL, termination) is left as it is.
 class InterruptGuard {
  public:

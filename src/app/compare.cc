@@ -29,11 +29,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 const char* kAxes[3] = {"x", "y", "theta"};
 
 
-std::string Short(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
+std::string Short(double v) { return GeneralDouble(v, 4); }
 
 void WriteText(const fs::path& p, const std::string& text) { WriteFileAtomic(p.string(), text); }
 

@@ -1,5 +1,6 @@
 #include "listing.h"
 
+#include <charconv>
 #include <cstdlib>
 
 #include "controller_registry.h"
@@ -12,7 +13,9 @@ namespace {
 nlohmann::json Value(const KeyInfo& k) {
   if (k.type == "number") {
     if (k.value == ".inf" || k.value == "-.inf" || k.value == ".nan") return k.value;
-    return std::strtod(k.value.c_str(), nullptr);
+    double v = 0;  // from_chars: the C locale's decimal point, whatever the process's locale
+    std::from_chars(k.value.data(), k.value.data() + k.value.size(), v);
+    return v;
   }
   if (k.type == "integer") return std::strtoll(k.value.c_str(), nullptr, 10);
   if (k.type == "seed") return std::strtoull(k.value.c_str(), nullptr, 10);

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <locale>
 #include <sstream>
 #include <stdexcept>
 
@@ -104,6 +105,7 @@ std::unique_ptr<Plant> MakeAnalyticPlant(const Scenario& s) {
 namespace {
 std::string Fmt(double v) {
   std::ostringstream o;
+  o.imbue(std::locale::classic());  // a decimal point whatever the process's locale
   o.precision(6);
   o << v;
   return o.str();
