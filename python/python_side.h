@@ -99,18 +99,21 @@ class Controller:
     uses_observer = False
 
     def reset(self, scenario):
-        pass
+        """Called before every run with the scenario as run (a wmr.Scenario)."""
 
     def compute(self, ctx):
+        """The inputs (u1, u2) [N m] for one control period from the wmr.Context ctx."""
         raise NotImplementedError(type(self).__name__ + ".compute(ctx) must return (u1, u2)")
 
     def applied(self, u1, u2):
-        pass
+        """The inputs after saturation, every control step."""
 
     def log_columns(self):
+        """Names of extra timeseries columns (read once per run, after reset)."""
         return ()
 
     def log_values(self):
+        """Their values, one per name, at every logged row."""
         return ()
 
 

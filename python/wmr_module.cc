@@ -89,7 +89,14 @@ PYBIND11_MODULE(wmr, m) {
             "(load_scenario, run, compare, run_many, Controller, Simulation, Env, model). See docs/python.md.";
   m.attr("__version__") = WMR_VERSION;
   py::exec(wmrpy::kPythonSide, m.attr("__dict__"));
-  m.attr("_check_interpreter")(WMR_PYTHON_EXECUTABLE, WMR_PYTHON_VERSION, WMR_PYTHON_BASE, WMR_PYTHON_MODULE_DIR);
+  try {
+    m.attr("_check_interpreter")(WMR_PYTHON_EXECUTABLE, WMR_PYTHON_VERSION, WMR_PYTHON_BASE, WMR_PYTHON_MODULE_DIR);
+  } catch (py::error_already_set& e) {
+    // a C++ exception becomes the import's only ImportError (a Python one would be chained to
+    // "initialization failed"), so its message is the last line the user reads
+    if (e.matches(PyExc_ImportError)) throw std::runtime_error(py::str(e.value()).cast<std::string>());
+    throw;
+  }
   wmrpy::RegisterErrors(m);
   wmrpy::BindScenario(m);
   wmrpy::BindController(m);

@@ -174,9 +174,27 @@ class Sleeper(wmr.Controller):
         return 0.0, 0.0
 
 
+def in_the_sleep(tid):
+    # the thread is blocked in the sleep's system call (a signal sent before would be handled before
+    # the sleep starts, and the sleep would not see it: Python's own race, not the module's)
+    try:
+        with open("/proc/self/task/%d/wchan" % tid) as f:
+            wchan = f.read()
+    except OSError:
+        wchan = ""
+    if wchan and wchan != "0":
+        return "nanosleep" in wchan
+    with open("/proc/self/task/%d/syscall" % tid) as f:
+        return f.read().split()[0] == "230"  # clock_nanosleep on x86-64
+
+
 def interrupt_when_asleep():
+    main = threading.main_thread().native_id
+
     def send():  # from another thread, which the signal goes to: it is passed on
         ASLEEP.wait()
+        while not in_the_sleep(main):
+            time.sleep(0.01)
         os.kill(os.getpid(), signal.SIGINT)
 
     ASLEEP.clear()
