@@ -68,6 +68,11 @@ def test_a_user_handler_decides(line):
     assert seen == [signal.SIGINT] and not r.complete and r.failure.startswith("interrupted by signal 2")
 
 
+class Zero(wmr.Controller):
+    def compute(self, ctx):
+        return 0.0, 0.0
+
+
 class RaisesKeyboardInterrupt(wmr.Controller):
     def compute(self, ctx):
         if ctx.t >= 0.2:
@@ -90,17 +95,18 @@ def test_compare_writes_nothing_when_a_user_handler_does_not_raise(line, tmp_pat
     old = signal.signal(signal.SIGINT, lambda sig, frame: seen.append(sig))
     try:
         with pytest.warns(UserWarning, match="is not written"):
-            # jobs=1: hsmc's cell comes after the signal, so it never starts
-            c = wmr.compare([long(line)], controllers=[KillsItself, "hsmc"], plants=["analytic"], jobs=1,
+            # the Python cells run one after another: Zero's comes after the signal, so it never starts
+            c = wmr.compare([long(line)], controllers=[KillsItself, Zero, "hsmc"], plants=["analytic"], jobs=1,
                             out=tmp_path / "cmp")
     finally:
         signal.signal(signal.SIGINT, old)
     assert seen == [signal.SIGINT] and list(tmp_path.iterdir()) == []
-    mine, hsmc = c.runs
+    mine, zero, hsmc = c.runs
     assert mine.failure.startswith("interrupted by signal 2")
-    assert hsmc.failure == "not run: interrupted by signal 2 before it started"
+    assert zero.failure == "not run: interrupted by signal 2 before it started"
+    assert not hsmc.complete  # it ran beside them (C++ laws run on their own threads) and stopped too
     with pytest.raises(ValueError, match="never started"):  # a cell that did not run has no directory
-        hsmc.save(tmp_path / "hsmc")
+        zero.save(tmp_path / "zero")
     assert list(tmp_path.iterdir()) == []
 
 
