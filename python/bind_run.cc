@@ -298,25 +298,35 @@ namespace {
 
 py::object Opt(const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::object(py::none()); }
 
+py::tuple PickleAxis(const wmr::AxisMetrics& a) {
+  return py::make_tuple(a.rmse, a.ise, a.iae, a.max_abs, Opt(a.settling_time));
+}
+
+wmr::AxisMetrics UnpickleAxis(const py::tuple& a) {
+  wmr::AxisMetrics m{a[0].cast<double>(), a[1].cast<double>(), a[2].cast<double>(), a[3].cast<double>(), std::nullopt};
+  if (!a[4].is_none()) m.settling_time = a[4].cast<double>();
+  return m;
+}
+
 py::tuple PickleMetrics(const wmr::Metrics& m) {
   py::list axes;
-  for (const auto& a : m.axis) axes.append(py::make_tuple(a.rmse, a.ise, a.iae, a.max_abs, Opt(a.settling_time)));
-  return py::make_tuple(axes, m.control_effort, m.chattering, m.saturation_fraction, m.steps, m.duration);
+  for (const auto& a : m.axis) axes.append(PickleAxis(a));
+  return py::make_tuple(axes, PickleAxis(m.position), PickleAxis(m.heading), Opt(m.primary), m.control_effort,
+                        m.chattering, m.saturation_fraction, m.steps, m.duration);
 }
 
 wmr::Metrics UnpickleMetrics(const py::tuple& t) {
   wmr::Metrics m;
   const py::list axes = t[0];
-  for (int i = 0; i < 3; ++i) {
-    const py::tuple a = axes[i];
-    m.axis[i] = {a[0].cast<double>(), a[1].cast<double>(), a[2].cast<double>(), a[3].cast<double>(), std::nullopt};
-    if (!a[4].is_none()) m.axis[i].settling_time = a[4].cast<double>();
-  }
-  m.control_effort = t[1].cast<double>();
-  m.chattering = t[2].cast<double>();
-  m.saturation_fraction = t[3].cast<double>();
-  m.steps = t[4].cast<long>();
-  m.duration = t[5].cast<double>();
+  for (int i = 0; i < 3; ++i) m.axis[i] = UnpickleAxis(axes[i]);
+  m.position = UnpickleAxis(t[1]);
+  m.heading = UnpickleAxis(t[2]);
+  if (!t[3].is_none()) m.primary = t[3].cast<double>();
+  m.control_effort = t[4].cast<double>();
+  m.chattering = t[5].cast<double>();
+  m.saturation_fraction = t[6].cast<double>();
+  m.steps = t[7].cast<long>();
+  m.duration = t[8].cast<double>();
   return m;
 }
 

@@ -83,10 +83,11 @@ class Env(_EnvBase):
     One step is one control period. The observation (float64, names in observation_names) is what
     a controller sees: the tracking errors of the measurement from the reference, the measured
     heading as cos/sin, the reference's velocity, acceleration and heading rates, and the FTDO
-    estimate. reward = -(ex^2 + ey^2) tau / (T - t0) at the end of each control period from
-    t0 = reward_start on (tau the control period, T the duration, e the true position error): the
-    return is minus the mean squared position error over [t0, T], the square of the position
-    RMSE. truncated at the scenario's end; terminated when the run stops early (divergence, a
+    estimate. reward = -(ex^2 + ey^2) tau / (T - t0) at the end of each control period that
+    starts at t0 or later (tau the control period, T the duration, e the true position error),
+    t0 the start of the benchmark's primary index (wmr.primary_index(): the RMS position error
+    from a settling allowance; 0 for a scenario that ends before it): the return is minus the
+    primary index squared, sampled one control period later. truncated at the scenario's end; terminated when the run stops early (divergence, a
     limit, a non-finite input), with info["failure"] its reason, and the rest of the run counted
     at the error where it stopped (at most limits.max_position_error), so that stopping early
     never pays. The seed (reset's, else the
@@ -99,8 +100,6 @@ class Env(_EnvBase):
     observation_names = ("ex", "ey", "etheta", "evx", "evy", "eomega", "cos_theta", "sin_theta",
                          "xd_dot", "yd_dot", "xd_ddot", "yd_ddot", "thetad_dot", "thetad_ddot",
                          "dhat_x", "dhat_y", "dhat_theta")
-    reward_start = 0.0
-    """[s] from which the reward counts the position error (t0 above)."""
 
     def __init__(self, scenario, plant=None, sets=None, action="wheels", render_mode=None):
         if action not in ("wheels", "inputs"):
@@ -124,8 +123,12 @@ class Env(_EnvBase):
         self.spec = None
         self._np_random = None
         self._duration = float(s["time.duration"])
+        start = float(primary_index()["from"])
+        self.reward_start = start if start < self._duration else 0.0  # [s] t0
+        self._half_step = 0.5 * float(s["time.physics_step"])  # the metrics' rule: t is k dt in floating point
         self._span = self._duration - self.reward_start
-        self._weight = float(s["time.control_period"]) / self._span
+        self._tau = float(s["time.control_period"])
+        self._weight = self._tau / self._span
         self._max_e2 = float(s["limits.max_position_error"]) ** 2
 
     @property
@@ -189,8 +192,8 @@ class Env(_EnvBase):
             e2 = min(e2, self._max_e2) if _math.isfinite(e2) else self._max_e2
             reward = -e2 * max(self._duration - max(sim.time, self.reward_start), 0.0) / self._span
         else:
-            counts = sim.time > self.reward_start or _math.isclose(sim.time, self.reward_start)
-            reward = -e2 * self._weight if counts else 0.0
+            started = sim.time - self._tau
+            reward = -e2 * self._weight if started >= self.reward_start - self._half_step else 0.0
         return self._observation(), float(reward), bool(terminated), bool(truncated), self._info()
 
     def render(self):

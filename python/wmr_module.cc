@@ -8,6 +8,7 @@
 
 #include "controller_registry.h"
 #include "listing.h"
+#include "metrics.h"
 #include "module.h"
 #include "plants.h"
 #include "python_env.h"
@@ -108,6 +109,15 @@ PYBIND11_MODULE(wmr, m) {
   m.def("controllers", &wmr::ControllerNames, "controllers()\n--\n\nThe listed controllers, in display order.");
   m.def("plants", &wmr::PlantNames, "plants()\n--\n\nThe plants.");
   m.def("base_columns", &wmr::BaseColumns, "base_columns()\n--\n\nThe base columns of timeseries.csv, in order.");
+  m.def("primary_index", [] {
+    py::dict d;
+    d["name"] = wmr::kPrimaryIndex.name;
+    d["unit"] = wmr::kPrimaryIndex.unit;
+    d["from"] = wmr::kPrimaryIndex.from;
+    d["label"] = wmr::kPrimaryIndex.label;
+    return d;
+  }, "primary_index()\n--\n\nThe benchmark's primary index as metrics.json's \"primary\" declares it: name, unit, "
+     "from [s], label (docs/benchmark.md).");
   m.def("describe", [] { return py::module_::import("json").attr("loads")(wmr::ListJson().dump()); },
         "describe()\n--\n\n`wmr list --json` as a dict: controllers, plants, reference types, every key with unit, "
         "range, default.");

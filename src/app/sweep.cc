@@ -197,6 +197,8 @@ json Line(const SweepSpec& spec, int draw, const std::string& c, const std::stri
   } else {
     j["window"] = nullptr;
   }
+  j["primary"] = PrimaryJson(r.metrics);
+  j["position"] = {{"rmse", num(r.metrics.position.rmse)}};
   j["chattering"] = num(r.metrics.chattering);
   j["control_effort"] = num(r.metrics.control_effort);
   j["saturation_fraction"] = num(r.metrics.saturation_fraction);
@@ -377,7 +379,7 @@ using DrawMap = std::map<int, std::pair<Scenario, std::vector<std::string>>>;  /
 // each draw is also checked against the model, so a configuration error is never counted as a
 // failed run. Throws ConfigError naming the vary item that drew a bad value.
 DrawMap ValidateDraws(const SweepSpec& spec, const std::vector<int>& draws, const std::string& base_text,
-                      const Scenario& base, const YAML::Node& resolved) {
+                      const Scenario& base, const YAML::Node& resolved, const std::vector<std::string>& overlays) {
   const bool mujoco = std::find(spec.plants.begin(), spec.plants.end(), "mujoco") != spec.plants.end();
   DrawMap scenarios;
   std::vector<Problem> problems;
@@ -386,7 +388,7 @@ DrawMap ValidateDraws(const SweepSpec& spec, const std::vector<int>& draws, cons
       auto sets = Draw(spec, i, resolved);
       std::vector<std::string> checked = sets;
       if (mujoco) checked.push_back("plant.type=mujoco");
-      Scenario s = ParseScenario(base_text, spec.base, checked);
+      Scenario s = ParseScenario(base_text, spec.base, checked, overlays);
       s.plant.type = base.plant.type;
       scenarios.emplace(i, std::make_pair(std::move(s), sets));
     } catch (const ConfigError& e) {
@@ -480,13 +482,13 @@ SweepOutcome RunSweep(const SweepOptions& o) {
 
   // validate the base and every draw before anything runs
   const std::string base_text = ReadText(spec.base);
-  const Scenario base = ParseScenario(base_text, spec.base, spec.sets);
+  const Scenario base = ParseScenario(base_text, spec.base, spec.sets, o.overlays);
   const std::string base_resolved = EmitScenario(base);
   std::vector<int> draws;
   for (int i = o.shard; i < spec.draws; i += o.shards) draws.push_back(i);
   const YAML::Node resolved = YAML::Load(base_resolved);
   ExpandAgainst(spec, resolved);
-  const DrawMap scenarios = ValidateDraws(spec, draws, base_text, base, resolved);
+  const DrawMap scenarios = ValidateDraws(spec, draws, base_text, base, resolved, o.overlays);
 
   const json manifest = Manifest(spec, base_resolved, o.shard, o.shards);
   const DirLock lock = OpenSweepDir(dir, out.out, manifest);
@@ -636,6 +638,10 @@ void WriteSweepTables(const std::string& jsonl, const std::string& dir) {
         const json& x = line.at("axes").at(a).at(kind);
         g.v[std::string(kind) + "_" + a].push_back(x.is_null() ? kInf : x.get<double>());
       }
+    if (line.contains("primary")) {  // absent in lines of older sweeps; null: the run ended before
+      const json& x = line["primary"].at("value");
+      g.v["primary"].push_back(x.is_null() ? kInf : x.get<double>());
+    }
   }
   auto stats = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -658,8 +664,8 @@ void WriteSweepTables(const std::string& jsonl, const std::string& dir) {
   };
   std::string csv = "controller,plant,index,runs,failed,failure_rate,mean,median,p95,worst\n";
   std::string md =
-      "| controller | plant | runs | failure rate | RMSE x [m] mean / median / p95 / worst | RMSE y [m] | RMSE theta [rad] | "
-      "settling theta [s] median / p95 |\n|---|---|---|---|---|---|---|---|\n";
+      "| controller | plant | runs | failure rate | " + std::string(kPrimaryIndex.label) + " [m] mean / median / p95 / worst | "
+      "RMSE x [m] | RMSE y [m] | RMSE theta [rad] | settling theta [s] median / p95 |\n|---|---|---|---|---|---|---|---|---|\n";
   for (auto& [key, g] : groups) {
     const double rate = g.n ? static_cast<double>(g.failed) / g.n : 0.0;
     for (auto& [index, values] : g.v) {
@@ -670,8 +676,8 @@ void WriteSweepTables(const std::string& jsonl, const std::string& dir) {
       csv += "\n";
     }
     md += "| " + key.first + " | " + key.second + " | " + std::to_string(g.n) + " | " + cell(100.0 * rate) + " % |";
-    for (const char* a : kAxes) {
-      const auto s = stats(g.v["rmse_" + std::string(a)]);
+    for (const std::string index : {"primary", "rmse_x", "rmse_y", "rmse_theta"}) {
+      const auto s = stats(g.v[index]);
       md += " " + cell(s[0]) + " / " + cell(s[1]) + " / " + cell(s[2]) + " / " + cell(s[3]) + " |";
     }
     const auto st = stats(g.v["settling_time_theta"]);

@@ -103,6 +103,23 @@ def test_an_episode_truncates_at_the_end_and_the_return_is_minus_the_mean_square
     assert total == pytest.approx(-mse - (e2[-1] - e2[0]) * 0.001 / 0.2, rel=1e-9)
 
 
+def test_the_return_is_minus_the_primary_index_squared(line):
+    start = wmr.primary_index()["from"]
+    env = wmr.Env(line.with_sets({"time.duration": start + 0.2}))
+    assert env.reward_start == start
+    env.reset(seed=0)
+    total, done = 0.0, False
+    while not done:
+        _, reward, terminated, truncated, _ = env.step(np.array([0.3, 0.1], dtype=np.float32))
+        total += reward
+        done = terminated or truncated
+    r = env.simulation.result()
+    e2 = r.columns["ex"] ** 2 + r.columns["ey"] ** 2
+    k = int(round(start / 0.01))  # the row at t0
+    assert r.metrics["primary"]["from"] == start and r.columns["t"][k] == pytest.approx(start)
+    assert total == pytest.approx(-r.metrics["primary"]["value"] ** 2 - (e2[-1] - e2[k]) * 0.001 / 0.2, rel=1e-9)
+
+
 def test_divergence_terminates_with_the_reason(line):
     env = wmr.Env(line.with_sets({"limits.max_speed": 0.2}))
     env.reset(seed=0)
