@@ -23,6 +23,8 @@ namespace wmrpy {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// The scenario as run records that the inputs came from Python, step by step.
+constexpr const char* kSteppedController = "controller=python:wmr:Simulation";
 
 // The controller slot of a stepped run: its name, whether the context carries the estimate, and
 // the log columns, whose values come with each step.
@@ -89,7 +91,11 @@ py::object Observation(const PySimulation& sim) {
 
 py::object Reset(PySimulation& sim, const py::object& seed, const py::object& sets) {
   ScenarioPtr s = WithSeed(sim.given, seed);
-  if (!sets.is_none()) s = s->With(SetsFrom(sets));
+  if (!sets.is_none()) {
+    std::vector<std::string> more = SetsFrom(sets);
+    more.push_back(kSteppedController);  // the inputs come from Python, whatever the sets say
+    s = s->With(more);
+  }
   if (s->s.plant.type != sim.given->s.plant.type)
     throw py::value_error("reset cannot change plant.type (make another Simulation)");
   std::shared_ptr<wmr::Plant> plant = wmr::MakePlant(s->s);
@@ -216,7 +222,7 @@ std::unique_ptr<PySimulation> Make(const py::object& scenario, const py::object&
   if (!plant.is_none()) more.push_back("plant.type=" + PlantName(plant));
   sim->name = name;
   CheckControllerName(name);
-  more.push_back("controller=python:wmr:Simulation");
+  more.push_back(kSteppedController);
   sim->given = ScenarioArg(scenario)->With(more);
   sim->uses_observer = uses_observer;
   sim->log_names = CheckedLogNames(log_columns, "Simulation");

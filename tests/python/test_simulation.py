@@ -133,8 +133,9 @@ def test_seeded_resets_repeat(line):
     c, _ = episode(6)
     assert np.array_equal(a, b) and np.array_equal(ta, tb) and not np.array_equal(a, c)
     assert sim.scenario["sensors.seed"] == 6
-    sim.reset(sets={"time.duration": 0.1})
+    sim.reset(sets={"time.duration": 0.1, "controller": "hsmc"})
     assert sim.scenario["time.duration"] == 0.1 and sim.scenario["sensors.seed"] == 1
+    assert sim.scenario.controller == "python:wmr:Simulation"  # the inputs come from Python all the same
     with pytest.raises(ValueError, match="plant.type"):
         sim.reset(sets={"plant.type": "mujoco"})
 
