@@ -120,7 +120,9 @@ void CrossCheck(const Scenario& s, Ctx& ctx) {
   }
 
   const auto names = ControllerNames();
-  if (std::find(names.begin(), names.end(), s.controller) == names.end()) {
+  if (IsPythonController(s.controller)) {
+    if (const std::string why = PythonControllerProblem(s.controller); !why.empty()) add("controller", why);
+  } else if (std::find(names.begin(), names.end(), s.controller) == names.end()) {
     std::string valid;
     for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
     add("controller", "unknown controller '" + s.controller + "' (valid: " + valid + ")");
@@ -361,6 +363,10 @@ std::string EmitScenario(const Scenario& scenario) {
   Writer w(out);
   s.Serialize(w);
   out << YAML::EndMap;
+  if (IsPythonController(s.controller))  // only Python can run it again
+    return "# Fully resolved scenario written by wmr, run with " + DescribePythonController(s.controller) +
+           ": Python runs it again (wmr.run(scenario, controller=...)); `wmr run` with --controller NAME.\n" +
+           out.c_str() + "\n";
   return std::string("# Fully resolved scenario written by wmr; `wmr run` accepts it back.\n") +
          out.c_str() + "\n";
 }
