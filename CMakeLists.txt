@@ -49,6 +49,7 @@ add_library(wmr_core STATIC
   src/core/metrics.cc
   src/core/observer.cc
   src/core/reference.cc
+  src/core/regular_file.cc
   src/core/runner.cc
   src/core/scenario_yaml.cc
   src/core/sensors.cc
@@ -103,6 +104,7 @@ add_library(wmr_app STATIC
   src/app/listing.cc
   src/app/output.cc
   src/app/plants.cc
+  src/app/file_tree.cc
   src/app/safe_output.cc
   src/app/simulation.cc
   src/app/png_file.cc

@@ -135,7 +135,7 @@ void BuildCells(const std::vector<ScenarioPtr>& scenarios, const std::vector<std
 
 void SaveCompareDir(const PyCompare& c, const std::string& out, bool force) {
   const fs::path target = wmr::ResolveOutput(out, "out");
-  wmr::CheckReplaceable(target, force, out);
+  wmr::CheckReplaceable(target, force, out, "compare");
   wmr::Staging stage(target, "compare", out);
   for (std::size_t i = 0; i < c.r->runs.size(); ++i) {
     const auto& run = c.r->runs[i];
@@ -185,7 +185,7 @@ PyCompare Compare(const py::object& configs, const py::object& controllers, cons
   if (laws.empty())
     for (const auto& n : wmr::ControllerNames()) laws.append(n);
   const std::string out_dir = out.is_none() ? "" : py::str(py::module_::import("os").attr("fspath")(out)).cast<std::string>();
-  if (!out_dir.empty()) wmr::CheckReplaceable(wmr::ResolveOutput(out_dir, "out"), force, out_dir);  // before any work
+  if (!out_dir.empty()) wmr::CheckReplaceable(wmr::ResolveOutput(out_dir, "out"), force, out_dir, "compare");  // before any work
 
   PyCompare c;
   c.r = std::make_shared<wmr::CompareResult>();

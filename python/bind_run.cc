@@ -206,7 +206,7 @@ py::object Run(const PyScenario& sc, const py::object& plant, const py::object& 
 
 void SaveRunDir(const std::string& out, bool force, const wmr::Scenario& s, const wmr::RunResult& r) {
   const fs::path target = wmr::ResolveOutput(out, "dir");
-  wmr::CheckReplaceable(target, force, out);
+  wmr::CheckReplaceable(target, force, out, "run");
   wmr::Staging stage(target, "run", out);
   SaveRunFiles(stage.dir().string(), s, r);
   stage.Commit(force);

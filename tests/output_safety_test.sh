@@ -5,7 +5,13 @@
 # file) is tried with --force on run, compare, sweep and merge; every decoy must survive.
 set -u
 wmr="$1"; src="$(cd "$2" && pwd)"
-tmp="$(mktemp -d)"; trap 'chmod -R u+w "$tmp"; rm -rf "$tmp"' EXIT
+tmp="$(mktemp -d)"
+# bind mounts made below are undone first, and the clean-up itself never crosses a mount
+cleanup() {
+  for m in $(awk -v t="$tmp" 'index($5, t) == 1 { print $5 }' /proc/self/mountinfo | sort -r); do umount -l "$m"; done
+  chmod -R u+w "$tmp"; rm -rf --one-file-system "$tmp"
+}
+trap cleanup EXIT
 fail=0; n=0
 ok() { n=$((n + 1)); if ! eval "$2"; then echo "FAIL $1"; fail=$((fail + 1)); fi; }
 line="$src/configs/paper/line.yaml"
@@ -81,15 +87,27 @@ mkdir empty
 ok "--force onto an empty directory (exit $rc)" "[ $rc -eq 0 ] && [ -s empty/metrics.json ]"
 ok "decoys intact after the allowed runs" "[ \"\$(snapshot)\" = \"$before\" ]"
 
-# a staging folder of a dead process is cleaned on the next run beside it; one without the
-# marker (not ours) is left alone
-host="$(hostname | tr '/-' '__')"
-mkdir -p ".out.partial-$host-999999999-0" ".out.partial-$host-999999998-0"
-touch ".out.partial-$host-999999999-0/.wmr-output" ".out.partial-$host-999999998-0/keep"
+# a staging folder of a dead process (killed mid-run) is cleaned on the next run beside it; one
+# without the marker (not ours) is left alone, and so is a finished directory of the user's named
+# like a staging folder, with a marker and notes (its name carries no token of ours)
+host="$(hostname | cut -c1-64 | tr '/-' '__')"
+"$wmr" run "$line" --plant mujoco --set time.duration=60 --out out --force --quiet 2> /dev/null &
+pid=$!
+for _ in $(seq 1 400); do ls .out.partial-*/.wmr-staging > /dev/null 2>&1 && break; sleep 0.05; done
+kill -KILL $pid; wait $pid 2> /dev/null
+stale="$(ls -d .out.partial-* 2> /dev/null | head -1)"
+mkdir -p ".out.partial-$host-999999998-0"
+touch ".out.partial-$host-999999998-0/keep"
+"$wmr" run "$line" "${short[@]}" --out ".out.partial-$host-1-0" --quiet
+echo "my notes" > ".out.partial-$host-1-0/notes.txt"
 "$wmr" run "$line" "${short[@]}" --out out --force --quiet 2> "$tmp/e"
-ok "stale staging folder removed and reported" "[ ! -e .out.partial-$host-999999999-0 ] && grep -q 'staging folder of process 999999999' $tmp/e"
+ok "stale staging folder removed and reported" "[ -n '$stale' ] && [ ! -e '$stale' ] && grep -q 'staging folder of process $pid' $tmp/e"
 ok "a folder without the marker is not touched" "[ -f .out.partial-$host-999999998-0/keep ]"
-rm -rf ".out.partial-$host-999999998-0"
+ok "a user's directory named like a staging folder is not touched" \
+  "[ \"\$(cat .out.partial-$host-1-0/notes.txt)\" = 'my notes' ] && [ -s .out.partial-$host-1-0/metrics.json ]"
+"$wmr" run "$line" "${short[@]}" --out out --force --quiet 2> "$tmp/e"
+ok "nor by a second run beside it" "[ -f .out.partial-$host-1-0/notes.txt ] && [ ! -s $tmp/e ]"
+rm -rf ".out.partial-$host-999999998-0" ".out.partial-$host-1-0"
 
 # a directory that appears at --out while compare runs is not replaced without --force (the run is
 # long enough, 40 s simulated, that the directory appears before it ends even on a loaded machine)
@@ -190,6 +208,87 @@ for _ in $(seq 1 200); do [ -s live/sweep.json ] && break; sleep 0.05; done
 "$wmr" run "$line" "${short[@]}" --out live --force --quiet 2> "$tmp/e"; rc=$?
 kill -INT $pid 2>/dev/null; wait $pid
 ok "run --force onto a running sweep refused (exit $rc)" "[ $rc -eq 2 ] && grep -q 'being written by a running wmr' $tmp/e && [ -s live/sweep.json ]"
+# --force never reaches into a mount inside the target: a decoy directory bind-mounted into a run,
+# a compare and a merged output survives run, compare and merge --force, and each is refused
+echo "decoy in mounted" > "$root/target/mounted.txt"
+if mkdir -p mnt-probe/in && mount --bind "$root/target" mnt-probe/in 2> "$tmp/e"; then
+  umount mnt-probe/in
+  "$wmr" run "$line" "${short[@]}" --out mr --quiet
+  "$wmr" compare "$line" --controllers hsmc --plants analytic "${short[@]}" --out mc > /dev/null
+  "$wmr" sweep "$sw" --draws 2 --controllers hsmc --plants analytic --shard 0/2 --out ms0 > /dev/null
+  "$wmr" sweep "$sw" --draws 2 --controllers hsmc --plants analytic --shard 1/2 --out ms1 > /dev/null
+  "$wmr" merge ms0 ms1 --out mm > /dev/null
+  for d in mr mc mm mc/line; do mkdir -p "$d/data" && mount --bind "$root/target" "$d/data"; done
+  before="$(snapshot)"  # the decoys seen through the mounts count too
+  refused "run --force onto a run with a mount inside" "mr/data (a mount point" \
+    "$wmr" run "$line" "${short[@]}" --out mr --force
+  refused "compare --force onto a compare with mounts inside" "mc/.*data (a mount point" \
+    "$wmr" compare "$line" --controllers hsmc --plants analytic "${short[@]}" --out mc --force
+  refused "merge --force onto a merge with a mount inside" "mm/data (a mount point" "$wmr" merge ms0 ms1 --out mm --force
+  ok "the outputs around the mounts are intact" "[ -s mr/metrics.json ] && [ -s mc/table.md ] && [ -s mm/results.jsonl ]"
+  for d in mr mc mm mc/line; do umount "$d/data"; done
+  before="$(snapshot)"
+else
+  echo "SKIP the bind-mount cases: mount --bind is not permitted here ($(head -1 "$tmp/e"))"
+fi
+rm -rf mnt-probe
+
+# --force replaces only an output of the same kind
+refused "run --force onto a sweep directory" "holds a wmr sweep output: --force here replaces only a run output" \
+  "$wmr" run "$line" "${short[@]}" --out sh0 --force
+refused "merge --force onto a run directory" "holds a wmr run output: --force here replaces only a merge output" \
+  "$wmr" merge sh0 sh1 --out out --force
+refused "compare --force onto a run directory" "holds a wmr run output" \
+  "$wmr" compare "$line" --controllers hsmc --plants analytic "${short[@]}" --out out --force
+ok "the sweep and the run are intact" "cmp -s sh0/results.jsonl $tmp/sh0.before && [ -s out/metrics.json ]"
+
+# overlaps are judged component by component: '..s0' is a name inside T, not T's parent
+mkdir T && cp -a sh0 "T/..s0" && cp -a sh1 "T/..s1" && touch T/.wmr-output
+refused "merge T/..s0 --out T --force (an input inside --out)" "overlaps the input directory" \
+  "$wmr" merge "T/..s0" "T/..s1" --out T --force
+ok "the input shards inside T survive" "cmp -s T/..s0/results.jsonl $tmp/sh0.before"
+refused "merge o1 --out o1/..merged (--out inside an input)" "overlaps the input directory" \
+  "$wmr" merge sh0 sh1 --out "sh0/..merged"
+ok "nothing written into the input" "[ ! -e sh0/..merged ] && cmp -s sh0/results.jsonl $tmp/sh0.before"
+rm -rf T
+
+# a '..' after a name that does not exist names nothing: refused as such, not as the root
+refused "run --out 'dir/nonexistent/..'" "nonexistent does not exist, so the '..' after it names nothing" \
+  "$wmr" run "$line" "${short[@]}" --out "sub/nonexistent/.."
+
+# a FIFO where wmr's marker or lock file is expected never blocks: refused at once
+"$wmr" run "$line" "${short[@]}" --out ff --quiet
+mkfifo ff/.wmr-lock
+refused "--force onto a run holding a FIFO .wmr-lock" "ff/.wmr-lock (a FIFO)" \
+  timeout 20 "$wmr" run "$line" "${short[@]}" --out ff --force
+rm ff/.wmr-lock ff/.wmr-output && mkfifo ff/.wmr-output
+refused "--force onto a run whose .wmr-output is a FIFO" "not written by wmr" \
+  timeout 20 "$wmr" run "$line" "${short[@]}" --out ff --force
+rm -rf ff
+
+# an interrupted --force rerun leaves the complete result it was to replace
+"$wmr" run "$line" "${short[@]}" --out intr --quiet
+cp intr/metrics.json "$tmp/intr.before"
+"$wmr" run "$line" --plant mujoco --set time.duration=60 --out intr --force --quiet 2> "$tmp/e" &
+pid=$!
+for _ in $(seq 1 400); do [ -s "$(ls -d .intr.partial-* 2> /dev/null | head -1)/timeseries.csv" ] && break; sleep 0.05; done
+kill -INT $pid; wait $pid; rc=$?
+ok "interrupted --force rerun exits 130 (got $rc) and says the old output is kept" \
+  "[ $rc -eq 130 ] && grep -q 'intr is left as it was' $tmp/e"
+ok "the complete result is in place, and no staging folder is left" \
+  "cmp -s intr/metrics.json $tmp/intr.before && [ -z \"\$(ls -A | grep '^\\.intr')\" ]"
+
+# a 200-byte name beside a 64-byte host name fits the staging name (NAME_MAX)
+long="$(printf 'n%.0s' $(seq 1 200))"
+if unshare --uts true 2> /dev/null; then
+  unshare --uts sh -c "hostname $(printf 'h%.0s' $(seq 1 64)) && \"$wmr\" run \"$line\" ${short[*]} --out $long --quiet" 2> "$tmp/e"; rc=$?
+  ok "a 200-byte --out on a 64-byte host name (exit $rc)" "[ $rc -eq 0 ] && [ -s $long/metrics.json ] || { cat $tmp/e; false; }"
+else
+  "$wmr" run "$line" "${short[@]}" --out "$long" --quiet 2> "$tmp/e"; rc=$?
+  ok "a 200-byte --out (exit $rc; no UTS namespace for a long host name here)" "[ $rc -eq 0 ] && [ -s $long/metrics.json ]"
+fi
+rm -rf "$long"
+
 ok "decoys intact at the end" "[ \"\$(snapshot)\" = \"$before\" ]"
 
 echo "output_safety: $((n - fail)) passed, $fail failed"

@@ -19,6 +19,7 @@
 
 #include "compare.h"
 #include "controller_registry.h"
+#include "file_tree.h"
 #include "mujoco_plant.h"
 #include "observer.h"
 #include "pool.h"
@@ -170,10 +171,7 @@ class TempDir {
     if (!::mkdtemp(tmpl.data())) throw std::runtime_error("cannot create a temporary directory: " + tmpl);
     path_ = tmpl;
   }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
+  ~TempDir() { RemoveTree(path_); }
   TempDir(const TempDir&) = delete;
   TempDir& operator=(const TempDir&) = delete;
   const fs::path& path() const { return path_; }

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "controller_registry.h"
+#include "file_tree.h"
 #include "numeric_text.h"
 #include "output.h"
 #include "plants.h"
@@ -92,7 +93,6 @@ std::string MdCell(const std::string& s) {
 void RunCell(Scenario s, bool video, const fs::path& dir, CompareRun& run) {
   s.controller = run.controller;
   s.plant.type = run.plant;
-  std::error_code ec;
   try {
     fs::create_directories(dir);
     // streamed to disk; x, y, theta kept for the plant-gap table
@@ -108,7 +108,7 @@ void RunCell(Scenario s, bool video, const fs::path& dir, CompareRun& run) {
     run.ok = true;
   } catch (const std::exception& e) {
     run.failure = e.what();
-    fs::remove_all(dir, ec);  // inside our staging folder: never a half-written run
+    RemoveTree(dir);  // inside our staging folder: never a half-written run
   }
 }
 
@@ -149,7 +149,7 @@ CompareResult RunCompare(const CompareOptions& o) {
         throw std::invalid_argument("'" + (*list)[i] + "' is named twice");
 
   const fs::path target = ResolveOutput(o.out, "--out");
-  CheckReplaceable(target, o.force, o.out);
+  CheckReplaceable(target, o.force, o.out, "compare");
   Staging stage(target, "compare", o.out);
 
   CompareResult res;

@@ -542,11 +542,10 @@ void MergeSweeps(const std::vector<std::string>& dirs, const std::string& out, b
   for (const auto& d : dirs) {
     std::error_code ec;
     const fs::path in = fs::weakly_canonical(fs::absolute(d), ec);
-    if (!ec && (in == target || fs::path(target).lexically_relative(in).string().rfind("..", 0) != 0 ||
-                in.lexically_relative(target).string().rfind("..", 0) != 0))
+    if (!ec && PathsOverlap(in, target))
       throw OutputError("--out " + out + " overlaps the input directory " + d + ": choose another --out");
   }
-  CheckReplaceable(target, force, out);
+  CheckReplaceable(target, force, out, "merge");
 
   json first;
   std::set<int> shards_seen;
@@ -604,7 +603,7 @@ void MergeSweeps(const std::vector<std::string>& dirs, const std::string& out, b
     return std::make_tuple((*a)["draw"].get<int>(), (*a)["plant"].get<std::string>(), (*a)["controller"].get<std::string>()) <
            std::make_tuple((*b)["draw"].get<int>(), (*b)["plant"].get<std::string>(), (*b)["controller"].get<std::string>());
   });
-  Staging stage(target, "sweep", out);
+  Staging stage(target, "merge", out);
   std::string text;
   for (const json* j : sorted) text += j->dump() + "\n";
   WriteText(stage.dir() / "results.jsonl", text);

@@ -117,14 +117,13 @@ void PrintRun(const wmr::Scenario& s, const wmr::RunResult& r, const std::string
 void CheckRunOutputs(const RunArgs& a, const std::string& out, std::filesystem::path& target,
                      std::filesystem::path& video) {
   target = wmr::ResolveOutput(out, "--out");
-  wmr::CheckReplaceable(target, a.force, out);
+  wmr::CheckReplaceable(target, a.force, out, "run");
   if (a.video.empty()) return;
   video = wmr::ResolveOutput(a.video, "--video");
   wmr::CheckReplaceableFile(video, a.force, a.video);
   if (!std::filesystem::is_directory(video.parent_path()))
     throw wmr::OutputError("the folder of --video " + a.video + " does not exist");
-  const auto rel = video.lexically_relative(target);
-  if (!rel.empty() && rel.begin()->string() != "..")
+  if (wmr::PathsOverlap(video, target))
     throw wmr::OutputError("--video " + a.video + " lies inside --out " + out +
                            ", which the run replaces: put it elsewhere (a run directory has no video.mp4 of its own)");
 }

@@ -234,49 +234,12 @@ bool WalkTree(const YAML::Node& root, const std::string& root_path, const Report
   return true;
 }
 
-// A regular file of at most `limit` bytes at `path`; empty, or what is wrong.
-std::string RegularFileProblem(const std::string& path, std::size_t limit) {
-  struct stat st;
-  if (::stat(path.c_str(), &st) != 0) return std::string("cannot open the file for reading: ") + std::strerror(errno);
-  if (!S_ISREG(st.st_mode))
-    return std::string("not a regular file (") +
-           (S_ISDIR(st.st_mode) ? "a directory" : S_ISFIFO(st.st_mode) ? "a FIFO"
-                                : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device" : "a socket or other") + ")";
-  if (static_cast<std::uintmax_t>(st.st_size) > limit)
-    return "the file is larger than " + std::to_string(limit >> 20) + " MB";
-  return {};
-}
-
 std::string ReadConfigFile(const std::string& path) {
-  auto fail = [&](const std::string& msg) { throw ConfigError({Problem{path, 0, "", msg}}); };
-  // stat first: opening a FIFO blocks, reading a directory gives nothing, /dev/zero never ends
-  if (std::string why = RegularFileProblem(path, kMaxConfigBytes); !why.empty()) fail(why);
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) fail(std::string("cannot open the file for reading: ") + std::strerror(errno));
-  struct stat st;
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {  // replaced since the stat
-    ::close(fd);
-    fail("not a regular file");
+  try {
+    return ReadRegularFile(path, {kMaxConfigBytes, false});
+  } catch (const FileError& e) {
+    throw ConfigError({Problem{path, 0, "", e.why()}});
   }
-  std::string text;
-  char buf[1 << 16];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      fail(std::string("read error: ") + std::strerror(err));
-    }
-    if (n == 0) break;
-    text.append(buf, static_cast<std::size_t>(n));
-    if (text.size() > kMaxConfigBytes) {  // grew since the stat
-      ::close(fd);
-      fail("the file is larger than " + std::to_string(kMaxConfigBytes >> 20) + " MB");
-    }
-  }
-  ::close(fd);
-  return text;
 }
 
 }  // namespace wmr

@@ -8,6 +8,8 @@
 #include <functional>
 #include <string>
 
+#include "regular_file.h"  // RegularFileProblem
+
 namespace wmr {
 
 // Strict UTF-8: no overlong forms, surrogates or code points above U+10FFFF.
@@ -40,8 +42,5 @@ YAML::Node LoadBounded(const std::string& text);
 // shared node). A null `report` only counts.
 using Report = std::function<void(const std::string& path, const YAML::Mark& mark, const std::string& msg)>;
 bool WalkTree(const YAML::Node& root, const std::string& root_path, const Report& report);
-
-// A regular file of at most `limit` bytes at `path`; empty, or what is wrong.
-std::string RegularFileProblem(const std::string& path, std::size_t limit);
 
 }  // namespace wmr
