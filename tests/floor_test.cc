@@ -110,5 +110,51 @@ TEST_F(Floor, TheContactPlantHonoursNoiseAndDelay) {
   EXPECT_NEAR(std::sqrt(sq / x.size()), 0.01, 0.001);  // 2001 samples: 1.6 % per sigma
 }
 
+// models/wmr3.xml copied into `dir` (MuJoCo 2.2 takes an include's path against the model's folder).
+void CopyRobot(const std::string& dir) {
+  std::ifstream in(SourcePath("models/wmr3.xml"));
+  std::ofstream(dir + "/wmr3.xml") << in.rdbuf();
+}
+
+// The robot must stand on a floor: a model of the robot alone (models/wmr3.xml), gravity
+// reversed or sideways are refused when the plant is built, naming the cause.
+TEST_F(Floor, AModelWithoutAFloorOrWithGravityNotDownIsRefused) {
+  auto problem = [](const std::string& model) {
+    try {
+      MujocoPlant p(Paper("line", {"plant.model=" + model}));
+    } catch (const ModelError& e) {
+      EXPECT_EQ(e.key(), "plant.model");
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(problem(SourcePath("models/wmr3.xml")).find("the robot has no floor"), std::string::npos);
+  const std::string dir = TempDir("floor-gravity");
+  CopyRobot(dir);
+  for (const char* g : {"0 0 9.81", "1 0 -9.81", "0 0 0"}) {
+    std::ofstream(dir + "/scene.xml") << "<mujoco><include file=\"wmr3.xml\"/><option gravity=\"" << g
+                                      << "\"/><worldbody><geom name=\"floor\" type=\"plane\" size=\"20 20 0.1\"/>"
+                                         "</worldbody></mujoco>";
+    EXPECT_NE(problem(dir + "/scene.xml").find("gravity is (" + std::string(g) + ") m/s^2"), std::string::npos) << g;
+  }
+  EXPECT_EQ(problem(SourcePath("models/scene.xml")), "");
+}
+
+// A floor that ends: the robot drives off the edge of a 1 m box and falls; the run fails saying
+// so (never complete with no contact), at the time the wheels left the floor plus kMaxAirborne.
+TEST_F(Floor, ARobotThatLeavesTheFloorFailsItsRun) {
+  const std::string dir = TempDir("floor-edge");
+  CopyRobot(dir);
+  std::ofstream(dir + "/scene.xml") << "<mujoco><include file=\"wmr3.xml\"/><worldbody><geom name=\"floor\" type=\"box\" size=\"0.5 0.5 0.05\" "
+                                       "pos=\"0 0 -0.05\"/></worldbody></mujoco>";
+  const Scenario s = Paper("line", "hsmc", {"plant.model=" + dir + "/scene.xml", "time.duration=20"});
+  const RunResult r = RunMujoco(s);
+  EXPECT_FALSE(r.complete);
+  EXPECT_NE(r.failure.find("the robot lost ground contact"), std::string::npos) << r.failure;
+  EXPECT_LT(r.failure_time, s.time.duration);
+  const RunResult on_floor = RunMujoco(Paper("line", "hsmc", {"time.duration=5"}));
+  EXPECT_TRUE(on_floor.complete) << on_floor.failure;
+}
+
 }  // namespace
 }  // namespace wmr

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "ground.h"
 #include "mathutil.h"
 
 #ifndef WMR_MODEL_DIR
@@ -136,6 +137,12 @@ MujocoPlant::MujocoPlant(const Scenario& s) : m_(nullptr, mj_deleteModel), d_(nu
   SetFloor(s.plant, path);
   at_reference_ = s.plant.disturbance_point == PlantSpec::DisturbancePoint::kReference;
   SetInitialState(s.initial);
+  if (const std::string why = GroundProblem(m_.get(), d_.get(), Robot()); !why.empty())
+    throw ModelError(path + ": " + why);
+}
+
+RobotBodies MujocoPlant::Robot() const {
+  return {chassis_, {m_->jnt_bodyid[wheel_r_], m_->jnt_bodyid[wheel_l_]}};
 }
 
 MujocoPlant::~MujocoPlant() {
@@ -367,6 +374,15 @@ void MujocoPlant::Step(const WheelTorques& tau, const Vec3& d, double /*dt*/) {
     return;
   }
   if (caster_rolling_ > 0) caster_load_ = CasterLoad();
+  if (WheelOnGround(m_.get(), d_.get(), Robot())) {
+    airborne_from_ = -1;
+  } else if (airborne_from_ < 0) {
+    airborne_from_ = t;
+  } else if (d_->time - airborne_from_ > kMaxAirborne) {
+    failure_ = "the robot lost ground contact: no driven wheel touched the floor from t = " + Num(airborne_from_) +
+               " s to t = " + Num(d_->time) + " s";
+    return;
+  }
   const double th = Heading();
   theta_unwrapped_ += WrapAngle(th - theta_last_);
   theta_last_ = th;

@@ -36,6 +36,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "ground.h"
 #include "plant.h"
 #include "scenario.h"
 
@@ -123,6 +124,7 @@ class MujocoPlant final : public Plant {
   double CasterLoad() const;  // [N] normal force on the caster, from the last step's contacts
 
   double Heading() const;  // wrapped yaw of the chassis
+  RobotBodies Robot() const;  // for the ground checks (ground.h)
   // The MuJoCo warning the last step raised, as the failure message (empty: none).
   std::string NewWarning(double t) const;
 
@@ -136,6 +138,7 @@ class MujocoPlant final : public Plant {
   double mass_ = 0, inertia_ = 0;  // plant (perturbed) totals for the disturbance wrench
   bool at_reference_ = true;       // disturbance force at the axle midpoint (else the COM)
   double radius_ = 0, half_track_ = 0;  // [m] model geometry
+  double airborne_from_ = -1;           // [s] since when no driven wheel touches the floor (-1: one does)
   WheelTorques tau_;
   Vec3 dist_{0, 0, 0};
   double theta_unwrapped_ = 0, theta_last_ = 0;
