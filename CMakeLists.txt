@@ -29,6 +29,8 @@ find_package(GTest REQUIRED)
 # Debian's mujoco target lists /usr/include/libqhull_r/, which only libqhull-dev provides
 # (tools/setup.sh installs it).
 find_package(mujoco REQUIRED)
+# the XML parser MuJoCo itself links: wmr reads a model's files before MuJoCo compiles it
+find_package(tinyxml2 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 # OSMesa only: libmujoco looks for eglGetProcAddress first, so nothing here may link libEGL.
@@ -65,13 +67,14 @@ target_link_libraries(wmr_core PUBLIC Eigen3::Eigen yaml-cpp)
 add_library(wmr_mujoco STATIC
   src/mujoco/encoder.cc
   src/mujoco/ground.cc
+  src/mujoco/model_files.cc
   src/mujoco/mujoco_plant.cc
   src/mujoco/render_loader.cc
   src/mujoco/scene.cc
   src/mujoco/video.cc
 )
 target_include_directories(wmr_mujoco PUBLIC src/mujoco)
-target_link_libraries(wmr_mujoco PUBLIC wmr_core mujoco::mujoco ${CMAKE_DL_LIBS})
+target_link_libraries(wmr_mujoco PUBLIC wmr_core mujoco::mujoco ${CMAKE_DL_LIBS} PRIVATE tinyxml2::tinyxml2)
 target_compile_definitions(wmr_mujoco PRIVATE WMR_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
 
 # The offscreen renderer, dlopen()ed by a run that renders video (src/mujoco/render_plugin.h):

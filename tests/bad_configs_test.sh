@@ -41,6 +41,30 @@ for f in "$special/dir.yaml" /dev/zero "$special/fifo.yaml" "$special/big.yaml";
   done
 done
 
+# A model whose <include> or asset (a mesh) is a FIFO fails at once, naming that file: wmr reads
+# every file of the model itself before MuJoCo compiles it.
+src="$(cd "$dir/../.." && pwd)"
+mkdir "$special/inc" "$special/mesh"
+cp "$src/models/scene.xml" "$special/inc/scene.xml" && mkfifo "$special/inc/wmr3.xml"
+cp "$src/models/scene.xml" "$src/models/wmr3.xml" "$special/mesh/" && mkfifo "$special/mesh/part.stl"
+sed -i 's|</asset>|<mesh name="part" file="part.stl"/></asset>|' "$special/mesh/scene.xml"
+for model in inc mesh; do
+  printf 'plant:\n  type: mujoco\n  model: %s\n' "$special/$model/scene.xml" > "$special/$model.yaml"
+  case $model in inc) expect="<include> $special/inc/wmr3.xml: not a regular file (a FIFO)" ;;
+                 mesh) expect="the asset $special/mesh/part.stl: not a regular file (a FIFO)" ;; esac
+  for cmd in validate run; do
+    n=$((n + 1))
+    if [ "$cmd" = run ]; then
+      timeout 20 "$wmr" run "$special/$model.yaml" --out "$tmp/out-special" > "$tmp/o" 2> "$tmp/e"; rc=$?
+    else
+      timeout 20 "$wmr" validate "$special/$model.yaml" > "$tmp/o" 2> "$tmp/e"; rc=$?
+    fi
+    if [ $rc -ne 2 ] || ! grep -qF -- "$expect" "$tmp/e"; then
+      echo "FAIL $model.yaml ($cmd): exit $rc, want 2 and '$expect':"; cat "$tmp/e"; fail=$((fail + 1))
+    fi
+  done
+done
+
 n=$((n + 1))
 if [ -n "$(ls -A "$tmp" | grep -v '^[oe]$')" ]; then echo "FAIL: something was written: $(ls -A "$tmp")"; fail=$((fail + 1)); fi
 echo "bad_configs: $((n - fail)) passed, $fail failed"

@@ -266,6 +266,17 @@ refused "--force onto a run whose .wmr-output is a FIFO" "not written by wmr" \
   timeout 20 "$wmr" run "$line" "${short[@]}" --out ff --force
 rm -rf ff
 
+# a FIFO named sweep.json or results.jsonl never blocks a resumed sweep or a merge
+for f in sweep.json results.jsonl; do
+  rm -rf "fifo-$f" && cp -a ms0 "fifo-$f" 2> /dev/null || "$wmr" sweep "$sw" --draws 2 --controllers hsmc --plants analytic --shard 0/2 --out "fifo-$f" > /dev/null
+  rm "fifo-$f/$f" && mkfifo "fifo-$f/$f"
+  timeout 20 "$wmr" sweep "$sw" --draws 2 --controllers hsmc --plants analytic --shard 0/2 --out "fifo-$f" > /dev/null 2> "$tmp/e"; rc=$?
+  ok "sweep resume onto a FIFO $f fails at once (exit $rc)" "[ $rc -ne 0 ] && [ $rc -ne 124 ] && grep -q '$f: not a regular file (a FIFO)' $tmp/e"
+  timeout 20 "$wmr" merge "fifo-$f" sh1 --out "merged-$f" > /dev/null 2> "$tmp/e"; rc=$?
+  ok "merge of a shard whose $f is a FIFO fails at once (exit $rc)" "[ $rc -ne 0 ] && [ $rc -ne 124 ] && grep -q '$f: not a regular file (a FIFO)' $tmp/e && [ ! -e merged-$f ]"
+  rm -rf "fifo-$f"
+done
+
 # an interrupted --force rerun leaves the complete result it was to replace
 "$wmr" run "$line" "${short[@]}" --out intr --quiet
 cp intr/metrics.json "$tmp/intr.before"

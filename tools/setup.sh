@@ -11,7 +11,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
-  libmujoco-dev libmujoco-samples libqhull-dev libosmesa6-dev libglfw3-dev xvfb xauth
+  libmujoco-dev libmujoco-samples libqhull-dev libtinyxml2-dev libosmesa6-dev libglfw3-dev xvfb xauth
   libpng-dev ffmpeg python3 python3-matplotlib python3-numpy python3-scipy
   python3-dev pybind11-dev python3-pybind11 python3-pytest
   clang valgrind time

@@ -24,6 +24,7 @@
 #include "observer.h"
 #include "pool.h"
 #include "plants.h"
+#include "regular_file.h"
 #include "runner.h"
 #include "scenario_yaml.h"
 #include "simulation.h"
@@ -141,10 +142,7 @@ Process SpawnOk(const std::vector<std::string>& args) {
 // both renderers draw into the same buffer at the same quality.
 std::string BenchScene(const fs::path& dir, int w, int h) {
   const fs::path models = fs::path(MujocoModelPath(Scenario{})).parent_path();
-  std::ifstream in(models / "scene.xml");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  std::string xml = buf.str();
+  std::string xml = ReadRegularFile((models / "scene.xml").string());
   auto replace = [&](const std::string& from, const std::string& to) {
     const auto at = xml.find(from);
     if (at == std::string::npos) throw std::runtime_error("bench: models/scene.xml lacks '" + from + "'");

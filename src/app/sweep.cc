@@ -30,6 +30,7 @@
 #include "output.h"
 #include "plants.h"
 #include "pool.h"
+#include "regular_file.h"
 #include "safe_output.h"
 #include "simulation.h"
 #include "runner.h"
@@ -250,14 +251,7 @@ std::vector<json> ReadLines(const fs::path& path, bool repair) {
   std::error_code ec;
   const auto st = fs::symlink_status(path, ec);
   if (!fs::exists(st)) return lines;
-  if (!fs::is_regular_file(st)) throw std::runtime_error(path.string() + " is not a regular file (a link?): refused");
-  std::string text;
-  {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    text = s.str();
-  }
+  std::string text = ReadRegularFile(path.string(), {std::numeric_limits<std::size_t>::max(), true});
   const std::size_t end = text.rfind('\n');
   const std::size_t keep = end == std::string::npos ? 0 : end + 1;
   if (keep != text.size()) {
@@ -332,9 +326,10 @@ class DirLock {
   int fd_ = -1;
 };
 
+constexpr std::size_t kMaxManifestBytes = std::size_t{16} << 20;  // sweep.json
+
 json ReadManifest(const fs::path& path) {
-  std::ifstream in(path);
-  json m = json::parse(in, nullptr, false);
+  json m = json::parse(ReadRegularFile(path.string(), {kMaxManifestBytes, true}), nullptr, false);
   if (!m.is_object()) throw std::runtime_error(path.string() + ": not a sweep manifest");
   for (const char* k : {"draws", "shard", "shards"})
     if (!m.contains(k) || !m[k].is_number_integer()) throw std::runtime_error(path.string() + ": '" + k + "' is not a whole number");
@@ -358,9 +353,8 @@ DirLock OpenSweepDir(const fs::path& dir, const std::string& typed, const json& 
   DirLock lock(dir, typed);
   const fs::path manifest_path = dir / "sweep.json";
   if (!IsWmrOutput(dir)) WriteMarker(dir, "sweep");  // SweepTarget let only an empty or new one through
-  if (fs::exists(manifest_path)) {
-    std::ifstream in(manifest_path);
-    const json old = json::parse(in, nullptr, false);
+  if (fs::exists(fs::symlink_status(manifest_path))) {
+    const json old = json::parse(ReadRegularFile(manifest_path.string(), {kMaxManifestBytes, true}), nullptr, false);
     if (old != manifest)
       throw OutputError(typed + " holds another sweep: its sweep.json differs in " +
                         (old.is_object() ? Differences(old, manifest) : std::string("everything (unreadable)")) +

@@ -24,6 +24,7 @@
 #include "mujoco_plant.h"
 #include "output.h"
 #include "png_file.h"
+#include "regular_file.h"
 #include "render_plugin.h"
 #include "runner.h"
 #include "safe_output.h"
@@ -57,12 +58,7 @@ std::size_t FirstDifference(const std::string& a, const std::string& b, std::str
   }
 }
 
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string ReadFile(const fs::path& p) { return ReadRegularFile(p.string()); }
 
 // The first `lines` lines of text (all of it when shorter).
 std::string FirstLines(const std::string& text, std::size_t lines) {

@@ -3,8 +3,9 @@
 #include <mujoco/mujoco.h>
 
 #include <cmath>
-#include <memory>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 namespace wmr {
 
@@ -28,7 +29,7 @@ int GroundedWheel(const mjModel* m, const mjContact& c, const RobotBodies& r) {
 
 }  // namespace
 
-std::string GroundProblem(const mjModel* m, const mjData* d, const RobotBodies& r) {
+std::string GroundProblem(mjModel* m, mjData* d, const RobotBodies& r) {
   const double* g = m->opt.gravity;
   if (!(g[0] == 0 && g[1] == 0 && g[2] < 0)) {
     std::ostringstream o;
@@ -36,21 +37,25 @@ std::string GroundProblem(const mjModel* m, const mjData* d, const RobotBodies& 
       << ") m/s^2: the plant needs it straight down, (0 0 -g) with g > 0 (option gravity in the model)";
     return o.str();
   }
-  // collision at the pose with a margin of kGroundGap on the wheels, on copies: a floor is a geom
-  // outside the robot, below a wheel (contact normal within 45 degrees of vertical), that the
-  // wheel can collide with (contype/conaffinity), at most kGroundGap away
-  std::unique_ptr<mjModel, void (*)(mjModel*)> mc(mj_copyModel(nullptr, m), mj_deleteModel);
-  std::unique_ptr<mjData, void (*)(mjData*)> dc(mj_makeData(mc.get()), mj_deleteData);
-  for (int geom = 0; geom < mc->ngeom; ++geom)
-    if (IsWheel(mc.get(), geom, r)) mc->geom_margin[geom] = std::max(mc->geom_margin[geom], kGroundGap);
-  mju_copy(dc->qpos, d->qpos, m->nq);
-  mj_fwdPosition(mc.get(), dc.get());
+  // collision at the pose with a margin of kGroundGap on the wheels: a floor is a geom outside
+  // the robot, below a wheel (contact normal within 45 degrees of vertical), that the wheel can
+  // collide with (contype/conaffinity), at most kGroundGap away. On the plant's own model and
+  // data (a second mjData would double the run's memory), both restored after.
+  std::vector<std::pair<int, mjtNum>> margins;
+  for (int geom = 0; geom < m->ngeom; ++geom)
+    if (IsWheel(m, geom, r)) {
+      margins.emplace_back(geom, m->geom_margin[geom]);
+      m->geom_margin[geom] = std::max(m->geom_margin[geom], kGroundGap);
+    }
+  mj_fwdPosition(m, d);
   bool on[2] = {false, false};
-  for (int i = 0; i < dc->ncon; ++i) {
-    const mjContact& c = dc->contact[i];
-    const int w = GroundedWheel(mc.get(), c, r);
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    const int w = GroundedWheel(m, c, r);
     if (w >= 0 && c.dist <= kGroundGap && std::abs(c.frame[2]) >= std::sqrt(0.5)) on[w] = true;
   }
+  for (const auto& [geom, margin] : margins) m->geom_margin[geom] = margin;
+  mj_forward(m, d);
   if (on[0] && on[1]) return {};
   std::ostringstream o;
   o << "the robot has no floor: at its initial pose " << (on[0] || on[1] ? "only one driven wheel" : "neither driven wheel")

@@ -24,10 +24,11 @@ inline constexpr double kGroundGap = 0.01;
 // its floor lands within 45 ms)
 inline constexpr double kMaxAirborne = 0.1;
 
-// Why the robot cannot stand on this model at the pose in `d` (after mj_forward): gravity not
-// straight down, or a driven wheel with no floor within kGroundGap below it. Empty if none.
-// Works on copies: neither `m` nor `d` changes.
-std::string GroundProblem(const mjModel_* m, const mjData_* d, const RobotBodies& robot);
+// Why the robot cannot stand on this model at the pose in `d`: gravity not straight down, or a
+// driven wheel with no floor within kGroundGap below it. Empty if none. Uses `m` and `d` and
+// leaves them as they were, `d` as mj_forward leaves it (warnings included: a check of the
+// warnings seen comes after).
+std::string GroundProblem(mjModel_* m, mjData_* d, const RobotBodies& robot);
 
 // True if a contact of the last step joins a driven wheel to a geom outside the robot.
 bool WheelOnGround(const mjModel_* m, const mjData_* d, const RobotBodies& robot);

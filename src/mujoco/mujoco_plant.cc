@@ -1,7 +1,6 @@
 #include "mujoco_plant.h"
 
 #include <mujoco/mujoco.h>
-#include <sys/stat.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +11,7 @@
 
 #include "ground.h"
 #include "mathutil.h"
+#include "model_files.h"
 
 #ifndef WMR_MODEL_DIR
 #error "WMR_MODEL_DIR must point at models/"
@@ -77,44 +77,30 @@ int Id(const mjModel* m, int type, const char* name, const std::string& path) {
 
 UniqueMjData MakeData(const mjModel* m) { return UniqueMjData(mj_makeData(m), mj_deleteData); }
 
-// Modification time and size of a model file, so that a changed file is compiled again (empty:
-// the file cannot be read).
-std::string FileStamp(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) return std::string();
-  return std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec) + ":" +
-         std::to_string(st.st_size);
-}
-
-UniqueMjModel Compile(const std::string& path) {
-  char err[1000] = "";
-  tl_warning.clear();
-  UniqueMjModel m(nullptr, mj_deleteModel);
-  try {
-    m.reset(mj_loadXML(path.c_str(), nullptr, err, sizeof err));
-  } catch (const std::exception& e) {
-    throw ModelError(path + ": " + e.what());
-  }
-  if (!m) throw ModelError(path + ": cannot load the model: " + err);
-  if (err[0]) throw ModelError(path + ": " + err);
-  return m;
-}
-
 // A private copy of the compiled model at `path`. The XML parser is not re-entrant, and parsing
-// and compiling cost tens of milliseconds: each file is compiled once per process (again if it
-// changes) and every plant gets a copy.
+// and compiling cost tens of milliseconds: each model is compiled once per process (again when
+// any file it reads changes: they are read, never blocking, for every plant) and every plant
+// gets a copy.
 UniqueMjModel LoadModel(const std::string& path) {
   struct Compiled {
-    std::string stamp;
+    std::vector<ModelFile> files;
     UniqueMjModel model;
   };
   static std::mutex load_mutex;
   static std::map<std::string, Compiled> compiled;  // by path
+  std::vector<ModelFile> files = ReadModelFiles(path);
+  auto same = [&](const std::vector<ModelFile>& old) {
+    if (old.size() != files.size()) return false;
+    for (std::size_t i = 0; i < old.size(); ++i)
+      if (old[i].path != files[i].path || old[i].text != files[i].text) return false;
+    return true;
+  };
   std::lock_guard<std::mutex> lock(load_mutex);
-  const std::string stamp = FileStamp(path);
   auto it = compiled.find(path);
-  if (it == compiled.end() || it->second.stamp != stamp || stamp.empty())
-    it = compiled.insert_or_assign(path, Compiled{stamp, Compile(path)}).first;
+  if (it == compiled.end() || !same(it->second.files)) {
+    UniqueMjModel model = CompileModelFiles(path, files);
+    it = compiled.insert_or_assign(path, Compiled{std::move(files), std::move(model)}).first;
+  }
   UniqueMjModel copy(mj_copyModel(nullptr, it->second.model.get()), mj_deleteModel);
   if (!copy) throw ModelError(path + ": cannot copy the compiled model");
   return copy;
@@ -137,8 +123,24 @@ MujocoPlant::MujocoPlant(const Scenario& s) : m_(nullptr, mj_deleteModel), d_(nu
   SetFloor(s.plant, path);
   at_reference_ = s.plant.disturbance_point == PlantSpec::DisturbancePoint::kReference;
   SetInitialState(s.initial);
-  if (const std::string why = GroundProblem(m_.get(), d_.get(), Robot()); !why.empty())
+  CheckGround(path);
+}
+
+// The robot stands on a floor under gravity (ground.h). A plant that fails here is never built:
+// it leaves no dangling pointer for the control callback.
+void MujocoPlant::CheckGround(const std::string& path) {
+  std::string why;
+  try {
+    why = GroundProblem(m_.get(), d_.get(), Robot());
+  } catch (...) {
+    tl_plant = nullptr;
+    throw;
+  }
+  if (!why.empty()) {
+    tl_plant = nullptr;
     throw ModelError(path + ": " + why);
+  }
+  for (int w = 0; w < mjNWARNING; ++w) warnings_seen_[w] = d_->warning[w].number;
 }
 
 RobotBodies MujocoPlant::Robot() const {

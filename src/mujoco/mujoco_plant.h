@@ -120,6 +120,7 @@ class MujocoPlant final : public Plant {
   void SetTotals(mjData_* scratch, double mass, double yaw_inertia, const std::string& path);
   void SetFloor(const PlantSpec& p, const std::string& path);
   void SetInitialState(const InitialSpec& i);
+  void CheckGround(const std::string& path);
   void CasterRolling(mjData_* d, double* chassis_wrench) const;
   double CasterLoad() const;  // [N] normal force on the caster, from the last step's contacts
 
