@@ -24,9 +24,9 @@ struct SineTerm {
   template <class A>
   void Serialize(A& a) {
     static const Names<Wave> waves = {{"sin", Wave::kSin}, {"cos", Wave::kCos}};
-    a.Num(WMR_NVP(amplitude), Any(), "m/s^2 or rad/s^2");
-    a.Num(WMR_NVP(omega), Any(), "rad/s");
-    a.Num(WMR_NVP(phase), Any(), "rad");
+    a.Num(WMR_NVP(amplitude), Magnitude(), "m/s^2 or rad/s^2");
+    a.Num(WMR_NVP(omega), Magnitude(), "rad/s");
+    a.Num(WMR_NVP(phase), Magnitude(), "rad");
     a.Enum(WMR_NVP(function), waves);
   }
 };
@@ -55,7 +55,7 @@ struct DisturbanceWindow {
     a.Enum(WMR_NVP(type), Types());
     switch (type) {
       case DisturbanceKind::kConstant:
-        a.Num(WMR_NVP(value), Any(), "m/s^2 or rad/s^2");
+        a.Num(WMR_NVP(value), Magnitude(), "m/s^2 or rad/s^2");
         break;
       case DisturbanceKind::kSines:
         a.List(WMR_NVP(terms), [](auto& sub, SineTerm& t) { t.Serialize(sub); });

@@ -43,6 +43,11 @@ inline Range OpenUnit() { return {0, 1, true, true}; }
 inline Range AtLeastOne() { return {1, std::numeric_limits<double>::infinity(), false, false}; }
 inline Range PositiveOrInf() { return {0, std::numeric_limits<double>::infinity(), true, false, true}; }
 inline Range Between(double lo, double hi) { return {lo, hi, false, false}; }
+// Keys with no natural bound (positions, angles, rates, amplitudes): |value| <= kMaxMagnitude in
+// the key's unit. Beyond it a double cannot hold the small changes a run adds to it (a heading
+// of 1e308 rad never moves: neighbouring doubles there are 1e292 apart).
+inline constexpr double kMaxMagnitude = 1e6;
+inline Range Magnitude() { return Between(-kMaxMagnitude, kMaxMagnitude); }
 inline Range Above(double lo, double hi) { return {lo, hi, true, false}; }
 
 // "> 0", ">= 1 and < 2", "" for Any().

@@ -36,31 +36,31 @@ struct ReferenceSpec {
     a.Enum(WMR_NVP(type), RefKinds());
     switch (type) {
       case RefKind::kLine:
-        a.Num(WMR_NVP(x0), Any(), "m");
-        a.Num(WMR_NVP(y0), Any(), "m");
-        a.Num(WMR_NVP(vx), Any(), "m/s");
-        a.Num(WMR_NVP(vy), Any(), "m/s");
+        a.Num(WMR_NVP(x0), Magnitude(), "m");
+        a.Num(WMR_NVP(y0), Magnitude(), "m");
+        a.Num(WMR_NVP(vx), Magnitude(), "m/s");
+        a.Num(WMR_NVP(vy), Magnitude(), "m/s");
         break;
       case RefKind::kSine:
-        a.Num(WMR_NVP(x0), Any(), "m");
-        a.Num(WMR_NVP(y0), Any(), "m");
+        a.Num(WMR_NVP(x0), Magnitude(), "m");
+        a.Num(WMR_NVP(y0), Magnitude(), "m");
         a.Num(WMR_NVP(vx), Positive(), "m/s");
-        a.Num(WMR_NVP(amplitude), Any(), "m");
-        a.Num(WMR_NVP(omega), Any(), "rad/s");
+        a.Num(WMR_NVP(amplitude), Magnitude(), "m");
+        a.Num(WMR_NVP(omega), Magnitude(), "rad/s");
         break;
       case RefKind::kCircle:
-        a.Num(WMR_NVP(cx), Any(), "m");
-        a.Num(WMR_NVP(cy), Any(), "m");
+        a.Num(WMR_NVP(cx), Magnitude(), "m");
+        a.Num(WMR_NVP(cy), Magnitude(), "m");
         a.Num(WMR_NVP(radius), Positive(), "m");
-        a.Num(WMR_NVP(omega), Any(), "rad/s", "positive = counter-clockwise");
-        a.Num(WMR_NVP(phase), Any(), "rad", "start angle on the circle");
+        a.Num(WMR_NVP(omega), Magnitude(), "rad/s", "positive = counter-clockwise");
+        a.Num(WMR_NVP(phase), Magnitude(), "rad", "start angle on the circle");
         break;
       case RefKind::kLemniscate:
-        a.Num(WMR_NVP(cx), Any(), "m");
-        a.Num(WMR_NVP(cy), Any(), "m");
+        a.Num(WMR_NVP(cx), Magnitude(), "m");
+        a.Num(WMR_NVP(cy), Magnitude(), "m");
         a.Num(WMR_NVP(radius), Positive(), "m", "half-width a: x = a sin(wt), y = a/2 sin(2wt)");
-        a.Num(WMR_NVP(omega), Any(), "rad/s");
-        a.Num(WMR_NVP(phase), Any(), "rad");
+        a.Num(WMR_NVP(omega), Magnitude(), "rad/s");
+        a.Num(WMR_NVP(phase), Magnitude(), "rad");
         break;
       case RefKind::kWaypoints:
         a.Points(WMR_NVP(points));

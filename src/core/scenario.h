@@ -43,11 +43,11 @@ struct InitialSpec {
 
   template <class A>
   void Serialize(A& a) {
-    a.Num(WMR_NVP(x), Any(), "m");
-    a.Num(WMR_NVP(y), Any(), "m");
-    a.Num(WMR_NVP(theta), Any(), "rad");
-    a.Num(WMR_NVP(v), Any(), "m/s", "forward speed");
-    a.Num(WMR_NVP(omega), Any(), "rad/s");
+    a.Num(WMR_NVP(x), Magnitude(), "m");
+    a.Num(WMR_NVP(y), Magnitude(), "m");
+    a.Num(WMR_NVP(theta), Magnitude(), "rad");
+    a.Num(WMR_NVP(v), Magnitude(), "m/s", "forward speed");
+    a.Num(WMR_NVP(omega), Magnitude(), "rad/s");
   }
 };
 

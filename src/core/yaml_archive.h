@@ -262,11 +262,10 @@ class Reader {
       const YAML::Node item = n[i];
       bool good = item.IsSequence() && item.size() == 2;
       for (std::size_t j = 0; good && j < 2; ++j)
-        good = DecodeDouble(item[j], p[j]) &&
-               std::isfinite(p[j]);
+        good = DecodeDouble(item[j], p[j]) && std::abs(p[j]) <= kMaxMagnitude;
       if (!good) {
         ctx_.Add(Child(key) + "[" + std::to_string(i) + "]", &item,
-                 "expected a point [x, y] of two finite numbers, got " + Show(item));
+                 "expected a point [x, y] of two numbers within +-" + FormatDouble(kMaxMagnitude) + ", got " + Show(item));
         continue;
       }
       v.push_back(p);
