@@ -60,6 +60,9 @@ add_test(NAME sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_F
 
 add_test(NAME output_safety COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_safety_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
+# inputs once accepted silently or answered misleadingly: each a clear error before any run
+add_test(NAME hostile_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_cli_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+
 add_test(NAME memory_bounded COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 add_test(NAME full_disk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 

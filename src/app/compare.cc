@@ -30,6 +30,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 const char* kAxes[3] = {"x", "y", "theta"};
 
 
+std::string Joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ",") + x;
+  return s;
+}
+
 std::string Short(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.4g", v);
@@ -117,17 +123,39 @@ void RunCell(Scenario s, bool video, const fs::path& dir, CompareRun& run) {
   }
 }
 
+
+// The controllers and plants of the matrix, each named once; --video-for only of controllers
+// that run, on the mujoco plant. Throws std::invalid_argument.
+std::pair<std::vector<std::string>, std::vector<std::string>> Matrix(const CompareOptions& o) {
+  const auto controllers = o.controllers.empty() ? ControllerNames() : o.controllers;
+  const auto plants = o.plants.empty() ? PlantNames() : o.plants;
+  for (const auto* list : {&controllers, &plants, &o.video_for})
+    for (std::size_t i = 0; i < list->size(); ++i)
+      if (std::find(list->begin(), list->begin() + i, (*list)[i]) != list->begin() + i)
+        throw std::invalid_argument("'" + (*list)[i] + "' is named twice");
+  for (const auto& c : o.video_for)
+    if (std::find(controllers.begin(), controllers.end(), c) == controllers.end())
+      throw std::invalid_argument("--video-for " + c + ": that controller does not run here (--controllers " +
+                                  Joined(controllers) + ")");
+  if (!o.video_for.empty() && std::find(plants.begin(), plants.end(), "mujoco") == plants.end())
+    throw std::invalid_argument("--video-for: videos are of mujoco runs, and --plants " + Joined(plants) +
+                                " has no mujoco");
+  return {controllers, plants};
+}
+
 }  // namespace
 
 CompareResult RunCompare(const CompareOptions& o) {
+  const auto [controllers, plants] = Matrix(o);
   // load every scenario first: all configuration problems before any run
   std::vector<Scenario> scenarios;
+  std::vector<std::string> loaded_from;  // the config of each scenario
   std::vector<Problem> problems;
-  const auto plants_wanted = o.plants.empty() ? PlantNames() : o.plants;
-  const bool mujoco = std::find(plants_wanted.begin(), plants_wanted.end(), "mujoco") != plants_wanted.end();
+  const bool mujoco = std::find(plants.begin(), plants.end(), "mujoco") != plants.end();
   for (const auto& path : o.configs) {
     try {
       scenarios.push_back(LoadScenarioFile(path, o.sets, o.overlays));
+      loaded_from.push_back(path);
       if (mujoco) {  // the model checks too, whatever plant the file names
         std::vector<std::string> sets = o.sets;
         sets.push_back("plant.type=mujoco");
@@ -139,19 +167,12 @@ CompareResult RunCompare(const CompareOptions& o) {
   }
   std::map<std::string, std::string> seen;
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
-    auto [it, fresh] = seen.emplace(scenarios[i].name, o.configs[i]);
+    auto [it, fresh] = seen.emplace(scenarios[i].name, loaded_from[i]);
     if (!fresh)
-      problems.push_back({o.configs[i], 0, "name", "scenario name '" + scenarios[i].name + "' is also the name in " +
-                                                       it->second + " (run directories would clash)"});
+      problems.push_back({loaded_from[i], 0, "name", "scenario name '" + scenarios[i].name + "' is also the name in " +
+                                                         it->second + " (run directories would clash)"});
   }
   if (!problems.empty()) throw ConfigError(problems);
-
-  const auto controllers = o.controllers.empty() ? ControllerNames() : o.controllers;
-  const auto plants = o.plants.empty() ? PlantNames() : o.plants;
-  for (const auto* list : {&controllers, &plants, &o.video_for})
-    for (std::size_t i = 0; i < list->size(); ++i)
-      if (std::find(list->begin(), list->begin() + i, (*list)[i]) != list->begin() + i)
-        throw std::invalid_argument("'" + (*list)[i] + "' is named twice");
 
   const fs::path target = ResolveOutput(o.out, "--out");
   CheckReplaceable(target, o.force, o.out, "compare");

@@ -277,6 +277,8 @@ int CmdBench(const wmr::BenchOptions& o, const std::string& json, bool force) {
     try {  // checked before the minutes of measuring
       json_path = wmr::ResolveOutput(json, "--json");
       wmr::CheckReplaceableFile(json_path, force, json);
+      if (!std::filesystem::is_directory(json_path.parent_path()))
+        throw wmr::OutputError("the folder of --json " + json + " does not exist");
     } catch (const wmr::OutputError& e) {
       std::cerr << "wmr bench: " << e.what() << "\n";
       return kUsage;
@@ -565,6 +567,25 @@ int CmdList(bool json) {
   return kOk;
 }
 
+// The exit code, once standard output is flushed: output that could not be written (a full
+// disk, /dev/full, a closed pipe) is an I/O error, never a success.
+int OutputWritten(int code) {
+  if (std::fflush(stdout) == 0 && !std::ferror(stdout)) return code;
+  std::cerr << "wmr: cannot write the standard output: " << std::strerror(errno) << "\n";
+  return code == kOk ? kRunFailed : code;
+}
+
+// An option given with an empty value (--controller '') is a mistake, never "not given".
+bool GivenNotEmpty(CLI::App* cmd, std::initializer_list<const char*> names) {
+  if (!*cmd) return true;
+  for (const char* name : names)
+    if (cmd->count(name) > 0 && cmd->get_option(name)->as<std::string>().empty()) {
+      std::cerr << "wmr " << cmd->get_name() << ": " << name << " is empty: give a value, or leave the option out\n";
+      return false;
+    }
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -591,14 +612,21 @@ int main(int argc, char** argv) {
     return kUsage;
   }
   InstallSignalHandlers();
+  if (!GivenNotEmpty(cmd_run, {"--controller", "--plant", "--video"}) ||
+      !GivenNotEmpty(cmd_view, {"--controller", "--plant", "--screenshot"}) || !GivenNotEmpty(cmd_bench, {"--json"}) ||
+      !GivenNotEmpty(cmd_sweep, {"--shard"}))
+    return kUsage;
   a.run.out_given = cmd_run->count("--out") > 0;
-  if (*cmd_run) return CmdRun(a.run);
-  if (*cmd_validate) return CmdValidate(a.vconfig, a.vsets, a.voverlays, a.vprint);
-  if (*cmd_compare) return CmdCompare(a.cmp);
-  if (*cmd_bench) return CmdBench(a.bench, a.bench_json, a.bench_force);
-  if (*cmd_sweep) return CmdSweep(a.sweep, a.sweep_shard);
-  if (*cmd_merge) return CmdMerge(a.merge_dirs, a.merge_out, a.merge_force);
-  if (*cmd_list) return CmdList(a.list_json);
-  if (*cmd_view) return CmdView(a.view, cmd_view->count("--at") > 0);
-  return kUsage;
+  auto dispatch = [&] {
+    if (*cmd_run) return CmdRun(a.run);
+    if (*cmd_validate) return CmdValidate(a.vconfig, a.vsets, a.voverlays, a.vprint);
+    if (*cmd_compare) return CmdCompare(a.cmp);
+    if (*cmd_bench) return CmdBench(a.bench, a.bench_json, a.bench_force);
+    if (*cmd_sweep) return CmdSweep(a.sweep, a.sweep_shard);
+    if (*cmd_merge) return CmdMerge(a.merge_dirs, a.merge_out, a.merge_force);
+    if (*cmd_list) return CmdList(a.list_json);
+    if (*cmd_view) return CmdView(a.view, cmd_view->count("--at") > 0);
+    return kUsage;
+  };
+  return OutputWritten(dispatch());
 }

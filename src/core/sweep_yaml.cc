@@ -149,9 +149,12 @@ SweepSpec LoadSweepFile(const std::string& path) {
     const auto slash = path.find_last_of('/');
     if (slash != std::string::npos) sw.base = path.substr(0, slash + 1) + sw.base;
   }
-  if (!sw.base.empty())
-    if (const std::string why = RegularFileProblem(sw.base, kMaxConfigBytes); !why.empty())
+  if (!sw.base.empty()) {
+    if (const std::string why = TextProblem(sw.base); !why.empty())  // sweep.json, a JSON file, records it
+      ctx.Add("base", nullptr, "the path '" + sw.base + "': " + why + " (sweep.json records it: rename the folder)");
+    else if (const std::string why = RegularFileProblem(sw.base, kMaxConfigBytes); !why.empty())
       ctx.Add("base", nullptr, "'" + sw.base + "': " + why);
+  }
   std::stable_sort(ctx.problems.begin(), ctx.problems.end(),
                    [](const Problem& a, const Problem& b) { return a.line < b.line; });
   if (!ctx.problems.empty()) throw ConfigError(ctx.problems);
