@@ -8,11 +8,14 @@ fail=0; n=0
 ok() { n=$((n + 1)); if ! eval "$2"; then echo "FAIL $1"; fail=$((fail + 1)); fi; }
 line="$src/configs/paper/line.yaml"; sine="$src/configs/paper/sine.yaml"
 json() { /usr/bin/python3 -c "import json,sys; j=json.load(open('$1')); print(j$2)"; }
+# waits (up to 40 s) until the command writing NAME has its staging folder: it is past loading
+# and validation (a signal before that ends it at once, writing nothing)
+started() { for _ in $(seq 1 800); do [ -n "$(ls -A "$tmp" | grep "^\.$1\.partial-")" ] && return; sleep 0.05; done; }
 
 for sig in INT TERM; do
   want=$([ $sig = INT ] && echo 130 || echo 143)
   "$wmr" run "$line" --plant mujoco --set time.duration=3000 --out "$tmp/run-$sig" --quiet 2> "$tmp/err" &
-  pid=$!; sleep 2; kill -$sig $pid; wait $pid; rc=$?  # well after start-up, long before the end
+  pid=$!; started "run-$sig"; sleep 1; kill -$sig $pid; wait $pid; rc=$?  # under way, long before the end
   ok "run SIG$sig exits $want (got $rc)" "[ $rc -eq $want ]"
   ok "run SIG$sig: metrics.json marks it incomplete" "[ \"\$(json $tmp/run-$sig/metrics.json \"['complete']\")\" = False ]"
   ok "run SIG$sig: failure says interrupted" "json $tmp/run-$sig/metrics.json \"['failure']\" | grep -q interrupted"
@@ -25,7 +28,7 @@ ok "no staging folders left" "[ -z \"\$(ls -A $tmp | grep partial)\" ]"
 # compare: one short run per scenario finishes, the long ones are interrupted
 "$wmr" compare "$line" "$sine" --controllers hsmc,ahftsmc --plants analytic,mujoco --jobs 2 \
   --set time.duration=2000 --out "$tmp/cmp" > /dev/null 2> "$tmp/err" &
-pid=$!; sleep 2.5; kill -INT $pid; wait $pid; rc=$?
+pid=$!; started cmp; sleep 2; kill -INT $pid; wait $pid; rc=$?
 ok "compare SIGINT exits 130 (got $rc)" "[ $rc -eq 130 ]"
 ok "compare wrote its table" "[ -s $tmp/cmp/table.md ] && [ -s $tmp/cmp/table.csv ]"
 ok "table says interrupted" "grep -q interrupted $tmp/cmp/table.csv"
@@ -59,7 +62,7 @@ ok "bench SIGINT exits 130 (got $rc)" "[ $rc -eq 130 ] && [ ! -e $tmp/b.json ]"
 
 # a run with video, interrupted: no video file
 "$wmr" run "$sine" --plant mujoco --video "$tmp/v.mp4" --set time.duration=3000 --out "$tmp/vrun" --quiet 2> "$tmp/err" &
-pid=$!; sleep 2.5; kill -INT $pid; wait $pid; rc=$?
+pid=$!; started vrun; sleep 1.5; kill -INT $pid; wait $pid; rc=$?
 ok "video run SIGINT exits 130 (got $rc)" "[ $rc -eq 130 ]"
 ok "no video and no partial video" "[ ! -e $tmp/v.mp4 ] && [ -z \"\$(ls -A $tmp | grep partial)\" ]"
 ok "video run still wrote its results" "[ -s $tmp/vrun/metrics.json ]"
@@ -71,6 +74,28 @@ for _ in $(seq 1 200); do [ -n "$(ls -A "$tmp" | grep '^\.v2\.mp4\.partial')" ] 
 sleep 1; kill -INT $pid; kill -INT $pid; wait $pid; rc=$?
 ok "video run, two SIGINTs: exit 130 (got $rc)" "[ $rc -eq 130 ]"
 ok "video run, two SIGINTs: no temporary video" "[ -z \"\$(ls -A $tmp | grep '^\\.v2')\" ] && [ ! -e $tmp/v2.mp4 ]"
+
+# a signal during the work before a run (here the validation of 30000 waypoints, a second or
+# more of parsing) ends the process at once: nothing written, no run started. The signal is sent
+# while the command has no staging folder yet (it is still loading); the old behaviour went on
+# to run and wrote a directory.
+/usr/bin/python3 -c "
+print('name: many-waypoints\nreference:\n  type: waypoints\n  speed: 0.25\n  points:')
+for i in range(30000): print('    - [%d, %d]' % (i, i % 2))" > "$tmp/many.yaml"
+for sig in INT TERM; do
+  want=$([ $sig = INT ] && echo 130 || echo 143)
+  "$wmr" run "$tmp/many.yaml" --out "$tmp/many-$sig" --quiet 2> "$tmp/err" &
+  pid=$!; sleep 0.3
+  if [ -z "$(ls -A "$tmp" | grep "^\.many-$sig")" ]; then
+    kill -$sig $pid; wait $pid; rc=$?
+    ok "SIG$sig during validation exits $want (got $rc)" "[ $rc -eq $want ]"
+    ok "SIG$sig during validation: nothing written, no run started" \
+      "[ ! -e $tmp/many-$sig ] && [ -z \"\$(ls -A $tmp | grep '^\\.many-$sig')\" ]"
+  else
+    kill -$sig $pid; wait $pid
+    echo "note: SIG$sig during validation not checked: the run had started within 0.3 s"
+  fi
+done
 
 echo "interrupt: $((n - fail)) passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+#include <random>
+
 #include <cmath>
 
 #include "mathutil.h"
@@ -102,6 +105,54 @@ TEST(Reference, UnwrapperIsContinuous) {
   for (double t = 0.01; t < 60; t += 0.01) {
     EXPECT_NEAR(u(ref.Sample(t).theta) - th0, spec.omega * t, 1e-9);
   }
+}
+
+// The O(n) spline solve (NaturalSplineMoments) equals the dense solution, LU with partial
+// pivoting on the full (n-2) x (n-2) matrix, bit for bit: random knots and points, n = 3 .. 40.
+TEST(Reference, SplineMomentsEqualTheDenseSolutionBitForBit) {
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> chord(0.01, 3.0), coord(-5.0, 5.0);
+  for (int n = 3; n <= 40; ++n)
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<double> s(n, 0.0);
+      std::vector<std::array<double, 2>> pts(n);
+      for (int i = 0; i < n; ++i) {
+        if (i) s[i] = s[i - 1] + chord(rng);
+        pts[i] = {coord(rng), coord(rng)};
+      }
+      for (int c = 0; c < 2; ++c) {
+        Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n - 2, n - 2);
+        Eigen::VectorXd rhs(n - 2);
+        for (int i = 1; i < n - 1; ++i) {
+          const double h0 = s[i] - s[i - 1], h1 = s[i + 1] - s[i];
+          a(i - 1, i - 1) = 2.0 * (h0 + h1);
+          if (i > 1) a(i - 1, i - 2) = h0;
+          if (i < n - 2) a(i - 1, i) = h1;
+          rhs(i - 1) = 6.0 * ((pts[i + 1][c] - pts[i][c]) / h1 - (pts[i][c] - pts[i - 1][c]) / h0);
+        }
+        const Eigen::VectorXd dense = a.partialPivLu().solve(rhs);
+        const std::vector<double> m = NaturalSplineMoments(s, pts, c);
+        ASSERT_EQ(m.size(), static_cast<std::size_t>(n));
+        EXPECT_EQ(m.front(), 0.0);
+        EXPECT_EQ(m.back(), 0.0);
+        for (int i = 1; i < n - 1; ++i) EXPECT_EQ(m[i], dense(i - 1)) << "n " << n << " trial " << trial << " i " << i;
+      }
+    }
+}
+
+// 200000 waypoints (the dense matrix would take 320 GB): the spline is built and passes through
+// its points; a sample near the end finds its segment (no scan from the start).
+TEST(Reference, ManyWaypointsBuildAndPassThroughTheirPoints) {
+  ReferenceSpec spec = Kind(RefKind::kWaypoints);
+  spec.points.clear();
+  for (int i = 0; i < 200000; ++i) spec.points.push_back({0.1 * i, 0.05 * std::sin(0.3 * i)});
+  const Reference ref(spec);
+  double s = 0;
+  for (std::size_t i = 1; i < spec.points.size(); ++i)
+    s += std::hypot(spec.points[i][0] - spec.points[i - 1][0], spec.points[i][1] - spec.points[i - 1][1]);
+  const RefSample end = ref.Sample(s / spec.speed);
+  EXPECT_NEAR(end.x, spec.points.back()[0], 1e-9);
+  EXPECT_NEAR(end.y, spec.points.back()[1], 1e-9);
 }
 
 }  // namespace

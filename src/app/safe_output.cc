@@ -255,8 +255,17 @@ void CheckReplaceableFile(const fs::path& target, bool force, const std::string&
   if (!force) throw OutputError(Quoted(typed) + " exists (use --force to replace it)");
 }
 
+namespace {
+std::atomic<bool> g_writing{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "WritingBegun is read in signal handlers");
+}  // namespace
+
+void BeginWriting() { g_writing.store(true); }
+bool WritingBegun() { return g_writing.load(); }
+
 Staging::Staging(fs::path target, std::string kind, std::string typed)
     : target_(std::move(target)), kind_(std::move(kind)), typed_(std::move(typed)) {
+  BeginWriting();
   std::error_code ec;
   fs::create_directories(target_.parent_path(), ec);
   if (ec) throw std::runtime_error("cannot create " + target_.parent_path().string() + ": " + ec.message());

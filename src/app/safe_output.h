@@ -59,6 +59,13 @@ bool LockedByLiveProcess(const std::filesystem::path& file);
 // Writes the marker into `dir` (kind: run, compare, sweep, merge).
 void WriteMarker(const std::filesystem::path& dir, const std::string& kind);
 
+// Marks that this process starts creating its output (a staging folder, a sweep directory,
+// bench's or the viewer's work). Before that nothing is written, so a signal handler may end the
+// process at once (WritingBegun false: the long checks before a run, a big file's validation);
+// after it, a signal asks the work to stop and keep what is complete. Async-signal-safe to read.
+void BeginWriting();
+bool WritingBegun();
+
 // A staging folder for `target`, removed on destruction unless committed.
 class Staging {
  public:

@@ -349,6 +349,7 @@ json ReadManifest(const fs::path& path) {
 // Creates or reopens a sweep directory under its lock; a directory of another sweep (its
 // sweep.json differs) is refused, naming what differs.
 DirLock OpenSweepDir(const fs::path& dir, const std::string& typed, const json& manifest) {
+  BeginWriting();  // from here a signal stops the runs and keeps the lines written
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create " + typed + ": " + ec.message());

@@ -34,9 +34,11 @@ namespace {
 
 constexpr int kOk = 0, kRunFailed = 1, kUsage = 2;
 
-// SIGINT / SIGTERM: the first asks every run to stop at its next step (results so far are
-// written, marked incomplete, atomically); a second one ends the process at once.
+// SIGINT / SIGTERM: before a command writes anything (loading, validation) it ends the process
+// at once; then the first asks every run to stop at its next step (results so far are written,
+// marked incomplete, atomically), and a second one ends the process at once.
 extern "C" void OnSignal(int sig) {
+  if (!wmr::WritingBegun()) _exit(128 + sig);
   if (wmr::StopRequested()) {
     wmr::UnlinkPartialVideos();
     _exit(128 + sig);
@@ -617,6 +619,8 @@ int main(int argc, char** argv) {
       !GivenNotEmpty(cmd_sweep, {"--shard"}))
     return kUsage;
   a.run.out_given = cmd_run->count("--out") > 0;
+  // these start their work at once (each stops at a signal by itself)
+  if (*cmd_bench || *cmd_view) wmr::BeginWriting();
   auto dispatch = [&] {
     if (*cmd_run) return CmdRun(a.run);
     if (*cmd_validate) return CmdValidate(a.vconfig, a.vsets, a.voverlays, a.vprint);

@@ -1,14 +1,44 @@
 #include "reference.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include <Eigen/Dense>
-
 #include "mathutil.h"
 
 namespace wmr {
+
+// Natural cubic spline through (s_i, y_i), y the coordinate c of the points: the second
+// derivatives M_i with M_0 = M_{n-1} = 0 solve, for i = 1 .. n-2, with h_i = s_{i+1} - s_i,
+//   h_{i-1} M_{i-1} + 2 (h_{i-1} + h_i) M_i + h_i M_{i+1} = 6 ((y_{i+1} - y_i)/h_i - (y_i - y_{i-1})/h_{i-1}).
+// The system is tridiagonal and strictly diagonally dominant, so elimination needs no pivot
+// (the Thomas algorithm): O(n) time and memory. The operations and their order are those of LU
+// with partial pivoting on the dense matrix (which picks no pivot here), so the result is the
+// dense solution's bit for bit (tests/reference_test.cc checks it).
+std::vector<double> NaturalSplineMoments(const std::vector<double>& s, const std::vector<std::array<double, 2>>& pts,
+                                         int c) {
+  const std::size_t n = s.size();
+  std::vector<double> m(n, 0.0);
+  if (n < 3) return m;
+  const std::size_t k = n - 2;  // unknowns M_1 .. M_{n-2}, row r for knot r + 1
+  std::vector<double> u(k), y(k), super(k);  // U's diagonal, L^-1 rhs, the super-diagonal h_i
+  for (std::size_t r = 0; r < k; ++r) {
+    const std::size_t i = r + 1;
+    const double h0 = s[i] - s[i - 1], h1 = s[i + 1] - s[i];
+    const double rhs = 6.0 * ((pts[i + 1][c] - pts[i][c]) / h1 - (pts[i][c] - pts[i - 1][c]) / h0);
+    u[r] = 2.0 * (h0 + h1);
+    y[r] = rhs;
+    super[r] = h1;
+    if (r == 0) continue;
+    const double l = h0 / u[r - 1];  // the multiplier of row r - 1
+    u[r] -= l * super[r - 1];
+    y[r] -= l * y[r - 1];
+  }
+  m[k] = y[k - 1] / u[k - 1];
+  for (std::size_t r = k - 1; r-- > 0;) m[r + 1] = (y[r] - super[r] * m[r + 2]) / u[r];
+  return m;
+}
 
 Reference::Reference(const ReferenceSpec& spec) : spec_(spec) {
   if (spec_.type != RefKind::kWaypoints) return;
@@ -21,22 +51,7 @@ Reference::Reference(const ReferenceSpec& spec) : spec_(spec) {
     if (!(len > 0)) throw std::invalid_argument("waypoints: consecutive points coincide");
     s_[i] = s_[i - 1] + len;
   }
-  // natural cubic spline: tridiagonal system for the second derivatives M_i, M_0 = M_n-1 = 0
-  for (int c = 0; c < 2; ++c) {
-    m_[c].assign(n, 0.0);
-    if (n == 2) continue;
-    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n - 2, n - 2);
-    Eigen::VectorXd rhs(n - 2);
-    for (int i = 1; i < n - 1; ++i) {
-      const double h0 = s_[i] - s_[i - 1], h1 = s_[i + 1] - s_[i];
-      a(i - 1, i - 1) = 2.0 * (h0 + h1);
-      if (i > 1) a(i - 1, i - 2) = h0;
-      if (i < n - 2) a(i - 1, i) = h1;
-      rhs(i - 1) = 6.0 * ((pts[i + 1][c] - pts[i][c]) / h1 - (pts[i][c] - pts[i - 1][c]) / h0);
-    }
-    const Eigen::VectorXd sol = a.partialPivLu().solve(rhs);
-    for (int i = 1; i < n - 1; ++i) m_[c][i] = sol(i - 1);
-  }
+  for (int c = 0; c < 2; ++c) m_[c] = NaturalSplineMoments(s_, pts, c);
 }
 
 double Reference::EndTime() const {
@@ -95,8 +110,8 @@ PathSample Reference::Path(double t) const {
       // travel the spline at constant parameter speed; beyond the end, hold the last point
       const double v = r.speed;
       const double s = std::min(std::max(v * t, 0.0), s_.back());
-      size_t i = 0;
-      while (i + 2 < s_.size() && s > s_[i + 1]) ++i;
+      // the segment [s_i, s_i+1] holding s: the first knot from s_1 on at or past s, less one
+      const size_t i = static_cast<size_t>(std::lower_bound(s_.begin() + 1, s_.end() - 1, s) - s_.begin()) - 1;
       const double h = s_[i + 1] - s_[i], a = s_[i + 1] - s, b = s - s_[i];
       const bool moving = v * t < s_.back();
       for (int c = 0; c < 2; ++c) {

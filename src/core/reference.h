@@ -100,6 +100,11 @@ class Reference {
   std::vector<double> m_[2];
 };
 
+// Second derivatives of the natural cubic spline through the knots `s` (increasing) and
+// coordinate `c` of `points`, in O(n) (reference.cc derives it).
+std::vector<double> NaturalSplineMoments(const std::vector<double>& s,
+                                         const std::vector<std::array<double, 2>>& points, int c);
+
 // Heading from velocity, acceleration and jerk of the path:
 //   theta = atan2(y', x'),  theta' = (x'y'' - y'x'')/(x'^2 + y'^2),
 //   theta'' = (x'y''' - y'x''')/n - 2 (x'y'' - y'x'')(x'x'' + y'y'')/n^2,  n = x'^2 + y'^2.
