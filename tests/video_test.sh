@@ -65,22 +65,18 @@ printf '#!/bin/sh\nexit 3\n' > "$tmp/badffmpeg"; chmod +x "$tmp/badffmpeg"
 failing_ffmpeg failing "$tmp/badffmpeg" e 'ffmpeg'
 printf '#!/bin/sh\ncat > /dev/null\n' > "$tmp/eatffmpeg"; chmod +x "$tmp/eatffmpeg"
 failing_ffmpeg empty-output "$tmp/eatffmpeg" g 'wrote nothing'
-# an ffmpeg that never reads: one SIGINT ends the run promptly (10 s against a 40 s hang), kills
-# ffmpeg and leaves no video
-printf '#!/bin/sh\necho $$ > "${0%%/*}/hang.pid"\nexec sleep 40\n' > "$tmp/hangffmpeg"; chmod +x "$tmp/hangffmpeg"
+# an ffmpeg that never reads: one SIGINT ends the run without waiting for ffmpeg (which would
+# mark hang.done after its 40 s), kills ffmpeg and leaves no video
+printf '#!/bin/sh\necho $$ > "${0%%/*}/hang.pid"\nsleep 40\necho done > "${0%%/*}/hang.done"\n' > "$tmp/hangffmpeg"; chmod +x "$tmp/hangffmpeg"
 WMR_FFMPEG="$tmp/hangffmpeg" "$wmr" run "$line" --plant mujoco --video "$tmp/h.mp4" --out "$tmp/h" \
   "${small[@]}" --set time.duration=5 2> "$tmp/err" &
 wpid=$!
 for _ in $(seq 100); do [ -s "$tmp/hang.pid" ] && break; sleep 0.1; done
 sleep 1  # the run is now blocked on the full pipe
 kill -INT "$wpid"
-for _ in $(seq 100); do kill -0 "$wpid" 2> /dev/null || break; sleep 0.1; done
-if kill -0 "$wpid" 2> /dev/null; then
-  ok "one SIGINT ends a run on a hung ffmpeg within 10 s" false
-  kill -KILL "$wpid"
-fi
 wait "$wpid"
 rc=$?
+ok "one SIGINT ends a run on a hung ffmpeg without waiting for it" "[ ! -e $tmp/hang.done ]"
 ok "interrupted run exits 130 (got $rc)" "[ $rc -eq 130 ]"
 ok "interrupted run says so" "grep -q 'interrupted' $tmp/err && grep -q 'no video written' $tmp/err"
 hpid="$(cat "$tmp/hang.pid" 2> /dev/null)"

@@ -130,6 +130,12 @@ class ViewSession final : public ViewerHost, public StepListener {
 
   bool WantsStop() const override { return stop_; }
 
+  // Stops the run now, unreported; the simulated time it had reached [s].
+  double StopNow() {
+    Stop();
+    return result_.complete ? result_.metrics.duration : result_.failure_time;
+  }
+
   // StepListener: keeps the samples on the grid, waits while the window is behind.
   void OnStep(const StepInfo& info) override {
     if (info.t + 1e-9 < next_sample_ * sample_dt_) return;
@@ -377,9 +383,11 @@ int RunView(const ViewOptions& o) {
   session.Start();
   char error[512] = "";
   const int rc = entry(&session, &vs, error, sizeof error);
-  if (rc == 2) {  // the destructor stops the run at once, reporting nothing
+  if (rc == 2) {  // the run stops at once, reporting nothing but how far it got
+    const double reached = session.StopNow();
     std::cerr << "wmr view: " << error << ": no window can open here; render the run headless instead with "
-              << "`wmr run CONFIG --plant mujoco --video FILE.mp4`\n";
+              << "`wmr run CONFIG --plant mujoco --video FILE.mp4` (the run was stopped at t = " << reached << " s of "
+              << o.scenario.time.duration << " s)\n";
     return 2;
   }
   const int run_rc = session.Finish();
