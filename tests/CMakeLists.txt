@@ -71,7 +71,9 @@ add_test(NAME function_length COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DI
 # the cluster recipes of docs/sweeps.md, run as written (tests/recipe_support.sh)
 add_test(NAME parallel_recipe COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 add_test(NAME slurm_recipe COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
-set_tests_properties(parallel_recipe slurm_recipe PROPERTIES TIMEOUT 120)
+set_tests_properties(parallel_recipe slurm_recipe PROPERTIES TIMEOUT 1200)  # hang guards, not speed bounds
+# a machine where slurmd cannot start (no cgroup support at all) skips the Slurm recipe, saying why
+set_tests_properties(slurm_recipe PROPERTIES SKIP_RETURN_CODE 77)
 
 add_test(NAME render_split COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_split_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR} $<BOOL:${WMR_SANITIZE}>)
 add_test(NAME view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR} $<BOOL:${WMR_SANITIZE}>)

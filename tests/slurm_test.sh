@@ -70,9 +70,25 @@ AccountingStorageType=accounting_storage/none
 $node NodeAddr=127.0.0.1
 PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
+# Slurm 22.05 autodetects the cgroup version from /sys/fs/cgroup and fails where no cgroup file
+# system is mounted there (a chroot, a minimal container). This cluster tracks jobs without
+# cgroups (proctrack/linuxproc, task/none): naming a plugin skips the detection.
+cgroup_fs="$(stat -f -c %T /sys/fs/cgroup 2> /dev/null || echo none)"
+case "$cgroup_fs" in
+  cgroup2fs | tmpfs) ;;
+  *) echo "CgroupPlugin=cgroup/v1" > "$tmp/cgroup.conf"
+     echo "slurm: no cgroup file system on /sys/fs/cgroup ($cgroup_fs): CgroupPlugin=cgroup/v1, unused" ;;
+esac
 slurmctld -f "$SLURM_CONF" || die "slurmctld did not start"
-slurmd -f "$SLURM_CONF" || die "slurmd did not start"
-for _ in $(seq 100); do
+if ! slurmd -f "$SLURM_CONF"; then
+  # a machine where slurmd cannot start even so: skipped (ctest: SKIP_RETURN_CODE 77), saying why
+  if grep -q 'cgroup' "$tmp/slurmd.log" 2> /dev/null; then
+    echo "skipped: slurmd cannot start here: $(grep -m1 'cgroup' "$tmp/slurmd.log")"
+    exit 77
+  fi
+  die "slurmd did not start"
+fi
+for _ in $(seq 600); do  # hang guards below are generous: a loaded machine is slow, not broken
   [ "$(sinfo -h -N -o %t 2> /dev/null)" = idle ] && break
   sleep 0.2
 done
@@ -86,11 +102,11 @@ cmds="$(recipe "Slurm")"
   { cat "$tmp/submit.out"; die "the recipe failed"; }
 merge_job="$(sed -n 's/^Submitted batch job \([0-9]*\)$/\1/p' "$tmp/submit.out" | tail -1)"
 [ -n "$merge_job" ] || { cat "$tmp/submit.out"; die "no merge job id in the recipe's output"; }
-for _ in $(seq 300); do
+for _ in $(seq 3000); do
   [ -z "$(squeue -h -o %i 2> /dev/null)" ] && break
   sleep 0.2
 done
-[ -z "$(squeue -h -o %i)" ] || { squeue; die "jobs still queued after 60 s"; }
+[ -z "$(squeue -h -o %i)" ] || { squeue; die "jobs still queued after 600 s"; }
 state="$(scontrol show job "$merge_job" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p')"
 fail=0
 [ "$state" = COMPLETED ] || { echo "FAIL merge job $merge_job ended $state"; cat "$tmp"/ws/slurm-*.out; fail=1; }
