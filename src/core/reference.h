@@ -75,11 +75,11 @@ struct ReferenceSpec {
         a.Num(WMR_NVP(speed), Positive(), "m/s", "along the chord-length parameter");
         break;
       case RefKind::kLaneChange:
-        a.Num(WMR_NVP(x0), Any(), "m");
-        a.Num(WMR_NVP(y0), Any(), "m");
-        a.Num(WMR_NVP(heading), Any(), "rad", "direction of travel");
+        a.Num(WMR_NVP(x0), Magnitude(), "m");
+        a.Num(WMR_NVP(y0), Magnitude(), "m");
+        a.Num(WMR_NVP(heading), Magnitude(), "rad", "direction of travel");
         a.Num(WMR_NVP(speed), Positive(), "m/s");
-        a.Num(WMR_NVP(offset), Any(), "m", "sideways shift, positive to the left");
+        a.Num(WMR_NVP(offset), Magnitude(), "m", "sideways shift, positive to the left");
         a.Num(WMR_NVP(start), NonNegative(), "s", "the shift begins");
         a.Num(WMR_NVP(change_time), Positive(), "s", "the shift takes");
         break;
