@@ -2,6 +2,7 @@
 // what is not a plain file or directory is named. Mount points are covered by
 // output_safety_test.sh (a real bind mount needs root).
 #include "file_tree.h"
+#include "safe_output.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -62,6 +63,17 @@ TEST_F(FileTree, DeeperThanWmrWritesIsNamed) {
   for (int i = 0; i <= wmr::kMaxTreeDepth; ++i) p /= "d";
   fs::create_directories(p);
   EXPECT_NE(wmr::ForeignEntry(root_ / "out").find("deeper than"), std::string::npos);
+}
+
+// Paths are compared component by component: "..s0" is a name inside its parent, "bc" is not
+// inside "b", and a trailing separator changes nothing.
+TEST(PathsOverlap, ComparesComponentByComponent) {
+  EXPECT_TRUE(wmr::PathsOverlap("/t", "/t/..s0"));
+  EXPECT_TRUE(wmr::PathsOverlap("/o1/..merged", "/o1"));
+  EXPECT_TRUE(wmr::PathsOverlap("/a/b/", "/a/b"));
+  EXPECT_TRUE(wmr::PathsOverlap("/a/b", "/a/b/"));
+  EXPECT_FALSE(wmr::PathsOverlap("/a/b", "/a/bc"));
+  EXPECT_FALSE(wmr::PathsOverlap("/a/b/..x", "/a/c"));
 }
 
 }  // namespace

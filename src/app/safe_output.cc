@@ -1,6 +1,5 @@
 #include "safe_output.h"
 
-#include <dirent.h>
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
@@ -8,6 +7,7 @@
 #include <stdio.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdlib>
@@ -16,6 +16,7 @@
 #include <mutex>
 #include <random>
 #include <sstream>
+#include <vector>
 
 #include "file_tree.h"
 #include "output.h"
@@ -39,14 +40,17 @@ std::string MarkerText(const std::string& kind) {
   return "wmr " + kind + " output. `wmr ... --force` replaces only directories that hold this file.\n";
 }
 
-// a's components are a prefix of b's (both absolute and normal)
+// a's components are a prefix of b's (both absolute and normal; a trailing separator, an empty
+// last component, counts for nothing)
 bool IsAncestorOrSelf(const fs::path& a, const fs::path& b) {
-  auto ia = a.begin(), ib = b.begin();
-  for (; ia != a.end(); ++ia, ++ib) {
-    if (ia->empty()) continue;  // a trailing separator
-    if (ib == b.end() || *ia != *ib) return false;
-  }
-  return true;
+  auto names = [](const fs::path& p) {
+    std::vector<fs::path> v;
+    for (const auto& c : p)
+      if (!c.empty()) v.push_back(c);
+    return v;
+  };
+  const auto na = names(a), nb = names(b);
+  return na.size() <= nb.size() && std::equal(na.begin(), na.end(), nb.begin());
 }
 
 // Staging folders: .NAME.partial-HOST-PID-TOKEN, with NAME cut to kStageNameBytes and HOST to
