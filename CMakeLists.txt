@@ -30,6 +30,8 @@ find_package(GTest REQUIRED)
 # Debian's mujoco target lists /usr/include/libqhull_r/, which only libqhull-dev provides
 # (tools/setup.sh installs it).
 find_package(mujoco REQUIRED)
+# the XML parser MuJoCo itself links: wmr reads a model's files before MuJoCo compiles it
+find_package(tinyxml2 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 # OSMesa only: libmujoco looks for eglGetProcAddress first, so nothing here may link libEGL.
@@ -51,6 +53,7 @@ add_library(wmr_core STATIC
   src/core/metrics.cc
   src/core/observer.cc
   src/core/reference.cc
+  src/core/regular_file.cc
   src/core/runner.cc
   src/core/scenario_yaml.cc
   src/core/sensors.cc
@@ -65,6 +68,8 @@ target_link_libraries(wmr_core PUBLIC Eigen3::Eigen yaml-cpp)
 # and the loader of the renderer libraries. No GL driver: those come with the libraries.
 add_library(wmr_mujoco STATIC
   src/mujoco/encoder.cc
+  src/mujoco/ground.cc
+  src/mujoco/model_files.cc
   src/mujoco/mujoco_plant.cc
   src/mujoco/render_loader.cc
   src/mujoco/robot_model.cc
@@ -72,7 +77,7 @@ add_library(wmr_mujoco STATIC
   src/mujoco/video.cc
 )
 target_include_directories(wmr_mujoco PUBLIC src/mujoco)
-target_link_libraries(wmr_mujoco PUBLIC wmr_core mujoco::mujoco ${CMAKE_DL_LIBS})
+target_link_libraries(wmr_mujoco PUBLIC wmr_core mujoco::mujoco ${CMAKE_DL_LIBS} PRIVATE tinyxml2::tinyxml2)
 target_compile_definitions(wmr_mujoco PRIVATE WMR_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
 
 # The offscreen renderer, dlopen()ed by a run that renders video (src/mujoco/render_plugin.h):
@@ -106,6 +111,7 @@ add_library(wmr_app STATIC
   src/app/listing.cc
   src/app/output.cc
   src/app/plants.cc
+  src/app/file_tree.cc
   src/app/safe_output.cc
   src/app/simulation.cc
   src/app/png_file.cc

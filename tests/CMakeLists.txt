@@ -39,7 +39,7 @@ wmr_gtest(encoder_tests LINK wmr_mujoco SOURCES encoder_test.cc)
 
 add_test(NAME mujoco_testxml COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testxml.sh ${PROJECT_SOURCE_DIR})
 
-wmr_gtest(app_tests LINK wmr_app SOURCES compare_test.cc model_check_test.cc robot_model_test.cc)
+wmr_gtest(app_tests LINK wmr_app SOURCES compare_test.cc file_tree_test.cc model_check_test.cc robot_model_test.cc)
 
 add_test(NAME video COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/video_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
@@ -60,6 +60,9 @@ add_test(NAME sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_F
 
 add_test(NAME output_safety COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_safety_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
+# inputs once accepted silently or answered misleadingly: each a clear error before any run
+add_test(NAME hostile_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_cli_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+
 add_test(NAME memory_bounded COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 add_test(NAME full_disk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
@@ -69,7 +72,9 @@ add_test(NAME function_length COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DI
 # the cluster recipes of docs/sweeps.md, run as written (tests/recipe_support.sh)
 add_test(NAME parallel_recipe COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 add_test(NAME slurm_recipe COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
-set_tests_properties(parallel_recipe slurm_recipe PROPERTIES TIMEOUT 120)
+set_tests_properties(parallel_recipe slurm_recipe PROPERTIES TIMEOUT 1200)  # hang guards, not speed bounds
+# a machine where slurmd cannot start (no cgroup support at all) skips the Slurm recipe, saying why
+set_tests_properties(slurm_recipe PROPERTIES SKIP_RETURN_CODE 77)
 
 add_test(NAME render_split COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_split_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR} $<BOOL:${WMR_SANITIZE}>)
 add_test(NAME view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR} $<BOOL:${WMR_SANITIZE}>)

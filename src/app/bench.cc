@@ -19,10 +19,12 @@
 
 #include "compare.h"
 #include "controller_registry.h"
+#include "file_tree.h"
 #include "mujoco_plant.h"
 #include "observer.h"
 #include "pool.h"
 #include "plants.h"
+#include "regular_file.h"
 #include "runner.h"
 #include "scenario_yaml.h"
 #include "simulation.h"
@@ -140,10 +142,7 @@ Process SpawnOk(const std::vector<std::string>& args) {
 // both renderers draw into the same buffer at the same quality.
 std::string BenchScene(const fs::path& dir, int w, int h) {
   const fs::path models = fs::path(MujocoModelPath(Scenario{})).parent_path();
-  std::ifstream in(models / "scene.xml");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  std::string xml = buf.str();
+  std::string xml = ReadRegularFile((models / "scene.xml").string());
   auto replace = [&](const std::string& from, const std::string& to) {
     const auto at = xml.find(from);
     if (at == std::string::npos) throw std::runtime_error("bench: models/scene.xml lacks '" + from + "'");
@@ -170,10 +169,7 @@ class TempDir {
     if (!::mkdtemp(tmpl.data())) throw std::runtime_error("cannot create a temporary directory: " + tmpl);
     path_ = tmpl;
   }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
+  ~TempDir() { RemoveTree(path_); }
   TempDir(const TempDir&) = delete;
   TempDir& operator=(const TempDir&) = delete;
   const fs::path& path() const { return path_; }

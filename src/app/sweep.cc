@@ -30,6 +30,7 @@
 #include "output.h"
 #include "plants.h"
 #include "pool.h"
+#include "regular_file.h"
 #include "safe_output.h"
 #include "simulation.h"
 #include "runner.h"
@@ -252,14 +253,7 @@ std::vector<json> ReadLines(const fs::path& path, bool repair) {
   std::error_code ec;
   const auto st = fs::symlink_status(path, ec);
   if (!fs::exists(st)) return lines;
-  if (!fs::is_regular_file(st)) throw std::runtime_error(path.string() + " is not a regular file (a link?): refused");
-  std::string text;
-  {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    text = s.str();
-  }
+  std::string text = ReadRegularFile(path.string(), {std::numeric_limits<std::size_t>::max(), true});
   const std::size_t end = text.rfind('\n');
   const std::size_t keep = end == std::string::npos ? 0 : end + 1;
   if (keep != text.size()) {
@@ -334,9 +328,10 @@ class DirLock {
   int fd_ = -1;
 };
 
+constexpr std::size_t kMaxManifestBytes = std::size_t{16} << 20;  // sweep.json
+
 json ReadManifest(const fs::path& path) {
-  std::ifstream in(path);
-  json m = json::parse(in, nullptr, false);
+  json m = json::parse(ReadRegularFile(path.string(), {kMaxManifestBytes, true}), nullptr, false);
   if (!m.is_object()) throw std::runtime_error(path.string() + ": not a sweep manifest");
   for (const char* k : {"draws", "shard", "shards"})
     if (!m.contains(k) || !m[k].is_number_integer()) throw std::runtime_error(path.string() + ": '" + k + "' is not a whole number");
@@ -354,15 +349,15 @@ json ReadManifest(const fs::path& path) {
 // Creates or reopens a sweep directory under its lock; a directory of another sweep (its
 // sweep.json differs) is refused, naming what differs.
 DirLock OpenSweepDir(const fs::path& dir, const std::string& typed, const json& manifest) {
+  BeginWriting();  // from here a signal stops the runs and keeps the lines written
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create " + typed + ": " + ec.message());
   DirLock lock(dir, typed);
   const fs::path manifest_path = dir / "sweep.json";
   if (!IsWmrOutput(dir)) WriteMarker(dir, "sweep");  // SweepTarget let only an empty or new one through
-  if (fs::exists(manifest_path)) {
-    std::ifstream in(manifest_path);
-    const json old = json::parse(in, nullptr, false);
+  if (fs::exists(fs::symlink_status(manifest_path))) {
+    const json old = json::parse(ReadRegularFile(manifest_path.string(), {kMaxManifestBytes, true}), nullptr, false);
     if (old != manifest)
       throw OutputError(typed + " holds another sweep: its sweep.json differs in " +
                         (old.is_object() ? Differences(old, manifest) : std::string("everything (unreadable)")) +
@@ -544,11 +539,10 @@ void MergeSweeps(const std::vector<std::string>& dirs, const std::string& out, b
   for (const auto& d : dirs) {
     std::error_code ec;
     const fs::path in = fs::weakly_canonical(fs::absolute(d), ec);
-    if (!ec && (in == target || fs::path(target).lexically_relative(in).string().rfind("..", 0) != 0 ||
-                in.lexically_relative(target).string().rfind("..", 0) != 0))
+    if (!ec && PathsOverlap(in, target))
       throw OutputError("--out " + out + " overlaps the input directory " + d + ": choose another --out");
   }
-  CheckReplaceable(target, force, out);
+  CheckReplaceable(target, force, out, "merge");
 
   json first;
   std::set<int> shards_seen;
@@ -606,7 +600,7 @@ void MergeSweeps(const std::vector<std::string>& dirs, const std::string& out, b
     return std::make_tuple((*a)["draw"].get<int>(), (*a)["plant"].get<std::string>(), (*a)["controller"].get<std::string>()) <
            std::make_tuple((*b)["draw"].get<int>(), (*b)["plant"].get<std::string>(), (*b)["controller"].get<std::string>());
   });
-  Staging stage(target, "sweep", out);
+  Staging stage(target, "merge", out);
   std::string text;
   for (const json* j : sorted) text += j->dump() + "\n";
   WriteText(stage.dir() / "results.jsonl", text);

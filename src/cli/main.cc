@@ -34,9 +34,11 @@ namespace {
 
 constexpr int kOk = 0, kRunFailed = 1, kUsage = 2;
 
-// SIGINT / SIGTERM: the first asks every run to stop at its next step (results so far are
-// written, marked incomplete, atomically); a second one ends the process at once.
+// SIGINT / SIGTERM: before a command writes anything (loading, validation) it ends the process
+// at once; then the first asks every run to stop at its next step (results so far are written,
+// marked incomplete, atomically), and a second one ends the process at once.
 extern "C" void OnSignal(int sig) {
+  if (!wmr::WritingBegun()) _exit(128 + sig);
   if (wmr::StopRequested()) {
     wmr::UnlinkPartialVideos();
     _exit(128 + sig);
@@ -123,14 +125,13 @@ void PrintRun(const wmr::Scenario& s, const wmr::RunResult& r, const std::string
 void CheckRunOutputs(const RunArgs& a, const std::string& out, std::filesystem::path& target,
                      std::filesystem::path& video) {
   target = wmr::ResolveOutput(out, "--out");
-  wmr::CheckReplaceable(target, a.force, out);
+  wmr::CheckReplaceable(target, a.force, out, "run");
   if (a.video.empty()) return;
   video = wmr::ResolveOutput(a.video, "--video");
   wmr::CheckReplaceableFile(video, a.force, a.video);
   if (!std::filesystem::is_directory(video.parent_path()))
     throw wmr::OutputError("the folder of --video " + a.video + " does not exist");
-  const auto rel = video.lexically_relative(target);
-  if (!rel.empty() && rel.begin()->string() != "..")
+  if (wmr::PathsOverlap(video, target))
     throw wmr::OutputError("--video " + a.video + " lies inside --out " + out +
                            ", which the run replaces: put it elsewhere (a run directory has no video.mp4 of its own)");
 }
@@ -284,6 +285,8 @@ int CmdBench(const wmr::BenchOptions& o, const std::string& json, bool force) {
     try {  // checked before the minutes of measuring
       json_path = wmr::ResolveOutput(json, "--json");
       wmr::CheckReplaceableFile(json_path, force, json);
+      if (!std::filesystem::is_directory(json_path.parent_path()))
+        throw wmr::OutputError("the folder of --json " + json + " does not exist");
     } catch (const wmr::OutputError& e) {
       std::cerr << "wmr bench: " << e.what() << "\n";
       return kUsage;
@@ -578,6 +581,25 @@ int CmdList(bool json) {
   return kOk;
 }
 
+// The exit code, once standard output is flushed: output that could not be written (a full
+// disk, /dev/full, a closed pipe) is an I/O error, never a success.
+int OutputWritten(int code) {
+  if (std::fflush(stdout) == 0 && !std::ferror(stdout)) return code;
+  std::cerr << "wmr: cannot write the standard output: " << std::strerror(errno) << "\n";
+  return code == kOk ? kRunFailed : code;
+}
+
+// An option given with an empty value (--controller '') is a mistake, never "not given".
+bool GivenNotEmpty(CLI::App* cmd, std::initializer_list<const char*> names) {
+  if (!*cmd) return true;
+  for (const char* name : names)
+    if (cmd->count(name) > 0 && cmd->get_option(name)->as<std::string>().empty()) {
+      std::cerr << "wmr " << cmd->get_name() << ": " << name << " is empty: give a value, or leave the option out\n";
+      return false;
+    }
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -607,14 +629,23 @@ int main(int argc, char** argv) {
     return kUsage;
   }
   InstallSignalHandlers();
+  if (!GivenNotEmpty(cmd_run, {"--controller", "--plant", "--video"}) ||
+      !GivenNotEmpty(cmd_view, {"--controller", "--plant", "--screenshot"}) || !GivenNotEmpty(cmd_bench, {"--json"}) ||
+      !GivenNotEmpty(cmd_sweep, {"--shard"}))
+    return kUsage;
   a.run.out_given = cmd_run->count("--out") > 0;
-  if (*cmd_run) return CmdRun(a.run);
-  if (*cmd_validate) return CmdValidate(a.vconfig, a.vsets, a.voverlays, a.vprint);
-  if (*cmd_compare) return CmdCompare(a.cmp);
-  if (*cmd_bench) return CmdBench(a.bench, a.bench_json, a.bench_force);
-  if (*cmd_sweep) return CmdSweep(a.sweep, a.sweep_shard);
-  if (*cmd_merge) return CmdMerge(a.merge_dirs, a.merge_out, a.merge_force);
-  if (*cmd_list) return CmdList(a.list_json);
-  if (*cmd_view) return CmdView(a.view, cmd_view->count("--at") > 0);
-  return kUsage;
+  // these start their work at once (each stops at a signal by itself)
+  if (*cmd_bench || *cmd_view) wmr::BeginWriting();
+  auto dispatch = [&] {
+    if (*cmd_run) return CmdRun(a.run);
+    if (*cmd_validate) return CmdValidate(a.vconfig, a.vsets, a.voverlays, a.vprint);
+    if (*cmd_compare) return CmdCompare(a.cmp);
+    if (*cmd_bench) return CmdBench(a.bench, a.bench_json, a.bench_force);
+    if (*cmd_sweep) return CmdSweep(a.sweep, a.sweep_shard);
+    if (*cmd_merge) return CmdMerge(a.merge_dirs, a.merge_out, a.merge_force);
+    if (*cmd_list) return CmdList(a.list_json);
+    if (*cmd_view) return CmdView(a.view, cmd_view->count("--at") > 0);
+    return kUsage;
+  };
+  return OutputWritten(dispatch());
 }
