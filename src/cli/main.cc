@@ -27,6 +27,7 @@
 #include "view.h"
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -603,6 +604,9 @@ bool GivenNotEmpty(CLI::App* cmd, std::initializer_list<const char*> names) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // MuJoCo's data buffers are megabytes, and plants make short-lived scratch copies: a fixed mmap
+  // threshold returns their pages when freed (glibc's adaptive one would keep them on the heap).
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   CLI::App app{"wmr: hierarchical sliding-mode control of a three-wheeled mobile robot, on the "
                "paper's analytic model and on MuJoCo contact physics"};
   app.require_subcommand(1);

@@ -152,7 +152,7 @@ void MujocoPlant::CheckGround(const std::string& path) {
 }
 
 RobotBodies MujocoPlant::Robot() const {
-  return {chassis_, {m_->jnt_bodyid[wheel_r_], m_->jnt_bodyid[wheel_l_]}};
+  return {chassis_, {m_->jnt_bodyid[parts_.wheel[0]], m_->jnt_bodyid[parts_.wheel[1]]}};
 }
 
 MujocoPlant::~MujocoPlant() {
