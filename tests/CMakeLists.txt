@@ -39,7 +39,7 @@ wmr_gtest(encoder_tests LINK wmr_mujoco SOURCES encoder_test.cc)
 
 add_test(NAME mujoco_testxml COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testxml.sh ${PROJECT_SOURCE_DIR})
 
-wmr_gtest(app_tests LINK wmr_app SOURCES compare_test.cc model_check_test.cc)
+wmr_gtest(app_tests LINK wmr_app SOURCES compare_test.cc external_error_test.cc model_check_test.cc)
 
 add_test(NAME video COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/video_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
@@ -56,6 +56,8 @@ add_test(NAME determinism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/determinism_test.s
 add_test(NAME fuzz_regressions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions.sh $<TARGET_FILE:wmr> ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions)
 
 add_test(NAME sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+# a model file briefly away during a sweep or a compare is never a controller's failure
+add_test(NAME model_away COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/model_away_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
 add_test(NAME output_safety COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_safety_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 

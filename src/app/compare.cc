@@ -2,14 +2,19 @@
 
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 
 #include "controller_registry.h"
+#include "encoder.h"
 #include "numeric_text.h"
 #include "output.h"
 #include "plants.h"
@@ -87,29 +92,106 @@ std::string MdCell(const std::string& s) {
   return o;
 }
 
-// One cell of the matrix into `dir` (inside the staging folder): run.ok only once its directory
-// is complete; on any failure the directory is removed and run.failure says why.
+// A run directory that cannot be written (a full disk): the environment's, and not tried again.
+struct CannotWrite : ExternalError {
+  explicit CannotWrite(const std::string& what) : ExternalError(Cause::kEnvironment, what) {}
+};
+
+// `io`, a write of the run directory, its errors CannotWrite: never a run's outcome.
+template <class F>
+auto Environment(F&& io) {
+  try {
+    return io();
+  } catch (const std::exception& e) {
+    throw CannotWrite(e.what());
+  }
+}
+
+// One attempt at a cell into `dir`: run.ok once its directory is complete; what the closed loop
+// throws (a controller's exception) is the run's failure, in run.failure. Throws ExternalError.
+void AttemptCell(const Scenario& s, bool video, const fs::path& dir, CompareRun& run) {
+  Environment([&] { fs::create_directories(dir); });
+  // streamed to disk; x, y, theta kept for the plant-gap table
+  auto csv = Environment([&] {
+    return std::make_unique<CsvFileWriter>((dir / "timeseries.csv").string(),
+                                           std::vector<std::string>{kAxes[0], kAxes[1], kAxes[2]});
+  });
+  try {
+    run.result = video ? RunWithVideo(s, (dir / "video.mp4").string(), false, csv.get())
+                       : RunScenario(s, nullptr, csv.get());
+  } catch (const VideoError& e) {  // the renderer or the encoder, not the run
+    throw ExternalError(ExternalError::Cause::kEnvironment, e.what());
+  } catch (const ExternalError&) {
+    throw;
+  } catch (const std::exception& e) {
+    run.failure = e.what();
+    return;
+  }
+  Environment([&] { csv->Close(); });
+  csv->MoveKeptInto(run.result);
+  Environment([&] { WriteRunFiles(dir.string(), s, run.result); });
+  run.ok = true;
+}
+
+// One cell of the matrix into `dir` (inside the staging folder), tried again on an ExternalError
+// (simulation.h), which it then throws; a directory that is not complete is removed.
 void RunCell(Scenario s, bool video, const fs::path& dir, CompareRun& run) {
   s.controller = run.controller;
   s.plant.type = run.plant;
   std::error_code ec;
   try {
-    fs::create_directories(dir);
-    // streamed to disk; x, y, theta kept for the plant-gap table
-    CsvFileWriter csv((dir / "timeseries.csv").string(), {kAxes[0], kAxes[1], kAxes[2]});
-    if (video) {
-      run.result = RunWithVideo(s, (dir / "video.mp4").string(), false, &csv);
-    } else {
-      run.result = RunScenario(s, nullptr, &csv);
-    }
-    csv.Close();
-    csv.MoveKeptInto(run.result);
-    WriteRunFiles(dir.string(), s, run.result);
-    run.ok = true;
-  } catch (const std::exception& e) {
-    run.failure = e.what();
-    fs::remove_all(dir, ec);  // inside our staging folder: never a half-written run
+    std::exception_ptr unwritable;
+    WithRetries(run.dir, [&] {
+      fs::remove_all(dir, ec);  // inside our staging folder: never a half-written run
+      run.ok = false;
+      run.failure.clear();
+      try {
+        AttemptCell(s, video, dir, run);
+      } catch (const CannotWrite&) {
+        unwritable = std::current_exception();
+      }
+    });
+    if (unwritable) std::rethrow_exception(unwritable);
+  } catch (const ExternalError&) {
+    fs::remove_all(dir, ec);
+    throw;
   }
+  if (!run.ok) fs::remove_all(dir, ec);
+}
+
+// Runs every cell of `res` (per_scenario cells a scenario, in order) into `staged` and times it.
+// Throws the first ExternalError of a cell once the cells in flight are done; none starts after it.
+void RunMatrix(const CompareOptions& o, const std::vector<Scenario>& scenarios, std::size_t per_scenario,
+               const fs::path& staged, CompareResult& res) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::mutex external_mutex;
+  std::unique_ptr<ExternalError> external;  // the first: it stops the compare, nothing written
+  std::atomic<bool> stopped{false};
+  RunPool(o.jobs, res.runs.size(), [&](std::size_t k) {
+    CompareRun& run = res.runs[k];
+    if (const int sig = StopRequested()) {
+      run.failure = "interrupted by signal " + std::to_string(sig) + " before it started";
+      return;
+    }
+    if (stopped) return;
+    const bool video = run.plant == "mujoco" &&
+                       std::find(o.video_for.begin(), o.video_for.end(), run.controller) != o.video_for.end();
+    try {
+      RunCell(scenarios[k / per_scenario], video, staged / run.dir, run);
+    } catch (const ExternalError& e) {
+      if (StopRequested()) {  // the retries were cut short: an interrupted run
+        run.failure = "interrupted by signal " + std::to_string(StopRequested()) + " before it ran";
+        return;
+      }
+      std::lock_guard<std::mutex> guard(external_mutex);
+      if (!external) external = std::make_unique<ExternalError>(e.cause(), run.dir + ": " + e.what());
+      stopped = true;
+    }
+  });
+  res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (external)
+    throw ExternalError(external->cause(),
+                        std::string(external->what()) + ": the compare stopped and wrote nothing; fix the cause and run it again");
 }
 
 }  // namespace
@@ -165,19 +247,7 @@ CompareResult RunCompare(const CompareOptions& o) {
         res.runs.push_back(std::move(run));
       }
 
-  const auto wall0 = std::chrono::steady_clock::now();
-  RunPool(o.jobs, res.runs.size(), [&](std::size_t k) {
-    CompareRun& run = res.runs[k];
-    if (const int sig = StopRequested()) {
-      run.failure = "interrupted by signal " + std::to_string(sig) + " before it started";
-      return;
-    }
-    const bool video = run.plant == "mujoco" &&
-                       std::find(o.video_for.begin(), o.video_for.end(), run.controller) != o.video_for.end();
-    RunCell(scenarios[k / (plants.size() * controllers.size())], video, stage.dir() / run.dir, run);
-  });
-  res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-
+  RunMatrix(o, scenarios, plants.size() * controllers.size(), stage.dir(), res);
   WriteText(stage.dir() / "table.md", FormatTableMd(res));
   WriteText(stage.dir() / "table.csv", FormatTableCsv(res));
   const std::string gap = FormatGapMd(res);

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -443,19 +444,112 @@ std::vector<Task> PendingTasks(const SweepSpec& spec, const std::vector<int>& dr
   return tasks;
 }
 
-// One run of a sweep; an exception (a plant or controller that cannot be made) is a failed run.
-RunResult RunOne(Scenario s, const std::string& controller_name, const std::string& plant_name) {
+std::string RunName(int draw, const std::string& controller, const std::string& plant) {
+  return "draw " + std::to_string(draw) + ", " + controller + " on " + plant;
+}
+
+// One run of a sweep. What the closed loop throws (a controller's exception) is a failed run;
+// an ExternalError (a model that cannot be opened or compiled now) is tried again and then
+// thrown: it is never the run's outcome (simulation.h).
+RunResult RunOne(Scenario s, int draw, const std::string& controller_name, const std::string& plant_name) {
   s.controller = controller_name;
   s.plant.type = plant_name;
   RunResult r;
-  try {
-    DiscardRows no_log;  // a line needs the metrics only: memory independent of the run's length
-    r = RunScenario(s, nullptr, &no_log);
-  } catch (const std::exception& e) {
-    r.complete = false;
-    r.failure = e.what();
-  }
+  WithRetries(RunName(draw, controller_name, plant_name), [&] {
+    try {
+      DiscardRows no_log;  // a line needs the metrics only: memory independent of the run's length
+      r = RunScenario(s, nullptr, &no_log);
+    } catch (const ExternalError&) {
+      throw;
+    } catch (const std::exception& e) {
+      r = RunResult{};
+      r.complete = false;
+      r.failure = e.what();
+    }
+  });
   return r;
+}
+
+// The first ExternalError of a sweep's runs: the sweep then starts no further run.
+class FirstExternalError {
+ public:
+  bool Seen() const { return seen_; }
+  void Note(const ExternalError& e, const std::string& run) {
+    std::lock_guard<std::mutex> guard(mutex_);
+    if (!seen_) error_ = std::make_unique<ExternalError>(e.cause(), run + ": " + e.what());
+    seen_ = true;
+  }
+  // Throws the error, saying what became of the sweep, if there was one.
+  void Throw(long recorded) const {
+    if (!error_) return;
+    throw ExternalError(error_->cause(), std::string(error_->what()) + "; the sweep stopped with " +
+                                             std::to_string(recorded) +
+                                             " runs recorded now and none recorded for this error: fix its cause, "
+                                             "then run the same command again to resume");
+  }
+
+ private:
+  std::mutex mutex_;
+  std::atomic<bool> seen_{false};
+  std::unique_ptr<ExternalError> error_;
+};
+
+// Runs `tasks` on `jobs` threads, appending each run's line to `results` as it finishes (flushed);
+// the counts go into `out`. Throws std::runtime_error (a write error) and ExternalError (a run
+// that could not start: the runs in flight finish, no further one starts).
+void RunTasks(const SweepSpec& spec, const std::vector<Task>& tasks, const DrawMap& scenarios,
+              const fs::path& results, int jobs, SweepOutcome& out) {
+  const int fd = ::open(results.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+  std::FILE* f = fd < 0 ? nullptr : ::fdopen(fd, "ab");
+  if (!f) {
+    if (fd >= 0) ::close(fd);
+    throw std::runtime_error("cannot append to " + results.string() + ": " + std::strerror(errno));
+  }
+  std::mutex io;
+  std::atomic<long> ran{0}, failed{0};
+  std::atomic<bool> interrupted{false};
+  std::string write_error;
+  std::atomic<bool> cannot_write{false};
+  FirstExternalError external;
+  RunPool(jobs, tasks.size(), [&](std::size_t k) {
+    if (cannot_write || external.Seen()) return;  // a full disk: the remaining work would be lost as well
+    if (StopRequested()) {
+      interrupted = true;
+      return;
+    }
+    const Task& t = tasks[k];
+    const auto& [scenario, sets] = scenarios.at(t.draw);
+    RunResult r;
+    try {
+      r = RunOne(scenario, t.draw, t.controller, t.plant);
+    } catch (const ExternalError& e) {
+      if (StopRequested()) {  // the retries were cut short: rerun on resume
+        interrupted = true;
+        return;
+      }
+      external.Note(e, RunName(t.draw, t.controller, t.plant));
+      return;
+    }
+    if (StopRequested() && !r.complete) {  // interrupted mid-run: not a result; rerun on resume
+      interrupted = true;
+      return;
+    }
+    const std::string text =
+        Line(spec, t.draw, t.controller, t.plant, sets, r).dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+    std::lock_guard<std::mutex> guard(io);
+    if (std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fflush(f) != 0) {
+      if (write_error.empty()) write_error = "cannot write " + results.string() + ": " + std::strerror(errno);
+      cannot_write = true;
+    }
+    ++ran;
+    if (!r.complete) ++failed;
+  });
+  std::fclose(f);
+  if (!write_error.empty()) throw std::runtime_error(write_error);
+  external.Throw(ran);
+  out.ran = ran;
+  out.failed = failed;
+  out.interrupted = interrupted;
 }
 
 }  // namespace
@@ -494,45 +588,7 @@ SweepOutcome RunSweep(const SweepOptions& o) {
   const fs::path results = dir / "results.jsonl";
   const std::vector<Task> tasks = PendingTasks(spec, draws, manifest, results, out);
 
-  const int fd = ::open(results.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
-  std::FILE* f = fd < 0 ? nullptr : ::fdopen(fd, "ab");
-  if (!f) {
-    if (fd >= 0) ::close(fd);
-    throw std::runtime_error("cannot append to " + results.string() + ": " + std::strerror(errno));
-  }
-  std::mutex io;
-  std::atomic<long> ran{0}, failed{0};
-  std::atomic<bool> interrupted{false};
-  std::string write_error;
-  std::atomic<bool> cannot_write{false};
-  RunPool(o.jobs, tasks.size(), [&](std::size_t k) {
-    if (cannot_write) return;  // a full disk: the remaining work would be lost as well
-    if (StopRequested()) {
-      interrupted = true;
-      return;
-    }
-    const Task& t = tasks[k];
-    const auto& [scenario, sets] = scenarios.at(t.draw);
-    const RunResult r = RunOne(scenario, t.controller, t.plant);
-    if (StopRequested() && !r.complete) {  // interrupted mid-run: not a result; rerun on resume
-      interrupted = true;
-      return;
-    }
-    const std::string text =
-        Line(spec, t.draw, t.controller, t.plant, sets, r).dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
-    std::lock_guard<std::mutex> guard(io);
-    if (std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fflush(f) != 0) {
-      if (write_error.empty()) write_error = "cannot write " + results.string() + ": " + std::strerror(errno);
-      cannot_write = true;
-    }
-    ++ran;
-    if (!r.complete) ++failed;
-  });
-  std::fclose(f);
-  if (!write_error.empty()) throw std::runtime_error(write_error);
-  out.ran = ran;
-  out.failed = failed;
-  out.interrupted = interrupted;
+  RunTasks(spec, tasks, scenarios, results, o.jobs, out);
   if (!out.interrupted) WriteSweepTables(results.string(), out.out);
   return out;
 }

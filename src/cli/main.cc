@@ -55,6 +55,11 @@ void InstallSignalHandlers() {
 // Exit code of a finished command: 128 + signal when interrupted.
 int Interrupted(int code) { return wmr::StopRequested() ? 128 + wmr::StopRequested() : code; }
 
+// An error of the input (2) or of the environment (1) that stopped a sweep or a compare.
+int ExternalExit(const wmr::ExternalError& e) {
+  return Interrupted(e.cause() == wmr::ExternalError::Cause::kInput ? kUsage : kRunFailed);
+}
+
 std::string Join(const std::vector<std::string>& v) {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
@@ -244,6 +249,9 @@ int CmdCompare(wmr::CompareOptions o) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "wmr compare: " << e.what() << "\n";
     return kUsage;
+  } catch (const wmr::ExternalError& e) {
+    std::cerr << "wmr compare: " << e.what() << "\n";
+    return ExternalExit(e);
   } catch (const std::exception& e) {
     std::cerr << "wmr compare: " << e.what() << "\n";
     return kRunFailed;
@@ -322,6 +330,9 @@ int CmdSweep(wmr::SweepOptions o, const std::string& shard) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "wmr sweep: " << e.what() << "\n";
     return kUsage;
+  } catch (const wmr::ExternalError& e) {
+    std::cerr << "wmr sweep: " << e.what() << "\n";
+    return ExternalExit(e);
   } catch (const std::exception& e) {
     std::cerr << "wmr sweep: " << e.what() << "\n";
     return kRunFailed;

@@ -18,6 +18,7 @@
 
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,21 @@ class StepListener {
   virtual bool WantsStop() const { return false; }
 };
 inline constexpr const char* kStoppedByListener = "stopped by its listener";
+
+// An error from outside the closed loop, never a run's outcome: of its input (a model that does
+// not compile, a controller that cannot be made) or of its environment (a file that cannot be
+// read, a full disk, memory). RunResult::failure is the loop's own (divergence, a limit, the
+// plant's warning); a sweep or a compare tries a run that raised this again or stops naming the
+// cause, and never records it as a failed run.
+class ExternalError : public std::runtime_error {
+ public:
+  enum class Cause { kInput, kEnvironment };
+  ExternalError(Cause cause, const std::string& what) : std::runtime_error(what), cause_(cause) {}
+  Cause cause() const { return cause_; }
+
+ private:
+  Cause cause_;
+};
 
 // Takes the log in chunks instead of RunResult::rows (which then stays empty).
 class RowSink {

@@ -1,9 +1,12 @@
 #include "mujoco_plant.h"
 
 #include <mujoco/mujoco.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -86,6 +89,13 @@ std::string FileStamp(const std::string& path) {
 }
 
 UniqueMjModel Compile(const std::string& path) {
+  // a file that cannot be opened is the environment's doing (moved away, unreadable), unlike
+  // one MuJoCo cannot compile; non-blocking, so a FIFO cannot hang the check
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0)
+    throw ModelError("plant.model", path + ": cannot open the model: " + std::strerror(errno),
+                     ModelError::Cause::kEnvironment);
+  ::close(fd);
   char err[1000] = "";
   tl_warning.clear();
   UniqueMjModel m(nullptr, mj_deleteModel);

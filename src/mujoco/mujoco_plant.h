@@ -37,6 +37,7 @@
 #include <string>
 
 #include "plant.h"
+#include "runner.h"
 #include "scenario.h"
 
 struct mjModel_;
@@ -51,11 +52,13 @@ using UniqueMjData = std::unique_ptr<mjData_, void (*)(mjData_*)>;
 
 // A model that cannot be used for this scenario (missing file, XML error, geometry mismatch).
 // key(): the scenario key to fix (plant.model, robot.wheel_radius, robot.half_track,
-// robot.mass, robot.inertia), so validation can point at its line.
-class ModelError : public std::runtime_error {
+// robot.mass, robot.inertia), so validation can point at its line. The cause is the input,
+// except for a model file that cannot be opened (the environment: moved away, unreadable).
+class ModelError : public ExternalError {
  public:
   explicit ModelError(const std::string& what) : ModelError("plant.model", what) {}
-  ModelError(std::string key, const std::string& what) : std::runtime_error(what), key_(std::move(key)) {}
+  ModelError(std::string key, const std::string& what, Cause cause = Cause::kInput)
+      : ExternalError(cause, what), key_(std::move(key)) {}
   const std::string& key() const { return key_; }
 
  private:
