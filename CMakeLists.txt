@@ -63,6 +63,7 @@ target_link_libraries(wmr_core PUBLIC Eigen3::Eigen yaml-cpp)
 # and the loader of the renderer libraries. No GL driver: those come with the libraries.
 add_library(wmr_mujoco STATIC
   src/mujoco/encoder.cc
+  src/mujoco/model_files.cc
   src/mujoco/mujoco_plant.cc
   src/mujoco/render_loader.cc
   src/mujoco/scene.cc

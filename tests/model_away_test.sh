@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # A model file that is briefly away (moved and back, truncated and rewritten as an editor or
 # `git checkout` does) is the environment's doing, never a controller's failure: a 400-run sweep
-# records only the controllers' own outcomes, and a compare retries the cell. A model gone for
-# good stops the compare with exit 1 naming the file, and nothing is written.
+# records only the controllers' own outcomes (it holds the model it validated), and a compare
+# retries the cell. A model gone for good stops the compare with exit 1 naming the file, and
+# nothing is written.
 set -u
 wmr="$1"; src="$(cd "$2" && pwd)"
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
@@ -41,6 +42,24 @@ ok "sweep exits 0 (got $rc)" "[ $rc -eq 0 ]"
 ok "sweep: 400 lines" "[ \$(wc -l < $tmp/sw/results.jsonl) -eq 400 ]"
 ok "sweep: no run recorded as failed" "! grep -q '\"complete\":false' $tmp/sw/results.jsonl && grep -q '(0 failed)' $tmp/out"
 ok "sweep: the tables count no failure" "[ \$(grep -c '| 200 | 0 % |' $tmp/sw/table.md) -eq 2 ]"
+
+# a sweep holds the model it validated: moved away for good once the sweep runs, every run still
+# runs on it (the lines are those of the undisturbed sweep: draw i depends on (seed, i) alone)
+sed 's/^draws: 200/draws: 20/' "$tmp/flaky.yaml" > "$tmp/held.yaml"
+"$wmr" sweep "$tmp/held.yaml" --out "$tmp/held" --jobs 1 > "$tmp/out" 2> "$tmp/err" &
+pid=$!
+await "$tmp/held/results.jsonl"
+mv "$model" "$tmp/away.xml"
+wait $pid; rc=$?
+ok "a sweep whose model is moved away for good completes on the model it validated (exit $rc)" \
+  "[ $rc -eq 0 ] && [ \$(wc -l < $tmp/held/results.jsonl) -eq 40 ] && cmp -s <(sort $tmp/held/results.jsonl) <(grep -E '\"draw\":1?[0-9],' $tmp/sw/results.jsonl | sort)"
+"$wmr" sweep "$tmp/held.yaml" --out "$tmp/held" > /dev/null 2> "$tmp/err"; rc=$?
+ok "its resume with the model gone is a configuration error (exit $rc)" "[ $rc -eq 2 ] && grep -qF '$model' $tmp/err"
+mv "$tmp/away.xml" "$model"
+sed -i 's/<\/mujoco>/<!-- edited --><\/mujoco>/' "$tmp/wmr3.xml"
+"$wmr" sweep "$tmp/held.yaml" --out "$tmp/held" > /dev/null 2> "$tmp/err"; rc=$?
+ok "its resume after the model was edited is refused (exit $rc)" "[ $rc -eq 2 ] && grep -q 'differs in models_fnv1a64' $tmp/err"
+cp "$tmp/wmr3.bak" "$tmp/wmr3.xml"
 
 # compare, one cell at a time: the model away while a cell is about to load it
 cmp=(--controllers hsmc,ahftsmc,hfsmac --plants mujoco --jobs 1 --set time.duration=5 --set "plant.model=$model")

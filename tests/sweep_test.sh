@@ -54,6 +54,68 @@ ok "no run repeated" "[ \$(/usr/bin/python3 -c \"import json; print(len({(j['dra
 "$wmr" sweep "$sw" "${small[@]}" --out "$tmp/res" 2> "$tmp/err"
 ok "another sweep into the same directory is refused" "[ $? -eq 2 ] && grep -q 'another sweep' $tmp/err"
 
+# one definition: resume and merge refuse a doubled, forged or orphaned line, and an earlier wmr's sweep
+cp -r "$tmp/all" "$tmp/dup"; head -1 "$tmp/all/results.jsonl" >> "$tmp/dup/results.jsonl"
+"$wmr" sweep "$sw" "${small[@]}" --out "$tmp/dup" > /dev/null 2> "$tmp/err"; rc=$?
+ok "resume refuses a doubled line (exit $rc)" "[ $rc -ne 0 ] && grep -q 'is there twice' $tmp/err && [ \$(wc -l < $tmp/dup/results.jsonl) -eq 13 ]"
+# a forged copy of a line: other sets, rmse 99
+forge() { /usr/bin/python3 -c "
+import json, sys
+lines = open(sys.argv[1]).read().splitlines()
+j = json.loads(lines[2]); j['sets'][0] += '1'; j['axes']['x']['rmse'] = 99
+lines[2] = json.dumps(j, separators=(',', ':'))
+open(sys.argv[1], 'w').write('\\n'.join(lines) + '\\n')" "$1"; }
+cp -r "$tmp/all" "$tmp/forged"; forge "$tmp/forged/results.jsonl"
+"$wmr" sweep "$sw" "${small[@]}" --out "$tmp/forged" > /dev/null 2> "$tmp/err"; rc=$?
+ok "resume refuses a line whose sets are not its draw's (exit $rc)" "[ $rc -ne 0 ] && grep -q 'results.jsonl:3: .*forged' $tmp/err"
+cp -r "$tmp/s1" "$tmp/s1forged"; forge "$tmp/s1forged/results.jsonl"
+"$wmr" merge "$tmp/s0" "$tmp/s1forged" "$tmp/s2" --out "$tmp/m5" 2> "$tmp/err"; rc=$?
+ok "merge refuses a forged line (exit $rc)" "[ $rc -ne 0 ] && grep -q forged $tmp/err && [ ! -e $tmp/m5 ]"
+cp -r "$tmp/all" "$tmp/orphan"; rm "$tmp/orphan/sweep.json"
+"$wmr" sweep "$sw" --draws 3 --controllers ahftsmc --plants analytic --out "$tmp/orphan" > /dev/null 2> "$tmp/err"; rc=$?
+ok "lines without a sweep.json are refused, not adopted (exit $rc)" "[ $rc -eq 2 ] && grep -q 'no sweep.json' $tmp/err && [ ! -e $tmp/orphan/sweep.json ]"
+/usr/bin/python3 -c "import json,sys; m=json.load(open(sys.argv[1])); del m['models_fnv1a64']; json.dump(m, open(sys.argv[1], 'w'), indent=2)" "$tmp/s2/sweep.json"
+"$wmr" sweep "$sw" "${small[@]}" --shard 2/3 --out "$tmp/s2" > /dev/null 2> "$tmp/err"; rc=$?
+ok "resume refuses a sweep an earlier wmr wrote (exit $rc)" "[ $rc -eq 2 ] && grep -q 'earlier wmr' $tmp/err"
+"$wmr" merge "$tmp/s0" "$tmp/s1" "$tmp/s2" --out "$tmp/m6" 2> "$tmp/err"; rc=$?
+ok "merge refuses a shard an earlier wmr wrote (exit $rc)" "[ $rc -ne 0 ] && grep -q 'earlier wmr' $tmp/err && [ ! -e $tmp/m6 ]"
+# a line that is not its controller's outcome (a run a signal stopped) is run again
+cp -r "$tmp/all" "$tmp/stopped"
+/usr/bin/python3 -c "
+import json, sys
+lines = open(sys.argv[1]).read().splitlines()
+j = json.loads(lines[4]); j['complete'] = False; j['failure'] = 'interrupted by signal 2'
+lines[4] = json.dumps(j, separators=(',', ':'))
+open(sys.argv[1], 'w').write('\\n'.join(lines) + '\\n')" "$tmp/stopped/results.jsonl"
+"$wmr" sweep "$sw" "${small[@]}" --out "$tmp/stopped" > "$tmp/out"; rc=$?
+ok "resume runs a stopped run's line again (exit $rc)" "[ $rc -eq 0 ] && grep -q '11 already done, 1 run now' $tmp/out && cmp -s <(sort $tmp/all/results.jsonl) <(sort $tmp/stopped/results.jsonl)"
+# a sweep's merge, bounded whatever sweep.json claims: 10^7 draws, every controller and plant, no line
+mkdir "$tmp/huge" && cp "$tmp/s0/.wmr-output" "$tmp/huge/" && : > "$tmp/huge/results.jsonl"
+/usr/bin/python3 -c "
+import json, sys
+m = json.load(open(sys.argv[1])); m.update(draws=10000000, controllers=sys.argv[3].split(','), plants=['analytic', 'mujoco'], vary=[], sets=[])
+json.dump(m, open(sys.argv[2], 'w'))" "$tmp/s0/sweep.json" "$tmp/huge/sweep.json" "$("$wmr" list --json | /usr/bin/python3 -c "import json,sys; print(','.join(c['name'] for c in json.load(sys.stdin)['controllers']))")"
+/usr/bin/time -f '%M' -o "$tmp/rss" "$wmr" merge "$tmp/huge" --out "$tmp/m7" 2> "$tmp/err"; rc=$?
+ok "merge of a sweep.json claiming 10^7 draws: refused (exit $rc), missing runs counted, at most 10 listed, under 100 MB ($(tail -1 $tmp/rss) kB)" \
+  "[ $rc -eq 1 ] && grep -q 'missing (shard 1 of 3, shard 2 of 3, 0/analytic/' $tmp/err && [ \$(grep -o ', ' $tmp/err | wc -l) -le 10 ] && [ \$(tail -1 $tmp/rss) -lt 100000 ]"
+/usr/bin/python3 -c "
+import json, sys
+m = json.load(open(sys.argv[1])); m['controllers'] = ['c%d' % i for i in range(25)]; json.dump(m, open(sys.argv[1], 'w'))" "$tmp/huge/sweep.json"
+"$wmr" merge "$tmp/huge" --out "$tmp/m8" 2> "$tmp/err"; rc=$?
+ok "merge refuses a sweep.json naming unknown controllers (exit $rc)" "[ $rc -eq 1 ] && grep -q 'must name known controllers' $tmp/err"
+
+# --draws has the file's bounds, said readably
+for d in 0 10000001; do
+  timeout 60 "$wmr" sweep "$sw" --draws $d --out "$tmp/x0" 2> "$tmp/err"; rc=$?
+  ok "--draws $d is a usage error naming the bounds (exit $rc)" "[ $rc -eq 2 ] && grep -q 'not in range 1 to 10000000' $tmp/err && [ \$(wc -c < $tmp/err) -lt 200 ] && [ ! -e $tmp/x0 ]"
+done
+# Ctrl-C while a million draws are validated stops at once, with nothing written (the timeout is
+# a safety net only: a sweep that ignored the signal would validate for an hour)
+timeout 120 "$wmr" sweep "$sw" --draws 1000000 --out "$tmp/big" > "$tmp/out" 2>&1 &
+pid=$!
+sleep 1; kill -INT $pid; wait $pid; rc=$?
+ok "Ctrl-C during the draws' validation: exit 130 (got $rc), nothing written" "[ $rc -eq 130 ] && grep -q 'interrupted while validating' $tmp/out && [ ! -e $tmp/big ]"
+
 # bad input
 printf 'name: bad\nbase: ../nope.yaml\n' > "$tmp/nobase.yaml"
 "$wmr" sweep "$tmp/nobase.yaml" --out "$tmp/x1" 2> "$tmp/err"

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Fuzz the scenario loader for a fixed budget: tools/fuzz.sh [SECONDS] (default 60).
-# Seeds: every scenario in configs/, the bad-config corpus and the kept regressions. A crash
-# leaves its input in build-fuzz/crashes/; copy it to tests/fuzz/regressions/ once fixed.
+# Fuzz the scenario loader, then the sweep files' vary and sets, each for a fixed budget:
+# tools/fuzz.sh [SECONDS] (default 60 each).
+# Seeds: every scenario in configs/, the bad-config corpus and the kept regressions; for sweeps,
+# configs/sweeps/ and tests/bad_sweeps/. A crash leaves its input in build-fuzz/crashes/; copy it
+# to tests/fuzz/regressions/ once fixed.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
@@ -10,10 +12,15 @@ command -v clang++ >/dev/null || { echo "fuzz: clang++ is needed (apt-get instal
 BUILD_DIR=build-fuzz BUILD_TYPE=RelWithDebInfo \
   CMAKE_ARGS="-DWMR_FUZZ=ON -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++" \
   WMR_SETUP_TARGET=scenario_fuzz tools/setup.sh
+cmake --build build-fuzz --target sweep_fuzz -j"$(nproc)"
 corpus="$(mktemp -d)"; trap 'rm -rf "$corpus"' EXIT
-cp configs/paper/*.yaml configs/examples/*.yaml tests/bad_configs/*.yaml "$corpus"/
-cp tests/fuzz/regressions/* "$corpus"/ 2>/dev/null || true
+mkdir "$corpus/scenarios" "$corpus/sweeps"
+cp configs/paper/*.yaml configs/examples/*.yaml tests/bad_configs/*.yaml "$corpus/scenarios"/
+cp tests/fuzz/regressions/* "$corpus/scenarios"/ 2>/dev/null || true
+cp configs/sweeps/*.yaml tests/bad_sweeps/*.yaml "$corpus/sweeps"/
 mkdir -p build-fuzz/crashes
-build-fuzz/tests/fuzz/scenario_fuzz -max_total_time="$seconds" -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
-  -print_final_stats=1 -artifact_prefix=build-fuzz/crashes/ "$corpus" 2>&1 | tail -n 12
-echo "fuzz: no crash in ${seconds} s"
+for target in scenario sweep; do
+  build-fuzz/tests/fuzz/${target}_fuzz -max_total_time="$seconds" -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix=build-fuzz/crashes/ "$corpus/${target}s" 2>&1 | tail -n 12
+  echo "fuzz: ${target} files, no crash in ${seconds} s"
+done

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -27,6 +28,8 @@
 #include <tuple>
 
 #include "controller_registry.h"
+#include "fnv1a.h"
+#include "mujoco_plant.h"
 #include "numeric_text.h"
 #include "output.h"
 #include "plants.h"
@@ -85,7 +88,12 @@ bool Lookup(const YAML::Node& root, const std::string& key, double& out) {
   return Find(root, key, cur) && cur.IsScalar() && YAML::convert<double>::decode(cur, out);
 }
 
-std::vector<std::string> Draw(const SweepSpec& spec, int index, const YAML::Node& base) {
+// The base scenario's value of each relative or offset vary key that has one (BaseValues).
+using BaseValues = std::map<std::string, double>;
+
+// Draw `index`: the fixed sets, then one value per vary key; a function of (spec, index, base)
+// alone. Throws ConfigError when a relative or offset key has no number in the base.
+std::vector<std::string> Draw(const SweepSpec& spec, int index, const BaseValues& base) {
   std::vector<std::string> sets = spec.sets;
   std::mt19937_64 gen(DrawSeed(spec.seed, static_cast<std::uint64_t>(index)));
   std::vector<Problem> problems;
@@ -114,13 +122,14 @@ std::vector<std::string> Draw(const SweepSpec& spec, int index, const YAML::Node
       }
       double value = u;
       if (item.mode != VaryItem::Mode::kAbsolute) {
-        double b;
-        if (!Lookup(base, key, b)) {
-          problems.push_back({spec.file, 0, "vary[" + std::to_string(v) + "]",
+        const auto found = base.find(key);
+        if (found == base.end()) {
+          problems.push_back({spec.file, item.line, "vary[" + std::to_string(v) + "]",
                               "'" + key + "' has no numeric value in the base scenario to be " +
                                   (item.mode == VaryItem::Mode::kRelative ? "scaled" : "offset")});
           continue;
         }
+        const double b = found->second;
         value = item.mode == VaryItem::Mode::kRelative ? b * u : b + u;
       }
       sets.push_back(key + "=" + ShortestDouble(value));
@@ -130,44 +139,117 @@ std::vector<std::string> Draw(const SweepSpec& spec, int index, const YAML::Node
   return sets;
 }
 
-// FNV-1a, 64 bit: identifies the resolved base scenario in sweep.json (a change detector).
-std::string Fnv1a64(const std::string& text) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+const char* const kKinds[] = {"uniform", "normal", "choice"};
+const char* const kModes[] = {"absolute", "relative", "offset"};
+
+// The base values of the relative and offset vary keys, from the resolved base scenario.
+BaseValues BaseValuesOf(const SweepSpec& spec, const YAML::Node& resolved) {
+  BaseValues values;
+  for (const auto& item : spec.vary)
+    if (item.mode != VaryItem::Mode::kAbsolute)
+      for (const auto& key : item.keys)
+        if (double b; Lookup(resolved, key, b)) values[key] = b;
+  return values;
 }
 
-json VaryJson(const std::vector<VaryItem>& vary) {
-  static const char* kinds[] = {"uniform", "normal", "choice"};
-  static const char* modes[] = {"absolute", "relative", "offset"};
+// sweep.json's vary: each item as drawn, with the base value of each relative or offset key, so
+// that a line's sets can be drawn again from sweep.json alone (VaryFromJson).
+json VaryJson(const std::vector<VaryItem>& vary, const BaseValues& base) {
   json out = json::array();
   for (const auto& v : vary) {
-    json j{{"keys", v.keys}, {"mode", modes[static_cast<int>(v.mode)]}};
+    json j{{"keys", v.keys}, {"mode", kModes[static_cast<int>(v.mode)]}};
     if (v.kind == VaryItem::Kind::kChoice) j["choice"] = v.choices;
-    else j[kinds[static_cast<int>(v.kind)]] = {v.a, v.b};
+    else j[kKinds[static_cast<int>(v.kind)]] = {v.a, v.b};
+    if (v.mode != VaryItem::Mode::kAbsolute) {
+      j["base"] = json::array();
+      for (const auto& key : v.keys) j["base"].push_back(base.count(key) ? json(base.at(key)) : json(nullptr));
+    }
     out.push_back(j);
   }
   return out;
 }
 
+// The vary items and base values of a sweep.json's vary (VaryJson's inverse). Throws
+// std::runtime_error naming the item that is not of that shape.
+std::vector<VaryItem> VaryFromJson(const json& vary, BaseValues& base, const std::string& where) {
+  std::vector<VaryItem> items;
+  for (std::size_t i = 0; vary.is_array() && i < vary.size(); ++i) {
+    const json& j = vary[i];
+    auto bad = [&] { return std::runtime_error(where + ": vary[" + std::to_string(i) + "] is not of the shape wmr writes"); };
+    VaryItem item;
+    if (!j.is_object() || !j.contains("keys") || !j["keys"].is_array() || !j.contains("mode")) throw bad();
+    for (const auto& k : j["keys"]) item.keys.push_back(k.is_string() ? k.get<std::string>() : throw bad());
+    const auto mode = std::find(std::begin(kModes), std::end(kModes), j["mode"].is_string() ? j["mode"].get<std::string>() : "");
+    if (mode == std::end(kModes)) throw bad();
+    item.mode = static_cast<VaryItem::Mode>(mode - std::begin(kModes));
+    int kinds = 0;
+    for (int k = 0; k < 3; ++k) {
+      if (!j.contains(kKinds[k])) continue;
+      ++kinds;
+      item.kind = static_cast<VaryItem::Kind>(k);
+      const json& v = j[kKinds[k]];
+      if (!v.is_array() || v.empty()) throw bad();
+      if (item.kind == VaryItem::Kind::kChoice) {
+        for (const auto& c : v) item.choices.push_back(c.is_string() ? c.get<std::string>() : throw bad());
+      } else if (v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
+        throw bad();
+      } else {
+        item.a = v[0].get<double>();
+        item.b = v[1].get<double>();
+      }
+    }
+    if (kinds != 1) throw bad();
+    if (item.mode != VaryItem::Mode::kAbsolute) {
+      const json b = j.value("base", json());
+      if (!b.is_array() || b.size() != item.keys.size()) throw bad();
+      for (std::size_t k = 0; k < b.size(); ++k)
+        if (b[k].is_number()) base[item.keys[k]] = b[k].get<double>();
+    }
+    items.push_back(std::move(item));
+  }
+  return items;
+}
+
 // Everything that decides a sweep's lines: resume and merge refuse a directory whose sweep.json
-// differs in any of it.
-json Manifest(const SweepSpec& spec, const std::string& base_resolved, int shard, int shards) {
+// differs in any of it. `models`: ModelIdentity of each model file the sweep's MuJoCo runs read.
+json Manifest(const SweepSpec& spec, const std::string& base_resolved, const BaseValues& base,
+              const std::vector<std::string>& models, int shard, int shards) {
   return {{"sweep", spec.name},         {"seed", spec.seed},       {"draws", spec.draws},
-          {"base", spec.base},          {"base_scenario_fnv1a64", Fnv1a64(base_resolved)},
-          {"sets", spec.sets},          {"vary", VaryJson(spec.vary)},
+          {"base", spec.base},          {"base_scenario_fnv1a64", Fnv1a64().Add(base_resolved).Hex()},
+          {"sets", spec.sets},          {"vary", VaryJson(spec.vary, base)},
+          {"models_fnv1a64", models},
           {"controllers", spec.controllers}, {"plants", spec.plants}, {"shard", shard}, {"shards", shards}};
+}
+
+// The sweep a manifest describes, as far as its lines go (draws, seed, sets, vary, lists).
+struct ManifestSweep {
+  SweepSpec spec;
+  BaseValues base;
+};
+ManifestSweep SweepOfManifest(const json& m, const std::string& where) {
+  ManifestSweep ms;
+  ms.spec.file = where;
+  ms.spec.name = m["sweep"].get<std::string>();
+  ms.spec.seed = m["seed"].get<std::uint64_t>();
+  ms.spec.draws = m["draws"].get<int>();
+  for (const auto& s : m.value("sets", json::array()))
+    ms.spec.sets.push_back(s.is_string() ? s.get<std::string>() : throw std::runtime_error(where + ": sets must be strings"));
+  ms.spec.vary = VaryFromJson(m.value("vary", json()), ms.base, where);
+  return ms;
 }
 
 // The keys in which two manifests differ, for the message.
 std::string Differences(const json& a, const json& b) {
   std::string d;
+  std::set<std::string> named;
   for (const auto* m : {&a, &b})
     for (auto it = m->begin(); it != m->end(); ++it) {
       const bool differs = !a.contains(it.key()) || !b.contains(it.key()) || a[it.key()] != b[it.key()];
-      if (differs && d.find(it.key()) == std::string::npos) d += (d.empty() ? "" : ", ") + it.key();
+      if (differs && named.insert(it.key()).second) {
+        d += (d.empty() ? "" : ", ") + it.key();
+        if (it.key() == "models_fnv1a64") d += " (the MuJoCo model's files: edited in between?)";
+        if (it.key() == "base_scenario_fnv1a64") d += " (the resolved base scenario)";
+      }
     }
   return d.empty() ? "nothing" : d;
 }
@@ -209,15 +291,23 @@ std::string Key(int draw, const std::string& c, const std::string& p) {
   return std::to_string(draw) + "/" + p + "/" + c;
 }
 
-bool Lists(const json& list, const json& name) {
-  for (const auto& x : list)
-    if (x == name) return true;
-  return false;
+// A line's run: its draw and the indices of its plant and controller in the manifest's lists.
+struct LineKey {
+  int draw;
+  std::size_t plant, controller;
+};
+
+std::size_t IndexIn(const json& list, const json& name) {
+  for (std::size_t i = 0; i < list.size(); ++i)
+    if (list[i] == name) return i;
+  return list.size();
 }
 
-// A result line belongs to the sweep of `manifest` (and its shard): else a clear error, so a
-// stray or edited line is never counted. Returns its key.
-std::string CheckedKey(const json& line, const json& manifest, const fs::path& path, std::size_t n) {
+// A result line belongs to the sweep of `manifest` (and its shard), and its sets are those the
+// manifest draws for it (`sweep`): else a clear error, so a stray, edited or forged line is
+// never counted. Returns its run.
+LineKey CheckedKey(const json& line, const json& manifest, const ManifestSweep& sweep, const fs::path& path,
+                   std::size_t n) {
   auto bad = [&](const std::string& why) {
     return std::runtime_error(path.string() + ":" + std::to_string(n) + ": not a line of this sweep: " + why);
   };
@@ -230,11 +320,14 @@ std::string CheckedKey(const json& line, const json& manifest, const fs::path& p
                   shards = manifest["shards"].get<long long>();
   if (draw < 0 || draw >= draws) throw bad("draw " + std::to_string(draw) + " is not in [0, " + std::to_string(draws) + ")");
   if (shards > 1 && draw % shards != shard) throw bad("draw " + std::to_string(draw) + " is not in shard " + std::to_string(shard));
-  if (!Lists(manifest["controllers"], line["controller"]) || !Lists(manifest["plants"], line["plant"]))
+  const LineKey key{static_cast<int>(draw), IndexIn(manifest["plants"], line["plant"]),
+                    IndexIn(manifest["controllers"], line["controller"])};
+  if (key.controller == manifest["controllers"].size() || key.plant == manifest["plants"].size())
     throw bad("controller or plant not in the sweep");
   if (line.value("sweep", json()) != manifest.value("sweep", json()) ||
       line.value("seed", json()) != manifest.value("seed", json()))
     throw bad("sweep name or seed differs");
+  if (!line["complete"].get<bool>() && !line.value("failure", json()).is_string()) throw bad("a failed run without its failure");
   // the shape the tables read
   const json axes = line.value("axes", json());
   for (const char* a : kAxes)
@@ -242,40 +335,45 @@ std::string CheckedKey(const json& line, const json& manifest, const fs::path& p
       if (!axes.is_object() || !axes.contains(a) || !axes[a].is_object() || !axes[a].contains(k) ||
           !(axes[a][k].is_number() || axes[a][k].is_null()))
         throw bad(std::string("axes.") + a + "." + k + " missing or not a number");
-  return Key(static_cast<int>(draw), line["controller"].get<std::string>(), line["plant"].get<std::string>());
+  std::vector<std::string> sets;
+  try {
+    sets = Draw(sweep.spec, key.draw, sweep.base);
+  } catch (const ConfigError& e) {
+    throw std::runtime_error(path.string() + ":" + std::to_string(n) + ": sweep.json cannot draw it: " + e.what());
+  }
+  if (line.value("sets", json()) != json(sets))
+    throw bad("its sets are not those sweep.json draws for draw " + std::to_string(key.draw) + " (an edited or forged line)");
+  return key;
 }
 
-// Complete lines of a results.jsonl; a torn last line (no newline) is cut off the file.
-std::vector<json> ReadLines(const fs::path& path, bool repair) {
-  std::vector<json> lines;
+// Calls f(line, n) for each complete line of a results.jsonl in order (n from 1), one line in
+// memory at a time; a torn last line (no newline) is cut off the file when `repair`, else an error.
+template <class F>
+void ForEachLine(const fs::path& path, bool repair, F&& f) {
   std::error_code ec;
   const auto st = fs::symlink_status(path, ec);
-  if (!fs::exists(st)) return lines;
+  if (!fs::exists(st)) return;
   if (!fs::is_regular_file(st)) throw std::runtime_error(path.string() + " is not a regular file (a link?): refused");
-  std::string text;
-  {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    text = s.str();
-  }
-  const std::size_t end = text.rfind('\n');
-  const std::size_t keep = end == std::string::npos ? 0 : end + 1;
-  if (keep != text.size()) {
-    if (!repair) throw std::runtime_error(path.string() + ": the last line is incomplete");
-    fs::resize_file(path, keep);
-  }
-  std::stringstream in(text.substr(0, keep));
-  int n = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::uintmax_t complete = 0;  // bytes of the complete lines
+  std::size_t n = 0;
   for (std::string line; std::getline(in, line);) {
-    ++n;
-    try {
-      lines.push_back(json::parse(line));
-    } catch (const json::exception& e) {
-      throw std::runtime_error(path.string() + ":" + std::to_string(n) + ": not a result line: " + e.what());
+    if (in.eof()) {  // no newline after it
+      if (!repair) throw std::runtime_error(path.string() + ": the last line is incomplete");
+      fs::resize_file(path, complete);
+      return;
     }
+    complete += line.size() + 1;
+    json j;
+    try {
+      j = json::parse(line);
+    } catch (const json::exception& e) {
+      throw std::runtime_error(path.string() + ":" + std::to_string(n + 1) + ": not a result line: " + e.what());
+    }
+    f(j, ++n);
   }
-  return lines;
+  if (in.bad()) throw std::runtime_error("cannot read " + path.string());
 }
 
 void WriteText(const fs::path& p, const std::string& text) { WriteFileAtomic(p.string(), text); }
@@ -343,15 +441,29 @@ json ReadManifest(const fs::path& path) {
     throw std::runtime_error(path.string() + ": 'sweep' or 'seed' missing");
   if (!m.contains("controllers") || !m["controllers"].is_array() || !m.contains("plants") || !m["plants"].is_array())
     throw std::runtime_error(path.string() + ": 'controllers' and 'plants' must be lists");
+  // of names wmr knows, each once: the runs of a sweep stay as many as a real one can have
+  for (const auto& [field, known] : {std::make_pair("controllers", ControllerNames()), std::make_pair("plants", PlantNames())})
+    for (std::size_t i = 0; i < m[field].size(); ++i)
+      if (!m[field][i].is_string() || std::find(known.begin(), known.end(), m[field][i].get<std::string>()) == known.end() ||
+          IndexIn(m[field], m[field][i]) != i)
+        throw std::runtime_error(path.string() + ": '" + field + "' must name known " + field + ", each once");
   const long long draws = m["draws"].get<long long>(), shard = m["shard"].get<long long>(),
                   shards = m["shards"].get<long long>();
-  if (draws < 0 || draws > 10000000 || shards < 1 || shards > 100000 || shard < 0 || shard >= shards)
+  if (draws < 0 || draws > kMaxDraws || shards < 1 || shards > 100000 || shard < 0 || shard >= shards)
     throw std::runtime_error(path.string() + ": draws, shard or shards out of range");
   return m;
 }
 
+// A sweep.json an earlier wmr wrote (it does not name the model files the lines were run on, and
+// that wmr recorded a model it could not read as failed runs): its lines are refused, not mixed.
+std::string EarlierManifest(const json& m, const std::string& dir) {
+  if (!m.is_object() || m.contains("models_fnv1a64")) return "";
+  return dir + " was written by an earlier wmr, whose sweep.json does not identify the model files and whose "
+               "lines may count a model it could not read as failed runs: its lines are not mixed with new ones";
+}
+
 // Creates or reopens a sweep directory under its lock; a directory of another sweep (its
-// sweep.json differs) is refused, naming what differs.
+// sweep.json differs) is refused, naming what differs, as are lines without a sweep.json.
 DirLock OpenSweepDir(const fs::path& dir, const std::string& typed, const json& manifest) {
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -362,55 +474,106 @@ DirLock OpenSweepDir(const fs::path& dir, const std::string& typed, const json& 
   if (fs::exists(manifest_path)) {
     std::ifstream in(manifest_path);
     const json old = json::parse(in, nullptr, false);
+    if (const std::string why = EarlierManifest(old, typed); !why.empty())
+      throw OutputError(why + "; run the sweep into another --out");
     if (old != manifest)
       throw OutputError(typed + " holds another sweep: its sweep.json differs in " +
                         (old.is_object() ? Differences(old, manifest) : std::string("everything (unreadable)")) +
                         "; choose another --out");
+  } else if (fs::file_size(dir / "results.jsonl", ec) > 0 && !ec) {
+    throw OutputError(typed + " holds result lines but no sweep.json: what they were run with is unknown, so they "
+                              "are not adopted; choose another --out");
   } else {
     WriteText(manifest_path, manifest.dump(2) + "\n");
   }
   return lock;
 }
 
-using DrawMap = std::map<int, std::pair<Scenario, std::vector<std::string>>>;  // draw -> (scenario, sets)
+// A problem of an override the sweep made belongs to the sweep file: a fixed `sets` entry at its
+// line, a drawn value at its vary key's line. `sets` is what was applied (the fixed ones first);
+// `draw` < 0 for the base alone.
+Problem Blame(Problem p, const SweepSpec& spec, const std::vector<std::string>& sets, int draw) {
+  const std::string at_draw = draw < 0 ? "" : "draw " + std::to_string(draw);
+  if (p.file.rfind("--set ", 0) != 0) {
+    if (!at_draw.empty()) p.message = at_draw + ": " + p.message;
+    return p;
+  }
+  const std::string assignment = p.file.substr(6);
+  const std::size_t k = std::find(sets.begin(), sets.end(), assignment) - sets.begin();
+  p.file = spec.file;
+  p.line = 0;
+  if (k < spec.sets.size()) {
+    p.line = k < spec.set_lines.size() ? spec.set_lines[k] : 0;
+    p.message = (at_draw.empty() ? "" : at_draw + ", ") + "sets[" + std::to_string(k) + "] (" + assignment + "): " + p.message;
+    return p;
+  }
+  const std::string key = assignment.substr(0, assignment.find('='));
+  for (const auto& item : spec.vary)
+    for (std::size_t j = 0; j < item.keys.size(); ++j)
+      if (item.keys[j] == key && p.line == 0) p.line = j < item.key_lines.size() ? item.key_lines[j] : item.line;
+  p.message = at_draw + " (" + assignment + "): " + p.message;
+  return p;
+}
 
-// Every draw of this shard, validated before anything runs; with the MuJoCo plant in the sweep,
-// each draw is also checked against the model, so a configuration error is never counted as a
-// failed run. Throws ConfigError naming the vary item that drew a bad value.
-DrawMap ValidateDraws(const SweepSpec& spec, const std::vector<int>& draws, const std::string& base_text,
-                      const Scenario& base, const YAML::Node& resolved) {
+// The scenario of draw `i` for its runs (the plant and controller are the run's), and its sets.
+std::pair<Scenario, std::vector<std::string>> ResolveDraw(const SweepSpec& spec, int i, const std::string& base_text,
+                                                          const BaseValues& base) {
+  std::vector<std::string> sets = Draw(spec, i, base);
+  std::vector<std::string> parsed = sets;
+  parsed.push_back("plant.type=analytic");  // validated with every plant before; no model check again
+  return {ParseScenario(base_text, spec.base, parsed), std::move(sets)};
+}
+
+// The last few draws resolved (ResolveDraw), shared by a sweep's threads: the runs of one draw
+// (every plant and controller) follow each other, and parsing a draw costs a few milliseconds.
+class DrawCache {
+ public:
+  using Resolved = std::pair<Scenario, std::vector<std::string>>;
+  DrawCache(const SweepSpec& spec, const std::string& base_text, const BaseValues& base, std::size_t capacity)
+      : spec_(spec), base_text_(base_text), base_(base), capacity_(capacity) {}
+  std::shared_ptr<const Resolved> Get(int draw) {
+    {
+      std::lock_guard<std::mutex> guard(mutex_);
+      for (const auto& [i, r] : recent_)
+        if (i == draw) return r;
+    }
+    auto r = std::make_shared<const Resolved>(ResolveDraw(spec_, draw, base_text_, base_));  // outside the lock
+    std::lock_guard<std::mutex> guard(mutex_);
+    recent_.emplace_back(draw, r);
+    if (recent_.size() > capacity_) recent_.erase(recent_.begin());
+    return r;
+  }
+
+ private:
+  const SweepSpec& spec_;
+  const std::string& base_text_;
+  const BaseValues& base_;
+  const std::size_t capacity_;
+  std::mutex mutex_;
+  std::vector<std::pair<int, std::shared_ptr<const Resolved>>> recent_;
+};
+
+// Every draw of this shard, validated before anything runs, one at a time (memory does not grow
+// with the draws); with the MuJoCo plant in the sweep, each draw is also checked against the
+// model, so a configuration error is never counted as a failed run. Throws ConfigError naming
+// the sweep file's line that drew or set a bad value. False when a stop request ended it.
+bool ValidateDraws(const SweepSpec& spec, int shard, int shards, const std::string& base_text, const BaseValues& base) {
   const bool mujoco = std::find(spec.plants.begin(), spec.plants.end(), "mujoco") != spec.plants.end();
-  DrawMap scenarios;
   std::vector<Problem> problems;
-  for (int i : draws) {
+  for (int i = shard; i < spec.draws && problems.size() < 3; i += shards) {  // one bad distribution fails every draw
+    if (StopRequested()) return false;
+    std::vector<std::string> sets;
     try {
-      auto sets = Draw(spec, i, resolved);
+      sets = Draw(spec, i, base);
       std::vector<std::string> checked = sets;
       if (mujoco) checked.push_back("plant.type=mujoco");
-      Scenario s = ParseScenario(base_text, spec.base, checked);
-      s.plant.type = base.plant.type;
-      scenarios.emplace(i, std::make_pair(std::move(s), sets));
+      ParseScenario(base_text, spec.base, checked);
     } catch (const ConfigError& e) {
-      // a drawn override's problem belongs to the vary item that drew it
-      for (Problem p : e.problems()) {
-        if (p.file.rfind("--set ", 0) == 0) {
-          const std::string assignment = p.file.substr(6);
-          const std::string key = assignment.substr(0, assignment.find('='));
-          p.file = spec.file;
-          p.line = 0;
-          for (const auto& item : spec.vary)
-            if (std::find(item.keys.begin(), item.keys.end(), key) != item.keys.end()) p.line = item.line;
-          p.message = "draw " + std::to_string(i) + " (" + assignment + "): " + p.message;
-        } else {
-          p.message = "draw " + std::to_string(i) + ": " + p.message;
-        }
-        problems.push_back(p);
-      }
-      if (problems.size() >= 3) break;  // one bad distribution fails every draw: enough said
+      for (const Problem& p : e.problems()) problems.push_back(Blame(p, spec, sets, i));
     }
   }
   if (!problems.empty()) throw ConfigError(problems);
-  return scenarios;
+  return true;
 }
 
 // controllers.*.KEY over the controllers whose section in the resolved base has KEY. The
@@ -422,26 +585,65 @@ void ExpandAgainst(SweepSpec& spec, const YAML::Node& resolved) {
   });
 }
 
-struct Task {
-  int draw;
-  std::string controller, plant;
+// The runs of a shard in order (draw, plant, controller), by index: nothing stored per run.
+struct ShardRuns {
+  int shard, shards, draws;
+  std::size_t plants, controllers;
+  std::size_t Draws() const { return draws > shard ? static_cast<std::size_t>((draws - shard + shards - 1) / shards) : 0; }
+  std::size_t size() const { return Draws() * plants * controllers; }
+  std::size_t Index(const LineKey& k) const {
+    return (static_cast<std::size_t>((k.draw - shard) / shards) * plants + k.plant) * controllers + k.controller;
+  }
+  LineKey At(std::size_t i) const {
+    return {shard + static_cast<int>(i / (plants * controllers)) * shards, i / controllers % plants, i % controllers};
+  }
 };
 
-// Resume: the runs of this shard without a line in `results` yet (a torn last line is cut off).
-std::vector<Task> PendingTasks(const SweepSpec& spec, const std::vector<int>& draws, const json& manifest,
-                               const fs::path& results, SweepOutcome& out) {
-  std::set<std::string> done;
-  std::size_t n = 0;
-  for (const json& line : ReadLines(results, true)) done.insert(CheckedKey(line, manifest, results, ++n));
-  out.done_before = static_cast<long>(done.size());
-  std::vector<Task> tasks;
-  for (int i : draws)
-    for (const auto& p : spec.plants)
-      for (const auto& c : spec.controllers) {
-        ++out.total;
-        if (!done.count(Key(i, c, p))) tasks.push_back({i, c, p});
-      }
-  return tasks;
+// Writes the lines of `results` but those numbered in `drop` through a fresh file renamed over it.
+void DropLines(const fs::path& results, const std::vector<bool>& drop) {
+  const fs::path tmp = results.string() + ".tmp-" + std::to_string(::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  std::FILE* f = fd < 0 ? nullptr : ::fdopen(fd, "wb");
+  if (!f) throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
+  bool ok = true;
+  ForEachLine(results, false, [&](const json& line, std::size_t n) {
+    if (n < drop.size() && drop[n]) return;
+    const std::string text = line.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+    ok = ok && std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  });
+  ok = std::fflush(f) == 0 && ::fsync(fd) == 0 && ok;
+  std::fclose(f);
+  if (!ok || ::rename(tmp.c_str(), results.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot rewrite " + results.string() + ": " + std::strerror(err));
+  }
+}
+
+// Resume: marks in `done` the runs of this shard that `results` holds (a torn last line is cut
+// off). A line not of this sweep, forged or doubled is refused; a line that is not its
+// controller's own outcome (a run a signal stopped) is dropped from the file, to run again.
+void ScanResults(const fs::path& results, const json& manifest, const ShardRuns& runs, std::vector<bool>& done,
+                 SweepOutcome& out) {
+  const ManifestSweep sweep = SweepOfManifest(manifest, results.string());
+  std::vector<bool> drop;
+  ForEachLine(results, true, [&](const json& line, std::size_t n) {
+    const LineKey key = CheckedKey(line, manifest, sweep, results, n);
+    if (!line["complete"].get<bool>() && StoppedFromOutside(line["failure"].get<std::string>())) {
+      drop.resize(n + 1);
+      drop[n] = true;
+      return;
+    }
+    const std::size_t i = runs.Index(key);
+    if (done[i])
+      throw std::runtime_error(results.string() + ":" + std::to_string(n) + ": " +
+                               Key(key.draw, manifest["controllers"][key.controller].get<std::string>(),
+                                   manifest["plants"][key.plant].get<std::string>()) +
+                               " is there twice (an edited or mixed file): refused");
+    done[i] = true;
+    ++out.done_before;
+  });
+  if (!drop.empty()) DropLines(results, drop);
 }
 
 std::string RunName(int draw, const std::string& controller, const std::string& plant) {
@@ -494,11 +696,12 @@ class FirstExternalError {
   std::unique_ptr<ExternalError> error_;
 };
 
-// Runs `tasks` on `jobs` threads, appending each run's line to `results` as it finishes (flushed);
-// the counts go into `out`. Throws std::runtime_error (a write error) and ExternalError (a run
-// that could not start: the runs in flight finish, no further one starts).
-void RunTasks(const SweepSpec& spec, const std::vector<Task>& tasks, const DrawMap& scenarios,
-              const fs::path& results, int jobs, SweepOutcome& out) {
+// Runs the runs of `runs` not `done` on `jobs` threads, each draw resolved when it runs, appending
+// each run's line to `results` as it finishes (flushed); the counts go into `out`. Throws
+// std::runtime_error (a write error) and ExternalError (a run that could not start: the runs in
+// flight finish, no further one starts).
+void RunTasks(const SweepSpec& spec, const ShardRuns& runs, const std::vector<bool>& done, const std::string& base_text,
+              const BaseValues& base, const fs::path& results, int jobs, SweepOutcome& out) {
   const int fd = ::open(results.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
   std::FILE* f = fd < 0 ? nullptr : ::fdopen(fd, "ab");
   if (!f) {
@@ -511,23 +714,29 @@ void RunTasks(const SweepSpec& spec, const std::vector<Task>& tasks, const DrawM
   std::string write_error;
   std::atomic<bool> cannot_write{false};
   FirstExternalError external;
-  RunPool(jobs, tasks.size(), [&](std::size_t k) {
-    if (cannot_write || external.Seen()) return;  // a full disk: the remaining work would be lost as well
+  DrawCache draws(spec, base_text, base, 2 * static_cast<std::size_t>(std::max(jobs, 4)));
+  RunPool(jobs, runs.size(), [&](std::size_t k) {
+    if (done[k] || cannot_write || external.Seen()) return;  // a full disk: the remaining work would be lost as well
     if (StopRequested()) {
       interrupted = true;
       return;
     }
-    const Task& t = tasks[k];
-    const auto& [scenario, sets] = scenarios.at(t.draw);
+    const LineKey key = runs.At(k);
+    const std::string &controller = spec.controllers[key.controller], &plant = spec.plants[key.plant];
     RunResult r;
+    std::shared_ptr<const DrawCache::Resolved> draw;
     try {
-      r = RunOne(scenario, t.draw, t.controller, t.plant);
+      draw = draws.Get(key.draw);
+      r = RunOne(draw->first, key.draw, controller, plant);
     } catch (const ExternalError& e) {
       if (StopRequested()) {  // the retries were cut short: rerun on resume
         interrupted = true;
         return;
       }
-      external.Note(e, RunName(t.draw, t.controller, t.plant));
+      external.Note(e, RunName(key.draw, controller, plant));
+      return;
+    } catch (const ConfigError& e) {  // validated before: the input changed under the sweep
+      external.Note(ExternalError(ExternalError::Cause::kInput, e.what()), RunName(key.draw, controller, plant));
       return;
     }
     if (StopRequested() && !r.complete) {  // interrupted mid-run: not a result; rerun on resume
@@ -535,7 +744,7 @@ void RunTasks(const SweepSpec& spec, const std::vector<Task>& tasks, const DrawM
       return;
     }
     const std::string text =
-        Line(spec, t.draw, t.controller, t.plant, sets, r).dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+        Line(spec, key.draw, controller, plant, draw->second, r).dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
     std::lock_guard<std::mutex> guard(io);
     if (std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fflush(f) != 0) {
       if (write_error.empty()) write_error = "cannot write " + results.string() + ": " + std::strerror(errno);
@@ -552,10 +761,63 @@ void RunTasks(const SweepSpec& spec, const std::vector<Task>& tasks, const DrawM
   out.interrupted = interrupted;
 }
 
+// The MuJoCo models of a sweep with the MuJoCo plant, held (ModelPin) from before its validation
+// to its end: the base's model and each plant.model a vary item chooses. Their identities go
+// into sweep.json; every run compiles nothing of its own.
+class ModelPins {
+ public:
+  ModelPins(const SweepSpec& spec, const std::string& base_text, const Scenario& base) {
+    if (std::find(spec.plants.begin(), spec.plants.end(), "mujoco") == spec.plants.end()) return;
+    std::set<std::string> paths{MujocoModelPath(base)};
+    for (const auto& item : spec.vary)
+      if (std::find(item.keys.begin(), item.keys.end(), "plant.model") != item.keys.end())
+        for (const auto& choice : item.choices) {
+          std::vector<std::string> sets = spec.sets;
+          sets.push_back("plant.model=" + choice);
+          sets.push_back("plant.type=analytic");  // the path as a run resolves it; the model is checked below
+          try {
+            paths.insert(MujocoModelPath(ParseScenario(base_text, spec.base, sets)));
+          } catch (const ConfigError&) {  // the draws' validation says what is wrong with it
+          }
+        }
+    for (const auto& path : paths) {
+      try {
+        pins_.push_back(std::make_unique<ModelPin>(path));
+      } catch (const ModelError&) {  // the draws' validation names a model it cannot read first
+        if (!error_) error_ = std::current_exception();
+      }
+    }
+  }
+  // The identities, sorted; throws the error of a model that could not be held.
+  std::vector<std::string> Identities() const {
+    if (error_) std::rethrow_exception(error_);
+    std::set<std::string> ids;
+    for (const auto& pin : pins_) ids.insert(pin->identity());
+    return {ids.begin(), ids.end()};
+  }
+
+ private:
+  std::vector<std::unique_ptr<ModelPin>> pins_;
+  std::exception_ptr error_;
+};
+
+// The base scenario with the fixed sets, a problem of a set blamed on its line in the sweep file.
+Scenario ParseBase(const SweepSpec& spec, const std::string& base_text) {
+  try {
+    return ParseScenario(base_text, spec.base, spec.sets);
+  } catch (const ConfigError& e) {
+    std::vector<Problem> problems;
+    for (const Problem& p : e.problems()) problems.push_back(Blame(p, spec, spec.sets, -1));
+    throw ConfigError(problems);
+  }
+}
+
 }  // namespace
 
 SweepOutcome RunSweep(const SweepOptions& o) {
   SweepSpec spec = LoadSweepFile(o.file);
+  if (o.draws < 0 || o.draws > kMaxDraws)
+    throw std::invalid_argument("--draws must be between 1 and " + std::to_string(kMaxDraws) + " (as the file's draws)");
   if (o.draws > 0) spec.draws = o.draws;
   if (!o.controllers.empty()) spec.controllers = o.controllers;
   if (!o.plants.empty()) spec.plants = o.plants;
@@ -571,26 +833,139 @@ SweepOutcome RunSweep(const SweepOptions& o) {
                            : "results/runs/sweep-" + spec.name +
                                  (o.shards > 1 ? "-shard" + std::to_string(o.shard) + "-of-" + std::to_string(o.shards) : "");
   const fs::path dir = SweepTarget(out.out);
+  const ShardRuns runs{o.shard, o.shards, spec.draws, spec.plants.size(), spec.controllers.size()};
+  out.total = static_cast<long>(runs.size());
 
-  // validate the base and every draw before anything runs
+  // the base, its models held as they are now, then every draw validated before anything runs
   const std::string base_text = ReadText(spec.base);
-  const Scenario base = ParseScenario(base_text, spec.base, spec.sets);
+  const Scenario base = ParseBase(spec, base_text);
   const std::string base_resolved = EmitScenario(base);
-  std::vector<int> draws;
-  for (int i = o.shard; i < spec.draws; i += o.shards) draws.push_back(i);
   const YAML::Node resolved = YAML::Load(base_resolved);
   ExpandAgainst(spec, resolved);
-  const DrawMap scenarios = ValidateDraws(spec, draws, base_text, base, resolved);
+  const BaseValues base_values = BaseValuesOf(spec, resolved);
+  const ModelPins models(spec, base_text, base);
+  if (!ValidateDraws(spec, o.shard, o.shards, base_text, base_values)) {
+    out.interrupted = out.validating = true;
+    return out;
+  }
 
-  const json manifest = Manifest(spec, base_resolved, o.shard, o.shards);
+  const json manifest = Manifest(spec, base_resolved, base_values, models.Identities(), o.shard, o.shards);
   const DirLock lock = OpenSweepDir(dir, out.out, manifest);
 
   const fs::path results = dir / "results.jsonl";
-  const std::vector<Task> tasks = PendingTasks(spec, draws, manifest, results, out);
+  std::vector<bool> done(runs.size());
+  ScanResults(results, manifest, runs, done, out);
 
-  RunTasks(spec, tasks, scenarios, results, o.jobs, out);
+  RunTasks(spec, runs, done, base_text, base_values, results, o.jobs, out);
   if (!out.interrupted) WriteSweepTables(results.string(), out.out);
   return out;
+}
+
+namespace {
+
+struct MergedLine {
+  int draw;
+  std::string plant, controller, text;
+};
+
+// What the shards given to merge hold so far.
+struct MergedShards {
+  json identity;  // sweep.json without the shard, the same in every shard
+  int shards = 0;
+  std::set<int> seen;
+  std::vector<bool> present;  // a bit per run of the whole sweep (ShardRuns of shard 0 of 1)
+  std::vector<MergedLine> lines;
+  long doubled = 0;
+  std::vector<std::string> doubled_keys;  // the first ten
+};
+
+ShardRuns AllRuns(const json& identity) {
+  return {0, 1, identity["draws"].get<int>(), identity["plants"].size(), identity["controllers"].size()};
+}
+
+// Reads the shard directory `d` into `merged`, refusing a shard of another sweep or given twice.
+void ReadShard(const std::string& d, MergedShards& merged) {
+  if (!fs::exists(fs::path(d) / "sweep.json")) throw std::runtime_error(d + ": no sweep.json (not a sweep directory)");
+  const json m = ReadManifest(fs::path(d) / "sweep.json");
+  if (const std::string why = EarlierManifest(m, d); !why.empty()) throw std::runtime_error(why + ": run that shard again");
+  json identity = m;
+  identity.erase("shard");
+  if (merged.identity.is_null()) {
+    merged.identity = identity;
+    merged.shards = m["shards"].get<int>();
+    merged.present.assign(AllRuns(identity).size(), false);
+  } else if (identity != merged.identity) {
+    throw std::runtime_error(d + ": belongs to another sweep (its sweep.json differs in " +
+                             Differences(identity, merged.identity) + ")");
+  }
+  if (!merged.seen.insert(m["shard"].get<int>()).second)
+    throw std::runtime_error(d + ": shard " + std::to_string(m["shard"].get<int>()) + " given twice");
+  const ManifestSweep sweep = SweepOfManifest(m, (fs::path(d) / "sweep.json").string());
+  const ShardRuns all = AllRuns(identity);
+  const fs::path results = fs::path(d) / "results.jsonl";
+  ForEachLine(results, false, [&](const json& line, std::size_t n) {
+    const LineKey key = CheckedKey(line, m, sweep, results, n);
+    MergedLine merged_line{key.draw, m["plants"][key.plant].get<std::string>(),
+                           m["controllers"][key.controller].get<std::string>(), line.dump() + "\n"};
+    if (merged.present[all.Index(key)]) {
+      if (merged.doubled++ < 10) merged.doubled_keys.push_back(Key(key.draw, merged_line.controller, merged_line.plant));
+      return;
+    }
+    merged.present[all.Index(key)] = true;
+    merged.lines.push_back(std::move(merged_line));
+  });
+}
+
+// "a, b, ..." of the first items of a list of `count`.
+std::string List(const std::vector<std::string>& first, long count) {
+  std::string s;
+  for (const auto& x : first) s += (s.empty() ? "" : ", ") + x;
+  return count > static_cast<long>(first.size()) ? s + ", ..." : s;
+}
+
+// "N missing (the first ten)", or empty: shards not given, then runs of given shards without a
+// line. Counted, not listed: its size does not depend on what sweep.json claims.
+std::string MissingReport(const MergedShards& merged) {
+  std::vector<std::string> first;
+  long count = 0;
+  for (int s = 0; s < merged.shards; ++s)
+    if (!merged.seen.count(s) && count++ < 10) first.push_back("shard " + std::to_string(s) + " of " + std::to_string(merged.shards));
+  const ShardRuns all = AllRuns(merged.identity);
+  long expected = 0;
+  for (int s : merged.seen)
+    expected += static_cast<long>(ShardRuns{s, merged.shards, all.draws, all.plants, all.controllers}.size());
+  const long runs_missing = expected - static_cast<long>(merged.lines.size());
+  for (std::size_t i = 0; first.size() < 10 && count + runs_missing > static_cast<long>(first.size()) && i < all.size(); ++i) {
+    const LineKey k = all.At(i);
+    if (merged.seen.count(k.draw % merged.shards) && !merged.present[i])
+      first.push_back(Key(k.draw, merged.identity["controllers"][k.controller].get<std::string>(),
+                          merged.identity["plants"][k.plant].get<std::string>()));
+  }
+  count += runs_missing;
+  return count == 0 ? "" : std::to_string(count) + " missing (" + List(first, count) + ")";
+}
+
+}  // namespace
+
+std::vector<std::vector<std::string>> CheckSweepDraws(SweepSpec spec, const std::string& base_text, int n) {
+  const Scenario base = ParseBase(spec, base_text);
+  const std::string base_resolved = EmitScenario(base);
+  const YAML::Node resolved = YAML::Load(base_resolved);
+  ExpandAgainst(spec, resolved);
+  const BaseValues base_values = BaseValuesOf(spec, resolved);
+  SweepSpec first = spec;
+  first.draws = std::min(n, spec.draws);
+  ValidateDraws(first, 0, 1, base_text, base_values);
+  // as resume and merge draw them, from sweep.json's text
+  const json manifest = json::parse(Manifest(spec, base_resolved, base_values, {}, 0, 1).dump(2));
+  const ManifestSweep again = SweepOfManifest(manifest, "sweep.json");
+  std::vector<std::vector<std::string>> sets;
+  for (int i = 0; i < first.draws; ++i) {
+    sets.push_back(Draw(spec, i, base_values));
+    if (Draw(again.spec, i, again.base) != sets.back())
+      throw std::logic_error("draw " + std::to_string(i) + " of " + spec.file + " differs when drawn from its sweep.json");
+  }
+  return sets;
 }
 
 void MergeSweeps(const std::vector<std::string>& dirs, const std::string& out, bool force) {
@@ -604,67 +979,25 @@ void MergeSweeps(const std::vector<std::string>& dirs, const std::string& out, b
   }
   CheckReplaceable(target, force, out);
 
-  json first;
-  std::set<int> shards_seen;
-  int shards = 0;
-  std::map<std::string, json> lines;
-  std::vector<std::string> doubled;
-  for (const auto& d : dirs) {
-    if (!fs::exists(fs::path(d) / "sweep.json")) throw std::runtime_error(d + ": no sweep.json (not a sweep directory)");
-    json m = ReadManifest(fs::path(d) / "sweep.json");
-    json identity = m;
-    identity.erase("shard");
-    if (first.is_null()) {
-      first = identity;
-      shards = m["shards"].get<int>();
-    } else if (identity != first) {
-      throw std::runtime_error(d + ": belongs to another sweep (its sweep.json differs in " + Differences(identity, first) + ")");
-    }
-    if (!shards_seen.insert(m["shard"].get<int>()).second)
-      throw std::runtime_error(d + ": shard " + std::to_string(m["shard"].get<int>()) + " given twice");
-    std::size_t n = 0;
-    const fs::path results = fs::path(d) / "results.jsonl";
-    for (json& line : ReadLines(results, false)) {
-      const std::string k = CheckedKey(line, m, results, ++n);
-      if (!lines.emplace(k, std::move(line)).second) doubled.push_back(k);
-    }
-  }
-  if (first.is_null()) throw std::runtime_error("merge: no directories");
-  std::vector<std::string> missing;
-  for (int s = 0; s < shards; ++s)
-    if (!shards_seen.count(s)) missing.push_back("shard " + std::to_string(s) + " of " + std::to_string(shards));
-  const int draws = first["draws"].get<int>();
-  for (int i = 0; i < draws; ++i)
-    for (const auto& p : first["plants"])
-      for (const auto& c : first["controllers"])
-        if (shards_seen.count(i % shards) && !lines.count(Key(i, c.get<std::string>(), p.get<std::string>())))
-          missing.push_back(Key(i, c.get<std::string>(), p.get<std::string>()));
-  if (!missing.empty() || !doubled.empty()) {
-    std::string msg = "merge: ";
-    if (!missing.empty()) {
-      msg += std::to_string(missing.size()) + " missing (";
-      for (std::size_t i = 0; i < std::min<std::size_t>(missing.size(), 10); ++i) msg += (i ? ", " : "") + missing[i];
-      msg += missing.size() > 10 ? ", ...)" : ")";
-    }
-    if (!doubled.empty()) {
-      msg += std::string(missing.empty() ? "" : "; ") + std::to_string(doubled.size()) + " doubled (";
-      for (std::size_t i = 0; i < std::min<std::size_t>(doubled.size(), 10); ++i) msg += (i ? ", " : "") + doubled[i];
-      msg += doubled.size() > 10 ? ", ...)" : ")";
-    }
+  MergedShards merged;
+  for (const auto& d : dirs) ReadShard(d, merged);
+  if (merged.identity.is_null()) throw std::runtime_error("merge: no directories");
+  if (const std::string missing = MissingReport(merged); !missing.empty() || merged.doubled > 0) {
+    std::string msg = "merge: " + missing;
+    if (merged.doubled > 0)
+      msg += std::string(missing.empty() ? "" : "; ") + std::to_string(merged.doubled) + " doubled (" +
+             List(merged.doubled_keys, merged.doubled) + ")";
     throw std::runtime_error(msg + "; nothing written");
   }
   // sorted by draw, plant, controller
-  std::vector<const json*> sorted;
-  for (const auto& [k, j] : lines) sorted.push_back(&j);
-  std::sort(sorted.begin(), sorted.end(), [](const json* a, const json* b) {
-    return std::make_tuple((*a)["draw"].get<int>(), (*a)["plant"].get<std::string>(), (*a)["controller"].get<std::string>()) <
-           std::make_tuple((*b)["draw"].get<int>(), (*b)["plant"].get<std::string>(), (*b)["controller"].get<std::string>());
+  std::sort(merged.lines.begin(), merged.lines.end(), [](const MergedLine& a, const MergedLine& b) {
+    return std::tie(a.draw, a.plant, a.controller) < std::tie(b.draw, b.plant, b.controller);
   });
   Staging stage(target, "sweep", out);
   std::string text;
-  for (const json* j : sorted) text += j->dump() + "\n";
+  for (const MergedLine& line : merged.lines) text += line.text;
   WriteText(stage.dir() / "results.jsonl", text);
-  json m = first;
+  json m = merged.identity;
   m["shard"] = 0;
   m["shards"] = 1;
   WriteText(stage.dir() / "sweep.json", m.dump(2) + "\n");
@@ -679,20 +1012,20 @@ void WriteSweepTables(const std::string& jsonl, const std::string& dir) {
   };
   std::map<std::pair<std::string, std::string>, Group> groups;  // (controller, plant)
   static const char* kinds[3] = {"rmse", "ise", "settling_time"};
-  for (const json& line : ReadLines(jsonl, false)) {
+  ForEachLine(jsonl, false, [&](const json& line, std::size_t) {
     // .at(): a line of the wrong shape is an error here, never undefined behaviour
     Group& g = groups[{line.at("controller").get<std::string>(), line.at("plant").get<std::string>()}];
     ++g.n;
     if (!line.at("complete").get<bool>()) {
       ++g.failed;
-      continue;
+      return;
     }
     for (const char* kind : kinds)
       for (const char* a : kAxes) {
         const json& x = line.at("axes").at(a).at(kind);
         g.v[std::string(kind) + "_" + a].push_back(x.is_null() ? kInf : x.get<double>());
       }
-  }
+  });
   auto stats = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
     std::array<double, 4> s{std::nan(""), std::nan(""), std::nan(""), std::nan("")};  // mean median p95 worst

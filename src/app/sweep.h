@@ -31,6 +31,7 @@ struct SweepOutcome {
   std::string out;
   long total = 0, done_before = 0, ran = 0, failed = 0;
   bool interrupted = false;
+  bool validating = false;  // interrupted while validating the draws: nothing written
 };
 
 // Throws ConfigError (sweep file, or any draw that does not validate; nothing runs then) and
@@ -42,6 +43,13 @@ SweepOutcome RunSweep(const SweepOptions& o);
 // `out` follows the output contract (safe_output.h): refused if it exists and !force, or if it
 // overlaps an input.
 void MergeSweeps(const std::vector<std::string>& dirs, const std::string& out, bool force = false);
+
+// The sets of the first `n` draws of `spec` (as loaded: the lists may be empty) over the base
+// scenario text `base_text`, each validated as RunSweep validates a draw (without the model check),
+// and each drawn again from the sweep.json RunSweep would write, as resume and merge draw it.
+// Throws ConfigError (naming the sweep file or the base, never a bare override) and
+// std::logic_error when the two draws differ. For the fuzzer and tests.
+std::vector<std::vector<std::string>> CheckSweepDraws(SweepSpec spec, const std::string& base_text, int n);
 
 // table.md / table.csv of a results.jsonl.
 void WriteSweepTables(const std::string& jsonl, const std::string& dir);

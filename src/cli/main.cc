@@ -337,6 +337,10 @@ int CmdSweep(wmr::SweepOptions o, const std::string& shard) {
     std::cerr << "wmr sweep: " << e.what() << "\n";
     return kRunFailed;
   }
+  if (r.validating) {
+    std::printf("sweep: interrupted while validating the draws: nothing written\n");
+    return Interrupted(kRunFailed);
+  }
   std::printf("sweep: %ld runs in this shard, %ld already done, %ld run now (%ld failed) -> %s/results.jsonl\n",
               r.total, r.done_before, r.ran, r.failed, r.out.c_str());
   if (r.interrupted) {
@@ -535,7 +539,8 @@ CLI::App* AddSweep(CLI::App& app, Args& a) {
   auto* cmd = app.add_subcommand("sweep", "Monte Carlo over scenario keys; resumable, shardable (JSON lines)");
   wmr::SweepOptions& s = a.sweep;
   cmd->add_option("sweep", s.file, "Sweep YAML file (configs/sweeps/)")->required();
-  cmd->add_option("--draws", s.draws, "Number of draws (default: the file's)")->check(CLI::PositiveNumber);
+  cmd->add_option("--draws", s.draws, "Number of draws, 1 to " + std::to_string(wmr::kMaxDraws) + " (default: the file's)")
+      ->check(CLI::Range(1, wmr::kMaxDraws));
   cmd->add_option("--controllers", s.controllers, "Comma-separated (default: the file's)")->delimiter(',')->allow_extra_args(false);
   cmd->add_option("--plants", s.plants, "Comma-separated (default: the file's)")->delimiter(',')->allow_extra_args(false);
   cmd->add_option("--out", s.out, "Output directory (default: results/runs/sweep-NAME); reused to resume");

@@ -25,6 +25,10 @@ void RequestStop(int signal_number) { g_stop.store(signal_number, std::memory_or
 int StopRequested() { return g_stop.load(std::memory_order_relaxed); }
 void ClearStop() { g_stop.store(0, std::memory_order_relaxed); }
 
+bool StoppedFromOutside(const std::string& failure) {
+  return failure.rfind(kInterruptedBySignal, 0) == 0 || failure == kStoppedByListener;
+}
+
 namespace {
 // What one row of the log is made of.
 struct RowInputs {
@@ -190,7 +194,7 @@ class ClosedLoop {
     ref.theta = unwrap_(ref.theta);
     const Vec3 e{x.x - ref.x, x.y - ref.y, WrapAngle(x.theta - ref.theta)};
 
-    if (const int sig = StopRequested()) return Fail("interrupted by signal " + std::to_string(sig), t);
+    if (const int sig = StopRequested()) return Fail(kInterruptedBySignal + std::to_string(sig), t);
     if (listener_ && listener_->WantsStop()) return Fail(kStoppedByListener, t);
     if (std::string bad = CheckState(x, e, s_.limits); !bad.empty()) return Fail(bad, t);
     if (k % n_ctrl_ == 0 && k < n_steps_ && !Control(t, x, ref)) return false;

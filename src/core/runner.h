@@ -71,6 +71,11 @@ class StepListener {
   virtual bool WantsStop() const { return false; }
 };
 inline constexpr const char* kStoppedByListener = "stopped by its listener";
+// The failure of a run a signal stopped: this, then the signal number (RequestStop).
+inline constexpr const char* kInterruptedBySignal = "interrupted by signal ";
+// True for the failure of a run stopped from outside (a signal, its listener): not the run's
+// own outcome, so a sweep never counts it as done.
+bool StoppedFromOutside(const std::string& failure);
 
 // An error from outside the closed loop, never a run's outcome: of its input (a model that does
 // not compile, a controller that cannot be made) or of its environment (a file that cannot be

@@ -11,6 +11,8 @@
 
 namespace wmr {
 
+inline constexpr int kMaxDraws = 10000000;  // draws of a sweep: the file's `draws` and --draws
+
 struct VaryItem {
   std::vector<std::string> keys;       // one drawn value applies to each
   std::string keys_field = "keys";     // "key" or "keys", as written, for messages
@@ -30,12 +32,16 @@ struct SweepSpec {
   int draws = 100;
   std::uint64_t seed = 1;
   std::vector<std::string> sets;       // fixed overrides for every draw
+  std::vector<int> set_lines;          // of each in the sweep file
   std::vector<VaryItem> vary;
 };
 
 // Throws ConfigError naming file, line and key. A vary key may be `controllers.*.REST`; it is
-// kept as written until ExpandControllerKeys.
+// kept as written until ExpandControllerKeys. `controller` and `plant.type` are the sweep's
+// controllers: and plants: lists (every draw runs each): neither vary nor sets may name them.
 SweepSpec LoadSweepFile(const std::string& path);
+// The same for the text of a sweep file at `path` (its base is found relative to it).
+SweepSpec ParseSweepFile(const std::string& text, const std::string& path);
 
 // Replaces each `controllers.*.REST` vary key by controllers.NAME.REST for every NAME of
 // `controllers` (in that order) for which has(that key) holds in the resolved base scenario.

@@ -27,19 +27,44 @@ std::string KeyPath(std::size_t i, const VaryItem& item, std::size_t k) {
   return item.keys_field == "key" ? at : at + "[" + std::to_string(k) + "]";
 }
 
-// Each vary item's line and each key's, and a misplaced `*` in a key.
+// Why a sweep cannot set `key` itself (empty if it can): the controller and the plant of a run are
+// the sweep's lists, the run's own override would be silently replaced.
+std::string OwnKeyProblem(const std::string& key) {
+  if (key == "controller") return "'controller' is the sweep's controllers: list (each draw runs every one): name them there";
+  if (key == "plant.type") return "'plant.type' is the sweep's plants: list (each draw runs every one): name them there";
+  return "";
+}
+
+// Each vary item's line and each key's; an empty key, a misplaced `*`, a key the sweep owns.
 void NoteVaryLines(Ctx& ctx, const YAML::Node& root, SweepSpec& sw) {
   for (std::size_t i = 0; i < sw.vary.size(); ++i) {
     VaryItem& item = sw.vary[i];
     const std::string at = "vary[" + std::to_string(i) + "]";
     item.line = ctx.LineOf(at);
     const YAML::Node items = root["vary"], entry = items[i], field = entry[item.keys_field];
+    if (item.keys.empty() && (entry["key"].IsDefined() || entry["keys"].IsDefined()))
+      ctx.Add({sw.file, ctx.LineOf(at + "." + item.keys_field), at + "." + item.keys_field,
+               item.keys_field == "key" ? "the key is empty" : "needs at least one key"});
     for (std::size_t k = 0; k < item.keys.size(); ++k) {
       const bool listed = field.IsSequence() && k < field.size() && field[k].Mark().line >= 0;
       item.key_lines.push_back(listed ? field[k].Mark().line + 1 : ctx.LineOf(at + "." + item.keys_field));
-      if (const std::string why = WildcardProblem(item.keys[k]); !why.empty())
-        ctx.Add({sw.file, item.key_lines[k], KeyPath(i, item, k), why});
+      std::string why = item.keys[k].empty() ? "the key is empty" : WildcardProblem(item.keys[k]);
+      if (why.empty()) why = OwnKeyProblem(item.keys[k]);
+      if (!why.empty()) ctx.Add({sw.file, item.key_lines[k], KeyPath(i, item, k), why});
     }
+  }
+}
+
+// Each fixed override's line; one the sweep owns is refused (a malformed one is the scenario
+// loader's to name, at this line).
+void NoteSetLines(Ctx& ctx, const YAML::Node& root, SweepSpec& sw) {
+  const YAML::Node sets = root["sets"];
+  for (std::size_t k = 0; k < sw.sets.size(); ++k) {
+    const bool listed = sets.IsSequence() && k < sets.size() && sets[k].Mark().line >= 0;
+    sw.set_lines.push_back(listed ? sets[k].Mark().line + 1 : ctx.LineOf("sets"));
+    const std::string key = sw.sets[k].substr(0, sw.sets[k].find('='));
+    if (const std::string why = OwnKeyProblem(key); !why.empty())
+      ctx.Add({sw.file, sw.set_lines[k], "sets[" + std::to_string(k) + "]", why});
   }
 }
 
@@ -82,8 +107,9 @@ void ExpandControllerKeys(SweepSpec& spec, const std::vector<std::string>& contr
   if (!problems.empty()) throw ConfigError(problems);
 }
 
-SweepSpec LoadSweepFile(const std::string& path) {
-  const std::string text = ReadConfigFile(path);
+SweepSpec LoadSweepFile(const std::string& path) { return ParseSweepFile(ReadConfigFile(path), path); }
+
+SweepSpec ParseSweepFile(const std::string& text, const std::string& path) {
   Ctx ctx;
   ctx.file = path;
   YAML::Node root = LoadDocument(text, ctx);
@@ -94,7 +120,7 @@ SweepSpec LoadSweepFile(const std::string& path) {
   r.Str("base", sw.base);
   r.Scalars("controllers", sw.controllers);
   r.Scalars("plants", sw.plants);
-  r.Int("draws", sw.draws, 1, 10000000);
+  r.Int("draws", sw.draws, 1, kMaxDraws);
   r.Seed("seed", sw.seed);
   r.Scalars("sets", sw.sets);
   r.List("vary", sw.vary, [](Reader& v, VaryItem& item) {
@@ -103,10 +129,8 @@ SweepSpec LoadSweepFile(const std::string& path) {
     }
     std::string one;
     v.Str("key", one);
-    if (!one.empty()) {
-      item.keys = {one};
-      item.keys_field = "key";
-    }
+    if (v.Has("key")) item.keys_field = "key";
+    if (!one.empty()) item.keys = {one};
     v.Scalars("keys", item.keys);
     const int kinds = v.Has("uniform") + v.Has("normal") + v.Has("choice");
     if (kinds != 1) v.ctx().Add(v.path(), nullptr, "give exactly one of uniform: [lo, hi], normal: [mean, std], choice: [...]");
@@ -136,6 +160,7 @@ SweepSpec LoadSweepFile(const std::string& path) {
   });
   r.Finish();
   NoteVaryLines(ctx, root, sw);
+  NoteSetLines(ctx, root, sw);
   if (sw.base.empty()) ctx.Add("base", nullptr, "the base scenario is required");
   if (ValidUtf8(sw.name))  // else Str has said so
     if (const std::string why = NameProblem(sw.name); !why.empty()) ctx.Add("name", nullptr, why);

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "mathutil.h"
+#include "model_files.h"
 
 #ifndef WMR_MODEL_DIR
 #error "WMR_MODEL_DIR must point at models/"
@@ -109,27 +110,79 @@ UniqueMjModel Compile(const std::string& path) {
   return m;
 }
 
-// A private copy of the compiled model at `path`. The XML parser is not re-entrant, and parsing
-// and compiling cost tens of milliseconds: each file is compiled once per process (again if it
-// changes) and every plant gets a copy.
-UniqueMjModel LoadModel(const std::string& path) {
+// The compiled models of the process, by path. The XML parser is not re-entrant, and parsing and
+// compiling cost tens of milliseconds: each file is compiled once (again if it changes), and
+// every plant gets a copy; a pinned one (ModelPin) is used whatever happens to its files.
+struct ModelCache {
   struct Compiled {
     std::string stamp;
     UniqueMjModel model;
   };
-  static std::mutex load_mutex;
-  static std::map<std::string, Compiled> compiled;  // by path
-  std::lock_guard<std::mutex> lock(load_mutex);
-  const std::string stamp = FileStamp(path);
-  auto it = compiled.find(path);
-  if (it == compiled.end() || it->second.stamp != stamp || stamp.empty())
-    it = compiled.insert_or_assign(path, Compiled{stamp, Compile(path)}).first;
-  UniqueMjModel copy(mj_copyModel(nullptr, it->second.model.get()), mj_deleteModel);
+  struct Pinned {
+    int holders;
+    UniqueMjModel model;
+    std::string identity;
+  };
+  std::mutex mutex;
+  std::map<std::string, Compiled> compiled;
+  std::map<std::string, Pinned> pinned;
+};
+
+ModelCache& Cache() {
+  static ModelCache cache;
+  return cache;
+}
+
+// A private copy of the compiled model at `path`.
+UniqueMjModel LoadModel(const std::string& path) {
+  ModelCache& c = Cache();
+  std::lock_guard<std::mutex> lock(c.mutex);
+  const mjModel* m = nullptr;
+  if (const auto pin = c.pinned.find(path); pin != c.pinned.end()) {
+    m = pin->second.model.get();
+  } else {
+    const std::string stamp = FileStamp(path);
+    auto it = c.compiled.find(path);
+    if (it == c.compiled.end() || it->second.stamp != stamp || stamp.empty())
+      it = c.compiled.insert_or_assign(path, ModelCache::Compiled{stamp, Compile(path)}).first;
+    m = it->second.model.get();
+  }
+  UniqueMjModel copy(mj_copyModel(nullptr, m), mj_deleteModel);
   if (!copy) throw ModelError(path + ": cannot copy the compiled model");
   return copy;
 }
 
 }  // namespace
+
+ModelPin::ModelPin(const std::string& path) : path_(path) {
+  InstallHandlers();
+  ModelCache& c = Cache();
+  std::lock_guard<std::mutex> lock(c.mutex);
+  if (auto it = c.pinned.find(path); it != c.pinned.end()) {
+    ++it->second.holders;
+    identity_ = it->second.identity;
+    return;
+  }
+  // the files read twice, around the compilation: the same bytes both times, or it compiled others
+  for (int attempt = 1;; ++attempt) {
+    const std::string before = ModelIdentity(path);
+    UniqueMjModel m = Compile(path);
+    if (ModelIdentity(path) == before) {
+      c.pinned.emplace(path, ModelCache::Pinned{1, std::move(m), before});
+      identity_ = before;
+      return;
+    }
+    if (attempt == 3)
+      throw ModelError("plant.model", path + ": the model's files changed while it was compiled, 3 times",
+                       ModelError::Cause::kEnvironment);
+  }
+}
+
+ModelPin::~ModelPin() {
+  ModelCache& c = Cache();
+  std::lock_guard<std::mutex> lock(c.mutex);
+  if (auto it = c.pinned.find(path_); it != c.pinned.end() && --it->second.holders == 0) c.pinned.erase(it);
+}
 
 std::string MujocoModelPath(const Scenario& s) {
   return s.plant.model.empty() ? std::string(WMR_MODEL_DIR) + "/scene.xml" : s.plant.model;

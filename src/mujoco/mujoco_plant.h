@@ -68,6 +68,22 @@ class ModelError : public ExternalError {
 // The model path the plant loads: plant.model, or the built-in models/scene.xml.
 std::string MujocoModelPath(const Scenario& s);
 
+// Compiles the model at `path` as its files are now and holds it for its lifetime: every plant
+// built meanwhile from that path uses this compiled model, whatever happens to the files (a
+// sweep's runs all run the model its sweep.json names). identity(): ModelIdentity of the files
+// compiled (model_files.h). Throws ModelError.
+class ModelPin {
+ public:
+  explicit ModelPin(const std::string& path);
+  ~ModelPin();
+  ModelPin(const ModelPin&) = delete;
+  ModelPin& operator=(const ModelPin&) = delete;
+  const std::string& identity() const { return identity_; }
+
+ private:
+  std::string path_, identity_;
+};
+
 // Totals of a compiled model as the analytic model sees them.
 struct ModelTotals {
   double mass;          // [kg] all bodies
