@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# A run's memory is bounded by its log chunk, not its length: the peak resident set of a
+# A run's memory is bounded by its log chunk, not its length (and a sweep's does not grow with its
+# draws, below): the peak resident set of a
 # 2000 s run of the sine scenario on the analytic plant is within 20 % of the 20 s paper run's
 # (the time series streams to disk in chunks of 512 rows; the CSV buffer is flushed at 256 KiB,
 # both reached by a 20 s run's 2001 rows). Peak RSS from GNU time.
 set -u
-wmr="$1"; src="$2"
+wmr="$1"; src="$(cd "$2" && pwd)"
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
 # under AddressSanitizer, freed memory waits in a quarantine (256 MB by default) before reuse:
 # that would measure the sanitizer, not the run
@@ -21,5 +22,17 @@ fail=0
 [ "$rows" -eq 200001 ] || { echo "FAIL the 2000 s run logged $rows rows, want 200001"; fail=$((fail + 1)); }
 /usr/bin/python3 -c "import sys; sys.exit(0 if $long <= 1.2 * $short else 1)" || {
   echo "FAIL peak memory grows with the run: $long kB > 1.2 x $short kB"; fail=$((fail + 1)); }
-echo "memory: $((2 - fail)) passed, $fail failed"
+# A sweep's memory does not grow with its draws: they are validated, then resolved as they run,
+# one at a time (a bit per run is kept). 1000 draws against 100, on runs of a few steps.
+printf 'name: mem\nbase: %s\ncontrollers: [hsmc]\nplants: [analytic]\nsets: [time.duration=0.05]\nvary:\n%s\n' \
+  "$src/configs/paper/sine.yaml" "  - {key: uncertainty.mass_scale, uniform: [0.7, 1.3]}" > "$tmp/mem.yaml"
+sweep_peak() {  # DRAWS -> peak RSS in kB (nothing if the sweep failed)
+  /usr/bin/time -f '%M' -o "$tmp/rss" "$wmr" sweep "$tmp/mem.yaml" --draws "$1" --jobs 1 --out "$tmp/sweep-$1" > /dev/null &&
+    tail -1 "$tmp/rss"
+}
+few=$(sweep_peak 100); many=$(sweep_peak 1000)
+echo "peak RSS: sweep of 100 draws ${few:-(failed)} kB, of 1000 draws ${many:-(failed)} kB"
+/usr/bin/python3 -c "import sys; sys.exit(0 if '$few' and '$many' and $many <= 1.2 * $few else 1)" 2> /dev/null || {
+  echo "FAIL a sweep's memory grows with its draws (or a sweep failed)"; fail=$((fail + 1)); }
+echo "memory: $((3 - fail)) passed, $fail failed"
 [ "$fail" -eq 0 ]
