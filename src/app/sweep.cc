@@ -280,6 +280,8 @@ json Line(const SweepSpec& spec, int draw, const std::string& c, const std::stri
   } else {
     j["window"] = nullptr;
   }
+  j["primary"] = PrimaryJson(r.metrics);
+  j["position"] = {{"rmse", num(r.metrics.position.rmse)}};
   j["chattering"] = num(r.metrics.chattering);
   j["control_effort"] = num(r.metrics.control_effort);
   j["saturation_fraction"] = num(r.metrics.saturation_fraction);
@@ -515,13 +517,22 @@ Problem Blame(Problem p, const SweepSpec& spec, const std::vector<std::string>& 
   return p;
 }
 
+// What every draw is parsed from: the base scenario's text and the overlays merged over it.
+struct BaseSource {
+  std::string text;
+  std::vector<std::string> overlays;
+  Scenario Parse(const SweepSpec& spec, const std::vector<std::string>& sets) const {
+    return ParseScenario(text, spec.base, sets, overlays);
+  }
+};
+
 // The scenario of draw `i` for its runs (the plant and controller are the run's), and its sets.
-std::pair<Scenario, std::vector<std::string>> ResolveDraw(const SweepSpec& spec, int i, const std::string& base_text,
+std::pair<Scenario, std::vector<std::string>> ResolveDraw(const SweepSpec& spec, int i, const BaseSource& source,
                                                           const BaseValues& base) {
   std::vector<std::string> sets = Draw(spec, i, base);
   std::vector<std::string> parsed = sets;
   parsed.push_back("plant.type=analytic");  // validated with every plant before; no model check again
-  return {ParseScenario(base_text, spec.base, parsed), std::move(sets)};
+  return {source.Parse(spec, parsed), std::move(sets)};
 }
 
 // The last few draws resolved (ResolveDraw), shared by a sweep's threads: the runs of one draw
@@ -529,15 +540,15 @@ std::pair<Scenario, std::vector<std::string>> ResolveDraw(const SweepSpec& spec,
 class DrawCache {
  public:
   using Resolved = std::pair<Scenario, std::vector<std::string>>;
-  DrawCache(const SweepSpec& spec, const std::string& base_text, const BaseValues& base, std::size_t capacity)
-      : spec_(spec), base_text_(base_text), base_(base), capacity_(capacity) {}
+  DrawCache(const SweepSpec& spec, const BaseSource& source, const BaseValues& base, std::size_t capacity)
+      : spec_(spec), source_(source), base_(base), capacity_(capacity) {}
   std::shared_ptr<const Resolved> Get(int draw) {
     {
       std::lock_guard<std::mutex> guard(mutex_);
       for (const auto& [i, r] : recent_)
         if (i == draw) return r;
     }
-    auto r = std::make_shared<const Resolved>(ResolveDraw(spec_, draw, base_text_, base_));  // outside the lock
+    auto r = std::make_shared<const Resolved>(ResolveDraw(spec_, draw, source_, base_));  // outside the lock
     std::lock_guard<std::mutex> guard(mutex_);
     recent_.emplace_back(draw, r);
     if (recent_.size() > capacity_) recent_.erase(recent_.begin());
@@ -546,7 +557,7 @@ class DrawCache {
 
  private:
   const SweepSpec& spec_;
-  const std::string& base_text_;
+  const BaseSource& source_;
   const BaseValues& base_;
   const std::size_t capacity_;
   std::mutex mutex_;
@@ -557,7 +568,7 @@ class DrawCache {
 // with the draws); with the MuJoCo plant in the sweep, each draw is also checked against the
 // model, so a configuration error is never counted as a failed run. Throws ConfigError naming
 // the sweep file's line that drew or set a bad value. False when a stop request ended it.
-bool ValidateDraws(const SweepSpec& spec, int shard, int shards, const std::string& base_text, const BaseValues& base) {
+bool ValidateDraws(const SweepSpec& spec, int shard, int shards, const BaseSource& source, const BaseValues& base) {
   const bool mujoco = std::find(spec.plants.begin(), spec.plants.end(), "mujoco") != spec.plants.end();
   std::vector<Problem> problems;
   for (int i = shard; i < spec.draws && problems.size() < 3; i += shards) {  // one bad distribution fails every draw
@@ -567,7 +578,7 @@ bool ValidateDraws(const SweepSpec& spec, int shard, int shards, const std::stri
       sets = Draw(spec, i, base);
       std::vector<std::string> checked = sets;
       if (mujoco) checked.push_back("plant.type=mujoco");
-      ParseScenario(base_text, spec.base, checked);
+      source.Parse(spec, checked);
     } catch (const ConfigError& e) {
       for (const Problem& p : e.problems()) problems.push_back(Blame(p, spec, sets, i));
     }
@@ -700,7 +711,7 @@ class FirstExternalError {
 // each run's line to `results` as it finishes (flushed); the counts go into `out`. Throws
 // std::runtime_error (a write error) and ExternalError (a run that could not start: the runs in
 // flight finish, no further one starts).
-void RunTasks(const SweepSpec& spec, const ShardRuns& runs, const std::vector<bool>& done, const std::string& base_text,
+void RunTasks(const SweepSpec& spec, const ShardRuns& runs, const std::vector<bool>& done, const BaseSource& source,
               const BaseValues& base, const fs::path& results, int jobs, SweepOutcome& out) {
   const int fd = ::open(results.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
   std::FILE* f = fd < 0 ? nullptr : ::fdopen(fd, "ab");
@@ -714,7 +725,7 @@ void RunTasks(const SweepSpec& spec, const ShardRuns& runs, const std::vector<bo
   std::string write_error;
   std::atomic<bool> cannot_write{false};
   FirstExternalError external;
-  DrawCache draws(spec, base_text, base, 2 * static_cast<std::size_t>(std::max(jobs, 4)));
+  DrawCache draws(spec, source, base, 2 * static_cast<std::size_t>(std::max(jobs, 4)));
   RunPool(jobs, runs.size(), [&](std::size_t k) {
     if (done[k] || cannot_write || external.Seen()) return;  // a full disk: the remaining work would be lost as well
     if (StopRequested()) {
@@ -766,7 +777,7 @@ void RunTasks(const SweepSpec& spec, const ShardRuns& runs, const std::vector<bo
 // into sweep.json; every run compiles nothing of its own.
 class ModelPins {
  public:
-  ModelPins(const SweepSpec& spec, const std::string& base_text, const Scenario& base) {
+  ModelPins(const SweepSpec& spec, const BaseSource& source, const Scenario& base) {
     if (std::find(spec.plants.begin(), spec.plants.end(), "mujoco") == spec.plants.end()) return;
     std::set<std::string> paths{MujocoModelPath(base)};
     for (const auto& item : spec.vary)
@@ -776,7 +787,7 @@ class ModelPins {
           sets.push_back("plant.model=" + choice);
           sets.push_back("plant.type=analytic");  // the path as a run resolves it; the model is checked below
           try {
-            paths.insert(MujocoModelPath(ParseScenario(base_text, spec.base, sets)));
+            paths.insert(MujocoModelPath(source.Parse(spec, sets)));
           } catch (const ConfigError&) {  // the draws' validation says what is wrong with it
           }
         }
@@ -802,9 +813,9 @@ class ModelPins {
 };
 
 // The base scenario with the fixed sets, a problem of a set blamed on its line in the sweep file.
-Scenario ParseBase(const SweepSpec& spec, const std::string& base_text) {
+Scenario ParseBase(const SweepSpec& spec, const BaseSource& source) {
   try {
-    return ParseScenario(base_text, spec.base, spec.sets);
+    return source.Parse(spec, spec.sets);
   } catch (const ConfigError& e) {
     std::vector<Problem> problems;
     for (const Problem& p : e.problems()) problems.push_back(Blame(p, spec, spec.sets, -1));
@@ -837,14 +848,14 @@ SweepOutcome RunSweep(const SweepOptions& o) {
   out.total = static_cast<long>(runs.size());
 
   // the base, its models held as they are now, then every draw validated before anything runs
-  const std::string base_text = ReadText(spec.base);
-  const Scenario base = ParseBase(spec, base_text);
+  const BaseSource source{ReadText(spec.base), o.overlays};
+  const Scenario base = ParseBase(spec, source);
   const std::string base_resolved = EmitScenario(base);
   const YAML::Node resolved = YAML::Load(base_resolved);
   ExpandAgainst(spec, resolved);
   const BaseValues base_values = BaseValuesOf(spec, resolved);
-  const ModelPins models(spec, base_text, base);
-  if (!ValidateDraws(spec, o.shard, o.shards, base_text, base_values)) {
+  const ModelPins models(spec, source, base);
+  if (!ValidateDraws(spec, o.shard, o.shards, source, base_values)) {
     out.interrupted = out.validating = true;
     return out;
   }
@@ -856,7 +867,7 @@ SweepOutcome RunSweep(const SweepOptions& o) {
   std::vector<bool> done(runs.size());
   ScanResults(results, manifest, runs, done, out);
 
-  RunTasks(spec, runs, done, base_text, base_values, results, o.jobs, out);
+  RunTasks(spec, runs, done, source, base_values, results, o.jobs, out);
   if (!out.interrupted) WriteSweepTables(results.string(), out.out);
   return out;
 }
@@ -948,14 +959,15 @@ std::string MissingReport(const MergedShards& merged) {
 }  // namespace
 
 std::vector<std::vector<std::string>> CheckSweepDraws(SweepSpec spec, const std::string& base_text, int n) {
-  const Scenario base = ParseBase(spec, base_text);
+  const BaseSource source{base_text, {}};
+  const Scenario base = ParseBase(spec, source);
   const std::string base_resolved = EmitScenario(base);
   const YAML::Node resolved = YAML::Load(base_resolved);
   ExpandAgainst(spec, resolved);
   const BaseValues base_values = BaseValuesOf(spec, resolved);
   SweepSpec first = spec;
   first.draws = std::min(n, spec.draws);
-  ValidateDraws(first, 0, 1, base_text, base_values);
+  ValidateDraws(first, 0, 1, source, base_values);
   // as resume and merge draw them, from sweep.json's text
   const json manifest = json::parse(Manifest(spec, base_resolved, base_values, {}, 0, 1).dump(2));
   const ManifestSweep again = SweepOfManifest(manifest, "sweep.json");
@@ -1025,6 +1037,10 @@ void WriteSweepTables(const std::string& jsonl, const std::string& dir) {
         const json& x = line.at("axes").at(a).at(kind);
         g.v[std::string(kind) + "_" + a].push_back(x.is_null() ? kInf : x.get<double>());
       }
+    if (line.contains("primary")) {  // absent in lines of older sweeps; null: the run ended before
+      const json& x = line["primary"].at("value");
+      g.v["primary"].push_back(x.is_null() ? kInf : x.get<double>());
+    }
   });
   auto stats = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -1047,8 +1063,8 @@ void WriteSweepTables(const std::string& jsonl, const std::string& dir) {
   };
   std::string csv = "controller,plant,index,runs,failed,failure_rate,mean,median,p95,worst\n";
   std::string md =
-      "| controller | plant | runs | failure rate | RMSE x [m] mean / median / p95 / worst | RMSE y [m] | RMSE theta [rad] | "
-      "settling theta [s] median / p95 |\n|---|---|---|---|---|---|---|---|\n";
+      "| controller | plant | runs | failure rate | " + std::string(kPrimaryIndex.label) + " [m] mean / median / p95 / worst | "
+      "RMSE x [m] | RMSE y [m] | RMSE theta [rad] | settling theta [s] median / p95 |\n|---|---|---|---|---|---|---|---|---|\n";
   for (auto& [key, g] : groups) {
     const double rate = g.n ? static_cast<double>(g.failed) / g.n : 0.0;
     for (auto& [index, values] : g.v) {
@@ -1059,8 +1075,8 @@ void WriteSweepTables(const std::string& jsonl, const std::string& dir) {
       csv += "\n";
     }
     md += "| " + key.first + " | " + key.second + " | " + std::to_string(g.n) + " | " + cell(100.0 * rate) + " % |";
-    for (const char* a : kAxes) {
-      const auto s = stats(g.v["rmse_" + std::string(a)]);
+    for (const std::string index : {"primary", "rmse_x", "rmse_y", "rmse_theta"}) {
+      const auto s = stats(g.v[index]);
       md += " " + cell(s[0]) + " / " + cell(s[1]) + " / " + cell(s[2]) + " / " + cell(s[3]) + " |";
     }
     const auto st = stats(g.v["settling_time_theta"]);
