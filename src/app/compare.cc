@@ -97,7 +97,8 @@ std::string MdCell(const std::string& s) {
   return o;
 }
 
-// A run directory that cannot be written (a full disk): the environment's, and not tried again.
+// A run directory or a video that cannot be written (a full disk, the encoder): the
+// environment's, and not tried again (waiting does not mend it).
 struct CannotWrite : ExternalError {
   explicit CannotWrite(const std::string& what) : ExternalError(Cause::kEnvironment, what) {}
 };
@@ -125,7 +126,7 @@ void AttemptCell(const Scenario& s, bool video, const fs::path& dir, CompareRun&
     run.result = video ? RunWithVideo(s, (dir / "video.mp4").string(), false, csv.get())
                        : RunScenario(s, nullptr, csv.get());
   } catch (const VideoError& e) {  // the renderer or the encoder, not the run
-    throw ExternalError(ExternalError::Cause::kEnvironment, e.what());
+    throw CannotWrite(e.what());
   } catch (const ExternalError&) {
     throw;
   } catch (const std::exception& e) {
