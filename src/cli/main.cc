@@ -206,6 +206,9 @@ int CmdRun(const RunArgs& a) {
   try {
     plant = wmr::MakePlant(s);
     controller = wmr::MakeController(s);
+  } catch (const wmr::ExternalError& e) {  // a model that validated but cannot be opened now: 1
+    std::cerr << a.config << ": " << e.what() << "\n";
+    return ExternalExit(e);
   } catch (const std::exception& e) {
     std::cerr << a.config << ": " << e.what() << "\n";
     return kUsage;
@@ -470,7 +473,7 @@ int CmdView(const ViewArgs& a, bool at_given) {
     return Interrupted(wmr::RunView(o));
   } catch (const wmr::ModelError& e) {
     std::cerr << a.target << ": " << e.what() << "\n";
-    return kUsage;
+    return ExternalExit(e);
   } catch (const std::exception& e) {
     std::cerr << "wmr view: " << e.what() << "\n";
     return Interrupted(kRunFailed);

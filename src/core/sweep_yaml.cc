@@ -37,6 +37,8 @@ std::string OwnKeyProblem(const std::string& key) {
 
 // Each vary item's line and each key's; an empty key, a misplaced `*`, a key the sweep owns.
 void NoteVaryLines(Ctx& ctx, const YAML::Node& root, SweepSpec& sw) {
+  // an item that is not a mapping was left out with its problem: the indices would not match
+  if (sw.vary.empty() || !root["vary"].IsSequence() || root["vary"].size() != sw.vary.size()) return;
   for (std::size_t i = 0; i < sw.vary.size(); ++i) {
     VaryItem& item = sw.vary[i];
     const std::string at = "vary[" + std::to_string(i) + "]";
@@ -58,6 +60,7 @@ void NoteVaryLines(Ctx& ctx, const YAML::Node& root, SweepSpec& sw) {
 // Each fixed override's line; one the sweep owns is refused (a malformed one is the scenario
 // loader's to name, at this line).
 void NoteSetLines(Ctx& ctx, const YAML::Node& root, SweepSpec& sw) {
+  if (sw.sets.empty()) return;  // (then the document may not be a mapping at all)
   const YAML::Node sets = root["sets"];
   for (std::size_t k = 0; k < sw.sets.size(); ++k) {
     const bool listed = sets.IsSequence() && k < sets.size() && sets[k].Mark().line >= 0;
