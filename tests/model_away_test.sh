@@ -60,6 +60,15 @@ sed -i 's/<\/mujoco>/<!-- edited --><\/mujoco>/' "$tmp/wmr3.xml"
 "$wmr" sweep "$tmp/held.yaml" --out "$tmp/held" > /dev/null 2> "$tmp/err"; rc=$?
 ok "its resume after the model was edited is refused (exit $rc)" "[ $rc -eq 2 ] && grep -q 'differs in models_fnv1a64' $tmp/err"
 cp "$tmp/wmr3.bak" "$tmp/wmr3.xml"
+# shards run before and after the model was edited do not merge
+sed 's/^draws: 200/draws: 2/' "$tmp/flaky.yaml" > "$tmp/two.yaml"
+"$wmr" sweep "$tmp/two.yaml" --shard 0/2 --out "$tmp/two0" > /dev/null
+sed -i 's/<\/mujoco>/<!-- edited --><\/mujoco>/' "$tmp/wmr3.xml"
+"$wmr" sweep "$tmp/two.yaml" --shard 1/2 --out "$tmp/two1" > /dev/null
+"$wmr" merge "$tmp/two0" "$tmp/two1" --out "$tmp/two" 2> "$tmp/err"; rc=$?
+ok "merge refuses shards run before and after the model was edited (exit $rc)" \
+  "[ $rc -ne 0 ] && grep -q 'differs in models_fnv1a64' $tmp/err && [ ! -e $tmp/two ]"
+cp "$tmp/wmr3.bak" "$tmp/wmr3.xml"
 
 # compare, one cell at a time: the model away while a cell is about to load it
 cmp=(--controllers hsmc,ahftsmc,hfsmac --plants mujoco --jobs 1 --set time.duration=5 --set "plant.model=$model")
