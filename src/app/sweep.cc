@@ -725,7 +725,8 @@ void RunTasks(const SweepSpec& spec, const ShardRuns& runs, const std::vector<bo
   std::string write_error;
   std::atomic<bool> cannot_write{false};
   FirstExternalError external;
-  DrawCache draws(spec, source, base, 2 * static_cast<std::size_t>(std::max(jobs, 4)));
+  const unsigned threads = jobs > 0 ? static_cast<unsigned>(jobs) : std::thread::hardware_concurrency();
+  DrawCache draws(spec, source, base, 2 * std::max(threads, 4u));  // a draw or two per thread
   RunPool(jobs, runs.size(), [&](std::size_t k) {
     if (done[k] || cannot_write || external.Seen()) return;  // a full disk: the remaining work would be lost as well
     if (StopRequested()) {
