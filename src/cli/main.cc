@@ -58,6 +58,11 @@ void InstallSignalHandlers() {
 // Exit code of a finished command: 128 + signal when interrupted.
 int Interrupted(int code) { return wmr::StopRequested() ? 128 + wmr::StopRequested() : code; }
 
+// An error of the input (2) or of the environment (1) that stopped a sweep or a compare.
+int ExternalExit(const wmr::ExternalError& e) {
+  return Interrupted(e.cause() == wmr::ExternalError::Cause::kInput ? kUsage : kRunFailed);
+}
+
 std::string Join(const std::vector<std::string>& v) {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
@@ -209,6 +214,9 @@ int CmdRun(const RunArgs& a) {
   try {
     plant = wmr::MakePlant(s);
     controller = wmr::MakeController(s);
+  } catch (const wmr::ExternalError& e) {  // a model that validated but cannot be opened now: 1
+    std::cerr << a.config << ": " << e.what() << "\n";
+    return ExternalExit(e);
   } catch (const std::exception& e) {
     std::cerr << a.config << ": " << e.what() << "\n";
     return kUsage;
@@ -258,6 +266,9 @@ int CmdCompare(wmr::CompareOptions o) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "wmr compare: " << e.what() << "\n";
     return kUsage;
+  } catch (const wmr::ExternalError& e) {
+    std::cerr << "wmr compare: " << e.what() << "\n";
+    return ExternalExit(e);
   } catch (const std::exception& e) {
     std::cerr << "wmr compare: " << e.what() << "\n";
     return kRunFailed;
@@ -338,9 +349,16 @@ int CmdSweep(wmr::SweepOptions o, const std::string& shard) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "wmr sweep: " << e.what() << "\n";
     return kUsage;
+  } catch (const wmr::ExternalError& e) {
+    std::cerr << "wmr sweep: " << e.what() << "\n";
+    return ExternalExit(e);
   } catch (const std::exception& e) {
     std::cerr << "wmr sweep: " << e.what() << "\n";
     return kRunFailed;
+  }
+  if (r.validating) {
+    std::printf("sweep: interrupted while validating the draws: nothing written\n");
+    return Interrupted(kRunFailed);
   }
   std::printf("sweep: %ld runs in this shard, %ld already done, %ld run now (%ld failed) -> %s/results.jsonl\n",
               r.total, r.done_before, r.ran, r.failed, r.out.c_str());
@@ -471,7 +489,7 @@ int CmdView(const ViewArgs& a, bool at_given) {
     return Interrupted(wmr::RunView(o));
   } catch (const wmr::ModelError& e) {
     std::cerr << a.target << ": " << e.what() << "\n";
-    return kUsage;
+    return ExternalExit(e);
   } catch (const std::exception& e) {
     std::cerr << "wmr view: " << e.what() << "\n";
     return Interrupted(kRunFailed);
@@ -552,7 +570,8 @@ CLI::App* AddSweep(CLI::App& app, Args& a) {
   auto* cmd = app.add_subcommand("sweep", "Monte Carlo over scenario keys; resumable, shardable (JSON lines)");
   wmr::SweepOptions& s = a.sweep;
   cmd->add_option("sweep", s.file, "Sweep YAML file (configs/sweeps/)")->required();
-  cmd->add_option("--draws", s.draws, "Number of draws (default: the file's)")->check(CLI::PositiveNumber);
+  cmd->add_option("--draws", s.draws, "Number of draws, 1 to " + std::to_string(wmr::kMaxDraws) + " (default: the file's)")
+      ->check(CLI::Range(1, wmr::kMaxDraws));
   cmd->add_option("--controllers", s.controllers, "Comma-separated (default: the file's)")->delimiter(',')->allow_extra_args(false);
   cmd->add_option("--plants", s.plants, "Comma-separated (default: the file's)")->delimiter(',')->allow_extra_args(false);
   cmd->add_option("--out", s.out, "Output directory (default: results/runs/sweep-NAME); reused to resume");

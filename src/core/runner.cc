@@ -27,6 +27,10 @@ void RequestStop(int signal_number) { g_stop.store(signal_number, std::memory_or
 int StopRequested() { return g_stop.load(std::memory_order_relaxed); }
 void ClearStop() { g_stop.store(0, std::memory_order_relaxed); }
 
+bool StoppedFromOutside(const std::string& failure) {
+  return failure.rfind(kInterruptedBySignal, 0) == 0 || failure == kStoppedByListener;
+}
+
 namespace {
 // What one row of the log is made of.
 struct RowInputs {
@@ -226,7 +230,7 @@ class ClosedLoop {
     ref_.theta = unwrap_(ref_.theta);
     e_ = {x_.x - ref_.x, x_.y - ref_.y, WrapAngle(x_.theta - ref_.theta)};
 
-    if (const int sig = StopRequested()) return Fail("interrupted by signal " + std::to_string(sig), t_);
+    if (const int sig = StopRequested()) return Fail(kInterruptedBySignal + std::to_string(sig), t_);
     if (listener_ && listener_->WantsStop()) return Fail(kStoppedByListener, t_);
     if (std::string bad = CheckState(x_, e_, s_.limits); !bad.empty()) return Fail(bad, t_);
     return true;

@@ -10,6 +10,9 @@
 #include <memory>
 #include <set>
 
+#include <unistd.h>
+#include <cstdint>
+#include <cstdio>
 #include "regular_file.h"
 #include "robot_model.h"
 
@@ -60,8 +63,12 @@ void ScanXml(const std::string& model, const std::string& path, const std::strin
   try {
     f.text = ReadRegularFile(path, {kMaxXmlBytes, false});
   } catch (const FileError& e) {
-    if (role == "model") Fail(model, e.why());
-    Fail(model, std::string("<include> ") + e.what());
+    std::error_code ec;
+    const auto cause = !fs::exists(fs::symlink_status(path, ec)) || ::access(path.c_str(), R_OK) != 0
+                           ? ModelError::Cause::kEnvironment
+                           : ModelError::Cause::kInput;
+    throw ModelError("plant.model", model + ": " + (role == "model" ? e.why() : "<include> " + std::string(e.what())),
+                     cause);
   }
   scan.files.push_back(f);
   tinyxml2::XMLDocument doc;
@@ -129,5 +136,22 @@ UniqueMjModel CompileModelFiles(const std::string& path, const std::vector<Model
   if (err[0]) throw ModelError(path + ": " + err);
   return m;
 }
+
+std::string ModelIdentity(const std::vector<ModelFile>& files) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto eat = [&h](const std::string& bytes) {
+    for (unsigned char ch : bytes) h = (h ^ ch) * 1099511628211ull;
+    h = (h ^ 0xff) * 1099511628211ull;  // a separator no name ends with
+  };
+  for (const auto& f : files) {
+    eat(f.path);
+    eat(f.text);
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+std::string ModelIdentity(const std::string& path) { return ModelIdentity(ReadModelFiles(path)); }
 
 }  // namespace wmr

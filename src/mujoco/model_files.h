@@ -25,6 +25,14 @@ struct ModelFile {
 std::vector<ModelFile> ReadModelFiles(const std::string& path);
 
 // Compiles the model at `path` from `files` (ReadModelFiles). Throws ModelError.
+// (A model file or include that is missing or unreadable is the environment's ModelError: moved
+// away, an editor's rewrite; one that is not a regular file, or bad XML, is the input's.)
 UniqueMjModel CompileModelFiles(const std::string& path, const std::vector<ModelFile>& files);
+
+// FNV-1a 64 (hex) over the path and the bytes of each file, in order: a change detector of
+// everything a model is compiled from, for a sweep's identity (a model edited between two shards,
+// or between a sweep and its resume, is another definition).
+std::string ModelIdentity(const std::vector<ModelFile>& files);
+std::string ModelIdentity(const std::string& path);  // of ReadModelFiles(path); throws as it
 
 }  // namespace wmr

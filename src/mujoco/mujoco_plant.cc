@@ -3,6 +3,7 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -56,29 +57,54 @@ std::string Num(double v) {
 
 UniqueMjData MakeData(const mjModel* m) { return UniqueMjData(mj_makeData(m), mj_deleteData); }
 
-// A private copy of the compiled model at `path`. The XML parser is not re-entrant, and parsing
-// and compiling cost tens of milliseconds: each model is compiled once per process (again when
-// any file it reads changes: they are read, never blocking, for every plant) and every plant
-// gets a copy.
-UniqueMjModel LoadModel(const std::string& path) {
+// The compiled models of the process, by path. The XML parser is not re-entrant, and parsing and
+// compiling cost tens of milliseconds: each model is compiled once (again when any file it reads
+// changes: they are read, never blocking, for every plant) and every plant gets a copy; a pinned
+// one (ModelPin) is used whatever happens to its files.
+struct ModelCache {
   struct Compiled {
     std::vector<ModelFile> files;
     UniqueMjModel model;
   };
-  static std::mutex load_mutex;
-  static std::map<std::string, Compiled> compiled;  // by path
-  std::vector<ModelFile> files = ReadModelFiles(path);
-  auto same = [&](const std::vector<ModelFile>& old) {
-    if (old.size() != files.size()) return false;
-    for (std::size_t i = 0; i < old.size(); ++i)
-      if (old[i].path != files[i].path || old[i].text != files[i].text) return false;
-    return true;
+  struct Pinned {
+    int holders;
+    UniqueMjModel model;
+    std::string identity;
   };
-  std::lock_guard<std::mutex> lock(load_mutex);
-  auto it = compiled.find(path);
-  if (it == compiled.end() || !same(it->second.files)) {
+  std::mutex mutex;
+  std::map<std::string, Compiled> compiled;
+  std::map<std::string, Pinned> pinned;
+};
+
+ModelCache& Cache() {
+  static ModelCache cache;
+  return cache;
+}
+
+bool SameFiles(const std::vector<ModelFile>& a, const std::vector<ModelFile>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].path != b[i].path || a[i].text != b[i].text) return false;
+  return true;
+}
+
+// A private copy of the compiled model at `path`.
+UniqueMjModel LoadModel(const std::string& path) {
+  ModelCache& c = Cache();
+  {
+    std::lock_guard<std::mutex> lock(c.mutex);
+    if (const auto pin = c.pinned.find(path); pin != c.pinned.end()) {
+      UniqueMjModel copy(mj_copyModel(nullptr, pin->second.model.get()), mj_deleteModel);
+      if (!copy) throw ModelError(path + ": cannot copy the compiled model");
+      return copy;
+    }
+  }
+  std::vector<ModelFile> files = ReadModelFiles(path);
+  std::lock_guard<std::mutex> lock(c.mutex);
+  auto it = c.compiled.find(path);
+  if (it == c.compiled.end() || !SameFiles(it->second.files, files)) {
     UniqueMjModel model = CompileModelFiles(path, files);
-    it = compiled.insert_or_assign(path, Compiled{std::move(files), std::move(model)}).first;
+    it = c.compiled.insert_or_assign(path, ModelCache::Compiled{std::move(files), std::move(model)}).first;
   }
   UniqueMjModel copy(mj_copyModel(nullptr, it->second.model.get()), mj_deleteModel);
   if (!copy) throw ModelError(path + ": cannot copy the compiled model");
@@ -95,8 +121,8 @@ bool Same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, s
 
 }  // namespace
 
-ModelError::ModelError(std::vector<ModelProblem> problems)
-    : std::runtime_error(JoinMessages(problems)), problems_(std::move(problems)) {}
+ModelError::ModelError(std::vector<ModelProblem> problems, Cause cause)
+    : ExternalError(cause, JoinMessages(problems)), problems_(std::move(problems)) {}
 
 RobotParams RobotFromModel(const Scenario& s) {
   const std::string path = MujocoModelPath(s);
@@ -114,6 +140,33 @@ RobotParams RobotFromModel(const Scenario& s) {
   r.half_track = parts.half_track;
   r.com_offset = robot.com_offset;
   return r;
+}
+
+// The model is compiled from the bytes its identity hashes (they go to MuJoCo in memory), so
+// nothing changed under the compilation.
+ModelPin::ModelPin(const std::string& path) : path_(path) {
+  InstallHandlers();
+  ModelCache& c = Cache();
+  {
+    std::lock_guard<std::mutex> lock(c.mutex);
+    if (auto it = c.pinned.find(path); it != c.pinned.end()) {
+      ++it->second.holders;
+      identity_ = it->second.identity;
+      return;
+    }
+  }
+  const std::vector<ModelFile> files = ReadModelFiles(path);
+  UniqueMjModel m = CompileModelFiles(path, files);
+  std::lock_guard<std::mutex> lock(c.mutex);
+  auto [it, fresh] = c.pinned.emplace(path, ModelCache::Pinned{0, std::move(m), ModelIdentity(files)});
+  ++it->second.holders;
+  identity_ = it->second.identity;
+}
+
+ModelPin::~ModelPin() {
+  ModelCache& c = Cache();
+  std::lock_guard<std::mutex> lock(c.mutex);
+  if (auto it = c.pinned.find(path_); it != c.pinned.end() && --it->second.holders == 0) c.pinned.erase(it);
 }
 
 std::string MujocoModelPath(const Scenario& s) {

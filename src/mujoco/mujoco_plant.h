@@ -43,6 +43,7 @@
 #include "ground.h"
 #include "plant.h"
 #include "robot_model.h"
+#include "runner.h"
 #include "scenario.h"
 
 struct mjModel_;
@@ -58,12 +59,14 @@ using UniqueMjData = std::unique_ptr<mjData_, void (*)(mjData_*)>;
 // A model that cannot be used for this scenario (missing file, XML error, parts missing or
 // wrong, geometry mismatch): every problem found, each with the scenario key to fix (plant.model,
 // plant.names.*, robot.wheel_radius, robot.half_track, robot.mass, robot.inertia, ...) so
-// validation can point at its line. what() joins the messages, one a line.
-class ModelError : public std::runtime_error {
+// validation can point at its line. what() joins the messages, one a line. The cause is the
+// input, except for a model file that cannot be opened (the environment: moved away, unreadable).
+class ModelError : public ExternalError {
  public:
   explicit ModelError(const std::string& what) : ModelError("plant.model", what) {}
-  ModelError(std::string key, const std::string& what) : ModelError(std::vector<ModelProblem>{{std::move(key), what}}) {}
-  explicit ModelError(std::vector<ModelProblem> problems);  // at least one
+  ModelError(std::string key, const std::string& what, Cause cause = Cause::kInput)
+      : ModelError(std::vector<ModelProblem>{{std::move(key), what}}, cause) {}
+  explicit ModelError(std::vector<ModelProblem> problems, Cause cause = Cause::kInput);  // at least one
   const std::string& key() const { return problems_.front().key; }
   const std::vector<ModelProblem>& problems() const { return problems_; }
 
@@ -73,6 +76,22 @@ class ModelError : public std::runtime_error {
 
 // The model path the plant loads: plant.model, or the built-in models/scene.xml.
 std::string MujocoModelPath(const Scenario& s);
+
+// Compiles the model at `path` as its files are now and holds it for its lifetime: every plant
+// built meanwhile from that path uses this compiled model, whatever happens to the files (a
+// sweep's runs all run the model its sweep.json names). identity(): ModelIdentity of the files
+// compiled (model_files.h). Throws ModelError.
+class ModelPin {
+ public:
+  explicit ModelPin(const std::string& path);
+  ~ModelPin();
+  ModelPin(const ModelPin&) = delete;
+  ModelPin& operator=(const ModelPin&) = delete;
+  const std::string& identity() const { return identity_; }
+
+ private:
+  std::string path_, identity_;
+};
 
 // Totals of a compiled model as the analytic model sees them.
 struct ModelTotals {
