@@ -22,7 +22,7 @@ ok "sweep, log: no carriage return" "! has_cr err"
 "$wmr" sweep p.yaml -o s2 -q > out 2> err
 ok "sweep -q: nothing on stderr or stdout" "[ ! -s err ] && [ ! -s out ]"
 "$wmr" sweep p.yaml -o s3 -v > out 2> err
-ok "sweep -v: a line per run" "[ \$(grep -c '^sweep: draw [0-9] hsmc analytic: rmse sum' err) = 3 ]"
+ok "sweep -v: a line per run" "[ \$(grep -c '^sweep: draw [0-9] hsmc analytic: position rmse' err) = 3 ]"
 
 # a terminal: one live line, redrawn in place
 on_tty "'$wmr' sweep p.yaml -o s4"

@@ -28,15 +28,17 @@ done
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
-  libmujoco-dev libmujoco-samples libqhull-dev libosmesa6-dev libglfw3-dev
+  libmujoco-dev libmujoco-samples libqhull-dev libtinyxml2-dev libosmesa6-dev libglfw3-dev
   libpng-dev ffmpeg python3 python3-matplotlib python3-numpy python3-scipy python3-statsmodels python3-pandas
   python3-dev pybind11-dev python3-pybind11
   time
 )
 # the tests only: GoogleTest and Google Benchmark, pytest, a display for the viewer's tests,
-# the fuzzer's clang, valgrind, GNU parallel for the recipe test
+# the fuzzer's clang, valgrind, GNU parallel for the recipe test, the notebook's kernel, a
+# second locale for the Python module's number formatting
 test_packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev python3-pytest
+  python3-nbclient python3-ipykernel locales
   xvfb xauth clang valgrind parallel
 )
 # the Slurm recipe's test: a throw-away single-node Slurm

@@ -24,6 +24,7 @@
 #include "mujoco_plant.h"
 #include "output.h"
 #include "png_file.h"
+#include "regular_file.h"
 #include "render_plugin.h"
 #include "runner.h"
 #include "safe_output.h"
@@ -57,12 +58,7 @@ std::size_t FirstDifference(const std::string& a, const std::string& b, std::str
   }
 }
 
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string ReadFile(const fs::path& p) { return ReadRegularFile(p.string()); }
 
 // The first `lines` lines of text (all of it when shorter).
 std::string FirstLines(const std::string& text, std::size_t lines) {
@@ -133,6 +129,12 @@ class ViewSession final : public ViewerHost, public StepListener {
   }
 
   bool WantsStop() const override { return stop_; }
+
+  // Stops the run now, unreported; the simulated time it had reached [s].
+  double StopNow() {
+    Stop();
+    return result_.complete ? result_.metrics.duration : result_.failure_time;
+  }
 
   // StepListener: keeps the samples on the grid, waits while the window is behind.
   void OnStep(const StepInfo& info) override {
@@ -381,9 +383,11 @@ int RunView(const ViewOptions& o) {
   session.Start();
   char error[512] = "";
   const int rc = entry(&session, &vs, error, sizeof error);
-  if (rc == 2) {  // the destructor stops the run at once, reporting nothing
+  if (rc == 2) {  // the run stops at once, reporting nothing but how far it got
+    const double reached = session.StopNow();
     std::cerr << "wmr view: " << error << ": no window can open here; render the run headless instead with "
-              << "`wmr run CONFIG --plant mujoco --video FILE.mp4`\n";
+              << "`wmr run CONFIG --plant mujoco --video FILE.mp4` (the run was stopped at t = " << reached << " s of "
+              << o.scenario.time.duration << " s)\n";
     return 2;
   }
   const int run_rc = session.Finish();

@@ -34,6 +34,7 @@
 #include "view.h"
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -41,9 +42,11 @@ namespace {
 
 constexpr int kOk = 0, kRunFailed = 1, kUsage = 2;
 
-// SIGINT / SIGTERM: the first asks every run to stop at its next step (results so far are
-// written, marked incomplete, atomically); a second one ends the process at once.
+// SIGINT / SIGTERM: before a command writes anything (loading, validation) it ends the process
+// at once; then the first asks every run to stop at its next step (results so far are written,
+// marked incomplete, atomically), and a second one ends the process at once.
 extern "C" void OnSignal(int sig) {
+  if (!wmr::WritingBegun()) _exit(128 + sig);
   if (wmr::StopRequested()) {
     wmr::UnlinkPartialVideos();
     _exit(128 + sig);
@@ -61,6 +64,11 @@ void InstallSignalHandlers() {
 
 // Exit code of a finished command: 128 + signal when interrupted.
 int Interrupted(int code) { return wmr::StopRequested() ? 128 + wmr::StopRequested() : code; }
+
+// An error of the input (2) or of the environment (1) that stopped a sweep or a compare.
+int ExternalExit(const wmr::ExternalError& e) {
+  return Interrupted(e.cause() == wmr::ExternalError::Cause::kInput ? kUsage : kRunFailed);
+}
 
 std::string Join(const std::vector<std::string>& v) {
   std::string s;
@@ -147,14 +155,13 @@ void PrintRun(const wmr::Scenario& s, const wmr::RunResult& r, const std::string
 void CheckRunOutputs(const RunArgs& a, const std::string& out, std::filesystem::path& target,
                      std::filesystem::path& video) {
   target = wmr::ResolveOutput(out, "--out");
-  wmr::CheckReplaceable(target, a.force, out);
+  wmr::CheckReplaceable(target, a.force, out, "run");
   if (a.video.empty()) return;
   video = wmr::ResolveOutput(a.video, "--video");
   wmr::CheckReplaceableFile(video, a.force, a.video);
   if (!std::filesystem::is_directory(video.parent_path()))
     throw wmr::OutputError("the folder of --video " + a.video + " does not exist");
-  const auto rel = video.lexically_relative(target);
-  if (!rel.empty() && rel.begin()->string() != "..")
+  if (wmr::PathsOverlap(video, target))
     throw wmr::OutputError("--video " + a.video + " lies inside --out " + out +
                            ", which the run replaces: put it elsewhere (a run directory has no video.mp4 of its own)");
 }
@@ -220,11 +227,20 @@ int CmdRun(const RunArgs& a, const Common& c) {
               << s.plant.type << "\n";
     return kUsage;
   }
+  if (wmr::IsPythonController(s.controller)) {  // a run directory a Python controller wrote
+    std::cerr << a.config << ": controller: " << s.controller << " is " << wmr::DescribePythonController(s.controller)
+              << ", which only Python can run (wmr.run(scenario, controller=...)); --controller NAME runs a listed "
+              << "one (" << Join(wmr::ControllerNames()) << ")\n";
+    return kUsage;
+  }
   std::unique_ptr<wmr::Plant> plant;
   std::unique_ptr<wmr::Controller> controller;
   try {
     plant = wmr::MakePlant(s);
     controller = wmr::MakeController(s);
+  } catch (const wmr::ExternalError& e) {  // a model that validated but cannot be opened now: 1
+    std::cerr << a.config << ": " << e.what() << "\n";
+    return ExternalExit(e);
   } catch (const std::exception& e) {
     std::cerr << a.config << ": " << e.what() << "\n";
     return kUsage;
@@ -278,6 +294,9 @@ int CmdCompare(wmr::CompareOptions o, const Common& c) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "wmr compare: " << e.what() << "\n";
     return kUsage;
+  } catch (const wmr::ExternalError& e) {
+    std::cerr << "wmr compare: " << e.what() << "\n";
+    return ExternalExit(e);
   } catch (const std::exception& e) {
     std::cerr << "wmr compare: " << e.what() << "\n";
     return kRunFailed;
@@ -308,6 +327,8 @@ int CmdBench(wmr::BenchOptions o, const std::string& json, bool force, const Com
     try {  // checked before the minutes of measuring
       json_path = wmr::ResolveOutput(json, "--json");
       wmr::CheckReplaceableFile(json_path, force, json);
+      if (!std::filesystem::is_directory(json_path.parent_path()))
+        throw wmr::OutputError("the folder of --json " + json + " does not exist");
     } catch (const wmr::OutputError& e) {
       std::cerr << "wmr bench: " << e.what() << "\n";
       return kUsage;
@@ -365,9 +386,16 @@ int CmdSweep(wmr::SweepOptions o, const std::string& shard, const Common& c) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "wmr sweep: " << e.what() << "\n";
     return kUsage;
+  } catch (const wmr::ExternalError& e) {
+    std::cerr << "wmr sweep: " << e.what() << "\n";
+    return ExternalExit(e);
   } catch (const std::exception& e) {
     std::cerr << "wmr sweep: " << e.what() << "\n";
     return kRunFailed;
+  }
+  if (r.validating) {
+    std::printf("sweep: interrupted while validating the draws: nothing written\n");
+    return Interrupted(kRunFailed);
   }
   if (!c.quiet)
     std::printf("sweep: %ld runs in this shard, %ld already done, %ld run now (%ld failed) -> %s/results.jsonl\n",
@@ -446,6 +474,12 @@ bool ViewScenario(const ViewArgs& a, wmr::ViewOptions& o) {
       return false;
     }
     o.scenario = wmr::LoadScenarioFile((dir / "scenario.yaml").string());
+    if (wmr::IsPythonController(o.scenario.controller)) {
+      std::cerr << "wmr view: " << a.target << " is a run of " << wmr::DescribePythonController(o.scenario.controller)
+                << ", which the viewer cannot replay (it runs listed controllers only); its files are the record of "
+                << "the run: plot them, or view its scenario.yaml with --controller NAME\n";
+      return false;
+    }
   } else {
     std::vector<std::string> sets = a.sets;
     if (!a.controller.empty()) sets.push_back("controller=" + a.controller);
@@ -503,7 +537,7 @@ int CmdView(const ViewArgs& a, bool at_given, bool quiet) {
     return Interrupted(wmr::RunView(o));
   } catch (const wmr::ModelError& e) {
     std::cerr << a.target << ": " << e.what() << "\n";
-    return kUsage;
+    return ExternalExit(e);
   } catch (const std::exception& e) {
     std::cerr << "wmr view: " << e.what() << "\n";
     return Interrupted(kRunFailed);
@@ -596,7 +630,8 @@ CLI::App* AddSweep(CLI::App& app, Args& a) {
   auto* cmd = app.add_subcommand("sweep", "Monte Carlo over scenario keys; resumable, shardable (JSON lines)");
   wmr::SweepOptions& s = a.sweep;
   cmd->add_option("sweep", s.file, "Sweep YAML file (configs/sweeps/)")->required();
-  cmd->add_option("--draws", s.draws, "Number of draws (default: the file's)")->check(CLI::PositiveNumber);
+  cmd->add_option("--draws", s.draws, "Number of draws, 1 to " + std::to_string(wmr::kMaxDraws) + " (default: the file's)")
+      ->check(CLI::Range(1, wmr::kMaxDraws));
   AddNames(cmd, "--controllers", s.controllers, "Controllers (default: the file's)");
   AddNames(cmd, "--plants", s.plants, "Plants (default: the file's)");
   cmd->add_option("-o,--out", s.out, "Output directory (default: results/runs/sweep-NAME); reused to resume");
@@ -674,12 +709,35 @@ bool KnownVerb(const CLI::App& app, int argc, char** argv) {
   return KnownNames("wmr", "verb", {argv[1]}, verbs);
 }
 
+// The exit code, once standard output is flushed: output that could not be written (a full
+// disk, /dev/full, a closed pipe) is an I/O error, never a success.
+int OutputWritten(int code) {
+  if (std::fflush(stdout) == 0 && !std::ferror(stdout)) return code;
+  std::cerr << "wmr: cannot write the standard output: " << std::strerror(errno) << "\n";
+  return code == kOk ? kRunFailed : code;
+}
+
+// An option given with an empty value (--controller '') is a mistake, never "not given".
+bool GivenNotEmpty(CLI::App* cmd, std::initializer_list<const char*> names) {
+  if (!*cmd) return true;
+  for (const char* name : names)
+    if (cmd->count(name) > 0 && cmd->get_option(name)->as<std::string>().empty()) {
+      std::cerr << "wmr " << cmd->get_name() << ": " << name << " is empty: give a value, or leave the option out\n";
+      return false;
+    }
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  // MuJoCo's data buffers are megabytes, and plants make short-lived scratch copies: a fixed mmap
+  // threshold returns their pages when freed (glibc's adaptive one would keep them on the heap).
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   CLI::App app{"wmr: hierarchical sliding-mode control of a three-wheeled mobile robot, on the "
                "paper's analytic model and on MuJoCo contact physics"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("wmr ") + WMR_VERSION);
   Args a;
   auto* cmd_run = AddRun(app, a.run);
   auto* cmd_validate = AddValidate(app, a);
@@ -700,20 +758,31 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kUsage;
   }
   InstallSignalHandlers();
+  if (!GivenNotEmpty(cmd_run, {"--controller", "--plant", "--video"}) ||
+      !GivenNotEmpty(cmd_view, {"--controller", "--plant", "--screenshot"}) || !GivenNotEmpty(cmd_bench, {"--json"}) ||
+      !GivenNotEmpty(cmd_sweep, {"--shard"}))
+    return kUsage;
   a.run.out_given = cmd_run->count("--out") > 0;
   const Common& c = a.common;
-  if (*cmd_run) return CmdRun(a.run, c);
-  if (*cmd_validate) return CmdValidate(a.vconfig, a.vsets, a.voverlays, a.vprint, c);
-  if (*cmd_compare) return CmdCompare(a.cmp, c);
-  if (*cmd_bench) return CmdBench(a.bench, a.bench_json, a.bench_force, c);
-  if (*cmd_sweep) return CmdSweep(a.sweep, a.sweep_shard, c);
-  if (*cmd_merge) return CmdMerge(a.merge_dirs, a.merge_out, a.merge_force, c);
-  if (*cmd_list) return CmdList(a.list_json);
-  if (*cmd_view) return CmdView(a.view, cmd_view->count("--at") > 0, c.quiet);
-  return kUsage;
+  // these start their work at once (each stops at a signal by itself)
+  if (*cmd_bench || *cmd_view) wmr::BeginWriting();
+  auto dispatch = [&] {
+    if (*cmd_run) return CmdRun(a.run, c);
+    if (*cmd_validate) return CmdValidate(a.vconfig, a.vsets, a.voverlays, a.vprint, c);
+    if (*cmd_compare) return CmdCompare(a.cmp, c);
+    if (*cmd_bench) return CmdBench(a.bench, a.bench_json, a.bench_force, c);
+    if (*cmd_sweep) return CmdSweep(a.sweep, a.sweep_shard, c);
+    if (*cmd_merge) return CmdMerge(a.merge_dirs, a.merge_out, a.merge_force, c);
+    if (*cmd_list) return CmdList(a.list_json);
+    if (*cmd_view) return CmdView(a.view, cmd_view->count("--at") > 0, c.quiet);
+    return kUsage;
+  };
+  return OutputWritten(dispatch());
 }

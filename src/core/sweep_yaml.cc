@@ -28,18 +28,32 @@ std::string KeyPath(std::size_t i, const VaryItem& item, std::size_t k) {
   return item.keys_field == "key" ? at : at + "[" + std::to_string(k) + "]";
 }
 
-// Each vary item's line and each key's, and a misplaced `*` in a key.
+// Why a sweep cannot set `key` itself (empty if it can): the controller and the plant of a run are
+// the sweep's lists, the run's own override would be silently replaced.
+std::string OwnKeyProblem(const std::string& key) {
+  if (key == "controller") return "'controller' is the sweep's controllers: list (each draw runs every one): name them there";
+  if (key == "plant.type") return "'plant.type' is the sweep's plants: list (each draw runs every one): name them there";
+  return "";
+}
+
+// Each vary item's line and each key's; an empty key, a misplaced `*`, a key the sweep owns.
 void NoteVaryLines(Ctx& ctx, const YAML::Node& root, SweepSpec& sw) {
+  // an item that is not a mapping was left out with its problem: the indices would not match
+  if (sw.vary.empty() || !root["vary"].IsSequence() || root["vary"].size() != sw.vary.size()) return;
   for (std::size_t i = 0; i < sw.vary.size(); ++i) {
     VaryItem& item = sw.vary[i];
     const std::string at = "vary[" + std::to_string(i) + "]";
     item.line = ctx.LineOf(at);
     const YAML::Node items = root["vary"], entry = items[i], field = entry[item.keys_field];
+    if (item.keys.empty() && (entry["key"].IsDefined() || entry["keys"].IsDefined()))
+      ctx.Add({sw.file, ctx.LineOf(at + "." + item.keys_field), at + "." + item.keys_field,
+               item.keys_field == "key" ? "the key is empty" : "needs at least one key"});
     for (std::size_t k = 0; k < item.keys.size(); ++k) {
       const bool listed = field.IsSequence() && k < field.size() && field[k].Mark().line >= 0;
       item.key_lines.push_back(listed ? field[k].Mark().line + 1 : ctx.LineOf(at + "." + item.keys_field));
-      if (const std::string why = WildcardProblem(item.keys[k]); !why.empty())
-        ctx.Add({sw.file, item.key_lines[k], KeyPath(i, item, k), why});
+      std::string why = item.keys[k].empty() ? "the key is empty" : WildcardProblem(item.keys[k]);
+      if (why.empty()) why = OwnKeyProblem(item.keys[k]);
+      if (!why.empty()) ctx.Add({sw.file, item.key_lines[k], KeyPath(i, item, k), why});
     }
   }
 }
@@ -60,10 +74,8 @@ void ReadVaryItem(Reader& v, VaryItem& item) {
   }
   std::string one;
   v.Str("key", one);
-  if (!one.empty()) {
-    item.keys = {one};
-    item.keys_field = "key";
-  }
+  if (v.Has("key")) item.keys_field = "key";
+  if (!one.empty()) item.keys = {one};
   v.Scalars("keys", item.keys);
   const int kinds = v.Has("uniform") + v.Has("normal") + v.Has("choice") + v.Has("levels") + v.Has("draw_index");
   if (kinds != 1)
@@ -103,6 +115,18 @@ void ReadVaryItem(Reader& v, VaryItem& item) {
     v.ctx().Add(v.path() + ".mode", nullptr, "choice, levels and draw_index values are absolute");
   if (item.kind == VaryItem::Kind::kDrawIndex && item.first > std::numeric_limits<std::uint64_t>::max() - 10000000)
     v.ctx().Add(v.path() + ".draw_index", nullptr, "leaves no room for the draws' integers");
+// Each fixed override's line; one the sweep owns is refused (a malformed one is the scenario
+// loader's to name, at this line).
+void NoteSetLines(Ctx& ctx, const YAML::Node& root, SweepSpec& sw) {
+  if (sw.sets.empty()) return;  // (then the document may not be a mapping at all)
+  const YAML::Node sets = root["sets"];
+  for (std::size_t k = 0; k < sw.sets.size(); ++k) {
+    const bool listed = sets.IsSequence() && k < sets.size() && sets[k].Mark().line >= 0;
+    sw.set_lines.push_back(listed ? sets[k].Mark().line + 1 : ctx.LineOf("sets"));
+    const std::string key = sw.sets[k].substr(0, sw.sets[k].find('='));
+    if (const std::string why = OwnKeyProblem(key); !why.empty())
+      ctx.Add({sw.file, sw.set_lines[k], "sets[" + std::to_string(k) + "]", why});
+  }
 }
 
 }  // namespace
@@ -160,8 +184,9 @@ void ExpandControllerKeys(SweepSpec& spec, const std::vector<std::string>& contr
   if (!problems.empty()) throw ConfigError(problems);
 }
 
-SweepSpec LoadSweepFile(const std::string& path) {
-  const std::string text = ReadConfigFile(path);
+SweepSpec LoadSweepFile(const std::string& path) { return ParseSweepFile(ReadConfigFile(path), path); }
+
+SweepSpec ParseSweepFile(const std::string& text, const std::string& path) {
   Ctx ctx;
   ctx.file = path;
   YAML::Node root = LoadDocument(text, ctx);
@@ -172,13 +197,14 @@ SweepSpec LoadSweepFile(const std::string& path) {
   r.Str("base", sw.base);
   r.Scalars("controllers", sw.controllers);
   r.Scalars("plants", sw.plants);
-  r.Int("draws", sw.draws, 1, 10000000);
+  r.Int("draws", sw.draws, 1, kMaxDraws);
   r.Seed("seed", sw.seed);
   r.Scalars("sets", sw.sets);
   r.List("vary", sw.vary, ReadVaryItem);
   if (const std::string why = LevelsProblem(sw); !why.empty()) ctx.Add("draws", nullptr, why);
   r.Finish();
   NoteVaryLines(ctx, root, sw);
+  NoteSetLines(ctx, root, sw);
   if (sw.base.empty()) ctx.Add("base", nullptr, "the base scenario is required");
   if (ValidUtf8(sw.name))  // else Str has said so
     if (const std::string why = NameProblem(sw.name); !why.empty()) ctx.Add("name", nullptr, why);
@@ -195,9 +221,12 @@ SweepSpec LoadSweepFile(const std::string& path) {
     const auto slash = path.find_last_of('/');
     if (slash != std::string::npos) sw.base = path.substr(0, slash + 1) + sw.base;
   }
-  if (!sw.base.empty())
-    if (const std::string why = RegularFileProblem(sw.base, kMaxConfigBytes); !why.empty())
+  if (!sw.base.empty()) {
+    if (const std::string why = TextProblem(sw.base); !why.empty())  // sweep.json, a JSON file, records it
+      ctx.Add("base", nullptr, "the path '" + sw.base + "': " + why + " (sweep.json records it: rename the folder)");
+    else if (const std::string why = RegularFileProblem(sw.base, kMaxConfigBytes); !why.empty())
       ctx.Add("base", nullptr, "'" + sw.base + "': " + why);
+  }
   std::stable_sort(ctx.problems.begin(), ctx.problems.end(),
                    [](const Problem& a, const Problem& b) { return a.line < b.line; });
   if (!ctx.problems.empty()) throw ConfigError(ctx.problems);

@@ -1,16 +1,18 @@
 #include "mujoco_plant.h"
 
 #include <mujoco/mujoco.h>
-#include <sys/stat.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <map>
 #include <mutex>
 #include <sstream>
 
+#include "ground.h"
 #include "mathutil.h"
+#include "model_files.h"
 
 #ifndef WMR_MODEL_DIR
 #error "WMR_MODEL_DIR must point at models/"
@@ -55,44 +57,55 @@ std::string Num(double v) {
 
 UniqueMjData MakeData(const mjModel* m) { return UniqueMjData(mj_makeData(m), mj_deleteData); }
 
-// Modification time and size of a model file, so that a changed file is compiled again (empty:
-// the file cannot be read).
-std::string FileStamp(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) return std::string();
-  return std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec) + ":" +
-         std::to_string(st.st_size);
-}
-
-UniqueMjModel Compile(const std::string& path) {
-  char err[1000] = "";
-  tl_warning.clear();
-  UniqueMjModel m(nullptr, mj_deleteModel);
-  try {
-    m.reset(mj_loadXML(path.c_str(), nullptr, err, sizeof err));
-  } catch (const std::exception& e) {
-    throw ModelError(path + ": " + e.what());
-  }
-  if (!m) throw ModelError(path + ": cannot load the model: " + ExplainCompileError(err));
-  if (err[0]) throw ModelError(path + ": " + err);
-  return m;
-}
-
-// A private copy of the compiled model at `path`. The XML parser is not re-entrant, and parsing
-// and compiling cost tens of milliseconds: each file is compiled once per process (again if it
-// changes) and every plant gets a copy.
-UniqueMjModel LoadModel(const std::string& path) {
+// The compiled models of the process, by path. The XML parser is not re-entrant, and parsing and
+// compiling cost tens of milliseconds: each model is compiled once (again when any file it reads
+// changes: they are read, never blocking, for every plant) and every plant gets a copy; a pinned
+// one (ModelPin) is used whatever happens to its files.
+struct ModelCache {
   struct Compiled {
-    std::string stamp;
+    std::vector<ModelFile> files;
     UniqueMjModel model;
   };
-  static std::mutex load_mutex;
-  static std::map<std::string, Compiled> compiled;  // by path
-  std::lock_guard<std::mutex> lock(load_mutex);
-  const std::string stamp = FileStamp(path);
-  auto it = compiled.find(path);
-  if (it == compiled.end() || it->second.stamp != stamp || stamp.empty())
-    it = compiled.insert_or_assign(path, Compiled{stamp, Compile(path)}).first;
+  struct Pinned {
+    int holders;
+    UniqueMjModel model;
+    std::string identity;
+  };
+  std::mutex mutex;
+  std::map<std::string, Compiled> compiled;
+  std::map<std::string, Pinned> pinned;
+};
+
+ModelCache& Cache() {
+  static ModelCache cache;
+  return cache;
+}
+
+bool SameFiles(const std::vector<ModelFile>& a, const std::vector<ModelFile>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].path != b[i].path || a[i].text != b[i].text) return false;
+  return true;
+}
+
+// A private copy of the compiled model at `path`.
+UniqueMjModel LoadModel(const std::string& path) {
+  ModelCache& c = Cache();
+  {
+    std::lock_guard<std::mutex> lock(c.mutex);
+    if (const auto pin = c.pinned.find(path); pin != c.pinned.end()) {
+      UniqueMjModel copy(mj_copyModel(nullptr, pin->second.model.get()), mj_deleteModel);
+      if (!copy) throw ModelError(path + ": cannot copy the compiled model");
+      return copy;
+    }
+  }
+  std::vector<ModelFile> files = ReadModelFiles(path);
+  std::lock_guard<std::mutex> lock(c.mutex);
+  auto it = c.compiled.find(path);
+  if (it == c.compiled.end() || !SameFiles(it->second.files, files)) {
+    UniqueMjModel model = CompileModelFiles(path, files);
+    it = c.compiled.insert_or_assign(path, ModelCache::Compiled{std::move(files), std::move(model)}).first;
+  }
   UniqueMjModel copy(mj_copyModel(nullptr, it->second.model.get()), mj_deleteModel);
   if (!copy) throw ModelError(path + ": cannot copy the compiled model");
   return copy;
@@ -108,8 +121,8 @@ bool Same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, s
 
 }  // namespace
 
-ModelError::ModelError(std::vector<ModelProblem> problems)
-    : std::runtime_error(JoinMessages(problems)), problems_(std::move(problems)) {}
+ModelError::ModelError(std::vector<ModelProblem> problems, Cause cause)
+    : ExternalError(cause, JoinMessages(problems)), problems_(std::move(problems)) {}
 
 RobotParams RobotFromModel(const Scenario& s) {
   const std::string path = MujocoModelPath(s);
@@ -129,6 +142,33 @@ RobotParams RobotFromModel(const Scenario& s) {
   return r;
 }
 
+// The model is compiled from the bytes its identity hashes (they go to MuJoCo in memory), so
+// nothing changed under the compilation.
+ModelPin::ModelPin(const std::string& path) : path_(path) {
+  InstallHandlers();
+  ModelCache& c = Cache();
+  {
+    std::lock_guard<std::mutex> lock(c.mutex);
+    if (auto it = c.pinned.find(path); it != c.pinned.end()) {
+      ++it->second.holders;
+      identity_ = it->second.identity;
+      return;
+    }
+  }
+  const std::vector<ModelFile> files = ReadModelFiles(path);
+  UniqueMjModel m = CompileModelFiles(path, files);
+  std::lock_guard<std::mutex> lock(c.mutex);
+  auto [it, fresh] = c.pinned.emplace(path, ModelCache::Pinned{0, std::move(m), ModelIdentity(files)});
+  ++it->second.holders;
+  identity_ = it->second.identity;
+}
+
+ModelPin::~ModelPin() {
+  ModelCache& c = Cache();
+  std::lock_guard<std::mutex> lock(c.mutex);
+  if (auto it = c.pinned.find(path_); it != c.pinned.end() && --it->second.holders == 0) c.pinned.erase(it);
+}
+
 std::string MujocoModelPath(const Scenario& s) {
   return s.plant.model.empty() ? std::string(WMR_MODEL_DIR) + "/scene.xml" : s.plant.model;
 }
@@ -144,6 +184,28 @@ MujocoPlant::MujocoPlant(const Scenario& s) : m_(nullptr, mj_deleteModel), d_(nu
   SetFloor(s.plant, path);
   at_reference_ = s.plant.disturbance_point == PlantSpec::DisturbancePoint::kReference;
   SetInitialState(s.initial);
+  CheckGround(path);
+}
+
+// The robot stands on a floor under gravity (ground.h). A plant that fails here is never built:
+// it leaves no dangling pointer for the control callback.
+void MujocoPlant::CheckGround(const std::string& path) {
+  std::string why;
+  try {
+    why = GroundProblem(m_.get(), d_.get(), Robot());
+  } catch (...) {
+    tl_plant = nullptr;
+    throw;
+  }
+  if (!why.empty()) {
+    tl_plant = nullptr;
+    throw ModelError(path + ": " + why);
+  }
+  for (int w = 0; w < mjNWARNING; ++w) warnings_seen_[w] = d_->warning[w].number;
+}
+
+RobotBodies MujocoPlant::Robot() const {
+  return {chassis_, {m_->jnt_bodyid[parts_.wheel[0]], m_->jnt_bodyid[parts_.wheel[1]]}};
 }
 
 MujocoPlant::~MujocoPlant() {
@@ -419,6 +481,15 @@ void MujocoPlant::Step(const WheelTorques& tau, const Vec3& d, double /*dt*/) {
     return;
   }
   if (caster_rolling_ > 0) caster_load_ = CasterLoad();
+  if (WheelOnGround(m_.get(), d_.get(), Robot())) {
+    airborne_from_ = -1;
+  } else if (airborne_from_ < 0) {
+    airborne_from_ = t;
+  } else if (d_->time - airborne_from_ > kMaxAirborne) {
+    failure_ = "the robot lost ground contact: no driven wheel touched the floor from t = " + Num(airborne_from_) +
+               " s to t = " + Num(d_->time) + " s";
+    return;
+  }
   const double th = Heading();
   theta_unwrapped_ += WrapAngle(th - theta_last_);
   theta_last_ = th;
