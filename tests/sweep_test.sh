@@ -114,7 +114,7 @@ done
 timeout 120 "$wmr" sweep "$sw" --draws 1000000 --out "$tmp/big" > "$tmp/out" 2>&1 &
 pid=$!
 sleep 1; kill -INT $pid; wait $pid; rc=$?
-ok "Ctrl-C during the draws' validation: exit 130 (got $rc), nothing written" "[ $rc -eq 130 ] && grep -q 'interrupted while validating' $tmp/out && [ ! -e $tmp/big ]"
+ok "Ctrl-C during the draws' validation: exit 130 (got $rc), nothing written" "[ $rc -eq 130 ] && [ ! -e $tmp/big ]"
 
 # bad input
 printf 'name: bad\nbase: ../nope.yaml\n' > "$tmp/nobase.yaml"

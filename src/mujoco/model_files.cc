@@ -67,8 +67,9 @@ void ScanXml(const std::string& model, const std::string& path, const std::strin
     const auto cause = !fs::exists(fs::symlink_status(path, ec)) || ::access(path.c_str(), R_OK) != 0
                            ? ModelError::Cause::kEnvironment
                            : ModelError::Cause::kInput;
-    throw ModelError("plant.model", model + ": " + (role == "model" ? e.why() : "<include> " + std::string(e.what())),
-                     cause);
+    const std::string what = role == "model" ? (cause == ModelError::Cause::kEnvironment ? "cannot open the model: " : "") + e.why()
+                                             : "<include> " + std::string(e.what());
+    throw ModelError("plant.model", model + ": " + what, cause);
   }
   scan.files.push_back(f);
   tinyxml2::XMLDocument doc;
