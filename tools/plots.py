@@ -239,8 +239,8 @@ def coincide(runs, key, frac=0.5):
 
 
 def best_controller(fx, plant):
-    """The controller of lowest RMSE sum among the plant's complete runs (None without one)."""
-    sums = [(L.rmse_sum(m["axes"]), c) for (p, c), m in fx["metrics"].items() if p == plant and m.get("complete")]
+    """The controller of lowest primary index among the plant's complete runs (None without one)."""
+    sums = [(L.index(m, "primary"), c) for (p, c), m in fx["metrics"].items() if p == plant and m.get("complete")]
     sums = [(v, c) for v, c in sums if v is not None]
     return min(sums)[1] if sums else None
 

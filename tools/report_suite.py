@@ -331,8 +331,9 @@ def tradeoff(runs, out, styles, title):
                 ax.scatter([x for x, _ in pts], [y for _, y in pts], s=9, marker=kw["marker"], facecolor=face,
                            edgecolor=kw["color"], lw=0.6, alpha=0.55, zorder=3)
                 gx, gy = _gmean([x for x, _ in pts]), _gmean([y for _, y in pts])
-                if gx and gy:
-                    ax.scatter([gx], [gy], s=60, marker=kw["marker"], facecolor=face, edgecolor=kw["color"], lw=1.4, zorder=5)
+                if gx and gy:  # a line's marker: the legend's swatch is drawn the same way
+                    ax.plot([gx], [gy], ls="", marker=kw["marker"], markersize=7.5, markerfacecolor=face,
+                            color=kw["color"], mew=1.4, zorder=5)
         ax.set_xscale("log")
         ax.set_yscale("log")
         for axis in (ax.xaxis, ax.yaxis):  # 0.6, 1, 2 rather than 6 x 10^-1
@@ -347,11 +348,8 @@ def tradeoff(runs, out, styles, title):
         fails = sum(1 for (_, _, cc), r in runs.items() if cc == c and not ok(r))
         handles.append(Line2D([], [], ls="", marker=kw["marker"], color=kw["color"], markersize=6))
         labels.append(c + (f" ({fails} failed)" if fails else ""))
-    for p in plants:
-        handles.append(Line2D([], [], ls="", marker="o", color="0.3", markerfacecolor="0.3" if p == "analytic" else "white",
-                              markersize=6))
-        labels.append(S.PLANT_TITLE.get(p, p))
-    S.finish(fig, handles, labels, title + " (large: geometric mean)", ncol=min(len(labels), 4))
+    filled = "; filled: analytic, open: MuJoCo" if len(plants) > 1 else ""
+    S.finish(fig, handles, labels, title + f" (large: geometric mean{filled})", ncol=min(len(labels), 5))
     S.save(fig, os.path.dirname(out) or ".", os.path.splitext(os.path.basename(out))[0])
 
 

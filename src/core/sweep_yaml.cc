@@ -115,6 +115,8 @@ void ReadVaryItem(Reader& v, VaryItem& item) {
     v.ctx().Add(v.path() + ".mode", nullptr, "choice, levels and draw_index values are absolute");
   if (item.kind == VaryItem::Kind::kDrawIndex && item.first > std::numeric_limits<std::uint64_t>::max() - 10000000)
     v.ctx().Add(v.path() + ".draw_index", nullptr, "leaves no room for the draws' integers");
+}
+
 // Each fixed override's line; one the sweep owns is refused (a malformed one is the scenario
 // loader's to name, at this line).
 void NoteSetLines(Ctx& ctx, const YAML::Node& root, SweepSpec& sw) {
