@@ -96,7 +96,8 @@ j = json.load(open('out'))
 listed = {k for p in j['plants'] for k in p['keys']}
 keys = [k['key'] for k in j['scenario'] if k['key'].startswith('plant.')]
 mujoco = next(p['keys'] for p in j['plants'] if p['name'] == 'mujoco')
-sys.exit(not (keys and set(keys) <= listed and {'plant.wheel_friction', 'plant.caster_rolling'} <= set(mujoco)))\""
+covered = lambda k: k in listed or any(l.endswith('.*') and k.startswith(l[:-1]) for l in listed)
+sys.exit(not (keys and all(map(covered, keys)) and {'plant.wheel_friction', 'plant.caster_rolling'} <= set(mujoco)))\""
 run list
 ok "wmr list names them too" "grep -q 'plant.wheel_friction, plant.caster_rolling' out"
 

@@ -32,7 +32,7 @@ def box_data(lines):
     for k in keys:
         ok = [groups[k][d] for d in sorted(groups[k]) if groups[k][d]["complete"]]
         for p, _ in PANELS:
-            data[p].append([L.index(r, p) for r in ok])
+            data[p].append([v for v in (L.index(r, p) for r in ok) if v is not None])  # a run too short for it
         fails[k] = (len(groups[k]) - len(ok), len(groups[k]))
     return keys, data, fails
 
@@ -72,7 +72,7 @@ def log_limits(ax, vals):
 def panel(ax, keys, vals, fails, styles, rng):
     """One index on one plant: a box per controller; returns the panel's failure note."""
     filled = [i for i, v in enumerate(vals) if v]
-    box = ax.boxplot([vals[i] for i in filled], positions=[i + 1 for i in filled], patch_artist=True, widths=0.6,
+    box = {"boxes": []} if not filled else ax.boxplot([vals[i] for i in filled], positions=[i + 1 for i in filled], patch_artist=True, widths=0.6,
                      flierprops={"markersize": 2, "markeredgewidth": 0.5}, boxprops={"lw": 0.6},
                      whiskerprops={"lw": 0.6}, capprops={"lw": 0.6},
                      medianprops={"color": "k", "lw": 0.9})  # black: a coloured median would vanish in its box
@@ -96,19 +96,22 @@ def plot(lines, name, out, styles):
     import plot_style as S
     import numpy as np
     keys, data, fails = box_data(lines)
+    # an index no run has a value of (the primary index of runs shorter than its settling
+    # allowance) gets no row
+    panels = [(index, ylabel) for index, ylabel in PANELS if any(data[index])]
     plants = sorted({k[1] for k in keys}, key=L.plant_key)
-    fig, axes = S.figure("two" if len(plants) > 1 else "one", 1.3 * len(PANELS) + 0.9, len(PANELS), len(plants),
+    fig, axes = S.figure("two" if len(plants) > 1 else "one", 1.3 * len(panels) + 0.9, len(panels), len(plants),
                          squeeze=False, sharex="col", sharey="row")
     rng = np.random.default_rng(0)  # jitter of the failure markers, fixed
     for j, plant in enumerate(plants):
         cols = [i for i, k in enumerate(keys) if k[1] == plant]
-        for row, (index, ylabel) in enumerate(PANELS):
+        for row, (index, ylabel) in enumerate(panels):
             ax = axes[row, j]
             note = panel(ax, [keys[i] for i in cols], [data[index][i] for i in cols], fails, styles, rng)
             if row == 0:  # a failed draw fails every index: said once per plant
                 ax.set_title(f"{S.PLANT_TITLE.get(plant, plant)}; {note}", fontsize=S.MIN_PT)
             ax.set_ylabel(ylabel if j == 0 else "")
-    for row, (index, _) in enumerate(PANELS):  # one scale along a row: plants compared at a glance
+    for row, (index, _) in enumerate(panels):  # one scale along a row: plants compared at a glance
         log_limits(axes[row, 0], data[index])
         S.log_ticks(axes[row, 0], "y")
     n = max((v[1] for v in fails.values()), default=0)

@@ -678,7 +678,8 @@ std::vector<std::string> JoinLists(int argc, char** argv) {
     std::string arg = argv[i];
     const std::string opt = arg.substr(0, arg.find('='));
     const auto list = lists.find(opt);
-    if (list == lists.end() || (opt == arg && (i + 1 >= argc || argv[i + 1][0] == '-'))) {
+    // an empty name is passed on as given, to be refused as an unknown one
+    if (list == lists.end() || (opt == arg && (i + 1 >= argc || argv[i + 1][0] == '-' || argv[i + 1][0] == '\0'))) {
       out.push_back(arg);
       continue;
     }
