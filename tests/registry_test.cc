@@ -34,8 +34,9 @@ TEST(Registry, NamesAreUniqueAndEachBuildsItself) {
   EXPECT_EQ(ControllerNames().size(), seen.size());
 }
 
-// tools/tune.py draws each tuned gain log-uniformly in [g0/4, 4 g0] around its default g0 and
-// sets it with --set: every such value must be a valid scenario.
+// tools/tune.py searches each tuned gain in a log box around its default g0, [g0/10, 10 g0] widened
+// at most twice by 10 where an optimum touches it, and sets it with --set: every value of the
+// widest box, [g0/1000, 1000 g0], must be a valid scenario.
 TEST(Registry, EveryTunedGainIsAPositiveNumberValidOverTheSearchRange) {
   for (const auto& c : ControllerInfos()) {
     EXPECT_FALSE(c.tuned.empty()) << c.name;
@@ -45,7 +46,7 @@ TEST(Registry, EveryTunedGainIsAPositiveNumberValidOverTheSearchRange) {
       ASSERT_EQ(k->type, "number") << c.name << "." << key;
       const double g0 = std::stod(k->value);
       EXPECT_GT(g0, 0) << c.name << "." << key;
-      for (double g : {g0 / 4, g0 * 4}) {
+      for (double g : {g0 / 1000, g0 * 1000}) {
         const std::string set = "controllers." + c.name + "." + key + "=" + FormatDouble(g);
         EXPECT_NO_THROW(ParseScenario("", "t.yaml", {"controller=" + c.name, set})) << set;
       }

@@ -14,6 +14,7 @@ packages=(
   libmujoco-dev libmujoco-samples libqhull-dev libosmesa6-dev libglfw3-dev xvfb xauth
   libpng-dev ffmpeg python3 python3-matplotlib python3-numpy python3-scipy
   python3-dev pybind11-dev python3-pybind11 python3-pytest
+  python3-optuna
   clang valgrind time
   slurm-wlm munge parallel
 )

@@ -1,39 +1,52 @@
 #!/usr/bin/python3
-"""Tunes every controller by the same procedure and budget (configs/TUNING.md), in every cell of
-the factorial comparison: controller x FTDO (on, off) x structure (paper: as published;
-extended: heading-aligned second-layer weights and lateral guidance). Writes the scenario files
-of the factorial (configs/factorial/, generated), the gains of the as-published cells into
-configs/paper/line.yaml and sine.yaml between the tuned-gains markers (a controller whose code
-default uses the FTDO with it, the others without), and the record into configs/TUNING.md.
-Deterministic: the same seed gives the same gains. The controllers, their searched ("tuned") keys
-and the defaults the search is centred on come from `wmr list --json` (tools/wmr_list.py).
+"""Tunes every controller by the same procedure and budget (configs/TUNING.md) on the tuning suite
+(configs/suites/tuning/, analytic plant), in every cell of the factorial comparison: controller x
+FTDO (on, off) x structure (paper: as published; extended: heading-aligned second-layer weights and
+lateral guidance). The objective is the benchmark's primary index (metrics.json "primary", the RMS
+position error from 5 s, docs/benchmark.md) averaged over the suite; a failed run scores FAILED m.
+The optimiser (tools/tune_search.py): TPE in a log box, Nelder-Mead and a polish, the box widened
+where an optimum touches it. Every cell with seed 1; the benchmark entries (extended structure,
+each controller's published observer use) with every seed of --seeds, the best committed.
 
-    /usr/bin/python3 tools/tune.py [--wmr build/wmr] [--budget 150] [--seed 1] [--jobs 2] [--show]
+Writes configs/tuning/ (cells/, benchmark.yaml, seeds/, record.json), the factorial scenario files
+(configs/factorial/), the tuned-gains blocks of configs/paper/*.yaml (the as-published cells) and
+configs/TUNING.md. Deterministic: the same seeds give the same gains. Runs in process through the
+Python module (build/python), one worker process per job.
+
+    /usr/bin/python3 tools/tune.py [--jobs 2] [--seeds 1,2,3]       # the whole tuning
+    /usr/bin/python3 tools/tune.py --check                          # 100 local samples per committed gain set
+    /usr/bin/python3 tools/tune.py --controllers my --out my.yaml   # your controller, the same procedure
+    /usr/bin/python3 tools/tune.py --show                           # the plan from `wmr list`, nothing run
 """
 import argparse
 import concurrent.futures
+import glob
 import json
 import math
+import multiprocessing
 import os
-import random
 import re
 import resource
-import subprocess
 import sys
-import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import tune_search as S  # noqa: E402
 import wmr_list  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SCENARIOS = {"line": os.path.join(ROOT, "configs", "paper", "line.yaml"),
-             "sine": os.path.join(ROOT, "configs", "paper", "sine.yaml")}
-WRITE_TO = list(SCENARIOS.values())
-TUNE_ON = WRITE_TO  # both paper scenarios, analytic plant; the MuJoCo plant is held out
+SUITE = sorted(glob.glob(os.path.join(ROOT, "configs", "suites", "tuning", "*.yaml")))
+PAPER = {"line": os.path.join(ROOT, "configs", "paper", "line.yaml"),
+         "sine": os.path.join(ROOT, "configs", "paper", "sine.yaml")}
+WRITE_TO = list(PAPER.values())
 FACTORIAL_DIR = os.path.join(ROOT, "configs", "factorial")
+TUNING_DIR = os.path.join(ROOT, "configs", "tuning")
+RECORD = os.path.join(TUNING_DIR, "record.json")
+BENCHMARK = os.path.join(TUNING_DIR, "benchmark.yaml")
 BEGIN = "# --- tuned gains: tools/tune.py writes this block (configs/TUNING.md); do not edit by hand ---"
 END = "# --- end of tuned gains ---"
+FAILED = 20.0  # [m] a failed run's score: limits.max_position_error, above any complete run's index
+CHECK_TARGET = 0.02  # --check: no controller should improve by more than 2 %
 
 # The structures of the factorial. Fixed, not searched: the extension's guidance gain is the one
 # results/ahftsmc.md measures.
@@ -42,23 +55,32 @@ STRUCTURES = {"paper": {"heading_aligned": False, "lateral_gain": 0.0},
               "extended": {"heading_aligned": True, "lateral_gain": LATERAL_GAIN}}
 OBSERVER = {"ftdo": True, "noftdo": False}
 CELLS = [(st, ob) for st in STRUCTURES for ob in OBSERVER]
-RANGE = 4.0  # each gain log-uniform in [g0 / RANGE, g0 * RANGE]
+
+
+def cell_name(structure, observer):
+    return f"{structure}-{observer}"
 
 
 def space(lst):
-    """{controller: {searched key: the code default its range is centred on}}, in `wmr list` order.
-    The key order is the order of the random draws, so it is part of the result. What is not
-    searched (ahftsmc's Table 2 values, structure, switching, observer use) is not in "tuned"."""
+    """{controller: {searched key: the code default the box is centred on}}, in `wmr list` order.
+    What is not searched (ahftsmc's Table 2 values, structure, switching, observer use) is not in
+    "tuned"."""
     return {c["name"]: {k: wmr_list.default(c, k) for k in c["tuned"]} for c in wmr_list.controllers(lst)}
+
+
+def uses_observer(c):
+    return wmr_list.has_key(c, "use_observer") and wmr_list.default(c, "use_observer") is True
 
 
 def published(lst):
     """The cell each controller is published in: paper structure, with the FTDO if its code default
     uses it (the paper's AHFTSMC has its FTDO, the baselines none)."""
-    def observer(c):
-        uses = wmr_list.has_key(c, "use_observer") and wmr_list.default(c, "use_observer") is True
-        return "ftdo" if uses else "noftdo"
-    return {c["name"]: ("paper", observer(c)) for c in wmr_list.controllers(lst)}
+    return {c["name"]: ("paper", "ftdo" if uses_observer(c) else "noftdo") for c in wmr_list.controllers(lst)}
+
+
+def benchmark(lst):
+    """The benchmark entries: the extended structure with each controller's published observer use."""
+    return {c["name"]: ("extended", "ftdo" if uses_observer(c) else "noftdo") for c in wmr_list.controllers(lst)}
 
 
 def yaml_value(v):
@@ -83,28 +105,138 @@ def cell_sets(entry, structure, observer):
     return sets
 
 
-def evaluate(wmr, controller, gains, fixed, workdir, tag):
-    """Objective: sum over the paper's two scenarios (analytic plant) of RMSE x + y + theta."""
-    total = 0.0
-    for i, config in enumerate(TUNE_ON):
-        out = os.path.join(workdir, f"{controller}-{tag}-{i}")
-        cmd = [wmr, "run", config, "--controller", controller, "--plant", "analytic", "--out", out,
-               "--force", "--quiet"]
-        for k, v in fixed.items():
-            cmd += ["--set", f"{k}={yaml_value(v)}"]
-        for k, v in gains.items():
-            cmd += ["--set", f"controllers.{controller}.{k}={yaml_value(v)}"]
-        res = subprocess.run(cmd, capture_output=True, text=True)
-        path = os.path.join(out, "metrics.json")
-        if res.returncode == 2 or not os.path.exists(path):
-            sys.exit(f"tune: {' '.join(cmd)} failed:\n{res.stderr}")
-        with open(path) as f:
-            m = json.load(f)
-        if not m["complete"]:
-            return math.inf
-        total += sum(m["axes"][a]["rmse"] for a in ("x", "y", "theta"))
-    return total
+def plan(lst):
+    """What a tuning derives from `wmr list`: the search space, the published and benchmark cells,
+    every cell's --set overrides and the budget per controller (--show prints it)."""
+    return {"space": space(lst), "published": published(lst), "benchmark": benchmark(lst),
+            "cell_sets": {f"{st}/{ob}": {c["name"]: cell_sets(c, st, ob) for c in wmr_list.controllers(lst)}
+                          for st, ob in CELLS},
+            "budget": {c: S.budget(len(sp)) for c, sp in space(lst).items()}}
 
+
+# ---------------------------------------------------------------------------------------------
+# the objective, in a worker process
+
+_WMR = None
+
+
+def wmr_module():
+    global _WMR
+    if _WMR is None:
+        sys.path.insert(0, os.environ.get("WMR_PYTHON", os.path.join(ROOT, "build", "python")))
+        import wmr
+        _WMR = wmr
+    return _WMR
+
+
+class SuiteObjective:
+    """Mean over the suite of the primary index of `controller` (analytic plant) with the
+    overlays, the fixed --set overrides and the gains; a failed run scores FAILED."""
+
+    def __init__(self, controller, fixed=None, overlays=(), suite=None):
+        wmr = wmr_module()
+        sets = {k: yaml_value(v) for k, v in (fixed or {}).items()}
+        self.controller, self.failed = controller, 0  # failed: evaluations with a failed run
+        self.base = [wmr.load_scenario(f, sets=sets, overlays=list(overlays)) for f in (suite or SUITE)]
+
+    def score(self, s):
+        r = wmr_module().run(s, plant="analytic", controller=self.controller)
+        v = r.metrics["primary"]["value"]
+        return v if r.complete and v is not None else FAILED
+
+    def __call__(self, gains):
+        sets = {f"controllers.{self.controller}.{k}": yaml_value(v) for k, v in gains.items()}
+        scores = [self.score(s.with_sets(sets) if sets else s) for s in self.base]
+        self.failed += any(x == FAILED for x in scores)
+        return sum(scores) / len(scores)
+
+
+def run_study(task):
+    """One (cell, controller, seed): tune_search.tune on the suite objective."""
+    obj = SuiteObjective(task["controller"], task["fixed"])
+    t0 = time.process_time()
+    out = S.tune(obj, task["g0"], task["seed"])
+    out.update(cell=task["cell"], controller=task["controller"], seed=task["seed"], keys=len(task["g0"]),
+               budget=S.budget(len(task["g0"])), cpu_s=time.process_time() - t0, failed_evaluations=obj.failed)
+    return out
+
+
+def run_check(task):
+    """--check of one committed gain set, read back from its overlay file through wmr."""
+    gains = read_gains(task["overlay"], task["controller"], task["keys"])
+    obj = SuiteObjective(task["controller"], overlays=[task["overlay"]])
+    out = S.check(obj, gains, f"{task['cell']}:{task['controller']}")
+    out.update(cell=task["cell"], controller=task["controller"])
+    return out
+
+
+def run_objective(task):
+    """The suite objective of the gains an overlay commits (the previous tuning's, for the record)."""
+    return SuiteObjective(task["controller"], overlays=[task["overlay"]])({})
+
+
+def read_gains(overlay, controller, keys):
+    s = wmr_module().load_scenario(SUITE[0], overlays=[overlay])
+    return {k: float(s[f"controllers.{controller}.{k}"]) for k in keys}
+
+
+def pool_map(fn, tasks, jobs, label):
+    """fn over tasks in worker processes; results in task order, progress on stdout."""
+    out = [None] * len(tasks)
+    order = sorted(range(len(tasks)), key=lambda i: -len(tasks[i].get("g0", ())))  # longest first
+    ctx = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=ctx) as pool:
+        futures = {pool.submit(fn, tasks[i]): i for i in order}
+        for n, fut in enumerate(concurrent.futures.as_completed(futures), 1):
+            i = futures[fut]
+            out[i] = fut.result()
+            t = tasks[i]
+            print(f"tune: {label} {n}/{len(tasks)}: {t.get('cell', '')} {t['controller']}"
+                  + (f" seed {t['seed']}" if "seed" in t else "")
+                  + (f": {out[i]['best']:.6g} m after {out[i]['evaluations']} evaluations"
+                     if isinstance(out[i], dict) and "best" in out[i] else ""),
+                  flush=True)
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# what runs
+
+def study_tasks(lst, seeds, only=None):
+    """Every cell with seed 1, the benchmark entries with every seed; `only`: those controllers'
+    benchmark entries alone."""
+    sp, bench, tasks = space(lst), benchmark(lst), []
+    for st, ob in ([] if only else CELLS):
+        for c in sp:
+            tasks.append({"cell": cell_name(st, ob), "controller": c, "seed": seeds[0], "g0": sp[c],
+                          "fixed": cell_sets(wmr_list.entry(lst, c), st, ob)})
+    for c, (st, ob) in bench.items():
+        if only and c not in only:
+            continue
+        for seed in (seeds if only else seeds[1:]):
+            tasks.append({"cell": cell_name(st, ob), "controller": c, "seed": seed, "g0": sp[c],
+                          "fixed": cell_sets(wmr_list.entry(lst, c), st, ob)})
+    return tasks
+
+
+def committed(studies, lst, seeds):
+    """The gains to commit: every cell's seed-1 study; per benchmark entry the best over the seeds
+    (by the tuning objective; a tie goes to the lower seed); each seed's own benchmark gains."""
+    by = {(r["cell"], r["controller"], r["seed"]): r for r in studies}
+    cells = {(st, ob): {c: by[(cell_name(st, ob), c, seeds[0])] for c in space(lst)} for st, ob in CELLS
+             if all((cell_name(st, ob), c, seeds[0]) in by for c in space(lst))}
+    bench, per_seed = {}, {s: {} for s in seeds}
+    for c, (st, ob) in benchmark(lst).items():
+        runs = [by[(cell_name(st, ob), c, s)] for s in seeds if (cell_name(st, ob), c, s) in by]
+        if runs:
+            bench[c] = min(runs, key=lambda r: (r["best"], r["seed"]))
+            for r in runs:
+                per_seed[r["seed"]][c] = r
+    return cells, bench, per_seed
+
+
+# ---------------------------------------------------------------------------------------------
+# the files
 
 def strip_tuned(text):
     return re.sub(re.escape(BEGIN) + r".*?" + re.escape(END) + r"\n?", "", text, flags=re.S).rstrip("\n") + "\n"
@@ -125,26 +257,6 @@ def flow(tree):
     return "{" + ", ".join(f"{k}: {flow(v) if isinstance(v, dict) else yaml_value(v)}" for k, v in tree.items()) + "}"
 
 
-def tune_cell(pool, a, work, lst, structure, observer):
-    """Every controller in one cell: the defaults plus a.budget samples, the best wins."""
-    out = {}
-    for controller, sp in space(lst).items():
-        fixed = cell_sets(wmr_list.entry(lst, controller), structure, observer)
-        rng = random.Random(a.seed)  # the same stream of draws for every controller and cell
-        candidates = [dict(sp)]
-        for _ in range(a.budget):
-            candidates.append({k: float(f"{g0 * RANGE ** rng.uniform(-1, 1):.4g}") for k, g0 in sp.items()})
-        tag = f"{structure}-{observer}"
-        scores = list(pool.map(lambda ic: evaluate(a.wmr, controller, ic[1], fixed, work, f"{tag}-{ic[0]}"),
-                               enumerate(candidates)))
-        best = min(range(len(candidates)), key=lambda i: scores[i])
-        out[controller] = {"default": scores[0], "best": scores[best], "gains": candidates[best],
-                           "failed": sum(math.isinf(sc) for sc in scores)}
-        print(f"tune: {structure}/{observer}: {controller}: objective {scores[0]:.4f} (default) -> "
-              f"{scores[best]:.4f}", flush=True)
-    return out
-
-
 def controllers_block(cell_results, structure_of, lst):
     """The controllers: mapping with each controller's gains and its cell's structure keys."""
     lines = ["controllers:"]
@@ -153,6 +265,24 @@ def controllers_block(cell_results, structure_of, lst):
         tree = nested({**r["gains"], **cell_keys(wmr_list.entry(lst, controller), structure, observer)})
         lines.append(f"  {controller}: {flow(tree)}")
     return lines
+
+
+def overlay_text(what, entries, lst):
+    """An overlay file: entries {controller: study} in the cells `what` names ({controller: cell})."""
+    structures = {st for st, _ in what.values()}
+    assert len(structures) == 1, "one overlay, one structure (one guidance gain)"
+    st = structures.pop()
+    results = {cell: {} for cell in set(what.values())}
+    for c, cell in what.items():
+        results[cell][c] = entries[c]
+    return [f"guidance: {{lateral_gain: {yaml_value(STRUCTURES[st]['lateral_gain'])}}}"] + \
+        controllers_block(results, what, lst)
+
+
+def overlay_file(head, what, entries, lst):
+    return "\n".join(["# Generated by tools/tune.py (configs/TUNING.md); do not edit by hand."] + head +
+                     ["# An overlay: build/wmr compare configs/suites/test/*.yaml --overlay THIS_FILE", ""] +
+                     overlay_text(what, entries, lst)) + "\n"
 
 
 def factorial_file(base_text, scenario_name, structure, observer, cell, lst):
@@ -167,17 +297,14 @@ def factorial_file(base_text, scenario_name, structure, observer, cell, lst):
     return "\n".join(head) + "\n" + body + "\n" + "\n".join(block) + "\n", name
 
 
-def plan(lst):
-    """What a tuning derives from `wmr list`: the search space, the published cells and every
-    cell's --set overrides (--show prints it)."""
-    return {"space": space(lst), "published": published(lst),
-            "cell_sets": {f"{st}/{ob}": {c["name"]: cell_sets(c, st, ob) for c in wmr_list.controllers(lst)}
-                          for st, ob in CELLS}}
+def read_text(path):
+    with open(path) as f:
+        return f.read()
 
 
 def read_originals():
-    """The paper scenario files, checked before minutes of tuning."""
-    originals = {p: open(p).read() for p in WRITE_TO}
+    """The paper scenario files, checked before any tuning."""
+    originals = {p: read_text(p) for p in WRITE_TO}
     for p, text in originals.items():
         if re.search(r"^guidance:", strip_tuned(text), flags=re.M):
             sys.exit(f"tune: {os.path.relpath(p, ROOT)} has its own guidance: section; the factorial sets it")
@@ -186,113 +313,386 @@ def read_originals():
     return originals
 
 
+def cell_path(st, ob):
+    return os.path.join(TUNING_DIR, "cells", cell_name(st, ob) + ".yaml")
+
+
+def seed_path(seed):
+    return os.path.join(TUNING_DIR, "seeds", f"benchmark-seed{seed}.yaml")
+
+
+def output_texts(originals, cells, bench, per_seed, lst):
+    """{path: text}: the overlays, the paper scenarios with their published cells' gains, every
+    factorial file."""
+    out = {}
+    for (st, ob), cell in cells.items():
+        out[cell_path(st, ob)] = overlay_file(
+            [f"# Factorial cell: structure {st}, FTDO {'on' if OBSERVER[ob] else 'off'}; every controller tuned "
+             "for this cell on the tuning suite."], {c: (st, ob) for c in cell}, cell, lst)
+    bench_cells = benchmark(lst)
+    head = ["# Benchmark entries: the extended structure, each controller with its published observer use",
+            "# (ahftsmc with its FTDO, the others without); per controller the best tuning seed."]
+    out[BENCHMARK] = overlay_file(head, {c: bench_cells[c] for c in bench}, bench, lst)
+    for seed, entries in per_seed.items():
+        if entries:
+            out[seed_path(seed)] = overlay_file(
+                [f"# Benchmark entries as tuning seed {seed} alone found them (configs/tuning/benchmark.yaml has the best)."],
+                {c: bench_cells[c] for c in entries}, entries, lst)
+    block = [BEGIN] + controllers_block(cells, published(lst), lst) + [END]
+    for p in WRITE_TO:
+        out[p] = strip_tuned(originals[p]) + "\n" + "\n".join(block) + "\n"
+    for key, path in PAPER.items():
+        scenario_name = re.search(r"^name: (.*)$", originals[path], flags=re.M).group(1).strip()
+        for st, ob in CELLS:
+            text, _ = factorial_file(originals[path], scenario_name, st, ob, cells[(st, ob)], lst)
+            out[os.path.join(FACTORIAL_DIR, f"{key}-{st}-{ob}.yaml")] = text
+    return out
+
+
 def write_files(texts):
     for p, text in texts.items():
-        with open(p, "w") as f:
+        os.makedirs(os.path.dirname(p), exist_ok=True)
+        tmp = p + ".tmp"
+        with open(tmp, "w") as f:
             f.write(text)
+        os.replace(tmp, p)
 
 
-def tune_all(a, lst, originals):
-    """Every cell, against the files without their previous tuned block (restored on any error).
-    Returns the results, the CPU seconds of the runs and the wall seconds."""
-    write_files({p: strip_tuned(text) for p, text in originals.items()})
-    results = {}
-    wall0, cpu0 = time.monotonic(), resource.getrusage(resource.RUSAGE_CHILDREN)
-    try:
-        with tempfile.TemporaryDirectory() as work, concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
-            for structure, observer in CELLS:
-                results[(structure, observer)] = tune_cell(pool, a, work, lst, structure, observer)
-    except BaseException:
-        write_files(originals)
-        raise
-    cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpu = (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)
-    return results, cpu, time.monotonic() - wall0
+# ---------------------------------------------------------------------------------------------
+# the check and the record
+
+def committed_sets(lst):
+    """[(name, overlay path, {controller: searched keys})]: every committed gain set."""
+    sp = space(lst)
+    out = [(cell_name(st, ob), cell_path(st, ob), sp) for st, ob in CELLS]
+    return out + [("benchmark", BENCHMARK, sp)]
 
 
-def output_texts(originals, results, lst):
-    """{path: text}: the paper scenarios with their published cells' gains, and every factorial file."""
-    block = [BEGIN] + controllers_block(results, published(lst), lst) + [END]
-    outputs = {p: strip_tuned(originals[p]) + "\n" + "\n".join(block) + "\n" for p in WRITE_TO}
-    for key, path in SCENARIOS.items():
-        scenario_name = re.search(r"^name: (.*)$", originals[path], flags=re.M).group(1).strip()
-        for structure, observer in CELLS:
-            text, _ = factorial_file(originals[path], scenario_name, structure, observer,
-                                     results[(structure, observer)], lst)
-            outputs[os.path.join(FACTORIAL_DIR, f"{key}-{structure}-{observer}.yaml")] = text
-    return outputs
+def check_tasks(lst):
+    return [{"cell": name, "overlay": path, "controller": c, "keys": list(keys)}
+            for name, path, sp in committed_sets(lst) if os.path.exists(path) for c, keys in sp.items()]
+
+
+def check_summary(results):
+    """The check's rows and, per controller, the largest improvement over the committed sets."""
+    rows = [{k: r[k] for k in ("cell", "controller", "objective", "best_sample", "improvement")} for r in results]
+    largest = {}
+    for r in rows:
+        if r["controller"] not in largest or r["improvement"] > largest[r["controller"]]["improvement"]:
+            largest[r["controller"]] = {"improvement": r["improvement"], "cell": r["cell"]}
+    return {"samples": S.CHECK_SAMPLES, "factor": S.CHECK_FACTOR, "target": CHECK_TARGET, "rows": rows,
+            "largest": largest, "converged": all(v["improvement"] <= CHECK_TARGET for v in largest.values())}
+
+
+def previous_objectives(lst, jobs):
+    """The objective of the gains committed before this tuning, where overlays exist (kept in the
+    record from the first tuning on, so a rerun reproduces it)."""
+    tasks = [{"cell": name, "overlay": path, "controller": c}
+             for name, path, sp in committed_sets(lst) if os.path.exists(path) for c in sp]
+    values = pool_map(run_objective, tasks, jobs, "previous gains") if tasks else []
+    out = {}
+    for t, v in zip(tasks, values):
+        out.setdefault(t["cell"], {})[t["controller"]] = v
+    return out
+
+
+STUDY_KEYS = ("cell", "controller", "seed", "keys", "budget", "evaluations", "default", "best", "gains",
+              "improvement_last_20pct", "curve", "boxes", "widenings", "edge_final", "failed_evaluations")
+
+
+def optuna_version():
+    return S.optuna.__version__
+
+
+def scipy_version():
+    return S.scipy.__version__
+
+
+def make_record(a, lst, seeds, studies, cells, bench, previous, check, cost):
+    return {
+        "procedure": {
+            "suite": [os.path.relpath(f, ROOT) for f in SUITE], "plant": "analytic",
+            "objective": "mean over the suite of metrics.json primary.value (RMS position error from 5 s) [m]",
+            "failed_run_score_m": FAILED, "box0": S.BOX0, "edge_margin": S.EDGE_MARGIN, "widen": S.WIDEN,
+            "max_widenings": S.MAX_WIDENINGS, "significant_digits": S.SIG, "seeds": seeds, "budget_scale": a.scale,
+            "optuna": optuna_version(), "scipy": scipy_version(),
+            "budget_per_key": {"tpe": S.TPE_PER_KEY, "nelder_mead": S.NM_PER_KEY, "polish_per_round": S.POLISH_PER_KEY,
+                               "polish_rounds": S.POLISH_ROUNDS, "polish_stop": S.POLISH_STOP},
+            "cells": [cell_name(st, ob) for st, ob in CELLS],
+            "benchmark": {c: cell_name(*cell) for c, cell in benchmark(lst).items()}},
+        "studies": [{k: r[k] for k in STUDY_KEYS} for r in studies],
+        "committed": {"cells": {cell_name(*cell): {c: {"seed": r["seed"], "objective": r["best"]} for c, r in rs.items()}
+                                for cell, rs in cells.items()},
+                      "benchmark": {c: {"seed": r["seed"], "objective": r["best"]} for c, r in bench.items()}},
+        "previous": previous, "check": check, "cost": cost}
+
+
+def consistency(record):
+    """Each committed overlay, run through wmr, must score what its study found: [messages]."""
+    want = dict(((cell, c), v["objective"]) for cell, rs in record["committed"]["cells"].items() for c, v in rs.items())
+    want.update((("benchmark", c), v["objective"]) for c, v in record["committed"]["benchmark"].items())
+    return [f"{r['cell']} {r['controller']}: the overlay scores {r['objective']!r}, the study found "
+            f"{want[(r['cell'], r['controller'])]!r}" for r in record["check"]["rows"]
+            if (r["cell"], r["controller"]) in want and r["objective"] != want[(r["cell"], r["controller"])]]
+
+
+def print_check(check):
+    print(f"tune --check: {check['samples']} samples per committed gain set, each gain x{check['factor']:g}^u, "
+          f"u uniform in [-1, 1]; largest improvement of the objective per controller (target: at most "
+          f"{100 * check['target']:g} %):")
+    for c, v in check["largest"].items():
+        print(f"  {c:10s} {100 * v['improvement']:6.2f} %  ({v['cell']})")
+    print("tune --check: " + ("converged" if check["converged"] else "NOT converged: raise the budget and retune"))
+
+
+# ---------------------------------------------------------------------------------------------
+# configs/TUNING.md, generated from the record
+
+def pct(x):
+    return f"{100 * x:.2f} %"
+
+
+def procedure_lines(rec, lst):
+    p, b = rec["procedure"], rec["procedure"]["budget_per_key"]
+    cost = rec["cost"]
+    L = ["## Procedure, the same for every controller and every cell", "",
+         "- Suite: " + ", ".join(f"`{f}`" for f in p["suite"]) + " ([configs/suites/README.md](suites/README.md)),",
+         "  analytic plant, 20 s each. Held out: the test suite (`configs/suites/test/`), on which the",
+         "  benchmark's verdict is computed, and the MuJoCo plant.",
+         "- Objective: the mean over the suite of the benchmark's primary index, the RMS Euclidean",
+         "  position error from 5 s (m, [docs/benchmark.md](../docs/benchmark.md)). A failed run",
+         f"  (divergence) scores {p['failed_run_score_m']:g} m, the divergence bound `limits.max_position_error`,",
+         "  more than any complete run can score.",
+         "- Cells: the factorial is controller x FTDO (on: `use_observer: true`, the estimate compensated",
+         "  in the law; off) x structure (`paper`: the published constant second-layer weights, no",
+         "  guidance; `extended`: `second_layer.heading_aligned: true` and",
+         f"  `guidance.lateral_gain: {LATERAL_GAIN:g}`). Every cell is tuned on its own. The benchmark entries",
+         "  are the extended structure with each controller's published observer use: " +
+         ", ".join(f"{c} in {cell}" for c, cell in p["benchmark"].items()) + ".",
+         "- Search, per controller, cell and seed (`tools/tune_search.py`), n = the number of searched gains:",
+         f"  1. a log box [g0 / {p['box0']:g}, {p['box0']:g} g0] around each gain's code default g0; optuna's "
+         f"({p['optuna']}) TPE",
+         f"     sampler (multivariate, seeded) for {b['tpe']} n evaluations, the defaults first;",
+         f"  2. Nelder-Mead (scipy {p['scipy']}) in the logarithms of the gains from the best, {b['nelder_mead']} n evaluations at most;",
+         f"  3. a polish: rounds of {b['polish_per_round']} n random steps around the incumbent, up to x/2 and x/1.25",
+         f"     alternately, until a x/2 round improves by less than {100 * b['polish_stop']:g} % (at most {b['polish_rounds']} rounds);",
+         f"  4. a result within {100 * p['edge_margin']:g} % of the box's log-width from a bound widens that bound",
+         f"     {p['widen']:g}x, and steps 1-3 run again from it (at most {p['max_widenings']} times).",
+         f"  Every gain is rounded to {p['significant_digits']} significant digits before it is evaluated.",
+         "- Seeds: every cell with seed " + str(p["seeds"][0]) + "; the benchmark entries with seeds " +
+         ", ".join(map(str, p["seeds"])) + ", the best by the objective committed (`configs/tuning/benchmark.yaml`;",
+         "  each seed's own in `configs/tuning/seeds/`). The factorial cells keep seed " + str(p["seeds"][0]) +
+         " for every controller,",
+         "  so within the factorial every controller had the same effort.",
+         "- Searched: the gains below. Not searched, for anyone: structure (second-layer weights eta,",
+         "  switching function and boundary layer, observer use, guidance gain) and ahftsmc's values fixed",
+         "  by the paper's Table 2 (c2 = c3 = c5 = c6 = 2.5, c8 = 1.2, alpha_x = 2.1).",
+         "- Frozen: the same gains for every scenario and both plants.",
+         f"- Cost of this tuning: {cost['evaluations']} evaluations ({cost['runs']} runs of 20 s simulated), "
+         f"{cost['cpu_s']:.0f} s of CPU time, {cost['wall_s']:.0f} s wall with {cost['jobs']} worker processes.", "",
+         "| controller | searched gains n | evaluations per box, at most |", "|---|---|---|"]
+    for c, sp in space(lst).items():
+        L.append(f"| {c} | {len(sp)} | {S.budget(len(sp))['at_most']} |")
+    return L + [""]
+
+
+def cell_lines(rec):
+    prev = rec.get("previous") or {}
+    L = ["## Result per cell (seed " + str(rec["procedure"]["seeds"][0]) + ")", "",
+         "Objective in m. Previous gains: those committed before this tuning (random search on the paper's",
+         "two scenarios by the whole-run RMSE x + y + theta), scored by today's objective.", "",
+         "| cell | controller | objective, defaults | objective, previous gains | objective, tuned | evaluations "
+         "| box widened | on an edge at the end | improvement over the last 20 % |", "|---|---|---|---|---|---|---|---|---|"]
+    seed = rec["procedure"]["seeds"][0]
+    for r in rec["studies"]:
+        if r["seed"] != seed or r["cell"] not in rec["committed"]["cells"]:
+            continue
+        before = prev.get(r["cell"], {}).get(r["controller"])
+        widened = "; ".join(f"{k} {side}" for b in r["boxes"][:-1] for k, side in b["edges"]) or "no"
+        edge = ", ".join(f"{k} {side}" for k, side in r["edge_final"]) or "no"
+        L.append(f"| {r['cell']} | {r['controller']} | {r['default']:.5g} | "
+                 f"{'' if before is None else f'{before:.5g}'} | {r['best']:.5g} | {r['evaluations']} | {widened} | "
+                 f"{edge} | {pct(r['improvement_last_20pct'])} |")
+    return L + [""]
+
+
+def seed_lines(rec):
+    seeds = rec["procedure"]["seeds"]
+    by = {(r["cell"], r["controller"], r["seed"]): r for r in rec["studies"]}
+    L = ["## Benchmark entries over the tuning seeds", "",
+         "| controller | cell | " + " | ".join(f"seed {s}" for s in seeds) + " | committed | spread (max - min) / min |",
+         "|---|---|" + "---|" * len(seeds) + "---|---|"]
+    best_by_seed = {s: {} for s in seeds}
+    for c, cell in rec["procedure"]["benchmark"].items():
+        vals = [by[(cell, c, s)]["best"] if (cell, c, s) in by else None for s in seeds]
+        got = [v for v in vals if v is not None]
+        for s, v in zip(seeds, vals):
+            if v is not None:
+                best_by_seed[s][c] = v
+        com = rec["committed"]["benchmark"].get(c)
+        spread = (max(got) - min(got)) / min(got) if got and min(got) > 0 else 0.0
+        L.append(f"| {c} | {cell} | " + " | ".join("" if v is None else f"{v:.5g}" for v in vals) +
+                 f" | {com['objective']:.5g} (seed {com['seed']}) | {pct(spread)} |")
+    L.append("")
+    firsts = {s: min(v, key=v.get) for s, v in best_by_seed.items() if v}
+    L.append("Best benchmark entry by the tuning objective, per seed: " +
+             ", ".join(f"seed {s}: {c}" for s, c in firsts.items()) +
+             (" (the same for every seed)." if len(set(firsts.values())) == 1 else " (it differs between seeds)."))
+    return L + [""]
+
+
+def verdict_lines(rec):
+    """Which benchmark entry is best on the tuning objective, with the previous gains and now."""
+    L = ["## The benchmark entries on the tuning objective", ""]
+    now = {c: v["objective"] for c, v in rec["committed"]["benchmark"].items()}
+    before = (rec.get("previous") or {}).get("benchmark") or {}
+    for label, vals in (("previous gains", before), ("tuned", now)):
+        if vals:
+            order = sorted(vals, key=lambda c: (vals[c], c))
+            L.append(f"- {label}: " + ", ".join(f"{c} {vals[c]:.5g}" for c in order) + f" m (best: {order[0]}).")
+    return L + [""]
+
+
+def check_lines(rec):
+    ch = rec["check"]
+    L = ["## Convergence check (`tools/tune.py --check`)", "",
+         f"{ch['samples']} samples per committed gain set (every cell and the benchmark entries), each gain",
+         f"multiplied by {ch['factor']:g}^u with u uniform in [-1, 1] independently, the same objective. The largest",
+         f"relative improvement found, per controller (target: at most {pct(ch['target'])}):", "",
+         "| controller | largest improvement | in |", "|---|---|---|"]
+    for c, v in ch["largest"].items():
+        L.append(f"| {c} | {pct(v['improvement'])} | {v['cell']} |")
+    L += ["", "Converged by this target: " + ("yes." if ch["converged"] else "**no**."), ""]
+    return L
+
+
+def gains_lines(rec, lst):
+    L = ["## Tuned gains (also in the configs)", ""]
+    by = {(r["cell"], r["controller"], r["seed"]): r for r in rec["studies"]}
+    for cell, rs in rec["committed"]["cells"].items():
+        for c, v in rs.items():
+            g = by[(cell, c, v["seed"])]["gains"]
+            L.append(f"- {cell}, `{c}`: " + ", ".join(f"{k} = {x:g}" for k, x in g.items()))
+    for c, v in rec["committed"]["benchmark"].items():
+        g = by[(rec["procedure"]["benchmark"][c], c, v["seed"])]["gains"]
+        L.append(f"- benchmark (seed {v['seed']}), `{c}`: " + ", ".join(f"{k} = {x:g}" for k, x in g.items()))
+    return L + [""]
+
+
+def tuning_md(rec, lst):
+    L = ["# How the controllers' gains were tuned", "",
+         "Generated by `/usr/bin/python3 tools/tune.py` from `configs/tuning/record.json` (not part of",
+         "`tools/run.sh`: the gains are committed in `configs/tuning/`, `configs/factorial/*.yaml` and",
+         "`configs/paper/*.yaml`, and the same command with the same seeds reproduces them).",
+         "`tools/tune.py --check` repeats the convergence check below.", ""]
+    L += procedure_lines(rec, lst) + cell_lines(rec) + seed_lines(rec) + verdict_lines(rec) + check_lines(rec)
+    L += gains_lines(rec, lst)
+    return "\n".join(L)
+
+
+# ---------------------------------------------------------------------------------------------
+# the modes
+
+def tune_all(a, lst, seeds):
+    originals = read_originals()
+    wall0 = time.monotonic()
+    old = json.loads(read_text(RECORD)) if os.path.exists(RECORD) else {}
+    previous = old.get("previous") or previous_objectives(lst, a.jobs)
+    studies = pool_map(run_study, study_tasks(lst, seeds), a.jobs, "study")
+    cells, bench, per_seed = committed(studies, lst, seeds)
+    texts = output_texts(originals, cells, bench, per_seed, lst)  # every text first, then the files
+    for folder in (FACTORIAL_DIR, os.path.join(TUNING_DIR, "seeds")):
+        for old_file in glob.glob(os.path.join(folder, "*.yaml")):
+            if old_file not in texts:
+                os.remove(old_file)
+    write_files(texts)
+    check = check_summary(pool_map(run_check, check_tasks(lst), a.jobs, "check"))
+    usage = [resource.getrusage(w) for w in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)]
+    evaluations = sum(r["evaluations"] for r in studies)
+    cost = {"wall_s": time.monotonic() - wall0, "cpu_s": sum(u.ru_utime + u.ru_stime for u in usage),
+            "jobs": a.jobs, "evaluations": evaluations, "runs": evaluations * len(SUITE)}
+    rec = make_record(a, lst, seeds, studies, cells, bench, previous, check, cost)
+    for msg in consistency(rec):
+        print("tune: WARNING: " + msg, flush=True)
+    write_files({RECORD: json.dumps(rec, indent=1) + "\n",
+                 os.path.join(ROOT, "configs", "TUNING.md"): tuning_md(rec, lst)})
+    print_check(check)
+    print("tune: wrote configs/tuning/, configs/TUNING.md, configs/factorial/*.yaml and the tuned blocks of "
+          + ", ".join(os.path.relpath(p, ROOT) for p in WRITE_TO))
+
+
+def from_record(a, lst):
+    """The committed files again from configs/tuning/record.json's gains, nothing run (after the
+    paper scenarios or the page's wording changed)."""
+    rec = json.loads(read_text(RECORD))
+    seeds = rec["procedure"]["seeds"]
+    studies = [dict(r) for r in rec["studies"]]
+    cells, bench, per_seed = committed(studies, lst, seeds)
+    write_files(output_texts(read_originals(), cells, bench, per_seed, lst))
+    write_files({os.path.join(ROOT, "configs", "TUNING.md"): tuning_md(rec, lst)})
+    print("tune: wrote the configs from configs/tuning/record.json")
+    return 0
+
+
+def check_only(a, lst):
+    check = check_summary(pool_map(run_check, check_tasks(lst), a.jobs, "check"))
+    print_check(check)
+    if os.path.exists(RECORD):
+        same = json.loads(read_text(RECORD)).get("check") == json.loads(json.dumps(check))
+        print("tune --check: " + ("the same as configs/tuning/record.json" if same else
+                                  "DIFFERS from configs/tuning/record.json (gains edited, or another build?)"))
+    return 0 if check["converged"] else 1
+
+
+def tune_only(a, lst, seeds):
+    """--controllers: their benchmark entries alone, the same procedure; the best over the seeds into
+    --out (an overlay to add after configs/tuning/benchmark.yaml). Nothing committed is touched."""
+    only = [c for c in a.controllers.split(",") if c]
+    for c in only:
+        wmr_list.entry(lst, c)  # a clear error for an unknown name
+    studies = pool_map(run_study, study_tasks(lst, seeds, only), a.jobs, "study")
+    _, bench, _ = committed(studies, lst, seeds)
+    cells = benchmark(lst)
+    head = [f"# Benchmark entries tuned by tools/tune.py --controllers {','.join(only)} (seeds "
+            f"{','.join(map(str, seeds))}): " + ", ".join(f"{c} {r['best']:.5g} m (seed {r['seed']})" for c, r in bench.items())]
+    write_files({os.path.abspath(a.out): overlay_file(head, {c: cells[c] for c in bench}, bench, lst)})
+    print(f"tune: wrote {a.out}")
+    return 0
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     wmr_list.add_argument(ap)
-    ap.add_argument("--budget", type=int, default=150, help="random samples per controller and cell (plus the default)")
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--show", action="store_true", help="print the search space and cells derived from `wmr list`, run nothing")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes")
+    ap.add_argument("--seeds", default="1,2,3", help="tuning seeds: every cell the first, the benchmark entries all")
+    ap.add_argument("--check", action="store_true", help="100 local samples around every committed gain set")
+    ap.add_argument("--controllers", help="tune only these controllers' benchmark entries into --out")
+    ap.add_argument("--out", help="with --controllers: the overlay file to write")
+    ap.add_argument("--show", action="store_true", help="print the plan derived from `wmr list`, run nothing")
+    ap.add_argument("--from-record", action="store_true", help="write the configs from record.json, run nothing")
+    ap.add_argument("--scale", type=float, default=1.0, help="multiply the budget per gain (the record says so)")
     a = ap.parse_args()
+    if not a.scale > 0:
+        ap.error("--scale must be > 0")
+    S.scale_budget(a.scale)
     lst = wmr_list.load(a.wmr)
+    seeds = [int(s) for s in a.seeds.split(",") if s]
+    if not seeds or len(set(seeds)) != len(seeds):
+        ap.error("--seeds takes distinct integers, e.g. 1,2,3")
     if a.show:
         print(json.dumps(plan(lst), indent=1))
-        return
-    originals = read_originals()
-    results, cpu, wall = tune_all(a, lst, originals)
-    outputs = output_texts(originals, results, lst)  # every text first, then the files
-    os.makedirs(FACTORIAL_DIR, exist_ok=True)
-    for old in os.listdir(FACTORIAL_DIR):
-        if old.endswith(".yaml") and os.path.join(FACTORIAL_DIR, old) not in outputs:
-            os.remove(os.path.join(FACTORIAL_DIR, old))
-    write_files(outputs)
-    write_record(a, results, cpu, wall)
-    print("tune: wrote configs/TUNING.md, configs/factorial/*.yaml and the tuned blocks of "
-          + ", ".join(os.path.relpath(p, ROOT) for p in WRITE_TO))
-
-
-def write_record(a, results, cpu, wall):
-    runs = sum(len(cell) for cell in results.values()) * (a.budget + 1) * len(TUNE_ON)
-    L = ["# How the controllers' gains were tuned", "",
-         "Generated by `/usr/bin/python3 tools/tune.py` (not part of `tools/run.sh`: the gains are",
-         "committed in `configs/factorial/*.yaml` and `configs/paper/*.yaml`, between the tuned-gains",
-         "markers, and the same command with the same seed reproduces them).", "",
-         "## Procedure, the same for every controller and every cell", "",
-         "- Cells: the factorial comparison is controller x FTDO (on: `use_observer: true`, the estimate",
-         "  is compensated in the law; off) x structure (`paper`: the published constant second-layer",
-         "  weights, no guidance; `extended`: `second_layer.heading_aligned: true` and",
-         f"  `guidance.lateral_gain: {LATERAL_GAIN:g}`). Every cell is tuned on its own, so no controller",
-         "  is compared with gains tuned for another structure. The as-published cells (ahftsmc with its",
-         "  FTDO, the baselines without, paper structure) are also written into `configs/paper/*.yaml`.",
-         "- Scenarios: `configs/paper/line.yaml` and `configs/paper/sine.yaml` as they are (the paper's",
-         "  two scenarios with their disturbances and, for the sine, +30 % mass and inertia), analytic",
-         "  plant, 20 s each. Tuning on the line alone over-fitted: the best line gains of hfsmac",
-         "  diverged on the sine. The MuJoCo plant is held out: its results test the frozen gains.",
-         "- Objective: the sum over both scenarios of whole-run RMSE x + RMSE y + RMSE theta (m + m + rad);",
-         "  a sample with a failed run (divergence) counts as infinite.",
-         f"- Search: the code defaults plus {a.budget} random samples, each searched gain drawn",
-         f"  log-uniformly in [g0 / {RANGE:g}, g0 x {RANGE:g}] around its default g0, from",
-         f"  `random.Random({a.seed})` (the same stream of draws for every controller and cell); the best",
-         "  sample wins.",
-         "- Searched: the gains listed below. Not searched, for anyone: structure (second-layer weights",
-         "  eta, switching function and boundary layer, observer use, guidance gain) and ahftsmc's values",
-         "  fixed by the paper's Table 2 (c2 = c3 = c5 = c6 = 2.5, c8 = 1.2, alpha_x = 2.1).",
-         "- Frozen: the same gains are used for every scenario and both plants.",
-         f"- Cost of this tuning: {runs} runs of 20 s simulated, {cpu:.0f} s of CPU time in the runs, "
-         f"{wall:.0f} s wall with {a.jobs} parallel jobs.", "",
-         "## Result", "",
-         "| structure | FTDO | controller | searched gains | objective, defaults | objective, tuned | failed samples |",
-         "|---|---|---|---|---|---|---|"]
-    for (structure, observer), cell in results.items():
-        for controller, r in cell.items():
-            L.append(f"| {structure} | {'on' if OBSERVER[observer] else 'off'} | {controller} | {len(r['gains'])} | "
-                     f"{r['default']:.4f} | {r['best']:.4f} | {r['failed']} |")
-    L += ["", "Tuned gains (also in the configs):", ""]
-    for (structure, observer), cell in results.items():
-        for controller, r in cell.items():
-            L.append(f"- {structure}, FTDO {'on' if OBSERVER[observer] else 'off'}, `{controller}`: "
-                     + ", ".join(f"{k} = {v:g}" for k, v in r["gains"].items()))
-    L.append("")
-    with open(os.path.join(ROOT, "configs", "TUNING.md"), "w") as f:
-        f.write("\n".join(L))
+        return 0
+    if a.check:
+        return check_only(a, lst)
+    if a.from_record:
+        return from_record(a, lst)
+    if a.controllers:
+        if not a.out:
+            ap.error("--controllers needs --out FILE")
+        return tune_only(a, lst, seeds)
+    tune_all(a, lst, seeds)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -1,0 +1,211 @@
+#!/usr/bin/python3
+"""The tuning's machinery on contrived objectives (tools/tune_search.py, tools/tune.py,
+tools/report_tuning.py): an optimum on the box's edge is found and the box widened, the budget
+grows with the number of gains, --check's arithmetic, the record's curves, the suites' separation.
+
+    /usr/bin/python3 tests/tune_test.py          (WMR_CLI: the wmr binary, default build/wmr)
+"""
+import glob
+import json
+import math
+import os
+import random
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import report_tuning as RT  # noqa: E402
+import tune as T  # noqa: E402
+import tune_search as S  # noqa: E402
+
+CLI = os.environ.get("WMR_CLI", os.path.join(ROOT, "build", "wmr"))
+
+
+def bowl(target, floor=0.1):
+    """A smooth objective in the logarithms of the gains, minimum `floor` at `target`."""
+    return lambda g: floor + sum(math.log(g[k] / target[k]) ** 2 for k in g)
+
+
+class BoxEdge(unittest.TestCase):
+    def test_an_optimum_beyond_the_box_is_detected_and_the_box_widened(self):
+        g0 = {"a": 1.0, "b": 2.0, "c": 0.5}
+        target = {"a": 30.0, "b": 2.0, "c": 0.5 / 40}  # a above 10 g0, c below g0 / 10
+        r = S.tune(bowl(target), g0, seed=3)
+        self.assertEqual(sorted(map(tuple, r["boxes"][0]["edges"])), [("a", "hi"), ("c", "lo")])
+        self.assertEqual(r["boxes"][1]["hi"]["a"], 1.0 * S.BOX0 * S.WIDEN)
+        self.assertEqual(r["boxes"][1]["lo"]["c"], 0.5 / S.BOX0 / S.WIDEN)
+        self.assertEqual(r["boxes"][1]["hi"]["b"], r["boxes"][0]["hi"]["b"])  # an inner gain's box stays
+        self.assertEqual(r["widenings"], 1)
+        self.assertEqual(r["edge_final"], [])
+        for k in g0:
+            self.assertLess(abs(math.log(r["gains"][k] / target[k])), 0.02, k)
+        self.assertLess(r["boxes"][1]["best"], r["boxes"][0]["best"])
+
+    def test_an_optimum_inside_the_box_widens_nothing(self):
+        r = S.tune(bowl({"a": 3.0, "b": 0.4}), {"a": 1.0, "b": 1.0}, seed=1)
+        self.assertEqual(r["widenings"], 0)
+        self.assertEqual(len(r["boxes"]), 1)
+
+    def test_an_edge_left_after_the_last_widening_is_recorded(self):
+        r = S.tune(bowl({"a": 1e7}), {"a": 1.0}, seed=1)
+        self.assertEqual(r["widenings"], S.MAX_WIDENINGS)
+        self.assertEqual(r["edge_final"], [["a", "hi"]])
+
+    def test_at_edges_margin(self):
+        box = {"a": (0.1, 10.0)}  # log-width ln 100; 5 % of it is a factor 100^0.05 = 1.259
+        self.assertEqual(S.at_edges({"a": 0.12}, box), [("a", "lo")])
+        self.assertEqual(S.at_edges({"a": 0.13}, box), [])
+        self.assertEqual(S.at_edges({"a": 8.0}, box), [("a", "hi")])
+        self.assertEqual(S.at_edges({"a": 7.8}, box), [])
+
+
+class Budget(unittest.TestCase):
+    def test_the_budget_grows_with_the_number_of_gains(self):
+        for n in range(1, 13):
+            b, b2 = S.budget(n), S.budget(2 * n)
+            for k in ("tpe", "nelder_mead", "polish_per_round", "at_most"):
+                self.assertEqual(b2[k], 2 * b[k], k)
+        self.assertEqual(S.budget(6)["at_most"], 6 * (S.TPE_PER_KEY + S.NM_PER_KEY + S.POLISH_PER_KEY * S.POLISH_ROUNDS))
+
+    def test_a_search_spends_what_its_budget_says(self):
+        calls = []
+        f = S.Counted(lambda g: calls.append(1) or bowl({"a": 2.0, "b": 3.0, "c": 1.0})(g))
+        box = {k: (0.1, 10.0) for k in "abc"}
+        S.search(f, box, 1, [{"a": 1.0, "b": 1.0, "c": 1.0}])
+        b = S.budget(3)
+        self.assertGreaterEqual(len(f.values), b["tpe"] + b["polish_per_round"])
+        self.assertLessEqual(len(f.values), b["at_most"])
+        self.assertLessEqual(len(calls), len(f.values))  # repeats come from the cache
+
+    def test_the_plan_gives_each_controller_its_budget(self):
+        lst = {"controllers": [
+            {"name": "six", "tuned": list("abcdef"), "keys": [{"key": k, "type": "number", "default": 1.0} for k in "abcdef"]},
+            {"name": "twelve", "tuned": list("abcdefghijkl"),
+             "keys": [{"key": k, "type": "number", "default": 1.0} for k in "abcdefghijkl"]}]}
+        p = T.plan(lst)
+        self.assertEqual(p["budget"]["twelve"]["at_most"], 2 * p["budget"]["six"]["at_most"])
+
+    def test_scaling_the_budget(self):
+        try:
+            S.scale_budget(0.5)
+            self.assertEqual(S.budget(4)["tpe"], 4 * round(S._BASE[0] * 0.5))
+        finally:
+            S.scale_budget(1.0)
+            os.environ.pop("TUNE_BUDGET_SCALE", None)
+        self.assertEqual(S.TPE_PER_KEY, S._BASE[0])
+
+
+class Check(unittest.TestCase):
+    def test_check_arithmetic(self):
+        f = bowl({"a": 2.0, "b": 0.5})
+        at = {"a": 2.0 * 1.5, "b": 0.5}
+        r = S.check(f, at, "t")
+        # replay the same stream: the best of the 100 samples, by hand
+        rng = random.Random("check:t")
+        vals = [f({k: S.rounded(g * 2.0 ** rng.uniform(-1, 1)) for k, g in at.items()}) for _ in range(S.CHECK_SAMPLES)]
+        self.assertEqual(r["objective"], f(at))
+        self.assertEqual(r["best_sample"], min(vals + [f(at)]))
+        self.assertAlmostEqual(r["improvement"], (f(at) - min(vals)) / f(at), places=15)
+        self.assertGreater(r["improvement"], 0.5)  # 1.5x off in one gain: the samples find much better
+        self.assertEqual(S.check(f, at, "t"), r)  # deterministic
+
+    def test_at_the_optimum_the_check_finds_nothing(self):
+        f = bowl({"a": 2.0, "b": 0.5})
+        r = S.check(f, {"a": 2.0, "b": 0.5}, "t")
+        self.assertEqual(r["improvement"], 0.0)
+        self.assertEqual(r["best_sample"], r["objective"])
+
+    def test_the_summary_takes_the_largest_per_controller_and_the_target(self):
+        rows = [{"cell": "a", "controller": "x", "objective": 1.0, "best_sample": 0.99, "improvement": 0.01},
+                {"cell": "b", "controller": "x", "objective": 1.0, "best_sample": 0.97, "improvement": 0.03},
+                {"cell": "a", "controller": "y", "objective": 1.0, "best_sample": 1.0, "improvement": 0.0}]
+        s = T.check_summary(rows)
+        self.assertEqual(s["largest"], {"x": {"improvement": 0.03, "cell": "b"}, "y": {"improvement": 0.0, "cell": "a"}})
+        self.assertFalse(s["converged"])
+        self.assertTrue(T.check_summary(rows[:1] + rows[2:])["converged"])
+
+
+class Curves(unittest.TestCase):
+    def test_best_so_far_and_the_last_fifth(self):
+        vals = [5, 4, 6, 4, 3, 7, 3, 3, 2.7, 3]
+        self.assertEqual(S.best_so_far(vals), [[1, 5], [2, 4], [5, 3], [9, 2.7]])
+        self.assertAlmostEqual(S.improvement_last(vals), (3 - 2.7) / 3)  # the best of the first 8 is 3
+        self.assertEqual(S.improvement_last([1, 2, 3, 4, 5]), 0.0)
+
+    def test_the_same_seed_gives_the_same_tuning(self):
+        f, g0 = bowl({"a": 0.3, "b": 5.0}), {"a": 1.0, "b": 1.0}
+        self.assertEqual(S.tune(f, g0, 5), S.tune(f, g0, 5))
+
+
+def fake_record():
+    studies = []
+    for c, cell in (("ahftsmc", "extended-ftdo"), ("hsmc", "extended-noftdo")):
+        for seed in (1, 2):
+            v = 0.001 * (2 if c == "hsmc" else 1) * (1 + 0.1 * seed)
+            studies.append({"cell": cell, "controller": c, "seed": seed, "keys": 2, "budget": S.budget(2),
+                            "evaluations": 40, "default": 0.01, "best": v, "gains": {"k": 1.0},
+                            "improvement_last_20pct": 0.001, "curve": [[1, 0.01], [10, 2 * v], [30, v]],
+                            "boxes": [{"after_evaluations": 20, "edges": [["k", "hi"]]}, {"after_evaluations": 40, "edges": []}],
+                            "widenings": 1, "edge_final": [], "failed_evaluations": 0})
+    return {"procedure": {"suite": ["a.yaml", "b.yaml"], "plant": "analytic", "failed_run_score_m": 20.0,
+                          "seeds": [1, 2], "benchmark": {"ahftsmc": "extended-ftdo", "hsmc": "extended-noftdo"}},
+            "studies": studies,
+            "committed": {"benchmark": {"ahftsmc": {"seed": 1, "objective": 0.0011}, "hsmc": {"seed": 1, "objective": 0.0022}}},
+            "check": {"samples": 100, "factor": 2.0, "target": 0.02, "converged": True,
+                      "largest": {"ahftsmc": {"improvement": 0.004, "cell": "benchmark"},
+                                  "hsmc": {"improvement": 0.011, "cell": "extended-noftdo"}}},
+            "cost": {"evaluations": 160}}
+
+
+class Report(unittest.TestCase):
+    def test_section_is_computed_from_the_record(self):
+        rec = fake_record()
+        text = "\n".join(RT.section(rec, "figures"))
+        self.assertIn("![Best-so-far", text)
+        self.assertIn("(figures/tuning-convergence.png)", text)
+        self.assertIn("| ahftsmc | 0.0011 | 0.0012 | 0.0011 (seed 1) | 9.09 % |", text)
+        self.assertIn("seed 1: ahftsmc, seed 2: ahftsmc; the same for every seed.", text)
+        self.assertIn("| hsmc | 1.10 % | extended-noftdo |", text)
+        self.assertIn("converged by this target", text)
+        self.assertEqual(RT.section(rec, "figures"), RT.section(json.loads(json.dumps(rec)), "figures"))
+        rec["studies"][3]["best"] = 0.0001  # hsmc seed 2 now the best entry of seed 2
+        self.assertIn("it differs between seeds", "\n".join(RT.section(rec, "figures")))
+
+    def test_the_figure_is_the_same_bytes_twice(self):
+        with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
+            RT.draw(fake_record(), a)
+            RT.draw(fake_record(), b)
+            for ext in ("png", "pdf"):
+                with open(os.path.join(a, f"{RT.STEM}.{ext}"), "rb") as fa, open(os.path.join(b, f"{RT.STEM}.{ext}"), "rb") as fb:
+                    self.assertEqual(fa.read(), fb.read(), ext)
+        self.assertEqual(RT.PS.DEFECTS, [])
+
+
+def resolved(path):
+    out = subprocess.run([CLI, "validate", path, "--print"], capture_output=True, text=True, check=True).stdout
+    return "\n".join(l for l in out.splitlines() if not l.startswith(("name:", "description:")))
+
+
+class Suites(unittest.TestCase):
+    def test_the_test_suite_is_held_out(self):
+        tuning = sorted(glob.glob(os.path.join(ROOT, "configs", "suites", "tuning", "*.yaml")))
+        test = sorted(glob.glob(os.path.join(ROOT, "configs", "suites", "test", "*.yaml")))
+        self.assertGreaterEqual(len(test), 10)
+        self.assertEqual(T.SUITE, tuning)
+        seen = {resolved(f): f for f in tuning}
+        for f in test:  # no test scenario is a tuning scenario under another name
+            self.assertNotIn(resolved(f), seen, f)
+        for f in tuning + test:  # each says what it tests, and sets no structure, observer or gains
+            with open(f) as fh:
+                text = fh.read()
+            self.assertTrue(text.startswith("# "), f)
+            for key in ("controllers:", "guidance:", "controller:"):
+                self.assertNotIn("\n" + key, text, f)
+
+
+if __name__ == "__main__":
+    unittest.main()
