@@ -141,23 +141,28 @@ class Curves(unittest.TestCase):
         self.assertEqual(S.tune(f, g0, 5), S.tune(f, g0, 5))
 
 
+ENTRIES = (("ahftsmc", "extended-ftdo"), ("hsmc", "extended-noftdo"), ("kanayama", "extended-noftdo"),
+           ("abhsmc", "extended-noftdo"))  # four panels on a grid of three columns: two left empty
+
+
 def fake_record():
     studies = []
-    for c, cell in (("ahftsmc", "extended-ftdo"), ("hsmc", "extended-noftdo")):
+    for c, cell in ENTRIES:
         for seed in (1, 2):
-            v = 0.001 * (2 if c == "hsmc" else 1) * (1 + 0.1 * seed)
+            v = 0.001 * (1 if c == "ahftsmc" else 2) * (1 + 0.1 * seed)
             studies.append({"cell": cell, "controller": c, "seed": seed, "keys": 2, "budget": S.budget(2),
                             "evaluations": 40, "default": 0.01, "best": v, "gains": {"k": 1.0},
                             "improvement_last_20pct": 0.001, "curve": [[1, 0.01], [10, 2 * v], [30, v]],
                             "boxes": [{"after_evaluations": 20, "edges": [["k", "hi"]]}, {"after_evaluations": 40, "edges": []}],
                             "widenings": 1, "edge_final": [], "failed_evaluations": 0})
     return {"procedure": {"suite": ["a.yaml", "b.yaml"], "plant": "analytic", "failed_run_score_m": 20.0,
-                          "seeds": [1, 2], "benchmark": {"ahftsmc": "extended-ftdo", "hsmc": "extended-noftdo"}},
+                          "seeds": [1, 2], "benchmark": dict(ENTRIES)},
             "studies": studies,
-            "committed": {"benchmark": {"ahftsmc": {"seed": 1, "objective": 0.0011}, "hsmc": {"seed": 1, "objective": 0.0022}}},
+            "committed": {"benchmark": {c: {"seed": 1, "objective": 0.0011 if c == "ahftsmc" else 0.0022}
+                                        for c, _ in ENTRIES}},
             "check": {"samples": 100, "factor": 2.0, "target": 0.02, "converged": True,
-                      "largest": {"ahftsmc": {"improvement": 0.004, "cell": "benchmark"},
-                                  "hsmc": {"improvement": 0.011, "cell": "extended-noftdo"}}},
+                      "largest": {c: {"improvement": 0.011 if c == "hsmc" else 0.004,
+                                      "cell": "extended-noftdo" if c == "hsmc" else "benchmark"} for c, _ in ENTRIES}},
             "cost": {"evaluations": 160}}
 
 

@@ -47,7 +47,7 @@ def seed_table(record):
     seeds = record["procedure"]["seeds"]
     runs = benchmark_runs(record)
     L = ["| controller | " + " | ".join(f"seed {s}" for s in seeds) + " | committed | seed spread | "
-         "improvement over the last 20 % (worst seed) | box widened | on an edge at the end |",
+         "improvement over the last 20 % (worst seed) | box widened (all seeds) | on an edge at the end |",
          "|---|" + "---|" * len(seeds) + "---|---|---|---|---|"]
     for c, by_seed in runs.items():
         vals = [by_seed[s]["best"] for s in seeds if s in by_seed]
@@ -139,7 +139,7 @@ def draw(record, out_dir, lst=None):
     for ax in axes[:, 0]:
         ax.set_ylabel("objective [m]")
     for ax in list(axes.flat)[n:]:
-        ax.set_visible(False)
+        fig.delaxes(ax)
     seeds = record["procedure"]["seeds"]
     handles = [Line2D([], [], color="0.2", ls=SEED_DASHES[i % len(SEED_DASHES)], lw=1.2) for i in range(len(seeds))]
     handles.append(Line2D([], [], color="0.2", ls=":", lw=0.6))

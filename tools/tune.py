@@ -456,9 +456,10 @@ def procedure_lines(rec, lst):
     p, b = rec["procedure"], rec["procedure"]["budget_per_key"]
     cost = rec["cost"]
     L = ["## Procedure, the same for every controller and every cell", "",
-         "- Suite: " + ", ".join(f"`{f}`" for f in p["suite"]) + " ([configs/suites/README.md](suites/README.md)),",
-         "  analytic plant, 20 s each. Held out: the test suite (`configs/suites/test/`), on which the",
-         "  benchmark's verdict is computed, and the MuJoCo plant.",
+         f"- Suite: the {len(p['suite'])} scenarios of `configs/suites/tuning/` ([suites/README.md](suites/README.md)):",
+         "  " + ", ".join(f"`{os.path.basename(f)}`" for f in p["suite"]) + "; analytic plant, 20 s each.",
+         "  Held out: the test suite (`configs/suites/test/`), on which the benchmark's verdict is",
+         "  computed, and the MuJoCo plant.",
          "- Objective: the mean over the suite of the benchmark's primary index, the RMS Euclidean",
          "  position error from 5 s (m, [docs/benchmark.md](../docs/benchmark.md)). A failed run",
          f"  (divergence) scores {p['failed_run_score_m']:g} m, the divergence bound `limits.max_position_error`,",
