@@ -26,7 +26,6 @@ import math
 import multiprocessing
 import os
 import re
-import resource
 import sys
 import time
 
@@ -165,8 +164,9 @@ def run_check(task):
     """--check of one committed gain set, read back from its overlay file through wmr."""
     gains = read_gains(task["overlay"], task["controller"], task["keys"])
     obj = SuiteObjective(task["controller"], overlays=[task["overlay"]])
+    t0 = time.process_time()
     out = S.check(obj, gains, f"{task['cell']}:{task['controller']}")
-    out.update(cell=task["cell"], controller=task["controller"])
+    out.update(cell=task["cell"], controller=task["controller"], cpu_s=time.process_time() - t0)
     return out
 
 
@@ -180,18 +180,54 @@ def read_gains(overlay, controller, keys):
     return {k: float(s[f"controllers.{controller}.{k}"]) for k in keys}
 
 
-def pool_map(fn, tasks, jobs, label):
-    """fn over tasks in worker processes; results in task order, progress on stdout."""
-    out = [None] * len(tasks)
-    order = sorted(range(len(tasks)), key=lambda i: -len(tasks[i].get("g0", ())))  # longest first
+def task_key(fn, task):
+    """What a result depends on: the function, the task, the suite's text, the optimiser's budget
+    and versions (a journal line with another key is not reused)."""
+    suite = [(os.path.basename(f), read_text(f)) for f in SUITE]
+    overlay = read_text(task["overlay"]) if "overlay" in task else None  # the gains it scores
+    return json.dumps([fn.__name__, task, overlay, suite, S.budget(1), S.optuna.__version__, S.scipy.__version__],
+                      sort_keys=True)
+
+
+def read_journal(path):
+    done = {}
+    if path and os.path.exists(path):
+        with open(path) as f:
+            for line in f:
+                if line.endswith("\n"):  # a torn last line is run again
+                    j = json.loads(line)
+                    done[j["key"]] = j["result"]
+    return done
+
+
+FROM_JOURNAL = [0]  # tasks a rerun took from its journal (the record's cost says so)
+
+
+def pool_map(fn, tasks, jobs, label, journal=None):
+    """fn over tasks in worker processes; results in task order, progress on stdout. With a
+    journal file, each result is appended as it arrives and a rerun takes it from there."""
+    keys = [task_key(fn, t) for t in tasks]
+    done = read_journal(journal)
+    out = [done.get(k) for k in keys]
+    todo = [i for i in range(len(tasks)) if out[i] is None]
+    # the benchmark entries first, then the longest first
+    order = sorted(todo, key=lambda i: (tasks[i].get("priority", 1), -len(tasks[i].get("g0", ()))))
+    FROM_JOURNAL[0] += len(tasks) - len(todo)
+    if len(todo) < len(tasks):
+        print(f"tune: {label}: {len(tasks) - len(todo)} of {len(tasks)} from {journal}", flush=True)
     ctx = multiprocessing.get_context("spawn")
     with concurrent.futures.ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=ctx) as pool:
         futures = {pool.submit(fn, tasks[i]): i for i in order}
         for n, fut in enumerate(concurrent.futures.as_completed(futures), 1):
             i = futures[fut]
             out[i] = fut.result()
+            if journal:
+                with open(journal, "a") as f:
+                    f.write(json.dumps({"key": keys[i], "result": out[i]}) + "\n")
+                    f.flush()
+                    os.fsync(f.fileno())
             t = tasks[i]
-            print(f"tune: {label} {n}/{len(tasks)}: {t.get('cell', '')} {t['controller']}"
+            print(f"tune: {label} {n}/{len(todo)}: {t.get('cell', '')} {t['controller']}"
                   + (f" seed {t['seed']}" if "seed" in t else "")
                   + (f": {out[i]['best']:.6g} m after {out[i]['evaluations']} evaluations"
                      if isinstance(out[i], dict) and "best" in out[i] else ""),
@@ -209,13 +245,13 @@ def study_tasks(lst, seeds, only=None):
     for st, ob in ([] if only else CELLS):
         for c in sp:
             tasks.append({"cell": cell_name(st, ob), "controller": c, "seed": seeds[0], "g0": sp[c],
-                          "fixed": cell_sets(wmr_list.entry(lst, c), st, ob)})
+                          "fixed": cell_sets(wmr_list.entry(lst, c), st, ob), "priority": int(bench[c] != (st, ob))})
     for c, (st, ob) in bench.items():
         if only and c not in only:
             continue
         for seed in (seeds if only else seeds[1:]):
             tasks.append({"cell": cell_name(st, ob), "controller": c, "seed": seed, "g0": sp[c],
-                          "fixed": cell_sets(wmr_list.entry(lst, c), st, ob)})
+                          "fixed": cell_sets(wmr_list.entry(lst, c), st, ob), "priority": 0})
     return tasks
 
 
@@ -384,12 +420,12 @@ def check_summary(results):
             "largest": largest, "converged": all(v["improvement"] <= CHECK_TARGET for v in largest.values())}
 
 
-def previous_objectives(lst, jobs):
+def previous_objectives(lst, jobs, journal=None):
     """The objective of the gains committed before this tuning, where overlays exist (kept in the
     record from the first tuning on, so a rerun reproduces it)."""
     tasks = [{"cell": name, "overlay": path, "controller": c}
              for name, path, sp in committed_sets(lst) if os.path.exists(path) for c in sp]
-    values = pool_map(run_objective, tasks, jobs, "previous gains") if tasks else []
+    values = pool_map(run_objective, tasks, jobs, "previous gains", journal) if tasks else []
     out = {}
     for t, v in zip(tasks, values):
         out.setdefault(t["cell"], {})[t["controller"]] = v
@@ -489,8 +525,11 @@ def procedure_lines(rec, lst):
          "  switching function and boundary layer, observer use, guidance gain) and ahftsmc's values fixed",
          "  by the paper's Table 2 (c2 = c3 = c5 = c6 = 2.5, c8 = 1.2, alpha_x = 2.1).",
          "- Frozen: the same gains for every scenario and both plants.",
-         f"- Cost of this tuning: {cost['evaluations']} evaluations ({cost['runs']} runs of 20 s simulated), "
-         f"{cost['cpu_s']:.0f} s of CPU time, {cost['wall_s']:.0f} s wall with {cost['jobs']} worker processes.", "",
+         f"- Cost of this tuning: {cost['evaluations']} evaluations, the check's included ({cost['runs']} runs of "
+         f"20 s simulated), {cost['cpu_s']:.0f} s of CPU time in the searches and checks, {cost['wall_s']:.0f} s wall "
+         f"with {cost['jobs']} worker processes on a shared 2-core machine"
+         + (f" (the last invocation; {cost['tasks_from_journal']} searches came from the journal of an earlier one)."
+            if cost.get("tasks_from_journal") else "."), "",
          "| controller | searched gains n | evaluations per box, at most |", "|---|---|---|"]
     for c, sp in space(lst).items():
         L.append(f"| {c} | {len(sp)} | {S.budget(len(sp))['at_most']} |")
@@ -598,8 +637,8 @@ def tune_all(a, lst, seeds):
     originals = read_originals()
     wall0 = time.monotonic()
     old = json.loads(read_text(RECORD)) if os.path.exists(RECORD) else {}
-    previous = old.get("previous") or previous_objectives(lst, a.jobs)
-    studies = pool_map(run_study, study_tasks(lst, seeds), a.jobs, "study")
+    previous = old.get("previous") or previous_objectives(lst, a.jobs, a.journal)
+    studies = pool_map(run_study, study_tasks(lst, seeds), a.jobs, "study", a.journal)
     cells, bench, per_seed = committed(studies, lst, seeds)
     texts = output_texts(originals, cells, bench, per_seed, lst)  # every text first, then the files
     for folder in (FACTORIAL_DIR, os.path.join(TUNING_DIR, "seeds")):
@@ -607,11 +646,13 @@ def tune_all(a, lst, seeds):
             if old_file not in texts:
                 os.remove(old_file)
     write_files(texts)
-    check = check_summary(pool_map(run_check, check_tasks(lst), a.jobs, "check"))
-    usage = [resource.getrusage(w) for w in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)]
-    evaluations = sum(r["evaluations"] for r in studies)
-    cost = {"wall_s": time.monotonic() - wall0, "cpu_s": sum(u.ru_utime + u.ru_stime for u in usage),
-            "jobs": a.jobs, "evaluations": evaluations, "runs": evaluations * len(SUITE)}
+    checks = pool_map(run_check, check_tasks(lst), a.jobs, "check", a.journal)
+    check = check_summary(checks)
+    evaluations = sum(r["evaluations"] for r in studies) + len(checks) * (S.CHECK_SAMPLES + 1)
+    # CPU: the workers' own, per search and check (a resumed tuning counts what its journal kept)
+    cost = {"wall_s": time.monotonic() - wall0, "cpu_s": sum(r["cpu_s"] for r in studies + checks),
+            "jobs": a.jobs, "evaluations": evaluations, "runs": evaluations * len(SUITE),
+            "tasks_from_journal": FROM_JOURNAL[0]}
     rec = make_record(a, lst, seeds, studies, cells, bench, previous, check, cost)
     for msg in consistency(rec):
         print("tune: WARNING: " + msg, flush=True)
@@ -651,7 +692,7 @@ def tune_only(a, lst, seeds):
     only = [c for c in a.controllers.split(",") if c]
     for c in only:
         wmr_list.entry(lst, c)  # a clear error for an unknown name
-    studies = pool_map(run_study, study_tasks(lst, seeds, only), a.jobs, "study")
+    studies = pool_map(run_study, study_tasks(lst, seeds, only), a.jobs, "study", a.journal)
     _, bench, _ = committed(studies, lst, seeds)
     cells = benchmark(lst)
     head = [f"# Benchmark entries tuned by tools/tune.py --controllers {','.join(only)} (seeds "
@@ -670,6 +711,7 @@ def main():
     ap.add_argument("--controllers", help="tune only these controllers' benchmark entries into --out")
     ap.add_argument("--out", help="with --controllers: the overlay file to write")
     ap.add_argument("--show", action="store_true", help="print the plan derived from `wmr list`, run nothing")
+    ap.add_argument("--journal", help="append each finished search to this file; a rerun resumes from it")
     ap.add_argument("--from-record", action="store_true", help="write the configs from record.json, run nothing")
     ap.add_argument("--scale", type=float, default=1.0, help="multiply the budget per gain (the record says so)")
     a = ap.parse_args()
