@@ -129,6 +129,22 @@ class Check(unittest.TestCase):
         self.assertTrue(T.check_summary(rows[:1] + rows[2:])["converged"])
 
 
+class Journal(unittest.TestCase):
+    def test_a_torn_line_is_run_again_and_a_changed_overlay_is_another_task(self):
+        with tempfile.TemporaryDirectory() as t:
+            path = os.path.join(t, "j.jsonl")
+            with open(path, "w") as f:
+                f.write(json.dumps({"key": "a", "result": 1.5}) + "\n" + '{"key": "b", "res')
+            self.assertEqual(T.read_journal(path), {"a": 1.5})
+            ov = os.path.join(t, "o.yaml")
+            with open(ov, "w") as f:
+                f.write("controllers: {hsmc: {c1: 2.0}}\n")
+            k1 = T.task_key(T.run_objective, {"overlay": ov, "controller": "hsmc"})
+            with open(ov, "w") as f:
+                f.write("controllers: {hsmc: {c1: 3.0}}\n")
+            self.assertNotEqual(T.task_key(T.run_objective, {"overlay": ov, "controller": "hsmc"}), k1)
+
+
 class Curves(unittest.TestCase):
     def test_best_so_far_and_the_last_fifth(self):
         vals = [5, 4, 6, 4, 3, 7, 3, 3, 2.7, 3]
