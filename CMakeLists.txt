@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.20)
-project(wmr LANGUAGES CXX)
+# The one version string: `wmr --version` and wmr.__version__ (the Python module)
+project(wmr VERSION 1.0.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -25,10 +26,14 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(GTest REQUIRED)
+# Test-only: tools/setup.sh --tests installs GoogleTest and Google Benchmark; without them the
+# main job builds wmr, its libraries and the Python module, and no tests.
+find_package(GTest QUIET)
 # Debian's mujoco target lists /usr/include/libqhull_r/, which only libqhull-dev provides
 # (tools/setup.sh installs it).
 find_package(mujoco REQUIRED)
+# the XML parser MuJoCo itself links: wmr reads a model's files before MuJoCo compiles it
+find_package(tinyxml2 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 # OSMesa only: libmujoco looks for eglGetProcAddress first, so nothing here may link libEGL.
@@ -46,9 +51,12 @@ add_library(wmr_core STATIC
   src/core/controllers/kanayama.cc
   src/core/controller_registry.cc
   src/core/disturbance.cc
+  src/core/linearise.cc
   src/core/metrics.cc
   src/core/observer.cc
+  src/core/progress.cc
   src/core/reference.cc
+  src/core/regular_file.cc
   src/core/runner.cc
   src/core/scenario_yaml.cc
   src/core/sensors.cc
@@ -63,13 +71,16 @@ target_link_libraries(wmr_core PUBLIC Eigen3::Eigen yaml-cpp)
 # and the loader of the renderer libraries. No GL driver: those come with the libraries.
 add_library(wmr_mujoco STATIC
   src/mujoco/encoder.cc
+  src/mujoco/ground.cc
+  src/mujoco/model_files.cc
   src/mujoco/mujoco_plant.cc
   src/mujoco/render_loader.cc
+  src/mujoco/robot_model.cc
   src/mujoco/scene.cc
   src/mujoco/video.cc
 )
 target_include_directories(wmr_mujoco PUBLIC src/mujoco)
-target_link_libraries(wmr_mujoco PUBLIC wmr_core mujoco::mujoco ${CMAKE_DL_LIBS})
+target_link_libraries(wmr_mujoco PUBLIC wmr_core mujoco::mujoco ${CMAKE_DL_LIBS} PRIVATE tinyxml2::tinyxml2)
 target_compile_definitions(wmr_mujoco PRIVATE WMR_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
 
 # The offscreen renderer, dlopen()ed by a run that renders video (src/mujoco/render_plugin.h):
@@ -103,6 +114,7 @@ add_library(wmr_app STATIC
   src/app/listing.cc
   src/app/output.cc
   src/app/plants.cc
+  src/app/file_tree.cc
   src/app/safe_output.cc
   src/app/simulation.cc
   src/app/png_file.cc
@@ -115,6 +127,7 @@ target_link_libraries(wmr_app PUBLIC wmr_core wmr_mujoco nlohmann_json::nlohmann
 
 add_executable(wmr src/cli/main.cc)
 target_link_libraries(wmr PRIVATE wmr_app CLI11::CLI11)
+target_compile_definitions(wmr PRIVATE WMR_VERSION="${PROJECT_VERSION}")
 
 # MuJoCo's own record sample, built for OSMesa, as the yardstick for `wmr bench`'s rendering
 # ratio. The installed sample (libmujoco-samples) is compiled from a copy in the build folder,
@@ -155,7 +168,11 @@ if(TARGET mujoco_record_osmesa)
 endif()
 
 enable_testing()
-add_subdirectory(tests)
+if(GTest_FOUND)
+  add_subdirectory(tests)
+else()
+  message(STATUS "GoogleTest not found: no tests built (tools/setup.sh --tests installs the test packages)")
+endif()
 add_subdirectory(bench)
 # The Python module (python/): not in sanitizer or fuzz builds, whose runtime python3 lacks.
 if(WMR_SANITIZE OR WMR_FUZZ)

@@ -12,7 +12,7 @@
 #include "controller_registry.h"
 #include "output.h"
 #include "plants.h"
-#include "pool.h"
+#include "cells.h"
 #include "py_controller.h"
 #include "safe_output.h"
 #include "scenario_yaml.h"
@@ -27,12 +27,6 @@ struct PyCompare {
   std::shared_ptr<wmr::CompareResult> r;
   std::vector<ScenarioPtr> as_run;  // per run, in r->runs' order
   py::list runs;                    // wmr.Result per run
-};
-
-// One cell: its scenario as run and, for a Python law, its own controller instance.
-struct Cell {
-  ScenarioPtr scenario;
-  std::unique_ptr<PyController> python;
 };
 
 py::list AsList(const py::object& v) {
@@ -53,7 +47,7 @@ std::vector<ScenarioPtr> LoadAll(const py::list& configs, const std::vector<std:
     try {
       ScenarioPtr s = py::isinstance<PyScenario>(c)
                           ? c.cast<const PyScenario&>().With(sets)
-                          : LoadScenario(py::str(py::module_::import("os").attr("fspath")(c)), sets);
+                          : LoadScenario(PathArg(c, "configs"), sets);
       if (mujoco) s->With({"plant.type=mujoco"});
       auto [it, fresh] = seen.emplace(s->s.name, s->file);
       if (!fresh)
@@ -74,32 +68,17 @@ std::string ValidName(const std::string& name, const std::vector<std::string>& v
   return name;
 }
 
-void RunCell(Cell& cell, wmr::CompareRun& run) {
-  if (const int sig = wmr::StopRequested()) {
-    run.failure = "interrupted by signal " + std::to_string(sig) + " before it started";
-    return;
-  }
-  try {
-    const wmr::Scenario& s = cell.scenario->s;
-    auto plant = wmr::MakePlant(s);
-    if (!cell.python) {
-      auto controller = wmr::MakeController(s);
-      run.result = wmr::Simulate(s, *plant, *controller);
-    } else {  // its log columns were checked against the plant's in BuildCells
-      // this thread's Python state lives for the whole run, not one controller call
-      py::gil_scoped_acquire hold;
-      py::gil_scoped_release free;
-      run.result = wmr::Simulate(s, *plant, *cell.python);
-    }
-    run.ok = true;
-  } catch (const std::exception& e) {
-    run.failure = e.what();
-  } catch (...) {
-    run.failure = "unknown error";
-  }
+// The paper's model beside a robot with an offset (the CLI's analytic-d0): the robot as loaded,
+// without the offset, and no longer read from the model.
+std::vector<std::string> PaperModelSets(const wmr::RobotParams& r) {
+  using wmr::FormatDouble;
+  return {"plant.type=analytic", "robot.from_model=false", "robot.com_offset=0", "robot.mass=" + FormatDouble(r.mass),
+          "robot.inertia=" + FormatDouble(r.inertia), "robot.wheel_radius=" + FormatDouble(r.wheel_radius),
+          "robot.half_track=" + FormatDouble(r.half_track)};
 }
 
-// The matrix in the CLI's order (config, plant, controller) with one Cell per run.
+// The matrix in the CLI's order (config, plant, controller; then the paper's model) with one
+// Cell per run.
 void BuildCells(const std::vector<ScenarioPtr>& scenarios, const std::vector<std::string>& plants,
                 const py::list& controllers, wmr::CompareResult& res, std::vector<Cell>& cells) {
   std::vector<std::string> names;
@@ -109,12 +88,17 @@ void BuildCells(const std::vector<ScenarioPtr>& scenarios, const std::vector<std
     for (std::size_t i = 0; i < list->size(); ++i)
       if (std::find(list->begin(), list->begin() + i, (*list)[i]) != list->begin() + i)
         throw py::value_error("'" + (*list)[i] + "' is named twice");
-  for (const auto& sc : scenarios)
-    for (const auto& p : plants)
+  const auto has = [&](const char* p) { return std::find(plants.begin(), plants.end(), p) != plants.end(); };
+  for (const auto& sc : scenarios) {
+    std::vector<std::pair<std::string, bool>> matrix;  // plant, the paper's model (as the CLI's)
+    for (const auto& p : plants) matrix.emplace_back(p, false);
+    if (has("analytic") && has("mujoco") && sc->s.robot.com_offset != 0) matrix.emplace_back("analytic", true);
+    for (const auto& [p, paper] : matrix)
       for (std::size_t c = 0; c < names.size(); ++c) {
         const bool python = IsPythonController(controllers[c]);
         std::vector<std::string> sets{"plant.type=" + p};
-        if (!python) sets.push_back("controller=" + names[c]);
+        if (paper) sets = PaperModelSets(sc->s.robot);
+        sets.push_back("controller=" + (python ? PythonControllerRef(controllers[c]) : names[c]));
         Cell cell;
         cell.scenario = sc->With(sets);
         if (python) {
@@ -127,15 +111,18 @@ void BuildCells(const std::vector<ScenarioPtr>& scenarios, const std::vector<std
         run.scenario = sc->s.name;
         run.controller = names[c];
         run.plant = p;
-        run.dir = sc->s.name + "/" + p + "/" + names[c];
+        run.paper_model = paper;
+        run.com_offset = sc->s.robot.com_offset;
+        run.dir = sc->s.name + "/" + run.PlantLabel() + "/" + names[c];
         res.runs.push_back(std::move(run));
         cells.push_back(std::move(cell));
       }
+  }
 }
 
 void SaveCompareDir(const PyCompare& c, const std::string& out, bool force) {
   const fs::path target = wmr::ResolveOutput(out, "out");
-  wmr::CheckReplaceable(target, force, out);
+  wmr::CheckReplaceable(target, force, out, "compare");
   wmr::Staging stage(target, "compare", out);
   for (std::size_t i = 0; i < c.r->runs.size(); ++i) {
     const auto& run = c.r->runs[i];
@@ -150,28 +137,41 @@ void SaveCompareDir(const PyCompare& c, const std::string& out, bool force) {
     wmr::WriteFileAtomic((stage.dir() / "gap.md").string(), gap);
     wmr::WriteFileAtomic((stage.dir() / "gap.csv").string(), wmr::FormatGapCsv(*c.r));
   }
+  if (const std::string offset = wmr::FormatOffsetGapMd(*c.r); !offset.empty()) {
+    wmr::WriteFileAtomic((stage.dir() / "gap-offset.md").string(), offset);
+    wmr::WriteFileAtomic((stage.dir() / "gap-offset.csv").string(), wmr::FormatOffsetGapCsv(*c.r));
+  }
   stage.Commit(force);
 }
 
-// After the pool: a Python controller's error is its run's failure; a run that did not start
-// shows its reason as a failure too; every run becomes a wmr.Result.
+// Every run becomes a wmr.Result (aliasing into the matrix), with its scenario as run.
 void Finish(PyCompare& c, const std::vector<Cell>& cells) {
+  SettleFailures(cells, c.r->runs);
   for (std::size_t k = 0; k < cells.size(); ++k) {
-    wmr::CompareRun& run = c.r->runs[k];
-    if (run.ok && cells[k].python && cells[k].python->failed()) {
-      if (run.result.complete) run.result.failure_time = run.result.metrics.duration;
-      run.result.complete = false;
-      run.result.failure = cells[k].python->error_text();
-    }
-    if (!run.ok) {
-      run.result.complete = false;
-      run.result.failure = "not run: " + run.failure;
-      run.result.controller = run.controller;
-      run.result.plant = run.plant;
-    }
+    const wmr::CompareRun& run = c.r->runs[k];
     c.as_run.push_back(cells[k].scenario);
     c.runs.append(MakeResult(std::shared_ptr<const wmr::RunResult>(c.r, &run.result), cells[k].scenario, run.ok));
   }
+}
+
+// compare(out=...) that cannot write its directory (a full disk): nothing is written there, and
+// the runs are not lost: wmr.OutputError carries the Comparison.
+void SaveOrKeep(const PyCompare& c, const std::string& out_dir, bool force) {
+  std::string why;
+  try {
+    py::gil_scoped_release nogil;
+    SaveCompareDir(c, out_dir, force);
+    return;
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  const py::object err = py::module_::import("wmr").attr("OutputError")(
+      MessageText("compare: nothing is written to " + out_dir + " (" + why + "); the " +
+                  std::to_string(c.r->runs.size()) + " runs are kept in this error's .comparison (its save(dir) "
+                  "writes them elsewhere)"));
+  err.attr("comparison") = py::cast(c);
+  PyErr_SetObject(err.get_type().ptr(), err.ptr());
+  throw py::error_already_set();
 }
 
 PyCompare Compare(const py::object& configs, const py::object& controllers, const py::object& plants,
@@ -184,8 +184,8 @@ PyCompare Compare(const py::object& configs, const py::object& controllers, cons
   py::list laws = AsList(controllers);
   if (laws.empty())
     for (const auto& n : wmr::ControllerNames()) laws.append(n);
-  const std::string out_dir = out.is_none() ? "" : py::str(py::module_::import("os").attr("fspath")(out)).cast<std::string>();
-  if (!out_dir.empty()) wmr::CheckReplaceable(wmr::ResolveOutput(out_dir, "out"), force, out_dir);  // before any work
+  const std::string out_dir = out.is_none() ? "" : PathArg(out, "out");
+  if (!out_dir.empty()) wmr::CheckReplaceable(wmr::ResolveOutput(out_dir, "out"), force, out_dir, "compare");  // before any work
 
   PyCompare c;
   c.r = std::make_shared<wmr::CompareResult>();
@@ -194,22 +194,15 @@ PyCompare Compare(const py::object& configs, const py::object& controllers, cons
   bool interrupted = false;
   {
     InterruptGuard guard;
-    py::gil_scoped_release nogil;
-    const auto wall0 = std::chrono::steady_clock::now();
-    wmr::RunPool(jobs, cells.size(), [&](std::size_t k) { RunCell(cells[k], c.r->runs[k]); });
-    c.r->wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    interrupted = wmr::StopRequested() != 0;
+    c.r->wall_time = RunCells(cells, c.r->runs, jobs);
+    interrupted = ReraiseInterrupts(cells);
   }
-  for (const auto& cell : cells)
-    if (cell.python && cell.python->interrupted()) cell.python->Reraise();
-  if (interrupted) RaisePendingInterrupt();  // returns when a SIGINT handler of the user's does not raise
   Finish(c, cells);
   if (!out_dir.empty() && interrupted) {  // nothing is written after Ctrl-C
-    py::module_::import("warnings").attr("warn")("compare was interrupted: " + out_dir +
-                                                  " is not written (save() writes what ran)");
+    py::module_::import("warnings").attr("warn")(MessageText("compare was interrupted: " + out_dir +
+                                                             " is not written (save() writes what ran)"));
   } else if (!out_dir.empty()) {
-    py::gil_scoped_release nogil;
-    SaveCompareDir(c, out_dir, force);
+    SaveOrKeep(c, out_dir, force);
   }
   return c;
 }
@@ -220,25 +213,30 @@ void BindCompare(py::module_& m) {
   py::class_<PyCompare>(m, "Comparison", "The runs of a compare matrix, the CLI's tables, save(dir).")
       .def_readonly("runs", &PyCompare::runs, "wmr.Result per run, in matrix order (config, plant, controller)")
       .def_property_readonly("wall_time", [](const PyCompare& c) { return c.r->wall_time; })
-      .def("table", [](const PyCompare& c) { return wmr::FormatTableMd(*c.r); }, "table.md: the CLI's comparison table")
-      .def("table_csv", [](const PyCompare& c) { return wmr::FormatTableCsv(*c.r); })
-      .def("gap", [](const PyCompare& c) { return wmr::FormatGapMd(*c.r); }, "gap.md (empty unless both plants ran)")
-      .def("gap_csv", [](const PyCompare& c) { return wmr::FormatGapCsv(*c.r); })
+      .def("table", [](const PyCompare& c) { return wmr::FormatTableMd(*c.r); }, "table(self)\n--\n\ntable.md: the CLI's comparison table")
+      .def("table_csv", [](const PyCompare& c) { return wmr::FormatTableCsv(*c.r); }, "table_csv(self)\n--\n\ntable.csv")
+      .def("gap", [](const PyCompare& c) { return wmr::FormatGapMd(*c.r); }, "gap(self)\n--\n\ngap.md (empty unless both plants ran)")
+      .def("gap_csv", [](const PyCompare& c) { return wmr::FormatGapCsv(*c.r); }, "gap_csv(self)\n--\n\ngap.csv")
+      .def("gap_offset", [](const PyCompare& c) { return wmr::FormatOffsetGapMd(*c.r); },
+           "gap_offset(self)\n--\n\ngap-offset.md: both gaps to MuJoCo when a robot has a centre-of-mass offset (else empty)")
       .def("save", [](const PyCompare& c, const py::object& dir, bool force) {
-        const std::string out = py::str(py::module_::import("os").attr("fspath")(dir));
+        const std::string out = PathArg(dir, "dir");
         py::gil_scoped_release nogil;
         SaveCompareDir(c, out, force);
-      }, py::arg("dir"), py::arg("force") = false, "Writes the directory `wmr compare --out DIR` writes.")
+      }, py::arg("dir"), py::arg("force") = false, "save(self, dir, force=False)\n--\n\nWrites the directory `wmr compare --out DIR` writes.")
       .def("__repr__", [](const PyCompare& c) {
         return "<wmr.Comparison of " + std::to_string(c.r->runs.size()) + " runs>";
-      });
+      }, "__repr__(self)\n--\n\n");
 
   m.def("compare", &Compare, py::arg("configs"), py::arg("controllers") = py::none(), py::arg("plants") = py::none(),
         py::arg("sets") = py::none(), py::arg("jobs") = 0, py::arg("out") = py::none(), py::arg("force") = false,
+        "compare(configs, controllers=None, plants=None, sets=None, jobs=0, out=None, force=False)\n--\n\n"
         "Runs configs x plants x controllers in parallel like `wmr compare` (default: every listed controller on "
         "every plant). configs: paths or wmr.Scenario objects; controllers: names and wmr.Controller classes or "
-        "instances (copied per run); out: also write the compare directory (not after Ctrl-C). Raises "
-        "wmr.ConfigError (a config) or ValueError (a name, a Python controller's log column) before any run.");
+        "instances (copied per run; they run one after another on this thread, the C++ ones on `jobs` threads); "
+        "out: also write the compare directory (not after Ctrl-C; when it cannot be written, wmr.OutputError "
+        "carries the runs as .comparison). Raises wmr.ConfigError (a config) or ValueError (a name, a Python "
+        "controller's log column) before any run.");
 }
 
 }  // namespace wmrpy

@@ -22,6 +22,7 @@ wmr_gtest(core_tests LINK wmr_core SOURCES
   metrics_test.cc
   noise_delay_test.cc
   observer_test.cc
+  progress_test.cc
   reference_test.cc
   runner_test.cc
   scenario_yaml_test.cc
@@ -29,17 +30,20 @@ wmr_gtest(core_tests LINK wmr_core SOURCES
 )
 
 add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_smoke.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_conventions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_conventions_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+add_test(NAME progress_lines COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/progress_lines_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 # every example with every controller on both plants, full length, final error bounded
 add_test(NAME examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/examples_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 # renders every figure script on short real runs; the defect check catches planted defects
 add_test(NAME figure_check COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/figure_check_test.py $<TARGET_FILE:wmr>)
 
-wmr_gtest(mujoco_tests LINK wmr_mujoco SOURCES mujoco_plant_test.cc floor_test.cc)
+wmr_gtest(mujoco_tests LINK wmr_mujoco SOURCES mujoco_plant_test.cc floor_test.cc model_files_test.cc)
 wmr_gtest(encoder_tests LINK wmr_mujoco SOURCES encoder_test.cc)
 
 add_test(NAME mujoco_testxml COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testxml.sh ${PROJECT_SOURCE_DIR})
 
-wmr_gtest(app_tests LINK wmr_app SOURCES compare_test.cc model_check_test.cc)
+wmr_gtest(app_tests LINK wmr_app SOURCES compare_test.cc external_error_test.cc file_tree_test.cc model_check_test.cc
+          robot_model_test.cc)
 
 add_test(NAME video COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/video_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
@@ -57,20 +61,35 @@ add_test(NAME determinism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/determinism_test.s
 add_test(NAME fuzz_regressions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions.sh $<TARGET_FILE:wmr> ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions)
 
 add_test(NAME sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+# a model file briefly away during a sweep or a compare is never a controller's failure
+add_test(NAME model_away COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/model_away_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
 add_test(NAME output_safety COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_safety_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+
+# inputs once accepted silently or answered misleadingly: each a clear error before any run
+add_test(NAME hostile_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_cli_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
 add_test(NAME memory_bounded COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 add_test(NAME full_disk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 
 add_test(NAME report_scripts COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py)
+add_test(NAME report_robots COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_robots_test.py $<TARGET_FILE:wmr>)
 add_test(NAME tune_scripts COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.py)
 set_tests_properties(tune_scripts PROPERTIES ENVIRONMENT "WMR_CLI=$<TARGET_FILE:wmr>")
 add_test(NAME function_length COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/function_length_test.py)
 # the cluster recipes of docs/sweeps.md, run as written (tests/recipe_support.sh)
 add_test(NAME parallel_recipe COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 add_test(NAME slurm_recipe COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
-set_tests_properties(parallel_recipe slurm_recipe PROPERTIES TIMEOUT 120)
+set_tests_properties(parallel_recipe slurm_recipe PROPERTIES TIMEOUT 1200)  # hang guards, not speed bounds
+# a machine where slurmd cannot start (no cgroup support at all) skips the Slurm recipe, saying why
+set_tests_properties(slurm_recipe PROPERTIES SKIP_RETURN_CODE 77)
+# starts munged, slurmctld and slurmd as root: `ctest -LE slurm` (tools/test.sh --no-slurm) leaves it out
+set_tests_properties(slurm_recipe PROPERTIES LABELS "slurm")
+# tools/setup.sh's two layers: the main job's packages, and the tests' on top
+add_test(NAME setup_layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/setup_layers_test.sh ${PROJECT_SOURCE_DIR})
+# every command block of README.md and docs/*.md, as written, from a fresh copy of the tree
+add_test(NAME readme_commands COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands_test.py ${CMAKE_BINARY_DIR})
+set_tests_properties(readme_commands PROPERTIES TIMEOUT 3600)
 
 add_test(NAME render_split COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_split_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR} $<BOOL:${WMR_SANITIZE}>)
 add_test(NAME view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR} $<BOOL:${WMR_SANITIZE}>)

@@ -4,9 +4,10 @@
     /usr/bin/python3 tests/figure_check_test.py WMR     exit 1 on any failure
 
 Runs `wmr compare` of both paper scenarios on both plants, shortened to 10 s (both disturbance
-onsets inside) and logged at 50 Hz, draws every tools/plots.py figure and a sweep box plot with failed draws, and
-checks: no defect (tools/figure_check.py), PDF and PNG for each, PNG at 150 dpi, and the same
-bytes when drawn again.
+onsets inside) and logged at 50 Hz, draws every tools/plots.py figure and a sweep box plot with
+failed draws, and checks: no defect (tools/figure_check.py), text of at least 7 pt as printed,
+PDF and PNG for each, PNG at 150 dpi, and the same bytes when drawn again; the README's
+two-controller compare draws clean too. The check itself is tested on planted defects.
 """
 import json
 import os
@@ -21,6 +22,7 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 import plot_style as S  # noqa: E402
 import figure_check as F  # noqa: E402
+import matplotlib  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import report_lib as L  # noqa: E402
@@ -69,6 +71,94 @@ class Check(unittest.TestCase):
         ax2.legend(loc="upper right")
         self.assertTrue(any("legend covers bars" in d for d in F.check(fig2)))
 
+    def test_overlapping_tick_labels_found(self):
+        fig, ax = S.figure("one", 2.2)
+        ax.plot([0, 0.01], [0, 1])
+        ax.set_xticks(np.linspace(0, 0.01, 9))
+        ax.xaxis.set_major_formatter("{x:.4f}")  # "0.00000.00250.0050..." as noise-delay had it
+        fig.tight_layout()
+        found = F.check(fig)
+        self.assertTrue(any("x tick label '0.0000' and x tick label '0.0013' overlap" in d for d in found), found)
+        ax.set_xticks(np.linspace(0, 0.01, 3))
+        self.assertEqual(F.check(fig), [])
+
+    def test_rotated_labels_judged_by_their_outline(self):
+        fig, ax = S.figure("one", 2.4)
+        ax.bar(range(6), np.arange(1, 7))
+        ax.set_xticks(range(6))
+        # axis-aligned boxes of these overlap; the rotated text does not
+        ax.set_xticklabels([f"controller {i}" for i in range(6)], rotation=45, ha="right", rotation_mode="anchor")
+        fig.tight_layout()
+        self.assertEqual(F.check(fig), [])
+        ax.set_xticklabels([f"a much longer controller name {i}" for i in range(6)], rotation=10, ha="right",
+                           rotation_mode="anchor")
+        fig.tight_layout()
+        self.assertTrue(any("overlap" in d for d in F.check(fig)))
+
+    def test_text_into_text_and_under_legend_found(self):
+        fig, ax = S.figure("one", 2.4)
+        ax.plot([0, 1], [0, 1], label="line")
+        ax.text(0.5, 0.1, "a note", transform=ax.transAxes)
+        ax.text(0.52, 0.1, "another note", transform=ax.transAxes)
+        fig.tight_layout()
+        self.assertTrue(any("text 'a note' and text 'another note' overlap" in d for d in F.check(fig)))
+
+    def test_small_text_and_wide_figure_found(self):
+        fig, ax = S.figure("one", 2.4)
+        ax.plot([0, 1], [0, 1])
+        ax.set_title("tiny", fontsize=5)
+        fig.tight_layout()
+        found = F.check(fig)
+        self.assertTrue(any("of 5 pt at the final size" in d and "'tiny'" in d for d in found), found)
+        wide, ax = plt.subplots(figsize=(14, 3))  # 8 pt text, printed at 7.16 in: about 4 pt
+        ax.plot([0, 1], [0, 1])
+        ax.set_xlabel("t [s]", fontsize=8)
+        wide.tight_layout()
+        found = F.check(wide)
+        self.assertTrue(any("14.00 in wide" in d for d in found), found)
+        self.assertTrue(any("4.1 pt at the final size" in d and "'t [s]'" in d for d in found), found)
+        fig7, ax = S.figure("two", 2.4)
+        ax.plot([0, 1], [0, 1])
+        ax.set_xlabel("6.5 pt", fontsize=6.5)
+        fig7.tight_layout()
+        self.assertEqual(F.check(fig7), [])  # the defect is below 6 pt; the presets' own floor is 7
+        self.assertTrue(any("6.5 pt" in d for d in F.check(fig7, min_pt=7)))
+
+    def test_cut_off_text_found(self):
+        fig, ax = S.figure("one", 2.4)
+        ax.plot([0, 1], [0, 1])
+        ax.set_xlabel("t [s]")  # no layout: the label hangs below the edge
+        self.assertIn("x axis label 't [s]' is cut off by the figure's edge", F.check(fig))
+
+    def test_legend_swatch_unlike_its_curve_found(self):
+        t = np.linspace(0, 1, 50)
+
+        def fig_with(handle):
+            fig, ax = S.figure("one", 2.4)
+            ax.plot(t, t, color="#E69F00", lw=1.0, label="FTDO estimate")
+            ax.plot(t, 1 - t, color="k", ls=(0, (4, 2)), label="acting d")
+            fig.legend([handle], [handle.get_label()], loc="upper center")
+            fig.tight_layout(rect=(0, 0, 1, 0.85))
+            return F.check(fig)
+
+        self.assertEqual(fig_with(plt.Line2D([], [], color="#E69F00", lw=1.0, label="FTDO estimate")), [])
+        found = fig_with(plt.Line2D([], [], color="0.2", lw=1.0, label="FTDO estimate"))
+        self.assertTrue(any("legend entry 'FTDO estimate': swatch colour #333333" in d and "#e69f00" in d
+                            for d in found), found)
+        found = fig_with(plt.Line2D([], [], color="k", label="acting d"))  # solid, the curve is dashed
+        self.assertTrue(any("legend entry 'acting d'" in d and "dashes" in d for d in found), found)
+        found = fig_with(plt.Line2D([], [], color="0.2", label="FTDO estimate (controller's colour)"))
+        self.assertTrue(any("matches no curve" in d for d in found), found)
+        fig, ax = S.figure("one", 2.4)
+        ax.bar([0, 1], [1, 2], color="#0072B2", hatch="//", label="bars")
+        ax.axvspan(0.2, 0.4, color="0.9", label="window")
+        ax.legend(handles=[matplotlib.patches.Patch(color="0.9", label="window"),
+                           matplotlib.patches.Patch(facecolor="#0072B2", hatch="//", label="bars")],
+                  loc="upper left")
+        ax.set_ylim(0, 4)
+        fig.tight_layout()
+        self.assertEqual(F.check(fig), [])
+
     def test_empty_panel_found(self):
         fig, axes = plt.subplots(1, 2)
         axes[0].plot([0, 1], [0, 1])
@@ -86,7 +176,8 @@ def sweep_lines():
                 failed = c == "hsmc" and d < 3
                 out.append({"sweep": "t", "controller": c, "plant": plant, "draw": d, "complete": not failed,
                             "failure": "x is not finite" if failed else None,
-                            "axes": {a: {"rmse": float(rng.uniform(0.01, 0.1)), "settling_time": 1.0} for a in L.AXES}})
+                            "axes": {a: {"rmse": float(rng.uniform(0.01, 0.1)), "settling_time": 1.0} for a in L.AXES},
+                            "primary": {"name": "p", "unit": "m", "from": 5.0, "value": float(rng.uniform(0.001, 0.05))}})
     return out
 
 
@@ -116,8 +207,18 @@ class Scripts(unittest.TestCase):
         return written + [os.path.join(out, "sweep.png")]
 
     def test_every_figure_clean_vector_and_raster_reproducible(self):
-        a = self.draw(os.path.join(TMP.name, "a"))
+        strict, check = [], F.check
+
+        def check_7pt(fig, min_pt=F.MIN_PT):  # the presets' own floor: 7 pt as printed
+            strict.extend(d for d in check(fig, min_pt=S.MIN_PT) if " pt at the final size" in d)
+            return check(fig, min_pt)
+        F.check = check_7pt
+        try:
+            a = self.draw(os.path.join(TMP.name, "a"))
+        finally:
+            F.check = check
         self.assertEqual(S.DEFECTS, [])
+        self.assertEqual(strict, [])
         self.assertEqual(len(a), 15)
         for png in a:
             self.assertTrue(os.path.getsize(png[:-4] + ".pdf") > 0, png)
@@ -133,6 +234,30 @@ class Scripts(unittest.TestCase):
             for ext in (".png", ".pdf"):
                 with open(pa[:-4] + ext, "rb") as fa, open(pb[:-4] + ext, "rb") as fb:
                     self.assertEqual(fa.read(), fb.read(), f"{os.path.basename(pa)[:-4]}{ext} differs between two draws")
+
+    def test_readme_two_controller_example_clean(self):
+        """The README's compare of two controllers: an onset inset of rounding noise (e_theta on the
+        line, about 1e-10 rad) is left out rather than drawn as a block."""
+        cmp2 = os.path.join(TMP.name, "cmp2")
+        subprocess.run([WMR, "compare", os.path.join(ROOT, "configs/paper/line.yaml"), "--controllers",
+                        "ahftsmc,hsmc", "--set", "time.duration=10", "--set", "time.log_period=0.02", "--out", cmp2],
+                       check=True, capture_output=True)
+        import plots as P
+        out = os.path.join(TMP.name, "two")
+        os.makedirs(out)
+        del S.DEFECTS[:]
+        self.assertEqual(len(P.scenario_figures(os.path.join(cmp2, "paper-line"), "paper-line", out, self.lst)), 7)
+        self.assertEqual(S.DEFECTS, [])
+
+    def test_noise_inset_left_out(self):
+        fig, ax = S.figure("one", 2.0)
+        t = np.linspace(0, 10, 1001)
+        y = np.where(t < 1, -0.5 * (1 - t), 0) + 1e-11 * np.sin(40 * t)
+        ax.plot(t, y)
+        self.assertTrue(S.is_noise(ax, [(t, y)], (4.5, 7)))
+        self.assertIsNone(S.onset_inset(ax, [(t, y)], [{}], 5.0, 2.0))
+        self.assertFalse(S.is_noise(ax, [(t, y + 1e-3 * (t > 5))], (4.5, 7)))
+        self.assertIsNotNone(S.onset_inset(ax, [(t, y + 1e-3 * (t > 5))], [{}], 5.0, 2.0))
 
     def test_colours_from_wmr_list_and_distinct(self):
         styles = S.controller_styles(self.lst)

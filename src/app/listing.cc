@@ -1,5 +1,6 @@
 #include "listing.h"
 
+#include <charconv>
 #include <cstdlib>
 
 #include "controller_registry.h"
@@ -12,7 +13,9 @@ namespace {
 nlohmann::json Value(const KeyInfo& k) {
   if (k.type == "number") {
     if (k.value == ".inf" || k.value == "-.inf" || k.value == ".nan") return k.value;
-    return std::strtod(k.value.c_str(), nullptr);
+    double v = 0;  // from_chars: the C locale's decimal point, whatever the process's locale
+    std::from_chars(k.value.data(), k.value.data() + k.value.size(), v);
+    return v;
   }
   if (k.type == "integer") return std::strtoll(k.value.c_str(), nullptr, 10);
   if (k.type == "seed") return std::strtoull(k.value.c_str(), nullptr, 10);
@@ -96,6 +99,7 @@ nlohmann::json ListJson() {
   j["plants"] = nlohmann::json::array();
   for (const auto& p : PlantInfos())
     j["plants"].push_back({{"name", p.name}, {"summary", p.summary}, {"keys", p.keys}});
+  j["model_contract"] = ModelContract();
   j["references"] = nlohmann::json::array();
   for (const auto& [name, keys] : ReferenceTypes()) j["references"].push_back({{"type", name}, {"keys", Keys(keys)}});
   j["disturbances"] = nlohmann::json::array();
@@ -117,6 +121,8 @@ std::string ListText() {
     for (const auto& k : p.keys) keys += (keys.empty() ? "" : ", ") + k;
     s += "  " + p.name + "  " + p.summary + " (keys: " + keys + ")\n";
   }
+  s += "\nThe MuJoCo plant's model (plant.model; models/README.md, \"The model contract\"):\n";
+  for (const auto& item : ModelContract()) s += "  - " + item + "\n";
   s += "\nReference types (reference.type):\n";
   for (const auto& [name, keys] : ReferenceTypes()) s += "\n  " + name + "\n" + TextKeys(keys, "    reference.");
   s += "\nDisturbance window types (an item of disturbances:, its type):\n";

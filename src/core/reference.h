@@ -44,42 +44,42 @@ struct ReferenceSpec {
     a.Enum(WMR_NVP(type), RefKinds());
     switch (type) {
       case RefKind::kLine:
-        a.Num(WMR_NVP(x0), Any(), "m");
-        a.Num(WMR_NVP(y0), Any(), "m");
-        a.Num(WMR_NVP(vx), Any(), "m/s");
-        a.Num(WMR_NVP(vy), Any(), "m/s");
+        a.Num(WMR_NVP(x0), Magnitude(), "m");
+        a.Num(WMR_NVP(y0), Magnitude(), "m");
+        a.Num(WMR_NVP(vx), Magnitude(), "m/s");
+        a.Num(WMR_NVP(vy), Magnitude(), "m/s");
         break;
       case RefKind::kSine:
-        a.Num(WMR_NVP(x0), Any(), "m");
-        a.Num(WMR_NVP(y0), Any(), "m");
+        a.Num(WMR_NVP(x0), Magnitude(), "m");
+        a.Num(WMR_NVP(y0), Magnitude(), "m");
         a.Num(WMR_NVP(vx), Positive(), "m/s");
-        a.Num(WMR_NVP(amplitude), Any(), "m");
-        a.Num(WMR_NVP(omega), Any(), "rad/s");
+        a.Num(WMR_NVP(amplitude), Magnitude(), "m");
+        a.Num(WMR_NVP(omega), Magnitude(), "rad/s");
         break;
       case RefKind::kCircle:
-        a.Num(WMR_NVP(cx), Any(), "m");
-        a.Num(WMR_NVP(cy), Any(), "m");
+        a.Num(WMR_NVP(cx), Magnitude(), "m");
+        a.Num(WMR_NVP(cy), Magnitude(), "m");
         a.Num(WMR_NVP(radius), Positive(), "m");
-        a.Num(WMR_NVP(omega), Any(), "rad/s", "positive = counter-clockwise");
-        a.Num(WMR_NVP(phase), Any(), "rad", "start angle on the circle");
+        a.Num(WMR_NVP(omega), Magnitude(), "rad/s", "positive = counter-clockwise");
+        a.Num(WMR_NVP(phase), Magnitude(), "rad", "start angle on the circle");
         break;
       case RefKind::kLemniscate:
-        a.Num(WMR_NVP(cx), Any(), "m");
-        a.Num(WMR_NVP(cy), Any(), "m");
+        a.Num(WMR_NVP(cx), Magnitude(), "m");
+        a.Num(WMR_NVP(cy), Magnitude(), "m");
         a.Num(WMR_NVP(radius), Positive(), "m", "half-width a: x = a sin(wt), y = a/2 sin(2wt)");
-        a.Num(WMR_NVP(omega), Any(), "rad/s");
-        a.Num(WMR_NVP(phase), Any(), "rad");
+        a.Num(WMR_NVP(omega), Magnitude(), "rad/s");
+        a.Num(WMR_NVP(phase), Magnitude(), "rad");
         break;
       case RefKind::kWaypoints:
         a.Points(WMR_NVP(points));
         a.Num(WMR_NVP(speed), Positive(), "m/s", "along the chord-length parameter");
         break;
       case RefKind::kLaneChange:
-        a.Num(WMR_NVP(x0), Any(), "m");
-        a.Num(WMR_NVP(y0), Any(), "m");
-        a.Num(WMR_NVP(heading), Any(), "rad", "direction of travel");
+        a.Num(WMR_NVP(x0), Magnitude(), "m");
+        a.Num(WMR_NVP(y0), Magnitude(), "m");
+        a.Num(WMR_NVP(heading), Magnitude(), "rad", "direction of travel");
         a.Num(WMR_NVP(speed), Positive(), "m/s");
-        a.Num(WMR_NVP(offset), Any(), "m", "sideways shift, positive to the left");
+        a.Num(WMR_NVP(offset), Magnitude(), "m", "sideways shift, positive to the left");
         a.Num(WMR_NVP(start), NonNegative(), "s", "the shift begins");
         a.Num(WMR_NVP(change_time), Positive(), "s", "the shift takes");
         break;
@@ -117,6 +117,11 @@ class Reference {
   std::vector<double> s_;
   std::vector<double> m_[2];
 };
+
+// Second derivatives of the natural cubic spline through the knots `s` (increasing) and
+// coordinate `c` of `points`, in O(n) (reference.cc derives it).
+std::vector<double> NaturalSplineMoments(const std::vector<double>& s,
+                                         const std::vector<std::array<double, 2>>& points, int c);
 
 // Heading from velocity, acceleration and jerk of the path:
 //   theta = atan2(y', x'),  theta' = (x'y'' - y'x'')/(x'^2 + y'^2),

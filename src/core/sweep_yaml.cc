@@ -1,5 +1,6 @@
 // Sweep files (sweep_spec.h): read with the scenario loader's archive, every problem reported.
 #include <algorithm>
+#include <limits>
 #include <map>
 
 #include "controller_registry.h"
@@ -27,23 +28,124 @@ std::string KeyPath(std::size_t i, const VaryItem& item, std::size_t k) {
   return item.keys_field == "key" ? at : at + "[" + std::to_string(k) + "]";
 }
 
-// Each vary item's line and each key's, and a misplaced `*` in a key.
+// Why a sweep cannot set `key` itself (empty if it can): the controller and the plant of a run are
+// the sweep's lists, the run's own override would be silently replaced.
+std::string OwnKeyProblem(const std::string& key) {
+  if (key == "controller") return "'controller' is the sweep's controllers: list (each draw runs every one): name them there";
+  if (key == "plant.type") return "'plant.type' is the sweep's plants: list (each draw runs every one): name them there";
+  return "";
+}
+
+// Each vary item's line and each key's; an empty key, a misplaced `*`, a key the sweep owns.
 void NoteVaryLines(Ctx& ctx, const YAML::Node& root, SweepSpec& sw) {
+  // an item that is not a mapping was left out with its problem: the indices would not match
+  if (sw.vary.empty() || !root["vary"].IsSequence() || root["vary"].size() != sw.vary.size()) return;
   for (std::size_t i = 0; i < sw.vary.size(); ++i) {
     VaryItem& item = sw.vary[i];
     const std::string at = "vary[" + std::to_string(i) + "]";
     item.line = ctx.LineOf(at);
     const YAML::Node items = root["vary"], entry = items[i], field = entry[item.keys_field];
+    if (item.keys.empty() && (entry["key"].IsDefined() || entry["keys"].IsDefined()))
+      ctx.Add({sw.file, ctx.LineOf(at + "." + item.keys_field), at + "." + item.keys_field,
+               item.keys_field == "key" ? "the key is empty" : "needs at least one key"});
     for (std::size_t k = 0; k < item.keys.size(); ++k) {
       const bool listed = field.IsSequence() && k < field.size() && field[k].Mark().line >= 0;
       item.key_lines.push_back(listed ? field[k].Mark().line + 1 : ctx.LineOf(at + "." + item.keys_field));
-      if (const std::string why = WildcardProblem(item.keys[k]); !why.empty())
-        ctx.Add({sw.file, item.key_lines[k], KeyPath(i, item, k), why});
+      std::string why = item.keys[k].empty() ? "the key is empty" : WildcardProblem(item.keys[k]);
+      if (why.empty()) why = OwnKeyProblem(item.keys[k]);
+      if (!why.empty()) ctx.Add({sw.file, item.key_lines[k], KeyPath(i, item, k), why});
     }
   }
 }
 
+// The number of factorial cells of the levels items, capped just above `cap` (no overflow).
+long long LevelCells(const SweepSpec& spec, long long cap) {
+  long long cells = 1;
+  for (const auto& item : spec.vary)
+    if (item.kind == VaryItem::Kind::kLevels && !item.choices.empty())
+      cells = std::min(cap + 1, cells * static_cast<long long>(item.choices.size()));
+  return cells;
+}
+
+// One vary item: its keys and exactly one distribution.
+void ReadVaryItem(Reader& v, VaryItem& item) {
+  if (v.Has("key") == v.Has("keys")) {
+    v.ctx().Add(v.path(), nullptr, "give either key or keys");
+  }
+  std::string one;
+  v.Str("key", one);
+  if (v.Has("key")) item.keys_field = "key";
+  if (!one.empty()) item.keys = {one};
+  v.Scalars("keys", item.keys);
+  const int kinds = v.Has("uniform") + v.Has("normal") + v.Has("choice") + v.Has("levels") + v.Has("draw_index");
+  if (kinds != 1)
+    v.ctx().Add(v.path(), nullptr,
+                "give exactly one of uniform: [lo, hi], normal: [mean, std], choice: [...], levels: [...], draw_index: N");
+  std::vector<double> ab;
+  if (v.Numbers("uniform", ab, 2)) {
+    item.kind = VaryItem::Kind::kUniform;
+    item.a = ab[0];
+    item.b = ab[1];
+    if (ab[1] < ab[0]) v.ctx().Add(v.path() + ".uniform", nullptr, "upper bound below lower bound");
+  }
+  if (v.Numbers("normal", ab, 2)) {
+    item.kind = VaryItem::Kind::kNormal;
+    item.a = ab[0];
+    item.b = ab[1];
+    if (ab[1] < 0) v.ctx().Add(v.path() + ".normal", nullptr, "standard deviation must be >= 0");
+  }
+  if (v.Scalars("choice", item.choices)) {
+    item.kind = VaryItem::Kind::kChoice;
+    if (item.choices.empty()) v.ctx().Add(v.path() + ".choice", nullptr, "needs at least one value");
+  }
+  if (v.Scalars("levels", item.choices)) {
+    item.kind = VaryItem::Kind::kLevels;
+    if (item.choices.empty()) v.ctx().Add(v.path() + ".levels", nullptr, "needs at least one value");
+  }
+  if (v.Has("draw_index")) {
+    item.kind = VaryItem::Kind::kDrawIndex;
+    v.Seed("draw_index", item.first);
+  }
+  static const Names<VaryItem::Mode> modes = {{"absolute", VaryItem::Mode::kAbsolute},
+                                              {"relative", VaryItem::Mode::kRelative},
+                                              {"offset", VaryItem::Mode::kOffset}};
+  v.Enum("mode", item.mode, modes);
+  if (item.kind != VaryItem::Kind::kUniform && item.kind != VaryItem::Kind::kNormal &&
+      item.mode != VaryItem::Mode::kAbsolute)
+    v.ctx().Add(v.path() + ".mode", nullptr, "choice, levels and draw_index values are absolute");
+  if (item.kind == VaryItem::Kind::kDrawIndex && item.first > std::numeric_limits<std::uint64_t>::max() - 10000000)
+    v.ctx().Add(v.path() + ".draw_index", nullptr, "leaves no room for the draws' integers");
+// Each fixed override's line; one the sweep owns is refused (a malformed one is the scenario
+// loader's to name, at this line).
+void NoteSetLines(Ctx& ctx, const YAML::Node& root, SweepSpec& sw) {
+  if (sw.sets.empty()) return;  // (then the document may not be a mapping at all)
+  const YAML::Node sets = root["sets"];
+  for (std::size_t k = 0; k < sw.sets.size(); ++k) {
+    const bool listed = sets.IsSequence() && k < sets.size() && sets[k].Mark().line >= 0;
+    sw.set_lines.push_back(listed ? sets[k].Mark().line + 1 : ctx.LineOf("sets"));
+    const std::string key = sw.sets[k].substr(0, sw.sets[k].find('='));
+    if (const std::string why = OwnKeyProblem(key); !why.empty())
+      ctx.Add({sw.file, sw.set_lines[k], "sets[" + std::to_string(k) + "]", why});
+  }
+}
+
 }  // namespace
+
+std::size_t LevelOf(const SweepSpec& spec, std::size_t item, int index) {
+  long long stride = 1;  // of this item: the product of the later levels items' sizes
+  for (std::size_t k = item + 1; k < spec.vary.size(); ++k)
+    if (spec.vary[k].kind == VaryItem::Kind::kLevels) stride *= static_cast<long long>(spec.vary[k].choices.size());
+  const long long n = static_cast<long long>(spec.vary[item].choices.size());
+  return static_cast<std::size_t>((index / stride) % n);
+}
+
+std::string LevelsProblem(const SweepSpec& spec) {
+  const long long cells = LevelCells(spec, spec.draws);
+  if (spec.draws % cells == 0) return "";
+  return "draws (" + std::to_string(spec.draws) + ") must be a whole multiple of the " +
+         (cells > spec.draws ? "more than " + std::to_string(spec.draws) : std::to_string(cells)) +
+         " cells of the levels items (each cell the same number of replicates)";
+}
 
 void ExpandControllerKeys(SweepSpec& spec, const std::vector<std::string>& controllers,
                           const std::function<bool(const std::string&)>& has) {
@@ -82,8 +184,9 @@ void ExpandControllerKeys(SweepSpec& spec, const std::vector<std::string>& contr
   if (!problems.empty()) throw ConfigError(problems);
 }
 
-SweepSpec LoadSweepFile(const std::string& path) {
-  const std::string text = ReadConfigFile(path);
+SweepSpec LoadSweepFile(const std::string& path) { return ParseSweepFile(ReadConfigFile(path), path); }
+
+SweepSpec ParseSweepFile(const std::string& text, const std::string& path) {
   Ctx ctx;
   ctx.file = path;
   YAML::Node root = LoadDocument(text, ctx);
@@ -94,54 +197,23 @@ SweepSpec LoadSweepFile(const std::string& path) {
   r.Str("base", sw.base);
   r.Scalars("controllers", sw.controllers);
   r.Scalars("plants", sw.plants);
-  r.Int("draws", sw.draws, 1, 10000000);
+  r.Int("draws", sw.draws, 1, kMaxDraws);
   r.Seed("seed", sw.seed);
   r.Scalars("sets", sw.sets);
-  r.List("vary", sw.vary, [](Reader& v, VaryItem& item) {
-    if (v.Has("key") == v.Has("keys")) {
-      v.ctx().Add(v.path(), nullptr, "give either key or keys");
-    }
-    std::string one;
-    v.Str("key", one);
-    if (!one.empty()) {
-      item.keys = {one};
-      item.keys_field = "key";
-    }
-    v.Scalars("keys", item.keys);
-    const int kinds = v.Has("uniform") + v.Has("normal") + v.Has("choice");
-    if (kinds != 1) v.ctx().Add(v.path(), nullptr, "give exactly one of uniform: [lo, hi], normal: [mean, std], choice: [...]");
-    std::vector<double> ab;
-    if (v.Numbers("uniform", ab, 2)) {
-      item.kind = VaryItem::Kind::kUniform;
-      item.a = ab[0];
-      item.b = ab[1];
-      if (ab[1] < ab[0]) v.ctx().Add(v.path() + ".uniform", nullptr, "upper bound below lower bound");
-    }
-    if (v.Numbers("normal", ab, 2)) {
-      item.kind = VaryItem::Kind::kNormal;
-      item.a = ab[0];
-      item.b = ab[1];
-      if (ab[1] < 0) v.ctx().Add(v.path() + ".normal", nullptr, "standard deviation must be >= 0");
-    }
-    if (v.Scalars("choice", item.choices)) {
-      item.kind = VaryItem::Kind::kChoice;
-      if (item.choices.empty()) v.ctx().Add(v.path() + ".choice", nullptr, "needs at least one value");
-    }
-    static const Names<VaryItem::Mode> modes = {{"absolute", VaryItem::Mode::kAbsolute},
-                                                {"relative", VaryItem::Mode::kRelative},
-                                                {"offset", VaryItem::Mode::kOffset}};
-    v.Enum("mode", item.mode, modes);
-    if (item.kind == VaryItem::Kind::kChoice && item.mode != VaryItem::Mode::kAbsolute)
-      v.ctx().Add(v.path() + ".mode", nullptr, "choice values are absolute");
-  });
+  r.List("vary", sw.vary, ReadVaryItem);
+  if (const std::string why = LevelsProblem(sw); !why.empty()) ctx.Add("draws", nullptr, why);
   r.Finish();
   NoteVaryLines(ctx, root, sw);
+  NoteSetLines(ctx, root, sw);
   if (sw.base.empty()) ctx.Add("base", nullptr, "the base scenario is required");
   if (ValidUtf8(sw.name))  // else Str has said so
     if (const std::string why = NameProblem(sw.name); !why.empty()) ctx.Add("name", nullptr, why);
   const auto names = ControllerNames();
+  std::string valid;
+  for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
   for (const auto& c : sw.controllers)
-    if (std::find(names.begin(), names.end(), c) == names.end()) ctx.Add("controllers", nullptr, "unknown controller '" + c + "'");
+    if (std::find(names.begin(), names.end(), c) == names.end())
+      ctx.Add("controllers", nullptr, "unknown controller '" + c + "' (valid: " + valid + ")");
   for (const auto& p : sw.plants)
     if (p != "analytic" && p != "mujoco") ctx.Add("plants", nullptr, "unknown plant '" + p + "' (valid: analytic, mujoco)");
   // the base is relative to the sweep file
@@ -149,9 +221,12 @@ SweepSpec LoadSweepFile(const std::string& path) {
     const auto slash = path.find_last_of('/');
     if (slash != std::string::npos) sw.base = path.substr(0, slash + 1) + sw.base;
   }
-  if (!sw.base.empty())
-    if (const std::string why = RegularFileProblem(sw.base, kMaxConfigBytes); !why.empty())
+  if (!sw.base.empty()) {
+    if (const std::string why = TextProblem(sw.base); !why.empty())  // sweep.json, a JSON file, records it
+      ctx.Add("base", nullptr, "the path '" + sw.base + "': " + why + " (sweep.json records it: rename the folder)");
+    else if (const std::string why = RegularFileProblem(sw.base, kMaxConfigBytes); !why.empty())
       ctx.Add("base", nullptr, "'" + sw.base + "': " + why);
+  }
   std::stable_sort(ctx.problems.begin(), ctx.problems.end(),
                    [](const Problem& a, const Problem& b) { return a.line < b.line; });
   if (!ctx.problems.empty()) throw ConfigError(ctx.problems);
