@@ -129,22 +129,25 @@ def draw(record, out_dir, lst=None):
     import matplotlib.pyplot as plt
     from matplotlib.lines import Line2D
     runs = benchmark_runs(record)
-    colours = {c["name"]: c.get("color", "0.3") for c in (lst or {}).get("controllers", [])}
+    # one ink for every panel (each is titled with its controller): the legend's seed swatches
+    # are then drawn exactly as the curves are
+    colours = {}
     n = len(runs)
     cols = min(n, 3)
     rows = int(math.ceil(n / cols))
     fig, axes = plt.subplots(rows, cols, figsize=(7.0, 2.3 * rows + 0.6), squeeze=False)
     for ax, (c, by_seed) in zip(axes.flat, runs.items()):
-        _panel(ax, c, by_seed, colours.get(c, "0.3"))
+        _panel(ax, c, by_seed, colours.get(c, "0.2"))
     for ax in axes[:, 0]:
         ax.set_ylabel("objective [m]")
     for ax in list(axes.flat)[n:]:
         fig.delaxes(ax)
     seeds = record["procedure"]["seeds"]
     handles = [Line2D([], [], color="0.2", ls=SEED_DASHES[i % len(SEED_DASHES)], lw=1.2) for i in range(len(seeds))]
-    handles.append(Line2D([], [], color="0.2", ls=":", lw=0.6))
-    labels = [f"seed {s}" for s in seeds] + ["box widened, search again"]
-    PS.finish(fig, handles, labels, "Tuning: best-so-far objective (primary index over the tuning suite)")
+    labels = [f"seed {s}" for s in seeds]
+    widened = any(len(r["boxes"]) > 1 for by_seed in runs.values() for r in by_seed.values())
+    PS.finish(fig, handles, labels, "Tuning: best-so-far objective (primary index over the tuning suite)" +
+              ("; dotted: box widened, search again" if widened else ""))
     os.makedirs(out_dir, exist_ok=True)
     return PS.save(fig, out_dir, STEM)
 
