@@ -46,8 +46,16 @@ env -u DISPLAY "$wmr" view "$line" --plant analytic 2> "$tmp/err"
 rc=$?
 ok "--plant analytic exits 2 naming --plant (got $rc)" "[ $rc -eq 2 ] && grep -q -- '--plant analytic chose analytic' '$tmp/err'"
 
-command -v xvfb-run > /dev/null || { echo "FAIL xvfb-run missing (tools/setup.sh --tests installs xvfb)"; exit 1; }
-xview() { xvfb-run -a -s "-screen 0 1280x800x24" "$wmr" view "$@"; }
+# one X server for the whole test, on a display it picks itself (-displayfd): no xvfb-run, whose
+# per-call server, display search and clean-up race with other tests' servers on a loaded machine
+command -v Xvfb > /dev/null || { echo "FAIL Xvfb missing (tools/setup.sh --tests installs xvfb)"; exit 1; }
+Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp 3> "$tmp/display" 2> /dev/null &
+xvfb=$!
+trap 'kill "$xvfb" 2> /dev/null; rm -rf "$tmp"' EXIT
+for _ in $(seq 600); do [ -s "$tmp/display" ] && break; sleep 0.1; done  # the X server is up
+[ -s "$tmp/display" ] || { echo "FAIL Xvfb did not start"; exit 1; }
+display=":$(cat "$tmp/display")"
+xview() { DISPLAY="$display" "$wmr" view "$@"; }
 xview "$line" "${small[@]}" --screenshot "$tmp/shot.png" --at 2 2> "$tmp/err"
 rc=$?
 ok "screenshot exits 0 (got $rc: $(head -c 300 "$tmp/err"))" "[ $rc -eq 0 ] && [ -s '$tmp/shot.png' ]"
@@ -140,12 +148,8 @@ ok "a doctored timeseries.csv is reported (exit 1, got $rc)" "[ $rc -eq 1 ] && g
 xview "$tmp/run" --set time.duration=1 2> "$tmp/err"
 ok "a replay takes no overrides (exit 2)" "[ $? -eq 2 ]"
 
-# interactive, on an X server of its own: the window runs until SIGTERM, then wmr exits 143
-Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp 3> "$tmp/display" 2> /dev/null &
-xvfb=$!
-trap 'kill "$xvfb" 2> /dev/null; rm -rf "$tmp"' EXIT
-for _ in $(seq 600); do [ -s "$tmp/display" ] && break; sleep 0.1; done  # the X server is up
-DISPLAY=":$(cat "$tmp/display")" "$wmr" view "$line" --set time.duration=30 2> "$tmp/err" &
+# interactive: the window runs until SIGTERM, then wmr exits 143
+DISPLAY="$display" "$wmr" view "$line" --set time.duration=30 2> "$tmp/err" &
 viewer=$!
 sleep 3
 ok "the interactive window is still open after 3 s" "kill -0 $viewer 2> /dev/null"
