@@ -56,9 +56,9 @@ metrics:
 # --- tuned gains: tools/tune.py writes this block (configs/TUNING.md); do not edit by hand ---
 guidance: {lateral_gain: 2.0}
 controllers:
-  ahftsmc: {c1: 1.104, c4: 0.5634, kx: 0.5015, ky: 1.948, second_layer: {k1_s1: 5.07, k2_s1: 0.3751, heading_aligned: true}, c7: 15.7, c9: 2.732, k1_s2: 10.33, k_theta: 0.7497, adaptation: {rate: 0.3731}, use_observer: true}
-  hfsmac: {lp_x: 6.292, li_x: 3.679, lp_y: 7.357, li_y: 0.3404, second_layer: {k1_s1: 0.908, k2_s1: 0.6931, heading_aligned: true}, lp_t: 15.13, li_t: 4.505, k1_s2: 6.74, k2_s2: 0.7831, gamma: 1.026, leak: 0.01122, use_observer: true}
-  abhsmc: {c1: 5.099, c4: 2.339, second_layer: {k1_s1: 2.967, k2_s1: 0.2093, heading_aligned: true}, cb1: 11.75, cb2: 8.138, ks: 0.1748, gamma: 3.144, gamma_b: 0.924, use_observer: true}
-  hsmc: {c1: 1.525, c4: 6.709, second_layer: {k1_s1: 5.985, k2_s1: 0.8004, heading_aligned: true}, c7: 12.08, k1_s2: 13.0, k_theta: 1.306, use_observer: true}
-  kanayama: {kx: 2.862, ky: 36.22, kth: 33.6, k4: 21.88, k5: 26.12, kc: 2.099, use_observer: true}
+  ahftsmc: {c1: 98.085, c4: 0.48054, kx: 0.34082, ky: 21.535, second_layer: {k1_s1: 0.25807, k2_s1: 2.0227, heading_aligned: true}, c7: 21.5, c9: 12.0, k1_s2: 22.112, k_theta: 0.23635, adaptation: {rate: 2.5966}, use_observer: true}
+  hfsmac: {lp_x: 25.964, li_x: 0.046306, lp_y: 35.896, li_y: 0.073752, second_layer: {k1_s1: 1.3098, k2_s1: 3.6838, heading_aligned: true}, lp_t: 4.0176, li_t: 8.8721, k1_s2: 17.952, k2_s2: 0.10546, gamma: 23.087, leak: 0.011278, use_observer: true}
+  abhsmc: {c1: 1.2153, c4: 3.9091, second_layer: {k1_s1: 1.2762, k2_s1: 22.2, heading_aligned: true}, cb1: 44.404, cb2: 19.613, ks: 0.069459, gamma: 36.29, gamma_b: 0.93275, use_observer: true}
+  hsmc: {c1: 1.8405, c4: 75.957, second_layer: {k1_s1: 1.5639, k2_s1: 32.557, heading_aligned: true}, c7: 26.735, k1_s2: 32.699, k_theta: 1.4685, use_observer: true}
+  kanayama: {kx: 15.042, ky: 63.411, kth: 17.965, k4: 1667.2, k5: 807.13, kc: 0.48541, use_observer: true}
 # --- end of tuned gains ---

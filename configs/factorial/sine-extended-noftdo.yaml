@@ -56,9 +56,9 @@ metrics:
 # --- tuned gains: tools/tune.py writes this block (configs/TUNING.md); do not edit by hand ---
 guidance: {lateral_gain: 2.0}
 controllers:
-  ahftsmc: {c1: 1.104, c4: 0.5634, kx: 0.5015, ky: 1.948, second_layer: {k1_s1: 5.07, k2_s1: 0.3751, heading_aligned: true}, c7: 15.7, c9: 2.732, k1_s2: 10.33, k_theta: 0.7497, adaptation: {rate: 0.3731}, use_observer: false}
-  hfsmac: {lp_x: 5.694, li_x: 3.124, lp_y: 2.675, li_y: 0.3428, second_layer: {k1_s1: 0.6109, k2_s1: 1.141, heading_aligned: true}, lp_t: 11.65, li_t: 4.374, k1_s2: 12.84, k2_s2: 1.651, gamma: 4.053, leak: 0.006984, use_observer: false}
-  abhsmc: {c1: 3.628, c4: 3.185, second_layer: {k1_s1: 1.007, k2_s1: 0.1494, heading_aligned: true}, cb1: 10.84, cb2: 7.052, ks: 0.5732, gamma: 5.608, gamma_b: 1.324, use_observer: false}
-  hsmc: {c1: 1.525, c4: 6.709, second_layer: {k1_s1: 5.985, k2_s1: 0.8004, heading_aligned: true}, c7: 12.08, k1_s2: 13.0, k_theta: 1.306, use_observer: false}
-  kanayama: {kx: 2.862, ky: 36.22, kth: 33.6, k4: 21.88, k5: 26.12, kc: 2.099, use_observer: false}
+  ahftsmc: {c1: 4.0916, c4: 49.779, kx: 23.92, ky: 5.3752, second_layer: {k1_s1: 78.856, k2_s1: 51.942, heading_aligned: true}, c7: 29.188, c9: 6.4489, k1_s2: 250.21, k_theta: 1.6327, adaptation: {rate: 0.85151}, use_observer: false}
+  hfsmac: {lp_x: 30.044, li_x: 0.0049549, lp_y: 75.566, li_y: 0.0089998, second_layer: {k1_s1: 4.6543, k2_s1: 42.652, heading_aligned: true}, lp_t: 12.907, li_t: 35.261, k1_s2: 148.97, k2_s2: 0.20894, gamma: 1.0131, leak: 0.015302, use_observer: false}
+  abhsmc: {c1: 1.5249, c4: 20.0, second_layer: {k1_s1: 0.77658, k2_s1: 101.99, heading_aligned: true}, cb1: 198.85, cb2: 13.547, ks: 0.16711, gamma: 69.296, gamma_b: 0.010219, use_observer: false}
+  hsmc: {c1: 2.2558, c4: 193.1, second_layer: {k1_s1: 8.5493, k2_s1: 76.817, heading_aligned: true}, c7: 13.502, k1_s2: 378.17, k_theta: 0.86915, use_observer: false}
+  kanayama: {kx: 40.722, ky: 104.87, kth: 19.89, k4: 1264.2, k5: 444.39, kc: 0.566, use_observer: false}
 # --- end of tuned gains ---

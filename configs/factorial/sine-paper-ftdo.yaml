@@ -56,9 +56,9 @@ metrics:
 # --- tuned gains: tools/tune.py writes this block (configs/TUNING.md); do not edit by hand ---
 guidance: {lateral_gain: 0.0}
 controllers:
-  ahftsmc: {c1: 2.468, c4: 1.218, kx: 0.7189, ky: 0.1471, second_layer: {k1_s1: 1.144, k2_s1: 1.83, heading_aligned: false}, c7: 11.33, c9: 0.7015, k1_s2: 10.81, k_theta: 0.2955, adaptation: {rate: 1.69}, use_observer: true}
-  hfsmac: {lp_x: 5.694, li_x: 3.124, lp_y: 2.675, li_y: 0.3428, second_layer: {k1_s1: 0.6109, k2_s1: 1.141, heading_aligned: false}, lp_t: 11.65, li_t: 4.374, k1_s2: 12.84, k2_s2: 1.651, gamma: 4.053, leak: 0.006984, use_observer: true}
-  abhsmc: {c1: 3.628, c4: 3.185, second_layer: {k1_s1: 1.007, k2_s1: 0.1494, heading_aligned: false}, cb1: 10.84, cb2: 7.052, ks: 0.5732, gamma: 5.608, gamma_b: 1.324, use_observer: true}
-  hsmc: {c1: 7.907, c4: 2.295, second_layer: {k1_s1: 2.201, k2_s1: 0.3269, heading_aligned: false}, c7: 13.78, k1_s2: 14.71, k_theta: 0.1664, use_observer: true}
-  kanayama: {kx: 4.395, ky: 43.88, kth: 19.82, k4: 6.813, k5: 34.09, kc: 1.489, use_observer: true}
+  ahftsmc: {c1: 1.396, c4: 1.3568, kx: 0.056612, ky: 0.3955, second_layer: {k1_s1: 0.15362, k2_s1: 10.419, heading_aligned: false}, c7: 54.231, c9: 0.052271, k1_s2: 2.1733, k_theta: 49.138, adaptation: {rate: 0.26612}, use_observer: true}
+  hfsmac: {lp_x: 0.51266, li_x: 0.30632, lp_y: 0.49659, li_y: 0.20323, second_layer: {k1_s1: 5.7017, k2_s1: 0.54208, heading_aligned: false}, lp_t: 16.778, li_t: 40.314, k1_s2: 0.62789, k2_s2: 0.40472, gamma: 8.9035, leak: 0.076413, use_observer: true}
+  abhsmc: {c1: 2.1339, c4: 2.0723, second_layer: {k1_s1: 0.7908, k2_s1: 3.1612, heading_aligned: false}, cb1: 17.245, cb2: 1.4918, ks: 0.1137, gamma: 20.151, gamma_b: 1.089, use_observer: true}
+  hsmc: {c1: 3.6179, c4: 3.615, second_layer: {k1_s1: 0.86551, k2_s1: 3.4919, heading_aligned: false}, c7: 8.8064, k1_s2: 3.817, k_theta: 1.3359, use_observer: true}
+  kanayama: {kx: 14.489, ky: 91.474, kth: 17.002, k4: 1688.6, k5: 1130.6, kc: 1.8056, use_observer: true}
 # --- end of tuned gains ---

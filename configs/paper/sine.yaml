@@ -52,9 +52,9 @@ metrics:
 
 # --- tuned gains: tools/tune.py writes this block (configs/TUNING.md); do not edit by hand ---
 controllers:
-  ahftsmc: {c1: 2.468, c4: 1.218, kx: 0.7189, ky: 0.1471, second_layer: {k1_s1: 1.144, k2_s1: 1.83, heading_aligned: false}, c7: 11.33, c9: 0.7015, k1_s2: 10.81, k_theta: 0.2955, adaptation: {rate: 1.69}, use_observer: true}
-  hfsmac: {lp_x: 2.078, li_x: 3.506, lp_y: 2.481, li_y: 0.8929, second_layer: {k1_s1: 1.055, k2_s1: 0.5712, heading_aligned: false}, lp_t: 14.21, li_t: 1.016, k1_s2: 8.782, k2_s2: 1.216, gamma: 5.835, leak: 0.01948, use_observer: false}
-  abhsmc: {c1: 3.628, c4: 3.185, second_layer: {k1_s1: 1.007, k2_s1: 0.1494, heading_aligned: false}, cb1: 10.84, cb2: 7.052, ks: 0.5732, gamma: 5.608, gamma_b: 1.324, use_observer: false}
-  hsmc: {c1: 7.907, c4: 2.295, second_layer: {k1_s1: 2.201, k2_s1: 0.3269, heading_aligned: false}, c7: 13.78, k1_s2: 14.71, k_theta: 0.1664, use_observer: false}
-  kanayama: {kx: 2.862, ky: 36.22, kth: 33.6, k4: 21.88, k5: 26.12, kc: 2.099, use_observer: false}
+  ahftsmc: {c1: 1.396, c4: 1.3568, kx: 0.056612, ky: 0.3955, second_layer: {k1_s1: 0.15362, k2_s1: 10.419, heading_aligned: false}, c7: 54.231, c9: 0.052271, k1_s2: 2.1733, k_theta: 49.138, adaptation: {rate: 0.26612}, use_observer: true}
+  hfsmac: {lp_x: 0.58808, li_x: 0.30756, lp_y: 0.53464, li_y: 0.23505, second_layer: {k1_s1: 1.5042, k2_s1: 3.575, heading_aligned: false}, lp_t: 17.162, li_t: 4.0697, k1_s2: 0.72902, k2_s2: 0.4244, gamma: 9.9293, leak: 0.038881, use_observer: false}
+  abhsmc: {c1: 0.58595, c4: 0.54875, second_layer: {k1_s1: 0.95464, k2_s1: 1.4043, heading_aligned: false}, cb1: 15.865, cb2: 0.43888, ks: 0.47696, gamma: 42.321, gamma_b: 2.8241, use_observer: false}
+  hsmc: {c1: 3.2105, c4: 3.1709, second_layer: {k1_s1: 0.36839, k2_s1: 5.4091, heading_aligned: false}, c7: 9.5765, k1_s2: 4.7397, k_theta: 2.0061, use_observer: false}
+  kanayama: {kx: 33.63, ky: 107.41, kth: 18.7, k4: 1668.0, k5: 800.53, kc: 1.8684, use_observer: false}
 # --- end of tuned gains ---
