@@ -128,7 +128,8 @@ def readme_sentence(v, link):
         parts.append(f"{x['best']} on the {S_PLANT.get(p, p)} ({'; '.join(why)})")
     n = max(x["scenarios"] for x in v.values())
     return (f"On the held-out test suite ({n} scenarios nobody tuned for), the best controller by the primary index "
-            f"is {' and '.join(parts)}, with Holm-corrected p < {L.ALPHA}: [the verdict]({link}).")
+            f"is {' and '.join(parts)}; resolved: a Holm-corrected p < {L.ALPHA} and a 95 % CI that agrees: "
+            f"[the verdict]({link}).")
 
 
 S_PLANT = {"analytic": "analytic plant", "mujoco": "MuJoCo plant"}
@@ -338,7 +339,11 @@ def tradeoff(runs, out, styles, title):
         ax.set_yscale("log")
         for axis in (ax.xaxis, ax.yaxis):  # 0.6, 1, 2 rather than 6 x 10^-1
             axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
-        ax.xaxis.set_minor_formatter(FuncFormatter(lambda v, _: f"{v:g}" if f"{v:g}".lstrip("0.")[:1] in "25" else ""))
+        lo, hi = ax.get_xlim()
+        if hi / lo < 1e3:  # 2 and 5 labelled too where they fit: over three decades they run into each other
+            ax.xaxis.set_minor_formatter(FuncFormatter(lambda v, _: f"{v:g}" if f"{v:g}".lstrip("0.")[:1] in "25" else ""))
+        else:
+            ax.xaxis.set_minor_formatter(FuncFormatter(lambda v, _: ""))
         ax.yaxis.set_minor_formatter(FuncFormatter(lambda v, _: ""))
         ax.set_xlabel(f"{xlabel}, log scale")
         ax.set_ylabel("primary index [m], log scale")

@@ -109,7 +109,7 @@ def plot(lines, name, out, styles):
             ax = axes[row, j]
             note = panel(ax, [keys[i] for i in cols], [data[index][i] for i in cols], fails, styles, rng)
             if row == 0:  # a failed draw fails every index: said once per plant
-                ax.set_title(f"{S.PLANT_TITLE.get(plant, plant)}; {note}", fontsize=S.MIN_PT)
+                ax.set_title(f"{S.PLANT_TITLE.get(plant, plant)}\n{note}", fontsize=S.MIN_PT)  # two lines: fits a column
             ax.set_ylabel(ylabel if j == 0 else "")
     for row, (index, _) in enumerate(panels):  # one scale along a row: plants compared at a glance
         log_limits(axes[row, 0], data[index])
