@@ -17,17 +17,6 @@ namespace {
 
 using namespace test;  // Paper, RunAnalytic
 
-// The documented extension (docs/paper-notes.md section 3): heading-aligned second layer + lateral guidance.
-// A controller without a second layer (kanayama) gets the guidance only.
-std::vector<std::string> Extension(const std::string& controller) {
-  std::vector<std::string> sets = {"guidance.lateral_gain=2"};
-  for (const auto& c : ControllerInfos())
-    for (const auto& k : c.keys)
-      if (c.name == controller && k.key == "second_layer.heading_aligned")
-        sets.push_back("controllers." + controller + ".second_layer.heading_aligned=true");
-  return sets;
-}
-
 struct Case {
   std::string scenario, controller;
   friend void PrintTo(const Case& c, std::ostream* os) { *os << c.scenario << "/" << c.controller; }
@@ -50,8 +39,10 @@ TEST_P(ClosedLoop, PaperStructureStaysFiniteAndHeadingSettles) {
   EXPECT_LT(r.metrics.axis[1].max_abs, 0.3);
 }
 
+// The documented extension (docs/paper-notes.md section 3: heading-aligned second layer and lateral
+// guidance), each controller with the gains tuned for it: the factorial's extended cell.
 TEST_P(ClosedLoop, WithGuidanceEveryAxisSettles) {
-  const RunResult r = RunAnalytic(Paper(GetParam().scenario, GetParam().controller, Extension(GetParam().controller)));
+  const RunResult r = RunAnalytic(Factorial(GetParam().scenario, "extended-noftdo", GetParam().controller, {}));
   ASSERT_TRUE(r.complete) << r.failure;
   for (int i = 0; i < 3; ++i) {
     ASSERT_TRUE(r.metrics.axis[i].settling_time.has_value()) << "axis " << i;
@@ -118,14 +109,13 @@ TEST(Ahftsmc, AdaptationOffKeepsGains) {
 }
 
 TEST(Ahftsmc, ObserverImprovesRejectionOfThePaperDisturbance) {
-  // Ablation, sine scenario (48) with +30 % mass and inertia: RMSE from the disturbance onset
-  // (metrics.window_start = 8 s) with the FTDO must be below that without it on x and y.
-  // Measured: 0.0008 / 0.0011 m with, 0.0066 / 0.0043 m without. The paper's constant-weight
-  // structure is not used here: its uncorrected offset (see above) dominates the window RMSE.
-  auto ext = Extension("ahftsmc");
-  const RunResult on = RunAnalytic(Paper("sine", "ahftsmc", ext));
-  ext.push_back("controllers.ahftsmc.use_observer=false");
-  const RunResult off = RunAnalytic(Paper("sine", "ahftsmc", ext));
+  // Ablation, sine scenario (48) with +30 % mass and inertia, the extended structure with the gains
+  // tuned for it with the FTDO: RMSE from the disturbance onset (metrics.window_start = 8 s) with
+  // the FTDO must be below half that without it on x and y (measured: 2.1e-5 / 6.8e-6 m with,
+  // 1.4e-4 / 8.9e-5 m without). The paper's constant-weight structure
+  // is not used here: its uncorrected offset (see above) dominates the window RMSE.
+  const RunResult on = RunAnalytic(Factorial("sine", "extended-ftdo", "ahftsmc", {}));
+  const RunResult off = RunAnalytic(Factorial("sine", "extended-ftdo", "ahftsmc", {"controllers.ahftsmc.use_observer=false"}));
   ASSERT_TRUE(on.has_window && off.has_window);
   for (int i = 0; i < 2; ++i) EXPECT_LT(on.window.axis[i].rmse, 0.5 * off.window.axis[i].rmse) << "axis " << i;
 }

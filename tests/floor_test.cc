@@ -35,15 +35,22 @@ double MaxAbsFrom(const std::vector<double>& t, const std::vector<double>& v, do
   return m;
 }
 
-// The line's start: the controller drives at the torque limit, 3 N m a wheel, which takes
+// The line's start, with the code's default gains (the floor is under test, not the tuning): the
+// controller drives at the torque limit, 3 N m a wheel, which takes
 // 3 / 0.0975 = 31 N of traction; each wheel carries about 31 N of the weight. The torque step
 // from rest makes even the default floor slip for a few hundredths of a second, so the slip is
 // measured after 0.5 s.
 TEST_F(Floor, LowFrictionMakesTheWheelsSlipAndHighFrictionDoesNot) {
+  // On ice (0.05) the spinning wheels end the run once the robot hops off the floor
+  // (configs/examples/low_friction.yaml): it must have run past 1 s, which the slip is read over.
   auto slip = [](const char* mu) {
-    const RunResult r = RunMujoco(Paper("line", "ahftsmc", {"time.duration=3", std::string("plant.wheel_friction=") + mu}));
-    EXPECT_TRUE(r.complete) << r.failure;
+    const RunResult r =
+        RunMujoco(PaperUntuned("line", "ahftsmc", {"time.duration=3", std::string("plant.wheel_friction=") + mu}));
     const auto t = r.Column("t");
+    if (std::string(mu) == "0.05")
+      EXPECT_TRUE(r.complete || (!t.empty() && t.back() > 1.0)) << r.failure;
+    else
+      EXPECT_TRUE(r.complete) << r.failure;
     return std::max(MaxAbsFrom(t, r.Column("slip_r"), 0.5), MaxAbsFrom(t, r.Column("slip_l"), 0.5));
   };
   const double low = slip("0.05"), standard = slip("1.0"), high = slip("2.0");

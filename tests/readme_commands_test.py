@@ -15,6 +15,11 @@ opens the viewer. Three changes keep the runs short and private, and nothing els
 - `wmr sweep` without `--draws` gets `--draws 2`;
 - `/tmp/` is the test's scratch folder.
 
+A run that fails (a divergence, a robot that loses the floor) is a result, not an error in the
+page: `wmr run`, `compare` and `sweep` exit 1 for it (docs/cli.md, exit codes) having written
+every run. So exit 1 of those three verbs passes when their error output names a failed run
+(`stopped at t =`, `runs failed`); any other exit 1, and every other non-zero exit, fails.
+
 A block that cannot run here says so in its page, on the line before it:
 `<!-- not run by tests/readme_commands_test.py: REASON -->`. When REASON names the test that
 runs it instead (`tests/slurm_test.sh` reads the Slurm recipe from docs/sweeps.md), that test
@@ -30,6 +35,15 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MARK = re.compile(r"<!-- not run by tests/readme_commands_test\.py: (.*?) -->")
 DURATION, DRAWS = "time.duration=2", "2"
+# bash: a wmr run/compare/sweep whose only fault is a failed run (exit 1, named in its errors) passes
+RESULT_OK = r"""result_ok() {
+  local err rc=0; err="$(mktemp)"
+  "$@" 2> "$err" || rc=$?
+  cat "$err" >&2
+  if [ "$rc" -eq 1 ] && grep -Eq 'stopped at t =|runs? failed' "$err"; then rc=0; fi
+  rm -f "$err"; return "$rc"
+}
+"""
 TIMEOUT = 1800  # a hung command fails the test instead of stopping the suite
 
 
@@ -80,11 +94,11 @@ def shortened(text, scratch):
     def verb(m):
         v = m.group(2)
         if v in ("run", "compare"):
-            return f"{m.group(1)} {v} --set {DURATION}"
+            return f"result_ok {m.group(1)} {v} --set {DURATION}"
         if v == "sweep" and "--draws" not in m.string[m.end():].split("\n", 1)[0]:
-            return f"{m.group(1)} {v} --draws {DRAWS}"
-        return m.group(0)
-    text = re.sub(r"(build/wmr) (run|compare|sweep)\b", verb, text)
+            return f"result_ok {m.group(1)} {v} --draws {DRAWS}"
+        return f"result_ok {m.group(0)}"
+    text = re.sub(r"(?<![\w/])(build/wmr) (run|compare|sweep)\b", verb, text)
     return text.replace("/tmp/", scratch + "/")
 
 
@@ -107,7 +121,7 @@ def run_block(lang, text, repo, scratch):
             f.write(text + "\n")
         cmd = ["/usr/bin/python3", path]
     else:
-        cmd = ["bash", "-euo", "pipefail", "-c", text]
+        cmd = ["bash", "-euo", "pipefail", "-c", RESULT_OK + text]
     if "wmr view" in text:
         cmd = ["xvfb-run", "-a", "-s", "-screen 0 1280x800x24"] + cmd
     return subprocess.run(cmd, cwd=repo, env=env, capture_output=True, text=True, timeout=TIMEOUT)

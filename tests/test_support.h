@@ -38,6 +38,28 @@ inline Scenario Paper(const std::string& name, const std::string& controller, st
   return Paper(name, sets);
 }
 
+// The paper's scenario with the code's default gains: the tuned-gains block tools/tune.py writes
+// is left out, for tests of a plant or a law's structure that must not move when the tuning does.
+inline Scenario PaperUntuned(const std::string& name, const std::string& controller, std::vector<std::string> sets) {
+  const std::string path = PaperPath(name), text = ReadConfigFile(path);
+  const std::string begin = "# --- tuned gains:", end = "# --- end of tuned gains ---";
+  const auto b = text.find(begin), e = text.find(end);
+  if (b == std::string::npos || e == std::string::npos || e < b) ADD_FAILURE() << path << ": no tuned-gains block";
+  const std::string untuned = b == std::string::npos || e == std::string::npos || e < b
+                                  ? text
+                                  : text.substr(0, b) + text.substr(e + end.size());
+  sets.push_back("controller=" + controller);
+  return ParseScenario(untuned, path, sets);
+}
+
+// configs/factorial/NAME-CELL.yaml (CELL: paper-ftdo, extended-noftdo, ...): the paper's scenario
+// in one cell of the factorial, every controller with the gains tuned for that cell.
+inline Scenario Factorial(const std::string& name, const std::string& cell, const std::string& controller,
+                          std::vector<std::string> sets) {
+  sets.push_back("controller=" + controller);
+  return LoadScenarioFile(SourcePath("configs/factorial/" + name + "-" + cell + ".yaml"), sets);
+}
+
 // The scenario's controller on the analytic plant.
 inline RunResult RunAnalytic(const Scenario& s) {
   auto p = MakeAnalyticPlant(s);
