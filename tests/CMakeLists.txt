@@ -87,9 +87,9 @@ set_tests_properties(slurm_recipe PROPERTIES SKIP_RETURN_CODE 77)
 set_tests_properties(slurm_recipe PROPERTIES LABELS "slurm")
 # tools/setup.sh's two layers: the main job's packages, and the tests' on top
 add_test(NAME setup_layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/setup_layers_test.sh ${PROJECT_SOURCE_DIR})
-# every command block of README.md and docs/*.md, as written, from a fresh copy of the tree; in the
-# plain build only: the sanitized build has no Python module, and the docs are the same docs
-if(NOT WMR_SANITIZE)
+# every command block of README.md and docs/*.md, as written, from a fresh copy of the tree; where
+# the Python module is built (not in sanitizer or fuzz builds), which the docs' Python blocks use
+if(WMR_PYTHON)
   add_test(NAME readme_commands COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands_test.py ${CMAKE_BINARY_DIR})
   set_tests_properties(readme_commands PROPERTIES TIMEOUT 3600)
 endif()

@@ -8,17 +8,19 @@ The copy holds the files git tracks (what a clone holds, with the working tree's
 `build` is a link to BUILD_DIR. Pages run in the order of README.md's table of pages (README.md
 first), blocks in the order of their page; each block runs in bash (`-euo pipefail`) in the
 copy, a ```python block in /usr/bin/python3 with PYTHONPATH=build/python, under xvfb-run when it
-opens the viewer. Three changes keep the runs short and private, and nothing else changes:
+opens the viewer. Three changes keep the runs short and private:
 
 - `wmr run` and `wmr compare` get `--set time.duration=2` right after the verb (a later
   `--set time.duration` of the command wins);
 - `wmr sweep` without `--draws` gets `--draws 2`;
 - `/tmp/` is the test's scratch folder.
 
-A run that fails (a divergence, a robot that loses the floor) is a result, not an error in the
-page: `wmr run`, `compare` and `sweep` exit 1 for it (docs/cli.md, exit codes) having written
-every run. So exit 1 of those three verbs passes when their error output names a failed run
-(`stopped at t =`, `runs failed`); any other exit 1, and every other non-zero exit, fails.
+A block in which some runs fail on purpose or as the benchmark's result (a divergence, a robot
+that loses the floor) says so on the line before it:
+`<!-- exit 1 is a result here (tests/readme_commands_test.py): REASON -->`. In such a block, and
+only there, each `wmr run`, `compare` and `sweep` (called directly or through `time`, `$(...)`)
+may exit 1, docs/cli.md's code for failed runs written all the same, when its error output names
+a failed run (`stopped at t =`, `runs failed`); every other non-zero exit fails the block.
 
 A block that cannot run here says so in its page, on the line before it:
 `<!-- not run by tests/readme_commands_test.py: REASON -->`. When REASON names the test that
@@ -34,8 +36,10 @@ import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MARK = re.compile(r"<!-- not run by tests/readme_commands_test\.py: (.*?) -->")
+RESULT_MARK = re.compile(r"<!-- exit 1 is a result here \(tests/readme_commands_test\.py\): (.*?) -->")
 DURATION, DRAWS = "time.duration=2", "2"
-# bash: a wmr run/compare/sweep whose only fault is a failed run (exit 1, named in its errors) passes
+# bash, in a block marked RESULT_MARK: a wmr run/compare/sweep whose only fault is a failed run
+# (exit 1, named in its errors) passes
 RESULT_OK = r"""result_ok() {
   local err rc=0; err="$(mktemp)"
   "$@" 2> "$err" || rc=$?
@@ -48,29 +52,30 @@ TIMEOUT = 1800  # a hung command fails the test instead of stopping the suite
 
 
 def blocks(path):
-    """[(line, 'sh' or 'python', text, reason to skip or None)] of a Markdown page: 4-space
-    indented blocks after a blank line (shell) and fenced blocks (their language)."""
+    """[(line, 'sh' or 'python', text, reason to skip or None, failed runs are results)] of a
+    Markdown page: 4-space indented blocks after a blank line (shell) and fenced blocks (their
+    language)."""
     lines = open(path, encoding="utf-8").read().split("\n")
     out, i = [], 0
     while i < len(lines):
         line = lines[i]
         prev = next((lines[k] for k in range(i - 1, -1, -1) if lines[k].strip()), "")
-        mark = MARK.search(prev)
+        mark, result = MARK.search(prev), bool(RESULT_MARK.search(prev))
         if line.startswith("```"):
             lang, j = line[3:].strip() or "sh", i + 1
             while j < len(lines) and not lines[j].startswith("```"):
                 j += 1
             if lang in ("sh", "bash", "shell", "python"):
                 out.append((i + 1, "python" if lang == "python" else "sh", "\n".join(lines[i + 1:j]),
-                            mark.group(1) if mark else None))
+                            mark.group(1) if mark else None, result))
             i = j + 1
             continue
-        after = i == 0 or not lines[i - 1].strip() or MARK.search(lines[i - 1])  # a blank line or the marker
+        after = i == 0 or not lines[i - 1].strip() or MARK.search(lines[i - 1]) or RESULT_MARK.search(lines[i - 1])
         if line.startswith("    ") and after and not re.match(r"\s*([-*]|\d+\.) ", prev):
             j = i
             while j < len(lines) and lines[j].startswith("    "):
                 j += 1
-            out.append((i + 1, "sh", "\n".join(l[4:] for l in lines[i:j]), mark.group(1) if mark else None))
+            out.append((i + 1, "sh", "\n".join(l[4:] for l in lines[i:j]), mark.group(1) if mark else None, result))
             i = j
             continue
         i += 1
@@ -89,16 +94,19 @@ def pages():
     return order
 
 
-def shortened(text, scratch):
-    """The block with the test's three changes (the module docstring)."""
+def shortened(text, scratch, result=False):
+    """The block with the test's three changes (the module docstring); with `result`, each
+    run, compare and sweep goes through result_ok."""
+    ok = "result_ok " if result else ""
+
     def verb(m):
         v = m.group(2)
         if v in ("run", "compare"):
-            return f"result_ok {m.group(1)} {v} --set {DURATION}"
+            return f"{ok}{m.group(1)} {v} --set {DURATION}"
         if v == "sweep" and "--draws" not in m.string[m.end():].split("\n", 1)[0]:
-            return f"result_ok {m.group(1)} {v} --draws {DRAWS}"
-        return f"result_ok {m.group(0)}"
-    text = re.sub(r"(?<![\w/])(build/wmr) (run|compare|sweep)\b", verb, text)
+            return f"{ok}{m.group(1)} {v} --draws {DRAWS}"
+        return f"{ok}{m.group(0)}"
+    text = re.sub(r"(?<![\w/.])((?:\./)?build/wmr) (run|compare|sweep)\b", verb, text)
     return text.replace("/tmp/", scratch + "/")
 
 
@@ -135,7 +143,7 @@ def main():
         os.makedirs(scratch)
         fresh_copy(repo, build)
         for page in pages():
-            for line, lang, text, skip in blocks(os.path.join(ROOT, page)):
+            for line, lang, text, skip, result in blocks(os.path.join(ROOT, page)):
                 where = f"{page}:{line}"
                 if skip is not None:
                     named = re.findall(r"tests/[\w./-]+", skip)
@@ -147,7 +155,7 @@ def main():
                         skipped += 1
                     continue
                 ran += 1
-                r = run_block(lang, shortened(text, scratch), repo, scratch)
+                r = run_block(lang, shortened(text, scratch, result), repo, scratch)
                 if r.returncode != 0:
                     fail += 1
                     print(f"FAIL {where} (exit {r.returncode}):\n{text}\n--- stdout\n{r.stdout[-3000:]}\n--- stderr\n"

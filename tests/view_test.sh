@@ -49,11 +49,15 @@ ok "--plant analytic exits 2 naming --plant (got $rc)" "[ $rc -eq 2 ] && grep -q
 # one X server for the whole test, on a display it picks itself (-displayfd): no xvfb-run, whose
 # per-call server, display search and clean-up race with other tests' servers on a loaded machine
 command -v Xvfb > /dev/null || { echo "FAIL Xvfb missing (tools/setup.sh --tests installs xvfb)"; exit 1; }
-Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp 3> "$tmp/display" 2> /dev/null &
+Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp 3> "$tmp/display" 2> "$tmp/xvfb.log" &
 xvfb=$!
 trap 'kill "$xvfb" 2> /dev/null; rm -rf "$tmp"' EXIT
-for _ in $(seq 600); do [ -s "$tmp/display" ] && break; sleep 0.1; done  # the X server is up
-[ -s "$tmp/display" ] || { echo "FAIL Xvfb did not start"; exit 1; }
+for _ in $(seq 600); do  # until the X server is up, or has died
+  [ -s "$tmp/display" ] && break
+  kill -0 "$xvfb" 2> /dev/null || break
+  sleep 0.1
+done
+[ -s "$tmp/display" ] || { echo "FAIL Xvfb did not start:"; cat "$tmp/xvfb.log"; exit 1; }
 display=":$(cat "$tmp/display")"
 xview() { DISPLAY="$display" "$wmr" view "$@"; }
 xview "$line" "${small[@]}" --screenshot "$tmp/shot.png" --at 2 2> "$tmp/err"

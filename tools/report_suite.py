@@ -128,8 +128,8 @@ def readme_sentence(v, link):
         parts.append(f"{x['best']} on the {S_PLANT.get(p, p)} ({'; '.join(why)})")
     n = max(x["scenarios"] for x in v.values())
     return (f"On the held-out test suite ({n} scenarios nobody tuned for), the best controller by the primary index "
-            f"is {' and '.join(parts)}; resolved: a Holm-corrected p < {L.ALPHA} and a 95 % CI that agrees: "
-            f"[the verdict]({link}).")
+            f"is {' and '.join(parts)} (\"resolved\": a Holm-corrected p < {L.ALPHA} and a 95 % CI of the ratio "
+            f"on the same side of 1; [the verdict]({link})).")
 
 
 S_PLANT = {"analytic": "analytic plant", "mujoco": "MuJoCo plant"}
