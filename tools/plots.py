@@ -11,7 +11,7 @@ plant where the figure has time on its axis:
   <scenario>-errors      tracking errors, zoom inset at the onset (Fig. 5b, 9b)
   <scenario>-inputs      applied wheel torques (Fig. 6a, 10a); where the controllers' torques
                          coincide over most of the run, also each one minus the best
-                         controller's (lowest RMSE sum) from before the disturbance onset on
+                         controller's (lowest primary index) from before the disturbance onset on
   <scenario>-observer    FTDO estimate against the injected and the acting disturbance (Fig. 6b, 10b)
   <scenario>-indices     RMSE and ISE bar charts per axis (Fig. 7, 11)
   <scenario>-plant-gap   MuJoCo minus analytic tracking error of every controller
@@ -266,7 +266,7 @@ def difference_lines(ax, fx, plant, key, best, t_from):
 def inputs_figure(fx):
     """Applied wheel torques; where the controllers' torques coincide over most of the run, two
     more rows from before the disturbance onset on: each controller's torque minus the best
-    controller's (lowest RMSE sum), on their own scale."""
+    controller's (lowest primary index), on their own scale."""
     runs = {p: [fx["runs"][(p, c)] for c in fx["controllers"] if (p, c) in fx["runs"]] for p in fx["plants"]}
     best = {p: best_controller(fx, p) for p in fx["plants"]}
     diff = all(best.values()) and any(coincide(runs[p], k) for p in fx["plants"] for k, _ in TORQUES)
@@ -293,7 +293,7 @@ def inputs_figure(fx):
         axes[-1, j].set_xlabel(T_LABEL)
     same_rows(axes[:2])
     h, lab = handles_of(fx)
-    below = f"; below, from t = {t_from:g} s, minus the best controller's (lowest RMSE sum)" if diff else ""
+    below = f"; below, from t = {t_from:g} s, minus the best controller's (lowest primary index)" if diff else ""
     S.finish(fig, h, lab, f"{fx['scenario']}: applied wheel torques{below}")
     return S.save(fig, fx["out"], f"{fx['scenario']}-inputs")
 

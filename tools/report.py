@@ -258,7 +258,8 @@ def factorial_section(cells):
            "Window: from the disturbance onset. "
            + L.switching_note([(k[4], r["scn"]) for k, r in sorted(cells.items())]), ""]
     out += L.factorial_tables(cells)
-    out += [f"Effects, cell by cell (ratio of the primary index; within 1 +- {L.pct(L.NEGLIGIBLE)} counts as no change, "
+    out += [f"Effects, cell by cell (ratio of the primary index, both values floored at {L.fmt(L.TIE_ABS['m'])} m, "
+            f"below which two errors are both zero in practice; within 1 +- {L.pct(L.NEGLIGIBLE)} counts as no change, "
             "a failed side as 0 or infinite; a direction is given only where no cell points the other way):", ""]
     out += L.factorial_statements(cells) + [""]
     return out

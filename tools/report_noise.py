@@ -203,7 +203,7 @@ def heatmap(named, out, order=None):
                 if c is None:
                     continue
                 mm = 1e3 * c["median"]
-                txt = ("failed" if math.isinf(mm) else (f"{mm:.0f}" if mm >= 100 else f"{mm:.2g}")) + \
+                txt = ("failed" if math.isinf(mm) else (f"{mm:.0f}" if mm >= 100 else f"{mm:.2g}" if mm >= 0.01 else "<0.01")) + \
                     (f"\n{c['failed']} f" if c["failed"] else "")
                 light = math.isfinite(mm) and norm(max(mm, norm.vmin)) > 0.6
                 ax.text(j, i, txt, ha="center", va="center", fontsize=7, color="black" if light else "white")
@@ -229,7 +229,7 @@ def heatmap(named, out, order=None):
         cb = fig.colorbar(im, ax=axes.ravel().tolist(), fraction=0.02, pad=0.01)
         cb.set_label("median primary index [mm], log", fontsize=7)
         cb.ax.tick_params(labelsize=7)
-    fig.suptitle((named[0][0] if len(named) == 1 else "noise and delay") + " [mm]; 'n f': n runs failed", fontsize=9)
+    fig.suptitle((named[0][0] if len(named) == 1 else "noise and delay") + " [mm]\n'<0.01': below 0.01 mm; 'n f': n runs failed", fontsize=9)
     S.save(fig, os.path.dirname(out) or ".", os.path.splitext(os.path.basename(out))[0])
 
 

@@ -104,7 +104,8 @@ def summary_lines(v, label, n_comp, seeds_line, paper_line, fig_rel):
            f"On the held-out test suite ({n} scenarios the tuning never saw, both plants, each controller with its "
            f"benchmark gains), ranked by the primary index, {label}; a failed run ranks last. Best: the lowest mean "
            f"rank (values within {L.pct(L.TIE_REL)} or {L.fmt(L.TIE_ABS['m'])} m tie). Against it: each other controller's "
-           f"index as a multiple of the best's, the median over the scenarios [95 % CI], and a Wilcoxon p "
+           f"index as a multiple of the best's (both floored at {L.fmt(L.TIE_ABS['m'])} m), the median over the scenarios "
+           f"[95 % CI], and a Wilcoxon p "
            f"Holm-corrected over all {n_comp} pairs of controllers on both plants (the best is chosen from the data).", ""]
     for p, x in v.items():
         b = x["best"]
