@@ -47,7 +47,7 @@ def check_ranking(lines, d):
         for plant in R.PLANTS:
             score = {c: ranked_index(d, f"{robot}-line", plant, c) for c in ORDER}
             want = sorted(ORDER, key=lambda c: score[c])
-            got = [cell.split()[0] for cell in rows_of(lines, robot, plant)]
+            got = [cell.removeprefix("= ").split()[0] for cell in rows_of(lines, robot, plant)]
             assert got == want, (robot, plant, got, want)
             assert rows_of(lines, robot, plant)[0].split()[1] == R.L.fmt(score[want[0]], 3)
 
@@ -98,6 +98,17 @@ def main():
         got = [c.split()[0] for c in rows_of(lines, "turtlebot3_burger", "analytic")]
         score = {c: position_rmse(d, "turtlebot3_burger-line", "analytic", c) for c in ORDER}
         assert got == sorted(ORDER, key=lambda c: -score[c]), got
+        # values within the declared tolerance tie: marked '=', and only those
+        for c, v in (("hsmc", 1.0), ("kanayama", 1.01)):
+            for root, _, files in os.walk(os.path.join(d)):
+                if "metrics.json" in files and root.endswith(os.path.join("analytic", c)) and "turtlebot3_burger" in root:
+                    p = os.path.join(root, "metrics.json")
+                    m = json.load(open(p))
+                    m["primary"]["value"] = v
+                    json.dump(m, open(p, "w"))
+        cells = rows_of(R.section(d, ORDER), "turtlebot3_burger", "analytic")
+        assert cells[0].startswith("hsmc 1 ") and cells[1].startswith("= kanayama 1.01 "), cells
+        assert not any(c.startswith("= ") for c in rows_of(R.section(d, ORDER), "pioneer3dx", "mujoco")), "a tie"
         # a complete run without the index (shorter than its settling allowance) ranks last too
         mp = os.path.join(d, "pioneer3dx-line", "analytic", best, "metrics.json")
         m = json.load(open(mp))

@@ -25,6 +25,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import report_lib as L  # noqa: E402
+import report_stats as St  # noqa: E402
 import wmr_list  # noqa: E402
 
 NEGLIGIBLE = 0.05  # a share of the gap within +- 5 % is "almost none"
@@ -185,17 +186,24 @@ def ranking_section(zoo, runs, order):
     name_unit = next((index(r["metrics"])[1:] for r in runs.values()), ("position RMSE", "m"))
     out = [f"Ranking by {name_unit[0]} [{name_unit[1]}], the mean over each robot's scenarios (heading RMSE "
            "[rad] in brackets, not part of the ranking); a controller with a run that did not finish, or without the "
-           "index, ranks last:", "",
+           f"index, ranks last; '=': a tie with the one before it (within {L.pct(L.TIE_REL)} or "
+           f"{L.fmt(L.TIE_ABS.get(name_unit[1], 0.0))} {name_unit[1]}):", "",
            "| robot | plant | " + " | ".join(str(i + 1) for i in range(len(order))) + " |",
            "|---|---|" + "---|" * len(order)]
-    leaders = {}
+    leaders, tied = {}, {}
+    unit = name_unit[1]
     for name, e in zoo.items():
         for p in PLANTS:
             rows = ranking(runs, e["scenarios"], p, order)
             if not rows:
                 continue
             leaders[(name, p)] = [r[0] for r in rows]
-            cells = [f"{c} ({st})" if st else f"{c} {L.fmt(v, 3)} ({L.fmt(h, 3)})" for c, v, h, st in rows]
+            # tied[i]: row i ties with row i - 1 (both complete, within the declared tolerance)
+            tie = [i > 0 and not st and not rows[i - 1][3] and abs(v - rows[i - 1][1]) <= St.tolerance(v, rows[i - 1][1], unit)
+                   for i, (_, v, _, st) in enumerate(rows)]
+            tied[(name, p)] = tie
+            cells = [f"{c} ({st})" if st else f"{'= ' if t else ''}{c} {L.fmt(v, 3)} ({L.fmt(h, 3)})"
+                     for (c, v, h, st), t in zip(rows, tie)]
             out.append(f"| {name} | {p} | " + " | ".join(cells) + " |")
     out.append("")
     for name in zoo:
@@ -206,7 +214,11 @@ def ranking_section(zoo, runs, order):
             f"first {a[0]} on the analytic plant, {m[0]} on MuJoCo" if a[0] != m[0] else
             f"first {a[0]} on both plants, the order below it changes")
         ref = L.REFERENCE
-        pos = f"; {ref} ranks {m.index(ref) + 1} of {len(m)} on MuJoCo" if ref in m else ""
+        pos = ""
+        if ref in m:
+            i, tie = m.index(ref), tied[(name, "mujoco")]
+            with_ = [m[i - 1]] * bool(tie[i]) + [m[i + 1]] * (i + 1 < len(m) and tie[i + 1])
+            pos = f"; {ref} ranks {i + 1} of {len(m)} on MuJoCo" + (f" (tied with {', '.join(with_)})" if with_ else "")
         out.append(f"- {name}: {same}{pos}.")
     orders = {n: leaders[(n, "mujoco")] for n in zoo if (n, "mujoco") in leaders}
     firsts = sorted({o[0] for o in orders.values()})
