@@ -44,10 +44,9 @@ inline Scenario PaperUntuned(const std::string& name, const std::string& control
   const std::string path = PaperPath(name), text = ReadConfigFile(path);
   const std::string begin = "# --- tuned gains:", end = "# --- end of tuned gains ---";
   const auto b = text.find(begin), e = text.find(end);
-  if (b == std::string::npos || e == std::string::npos || e < b) ADD_FAILURE() << path << ": no tuned-gains block";
-  const std::string untuned = b == std::string::npos || e == std::string::npos || e < b
-                                  ? text
-                                  : text.substr(0, b) + text.substr(e + end.size());
+  const bool found = b != std::string::npos && e != std::string::npos && b < e;
+  if (!found) ADD_FAILURE() << path << ": no tuned-gains block";
+  const std::string untuned = found ? text.substr(0, b) + text.substr(e + end.size()) : text;
   sets.push_back("controller=" + controller);
   return ParseScenario(untuned, path, sets);
 }

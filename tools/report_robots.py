@@ -199,7 +199,7 @@ def ranking_section(zoo, runs, order):
                 continue
             leaders[(name, p)] = [r[0] for r in rows]
             # tied[i]: row i ties with row i - 1 (both complete, within the declared tolerance)
-            tie = [i > 0 and not st and not rows[i - 1][3] and abs(v - rows[i - 1][1]) <= St.tolerance(v, rows[i - 1][1], unit)
+            tie = [i > 0 and not st and not rows[i - 1][3] and St.compare(v, rows[i - 1][1], unit) == 0
                    for i, (_, v, _, st) in enumerate(rows)]
             tied[(name, p)] = tie
             cells = [f"{c} ({st})" if st else f"{'= ' if t else ''}{c} {L.fmt(v, 3)} ({L.fmt(h, 3)})"

@@ -317,7 +317,7 @@ def tradeoff(runs, out, styles, title):
     scenarios (large); failed runs are left out of the points and counted in the legend."""
     import plot_style as S
     from matplotlib.lines import Line2D
-    from matplotlib.ticker import FuncFormatter
+    from matplotlib.ticker import FuncFormatter, NullFormatter
     panels = (("effort", "control effort [N^2 m^2 s]"), ("chattering", "chattering [N m/s]"))
     fig, axes = S.plt.subplots(1, 2, figsize=(7.16, 3.5))
     names = sorted({c for _, _, c in runs}, key=L.order_key)
@@ -341,11 +341,10 @@ def tradeoff(runs, out, styles, title):
         for axis in (ax.xaxis, ax.yaxis):  # 0.6, 1, 2 rather than 6 x 10^-1
             axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
         lo, hi = ax.get_xlim()
-        if hi / lo < 1e3:  # 2 and 5 labelled too where they fit: over three decades they run into each other
-            ax.xaxis.set_minor_formatter(FuncFormatter(lambda v, _: f"{v:g}" if f"{v:g}".lstrip("0.")[:1] in "25" else ""))
-        else:
-            ax.xaxis.set_minor_formatter(FuncFormatter(lambda v, _: ""))
-        ax.yaxis.set_minor_formatter(FuncFormatter(lambda v, _: ""))
+        # 2 and 5 labelled too where they fit: over three decades they run into each other
+        ax.xaxis.set_minor_formatter(FuncFormatter(lambda v, _: f"{v:g}" if f"{v:g}".lstrip("0.")[:1] in "25" else "")
+                                     if hi / lo < 1e3 else NullFormatter())
+        ax.yaxis.set_minor_formatter(NullFormatter())
         ax.set_xlabel(f"{xlabel}, log scale")
         ax.set_ylabel("primary index [m], log scale")
     handles, labels = [], []
