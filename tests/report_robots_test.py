@@ -109,6 +109,8 @@ def main():
         cells = rows_of(R.section(d, ORDER), "turtlebot3_burger", "analytic")
         assert cells[0].startswith("hsmc 1 ") and cells[1].startswith("= kanayama 1.01 "), cells
         assert not any(c.startswith("= ") for c in rows_of(R.section(d, ORDER), "pioneer3dx", "mujoco")), "a tie"
+        head = R.headline(d, ORDER)
+        assert "turtlebot3_burger hsmc = kanayama" in head.split("; on mujoco")[0], head
         # a complete run without the index (shorter than its settling allowance) ranks last too
         mp = os.path.join(d, "pioneer3dx-line", "analytic", best, "metrics.json")
         m = json.load(open(mp))

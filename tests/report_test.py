@@ -6,6 +6,7 @@ controller list comes from a file through tools/wmr_list.py's test hook, WMR_LIS
 import atexit
 import copy
 import json
+import math
 import os
 import random
 import re
@@ -281,6 +282,10 @@ class Sweep(unittest.TestCase):
         self.assertIn("| hfsmac | analytic | fuzzy (phi_s1 0.1, phi_s2 0.2) | 10 | 4: 2 / 1 / 1 | 0.707 / failed |", text)
         self.assertIn("| 10 | 6 / 0 / 4 | 4 / 0 |", text)
         self.assertNotIn(" + ", text.split("## Robustness")[1].split("Paired")[0])  # no sum of axes
+        # the verdict's line: best by the median with failures ranked worst, the failures named
+        self.assertEqual(L.sweep_headline(man, L.sweep_summary(lines)),
+                         "Robustness sweep `t` (10 draws around `b.yaml`): best by the median primary index hfsmac on "
+                         "analytic; failed draws: hfsmac 4/10 on analytic.")
 
     def test_a_failure_ranks_worst_even_against_a_large_error(self):
         """A controller that fails on 30 % of the draws is not better than one that is 10x worse on
@@ -624,11 +629,31 @@ class NoiseDelay(unittest.TestCase):
         # noise raises the index without delay and cuts it with: no "noise cuts/raises" sentence
         lines = self.lines(lambda n, d, sw: (1.2 if n else 1.0) if d == 0 else (0.5 if n else 1.0))
         text = "\n".join(RN.sweep_lines(self.MAN, scn(), lines, None, None))
-        self.assertIn("ahftsmc (tanh), 20 runs per cell: noise std 0 to 0.01: no main-effect statement, the effect "
-                      "reverses with the delay (x1.2 at delay 0 s, x0.5 at delay 0.02 s)", text)
-        self.assertNotIn("noise std 0 to 0.01: cuts", text)
-        self.assertNotIn("noise std 0 to 0.01: raises", text)
+        self.assertIn("ahftsmc (tanh), 20 runs per cell: noise std (each channel in its unit) 0 to 0.01: no main-effect "
+                      "statement, the effect reverses with the delay (x1.2 at delay 0 s, x0.5 at delay 0.02 s)", text)
+        self.assertNotIn("0 to 0.01: cuts", text)
+        self.assertNotIn("0 to 0.01: raises", text)
+        self.assertIn(": noise std F(1, ", text)  # the model's term named short
         self.assertIn("| ahftsmc | tanh | 0.01 | 1.31 (n 20) | 0.548 (n 20) |", text)
+
+    def test_no_change_only_where_every_cell_agrees(self):
+        # noise: x1 without delay, x0.92 with: the median (x0.96) is within 5 %, one cell is not
+        lines = self.lines(lambda n, d, sw: 0.92 if n and d else 1.0)
+        text = "\n".join(RN.statements(RN.design(lines, self.MAN, scn()), "noise std", False))
+        self.assertIn("noise std 0 to 0.01: a median change of -4.0 %, yet beyond +-5 % at some delay (x1 at delay 0 s, "
+                      "x0.92 at delay 0.02 s)", text)
+        self.assertNotIn("no change", text)
+        lines = self.lines(lambda n, d, sw: 1.03 if n else 1.0)
+        text = "\n".join(RN.statements(RN.design(lines, self.MAN, scn()), "noise std", False))
+        self.assertIn("noise std 0 to 0.01: within +-5 % at every delay, no change of practical size", text)
+
+    def test_median_of_an_even_number_of_ratios(self):
+        self.assertEqual(St.median_ratio_of([10, 1, 3, 2]), 2.5)
+        self.assertEqual(St.median_ratio_of([1, 2, 3]), 2)
+        self.assertEqual(St.median_ratio_of([1, math.inf]), math.inf)
+        lines = self.lines(lambda n, d, sw: (2.0 if n else 4.0) if sw == "sign" else 1.0)
+        text = "\n".join(RN.sign_statements(RN.design(lines, self.MAN, scn())))
+        self.assertIn("(the median of the 4 cell ratios x3)", text)
 
     def test_failures_stay_in_the_cells(self):
         fail = {(0, 0.02, "sign", i) for i in range(12)}  # 12 of 20 failed: the cell's median is a failure
@@ -775,6 +800,10 @@ class Suite(unittest.TestCase):
                       RS.seeds_sentence(main, seeds, None))
         self.assertIn("not checked (no seeds)", RS.seeds_sentence(main, {}, "no seeds"))
         text = "\n".join(RS.secondary_lines(runs, main))
+        clean = {k: r for k, r in runs.items() if not k[0].startswith("x-seed")}
+        self.assertRegex(RS.secondary_summary(clean, RS.verdicts(RS.tables(clean, "primary"), "m")),
+                         r"^Secondary indices \(the same suite, never summed with the primary\): .*; by whole-run "
+                         r"heading RMSE the verdict's best ranks kanayama \d of 3 on analytic, kanayama \d of 3 on MuJoCo\.$")
         self.assertIn("| whole-run position RMSE | m | analytic |", text)
         self.assertNotIn("+", text)
         names, scs, ratios, best = RS.score_matrix(RS.tables(runs, "primary")["analytic"], "m")

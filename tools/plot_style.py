@@ -186,6 +186,24 @@ def is_noise(ax, series, xlim):
     return float(np.ptp(vals)) < max(NOISE * abs(hi - lo), 1e-9)
 
 
+class InnerLocator(matplotlib.ticker.MaxNLocator):
+    """MaxNLocator without the ticks within `margin` of the view's ends (an inset's label there runs
+    past its box or into the other axis' labels); the one nearest the middle when none is left."""
+
+    def __init__(self, nbins, margin=0.1):
+        super().__init__(nbins)
+        self.margin = margin
+
+    def __call__(self):
+        lo, hi = sorted(self.axis.get_view_interval())
+        ticks = super().__call__()
+        m = self.margin * (hi - lo)
+        inner = [t for t in ticks if lo + m <= t <= hi - m]
+        if inner or not len(ticks):
+            return inner
+        return [min(ticks, key=lambda t: abs(t - 0.5 * (lo + hi)))]
+
+
 def zoom_inset(ax, series, styles_kw, xlim, ylim, size):
     """An inset redrawing `series` within xlim (and ylim; None: the data's range there), placed in
     the emptiest corner; the panel's y range is opened up (up to twice) when every corner would
@@ -214,9 +232,9 @@ def zoom_inset(ax, series, styles_kw, xlim, ylim, size):
     else:
         ins.set_ylim(*ylim)
     ins.tick_params(labelsize=MIN_PT, length=2, pad=1)
-    # few ticks, the lowest y one dropped: labels at the inset's corner would run together
+    # few ticks, none at the inset's y edges: a label there runs past the inset or into the x labels
     ins.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(3))
-    ins.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(3, prune="lower"))
+    ins.yaxis.set_major_locator(InnerLocator(3))
     ins.grid(alpha=0.25)
     ins.set_facecolor("white")
     ins.patch.set_alpha(0.95)

@@ -188,8 +188,8 @@ def path_inset(ax, fx, plant, ref):
     ins = S.zoom_inset(ax, series, kws, (cx - half, cx + half), (cy - half, cy + half), (0.4, 0.4))
     ins.plot([cx], [cy], marker="+", color="k", ms=7, mew=1.0)
     ins.set_aspect("equal", adjustable="box")
-    for a in (ins.xaxis, ins.yaxis):  # the square inset is narrow: two ticks a side
-        a.set_major_locator(matplotlib.ticker.MaxNLocator(2))
+    for a in (ins.xaxis, ins.yaxis):  # the square inset is narrow: few ticks, none at an edge (cut label)
+        a.set_major_locator(S.InnerLocator(2))
 
 
 def time_figure(fx, kind):

@@ -590,6 +590,19 @@ def sweep_rank_statements(summary):
     return out
 
 
+
+def sweep_headline(man, summary):
+    """The verdict's line on a robustness sweep: the best by the median primary index per plant
+    (failures ranked worst) and every controller with failed draws."""
+    parts, fails = [], []
+    for p in sorted({k[1] for k in summary}, key=plant_key):
+        ks = sorted((k for k in summary if k[1] == p), key=sweep_key)
+        top = min(ks, key=lambda k: (summary[k]["indices"]["primary"]["median_all"], order_key(k[0])))
+        parts.append(f"{top[0]} on {p}")
+        fails += [f"{k[0]} {summary[k]['failed']}/{summary[k]['draws']} on {p}" for k in ks if summary[k]["failed"]]
+    return (f"Robustness sweep `{man['sweep']}` ({man['draws']} draws around `{os.path.basename(man['base'])}`): "
+            f"best by the median primary index {', '.join(parts)}; failed draws: {', '.join(fails) or 'none'}.")
+
 # ---------------------------------------------------------------- compare directories
 
 def load_compare(d):

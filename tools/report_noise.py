@@ -120,6 +120,13 @@ def effect_text(what, lo, hi, res, other, other_unit):
     lo, hi = (v if isinstance(v, str) else L.fmt(v) for v in (lo, hi))
     if ratio is None:
         return (f"{what} {lo} to {hi}: no main-effect statement, the effect reverses with the {other} ({per})")
+    if St.direction(ratio) == 0:
+        # "no change" only where every simple effect is within the tolerance
+        if all(St.direction(r) == 0 for _, r in eff):
+            return (f"{what} {lo} to {hi}: within +-{L.pct(L.NEGLIGIBLE)} at every {other}, no change of practical "
+                    f"size ({per})")
+        return (f"{what} {lo} to {hi}: a median change of {100 * (ratio - 1):+.1f} %, yet beyond "
+                f"+-{L.pct(L.NEGLIGIBLE)} at some {other} ({per})")
     return f"{what} {lo} to {hi}: {L.change_phrase(ratio, 'the primary index')} (no {other} reverses it: {per})"
 
 
@@ -149,7 +156,7 @@ def statements(des, first_label, ablation, order=None):
         a_txt = effect_text(first_label, fl[0], fl[-1], St.main_effect(cm, 0, order), "delay", " s")
         d_txt = effect_text("delay", f"{L.fmt(dl[0])} s", f"{L.fmt(dl[-1])} s", St.main_effect(cm, 1, None, order),
                             "observer input" if ablation else "noise level", "")
-        out.append(f"{lead}: {a_txt}; {d_txt}. {model_text(models[k], p_h, first_label)}.")
+        out.append(f"{lead}: {a_txt}; {d_txt}. {model_text(models[k], p_h, first_label.split(' (')[0])}.")
     return out
 
 
@@ -164,7 +171,8 @@ def sign_statements(des):
         dirs = [St.direction(r) for r in rs]
         out.append(f"- {c}, sign against tanh, primary index cell by cell ({len(rs)} cells): higher in {dirs.count(1)}, "
                    f"lower in {dirs.count(-1)}, within +-{L.pct(L.NEGLIGIBLE)} in {dirs.count(0)}"
-                   + (f" (median ratio x{St.fmt_ratio(sorted(rs)[len(rs) // 2])})" if rs else "") + ".")
+                   + (f" (the median of the {len(rs)} cell ratios x{St.fmt_ratio(St.median_ratio_of(rs))})" if rs else "")
+                   + ".")
     return out
 
 
@@ -233,6 +241,9 @@ def heatmap(named, out, order=None):
     S.save(fig, os.path.dirname(out) or ".", os.path.splitext(os.path.basename(out))[0])
 
 
+NOISE_LABEL = "noise std (each channel in its unit)"
+
+
 def structure(base_scn):
     """'extended' when the base turns on either extension, else 'paper' (as the factorial names them)."""
     aligned = any(L.get(base_scn, f"controllers.{c['name']}.second_layer.heading_aligned", False) is True
@@ -252,7 +263,7 @@ def describe(man):
 
 def sweep_lines(man, base_scn, lines, fig_path, fig_rel):
     ablation = is_ablation(man)
-    first_label = "observer input" if ablation else "noise std"
+    first_label = "observer input" if ablation else NOISE_LABEL
     des = design(lines, man, base_scn)
     users = L.observer_users([(c, base_scn) for c in man.get("controllers") or [k[0] for k in des]])
     role = ("the observer ablation: every controller with the FTDO, fed the commanded or the applied torque"

@@ -269,6 +269,27 @@ def gap_section(zoo, gap_rows, offset_rows):
     return out
 
 
+def headline(compare_dir, order=None):
+    """The verdict's line on the robots: who ranks first on each robot, per plant (None without runs)."""
+    runs, _, _ = load(compare_dir)
+    if not runs:
+        return None
+    zoo = robots(runs)
+    order = [c for c in (order or sorted({c for (_, _, c) in runs})) if any(k[2] == c for k in runs)]
+    unit = next((index(r["metrics"])[2] for r in runs.values() if r.get("metrics")), "m")
+    parts = []
+    for p in PLANTS:
+        firsts = []
+        for name, e in zoo.items():
+            rows = ranking(runs, e["scenarios"], p, order)
+            if rows:
+                top = [rows[0][0]] + [c for c, v, _, st in rows[1:] if not st and not rows[0][3]
+                                      and St.compare(v, rows[0][1], unit) == 0]
+                firsts.append(f"{name} {' = '.join(top)}")
+        if firsts:
+            parts.append(f"on {p}: " + ", ".join(firsts))
+    return (f"Robots ({len(zoo)}, each on its own scenarios, ranked by its index): first " + "; ".join(parts) + ".")
+
 def section(compare_dir, order=None):
     """The robots section as markdown lines (empty when the directory has no runs)."""
     runs, gap_rows, offset_rows = load(compare_dir)

@@ -129,6 +129,13 @@ def median_ci(values, level=0.95):
     return med, ((x[k - 1], x[n - k]) if k else None)
 
 
+def median_ratio_of(rs):
+    """The median of ratios (inf: a failed side), the two middle ones averaged when even."""
+    rs = sorted(rs)
+    n = len(rs)
+    return rs[n // 2] if n % 2 else _mid(rs[n // 2 - 1], rs[n // 2])
+
+
 def _mid(a, b):
     if math.isinf(a) or math.isinf(b):
         return a if a == b else (math.inf if math.inf in (a, b) else -math.inf)
@@ -319,6 +326,4 @@ def main_effect(cell_map, factor, order=None, other_order=None):
     eff = simple_effects(cell_map, factor, order, other_order)
     if not eff or reverses(eff):
         return None, eff
-    rs = sorted(r for _, r in eff)
-    n = len(rs)
-    return (rs[n // 2] if n % 2 else _mid(rs[n // 2 - 1], rs[n // 2])), eff
+    return median_ratio_of([r for _, r in eff]), eff

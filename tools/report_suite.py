@@ -97,15 +97,16 @@ def primary_label(runs):
     return f"{name} [{unit}]" + (f" from t = {L.fmt(start)} s" if start is not None else "")
 
 
-def summary_lines(v, label, n_comp, seeds_line, paper_line, fig_rel):
-    """At most 15 lines, the report's opening: the verdict per plant, seeds, the paper's scenarios."""
+def summary_lines(v, label, n_comp, seeds_line, paper_line, fig_rel, extra=()):
+    """At most 15 lines, the report's opening: the verdict per plant, seeds, the paper's scenarios,
+    then `extra` (one line each: what the rest of the report adds)."""
     n = max(x["scenarios"] for x in v.values())
     out = ["## Verdict", "",
            f"On the held-out test suite ({n} scenarios the tuning never saw, both plants, each controller with its "
            f"benchmark gains), ranked by the primary index, {label}; a failed run ranks last. Best: the lowest mean "
            f"rank (values within {L.pct(L.TIE_REL)} or {L.fmt(L.TIE_ABS['m'])} m tie). Against it: each other controller's "
            f"index as a multiple of the best's (both floored at {L.fmt(L.TIE_ABS['m'])} m), the median over the scenarios "
-           f"[95 % CI], and a Wilcoxon p "
+           f"[95 % CI, per comparison, not corrected for multiplicity], and a Wilcoxon p "
            f"Holm-corrected over all {n_comp} pairs of controllers on both plants (the best is chosen from the data).", ""]
     for p, x in v.items():
         b = x["best"]
@@ -113,7 +114,7 @@ def summary_lines(v, label, n_comp, seeds_line, paper_line, fig_rel):
         out.append(f"- **{S_PLANT.get(p, p)}: {b}** (mean rank {x['ranks'][b]:.2g} among {len(x['ranks'])} controllers{share}; best in {x['alone']} and tied "
                    f"for best in {x['tied']} of {x['scenarios']} scenarios). "
                    + "; ".join(comparison_text(b, c, r) for c, r in x["tests"].items()) + ".")
-    out += [f"- {seeds_line}", f"- {paper_line}", "", f"![Scorecard: primary index relative to the best, per test "
+    out += [f"- {seeds_line}", f"- {paper_line}"] + [f"- {x}" for x in extra] + ["", f"![Scorecard: primary index relative to the best, per test "
             f"scenario and plant]({fig_rel})", ""]
     return out
 
@@ -209,26 +210,55 @@ def ranking(table, unit):
     return order, mr, {c for c in order if abs(mr[c] - mr[order[0]]) < 1e-9}
 
 
+def secondary_rankings(runs):
+    """[(label, unit, plant, order, mean ranks, first set, primary's order, primary's first set)] per
+    secondary index and plant."""
+    out = []
+    primary = tables(runs, "primary")
+    for key, label, unit in L.SECONDARY:
+        for p, t in sorted(tables(runs, key).items(), key=lambda kv: L.plant_key(kv[0])):
+            order, mr, first = ranking(t, unit)
+            prim, _, pfirst = ranking(primary[p], "m")
+            out.append((label, unit, p, order, mr, first, prim, pfirst))
+    return out
+
+
+def _names(cs):
+    return " = ".join(sorted(cs, key=L.order_key))
+
+
 def secondary_lines(runs, v):
     """Per secondary index and plant: the ranking by mean rank, and whether it differs from the
     primary's (first place and order)."""
     out = ["| index | unit | plant | ranking (mean rank over the scenarios) | against the primary index's ranking |",
            "|---|---|---|---|---|"]
     changes = []
-    primary = tables(runs, "primary")
-    names = lambda cs: " = ".join(sorted(cs, key=L.order_key))
-    for key, label, unit in L.SECONDARY:
-        for p, t in sorted(tables(runs, key).items(), key=lambda kv: L.plant_key(kv[0])):
-            order, mr, first = ranking(t, unit)
-            prim, _, pfirst = ranking(primary[p], "m")
-            what = ("same order" if order == prim else
-                    ("same first, order changes" if first == pfirst else f"first {names(first)} instead of {names(pfirst)}"))
-            if first != pfirst:
-                changes.append(f"{label} on {p} ({names(first)} first)")
-            out.append(f"| {label} | {unit or '-'} | {p} | " + ", ".join(f"{c} {mr[c]:.2f}" for c in order) + f" | {what} |")
+    for label, unit, p, order, mr, first, prim, pfirst in secondary_rankings(runs):
+        what = ("same order" if order == prim else
+                ("same first, order changes" if first == pfirst else f"first {_names(first)} instead of {_names(pfirst)}"))
+        if first != pfirst:
+            changes.append(f"{label} on {p} ({_names(first)} first)")
+        out.append(f"| {label} | {unit or '-'} | {p} | " + ", ".join(f"{c} {mr[c]:.2f}" for c in order) + f" | {what} |")
     out += ["", ("- The best controller changes under " + "; ".join(changes) + "." if changes else
                  "- No secondary index changes the best controller on either plant."), ""]
     return out
+
+
+def secondary_summary(runs, v):
+    """The verdict's line on the secondary indices: under which the best changes, and the
+    verdict's best's rank by whole-run heading RMSE (the primary index ignores heading)."""
+    rows = secondary_rankings(runs)
+    changed = {}
+    for label, _, p, _, _, first, _, pfirst in rows:
+        if first != pfirst:
+            changed.setdefault(label, []).append(f"{_names(first)} on {S_PLANT.get(p, p).replace(' plant', '')}")
+    head = ("Secondary indices (the same suite, never summed with the primary): the best changes under "
+            + "; ".join(f"{lab} ({', '.join(w)})" for lab, w in changed.items()) if changed else
+            "Secondary indices (the same suite, never summed with the primary): none changes the best")
+    ranks = [f"{v[p]['best']} {order.index(v[p]['best']) + 1} of {len(order)} on {S_PLANT.get(p, p).replace(' plant', '')}"
+             for label, unit, p, order, *_ in rows if unit == "rad" and p in v and v[p]["best"] in order]
+    tail = "; by whole-run heading RMSE the verdict's best ranks " + ", ".join(ranks) if ranks else ""
+    return head + tail + "."
 
 
 # ---------------------------------------------------------------- figures

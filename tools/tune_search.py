@@ -26,7 +26,7 @@ import scipy.optimize
 BOX0 = 10.0          # the first box: [g0 / BOX0, g0 * BOX0]
 EDGE_MARGIN = 0.05   # "on the edge": within this fraction of the box's log-width from a bound
 WIDEN = 10.0         # a bound an optimum touched moves out by this factor
-MAX_WIDENINGS = 2
+MAX_WIDENINGS = 4
 SIG = 5              # significant digits of every evaluated gain
 TPE_PER_KEY = 25
 NM_PER_KEY = 20
