@@ -124,9 +124,25 @@ class Check(unittest.TestCase):
                 {"cell": "b", "controller": "x", "objective": 1.0, "best_sample": 0.97, "improvement": 0.03},
                 {"cell": "a", "controller": "y", "objective": 1.0, "best_sample": 1.0, "improvement": 0.0}]
         s = T.check_summary(rows)
-        self.assertEqual(s["largest"], {"x": {"improvement": 0.03, "cell": "b"}, "y": {"improvement": 0.0, "cell": "a"}})
+        self.assertEqual({c: v["cell"] for c, v in s["largest"].items()}, {"x": "b", "y": "a"})
+        self.assertAlmostEqual(s["largest"]["x"]["improvement"], 0.03, places=12)
+        self.assertEqual(s["largest"]["y"]["improvement"], 0.0)
         self.assertFalse(s["converged"])
         self.assertTrue(T.check_summary(rows[:1] + rows[2:])["converged"])
+
+    def test_below_the_tie_floor_an_improvement_is_not_seen(self):
+        # 24 % of an objective below the index's 0.1 mm floor: both values floor to it, a tie
+        rows = [{"cell": "a", "controller": "x", "objective": 5e-5, "best_sample": 3.8e-5, "improvement": 0.24},
+                {"cell": "b", "controller": "x", "objective": 2e-4, "best_sample": 1e-4 / 2, "improvement": 0.75}]
+        s = T.check_summary(rows[:1])
+        self.assertEqual(s["largest"]["x"]["improvement"], 0.0)
+        self.assertEqual(s["largest_raw"]["x"]["improvement"], 0.24)  # reported beside it
+        self.assertTrue(s["converged"])
+        # across the floor only the part above it counts: 2e-4 -> 1e-4 is half
+        s = T.check_summary(rows)
+        self.assertAlmostEqual(s["largest"]["x"]["improvement"], 0.5)
+        self.assertEqual(s["largest"]["x"]["cell"], "b")
+        self.assertFalse(s["converged"])
 
 
 class Journal(unittest.TestCase):

@@ -170,11 +170,12 @@ def onset_inset(ax, series, styles_kw, t0, span, size=(0.4, 0.42)):
 
 
 NOISE = 1e-6  # of the panel's y range: a zoom on less shows rounding, not the signal
+INSET_FLOOR = 1e-4  # m or rad: the primary index's tie floor (report_lib.TIE_ABS); a zoom on less shows nothing it resolves
 
 
 def is_noise(ax, series, xlim):
-    """True when every series within xlim spans less than NOISE of the panel's y range (or 1e-9 in
-    the data's unit): an inset would stretch rounding errors into a block."""
+    """True when every series within xlim spans less than NOISE of the panel's y range or less than
+    INSET_FLOOR: an inset would stretch rounding or contact noise into a block."""
     vals = []
     for x, y in series:
         x, y = np.asarray(x), np.asarray(y)
@@ -183,7 +184,7 @@ def is_noise(ax, series, xlim):
     if vals.size == 0:
         return True
     lo, hi = ax.get_ylim()
-    return float(np.ptp(vals)) < max(NOISE * abs(hi - lo), 1e-9)
+    return float(np.ptp(vals)) < max(NOISE * abs(hi - lo), INSET_FLOOR)
 
 
 class InnerLocator(matplotlib.ticker.MaxNLocator):

@@ -128,6 +128,56 @@ def controller_lines(ax, fx, plant, key):
     return series, kws
 
 
+CHATTER_BIN = 0.1      # s: a torque is summarised per bin of this width where it chatters
+CHATTER_SHARE = 0.1    # ... in at least this share of the bins
+CHATTER_SWING = 0.05   # a bin chatters when its range exceeds this share of the torque limit's span
+CHATTER_REVERSALS = 2  # ... and its total variation this many times its range (a reversal at least)
+
+
+def chatter_bins(t, y, span):
+    """(bin centres, min, mean, max) when y switches faster than a plot resolves (many reversals
+    per CHATTER_BIN over a large share of the run), else None."""
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    if len(t) < 50 or span <= 0:
+        return None
+    edges = np.arange(t[0], t[-1] + CHATTER_BIN, CHATTER_BIN)
+    idx = np.clip(np.searchsorted(edges, t, side="right") - 1, 0, len(edges) - 1)
+    out, noisy = [], 0
+    for b in np.unique(idx):
+        seg = y[idx == b]
+        lo, hi = float(seg.min()), float(seg.max())
+        tv = float(np.abs(np.diff(seg)).sum())
+        if hi - lo > CHATTER_SWING * span and tv > CHATTER_REVERSALS * (hi - lo):
+            noisy += 1
+        out.append((edges[b] + 0.5 * CHATTER_BIN, lo, float(seg.mean()), hi))
+    if noisy < CHATTER_SHARE * len(out):
+        return None
+    return tuple(np.array(v) for v in zip(*out))
+
+
+def torque_lines(ax, fx, plant, key):
+    """controller_lines for a torque: a controller whose torque chatters is drawn as its range
+    per CHATTER_BIN (a band) and its mean there (the line), so it neither hides the others nor
+    becomes a block; True when one was."""
+    banded = False
+    span = 2 * fx.get("torque_limit", 0) or None
+    for i, c in enumerate(fx["controllers"]):
+        r = fx["runs"].get((plant, c))
+        if r is None:
+            continue
+        kw = S.line(fx["styles"], c, i)
+        y = np.asarray(r[key], float)
+        ch = chatter_bins(r["t"], y, span or float(np.ptp(y)) if len(y) else 0)
+        if ch is None:
+            ax.plot(r["t"], y, **kw)
+            continue
+        tc, lo, mean, hi = ch
+        ax.fill_between(tc, lo, hi, color=kw["color"], alpha=0.25, lw=0, zorder=kw.get("zorder", 3) - 0.5)
+        ax.plot(tc, mean, **kw)
+        banded = True
+    return banded
+
+
 def trajectory_figure(fx):
     """Path per plant; below it the distance to the reference point, where paths that lie on top
     of each other come apart."""
@@ -273,12 +323,13 @@ def inputs_figure(fx):
     rows = 4 if diff else 2
     fig, axes = S.figure(width(fx), (1.2 if diff else 1.6) * rows + 0.85, rows, len(fx["plants"]), squeeze=False)
     t_from = fx["t0"] - fx["span"] / 2 if fx["t0"] is not None else 0.25 * fx["duration"]
+    banded = False
     for j, plant in enumerate(fx["plants"]):
         axes[0, j].set_title(S.PLANT_TITLE.get(plant, plant))
         for row, (key, sym) in enumerate(TORQUES):
             ax = axes[row, j]
             S.shade_windows(ax, fx["windows"])
-            controller_lines(ax, fx, plant, key)
+            banded |= torque_lines(ax, fx, plant, key)
             ax.set_ylabel(S.quantity(sym, "N m") if j == 0 else "")
             if diff:
                 dx = axes[row + 2, j]
@@ -294,7 +345,8 @@ def inputs_figure(fx):
     same_rows(axes[:2])
     h, lab = handles_of(fx)
     below = f"; below, from t = {t_from:g} s, minus the best controller's (lowest primary index)" if diff else ""
-    S.finish(fig, h, lab, f"{fx['scenario']}: applied wheel torques{below}")
+    band = (f"; a chattering torque: its range per {CHATTER_BIN:g} s (band) and mean (line)" if banded else "")
+    S.finish(fig, h, lab, f"{fx['scenario']}: applied wheel torques{band}{below}")
     return S.save(fig, fx["out"], f"{fx['scenario']}-inputs")
 
 

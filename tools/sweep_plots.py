@@ -13,6 +13,7 @@ defect). Controllers' order and colours: `wmr list --json` (tools/wmr_list.py).
 import argparse
 import json
 import os
+import textwrap
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -46,6 +47,13 @@ def failure_note(ax, keys, fails, rng):
             ax.scatter(i + 1 + rng.uniform(-0.22, 0.22, f), 0.94 + rng.uniform(-0.02, 0.02, f), marker="x",
                        color="k", s=9, lw=0.7, transform=trans, zorder=5)
     return failure_text(keys, fails)
+
+
+def wrap_note(note, width=44):
+    """The failure note in lines of at most `width`, never breaking inside one controller's count."""
+    head, sep, rest = note.partition(": ")
+    items = [x.replace(" ", "\u00a0") for x in rest.split(", ")] if sep else []
+    return textwrap.fill(head + sep + ", ".join(items), width) if sep else textwrap.fill(note, width)
 
 
 def failure_text(keys, fails):
@@ -109,7 +117,8 @@ def plot(lines, name, out, styles):
             ax = axes[row, j]
             note = panel(ax, [keys[i] for i in cols], [data[index][i] for i in cols], fails, styles, rng)
             if row == 0:  # a failed draw fails every index: said once per plant
-                ax.set_title(f"{S.PLANT_TITLE.get(plant, plant)}\n{note}", fontsize=S.MIN_PT)  # two lines: fits a column
+                # the count under the plant's name, wrapped to the column's width
+                ax.set_title(S.PLANT_TITLE.get(plant, plant) + "\n" + wrap_note(note), fontsize=S.MIN_PT)
             ax.set_ylabel(ylabel if j == 0 else "")
     for row, (index, _) in enumerate(panels):  # one scale along a row: plants compared at a glance
         log_limits(axes[row, 0], data[index])

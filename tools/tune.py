@@ -30,6 +30,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import report_lib  # noqa: E402
 import tune_search as S  # noqa: E402
 import wmr_list  # noqa: E402
 
@@ -409,15 +410,33 @@ def check_tasks(lst):
             for name, path, sp in committed_sets(lst) if os.path.exists(path) for c, keys in sp.items()]
 
 
+CHECK_FLOOR = report_lib.TIE_ABS["m"]  # the index's tie floor: below it two errors are both zero in practice
+
+
+def resolved_improvement(objective, best):
+    """The relative improvement with both values floored at CHECK_FLOOR, as the report's ratios: a
+    gain below the index's resolution is no improvement the benchmark can see."""
+    a, b = max(objective, CHECK_FLOOR), max(best, CHECK_FLOOR)
+    return (a - b) / a
+
+
 def check_summary(results):
-    """The check's rows and, per controller, the largest improvement over the committed sets."""
+    """The check's rows and, per controller, the largest improvement over the committed sets (with
+    the values floored at the tie floor; the raw one beside it)."""
     rows = [{k: r[k] for k in ("cell", "controller", "objective", "best_sample", "improvement")} for r in results]
+    for r in rows:
+        r["resolved_improvement"] = resolved_improvement(r["objective"], r["best_sample"])
     largest = {}
     for r in rows:
-        if r["controller"] not in largest or r["improvement"] > largest[r["controller"]]["improvement"]:
-            largest[r["controller"]] = {"improvement": r["improvement"], "cell": r["cell"]}
-    return {"samples": S.CHECK_SAMPLES, "factor": S.CHECK_FACTOR, "target": CHECK_TARGET, "rows": rows,
-            "largest": largest, "converged": all(v["improvement"] <= CHECK_TARGET for v in largest.values())}
+        if r["controller"] not in largest or r["resolved_improvement"] > largest[r["controller"]]["improvement"]:
+            largest[r["controller"]] = {"improvement": r["resolved_improvement"], "cell": r["cell"]}
+    raw = {}
+    for r in rows:
+        if r["controller"] not in raw or r["improvement"] > raw[r["controller"]]["improvement"]:
+            raw[r["controller"]] = {"improvement": r["improvement"], "cell": r["cell"]}
+    return {"samples": S.CHECK_SAMPLES, "factor": S.CHECK_FACTOR, "target": CHECK_TARGET, "floor": CHECK_FLOOR,
+            "rows": rows, "largest": largest, "largest_raw": raw,
+            "converged": all(v["improvement"] <= CHECK_TARGET for v in largest.values())}
 
 
 def previous_objectives(lst, jobs, journal=None):
@@ -476,8 +495,10 @@ def print_check(check):
     print(f"tune --check: {check['samples']} samples per committed gain set, each gain x{check['factor']:g}^u, "
           f"u uniform in [-1, 1]; largest improvement of the objective per controller (target: at most "
           f"{100 * check['target']:g} %):")
+    print(f"  (both values floored at the index's tie floor, {check['floor']:g} m; unfloored in brackets)")
     for c, v in check["largest"].items():
-        print(f"  {c:10s} {100 * v['improvement']:6.2f} %  ({v['cell']})")
+        r = check["largest_raw"][c]
+        print(f"  {c:10s} {100 * v['improvement']:6.2f} %  ({v['cell']})   [{100 * r['improvement']:.2f} %, {r['cell']}]")
     print("tune --check: " + ("converged" if check["converged"] else "NOT converged: raise the budget and retune"))
 
 
@@ -598,10 +619,13 @@ def check_lines(rec):
     L = ["## Convergence check (`tools/tune.py --check`)", "",
          f"{ch['samples']} samples per committed gain set (every cell and the benchmark entries), each gain",
          f"multiplied by {ch['factor']:g}^u with u uniform in [-1, 1] independently, the same objective. The largest",
-         f"relative improvement found, per controller (target: at most {pct(ch['target'])}):", "",
-         "| controller | largest improvement | in |", "|---|---|---|"]
+         f"relative improvement found, per controller (target: at most {pct(ch['target'])}), with both values floored",
+         f"at the primary index's tie floor ({ch['floor']:g} m, below which the report counts two errors as both zero);",
+         "the unfloored improvement beside it:", "",
+         "| controller | largest improvement | in | unfloored | in |", "|---|---|---|---|---|"]
     for c, v in ch["largest"].items():
-        L.append(f"| {c} | {pct(v['improvement'])} | {v['cell']} |")
+        r = ch["largest_raw"][c]
+        L.append(f"| {c} | {pct(v['improvement'])} | {v['cell']} | {pct(r['improvement'])} | {r['cell']} |")
     L += ["", "Converged by this target: " + ("yes." if ch["converged"] else "**no**."), ""]
     return L
 

@@ -44,9 +44,9 @@ metrics:
 # --- tuned gains: tools/tune.py writes this block (configs/TUNING.md); do not edit by hand ---
 guidance: {lateral_gain: 2.0}
 controllers:
-  ahftsmc: {c1: 4.0916, c4: 49.779, kx: 23.92, ky: 5.3752, second_layer: {k1_s1: 78.856, k2_s1: 51.942, heading_aligned: true}, c7: 29.188, c9: 6.4489, k1_s2: 250.21, k_theta: 1.6327, adaptation: {rate: 0.85151}, use_observer: false}
-  hfsmac: {lp_x: 30.044, li_x: 0.0049549, lp_y: 75.566, li_y: 0.0089998, second_layer: {k1_s1: 4.6543, k2_s1: 42.652, heading_aligned: true}, lp_t: 12.907, li_t: 35.261, k1_s2: 148.97, k2_s2: 0.20894, gamma: 1.0131, leak: 0.015302, use_observer: false}
-  abhsmc: {c1: 1.5249, c4: 20.0, second_layer: {k1_s1: 0.77658, k2_s1: 101.99, heading_aligned: true}, cb1: 198.85, cb2: 13.547, ks: 0.16711, gamma: 69.296, gamma_b: 0.010219, use_observer: false}
-  hsmc: {c1: 2.2558, c4: 193.1, second_layer: {k1_s1: 8.5493, k2_s1: 76.817, heading_aligned: true}, c7: 13.502, k1_s2: 378.17, k_theta: 0.86915, use_observer: false}
+  ahftsmc: {c1: 118.52, c4: 2.8923, kx: 0.12777, ky: 330.19, second_layer: {k1_s1: 2.2306, k2_s1: 12.91, heading_aligned: true}, c7: 12.726, c9: 8.7881, k1_s2: 149.55, k_theta: 27.74, adaptation: {rate: 0.0075213}, use_observer: false}
+  hfsmac: {lp_x: 28.927, li_x: 0.0038862, lp_y: 72.255, li_y: 0.0085621, second_layer: {k1_s1: 5.1421, k2_s1: 40.159, heading_aligned: true}, lp_t: 13.034, li_t: 35.0, k1_s2: 151.05, k2_s2: 0.25218, gamma: 1.3014, leak: 0.015418, use_observer: false}
+  abhsmc: {c1: 2.0455, c4: 18.766, second_layer: {k1_s1: 9.769, k2_s1: 2.7253, heading_aligned: true}, cb1: 33.317, cb2: 130.87, ks: 3.9205, gamma: 276.97, gamma_b: 0.026357, use_observer: false}
+  hsmc: {c1: 30.224, c4: 137.65, second_layer: {k1_s1: 17.292, k2_s1: 36.506, heading_aligned: true}, c7: 70.658, k1_s2: 76.785, k_theta: 4.4714, use_observer: false}
   kanayama: {kx: 40.722, ky: 104.87, kth: 19.89, k4: 1264.2, k5: 444.39, kc: 0.566, use_observer: false}
 # --- end of tuned gains ---

@@ -44,9 +44,9 @@ metrics:
 # --- tuned gains: tools/tune.py writes this block (configs/TUNING.md); do not edit by hand ---
 guidance: {lateral_gain: 0.0}
 controllers:
-  ahftsmc: {c1: 0.361, c4: 0.28723, kx: 0.15094, ky: 0.6488, second_layer: {k1_s1: 0.063665, k2_s1: 10.324, heading_aligned: false}, c7: 0.17791, c9: 10.511, k1_s2: 0.8847, k_theta: 48.942, adaptation: {rate: 0.041814}, use_observer: false}
+  ahftsmc: {c1: 0.42567, c4: 0.27344, kx: 0.27052, ky: 1.0234, second_layer: {k1_s1: 0.086429, k2_s1: 15.967, heading_aligned: false}, c7: 0.3588, c9: 21.084, k1_s2: 0.65719, k_theta: 77.267, adaptation: {rate: 0.063021}, use_observer: false}
   hfsmac: {lp_x: 0.58808, li_x: 0.30756, lp_y: 0.53464, li_y: 0.23505, second_layer: {k1_s1: 1.5042, k2_s1: 3.575, heading_aligned: false}, lp_t: 17.162, li_t: 4.0697, k1_s2: 0.72902, k2_s2: 0.4244, gamma: 9.9293, leak: 0.038881, use_observer: false}
   abhsmc: {c1: 0.58595, c4: 0.54875, second_layer: {k1_s1: 0.95464, k2_s1: 1.4043, heading_aligned: false}, cb1: 15.865, cb2: 0.43888, ks: 0.47696, gamma: 42.321, gamma_b: 2.8241, use_observer: false}
-  hsmc: {c1: 3.2105, c4: 3.1709, second_layer: {k1_s1: 0.36839, k2_s1: 5.4091, heading_aligned: false}, c7: 9.5765, k1_s2: 4.7397, k_theta: 2.0061, use_observer: false}
-  kanayama: {kx: 33.63, ky: 107.41, kth: 18.7, k4: 1668.0, k5: 800.53, kc: 1.8684, use_observer: false}
+  hsmc: {c1: 7.2158, c4: 7.1653, second_layer: {k1_s1: 0.096705, k2_s1: 7.9637, heading_aligned: false}, c7: 12.889, k1_s2: 6.0798, k_theta: 0.73859, use_observer: false}
+  kanayama: {kx: 149.14, ky: 80.386, kth: 15.699, k4: 93.988, k5: 1051.4, kc: 1.3929, use_observer: false}
 # --- end of tuned gains ---

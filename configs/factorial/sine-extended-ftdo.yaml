@@ -56,9 +56,9 @@ metrics:
 # --- tuned gains: tools/tune.py writes this block (configs/TUNING.md); do not edit by hand ---
 guidance: {lateral_gain: 2.0}
 controllers:
-  ahftsmc: {c1: 98.085, c4: 0.48054, kx: 0.34082, ky: 21.535, second_layer: {k1_s1: 0.25807, k2_s1: 2.0227, heading_aligned: true}, c7: 21.5, c9: 12.0, k1_s2: 22.112, k_theta: 0.23635, adaptation: {rate: 2.5966}, use_observer: true}
+  ahftsmc: {c1: 53.727, c4: 0.076517, kx: 0.28981, ky: 43.557, second_layer: {k1_s1: 0.53773, k2_s1: 0.26873, heading_aligned: true}, c7: 49.9, c9: 12.061, k1_s2: 16.656, k_theta: 0.008718, adaptation: {rate: 27.529}, use_observer: true}
   hfsmac: {lp_x: 25.964, li_x: 0.046306, lp_y: 35.896, li_y: 0.073752, second_layer: {k1_s1: 1.3098, k2_s1: 3.6838, heading_aligned: true}, lp_t: 4.0176, li_t: 8.8721, k1_s2: 17.952, k2_s2: 0.10546, gamma: 23.087, leak: 0.011278, use_observer: true}
   abhsmc: {c1: 1.2153, c4: 3.9091, second_layer: {k1_s1: 1.2762, k2_s1: 22.2, heading_aligned: true}, cb1: 44.404, cb2: 19.613, ks: 0.069459, gamma: 36.29, gamma_b: 0.93275, use_observer: true}
   hsmc: {c1: 1.8405, c4: 75.957, second_layer: {k1_s1: 1.5639, k2_s1: 32.557, heading_aligned: true}, c7: 26.735, k1_s2: 32.699, k_theta: 1.4685, use_observer: true}
-  kanayama: {kx: 15.042, ky: 63.411, kth: 17.965, k4: 1667.2, k5: 807.13, kc: 0.48541, use_observer: true}
+  kanayama: {kx: 16.583, ky: 60.993, kth: 17.571, k4: 1675.5, k5: 747.59, kc: 0.5564, use_observer: true}
 # --- end of tuned gains ---

@@ -56,9 +56,9 @@ metrics:
 # --- tuned gains: tools/tune.py writes this block (configs/TUNING.md); do not edit by hand ---
 guidance: {lateral_gain: 0.0}
 controllers:
-  ahftsmc: {c1: 1.396, c4: 1.3568, kx: 0.056612, ky: 0.3955, second_layer: {k1_s1: 0.15362, k2_s1: 10.419, heading_aligned: false}, c7: 54.231, c9: 0.052271, k1_s2: 2.1733, k_theta: 49.138, adaptation: {rate: 0.26612}, use_observer: true}
+  ahftsmc: {c1: 1.2071, c4: 1.1515, kx: 0.34717, ky: 1.2862, second_layer: {k1_s1: 0.040485, k2_s1: 16.254, heading_aligned: false}, c7: 84.022, c9: 0.017175, k1_s2: 2.0855, k_theta: 98.4, adaptation: {rate: 0.066169}, use_observer: true}
   hfsmac: {lp_x: 0.51266, li_x: 0.30632, lp_y: 0.49659, li_y: 0.20323, second_layer: {k1_s1: 5.7017, k2_s1: 0.54208, heading_aligned: false}, lp_t: 16.778, li_t: 40.314, k1_s2: 0.62789, k2_s2: 0.40472, gamma: 8.9035, leak: 0.076413, use_observer: true}
   abhsmc: {c1: 2.1339, c4: 2.0723, second_layer: {k1_s1: 0.7908, k2_s1: 3.1612, heading_aligned: false}, cb1: 17.245, cb2: 1.4918, ks: 0.1137, gamma: 20.151, gamma_b: 1.089, use_observer: true}
-  hsmc: {c1: 3.6179, c4: 3.615, second_layer: {k1_s1: 0.86551, k2_s1: 3.4919, heading_aligned: false}, c7: 8.8064, k1_s2: 3.817, k_theta: 1.3359, use_observer: true}
+  hsmc: {c1: 6.9056, c4: 6.8362, second_layer: {k1_s1: 0.17933, k2_s1: 7.1023, heading_aligned: false}, c7: 11.861, k1_s2: 2.2868, k_theta: 18.921, use_observer: true}
   kanayama: {kx: 14.489, ky: 91.474, kth: 17.002, k4: 1688.6, k5: 1130.6, kc: 1.8056, use_observer: true}
 # --- end of tuned gains ---

@@ -52,9 +52,9 @@ metrics:
 
 # --- tuned gains: tools/tune.py writes this block (configs/TUNING.md); do not edit by hand ---
 controllers:
-  ahftsmc: {c1: 1.396, c4: 1.3568, kx: 0.056612, ky: 0.3955, second_layer: {k1_s1: 0.15362, k2_s1: 10.419, heading_aligned: false}, c7: 54.231, c9: 0.052271, k1_s2: 2.1733, k_theta: 49.138, adaptation: {rate: 0.26612}, use_observer: true}
+  ahftsmc: {c1: 1.2071, c4: 1.1515, kx: 0.34717, ky: 1.2862, second_layer: {k1_s1: 0.040485, k2_s1: 16.254, heading_aligned: false}, c7: 84.022, c9: 0.017175, k1_s2: 2.0855, k_theta: 98.4, adaptation: {rate: 0.066169}, use_observer: true}
   hfsmac: {lp_x: 0.58808, li_x: 0.30756, lp_y: 0.53464, li_y: 0.23505, second_layer: {k1_s1: 1.5042, k2_s1: 3.575, heading_aligned: false}, lp_t: 17.162, li_t: 4.0697, k1_s2: 0.72902, k2_s2: 0.4244, gamma: 9.9293, leak: 0.038881, use_observer: false}
   abhsmc: {c1: 0.58595, c4: 0.54875, second_layer: {k1_s1: 0.95464, k2_s1: 1.4043, heading_aligned: false}, cb1: 15.865, cb2: 0.43888, ks: 0.47696, gamma: 42.321, gamma_b: 2.8241, use_observer: false}
-  hsmc: {c1: 3.2105, c4: 3.1709, second_layer: {k1_s1: 0.36839, k2_s1: 5.4091, heading_aligned: false}, c7: 9.5765, k1_s2: 4.7397, k_theta: 2.0061, use_observer: false}
-  kanayama: {kx: 33.63, ky: 107.41, kth: 18.7, k4: 1668.0, k5: 800.53, kc: 1.8684, use_observer: false}
+  hsmc: {c1: 7.2158, c4: 7.1653, second_layer: {k1_s1: 0.096705, k2_s1: 7.9637, heading_aligned: false}, c7: 12.889, k1_s2: 6.0798, k_theta: 0.73859, use_observer: false}
+  kanayama: {kx: 149.14, ky: 80.386, kth: 15.699, k4: 93.988, k5: 1051.4, kc: 1.3929, use_observer: false}
 # --- end of tuned gains ---

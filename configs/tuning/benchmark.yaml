@@ -5,8 +5,8 @@
 
 guidance: {lateral_gain: 2.0}
 controllers:
-  ahftsmc: {c1: 19.951, c4: 0.2, kx: 4.8471, ky: 88.752, second_layer: {k1_s1: 0.92344, k2_s1: 4.8289, heading_aligned: true}, c7: 47.398, c9: 11.888, k1_s2: 21.18, k_theta: 2.697, adaptation: {rate: 0.063053}, use_observer: true}
-  hfsmac: {lp_x: 30.044, li_x: 0.0049549, lp_y: 75.566, li_y: 0.0089998, second_layer: {k1_s1: 4.6543, k2_s1: 42.652, heading_aligned: true}, lp_t: 12.907, li_t: 35.261, k1_s2: 148.97, k2_s2: 0.20894, gamma: 1.0131, leak: 0.015302, use_observer: false}
-  abhsmc: {c1: 1.7094, c4: 21.416, second_layer: {k1_s1: 0.3082, k2_s1: 53.04, heading_aligned: true}, cb1: 88.608, cb2: 15.332, ks: 2.4698, gamma: 35.992, gamma_b: 0.0048519, use_observer: false}
-  hsmc: {c1: 2.2558, c4: 193.1, second_layer: {k1_s1: 8.5493, k2_s1: 76.817, heading_aligned: true}, c7: 13.502, k1_s2: 378.17, k_theta: 0.86915, use_observer: false}
+  ahftsmc: {c1: 28.208, c4: 0.18376, kx: 3.1985, ky: 90.336, second_layer: {k1_s1: 0.75018, k2_s1: 9.2556, heading_aligned: true}, c7: 48.558, c9: 11.746, k1_s2: 21.693, k_theta: 1.9129, adaptation: {rate: 0.078067}, use_observer: true}
+  hfsmac: {lp_x: 3.3781, li_x: 0.0003411, lp_y: 17.68, li_y: 0.00080924, second_layer: {k1_s1: 0.53206, k2_s1: 5.5951, heading_aligned: true}, lp_t: 2.1616, li_t: 36.1, k1_s2: 1835.8, k2_s2: 0.49228, gamma: 1751.6, leak: 0.0030342, use_observer: false}
+  abhsmc: {c1: 2.0455, c4: 18.766, second_layer: {k1_s1: 9.769, k2_s1: 2.7253, heading_aligned: true}, cb1: 33.317, cb2: 130.87, ks: 3.9205, gamma: 276.97, gamma_b: 0.026357, use_observer: false}
+  hsmc: {c1: 1.688, c4: 23.202, second_layer: {k1_s1: 22.081, k2_s1: 76.289, heading_aligned: true}, c7: 95.741, k1_s2: 105.48, k_theta: 6.9746, use_observer: false}
   kanayama: {kx: 39.19, ky: 42.368, kth: 15.086, k4: 1402.2, k5: 1889.2, kc: 3.9956, use_observer: false}

@@ -4,8 +4,8 @@
 
 guidance: {lateral_gain: 2.0}
 controllers:
-  ahftsmc: {c1: 0.48249, c4: 26.423, kx: 0.26423, ky: 0.47824, second_layer: {k1_s1: 13.648, k2_s1: 10.384, heading_aligned: true}, c7: 49.249, c9: 0.37398, k1_s2: 26.199, k_theta: 0.53531, adaptation: {rate: 0.11779}, use_observer: true}
+  ahftsmc: {c1: 0.26578, c4: 41.376, kx: 0.92306, ky: 0.94149, second_layer: {k1_s1: 68.448, k2_s1: 26.127, heading_aligned: true}, c7: 108.86, c9: 0.028459, k1_s2: 56.986, k_theta: 0.91576, adaptation: {rate: 0.17752}, use_observer: true}
   hfsmac: {lp_x: 19.826, li_x: 0.10096, lp_y: 18.745, li_y: 0.10665, second_layer: {k1_s1: 1.2865, k2_s1: 4.8428, heading_aligned: true}, lp_t: 4.2995, li_t: 9.6182, k1_s2: 8.4792, k2_s2: 0.055244, gamma: 24.965, leak: 0.0081815, use_observer: false}
-  abhsmc: {c1: 1.7094, c4: 21.416, second_layer: {k1_s1: 0.3082, k2_s1: 53.04, heading_aligned: true}, cb1: 88.608, cb2: 15.332, ks: 2.4698, gamma: 35.992, gamma_b: 0.0048519, use_observer: false}
-  hsmc: {c1: 2.0047, c4: 99.442, second_layer: {k1_s1: 21.815, k2_s1: 65.609, heading_aligned: true}, c7: 231.59, k1_s2: 30.124, k_theta: 1.4809, use_observer: false}
+  abhsmc: {c1: 1.7339, c4: 19.507, second_layer: {k1_s1: 6.1407, k2_s1: 70.464, heading_aligned: true}, cb1: 16.073, cb2: 108.52, ks: 6.1908, gamma: 38.114, gamma_b: 0.016512, use_observer: false}
+  hsmc: {c1: 2.3513, c4: 171.79, second_layer: {k1_s1: 15.308, k2_s1: 82.179, heading_aligned: true}, c7: 255.81, k1_s2: 30.802, k_theta: 1.5567, use_observer: false}
   kanayama: {kx: 39.19, ky: 42.368, kth: 15.086, k4: 1402.2, k5: 1889.2, kc: 3.9956, use_observer: false}

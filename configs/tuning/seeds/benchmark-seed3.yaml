@@ -4,8 +4,8 @@
 
 guidance: {lateral_gain: 2.0}
 controllers:
-  ahftsmc: {c1: 19.951, c4: 0.2, kx: 4.8471, ky: 88.752, second_layer: {k1_s1: 0.92344, k2_s1: 4.8289, heading_aligned: true}, c7: 47.398, c9: 11.888, k1_s2: 21.18, k_theta: 2.697, adaptation: {rate: 0.063053}, use_observer: true}
-  hfsmac: {lp_x: 16.682, li_x: 0.001, lp_y: 52.533, li_y: 0.0038871, second_layer: {k1_s1: 5.4212, k2_s1: 0.31411, heading_aligned: true}, lp_t: 9.2508, li_t: 30.023, k1_s2: 392.99, k2_s2: 1.0981, gamma: 215.06, leak: 0.010876, use_observer: false}
-  abhsmc: {c1: 6.9395, c4: 27.167, second_layer: {k1_s1: 1.2134, k2_s1: 104.34, heading_aligned: true}, cb1: 956.28, cb2: 16.193, ks: 0.18223, gamma: 0.21216, gamma_b: 0.033291, use_observer: false}
-  hsmc: {c1: 2.3165, c4: 225.52, second_layer: {k1_s1: 5.6357, k2_s1: 47.765, heading_aligned: true}, c7: 75.052, k1_s2: 61.699, k_theta: 0.18089, use_observer: false}
+  ahftsmc: {c1: 28.208, c4: 0.18376, kx: 3.1985, ky: 90.336, second_layer: {k1_s1: 0.75018, k2_s1: 9.2556, heading_aligned: true}, c7: 48.558, c9: 11.746, k1_s2: 21.693, k_theta: 1.9129, adaptation: {rate: 0.078067}, use_observer: true}
+  hfsmac: {lp_x: 3.3781, li_x: 0.0003411, lp_y: 17.68, li_y: 0.00080924, second_layer: {k1_s1: 0.53206, k2_s1: 5.5951, heading_aligned: true}, lp_t: 2.1616, li_t: 36.1, k1_s2: 1835.8, k2_s2: 0.49228, gamma: 1751.6, leak: 0.0030342, use_observer: false}
+  abhsmc: {c1: 9.1005, c4: 26.209, second_layer: {k1_s1: 1.6937, k2_s1: 79.621, heading_aligned: true}, cb1: 291.07, cb2: 7.2498, ks: 0.92487, gamma: 0.37248, gamma_b: 0.048298, use_observer: false}
+  hsmc: {c1: 1.688, c4: 23.202, second_layer: {k1_s1: 22.081, k2_s1: 76.289, heading_aligned: true}, c7: 95.741, k1_s2: 105.48, k_theta: 6.9746, use_observer: false}
   kanayama: {kx: 45.077, ky: 37.849, kth: 15.872, k4: 1033.4, k5: 1485.1, kc: 0.24024, use_observer: false}
