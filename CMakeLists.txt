@@ -72,6 +72,7 @@ target_link_libraries(wmr_core PUBLIC Eigen3::Eigen yaml-cpp)
 add_library(wmr_mujoco STATIC
   src/mujoco/encoder.cc
   src/mujoco/ground.cc
+  src/mujoco/mj_memory.cc
   src/mujoco/model_files.cc
   src/mujoco/mujoco_plant.cc
   src/mujoco/render_loader.cc

@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <thread>
+#include <vector>
 
 #include "analytic_plant.h"
 #include "controller_registry.h"
+#include "mj_memory.h"
 #include "mujoco_support.h"
 #include "runner.h"
 #include "scenario_yaml.h"
@@ -290,6 +293,44 @@ TEST_F(MujocoPlant, InstabilityEndsTheRunWithAMessage) {
 }
 
 }  // namespace plant_suite
+
+// MuJoCo's memory: a freed large block is reused by the next of its size (its pages already
+// present), small ones go to the heap, every block keeps MuJoCo's alignment, and the cache of
+// waiting blocks stays bounded however many are freed.
+TEST(MujocoMemory, LargeBlocksAreReusedAlignedAndTheCacheIsBounded) {
+  ASSERT_TRUE(MujocoMemoryInstalled());
+  const std::size_t big = 3 << 20;
+  void* a = mju_malloc(big);
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(a) % 64, 0u);
+  std::memset(a, 1, big);
+  mju_free(a);
+  const std::size_t waiting = CachedMujocoBytes();
+  EXPECT_GE(waiting, big);
+  void* b = mju_malloc(big);
+  EXPECT_EQ(b, a);  // the same block again
+  EXPECT_EQ(CachedMujocoBytes(), waiting - (big + 4096) / 4096 * 4096);  // the block and its header, in pages
+  mju_free(b);
+  void* small = mju_malloc(100);
+  ASSERT_NE(small, nullptr);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(small) % 64, 0u);
+  mju_free(small);
+  std::vector<void*> many;
+  for (int i = 0; i < 40; ++i) many.push_back(mju_malloc((2 << 20) + 4096 * i));  // 40 sizes, 120 MiB
+  for (void* p : many) mju_free(p);
+  EXPECT_LE(CachedMujocoBytes(), std::size_t{64} << 20);
+  // a model and its data through it: a plant's whole life
+  char err[1000] = "";
+  mjModel* m = mj_loadXML(SourcePath("models/scene.xml").c_str(), nullptr, err, sizeof err);
+  ASSERT_NE(m, nullptr) << err;
+  for (int k = 0; k < 3; ++k) {
+    mjData* d = mj_makeData(m);
+    ASSERT_NE(d, nullptr);
+    mj_step(m, d);
+    mj_deleteData(d);
+  }
+  mj_deleteModel(m);
+}
 
 }  // namespace
 }  // namespace wmr

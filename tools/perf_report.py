@@ -172,6 +172,18 @@ def other_targets(get, bench):
     sw = get("sweep throughput")
     if sw:
         w(f"- **Sweep throughput: {sw['value']:.2f}x** the single-run rate ({sw['note']}; {'met' if sw['met'] else 'missed'}).")
+        w("  Every draw is checked against the model before anything runs (a configuration error is never a failed")
+        w("  run); the checks run on the sweep's jobs, as the runs do.")
+    sr, sp, st = get("sweep run / its closed loop"), get("sweep run, --jobs 1"), get("sweep run / mujoco-testspeed")
+    if sr and sp and sr["value"] is not None:
+        w(f"- **A sweep run / its closed loop: {sr['value']:.2f}** (target at most 1.1, {'met' if sr['met'] else 'missed'}):")
+        w(f"  {sp['value']:.3f} s of wall time per run with one job ({sp['note']}), against the {sr['note']}.")
+        if st and st["value"] is not None:
+            w(f"  Against mujoco-testspeed's whole process for the same steps ({st['note']}): {st['value']:.2f}.")
+    vr, vm = get("video run (README's command), whole"), get("video run (README's command), peak")
+    if vr and vm:
+        w(f"- **The README's video command: {vr['value']:.1f} frames/s** of wall time ({vr['note']}); peak memory")
+        w(f"  {vm['value']:.0f} MB ({vm['note']}).")
     pr, pf, pn = get("progress update / one sweep run"), get("progress update / one rendered frame"), get("progress update, live")
     if pr and pf and pn:
         w(f"- **Progress lines: {pr['value']:.2g} % of a sweep run, {pf['value']:.2g} % of a rendered frame** (target at most")

@@ -568,6 +568,29 @@ std::vector<BenchFigure> BenchProcesses(const Scenario& sine, int reps) {
            "the time series streams to disk"}};
 }
 
+// 6b. the README's video command as a user runs it: `wmr run configs/paper/sine.yaml --plant
+// mujoco --controller ahftsmc --video FILE`, frames per wall second of the whole process (model
+// load, simulation, rendering, encoding, the files written) and its peak memory, by GNU time
+std::vector<BenchFigure> BenchVideoRun(const Scenario& sine, bool quick) {
+  const TempDir tmp("wmr-bench-video");
+  const double t = quick ? 2.0 : sine.time.duration;
+  const long frames = static_cast<long>(std::floor(t * sine.video.fps + 1e-9)) + 1;
+  std::vector<std::string> args = {"/usr/bin/time", "-f", "%e %M", "-o", (tmp.path() / "time").string()};
+  for (const auto& a : WmrRunArgs(tmp.path(), "mujoco", t)) args.push_back(a);
+  args.push_back("--video");
+  args.push_back((tmp.path() / "v.mp4").string());
+  SpawnOk(args);
+  double wall = 0, kb = 0;
+  if (!(std::ifstream((tmp.path() / "time").string()) >> wall >> kb) || wall <= 0)
+    throw std::runtime_error("bench: no wall time from /usr/bin/time for the video run");
+  const std::string what = std::to_string(frames) + " frames of " + std::to_string(static_cast<int>(t)) +
+                           " s at " + std::to_string(static_cast<int>(sine.video.fps)) + " frames/s, " +
+                           std::to_string(sine.video.width) + "x" + std::to_string(sine.video.height);
+  return {{"video run (README's command), whole process", frames / wall, "frames/s", 0, true,
+           what + ", wall time of the whole process"},
+          {"video run (README's command), peak RSS", kb / 1024.0, "MB", 0, false, "GNU time: the larger of wmr and its ffmpeg"}};
+}
+
 // Runs per wall second of a sweep of `draws` MuJoCo runs with `jobs` jobs, into a fresh dir.
 double SweepRate(const fs::path& dir, int draws, int jobs) {
   static int count = 0;
@@ -578,11 +601,19 @@ double SweepRate(const fs::path& dir, int draws, int jobs) {
   return draws / p.seconds;
 }
 
-// 7. sweep throughput: runs per second with a job per core against one job (the single-run rate)
-std::vector<BenchFigure> BenchSweep(const BenchOptions& o) {
+double FigureValue(const std::vector<BenchFigure>& figs, const std::string& name) {
+  for (const auto& f : figs)
+    if (f.name == name) return f.value;
+  return std::nan("");
+}
+
+// 7. sweep throughput: runs per second with a job per core against one job (the single-run rate),
+// and one job's wall time per run against the closed loop of the same run (the MuJoCo loop above:
+// a sweep run writes no time series) and against mujoco-testspeed's whole process for its steps
+std::vector<BenchFigure> BenchSweep(const BenchOptions& o, const std::vector<BenchFigure>& so_far) {
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int n = o.jobs > 0 ? o.jobs : cores;
-  const int draws = (o.quick ? 1 : 4) * n;
+  const int draws = (o.quick ? 1 : 8) * n;
   const TempDir tmp("wmr-bench-sweep");
   std::vector<double> one, all;
   for (int r = 0; r < (o.quick ? 1 : 3); ++r) {
@@ -591,16 +622,21 @@ std::vector<BenchFigure> BenchSweep(const BenchOptions& o) {
     all.push_back(SweepRate(tmp.path(), draws, n));
   }
   const std::string what = std::to_string(draws) + " MuJoCo runs of the robustness sweep (ahftsmc)";
+  const double per_run = 1.0 / Median(one);
+  const Scenario base = Paper("sine", {});  // the sweep's base, whole (--quick shortens `sine`)
+  const double steps = static_cast<double>(StepRatio(base.time.duration, base.time.physics_step));
+  const double loop = steps / FigureValue(so_far, "MuJoCo full loop");
+  const double testspeed = FigureValue(so_far, "whole process, mujoco-testspeed");
   return {{"sweep, --jobs 1", Median(one), "runs/s", 0, true, what + ": the single-run rate"},
           {"sweep, --jobs " + std::to_string(n), Median(all), "runs/s", 0, true, what},
           {"sweep throughput, jobs " + std::to_string(n) + " / jobs 1", Median(PairedRatios(all, one)), "x", 0.9 * n,
-           true, "target 0.9 x " + std::to_string(n) + " jobs on " + std::to_string(cores) + " cores; interleaved"}};
-}
-
-double FigureValue(const std::vector<BenchFigure>& figs, const std::string& name) {
-  for (const auto& f : figs)
-    if (f.name == name) return f.value;
-  return std::nan("");
+           true, "target 0.9 x " + std::to_string(n) + " jobs on " + std::to_string(cores) + " cores; interleaved"},
+          {"sweep run, --jobs 1, wall per run", per_run, "s", 0, false,
+           "the sweep's wall time / its runs, validation, model load and output included"},
+          {"sweep run / its closed loop", per_run / loop, "ratio", 1.1, false,
+           "closed loop: " + std::to_string(static_cast<long>(steps)) + " steps at the MuJoCo full loop's rate above"},
+          {"sweep run / mujoco-testspeed whole process", per_run / testspeed, "ratio", 0, false,
+           "the same step count, testspeed's model load and start-up included"}};
 }
 
 // 8. Progress lines: the cost of one update (an atomic add and a clock read; a redraw at most
@@ -655,7 +691,7 @@ std::vector<BenchFigure> RunBench(const BenchOptions& o) {
   const int reps = o.quick ? 1 : 5;
   const Scenario sine = Paper("sine", o.quick ? std::vector<std::string>{"time.duration=2"} : std::vector<std::string>{});
   std::vector<BenchFigure> figs;
-  if (o.progress) o.progress->Start(9);
+  if (o.progress) o.progress->Start(10);  // the add() calls below
   const auto add = [&figs, &o](const char* what, const std::vector<BenchFigure>& section) {
     figs.insert(figs.end(), section.begin(), section.end());
     if (!o.progress) return;
@@ -675,7 +711,9 @@ std::vector<BenchFigure> RunBench(const BenchOptions& o) {
   StopPoint();
   add("whole processes", BenchProcesses(sine, o.quick ? 1 : 7));
   StopPoint();
-  add("sweep", BenchSweep(o));
+  add("video run", BenchVideoRun(sine, o.quick));
+  StopPoint();
+  add("sweep", BenchSweep(o, figs));
   StopPoint();
   add("progress lines", BenchProgress(o, reps, figs));
   StopPoint();

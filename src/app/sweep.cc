@@ -594,15 +594,38 @@ class DrawCache {
   std::vector<std::pair<int, std::shared_ptr<const Resolved>>> recent_;
 };
 
-// Every draw of this shard, validated before anything runs, one at a time (memory does not grow
-// with the draws); with the MuJoCo plant in the sweep, each draw is also checked against the
-// model, so a configuration error is never counted as a failed run. Throws ConfigError naming
-// the sweep file's line that drew or set a bad value. False when a stop request ended it.
-bool ValidateDraws(const SweepSpec& spec, int shard, int shards, const BaseSource& source, const BaseValues& base) {
+// Every draw of this shard, validated before anything runs, on `jobs` threads (the MuJoCo check
+// builds a plant per draw: serial, it held back every sweep's scaling); nothing is kept of a good
+// draw, so memory does not grow with the draws. With the MuJoCo plant in the sweep, each draw is
+// also checked against the model, so a configuration error is never counted as a failed run.
+// Throws ConfigError naming the sweep file's line that drew or set a bad value, with the problems
+// of the first draws in order, as one thread would find them. False when a stop request ended it.
+bool ValidateDraws(const SweepSpec& spec, int shard, int shards, const BaseSource& source, const BaseValues& base,
+                   int jobs) {
   const bool mujoco = std::find(spec.plants.begin(), spec.plants.end(), "mujoco") != spec.plants.end();
-  std::vector<Problem> problems;
-  for (int i = shard; i < spec.draws && problems.size() < 3; i += shards) {  // one bad distribution fails every draw
-    if (StopRequested()) return false;
+  const std::size_t n = spec.draws > shard ? static_cast<std::size_t>((spec.draws - shard + shards - 1) / shards) : 0;
+  constexpr std::size_t kEnough = 3;  // one bad distribution fails every draw
+  std::mutex mutex;
+  std::map<std::size_t, std::vector<Problem>> bad;  // by draw, the draws with problems only
+  std::exception_ptr other;
+  std::atomic<bool> stopped{false};
+  // a draw after kEnough problems of earlier draws would not have been reached one at a time
+  auto reached = [&](std::size_t k) {
+    std::size_t before = 0;
+    for (const auto& [j, ps] : bad)
+      if (j < k) before += ps.size();
+    return before < kEnough;
+  };
+  RunPool(jobs, n, [&](std::size_t k) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (other || !reached(k)) return;
+    }
+    if (StopRequested()) {
+      stopped = true;
+      return;
+    }
+    const int i = shard + static_cast<int>(k) * shards;
     std::vector<std::string> sets;
     try {
       sets = Draw(spec, i, base);
@@ -610,8 +633,21 @@ bool ValidateDraws(const SweepSpec& spec, int shard, int shards, const BaseSourc
       if (mujoco) checked.push_back("plant.type=mujoco");
       source.Parse(spec, checked);
     } catch (const ConfigError& e) {
-      for (const Problem& p : e.problems()) problems.push_back(Blame(p, spec, sets, i));
+      std::vector<Problem> ps;
+      for (const Problem& p : e.problems()) ps.push_back(Blame(p, spec, sets, i));
+      std::lock_guard<std::mutex> lock(mutex);
+      bad.emplace(k, std::move(ps));
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!other) other = std::current_exception();
     }
+  });
+  if (other) std::rethrow_exception(other);
+  if (stopped) return false;
+  std::vector<Problem> problems;
+  for (const auto& [k, ps] : bad) {
+    if (problems.size() >= kEnough) break;
+    problems.insert(problems.end(), ps.begin(), ps.end());
   }
   if (!problems.empty()) throw ConfigError(problems);
   return true;
@@ -900,7 +936,7 @@ SweepOutcome RunSweep(const SweepOptions& o) {
   ExpandAgainst(spec, resolved);
   const BaseValues base_values = BaseValuesOf(spec, resolved);
   const ModelPins models(spec, source, base);
-  if (!ValidateDraws(spec, o.shard, o.shards, source, base_values)) {
+  if (!ValidateDraws(spec, o.shard, o.shards, source, base_values, o.jobs)) {
     out.interrupted = out.validating = true;
     return out;
   }
@@ -1012,7 +1048,7 @@ std::vector<std::vector<std::string>> CheckSweepDraws(SweepSpec spec, const std:
   const BaseValues base_values = BaseValuesOf(spec, resolved);
   SweepSpec first = spec;
   first.draws = std::min(n, spec.draws);
-  ValidateDraws(first, 0, 1, source, base_values);
+  ValidateDraws(first, 0, 1, source, base_values, 1);
   // as resume and merge draw them, from sweep.json's text
   const json manifest = json::parse(Manifest(spec, base_resolved, base_values, {}, 0, 1).dump(2));
   const ManifestSweep again = SweepOfManifest(manifest, "sweep.json");

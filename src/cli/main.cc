@@ -34,7 +34,6 @@
 #include "view.h"
 
 #include <fcntl.h>
-#include <malloc.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -732,9 +731,8 @@ bool GivenNotEmpty(CLI::App* cmd, std::initializer_list<const char*> names) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // MuJoCo's data buffers are megabytes, and plants make short-lived scratch copies: a fixed mmap
-  // threshold returns their pages when freed (glibc's adaptive one would keep them on the heap).
-  mallopt(M_MMAP_THRESHOLD, 1 << 20);
+  // glibc's adaptive mmap threshold stays: MuJoCo's large blocks have their own cache
+  // (mj_memory.cc), and the renderer's per-frame buffers are reused from the heap.
   CLI::App app{"wmr: hierarchical sliding-mode control of a three-wheeled mobile robot, on the "
                "paper's analytic model and on MuJoCo contact physics"};
   app.require_subcommand(1);

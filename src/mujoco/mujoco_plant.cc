@@ -12,6 +12,7 @@
 
 #include "ground.h"
 #include "mathutil.h"
+#include "mj_memory.h"
 #include "model_files.h"
 
 #ifndef WMR_MODEL_DIR
@@ -37,6 +38,7 @@ void WarningHandler(const char* msg) { tl_warning = msg; }
 void InstallHandlers() {
   static std::once_flag once;
   std::call_once(once, [] {
+    if (!MujocoMemoryInstalled()) throw std::logic_error("MuJoCo's allocator is not the plant's");
     mjcb_control = ControlCallback;
     mju_user_error = ErrorHandler;
     mju_user_warning = WarningHandler;
