@@ -18,7 +18,7 @@ need = [f"controller {c['name']}" for c in json.load(open(sys.argv[2]))["control
         "analytic loop, logging every 10 ms", "analytic loop, no logging", "MuJoCo full loop / bare mj_step",
         "rendering, ours (encoded) / record sample (raw)", "compare speed-up",
         "whole process, mujoco-testspeed / wmr run", "whole process, wmr run sine analytic", "peak RSS, 10x run length / 1x",
-        "sweep throughput", "sweep run / its closed loop", "video run (README's command), whole process",
+        "sweep throughput", "sweep run / its closed loop", "sweep run, closed loop of the same draws", "video run (README's command), whole process",
         "video run (README's command), peak RSS", "progress update / one sweep run", "progress update / one rendered frame"]
 bad = [n for n in need if not any(x.startswith(n) for x in names)]
 bad += [f["name"] + " is not finite" for f in figs if f["value"] is None or not math.isfinite(f["value"]) or f["value"] <= 0]

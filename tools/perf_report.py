@@ -128,10 +128,15 @@ def mujoco_target(get, prof):
         w("  the FTDO (Lq's powers computed once per observer), `sincos` the model terms and the reference.")
         w("  glibc's `pow` stays: one log and two exp per |e| in its place would change the last bits of the powers,")
         w("  and with them every run's numbers, which stay byte-identical to the runs before these changes.")
-    if r2:
+    if r2 and r2["value"] is not None:
         w(f"  The paper scenarios run the controller and observer at every 1 ms physics step; at a 2 ms control")
-        w(f"  period the same loop reaches {r2['value']:.3f}. The gap is the control law's own arithmetic at the")
-        w("  paper's rate, not overhead around it (no allocation, I/O or formatting per step: `alloc_tests`).")
+        if r2["value"] > r["value"]:
+            w(f"  period the same loop reaches {r2['value']:.3f}. The gap is the control law's own arithmetic at the")
+            w("  paper's rate, not overhead around it (no allocation, I/O or formatting per step: `alloc_tests`).")
+        else:
+            w(f"  period the loop reaches only {r2['value']:.3f} of the 1 ms run's bare replay: with these gains the 2 ms")
+            w("  run is another trajectory with other contact and solver work, so it does not isolate the law's cost;")
+            w("  the profile above does (no allocation, I/O or formatting per step: `alloc_tests`).")
     return L
 
 
@@ -175,9 +180,11 @@ def other_targets(get, bench):
         w("  Every draw is checked against the model before anything runs (a configuration error is never a failed")
         w("  run); the checks run on the sweep's jobs, as the runs do.")
     sr, sp, st = get("sweep run / its closed loop"), get("sweep run, --jobs 1"), get("sweep run / mujoco-testspeed")
-    if sr and sp and sr["value"] is not None:
+    sl = get("sweep run, closed loop of the same draws")
+    if sr and sp and sl and sr["value"] is not None:
         w(f"- **A sweep run / its closed loop: {sr['value']:.2f}** (target at most 1.1, {'met' if sr['met'] else 'missed'}):")
-        w(f"  {sp['value']:.3f} s of wall time per run with one job ({sp['note']}), against the {sr['note']}.")
+        w(f"  {sp['value']:.3f} s of wall time per run with one job ({sp['note']}), against {sl['value']:.3f} s for the")
+        w(f"  closed loops of {sr['note']} (a drawn run's contact work is its own).")
         if st and st["value"] is not None:
             w(f"  Against mujoco-testspeed's whole process for the same steps ({st['note']}): {st['value']:.2f}.")
     vr, vm = get("video run (README's command), whole"), get("video run (README's command), peak")

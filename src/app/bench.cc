@@ -28,6 +28,8 @@
 #include "runner.h"
 #include "scenario_yaml.h"
 #include "simulation.h"
+#include "sweep.h"
+#include "sweep_spec.h"
 #include "encoder.h"
 #include "video_run.h"
 
@@ -594,10 +596,14 @@ std::vector<BenchFigure> BenchVideoRun(const Scenario& sine, bool quick) {
 // Runs per wall second of a sweep of `draws` MuJoCo runs with `jobs` jobs, into a fresh dir.
 double SweepRate(const fs::path& dir, int draws, int jobs) {
   static int count = 0;
-  const Process p = SpawnOk({fs::read_symlink("/proc/self/exe").string(), "sweep",
+  const std::vector<std::string> args = {fs::read_symlink("/proc/self/exe").string(), "sweep",
                              std::string(WMR_SOURCE_DIR) + "/configs/sweeps/paper-robustness.yaml", "--draws",
                              std::to_string(draws), "--controllers", "ahftsmc", "--plants", "mujoco", "--jobs",
-                             std::to_string(jobs), "--out", (dir / ("s" + std::to_string(count++))).string()});
+                             std::to_string(jobs), "--out", (dir / ("s" + std::to_string(count++))).string()};
+  const Process p = Spawn(args);
+  // exit 1: some draws failed (the robot lost the floor), their lines written: a result, timed too
+  if (!WIFEXITED(p.status) || WEXITSTATUS(p.status) > 1)
+    throw std::runtime_error("bench: 'wmr sweep' failed (wait status " + std::to_string(p.status) + ")");
   return draws / p.seconds;
 }
 
@@ -623,9 +629,23 @@ std::vector<BenchFigure> BenchSweep(const BenchOptions& o, const std::vector<Ben
   }
   const std::string what = std::to_string(draws) + " MuJoCo runs of the robustness sweep (ahftsmc)";
   const double per_run = 1.0 / Median(one);
+  // the closed loops of the same draws in this process: each draw's scenario as the sweep resolves
+  // it, its plant and controller built, Simulate timed (a draw's contact work is its own: the
+  // nominal run is no stand-in)
+  const SweepSpec spec = LoadSweepFile(std::string(WMR_SOURCE_DIR) + "/configs/sweeps/paper-robustness.yaml");
+  const std::string base_text = ReadRegularFile(spec.base);
+  double loops = 0;
+  for (std::vector<std::string> sets : CheckSweepDraws(spec, base_text, draws)) {
+    StopPoint();
+    sets.push_back("plant.type=analytic");  // as the sweep resolves a draw; the plant is the run's
+    Scenario s = ParseScenario(base_text, spec.base, sets, {});
+    s.plant.type = "mujoco";
+    s.controller = "ahftsmc";
+    loops += TimeRun(s);
+  }
+  const double loop = loops / draws;
   const Scenario base = Paper("sine", {});  // the sweep's base, whole (--quick shortens `sine`)
   const double steps = static_cast<double>(StepRatio(base.time.duration, base.time.physics_step));
-  const double loop = steps / FigureValue(so_far, "MuJoCo full loop");
   const double testspeed = FigureValue(so_far, "whole process, mujoco-testspeed");
   return {{"sweep, --jobs 1", Median(one), "runs/s", 0, true, what + ": the single-run rate"},
           {"sweep, --jobs " + std::to_string(n), Median(all), "runs/s", 0, true, what},
@@ -633,8 +653,12 @@ std::vector<BenchFigure> BenchSweep(const BenchOptions& o, const std::vector<Ben
            true, "target 0.9 x " + std::to_string(n) + " jobs on " + std::to_string(cores) + " cores; interleaved"},
           {"sweep run, --jobs 1, wall per run", per_run, "s", 0, false,
            "the sweep's wall time / its runs, validation, model load and output included"},
+          {"sweep run, closed loop of the same draws", loop, "s", 0, false,
+           "Simulate() of each draw's run in this process, plant and controller built outside the timing"},
           {"sweep run / its closed loop", per_run / loop, "ratio", 1.1, false,
-           "closed loop: " + std::to_string(static_cast<long>(steps)) + " steps at the MuJoCo full loop's rate above"},
+           "the same " + std::to_string(draws) + " draws; the nominal sine's loop (above) takes " +
+               [&] { char b[32]; std::snprintf(b, sizeof b, "%.3f s", steps / FigureValue(so_far, "MuJoCo full loop"));
+                     return std::string(b); }()},
           {"sweep run / mujoco-testspeed whole process", per_run / testspeed, "ratio", 0, false,
            "the same step count, testspeed's model load and start-up included"}};
 }
