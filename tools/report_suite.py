@@ -64,20 +64,29 @@ def verdicts(by_plant, unit):
     return out
 
 
+def unresolved_words(r):
+    """Why a pair is not resolved: which of the two tests fails (the CI is per comparison, the p
+    Holm-corrected)."""
+    sig = r["p_holm"] is not None and r["p_holm"] < L.ALPHA
+    if not sig:
+        return "not resolved (the CI excludes 1, the Holm p does not reach 0.05)"
+    return "not resolved (the Holm p is below 0.05, the CI does not exclude 1)"
+
+
 def outcome_words(best, r):
     v = St.verdict(r)
     if v == "higher":
         return f"{best} better"
     if v == "lower":
         return f"{best} worse"
-    return "no difference shown" if v == "same" else "not resolved (p and CI disagree)"
+    return "no difference shown" if v == "same" else unresolved_words(r)
 
 
 def pair_words(a, b, r):
     v = St.verdict(r)
     if v in ("lower", "higher"):
         return f"{a if v == 'lower' else b} better"
-    return "no difference shown" if v == "same" else "not resolved (p and CI disagree)"
+    return "no difference shown" if v == "same" else unresolved_words(r)
 
 
 def comparison_text(best, c, r):
@@ -104,7 +113,7 @@ def summary_lines(v, label, n_comp, seeds_line, paper_line, fig_rel, extra=()):
     out = ["## Verdict", "",
            f"On the held-out test suite ({n} scenarios the tuning never saw, both plants, each controller with its "
            f"benchmark gains), ranked by the primary index, {label}; a failed run ranks last. Best: the lowest mean "
-           f"rank (values within {L.pct(L.TIE_REL)} or {L.fmt(L.TIE_ABS['m'])} m tie). Against it: each other controller's "
+           f"rank (tied values share the mean of their ranks; values within {L.pct(L.TIE_REL)} or {L.fmt(L.TIE_ABS['m'])} m tie). Against it: each other controller's "
            f"index as a multiple of the best's (both floored at {L.fmt(L.TIE_ABS['m'])} m), the median over the scenarios "
            f"[95 % CI, per comparison, not corrected for multiplicity], and a Wilcoxon p "
            f"Holm-corrected over all {n_comp} pairs of controllers on both plants (the best is chosen from the data).", ""]
@@ -159,7 +168,7 @@ def seeds_sentence(main, seeds, missing_reason):
     names = ", ".join(str(s) for s in seeds)
     if not differ:
         return (f"Tuning seeds: with each of the {len(seeds)} tuning seeds' own gains (seeds {names}) the best "
-                f"controller per plant is the same: the verdict does not depend on the tuning seed.")
+                f"controller per plant is the same (the pairwise comparisons are not repeated per seed).")
     return (f"Tuning seeds: the verdict depends on the tuning seed: of seeds {names}, "
             + "; ".join(f"seed {s} makes " + ", ".join(f"{b} best on {p}" for p, b in d.items()) for s, d in differ.items())
             + ".")
@@ -442,7 +451,7 @@ def cell_lines(cells, unit):
     for (c, effect, within), r in cell_effects(cells, unit).items():
         v = St.verdict(r)
         words = {"lower": "lowers the index", "higher": "raises the index", "same": "no difference shown"}.get(
-            v, "not resolved (p and CI disagree)")
+            v) or unresolved_words(r)
         out.append(f"| {c} | {effect} | {within} | {r['n']} | {r['wins']} / {r['ties']} / {r['losses']} | "
                    f"{r['a_failed']} / {r['b_failed']} | {St.fmt_ratio(r['ratio'])} {St.fmt_ci(r['ci'])} | "
                    f"{L.fnum(r['p_holm'], 2)} | {words} |")

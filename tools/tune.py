@@ -620,13 +620,19 @@ def check_lines(rec):
          f"{ch['samples']} samples per committed gain set (every cell and the benchmark entries), each gain",
          f"multiplied by {ch['factor']:g}^u with u uniform in [-1, 1] independently, the same objective. The largest",
          f"relative improvement found, per controller (target: at most {pct(ch['target'])}), with both values floored",
-         f"at the primary index's tie floor ({ch['floor']:g} m, below which the report counts two errors as both zero);",
+         f"at {ch['floor']:g} m (where the report floors both values of a ratio; two values within it tie);",
          "the unfloored improvement beside it:", "",
          "| controller | largest improvement | in | unfloored | in |", "|---|---|---|---|---|"]
+    where = lambda v: v["cell"] if v["improvement"] > 0 else "-"  # a zero is reached in every cell
     for c, v in ch["largest"].items():
         r = ch["largest_raw"][c]
-        L.append(f"| {c} | {pct(v['improvement'])} | {v['cell']} | {pct(r['improvement'])} | {r['cell']} |")
-    L += ["", "Converged by this target: " + ("yes." if ch["converged"] else "**no**."), ""]
+        L.append(f"| {c} | {pct(v['improvement'])} | {where(v)} | {pct(r['improvement'])} | {where(r)} |")
+    hidden = [c for c, v in ch["largest"].items() if v["improvement"] <= ch["target"] < ch["largest_raw"][c]["improvement"]]
+    L += ["", "Converged by this target: " + ("yes" if ch["converged"] else "**no**") +
+          (f"; for {', '.join(hidden)} only below the floor: the unfloored improvement beyond the target is "
+           "on objectives under 0.1 mm, which the check does not resolve." if hidden else "."),
+          "The check probes random steps of up to x/2 around the committed gains: a converged neighbourhood, not a "
+          "global optimum (the improvement over a search's last 20 %, above, says how far the search still moved).", ""]
     return L
 
 
