@@ -130,7 +130,7 @@ def controller_lines(ax, fx, plant, key):
 
 CHATTER_BIN = 0.1      # s: a torque is summarised per bin of this width where it chatters
 CHATTER_SHARE = 0.1    # ... in at least this share of the bins
-CHATTER_SWING = 0.05   # a bin chatters when its range exceeds this share of the torque limit's span
+CHATTER_SWING = 0.05   # a bin chatters when its range exceeds this share of the series' range
 CHATTER_REVERSALS = 2  # ... and its total variation this many times its range (a reversal at least)
 
 
@@ -160,14 +160,13 @@ def torque_lines(ax, fx, plant, key):
     per CHATTER_BIN (a band) and its mean there (the line), so it neither hides the others nor
     becomes a block; True when one was."""
     banded = False
-    span = 2 * fx.get("torque_limit", 0) or None
     for i, c in enumerate(fx["controllers"]):
         r = fx["runs"].get((plant, c))
         if r is None:
             continue
         kw = S.line(fx["styles"], c, i)
         y = np.asarray(r[key], float)
-        ch = chatter_bins(r["t"], y, span or float(np.ptp(y)) if len(y) else 0)
+        ch = chatter_bins(r["t"], y, float(np.ptp(y)) if len(y) else 0)
         if ch is None:
             ax.plot(r["t"], y, **kw)
             continue

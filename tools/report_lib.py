@@ -590,7 +590,6 @@ def sweep_rank_statements(summary):
     return out
 
 
-
 def sweep_headline(man, summary):
     """The verdict's line on a robustness sweep: the best by the median primary index per plant
     (failures ranked worst) and every controller with failed draws."""
@@ -602,6 +601,7 @@ def sweep_headline(man, summary):
         fails += [f"{k[0]} {summary[k]['failed']}/{summary[k]['draws']} on {p}" for k in ks if summary[k]["failed"]]
     return (f"Robustness sweep `{man['sweep']}` ({man['draws']} draws around `{os.path.basename(man['base'])}`): "
             f"best by the median primary index {', '.join(parts)}; failed draws: {', '.join(fails) or 'none'}.")
+
 
 # ---------------------------------------------------------------- compare directories
 

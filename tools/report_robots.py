@@ -183,7 +183,7 @@ def robot_table(d, zoo, runs):
 
 
 def ranking_section(zoo, runs, order):
-    name_unit = next((index(r["metrics"])[1:] for r in runs.values()), ("position RMSE", "m"))
+    name_unit = index_name_unit(runs)
     out = [f"Ranking by {name_unit[0]} [{name_unit[1]}], the mean over each robot's scenarios (heading RMSE "
            "[rad] in brackets, not part of the ranking); a controller with a run that did not finish, or without the "
            f"index, ranks last; '=': a tie with the one before it (within {L.pct(L.TIE_REL)} or "
@@ -269,14 +269,26 @@ def gap_section(zoo, gap_rows, offset_rows):
     return out
 
 
+def index_name_unit(runs):
+    """(name, unit) of the ranking index, from the first run that has metrics."""
+    return next((index(r["metrics"])[1:] for r in runs.values() if r.get("metrics")), ("position RMSE", "m"))
+
+
+def present(runs, order):
+    """The controllers of `order` (default: every one, sorted) that have runs here."""
+    if order is None:
+        order = sorted({c for (_, _, c) in runs})
+    return [c for c in order if any(k[2] == c for k in runs)]
+
+
 def headline(compare_dir, order=None):
     """The verdict's line on the robots: who ranks first on each robot, per plant (None without runs)."""
     runs, _, _ = load(compare_dir)
     if not runs:
         return None
     zoo = robots(runs)
-    order = [c for c in (order or sorted({c for (_, _, c) in runs})) if any(k[2] == c for k in runs)]
-    unit = next((index(r["metrics"])[2] for r in runs.values() if r.get("metrics")), "m")
+    order = present(runs, order)
+    unit = index_name_unit(runs)[1]
     parts = []
     for p in PLANTS:
         firsts = []
@@ -290,15 +302,14 @@ def headline(compare_dir, order=None):
             parts.append(f"on {p}: " + ", ".join(firsts))
     return (f"Robots ({len(zoo)}, each on its own scenarios, ranked by its index): first " + "; ".join(parts) + ".")
 
+
 def section(compare_dir, order=None):
     """The robots section as markdown lines (empty when the directory has no runs)."""
     runs, gap_rows, offset_rows = load(compare_dir)
     if not runs:
         return []
     zoo = robots(runs)
-    if order is None:
-        order = sorted({c for (_, _, c) in runs})
-    order = [c for c in order if any(k[2] == c for k in runs)]
+    order = present(runs, order)
     out = ["## Robots", "",
            f"{len(zoo)} robots ({', '.join(zoo)}), every controller on both plants, on each robot's scenarios "
            "(configs/examples/robots/: the paper's two, scaled to the robot's top speed); the robot's values are "

@@ -236,6 +236,11 @@ def _names(cs):
     return " = ".join(sorted(cs, key=L.order_key))
 
 
+def _plant(p):
+    """'analytic', 'MuJoCo': the plant as the verdict's bullets name it."""
+    return S_PLANT.get(p, p).replace(" plant", "")
+
+
 def secondary_lines(runs, v):
     """Per secondary index and plant: the ranking by mean rank, and whether it differs from the
     primary's (first place and order)."""
@@ -260,11 +265,11 @@ def secondary_summary(runs, v):
     changed = {}
     for label, _, p, _, _, first, _, pfirst in rows:
         if first != pfirst:
-            changed.setdefault(label, []).append(f"{_names(first)} on {S_PLANT.get(p, p).replace(' plant', '')}")
+            changed.setdefault(label, []).append(f"{_names(first)} on {_plant(p)}")
     head = ("Secondary indices (the same suite, never summed with the primary): the best changes under "
             + "; ".join(f"{lab} ({', '.join(w)})" for lab, w in changed.items()) if changed else
             "Secondary indices (the same suite, never summed with the primary): none changes the best")
-    ranks = [f"{v[p]['best']} {order.index(v[p]['best']) + 1} of {len(order)} on {S_PLANT.get(p, p).replace(' plant', '')}"
+    ranks = [f"{v[p]['best']} {order.index(v[p]['best']) + 1} of {len(order)} on {_plant(p)}"
              for label, unit, p, order, *_ in rows if unit == "rad" and p in v and v[p]["best"] in order]
     tail = "; by whole-run heading RMSE the verdict's best ranks " + ", ".join(ranks) if ranks else ""
     return head + tail + "."

@@ -426,14 +426,13 @@ def check_summary(results):
     rows = [{k: r[k] for k in ("cell", "controller", "objective", "best_sample", "improvement")} for r in results]
     for r in rows:
         r["resolved_improvement"] = resolved_improvement(r["objective"], r["best_sample"])
-    largest = {}
-    for r in rows:
-        if r["controller"] not in largest or r["resolved_improvement"] > largest[r["controller"]]["improvement"]:
-            largest[r["controller"]] = {"improvement": r["resolved_improvement"], "cell": r["cell"]}
-    raw = {}
-    for r in rows:
-        if r["controller"] not in raw or r["improvement"] > raw[r["controller"]]["improvement"]:
-            raw[r["controller"]] = {"improvement": r["improvement"], "cell": r["cell"]}
+    def largest_by(key):
+        out = {}
+        for r in rows:
+            if r["controller"] not in out or r[key] > out[r["controller"]]["improvement"]:
+                out[r["controller"]] = {"improvement": r[key], "cell": r["cell"]}
+        return out
+    largest, raw = largest_by("resolved_improvement"), largest_by("improvement")
     return {"samples": S.CHECK_SAMPLES, "factor": S.CHECK_FACTOR, "target": CHECK_TARGET, "floor": CHECK_FLOOR,
             "rows": rows, "largest": largest, "largest_raw": raw,
             "converged": all(v["improvement"] <= CHECK_TARGET for v in largest.values())}

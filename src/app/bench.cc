@@ -647,6 +647,8 @@ std::vector<BenchFigure> BenchSweep(const BenchOptions& o, const std::vector<Ben
   const Scenario base = Paper("sine", {});  // the sweep's base, whole (--quick shortens `sine`)
   const double steps = static_cast<double>(StepRatio(base.time.duration, base.time.physics_step));
   const double testspeed = FigureValue(so_far, "whole process, mujoco-testspeed");
+  char nominal[32];
+  std::snprintf(nominal, sizeof nominal, "%.3f s", steps / FigureValue(so_far, "MuJoCo full loop"));
   return {{"sweep, --jobs 1", Median(one), "runs/s", 0, true, what + ": the single-run rate"},
           {"sweep, --jobs " + std::to_string(n), Median(all), "runs/s", 0, true, what},
           {"sweep throughput, jobs " + std::to_string(n) + " / jobs 1", Median(PairedRatios(all, one)), "x", 0.9 * n,
@@ -656,9 +658,7 @@ std::vector<BenchFigure> BenchSweep(const BenchOptions& o, const std::vector<Ben
           {"sweep run, closed loop of the same draws", loop, "s", 0, false,
            "Simulate() of each draw's run in this process, plant and controller built outside the timing"},
           {"sweep run / its closed loop", per_run / loop, "ratio", 1.1, false,
-           "the same " + std::to_string(draws) + " draws; the nominal sine's loop (above) takes " +
-               [&] { char b[32]; std::snprintf(b, sizeof b, "%.3f s", steps / FigureValue(so_far, "MuJoCo full loop"));
-                     return std::string(b); }()},
+           "the same " + std::to_string(draws) + " draws; the nominal sine's loop (above) takes " + nominal},
           {"sweep run / mujoco-testspeed whole process", per_run / testspeed, "ratio", 0, false,
            "the same step count, testspeed's model load and start-up included"}};
 }
