@@ -19,7 +19,8 @@ need = [f"controller {c['name']}" for c in json.load(open(sys.argv[2]))["control
         "rendering, ours (encoded) / record sample (raw)", "compare speed-up",
         "whole process, mujoco-testspeed / wmr run", "whole process, wmr run sine analytic", "peak RSS, 10x run length / 1x",
         "sweep throughput", "sweep run / its closed loop", "sweep run, closed loop of the same draws", "video run (README's command), whole process",
-        "video run (README's command), peak RSS", "progress update / one sweep run", "progress update / one rendered frame"]
+        "video run (README's command), peak RSS", "video run peak RSS, 2x length / 1x", "progress update / one sweep run",
+        "progress update / one rendered frame"]
 bad = [n for n in need if not any(x.startswith(n) for x in names)]
 bad += [f["name"] + " is not finite" for f in figs if f["value"] is None or not math.isfinite(f["value"]) or f["value"] <= 0]
 # tools/perf_report.py writes every target of these figures into its text
@@ -32,6 +33,32 @@ for part in ["MuJoCo closed loop / bare mj_step", "Rendering, ours / MuJoCo's re
              "compare speed-up", "Progress lines"]:
     if part not in text:
         bad.append(f"perf_report text lacks '{part}'")
+if "twice as long" not in text:
+    bad.append("perf_report text lacks the video run's memory at twice the length")
+# the profiles' paragraphs, from contrived counts: every number derived, the reasons stated
+prof = {"simulate": 4000 * 79000, "mj_step": 4000 * 70000, "controller": 4000 * 2500, "observer": 4000 * 800,
+        "csv": 4000 * 3000, "steps": 4000, "libm": {"pow": 4000 * 1700},
+        "own_libm": {"pow": 4000 * 600, "tanh": 4000 * 370, "cosh": 4000 * 200, "cbrt": 4000 * 390},
+        "whole": {"steps": 20000,
+                  "ours": {"total": 1650e6, "mj_step": 1380e6, "collision": 360e6, "simulate": 1550e6, "law": 50e6,
+                           "observer": 16e6, "csv": 59e6, "compile": 49e6, "validate": 75e6, "plant": 14e6, "write": 7e6},
+                  "theirs": {"total": 1310e6, "mj_step": 1260e6, "collision": 270e6, "compile": 45e6}}}
+text = perf_report.report_text(j, prof)
+for part in ["Why 0.95 is out of reach", "`tanh` 370", "would reach 0.916", "mj_step 1.10x as long"]:
+    if part not in text:
+        bad.append(f"perf_report's profile paragraphs lack '{part}'")
+# the libm callees of a caller, parsed from callgrind_annotate --tree=calling
+tree = """  50,000 ( 3.0%)  *  ???:wmr::Ahftsmc::Compute(wmr::ControlContext const&) [/x/wmr]
+  12,000 ( 0.7%)  >   ./math/./w_pow_template.c:pow@@GLIBC_2.29 (100x) [/lib/libm.so.6]
+   7,000 ( 0.4%)  >   ./math/../sysdeps/ieee754/dbl-64/s_tanh.c:tanh (80x) [/lib/libm.so.6]
+   1,000 ( 0.1%)  >   ???:wmr::Other() (1x) [/x/wmr]
+
+  40,000 ( 2.0%)  *  ???:wmr::Unrelated() [/x/wmr]
+   9,000 ( 0.5%)  >   ./math/./w_cosh_compat.c:cosh (60x) [/lib/libm.so.6]
+"""
+got = perf_report.libm_callees(tree, r"wmr::Ahftsmc::Compute\(")
+if got != {"pow": 12000, "tanh": 7000}:
+    bad.append(f"libm_callees parsed {got}")
 for b in bad:
     print("FAIL", b)
 print(f"bench_smoke: {len(figs) + len(need) - len(bad)} passed, {len(bad)} failed")

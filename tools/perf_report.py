@@ -56,13 +56,74 @@ def profile(wmr, tmp):
         found = [int(line.split()[0].replace(",", "")) for line in text.splitlines() if re.search(pattern, line)]
         return max(found, default=0)
     libm = {f: incl_max(rf":(__)?{f}(_fma|_finite)?(@@?GLIBC[^ ]*)? \[") for f in LIBM}
+    tree = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--tree=calling", "--threshold=100", out], check=True,
+                          capture_output=True, text=True).stdout
+    own = {}  # the law's and the observer's own calls into libm
+    for caller in (r"wmr::Ahftsmc::Compute\(", r"wmr::Ahftsmc::Adapt\(", r"wmr::Ftdo::Update\("):
+        for f, c in libm_callees(tree, caller).items():
+            own[f] = own.get(f, 0) + c
     return {"simulate": incl(r"wmr::Simulate\("), "mj_step": incl(r"\?\?\?:mj_step \["),
             "controller": incl(r"wmr::Ahftsmc::Compute\("), "observer": incl(r"wmr::Ftdo::Update\(") or 0,
-            "csv": incl(r"wmr::CsvFileWriter::Rows\(") or 0, "libm": libm, "steps": 4000}
+            "csv": incl(r"wmr::CsvFileWriter::Rows\(") or 0, "libm": libm, "own_libm": own, "steps": 4000}
+
+
+def libm_callees(tree, caller):
+    """Instructions of the libm functions `caller` calls directly (callgrind_annotate --tree=calling)."""
+    out, inside = {}, False
+    for line in tree.splitlines():
+        if " *  " in line:
+            inside = re.search(caller, line) is not None
+        elif inside and " >   " in line:
+            name = re.search(r":(?:__)?([a-z0-9]+?)(?:_fma|_finite|_compat)?(?:@@?GLIBC[^ ]*)? \(", line)
+            if name and name.group(1) in LAW_LIBM:
+                out[name.group(1)] = out.get(name.group(1), 0) + int(line.split()[0].replace(",", ""))
+        elif not line.strip():
+            inside = False
+    return out
+
+
+def callgrind(cmd, out):
+    """Inclusive instruction counts of one process under callgrind (callgrind_annotate's text)."""
+    subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}"] + cmd, check=False,
+                   capture_output=True)
+    return subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", out], check=True,
+                          capture_output=True, text=True).stdout
+
+
+def first_count(text, pattern):
+    for line in text.splitlines():
+        if re.search(pattern, line):
+            return int(line.split()[0].replace(",", ""))
+    return None
+
+
+def whole_profile(wmr, tmp):
+    """Instructions of the whole `wmr run` (the sine on MuJoCo, 20 s) and of mujoco-testspeed for the
+    same step count, split into what each spends in mj_step and around it."""
+    testspeed = shutil.which("mujoco-testspeed")
+    if not testspeed or not shutil.which("valgrind") or not shutil.which("callgrind_annotate"):
+        return None
+    ours = callgrind([wmr, "run", os.path.join(ROOT, "configs", "paper", "sine.yaml"), "--plant", "mujoco",
+                      "--controller", "ahftsmc", "--out", os.path.join(tmp, "whole"), "--force", "--quiet"],
+                     os.path.join(tmp, "cg.whole"))
+    theirs = callgrind([testspeed, os.path.join(ROOT, "models", "scene.xml"), "20000", "1", "0"],
+                       os.path.join(tmp, "cg.testspeed"))
+    get = lambda text, pat: first_count(text, pat) or 0
+    return {"steps": 20000,
+            "ours": {"total": get(ours, r"PROGRAM TOTALS"), "mj_step": get(ours, r"\?\?\?:mj_step \["),
+                     "collision": get(ours, r"\?\?\?:mj_collision \["), "simulate": get(ours, r"wmr::Simulate\("),
+                     "law": get(ours, r"wmr::Ahftsmc::Compute\("), "observer": get(ours, r"wmr::Ftdo::Update\("),
+                     "csv": get(ours, r"wmr::CsvFileWriter::Rows\("), "compile": get(ours, r"wmr::CompileModelFiles\("),
+                     "validate": get(ours, r"wmr::LoadScenarioFile\("), "plant": get(ours, r"wmr::MakePlant\("),
+                     "write": get(ours, r"wmr::WriteRunFiles\(")},
+            "theirs": {"total": get(theirs, r"PROGRAM TOTALS"), "mj_step": get(theirs, r"\?\?\?:mj_step \["),
+                       "collision": get(theirs, r"\?\?\?:mj_collision \["), "compile": get(theirs, r"\?\?\?:mj_loadXML \[")}}
 
 
 # the transcendental functions of the control laws and the observer, as callgrind names them
 LIBM = ["pow", "cosh", "tanh", "cbrt", "hypot", "sincos", "exp", "log"]
+# as they appear under the law and the observer (drem: remainder, the angle wrap)
+LAW_LIBM = LIBM + ["drem", "remainder", "atan2", "sin", "cos"]
 
 
 def measure(wmr, no_profile):
@@ -73,6 +134,8 @@ def measure(wmr, no_profile):
         with open(js) as f:
             bench = json.load(f)
         prof = None if no_profile else profile(wmr, tmp)
+        if prof is not None:
+            prof["whole"] = whole_profile(wmr, tmp)
     return bench, prof
 
 
@@ -126,8 +189,28 @@ def mujoco_target(get, prof):
         w("  fractional powers |e|^(alpha-1), |e|^(beta-1) of the three fast-terminal surfaces, `cosh` the adaptive")
         w("  gradients, `tanh` the switching (each value computed once, shared by the law and its adaptation), `cbrt`")
         w("  the FTDO (Lq's powers computed once per observer), `sincos` the model terms and the reference.")
-        w("  glibc's `pow` stays: one log and two exp per |e| in its place would change the last bits of the powers,")
-        w("  and with them every run's numbers, which stay byte-identical to the runs before these changes.")
+        own = prof.get("own_libm") or {}
+        if own:
+            law_obs = (prof["controller"] + prof["observer"]) / n
+            other = bench_rest / n - law_obs
+            room = prof["mj_step"] * (1 / 0.95 - 1) / n - other  # for the law and the FTDO together
+            libm_own = sum(own.values()) / n
+            kept = sum(own.get(f, 0) for f in ("tanh", "cbrt", "sincos", "hypot")) / n
+            cut = sum(own.get(f, 0) for f in ("pow", "cosh")) / n
+            listed = ", ".join(f"`{f}` {c / n:.0f}" for f, c in sorted(own.items(), key=lambda x: -x[1]))
+            w(f"  Why 0.95 is out of reach: beside the rest of the loop ({other:.0f} per step: the reference, the scenario's")
+            w(f"  disturbance, sensing, the plant's per-step checks, the metrics), the law and the FTDO could take {room:.0f} per")
+            w(f"  step together; they take {law_obs:.0f}, of which {libm_own:.0f} in their own calls into the mathematical library")
+            left = room - (law_obs - libm_own)
+            if left > 0:
+                w(f"  ({listed}) and {law_obs - libm_own:.0f} in their own arithmetic. That leaves {left:.0f} for the")
+            else:
+                w(f"  ({listed}) and {law_obs - libm_own:.0f} in their own arithmetic, more than that alone: nothing is left for the")
+            w(f"  functions, while `tanh`, `cbrt`, `sincos` and `hypot` alone (one value per surface, observer axis or model")
+            w(f"  term) take {kept:.0f}. A rewrite that changes only the last bits of the results (one log and two exp for an")
+            w(f"  axis's two powers, sech^2 from the tanh already computed) reaches only `pow` and `cosh` ({cut:.0f} per step), so")
+            w("  0.95 would need cheaper versions of the functions themselves, whose results differ beyond the last bits;")
+            w("  not made, and so no run's numbers changed. The wall-time ratio sits below the instruction ratio as well.")
     if r2 and r2["value"] is not None:
         w(f"  The paper scenarios run the controller and observer at every 1 ms physics step; at a 2 ms control")
         if r2["value"] > r["value"]:
@@ -140,7 +223,38 @@ def mujoco_target(get, prof):
     return L
 
 
-def other_targets(get, bench):
+def whole_process_profile(wh, wall_ratio):
+    """Where the whole process's instructions go, ours against testspeed's, and the ratio a process doing
+    nothing but our run's physics would reach."""
+    if not wh or not wh["ours"]["mj_step"] or not wh["theirs"]["mj_step"]:
+        return []
+    L = []
+    w = L.append
+    n, o, t = wh["steps"], wh["ours"], wh["theirs"]
+    M = lambda x: f"{x / 1e6:.0f} M"
+    t_rest = t["total"] - t["mj_step"]
+    loop = o["simulate"] - o["mj_step"]
+    rest_loop = loop - o["law"] - o["observer"] - o["csv"]
+    outside = o["total"] - o["simulate"]
+    ceiling = t["total"] / (o["mj_step"] + t_rest)
+    room = t["total"] / 0.90 - o["mj_step"] - t_rest
+    w(f"  Profile (callgrind, instructions, the same two commands): testspeed {M(t['total'])}, of which mj_step")
+    w(f"  {M(t['mj_step'])} ({t['mj_step'] / n:.0f} per step) and {M(t_rest)} around it (its model compile {M(t['compile'])});")
+    w(f"  `wmr run` {M(o['total'])}, of which mj_step {M(o['mj_step'])} ({o['mj_step'] / n:.0f} per step), the law {M(o['law'])},")
+    w(f"  the FTDO {M(o['observer'])}, the time series' CSV {M(o['csv'])}, the rest of the loop {M(rest_loop)}, and")
+    w(f"  {M(outside)} outside the loop (loading and validating the scenario {M(o['validate'])}, the model's compile")
+    w(f"  {M(o['compile'])} among it; the run's plant {M(o['plant'])}; the run directory {M(o['write'])}). Instruction ratio")
+    w(f"  {t['total'] / o['total']:.3f}, wall {wall_ratio:.3f}.")
+    w(f"  What remains is the run itself: testspeed's robot rests on the floor (no control input), ours drives the")
+    w(f"  sine, and the moving robot's contacts and constraints make its mj_step {o['mj_step'] / t['mj_step']:.2f}x as long (mj_collision {o['collision'] / n:.0f} per")
+    w(f"  step against {t['collision'] / n:.0f}). A process doing nothing but our run's mj_step after testspeed's own start-up")
+    w(f"  would reach {ceiling:.3f}; for 0.90 everything else (the law, the observer, the reference, the log, validation")
+    w(f"  and output) would have to fit in {M(room)}, while the law and the FTDO alone take {M(o['law'] + o['observer'])}.")
+    w("  The like-for-like figure is the loop's (above): the same physics replayed bare.")
+    return L
+
+
+def other_targets(get, bench, prof):
     """Rendering against MuJoCo's sample, and the compare speed-up."""
     L = []
     w = L.append
@@ -154,14 +268,18 @@ def other_targets(get, bench):
         if rn and rn["value"] is not None:
             w(f"  With the encoder's output discarded our renderer runs at {rn['value']:.2f}x the sample. Frames reach")
             w("  ffmpeg from a writer thread with a queue of three frames, so rendering, the readback and encoding")
-            w("  overlap; what remains is x264 sharing the cores with llvmpipe's rasteriser threads.")
+            w("  overlap" + ("." if rr["met"] else "; what remains is x264 sharing the cores with llvmpipe's rasteriser threads."))
         presets = [f for f in bench["figures"] if f["name"].startswith("x264 ") and "encoding alone" in f["name"]]
-        if presets:
-            best = max(presets, key=lambda f: f["value"])
-            used = next((f for f in presets if "(in use)" in f["name"]), None)
-            if used:
-                w(f"  x264 presets on the same frames (table): `{used['name'].split()[1].rstrip(',')}` is in use, encoding alone at")
-                w(f"  {used['value']:.0f} frames/s; the fastest, `{best['name'].split()[1].rstrip(',')}`, at {best['value']:.0f} frames/s, with its file size beside it.")
+        preset = lambda f: f["name"].split()[1].rstrip(",")
+        size = lambda name: next((f for f in bench["figures"] if f["name"].startswith(f"x264 {name}") and "file size" in f["name"]), None)
+        used = next((f for f in presets if "(in use)" in f["name"]), None)
+        if used:
+            others = ", ".join(f"`{preset(f)}` {f['value']:.0f}" for f in presets if f is not used)
+            us = size(preset(used))
+            w(f"  x264 presets on the same frames (table): `{preset(used)}` is in use, encoding alone at {used['value']:.0f} frames/s")
+            w(f"  ({others}); the faster the preset, the less it takes from the rasteriser, and the larger the file:")
+            w(f"  {us['value']:.0f} kB per video second in use, the others beside them in the table (docs/video-and-viewer.md: a")
+            w("  smaller file by encoding again).")
     wp = get("whole process, mujoco-testspeed / wmr run")
     if wp and wp["value"] is not None:
         ts, wr, an = get("whole process, mujoco-testspeed"), get("whole process, wmr run sine mujoco"), get("whole process, wmr run sine analytic")
@@ -169,6 +287,7 @@ def other_targets(get, bench):
         w(f"  {ts['value']:.3f} s for MuJoCo's sample ({ts['note']}) against {wr['value']:.3f} s for the")
         w(f"  sine scenario on MuJoCo with ahftsmc, both timed from outside as a user times them, model load, start-up")
         w(f"  and (ours) the written run directory included. The analytic run ({an['note']}) takes {an['value']:.3f} s.")
+        L.extend(whole_process_profile(prof and prof.get("whole"), wp["value"]))
     m1, m10, mr = get("peak RSS, wmr run sine mujoco"), get("peak RSS, wmr run sine mujoco, 10x"), get("peak RSS, 10x")
     if mr and m1 and m10:
         w(f"- **Peak memory, 10x the run length / 1x: {mr['value']:.3f}** (target at most 1.2, {'met' if mr['met'] else 'missed'}):")
@@ -190,7 +309,12 @@ def other_targets(get, bench):
     vr, vm = get("video run (README's command), whole"), get("video run (README's command), peak")
     if vr and vm:
         w(f"- **The README's video command: {vr['value']:.1f} frames/s** of wall time ({vr['note']}); peak memory")
-        w(f"  {vm['value']:.0f} MB ({vm['note']}).")
+        v2, vr2 = get("video run, twice as long"), get("video run peak RSS, 2x")
+        if v2 and vr2:
+            w(f"  {vm['value']:.0f} MB ({vm['note']}), {v2['value']:.0f} MB for a run twice as long: {vr2['value']:.3f} (target at most")
+            w(f"  1.2, {'met' if vr2['met'] else 'missed'}); {vr2['note']} from a queue of three, each the video's size.")
+        else:
+            w(f"  {vm['value']:.0f} MB ({vm['note']}).")
     pr, pf, pn = get("progress update / one sweep run"), get("progress update / one rendered frame"), get("progress update, live")
     if pr and pf and pn:
         w(f"- **Progress lines: {pr['value']:.2g} % of a sweep run, {pf['value']:.2g} % of a rendered frame** (target at most")
@@ -212,7 +336,7 @@ MICROBENCH = ["", "## Microbenchmarks", "",
 def report_text(bench, prof):
     figs = {f["name"]: f for f in bench["figures"]}
     get = lambda prefix: next((f for n, f in figs.items() if n.startswith(prefix)), None)
-    return "\n".join(table(bench) + ["## Targets", ""] + mujoco_target(get, prof) + other_targets(get, bench) + MICROBENCH)
+    return "\n".join(table(bench) + ["## Targets", ""] + mujoco_target(get, prof) + other_targets(get, bench, prof) + MICROBENCH)
 
 
 def main():

@@ -575,22 +575,32 @@ std::vector<BenchFigure> BenchProcesses(const Scenario& sine, int reps) {
 // load, simulation, rendering, encoding, the files written) and its peak memory, by GNU time
 std::vector<BenchFigure> BenchVideoRun(const Scenario& sine, bool quick) {
   const TempDir tmp("wmr-bench-video");
+  const auto run = [&](double t) {  // wall seconds and peak KB of one video run of t seconds
+    std::vector<std::string> args = {"/usr/bin/time", "-f", "%e %M", "-o", (tmp.path() / "time").string()};
+    for (const auto& a : WmrRunArgs(tmp.path(), "mujoco", t)) args.push_back(a);
+    args.push_back("--video");
+    args.push_back((tmp.path() / "v.mp4").string());
+    SpawnOk(args);
+    double wall = 0, kb = 0;
+    if (!(std::ifstream((tmp.path() / "time").string()) >> wall >> kb) || wall <= 0)
+      throw std::runtime_error("bench: no wall time from /usr/bin/time for the video run");
+    fs::remove(tmp.path() / "v.mp4");
+    return std::make_pair(wall, kb);
+  };
   const double t = quick ? 2.0 : sine.time.duration;
   const long frames = static_cast<long>(std::floor(t * sine.video.fps + 1e-9)) + 1;
-  std::vector<std::string> args = {"/usr/bin/time", "-f", "%e %M", "-o", (tmp.path() / "time").string()};
-  for (const auto& a : WmrRunArgs(tmp.path(), "mujoco", t)) args.push_back(a);
-  args.push_back("--video");
-  args.push_back((tmp.path() / "v.mp4").string());
-  SpawnOk(args);
-  double wall = 0, kb = 0;
-  if (!(std::ifstream((tmp.path() / "time").string()) >> wall >> kb) || wall <= 0)
-    throw std::runtime_error("bench: no wall time from /usr/bin/time for the video run");
+  const auto [wall, kb] = run(t);
+  const auto [wall2, kb2] = run(2 * t);  // the memory of a video does not grow with its length
+  (void)wall2;
   const std::string what = std::to_string(frames) + " frames of " + std::to_string(static_cast<int>(t)) +
                            " s at " + std::to_string(static_cast<int>(sine.video.fps)) + " frames/s, " +
                            std::to_string(sine.video.width) + "x" + std::to_string(sine.video.height);
   return {{"video run (README's command), whole process", frames / wall, "frames/s", 0, true,
            what + ", wall time of the whole process"},
-          {"video run (README's command), peak RSS", kb / 1024.0, "MB", 0, false, "GNU time: the larger of wmr and its ffmpeg"}};
+          {"video run (README's command), peak RSS", kb / 1024.0, "MB", 0, false, "GNU time: the larger of wmr and its ffmpeg"},
+          {"video run, twice as long, peak RSS", kb2 / 1024.0, "MB", 0, false,
+           std::to_string(static_cast<int>(2 * t)) + " s, the same command"},
+          {"video run peak RSS, 2x length / 1x", kb2 / kb, "ratio", 1.2, false, "frames stream to ffmpeg"}};
 }
 
 // Runs per wall second of a sweep of `draws` MuJoCo runs with `jobs` jobs, into a fresh dir.

@@ -51,7 +51,7 @@ class VideoEncoder {
   long frames() const { return frames_; }
 
   // x264 preset (chosen by measurement: docs/video-and-viewer.md) and frame buffers in the queue.
-  static constexpr const char* kPreset = "veryfast";
+  static constexpr const char* kPreset = "ultrafast";
   static constexpr int kQueue = 3;
   // how often a wait for ffmpeg looks at the stop flag (a signal handler cannot notify)
   static constexpr std::chrono::milliseconds kStopPoll{50};

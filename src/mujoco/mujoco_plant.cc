@@ -179,6 +179,8 @@ MujocoPlant::MujocoPlant(const Scenario& s) : m_(nullptr, mj_deleteModel), d_(nu
   InstallHandlers();
   const std::string path = MujocoModelPath(s);
   m_ = LoadModel(path);
+  // one mjData (MBs, zeroed when made): the checks' scratch first, then reset as the live data
+  d_ = MakeData(m_.get());
   FindParts(s, path);
   CheckGeometry(s, path);
   SetPhysicsOptions(s);
@@ -219,7 +221,7 @@ MujocoPlant::~MujocoPlant() {
 void MujocoPlant::FindParts(const Scenario& s, const std::string& path) {
   const mjModel* m = m_.get();
   std::vector<ModelProblem> problems;
-  parts_ = FindModelParts(m, s.plant.names, path, &problems);
+  parts_ = FindModelParts(m, s.plant.names, path, &problems, d_.get());
   if (s.plant.caster_rolling > 0) CheckCaster(s.plant, path, &problems);
   if (!problems.empty()) throw ModelError(std::move(problems));
   chassis_ = parts_.base;
@@ -259,9 +261,8 @@ void MujocoPlant::CheckGeometry(const Scenario& s, const std::string& path) cons
   check("robot.wheel_radius", s.robot.wheel_radius, radius_, "wheel radius", "m");
   check("robot.half_track", s.robot.half_track, half_track_, "half track", "m");
   if (s.robot.from_model) {
-    const UniqueMjData scratch = MakeData(m_.get());
-    ReferencePose(m_.get(), scratch.get(), parts_);
-    const ModelRobot r = RobotOfModel(m_.get(), scratch.get(), parts_);
+    ReferencePose(m_.get(), d_.get(), parts_);
+    const ModelRobot r = RobotOfModel(m_.get(), d_.get(), parts_);
     check("robot.mass", s.robot.mass, r.mass, "mass", "kg");
     check("robot.inertia", s.robot.inertia, r.yaw_inertia, "yaw inertia", "kg m^2");
     check("robot.com_offset", s.robot.com_offset, r.com_offset, "centre-of-mass offset", "m");
@@ -288,16 +289,16 @@ void MujocoPlant::SetPhysicsOptions(const Scenario& s) {
 
 // Nominal totals first, then the scenario's uncertainty on every body.
 void MujocoPlant::SetMassAndInertia(const Scenario& s, const std::string& path) {
-  const UniqueMjData scratch = MakeData(m_.get());
-  SetTotals(scratch.get(), s.robot.mass, s.robot.inertia, path);
+  mjData* scratch = d_.get();  // reset by SetInitialState
+  SetTotals(scratch, s.robot.mass, s.robot.inertia, path);
   for (int b = 1; b < m_->nbody; ++b) {
     m_->body_mass[b] *= s.uncertainty.mass_scale;
     for (int k = 0; k < 3; ++k) m_->body_inertia[3 * b + k] *= s.uncertainty.mass_scale;
   }
   mass_ = s.robot.mass * s.uncertainty.mass_scale;
   inertia_ = s.robot.inertia * s.uncertainty.inertia_scale;
-  SetTotals(scratch.get(), mass_, inertia_, path);
-  mj_setConst(m_.get(), scratch.get());  // overwrites scratch's qpos, never the live data's
+  SetTotals(scratch, mass_, inertia_, path);
+  mj_setConst(m_.get(), scratch);  // overwrites scratch's qpos; the live state is set after
 }
 
 // Sets the base's mass and inertia so that the model's totals are `mass` and `yaw_inertia`
@@ -340,8 +341,8 @@ void MujocoPlant::SetFloor(const PlantSpec& p, const std::string& path) {
 
 // Pose and body-frame speeds, wheels rolling without slip; the base level, at the model's height.
 void MujocoPlant::SetInitialState(const InitialSpec& i) {
-  d_ = MakeData(m_.get());
   mjData* d = d_.get();
+  mj_resetData(m_.get(), d);  // as made: the checks used it as scratch
   const double z0 = m_->body_pos[3 * chassis_ + 2];
   double* q = d->qpos + parts_.free_qpos;
   double* w = d->qvel + parts_.free_dof;

@@ -41,8 +41,8 @@ class OsMesaRenderer final : public FrameRenderer {
     ctx_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
     if (!ctx_) return "OSMesa context creation failed";
     if (!MakeCurrent()) return "OSMesaMakeCurrent failed";
-    m->vis.global.offwidth = std::max(m->vis.global.offwidth, w_);
-    m->vis.global.offheight = std::max(m->vis.global.offheight, h_);
+    m->vis.global.offwidth = w_;
+    m->vis.global.offheight = h_;
     m->vis.quality.offsamples = s.multisample;
     mjr_defaultContext(&con_);
     mjr_makeContext(m, &con_, h_ >= 900 ? mjFONTSCALE_150 : mjFONTSCALE_100);

@@ -294,7 +294,7 @@ void ReferencePoint(const mjModel* m, const mjData* d, const ModelParts& p, doub
 }
 
 ModelParts FindModelParts(const mjModel* m, const ModelNames& n, const std::string& path,
-                          std::vector<ModelProblem>* problems) {
+                          std::vector<ModelProblem>* problems, mjData* scratch) {
   const Finder f{m, path, problems};
   ModelParts p;
   const bool base_ok = FindBase(f, n, p);
@@ -309,12 +309,12 @@ ModelParts FindModelParts(const mjModel* m, const ModelNames& n, const std::stri
       f.Find(mjOBJ_SITE, "site", n.reference_site, "plant.names.reference_site", kEmptySite);
     return p;
   }
-  mjData* d = mj_makeData(m);
+  mjData* d = scratch ? scratch : mj_makeData(m);
   ReferencePose(m, d, p);
   double anchor[2][3];
   CheckAxes(f, d, p, anchor);
   const double r[2] = {WheelRadius(f, d, 0, "plant.names.wheel_right", p), WheelRadius(f, d, 1, "plant.names.wheel_left", p)};
-  mj_deleteData(d);
+  if (!scratch) mj_deleteData(d);
   if (p.wheel_geom[0] >= 0 && p.wheel_geom[1] >= 0 && std::abs(r[0] - r[1]) > 1e-9 * std::max(r[0], r[1]))
     f.Add("plant.model", "the wheels differ in radius: " + Fmt(r[0]) + " m (" + f.Name(mjOBJ_JOINT, p.wheel[0]) +
                              ") and " + Fmt(r[1]) + " m (" + f.Name(mjOBJ_JOINT, p.wheel[1]) +

@@ -40,9 +40,9 @@ struct ModelParts {
 
 // Checks the model against the contract with the scenario's names and finds its parts; each
 // problem found is appended to `problems` (the parts are usable only when none was). `path`
-// names the file in the messages.
+// names the file in the messages. `scratch`, data of m, is overwritten (null: one is made).
 ModelParts FindModelParts(const mjModel_* m, const ModelNames& names, const std::string& path,
-                          std::vector<ModelProblem>* problems);
+                          std::vector<ModelProblem>* problems, mjData_* scratch = nullptr);
 
 // Sets `d` to the reference pose (mj_kinematics).
 void ReferencePose(const mjModel_* m, mjData_* d, const ModelParts& parts);
