@@ -59,8 +59,13 @@ class OsMesaRenderer final : public FrameRenderer {
     mjr_setBuffer(mjFB_OFFSCREEN, &con_);
     const mjrRect viewport{0, 0, w_, h_};
     mjr_render(viewport, &scn, &con_);
+    // Each glFlush hands what is drawn so far to llvmpipe's rasteriser threads: the overlay's text
+    // then costs about half of what it costs in one scene with the 3D view (frames identical).
+    glFlush();
     OverlayBackground(con_, viewport, labels, values);
+    glFlush();
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, labels, values, &con_);
+    glFlush();
     mjr_readPixels(rgb_.data(), nullptr, viewport, &con_);
     const std::size_t row = static_cast<std::size_t>(w_) * 3;
     for (int r = 0; r < h_; ++r)  // OpenGL rows are bottom-up
