@@ -37,21 +37,15 @@ def machine():
 
 
 def profile(wmr, tmp):
-    """Inclusive instruction counts of a 4 s MuJoCo run of ahftsmc on the sine scenario."""
+    """Inclusive instruction counts of the MuJoCo run of ahftsmc on the sine scenario (20 s, the run
+    the bench's loop and whole-process figures time), with mujoco-testspeed's for the same steps."""
     if not shutil.which("valgrind") or not shutil.which("callgrind_annotate"):
         return None
     out = os.path.join(tmp, "cg.out")
-    subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", wmr, "run",
-                    os.path.join(ROOT, "configs", "paper", "sine.yaml"), "--plant", "mujoco", "--controller",
-                    "ahftsmc", "--out", os.path.join(tmp, "run"), "--force", "--quiet", "--set", "time.duration=4"],
-                   check=True, capture_output=True)
-    text = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", out], check=True, capture_output=True,
-                          text=True).stdout
+    text = callgrind([wmr, "run", os.path.join(ROOT, "configs", "paper", "sine.yaml"), "--plant", "mujoco",
+                      "--controller", "ahftsmc", "--out", os.path.join(tmp, "run"), "--force", "--quiet"], out, True)
     def incl(pattern):
-        for line in text.splitlines():
-            if re.search(pattern, line):
-                return int(line.split()[0].replace(",", ""))
-        return None
+        return first_count(text, pattern)
     def incl_max(pattern):  # a libm function is listed once per source file it spans
         found = [int(line.split()[0].replace(",", "")) for line in text.splitlines() if re.search(pattern, line)]
         return max(found, default=0)
@@ -64,7 +58,8 @@ def profile(wmr, tmp):
             own[f] = own.get(f, 0) + c
     return {"simulate": incl(r"wmr::Simulate\("), "mj_step": incl(r"\?\?\?:mj_step \["),
             "controller": incl(r"wmr::Ahftsmc::Compute\("), "observer": incl(r"wmr::Ftdo::Update\(") or 0,
-            "csv": incl(r"wmr::CsvFileWriter::Rows\(") or 0, "libm": libm, "own_libm": own, "steps": 4000}
+            "csv": incl(r"wmr::CsvFileWriter::Rows\(") or 0, "libm": libm, "own_libm": own, "steps": 20000,
+            "whole": whole_profile(text, tmp)}
 
 
 def libm_callees(tree, caller):
@@ -82,9 +77,9 @@ def libm_callees(tree, caller):
     return out
 
 
-def callgrind(cmd, out):
+def callgrind(cmd, out, check=False):
     """Inclusive instruction counts of one process under callgrind (callgrind_annotate's text)."""
-    subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}"] + cmd, check=False,
+    subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}"] + cmd, check=check,
                    capture_output=True)
     return subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", out], check=True,
                           capture_output=True, text=True).stdout
@@ -97,15 +92,12 @@ def first_count(text, pattern):
     return None
 
 
-def whole_profile(wmr, tmp):
-    """Instructions of the whole `wmr run` (the sine on MuJoCo, 20 s) and of mujoco-testspeed for the
+def whole_profile(ours, tmp):
+    """Instructions of the whole `wmr run` (`ours`: its callgrind text) and of mujoco-testspeed for the
     same step count, split into what each spends in mj_step and around it."""
     testspeed = shutil.which("mujoco-testspeed")
-    if not testspeed or not shutil.which("valgrind") or not shutil.which("callgrind_annotate"):
+    if not testspeed:
         return None
-    ours = callgrind([wmr, "run", os.path.join(ROOT, "configs", "paper", "sine.yaml"), "--plant", "mujoco",
-                      "--controller", "ahftsmc", "--out", os.path.join(tmp, "whole"), "--force", "--quiet"],
-                     os.path.join(tmp, "cg.whole"))
     theirs = callgrind([testspeed, os.path.join(ROOT, "models", "scene.xml"), "20000", "1", "0"],
                        os.path.join(tmp, "cg.testspeed"))
     get = lambda text, pat: first_count(text, pat) or 0
@@ -128,14 +120,14 @@ LAW_LIBM = LIBM + ["drem", "remainder", "atan2", "sin", "cos"]
 
 def measure(wmr, no_profile):
     """The bench figures (`wmr bench --json`) and the callgrind profile (None if skipped)."""
+    load = os.getloadavg()[0]  # what else the machine was doing as the measurement began
     with tempfile.TemporaryDirectory() as tmp:
         js = os.path.join(tmp, "bench.json")
         subprocess.run([wmr, "bench", "--json", js], check=True, stdout=subprocess.DEVNULL)
         with open(js) as f:
             bench = json.load(f)
+        bench["load"] = load
         prof = None if no_profile else profile(wmr, tmp)
-        if prof is not None:
-            prof["whole"] = whole_profile(wmr, tmp)
     return bench, prof
 
 
@@ -145,7 +137,8 @@ def table(bench):
     w = L.append
     w("# Performance")
     w("")
-    w(f"Measured {datetime.date.today().isoformat()} on: {machine()}.")
+    load = f" (load average {bench['load']:.2f} as it began)" if "load" in bench else ""
+    w(f"Measured {datetime.date.today().isoformat()} on: {machine()}{load}.")
     w("Reproduce: `/usr/bin/python3 tools/perf_report.py` (runs `build/wmr bench --json` and a callgrind")
     w("profile), or `build/wmr bench` for the table alone. Paired figures are interleaved in one process and")
     w("each is the median over repetitions; these machines are noisy, so read ratios, not absolute times,")
@@ -173,44 +166,7 @@ def mujoco_target(get, prof):
     w("  The bare loop replays the full run's own per-step torques and disturbance wrench from the same state,")
     w("  so both do the same contact and solver work and the difference is the project's loop.")
     if prof and prof["simulate"] and prof["mj_step"] and prof["controller"]:
-        n = prof["steps"]
-        ours = prof["simulate"] - prof["mj_step"]
-        w(f"  Profile after the changes (callgrind, instructions, 4 s = {n} steps): mj_step {prof['mj_step'] / n:.0f} per step,")
-        w(f"  the rest of the loop {ours / n:.0f} per step ({100 * ours / prof['simulate']:.1f} % of the loop; instruction")
-        w(f"  ratio {prof['mj_step'] / prof['simulate']:.3f}). Of that, the AHFTSMC law is {prof['controller'] / n:.0f} per step")
-        w(f"  ({100 * prof['controller'] / ours:.0f} %), the FTDO {prof['observer'] / n:.0f} ({100 * prof['observer'] / ours:.0f} %) and writing the")
-        w(f"  time series (CSV rows every 10 ms, formatted) {prof['csv'] / n:.0f} ({100 * prof['csv'] / ours:.0f} %); the bench's loop keeps its rows")
-        w("  in memory instead, so its ratio does not include the formatting.")
-        bench_rest = ours - prof["csv"]
-        w(f"  For 0.95 in instructions the loop outside mj_step, without the CSV, could take {prof['mj_step'] * (1 / 0.95 - 1) / n:.0f} per step;")
-        w(f"  it takes {bench_rest / n:.0f}, of which the law and the FTDO {(prof['controller'] + prof['observer']) / n:.0f}.")
-        calls = ", ".join(f"`{f}` {c / n:.0f}" for f, c in sorted(prof["libm"].items(), key=lambda x: -x[1]) if c >= n)
-        w(f"  The mathematical library, instructions per step in the whole loop: {calls}. `pow` is the")
-        w("  fractional powers |e|^(alpha-1), |e|^(beta-1) of the three fast-terminal surfaces, `cosh` the adaptive")
-        w("  gradients, `tanh` the switching (each value computed once, shared by the law and its adaptation), `cbrt`")
-        w("  the FTDO (Lq's powers computed once per observer), `sincos` the model terms and the reference.")
-        own = prof.get("own_libm") or {}
-        if own:
-            law_obs = (prof["controller"] + prof["observer"]) / n
-            other = bench_rest / n - law_obs
-            room = prof["mj_step"] * (1 / 0.95 - 1) / n - other  # for the law and the FTDO together
-            libm_own = sum(own.values()) / n
-            kept = sum(own.get(f, 0) for f in ("tanh", "cbrt", "sincos", "hypot")) / n
-            cut = sum(own.get(f, 0) for f in ("pow", "cosh")) / n
-            listed = ", ".join(f"`{f}` {c / n:.0f}" for f, c in sorted(own.items(), key=lambda x: -x[1]))
-            w(f"  Why 0.95 is out of reach: beside the rest of the loop ({other:.0f} per step: the reference, the scenario's")
-            w(f"  disturbance, sensing, the plant's per-step checks, the metrics), the law and the FTDO could take {room:.0f} per")
-            w(f"  step together; they take {law_obs:.0f}, of which {libm_own:.0f} in their own calls into the mathematical library")
-            left = room - (law_obs - libm_own)
-            if left > 0:
-                w(f"  ({listed}) and {law_obs - libm_own:.0f} in their own arithmetic. That leaves {left:.0f} for the")
-            else:
-                w(f"  ({listed}) and {law_obs - libm_own:.0f} in their own arithmetic, more than that alone: nothing is left for the")
-            w(f"  functions, while `tanh`, `cbrt`, `sincos` and `hypot` alone (one value per surface, observer axis or model")
-            w(f"  term) take {kept:.0f}. A rewrite that changes only the last bits of the results (one log and two exp for an")
-            w(f"  axis's two powers, sech^2 from the tanh already computed) reaches only `pow` and `cosh` ({cut:.0f} per step), so")
-            w("  0.95 would need cheaper versions of the functions themselves, whose results differ beyond the last bits;")
-            w("  not made, and so no run's numbers changed. The wall-time ratio sits below the instruction ratio as well.")
+        L.extend(loop_profile(prof, r))
     if r2 and r2["value"] is not None:
         w(f"  The paper scenarios run the controller and observer at every 1 ms physics step; at a 2 ms control")
         if r2["value"] > r["value"]:
@@ -220,6 +176,51 @@ def mujoco_target(get, prof):
             w(f"  period the loop reaches only {r2['value']:.3f} of the 1 ms run's bare replay: with these gains the 2 ms")
             w("  run is another trajectory with other contact and solver work, so it does not isolate the law's cost;")
             w("  the profile above does (no allocation, I/O or formatting per step: `alloc_tests`).")
+    return L
+
+
+def loop_profile(prof, r):
+    """The loop's profile per physics step, and whether 0.95 could be reached by a last-bits rewrite of
+    the law: every per-step figure rounded once, the rest derived from the rounded values."""
+    L = []
+    w = L.append
+    n = prof["steps"]
+    per = lambda x: round(x / n)
+    step, law, obs, csv = per(prof["mj_step"]), per(prof["controller"]), per(prof["observer"]), per(prof["csv"])
+    loop = per(prof["simulate"]) - step  # all but mj_step
+    rest = loop - csv  # what the bench's loop does beside mj_step (it keeps its rows unformatted)
+    other = rest - law - obs
+    w(f"  Profile (callgrind, instructions, the bench's 20 s run = {n} steps): mj_step {step} per step, the rest of the")
+    w(f"  loop {loop} per step ({100 * loop / (step + loop):.1f} %; instruction ratio {step / (step + loop):.3f}). Of that, the")
+    w(f"  AHFTSMC law is {law} ({100 * law / loop:.0f} %), the FTDO {obs} ({100 * obs / loop:.0f} %) and writing the time series")
+    w(f"  (CSV rows every 10 ms, formatted) {csv} ({100 * csv / loop:.0f} %); the bench's loop keeps its rows in memory")
+    w(f"  instead: without the CSV the loop takes {rest} beside mj_step, instruction ratio {step / (step + rest):.3f}, against")
+    w(f"  the measured wall-time ratio {r['value']:.3f}.")
+    calls = ", ".join(f"`{f}` {per(c)}" for f, c in sorted(prof["libm"].items(), key=lambda x: -x[1]) if c >= n)
+    w(f"  The mathematical library in the whole process (MuJoCo's own calls included), per step: {calls}. In")
+    w("  the law `pow` is the fractional powers |e|^(alpha-1), |e|^(beta-1) of the fast-terminal surfaces, `cosh` the")
+    w("  adaptive gradients, `tanh` the switching (each value computed once, shared by the law and its adaptation);")
+    w("  `cbrt` is the FTDO's (Lq's powers computed once per observer), `sincos` the model terms.")
+    own = {f: per(c) for f, c in (prof.get("own_libm") or {}).items()}
+    if not own:
+        return L
+    room = round(step * (1 / 0.95 - 1)) - other  # for the law and the FTDO together, the rest as it is
+    fn = sum(own.values())
+    arith = law + obs - fn
+    kept = sum(own.get(f, 0) for f in ("tanh", "cbrt", "sincos", "hypot", "drem"))
+    cut = sum(own.get(f, 0) for f in ("pow", "cosh"))
+    listed = ", ".join(f"`{f}` {c}" for f, c in sorted(own.items(), key=lambda x: -x[1]))
+    w(f"  For 0.95 in instructions, with the rest of the loop as it is ({other} per step: the reference, the scenario's")
+    w(f"  disturbance, sensing, the plant's per-step checks, the metrics), the law and the FTDO could take {room} per step")
+    w(f"  together; they take {law + obs}, {law + obs - room} too many: {fn} in their own calls into the mathematical library")
+    w(f"  ({listed}) and {arith} in their own arithmetic.")
+    if not r["met"] and law + obs - room > cut:
+        w(f"  A rewrite that changes only the last bits of the results (one log and two exp for an axis's two powers,")
+        w(f"  sech^2 from the tanh already computed) reaches `pow` and `cosh`, {cut} per step: even if it removed them")
+        w(f"  entirely, {law + obs - room - cut} too many would remain, the functions each value needs once (`tanh`, `cbrt`,")
+        w(f"  `sincos`, `hypot`, `drem`: {kept}) and the laws' arithmetic. Reaching 0.95 would take cheaper versions of those")
+        w("  functions, whose results differ beyond the last bits, or a smaller rest of the loop: neither made, and no")
+        w("  run's numbers changed.")
     return L
 
 
@@ -245,11 +246,19 @@ def whole_process_profile(wh, wall_ratio):
     w(f"  {M(outside)} outside the loop (loading and validating the scenario {M(o['validate'])}, the model's compile")
     w(f"  {M(o['compile'])} among it; the run's plant {M(o['plant'])}; the run directory {M(o['write'])}). Instruction ratio")
     w(f"  {t['total'] / o['total']:.3f}, wall {wall_ratio:.3f}.")
-    w(f"  What remains is the run itself: testspeed's robot rests on the floor (no control input), ours drives the")
-    w(f"  sine, and the moving robot's contacts and constraints make its mj_step {o['mj_step'] / t['mj_step']:.2f}x as long (mj_collision {o['collision'] / n:.0f} per")
-    w(f"  step against {t['collision'] / n:.0f}). A process doing nothing but our run's mj_step after testspeed's own start-up")
-    w(f"  would reach {ceiling:.3f}; for 0.90 everything else (the law, the observer, the reference, the log, validation")
-    w(f"  and output) would have to fit in {M(room)}, while the law and the FTDO alone take {M(o['law'] + o['observer'])}.")
+    gap = o["total"] - t["total"]
+    excess = o["mj_step"] - t["mj_step"]
+    w(f"  Of the {M(gap)} more that `wmr run` executes, {M(excess)} ({100 * excess / gap:.0f} %) is mj_step doing more: testspeed's")
+    w(f"  robot rests on the floor with no control input, ours drives the sine (mj_collision {o['collision'] / n:.0f} per step")
+    w(f"  against {t['collision'] / n:.0f}; our mj_step also runs the control callback). The rest is ours: the law, the")
+    w("  observer, the log, validation and output.")
+    w(f"  In instructions, a process doing nothing but our run's mj_step after testspeed's own start-up would reach")
+    w(f"  {ceiling:.3f}; for 0.90 everything else (the law, the observer, the reference, the log, validation and output)")
+    if room < o["law"] + o["observer"]:
+        w(f"  would have to fit in {M(room)}, while the law and the FTDO alone take {M(o['law'] + o['observer'])}: with the")
+        w("  controller under test in the loop the target cannot be met against a robot that stands still.")
+    else:
+        w(f"  would have to fit in {M(room)}.")
     w("  The like-for-like figure is the loop's (above): the same physics replayed bare.")
     return L
 
@@ -277,9 +286,9 @@ def other_targets(get, bench, prof):
             others = ", ".join(f"`{preset(f)}` {f['value']:.0f}" for f in presets if f is not used)
             us = size(preset(used))
             w(f"  x264 presets on the same frames (table): `{preset(used)}` is in use, encoding alone at {used['value']:.0f} frames/s")
-            w(f"  ({others}); the faster the preset, the less it takes from the rasteriser, and the larger the file:")
-            w(f"  {us['value']:.0f} kB per video second in use, the others beside them in the table (docs/video-and-viewer.md: a")
-            w("  smaller file by encoding again).")
+            w(f"  ({others})" + (f", {us['value']:.0f} kB per video second; the others' file sizes are beside them in the" if us else
+                                 "; their file sizes are in the"))
+            w("  table (docs/video-and-viewer.md: a smaller file by encoding again).")
     wp = get("whole process, mujoco-testspeed / wmr run")
     if wp and wp["value"] is not None:
         ts, wr, an = get("whole process, mujoco-testspeed"), get("whole process, wmr run sine mujoco"), get("whole process, wmr run sine analytic")

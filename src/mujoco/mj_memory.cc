@@ -15,8 +15,8 @@ namespace wmr {
 
 namespace {
 
-// An mjData is two blocks of megabytes (its buffer and its stack), and a plant makes several:
-// scratch copies for its checks, the live data, a sweep one plant per run. A fresh mapping per
+// An mjData is two blocks of megabytes (its buffer and its stack): the model's compile makes
+// one, a plant one (its checks' scratch, then its live data), a sweep one plant per run. A fresh mapping per
 // block cost a MuJoCo run a fifth of its time in page faults. Large blocks freed here wait in a
 // small cache and the next block of the same size reuses them, pages already present; MuJoCo's
 // own default allocator does not zero either, so nothing it reads depends on this.

@@ -130,9 +130,16 @@ RobotParams RobotFromModel(const Scenario& s) {
   const std::string path = MujocoModelPath(s);
   const UniqueMjModel m = LoadModel(path);
   std::vector<ModelProblem> problems;
-  const ModelParts parts = FindModelParts(m.get(), s.plant.names, path, &problems);
+  UniqueMjData d(nullptr, mj_deleteData);
+  try {
+    d = MakeData(m.get());
+  } catch (const std::exception&) {
+    FindModelParts(m.get(), s.plant.names, path, &problems);  // a model's naming problems first
+    if (!problems.empty()) throw ModelError(std::move(problems));
+    throw;
+  }
+  const ModelParts parts = FindModelParts(m.get(), s.plant.names, path, &problems, d.get());
   if (!problems.empty()) throw ModelError(std::move(problems));
-  const UniqueMjData d = MakeData(m.get());
   ReferencePose(m.get(), d.get(), parts);
   const ModelRobot robot = RobotOfModel(m.get(), d.get(), parts);
   RobotParams r = s.robot;
@@ -179,8 +186,14 @@ MujocoPlant::MujocoPlant(const Scenario& s) : m_(nullptr, mj_deleteModel), d_(nu
   InstallHandlers();
   const std::string path = MujocoModelPath(s);
   m_ = LoadModel(path);
-  // one mjData (MBs, zeroed when made): the checks' scratch first, then reset as the live data
-  d_ = MakeData(m_.get());
+  // One mjData (megabytes, zeroed when made): scratch for the checks and the model's edits until
+  // SetInitialState resets it as the live data; nothing before that may treat it as live.
+  try {
+    d_ = MakeData(m_.get());
+  } catch (const std::exception&) {
+    FindParts(s, path);  // a model's naming problems first, as without the scratch
+    throw;
+  }
   FindParts(s, path);
   CheckGeometry(s, path);
   SetPhysicsOptions(s);

@@ -16,7 +16,7 @@
 // robot.inertia; wheel radius and half track are geometry and must match the model (a
 // configuration error otherwise). Uncertainty: every body's mass and inertia (base and wheels)
 // is scaled by mass_scale, then the base's inertia so the total yaw inertia is inertia_scale *
-// robot.inertia; mj_setConst on a scratch mjData. The controller keeps the nominal values.
+// robot.inertia; mj_setConst on the plant's mjData before it is reset as the live data. The controller keeps the nominal values.
 //
 // Disturbances: d_x, d_y, d_theta (accelerations of eq. (5)) become the world-frame force
 // m d_x, m d_y at the axle midpoint (the reference point of eq. (5), where the analytic plant

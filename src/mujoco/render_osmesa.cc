@@ -59,8 +59,8 @@ class OsMesaRenderer final : public FrameRenderer {
     mjr_setBuffer(mjFB_OFFSCREEN, &con_);
     const mjrRect viewport{0, 0, w_, h_};
     mjr_render(viewport, &scn, &con_);
-    // Each glFlush hands what is drawn so far to llvmpipe's rasteriser threads: the overlay's text
-    // then costs about half of what it costs in one scene with the 3D view (frames identical).
+    // Each glFlush hands what is drawn so far to llvmpipe's rasteriser threads: with the 3D view
+    // rasterised first the overlay's text costs far less (measured on the bench's scene; frames identical).
     glFlush();
     OverlayBackground(con_, viewport, labels, values);
     glFlush();

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 
 namespace wmr {
 
@@ -309,12 +310,12 @@ ModelParts FindModelParts(const mjModel* m, const ModelNames& n, const std::stri
       f.Find(mjOBJ_SITE, "site", n.reference_site, "plant.names.reference_site", kEmptySite);
     return p;
   }
-  mjData* d = scratch ? scratch : mj_makeData(m);
+  std::unique_ptr<mjData, void (*)(mjData*)> own(scratch ? nullptr : mj_makeData(m), mj_deleteData);
+  mjData* d = scratch ? scratch : own.get();
   ReferencePose(m, d, p);
   double anchor[2][3];
   CheckAxes(f, d, p, anchor);
   const double r[2] = {WheelRadius(f, d, 0, "plant.names.wheel_right", p), WheelRadius(f, d, 1, "plant.names.wheel_left", p)};
-  if (!scratch) mj_deleteData(d);
   if (p.wheel_geom[0] >= 0 && p.wheel_geom[1] >= 0 && std::abs(r[0] - r[1]) > 1e-9 * std::max(r[0], r[1]))
     f.Add("plant.model", "the wheels differ in radius: " + Fmt(r[0]) + " m (" + f.Name(mjOBJ_JOINT, p.wheel[0]) +
                              ") and " + Fmt(r[1]) + " m (" + f.Name(mjOBJ_JOINT, p.wheel[1]) +
