@@ -277,7 +277,9 @@ def other_targets(get, bench, prof):
         if rn and rn["value"] is not None:
             w(f"  With the encoder's output discarded our renderer runs at {rn['value']:.2f}x the sample. Frames reach")
             w("  ffmpeg from a writer thread with a queue of three frames, so rendering, the readback and encoding")
-            w("  overlap" + ("." if rr["met"] else "; what remains is x264 sharing the cores with llvmpipe's rasteriser threads."))
+            w("  overlap" + ("." if rr["met"] else "; what remains is the H.264 encoding itself, which the sample does not do"))
+            if not rr["met"]:
+                w("  (it writes raw frames), on the same two cores as llvmpipe's rasteriser threads.")
         presets = [f for f in bench["figures"] if f["name"].startswith("x264 ") and "encoding alone" in f["name"]]
         preset = lambda f: f["name"].split()[1].rstrip(",")
         size = lambda name: next((f for f in bench["figures"] if f["name"].startswith(f"x264 {name}") and "file size" in f["name"]), None)
@@ -288,7 +290,8 @@ def other_targets(get, bench, prof):
             w(f"  x264 presets on the same frames (table): `{preset(used)}` is in use, encoding alone at {used['value']:.0f} frames/s")
             w(f"  ({others})" + (f", {us['value']:.0f} kB per video second; the others' file sizes are beside them in the" if us else
                                  "; their file sizes are in the"))
-            w("  table (docs/video-and-viewer.md: a smaller file by encoding again).")
+            w("  table (docs/video-and-viewer.md: a smaller file by encoding again)." +
+              (" No preset encodes with less work." if used["value"] >= max(f["value"] for f in presets) else ""))
     wp = get("whole process, mujoco-testspeed / wmr run")
     if wp and wp["value"] is not None:
         ts, wr, an = get("whole process, mujoco-testspeed"), get("whole process, wmr run sine mujoco"), get("whole process, wmr run sine analytic")
