@@ -201,6 +201,25 @@ class Statements(unittest.TestCase):
         self.assertEqual(L.change_phrase(0.5, "it"), "cuts it by 2x")
         self.assertIn("no change", L.change_phrase(1.02, "it"))
         self.assertEqual(L.change_phrase(3.0, "it"), "raises it by 3x")
+        # below a factor 2 a change is said in per cent: 0.9 is no "cut by 1.1x"
+        self.assertEqual(L.change_phrase(0.9, "it"), "lowers it by 10 %")
+        self.assertEqual(L.change_phrase(1.3, "it"), "raises it by 30 %")
+
+    def test_ci_bound_from_failed_runs_reads_unbounded(self):
+        self.assertEqual(St.fmt_ci((2.01, math.inf)), "[2.01, unbounded]")
+        self.assertEqual(St.fmt_ci((math.inf, math.inf)), "[failed, failed]")
+        self.assertEqual(St.fmt_ci((0.5, 2.0)), "[0.5, 2]")
+
+    def test_cell_ratios_are_floored_at_the_tie_floor(self):
+        """Two cell medians below 0.1 mm are both zero in practice: their ratio is 1, not 50."""
+        self.assertEqual(St._median_ratio(5e-5, 1e-6), 1.0)
+        self.assertAlmostEqual(St._median_ratio(1e-2, 1e-6), 100.0)  # against the floor, not against 1e-6
+        self.assertEqual(St._median_ratio(math.inf, 1e-6), math.inf)
+
+    def test_a_main_effect_says_where_it_is_beyond_the_tolerance(self):
+        eff = [(0.0, 0.98), (0.02, 0.993), (0.05, 0.83), (0.08, 0.87)]
+        text = RN.effect_text("noise", 0, 0.02, (0.9, eff), "delay", " s")
+        self.assertIn("lowers the primary index by 10 % (no delay reverses it; beyond +-5 % at 2 of 4 delay levels:", text)
 
     def test_ftdo_window_factor_in_report(self):
         abl = {}
@@ -286,6 +305,12 @@ class Sweep(unittest.TestCase):
         self.assertEqual(L.sweep_headline(man, L.sweep_summary(lines)),
                          "Robustness sweep `t` (10 draws around `b.yaml`): best by the median primary index hfsmac on "
                          "analytic; failed draws: hfsmac 4/10 on analytic.")
+        # the verdict's best leads the line where it fails draws; a best without failures is not named
+        self.assertEqual(L.sweep_headline(man, L.sweep_summary(lines), {"analytic": "hfsmac"}),
+                         "Robustness sweep `t` (10 draws around `b.yaml`): the verdict's best, with the gains of "
+                         "`b.yaml`: hfsmac fails 4 of 10 draws on analytic; best by the median primary index hfsmac "
+                         "on analytic; failed draws: hfsmac 4/10 on analytic.")
+        self.assertNotIn("verdict's best", L.sweep_headline(man, L.sweep_summary(lines), {"analytic": "ahftsmc"}))
 
     def test_a_failure_ranks_worst_even_against_a_large_error(self):
         """A controller that fails on 30 % of the draws is not better than one that is 10x worse on

@@ -380,7 +380,7 @@ def suite_parts(a, runs, rel_fig, styles, extra=()):
                            "Held-out test suite: primary index / the scenario's best")
     head = report_suite.summary_lines(v, label, n_comp, report_suite.seeds_sentence(v, seeds, why),
                                       paper_verdict_line(runs), f"{rel_fig}/scorecard.png",
-                                      [report_suite.secondary_summary(suite, v)] + list(extra))
+                                      [report_suite.secondary_summary(suite, v)] + [x(v) if callable(x) else x for x in extra])
     report_suite.tradeoff(suite, os.path.join(a.figures, "tradeoff.png"), styles,
                           "Held-out test suite: primary index against effort and chattering")
     body = suite_section(a, suite, by, v, seeds, why, rel_fig)
@@ -487,7 +487,9 @@ def build(a):
         with open(os.path.join(a.sweep, "results.jsonl")) as f:
             sweep = (man, [json.loads(x) for x in f if x.strip()])
     order = [c["name"] for c in L._entries()]
-    extra = ([L.sweep_headline(sweep[0], L.sweep_summary(sweep[1]))] if sweep else []) + \
+    # the sweep's line names the verdict's best, known once the suite is ranked: a function of it
+    extra = ([lambda v: L.sweep_headline(sweep[0], L.sweep_summary(sweep[1]), {p: x["best"] for p, x in v.items()})]
+             if sweep else []) + \
         [x for x in [report_robots.headline(a.robots, order) if a.robots else None] if x]
     head, suite_body, sentence = suite_parts(a, runs, rel_fig, styles, extra)
     out = ["# Benchmark report", ""] + head

@@ -284,13 +284,18 @@ def ratio(a, b):
 
 
 def change_phrase(r, what="it"):
-    """r = new / old. 'cuts it by 8.3x', 'raises it by 2.1x', 'changes it by +3 % (negligible)'."""
+    """r = new / old. 'cuts it by 8.3x', 'raises it by 2.1x' from a factor 2 on; 'lowers it by 12 %',
+    'raises it by 30 %' below; 'changes it by +3 % (within 5 %: no change)'."""
     if r is None:
         return "n/a"
     if abs(r - 1) <= NEGLIGIBLE:
         return f"changes {what} by {100 * (r - 1):+.1f} % (within {pct(NEGLIGIBLE)}: no change)"
-    if r < 1:
+    if r <= 0.5:
         return f"cuts {what} by {xf(1 / r)}x"
+    if r < 1:
+        return f"lowers {what} by {100 * (1 - r):.0f} %"
+    if r < 2:
+        return f"raises {what} by {100 * (r - 1):.0f} %"
     return f"raises {what} by {xf(r)}x"
 
 
@@ -590,17 +595,22 @@ def sweep_rank_statements(summary):
     return out
 
 
-def sweep_headline(man, summary):
+def sweep_headline(man, summary, bests=None):
     """The verdict's line on a robustness sweep: the best by the median primary index per plant
-    (failures ranked worst) and every controller with failed draws."""
+    (failures ranked worst) and every controller with failed draws, first the verdict's best
+    (bests: {plant: controller}) where it fails any."""
     parts, fails = [], []
+    own = [f"{b} fails {summary[(b, p)]['failed']} of {summary[(b, p)]['draws']} draws on {p}"
+           for p, b in (bests or {}).items() if (b, p) in summary and summary[(b, p)]["failed"]]
     for p in sorted({k[1] for k in summary}, key=plant_key):
         ks = sorted((k for k in summary if k[1] == p), key=sweep_key)
         top = min(ks, key=lambda k: (summary[k]["indices"]["primary"]["median_all"], order_key(k[0])))
         parts.append(f"{top[0]} on {p}")
         fails += [f"{k[0]} {summary[k]['failed']}/{summary[k]['draws']} on {p}" for k in ks if summary[k]["failed"]]
+    lead = (f"the verdict's best, with the gains of `{os.path.basename(man['base'])}`: {'; '.join(own)}; "
+            if own else "")
     return (f"Robustness sweep `{man['sweep']}` ({man['draws']} draws around `{os.path.basename(man['base'])}`): "
-            f"best by the median primary index {', '.join(parts)}; failed draws: {', '.join(fails) or 'none'}.")
+            f"{lead}best by the median primary index {', '.join(parts)}; failed draws: {', '.join(fails) or 'none'}.")
 
 
 # ---------------------------------------------------------------- compare directories

@@ -127,7 +127,9 @@ def effect_text(what, lo, hi, res, other, other_unit):
                     f"size ({per})")
         return (f"{what} {lo} to {hi}: a median change of {100 * (ratio - 1):+.1f} %, yet beyond "
                 f"+-{L.pct(L.NEGLIGIBLE)} at some {other} ({per})")
-    return f"{what} {lo} to {hi}: {L.change_phrase(ratio, 'the primary index')} (no {other} reverses it: {per})"
+    beyond = sum(St.direction(r) != 0 for _, r in eff)
+    where = "" if beyond == len(eff) else f"; beyond +-{L.pct(L.NEGLIGIBLE)} at {beyond} of {len(eff)} {other} levels"
+    return f"{what} {lo} to {hi}: {L.change_phrase(ratio, 'the primary index')} (no {other} reverses it{where}: {per})"
 
 
 def model_text(mod, p_holm, first_label):

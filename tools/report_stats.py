@@ -230,9 +230,12 @@ def fmt_ratio(r):
 
 
 def fmt_ci(ci):
+    """A bound from resamples with failed runs is infinite: 'unbounded' (both: 'failed')."""
     if ci is None:
         return "[no 95 % CI: too few]"
-    return f"[{fmt_ratio(ci[0])}, {fmt_ratio(ci[1])}]"
+    if all(b is None or math.isinf(b) for b in ci):
+        return "[failed, failed]"
+    return f"[{fmt_ratio(ci[0])}, {'unbounded' if ci[1] is None or math.isinf(ci[1]) else fmt_ratio(ci[1])}]"
 
 
 # ---------------------------------------------------------------- a two-factor design
@@ -278,9 +281,12 @@ def simple_effects(cell_map, factor, order=None, other_order=None):
     return out
 
 
-def _median_ratio(hi, lo):
+def _median_ratio(hi, lo, unit="m"):
+    """Cell medians of the primary index (unit m), both floored at the tie floor as the verdict's
+    ratios are: below it two errors are both zero in practice."""
     if math.isinf(hi) or math.isinf(lo):
         return 1.0 if hi == lo else (math.inf if math.isinf(hi) else 0.0)
+    hi, lo = _floored(hi, unit), _floored(lo, unit)
     return hi / lo if lo > 0 else (1.0 if hi == 0 else math.inf)
 
 
