@@ -205,6 +205,15 @@ class Statements(unittest.TestCase):
         self.assertEqual(L.change_phrase(0.9, "it"), "lowers it by 10 %")
         self.assertEqual(L.change_phrase(1.3, "it"), "raises it by 30 %")
 
+    def test_an_offset_below_the_floor_is_a_ratio_to_the_floor(self):
+        """2.1e-07 m against 0.0598 m is no 'cut by 290818x': below 0.1 mm both are zero in practice."""
+        scn = {"controllers": {"ahftsmc": {"second_layer": {"eta1": 1, "eta2": 1}}}}
+        offsets = {("line", "paper"): (0.0598, 0.06), ("line", "guidance"): (2.1e-07, 3e-07),
+                   ("sine", "paper"): (0.1, 0.1), ("sine", "guidance"): (0.02, 0.02)}
+        text = RA.offset_discussion(scn, offsets)
+        self.assertIn("2.1e-07 m with the guidance extension (cuts it by 598x, to below the 0.0001 m floor)", text)
+        self.assertIn("0.02 m with the guidance extension (cuts it by 5x)", text)
+
     def test_ci_bound_from_failed_runs_reads_unbounded(self):
         self.assertEqual(St.fmt_ci((2.01, math.inf)), "[2.01, unbounded]")
         self.assertEqual(St.fmt_ci((math.inf, math.inf)), "[failed, failed]")

@@ -72,8 +72,10 @@ def offset_discussion(base_scn, offsets):
     parts, persist = [], []
     for sc in ("line", "sine"):
         p, g = offsets[(sc, "paper")], offsets[(sc, "guidance")]
+        fl = L.TIE_ABS["m"]  # below it an offset is zero in practice: the ratio is taken to the floor
+        below = f", to below the {L.fmt(fl)} m floor" if g[0] < fl else ""
         parts.append(f"{sc} {p[0]:.3g} m with the paper's structure, {g[0]:.2g} m with the guidance extension "
-                     f"({L.change_phrase(L.ratio(g[0], p[0]), 'it')})")
+                     f"({L.change_phrase(L.ratio(max(g[0], fl), max(p[0], fl)), 'it')}{below})")
         r = L.ratio(p[0], p[1])
         persist.append(f"{sc} {100 * r:.0f} %" if r is not None else f"{sc} n/a")
     every = all(L.ratio(offsets[(sc, 'paper')][0], offsets[(sc, 'paper')][1]) is not None
