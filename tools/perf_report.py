@@ -44,8 +44,7 @@ def profile(wmr, tmp):
     out = os.path.join(tmp, "cg.out")
     text = callgrind([wmr, "run", os.path.join(ROOT, "configs", "paper", "sine.yaml"), "--plant", "mujoco",
                       "--controller", "ahftsmc", "--out", os.path.join(tmp, "run"), "--force", "--quiet"], out, True)
-    def incl(pattern):
-        return first_count(text, pattern)
+    incl = lambda pattern: first_count(text, pattern)
     def incl_max(pattern):  # a libm function is listed once per source file it spans
         found = [int(line.split()[0].replace(",", "")) for line in text.splitlines() if re.search(pattern, line)]
         return max(found, default=0)

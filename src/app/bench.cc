@@ -590,8 +590,7 @@ std::vector<BenchFigure> BenchVideoRun(const Scenario& sine, bool quick) {
   const double t = quick ? 2.0 : sine.time.duration;
   const long frames = static_cast<long>(std::floor(t * sine.video.fps + 1e-9)) + 1;
   const auto [wall, kb] = run(t);
-  const auto [wall2, kb2] = run(2 * t);  // the memory of a video does not grow with its length
-  (void)wall2;
+  const double kb2 = run(2 * t).second;  // the memory of a video does not grow with its length
   const std::string what = std::to_string(frames) + " frames of " + std::to_string(static_cast<int>(t)) +
                            " s at " + std::to_string(static_cast<int>(sine.video.fps)) + " frames/s, " +
                            std::to_string(sine.video.width) + "x" + std::to_string(sine.video.height);

@@ -59,6 +59,18 @@ std::string Num(double v) {
 
 UniqueMjData MakeData(const mjModel* m) { return UniqueMjData(mj_makeData(m), mj_deleteData); }
 
+// The mjData a model's checks use as scratch; when MuJoCo cannot make it, `first` runs before the
+// failure is thrown (it reports the model's naming problems, as the checks would without it).
+template <class F>
+UniqueMjData MakeDataOrFirst(const mjModel* m, F first) {
+  try {
+    return MakeData(m);
+  } catch (const std::exception&) {
+    first();
+    throw;
+  }
+}
+
 // The compiled models of the process, by path. The XML parser is not re-entrant, and parsing and
 // compiling cost tens of milliseconds: each model is compiled once (again when any file it reads
 // changes: they are read, never blocking, for every plant) and every plant gets a copy; a pinned
@@ -130,14 +142,10 @@ RobotParams RobotFromModel(const Scenario& s) {
   const std::string path = MujocoModelPath(s);
   const UniqueMjModel m = LoadModel(path);
   std::vector<ModelProblem> problems;
-  UniqueMjData d(nullptr, mj_deleteData);
-  try {
-    d = MakeData(m.get());
-  } catch (const std::exception&) {
-    FindModelParts(m.get(), s.plant.names, path, &problems);  // a model's naming problems first
+  const UniqueMjData d = MakeDataOrFirst(m.get(), [&] {
+    FindModelParts(m.get(), s.plant.names, path, &problems);
     if (!problems.empty()) throw ModelError(std::move(problems));
-    throw;
-  }
+  });
   const ModelParts parts = FindModelParts(m.get(), s.plant.names, path, &problems, d.get());
   if (!problems.empty()) throw ModelError(std::move(problems));
   ReferencePose(m.get(), d.get(), parts);
@@ -188,12 +196,7 @@ MujocoPlant::MujocoPlant(const Scenario& s) : m_(nullptr, mj_deleteModel), d_(nu
   m_ = LoadModel(path);
   // One mjData (megabytes, zeroed when made): scratch for the checks and the model's edits until
   // SetInitialState resets it as the live data; nothing before that may treat it as live.
-  try {
-    d_ = MakeData(m_.get());
-  } catch (const std::exception&) {
-    FindParts(s, path);  // a model's naming problems first, as without the scratch
-    throw;
-  }
+  d_ = MakeDataOrFirst(m_.get(), [&] { FindParts(s, path); });
   FindParts(s, path);
   CheckGeometry(s, path);
   SetPhysicsOptions(s);
