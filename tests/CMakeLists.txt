@@ -90,6 +90,8 @@ add_test(NAME setup_layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/setup_layers_test
 # every command block of README.md and docs/*.md, as written, from a fresh copy of the tree; where
 # the Python module is built (not in sanitizer or fuzz builds), which the docs' Python blocks use
 if(WMR_PYTHON)
+  # the Python tools' outputs under the CLI's contract, reached through the module
+  add_test(NAME tools_output COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools_output_test.py ${CMAKE_BINARY_DIR})
   add_test(NAME readme_commands COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands_test.py ${CMAKE_BINARY_DIR})
   set_tests_properties(readme_commands PROPERTIES TIMEOUT 3600)
 endif()

@@ -62,6 +62,20 @@ def check_gaps(lines, d):
     assert row.split("|")[3].strip() == want, (row, want)
 
 
+def set_table_complete(d, run, complete):
+    """The run's row of table.csv says complete or not, as its metrics.json now does."""
+    path = os.path.join(d, "table.csv")
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        if r["dir"] == run:
+            r["complete"] = "true" if complete else "false"
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+
+
 def main():
     wmr = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "build", "wmr")
     tmp = tempfile.mkdtemp(prefix="report-robots-")
@@ -82,6 +96,7 @@ def main():
         m = json.load(open(mp))
         m["complete"] = False
         json.dump(m, open(mp, "w"))
+        set_table_complete(d, f"pioneer3dx-line/mujoco/{best}", False)  # the compare's table says so too
         cells = rows_of(R.section(d, ORDER), "pioneer3dx", "mujoco")
         assert cells[0].startswith(worst) and cells[-1] == f"{best} (did not finish)", cells
         # the primary index, once the runs have one, is the ranking's: here the reverse order
@@ -90,6 +105,7 @@ def main():
                 p = os.path.join(root, "metrics.json")
                 m = json.load(open(p))
                 m["complete"] = True
+                set_table_complete(d, os.path.relpath(root, d), True)
                 m["primary"] = {"name": "test index", "unit": "m", "value": 1.0 / (1e-6 + position_rmse(
                     *[d] + os.path.relpath(root, d).split(os.sep)))}
                 json.dump(m, open(p, "w"))

@@ -10,6 +10,7 @@ import math
 import os
 import random
 import re
+import shutil
 import sys
 import tempfile
 import unittest
@@ -348,12 +349,18 @@ class Sweep(unittest.TestCase):
 
 
 def write_run(root, sc, plant, c, m, text):
+    """A run folder, and its row in the compare's table.csv (the report reads the runs it lists)."""
     d = os.path.join(root, sc, plant, c)
     os.makedirs(d)
     with open(os.path.join(d, "metrics.json"), "w") as f:
         json.dump(m, f)
     with open(os.path.join(d, "scenario.yaml"), "w") as f:
         f.write(text)
+    table = os.path.join(root, "table.csv")
+    head = "" if os.path.exists(table) else ",".join(L.TABLE_COLUMNS) + "\n"
+    ok = "true" if m.get("complete") else "false"
+    with open(table, "a") as f:
+        f.write(head + f'{sc},{plant},{c},{ok},"{"ok" if m.get("complete") else "failed"}",{sc}/{plant}/{c}\n')
 
 
 def factorial_dir(root, obs_gain=0.1, break_cell=None):
@@ -727,6 +734,79 @@ def suite_dir(root, values, plants=("analytic", "mujoco")):
                 write_run(root, sc, p, c, m, f'name: "{sc}"\ndescription: "test scenario {sc}"\n')
 
 
+class CountsOnlyWhatHappened(unittest.TestCase):
+    """A run is failed only where its metrics.json says so: a listed run that is missing is an input
+    error (or, --partial, left out and said), never a failure that moves the verdict."""
+
+    VALUES = {f"test-{i:02d}": {"kanayama": 0.01, "ahftsmc": 0.02} for i in range(6)}
+
+    def setUp(self):
+        L.set_controllers(TODAY + [KANAYAMA])
+        L.MISSING.clear()
+        L.DROPPED.clear()
+        L._LOADED.clear()
+
+    def copy_without(self, t, runs):
+        d = os.path.join(t, "suite")
+        suite_dir(d, self.VALUES)
+        for r in runs:
+            shutil.rmtree(os.path.join(d, r))
+        return d
+
+    def test_a_missing_run_is_an_input_error_naming_it(self):
+        with tempfile.TemporaryDirectory() as t:
+            d = self.copy_without(t, ["test-01/analytic/kanayama", "test-03/analytic/kanayama"])
+            with self.assertRaises(L.InputError) as e:
+                L.load_compare(d)
+        self.assertIn("2 listed run(s) missing", str(e.exception))
+        self.assertIn("test-01/analytic/kanayama (no run folder)", str(e.exception))
+
+    def test_partial_leaves_out_and_says_so_and_the_verdict_stands(self):
+        with tempfile.TemporaryDirectory() as t:
+            # without the four kanayama runs on analytic a loose reading counted them failed and
+            # named ahftsmc best
+            d = self.copy_without(t, [f"test-0{i}/analytic/kanayama" for i in range(4)])
+            runs = L.load_compare(d, partial=True)
+            v = RS.verdicts(RS.tables(runs, "primary"), "m")
+        self.assertEqual(len(L.MISSING), 4)
+        self.assertEqual(v["analytic"]["best"], "kanayama")
+        self.assertEqual(v["analytic"]["scenarios"], 2)
+        self.assertEqual([sc for p, sc, _ in L.DROPPED], [f"test-0{i}" for i in range(4)])
+        text = "\n".join(R.missing_part())
+        self.assertIn("4 run(s) listed by their compare's table.csv are missing", text)
+        self.assertIn("analytic test-00 (no kanayama)", text)
+
+    def test_a_row_deleted_from_the_table_or_a_tampered_status_is_refused(self):
+        with tempfile.TemporaryDirectory() as t:
+            d = self.copy_without(t, [])
+            table = os.path.join(d, "table.csv")
+            with open(table) as f:
+                rows = f.read().splitlines()
+            with open(table, "w") as f:
+                f.write("\n".join(r for r in rows if "test-02,mujoco,ahftsmc" not in r) + "\n")
+            with self.assertRaises(L.InputError) as e:
+                L.load_compare(d)
+            self.assertIn("table.csv does not list", str(e.exception))
+            self.assertIn("test-02/mujoco/ahftsmc", str(e.exception))
+            with open(table, "w") as f:
+                f.write("\n".join(r.replace("test-04,analytic,kanayama,true", "test-04,analytic,kanayama,false")
+                                  for r in rows) + "\n")
+            L._LOADED.clear()
+            with self.assertRaises(L.InputError) as e:
+                L.load_compare(d)
+            self.assertIn("metrics.json says complete=True, table.csv says false", str(e.exception))
+
+    def test_not_a_compare_directory(self):
+        with tempfile.TemporaryDirectory() as t:
+            with self.assertRaises(L.InputError) as e:
+                L.load_compare(t)
+            self.assertIn("not a `wmr compare` directory", str(e.exception))
+            os.mkfifo(os.path.join(t, "table.csv"))  # never blocks
+            with self.assertRaises(L.InputError) as e:
+                L.load_compare(t)
+            self.assertIn("not a regular file", str(e.exception))
+
+
 class Suite(unittest.TestCase):
     """The verdict from a contrived test suite."""
 
@@ -818,16 +898,17 @@ class Suite(unittest.TestCase):
 
     def test_seeds_and_secondary_rankings(self):
         with tempfile.TemporaryDirectory() as t:
-            suite_dir(t, self.values(6))
+            suite = os.path.join(t, "suite")  # the seeds' suites beside it, as tools/run.sh writes them
+            suite_dir(suite, self.values(6))
             for s, flip in ((1, False), (2, True)):
                 vals = self.values(6)
                 if flip:
                     for sc in vals:
                         vals[sc]["ahftsmc"] = vals[sc]["kanayama"] / 2
                 suite_dir(os.path.join(t, f"x-seed{s}"), vals)
-            main = RS.verdicts(RS.tables(L.load_compare(t), "primary"), "m")
+            main = RS.verdicts(RS.tables(L.load_compare(suite), "primary"), "m")
             seeds = RS.seed_verdicts([os.path.join(t, "x-seed1"), os.path.join(t, "x-seed2")], "m")
-            runs = L.load_compare(t)
+            runs = L.load_compare(suite)
         self.assertEqual(seeds, {1: {"analytic": "kanayama", "mujoco": "kanayama"},
                                  2: {"analytic": "ahftsmc", "mujoco": "ahftsmc"}})
         self.assertIn("depends on the tuning seed: of seeds 1, 2, seed 2 makes ahftsmc best on analytic",

@@ -24,6 +24,7 @@ import numpy as np  # noqa: E402
 
 import figure_check  # noqa: E402
 import report_lib as L  # noqa: E402
+import tool_output  # noqa: E402
 
 DPI = 150
 ONE_COLUMN = 3.5  # in: one column of a two-column journal page
@@ -325,9 +326,10 @@ def save(fig, out_dir, stem):
     _declutter_insets(fig)
     DEFECTS.extend(f"{stem}: {d}" for d in figure_check.check(fig))
     png = os.path.join(out_dir, stem + ".png")
-    fig.savefig(png, dpi=DPI, metadata={"Software": None})
-    fig.savefig(os.path.join(out_dir, stem + ".pdf"),
-                metadata={"Creator": None, "Producer": None, "CreationDate": None, "ModDate": None})
+    # each file beside its target, then renamed: a reader never sees half a figure
+    tool_output.replace_with(png, lambda t: fig.savefig(t, format="png", dpi=DPI, metadata={"Software": None}), ".png")
+    tool_output.replace_with(os.path.join(out_dir, stem + ".pdf"), lambda t: fig.savefig(
+        t, format="pdf", metadata={"Creator": None, "Producer": None, "CreationDate": None, "ModDate": None}), ".pdf")
     plt.close(fig)
     return png
 

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Figures that mirror the paper's (Fig. 4-11) from a `wmr compare` directory.
 
-    /usr/bin/python3 tools/plots.py COMPARE_DIR [--out results/figures] [--wmr build/wmr]
+    /usr/bin/python3 tools/plots.py COMPARE_DIR --out FIGURES_DIR [--wmr build/wmr] [--force]
 
 For each scenario in COMPARE_DIR/<scenario>/<plant>/<controller>/timeseries.csv, one column per
 plant where the figure has time on its axis:
@@ -35,6 +35,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plot_style as S  # noqa: E402  (before pyplot: it selects the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 import report_lib as L  # noqa: E402
+import tool_output as O  # noqa: E402
 import wmr_list  # noqa: E402
 
 PLANTS = ("analytic", "mujoco")
@@ -493,21 +494,25 @@ def scenario_figures(sc_dir, scenario, out, lst):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("compare_dir")
-    ap.add_argument("--out", default=os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                                                  "results", "figures"))
+    ap.add_argument("--out", required=True,
+                    help="the folder of figures (made with wmr's marker; an existing one is written into with --force)")
     wmr_list.add_argument(ap)
+    O.add_force(ap)
     a = ap.parse_args()
+    O.output_folder("plots", a.out, a.force, a.wmr, create=False)
     if not os.path.isdir(a.compare_dir):
-        sys.exit(f"plots: {a.compare_dir} is not a directory (run `wmr compare ... --out DIR` first)")
-    os.makedirs(a.out, exist_ok=True)
+        O.fail("plots", f"{a.compare_dir} is not a directory (run `wmr compare ... --out DIR` first)")
+    scenarios = [sc for sc in sorted(os.listdir(a.compare_dir))
+                 if os.path.isdir(os.path.join(a.compare_dir, sc)) and not sc.startswith(".")]
+    if not scenarios:
+        O.fail("plots", f"no runs found under {a.compare_dir}")
+    a.out = O.output_folder("plots", a.out, a.force, a.wmr)
     lst = wmr_list.load(a.wmr)
     written = []
-    for scenario in sorted(os.listdir(a.compare_dir)):
-        d = os.path.join(a.compare_dir, scenario)
-        if os.path.isdir(d) and not scenario.startswith("."):
-            written += scenario_figures(d, scenario, a.out, lst)
+    for scenario in scenarios:
+        written += scenario_figures(os.path.join(a.compare_dir, scenario), scenario, a.out, lst)
     if not written:
-        sys.exit(f"plots: no runs found under {a.compare_dir}")
+        O.fail("plots", f"no runs found under {a.compare_dir}")
     print(f"plots: wrote {len(written)} figures (PDF and PNG) to {a.out}")
     S.exit_on_defects("plots")
 

@@ -5,7 +5,7 @@ lateral-guidance extension and a learning-rate sweep. Every number and conclusio
 from runs made here (thresholds in tools/report_lib.py); configuration values are read from
 each run's scenario.yaml.
 
-    /usr/bin/python3 tools/report_ahftsmc.py [--wmr build/wmr] [--out results/ahftsmc.md]
+    /usr/bin/python3 tools/report_ahftsmc.py --out results/ahftsmc.md [--wmr build/wmr] [--force]
         [--runs results/runs/ahftsmc-report]
 """
 import argparse
@@ -18,6 +18,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import report_lib as L  # noqa: E402
+import tool_output as O  # noqa: E402
 import wmr_list  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -261,14 +262,17 @@ def collect(wmr, runs):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     wmr_list.add_argument(ap)
-    ap.add_argument("--out", default=os.path.join(ROOT, "results", "ahftsmc.md"))
-    ap.add_argument("--runs", default=os.path.join(ROOT, "results", "runs", "ahftsmc-report"))
+    ap.add_argument("--out", required=True, help="the page to write, e.g. results/ahftsmc.md")
+    ap.add_argument("--runs", help="where its runs go (default: runs/ahftsmc-report beside --out)")
+    O.add_force(ap)
     a = ap.parse_args()
+    a.runs = a.runs or os.path.join(os.path.dirname(os.path.abspath(a.out)), "runs", "ahftsmc-report")
+    out = O.output_file("report_ahftsmc", a.out, a.force, a.wmr)
     lst = wmr_list.load(a.wmr)
     wmr_list.entry(lst, C)  # fails loudly if wmr no longer has the controller
     L.set_controllers(wmr_list.controllers(lst))
-    L.write_atomic(a.out, build(collect(a.wmr, a.runs)))
-    print(f"report: wrote {os.path.relpath(os.path.abspath(a.out), ROOT)}")
+    L.write_atomic(out, build(collect(a.wmr, a.runs)))
+    print(f"report: wrote {a.out}")
 
 
 if __name__ == "__main__":

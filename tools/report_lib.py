@@ -1,6 +1,7 @@
 """Shared, pure code of the report scripts: a reader for wmr's resolved scenario.yaml, the
 switching-function disclosure, computed statements (each with its threshold here), sweep
 statistics, and the factorial and sign-ablation tables. No I/O except the small loaders."""
+import csv
 import json
 import math
 import os
@@ -615,27 +616,115 @@ def sweep_headline(man, summary, bests=None):
 
 # ---------------------------------------------------------------- compare directories
 
-def load_compare(d):
-    """{(scenario, plant, controller): {"metrics": dict or None, "scn": dict or None}} from a
-    `wmr compare` directory's layout."""
-    runs = {}
+class InputError(Exception):
+    """A malformed, missing or inconsistent input of the report: the message names the folder and
+    the runs (tools/report.py ends with it, exit 2)."""
+
+
+# Runs a partial report goes on without (load_compare(..., partial=True)): [(compare dir, run, why)].
+MISSING = []
+# Scenarios the verdict left out for a missing run: [(plant, scenario, [controllers missing])].
+DROPPED = []
+_LOADED = {}
+TABLE_COLUMNS = ("scenario", "plant", "controller", "complete", "status", "dir")
+
+
+def _read_json(path):
+    import tool_output
+    with tool_output.open_regular(path) as f:
+        return json.load(f)
+
+
+def _table_rows(d):
+    """table.csv's rows, the compare's own list of its runs."""
+    import tool_output
+    path = os.path.join(d, "table.csv")
+    try:
+        with tool_output.open_regular(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except (OSError, ValueError, csv.Error) as e:
+        raise InputError(f"{d}: not a `wmr compare` directory: cannot read its table.csv ({e})")
+    if not rows or any(c not in rows[0] for c in TABLE_COLUMNS):
+        raise InputError(f"{path}: no runs, or not a `wmr compare` table (columns {', '.join(TABLE_COLUMNS)})")
+    return rows
+
+
+def _run_dirs(d):
+    """Every scenario/plant/controller folder on disk."""
+    out = set()
     for sc in sorted(os.listdir(d)):
         sd = os.path.join(d, sc)
-        if not os.path.isdir(sd) or sc.startswith("."):
+        if sc.startswith(".") or not os.path.isdir(sd):
             continue
         for p in sorted(os.listdir(sd)):
             pd = os.path.join(sd, p)
-            if not os.path.isdir(pd):
-                continue
-            for c in sorted(os.listdir(pd)):
-                cd = os.path.join(pd, c)
-                if not os.path.isdir(cd):
-                    continue
-                mp, yp = os.path.join(cd, "metrics.json"), os.path.join(cd, "scenario.yaml")
-                m = json.load(open(mp)) if os.path.exists(mp) else None
-                s = load_yaml(yp) if os.path.exists(yp) else None
-                runs[(sc, p, c)] = {"metrics": m, "scn": s, "dir": cd}
+            if os.path.isdir(pd):
+                out.update((sc, p, c) for c in sorted(os.listdir(pd)) if os.path.isdir(os.path.join(pd, c)))
+    return out
+
+
+def _load_run(d, row):
+    """(key, run or None, why it is missing)."""
+    parts = tuple(row["dir"].split("/"))
+    if len(parts) != 3:
+        raise InputError(f"{d}/table.csv: run {row['scenario']}/{row['plant']}/{row['controller']}: dir "
+                         f"{row['dir']!r} is not scenario/plant/controller")
+    if row["status"].startswith("not run"):
+        return parts, None, row["status"]
+    cd = os.path.join(d, *parts)
+    try:
+        m = _read_json(os.path.join(cd, "metrics.json"))
+    except FileNotFoundError:
+        return parts, None, "no metrics.json" if os.path.isdir(cd) else "no run folder"
+    except (OSError, ValueError) as e:
+        return parts, None, f"metrics.json unreadable ({e})"
+    if not isinstance(m, dict) or not isinstance(m.get("complete"), bool):
+        return parts, None, "metrics.json has no 'complete'"
+    if m["complete"] != (row["complete"] == "true"):
+        raise InputError(f"{cd}: metrics.json says complete={m['complete']}, table.csv says {row['complete']}: "
+                         "the copy is inconsistent")
+    yp = os.path.join(cd, "scenario.yaml")
+    s = load_yaml(yp) if os.path.exists(yp) else None
+    return parts, {"metrics": m, "scn": s, "dir": cd}, ""
+
+
+def load_compare(d, partial=None):
+    """{(scenario, plant, controller): {"metrics": dict, "scn": dict or None, "dir"}} of a `wmr
+    compare` directory: the runs its table.csv lists, each with its metrics.json. A listed run
+    without a readable metrics.json, or a run folder table.csv does not list, is an InputError
+    naming them; with partial (default: PARTIAL) a missing run is left out and recorded in
+    MISSING, never counted as failed. A run failed only where its metrics.json says so."""
+    partial = PARTIAL if partial is None else partial
+    key = (os.path.abspath(d), partial)
+    if CACHE and key in _LOADED:
+        return _LOADED[key]
+    if not os.path.isdir(d):
+        raise InputError(f"{d}: not a directory (a `wmr compare --out` directory)")
+    runs, missing = {}, []
+    for row in _table_rows(d):
+        parts, run, why = _load_run(d, row)
+        if run is None:
+            missing.append(("/".join(parts), why))
+        else:
+            runs[parts] = run
+    unlisted = sorted(_run_dirs(d) - set(runs) - {tuple(m.split("/")) for m, _ in missing})
+    if unlisted:
+        raise InputError(f"{d}: run folders table.csv does not list (an edited table?): "
+                         + ", ".join("/".join(u) for u in unlisted))
+    if missing and not partial:
+        raise InputError(f"{d}: {len(missing)} listed run(s) missing or unreadable: "
+                         + "; ".join(f"{r} ({why})" for r, why in missing)
+                         + " (an incomplete copy? `--partial` reports without them, and says so)")
+    if CACHE:  # each input read once: what was checked is what the report uses
+        _LOADED[key] = runs
+        MISSING.extend((d, r, why) for r, why in missing)
+    elif missing:
+        MISSING.extend(x for x in ((d, r, why) for r, why in missing) if x not in MISSING)
     return runs
+
+
+PARTIAL = False  # tools/report.py --partial
+CACHE = False  # tools/report.py: every compare directory read once
 
 
 # ---------------------------------------------------------------- factorial
@@ -857,8 +946,5 @@ def sign_statements(rows):
 
 
 def write_atomic(path, text):
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
+    import tool_output
+    tool_output.write_text(path, text)

@@ -18,7 +18,6 @@ with an incomplete run ranks after every complete one.
 """
 import argparse
 import csv
-import json
 import math
 import os
 import sys
@@ -37,24 +36,18 @@ PLANTS = ("analytic", "mujoco")
 def _csv(path):
     if not os.path.exists(path):
         return []
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+    import tool_output
+    try:
+        with tool_output.open_regular(path, newline="") as f:
+            return list(csv.DictReader(f))
+    except (OSError, ValueError, csv.Error) as e:
+        raise L.InputError(f"{path}: cannot read it ({e})")
 
 
 def load(d):
-    """Runs {(scenario, plant, controller): {"metrics", "scn"}} and the two gap tables."""
-    runs = {}
-    for sc in sorted(os.listdir(d)):
-        for p in PLANTS:
-            pd = os.path.join(d, sc, p)
-            if not os.path.isdir(pd):
-                continue
-            for c in sorted(os.listdir(pd)):
-                cd = os.path.join(pd, c)
-                mp, yp = os.path.join(cd, "metrics.json"), os.path.join(cd, "scenario.yaml")
-                if os.path.exists(mp) and os.path.exists(yp):
-                    with open(mp) as f:
-                        runs[(sc, p, c)] = {"metrics": json.load(f), "scn": L.load_yaml(yp)}
+    """Runs {(scenario, plant, controller): {"metrics", "scn"}} of the two plants (the runs
+    table.csv lists: report_lib.load_compare) and the two gap tables."""
+    runs = {k: r for k, r in L.load_compare(d).items() if k[1] in PLANTS and r["scn"] is not None}
     return runs, _csv(os.path.join(d, "gap.csv")), _csv(os.path.join(d, "gap-offset.csv"))
 
 
@@ -328,7 +321,11 @@ def main():
     lst = wmr_list.load(a.wmr)
     L.set_controllers(wmr_list.controllers(lst))
     names = [c["name"] for c in wmr_list.controllers(lst)]
-    print("\n".join(section(a.compare_dir, names)))
+    try:
+        print("\n".join(section(a.compare_dir, names)))
+    except L.InputError as e:
+        print(f"report_robots: {e}", file=sys.stderr)
+        sys.exit(2)
 
 
 if __name__ == "__main__":

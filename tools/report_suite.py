@@ -25,7 +25,21 @@ def tables(runs, key):
             out.setdefault(p, {}).setdefault(sc, {})[c] = St.outcome(ok, L.index(m, key) if ok else None)
         except ValueError as e:
             raise ValueError(f"{sc}/{p}/{c}: {L.label_of(key)}: {e} (does the run end before the index starts?)")
-    return out
+    return complete_scenarios(out)
+
+
+def complete_scenarios(by_plant):
+    """A scenario lacking a controller's run (a partial report's missing run) would rank it as
+    failed there: such scenarios are left out of that plant's table, and said (L.DROPPED)."""
+    for p, table in by_plant.items():
+        every = {c for v in table.values() for c in v}
+        for sc in sorted(table):
+            lack = sorted(every - set(table[sc]), key=L.order_key)
+            if lack:
+                del table[sc]
+                if (p, sc, lack) not in L.DROPPED:
+                    L.DROPPED.append((p, sc, lack))
+    return by_plant
 
 
 def plant_verdict(table, unit):

@@ -155,15 +155,17 @@ def draw(record, out_dir, lst=None):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--record", default=os.path.join(ROOT, "configs", "tuning", "record.json"))
-    ap.add_argument("--out", help="also draw the figure into this folder")
+    ap.add_argument("--out", help="also draw the figure into this folder of figures (an existing one needs --force)")
+    ap.add_argument("--force", action="store_true", help="write into an existing folder of figures")
     ap.add_argument("--wmr", default=os.path.join(ROOT, "build", "wmr"), help="for the controllers' colours")
     a = ap.parse_args()
     with open(a.record) as f:
         record = json.load(f)
     print("\n".join(section(record, "figures")))
     if a.out:
+        import tool_output
         import wmr_list
-        draw(record, a.out, wmr_list.load(a.wmr))
+        draw(record, tool_output.output_folder("report_tuning", a.out, a.force, a.wmr), wmr_list.load(a.wmr))
         PS.exit_on_defects("report_tuning")
 
 

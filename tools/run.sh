@@ -54,15 +54,17 @@ for nd in noise-delay noise-delay-extended noise-delay-observer; do
   "$wmr" sweep "configs/sweeps/$nd.yaml" --out "results/runs/sweep-$nd" > /dev/null || [ $? -eq 1 ]
 done
 # the scripts read the controllers (order, colours) from `$wmr list --json`
-/usr/bin/python3 tools/plots.py "$runs" --out results/figures --wmr "$wmr"
+/usr/bin/python3 tools/plots.py "$runs" --out results/figures --wmr "$wmr" --force
 /usr/bin/python3 tools/sweep_plots.py results/runs/sweep-paper-robustness --out results/figures/robustness-boxplots.png \
-  --wmr "$wmr"
-/usr/bin/python3 tools/report.py "$runs" --wmr "$wmr" --sweep results/runs/sweep-paper-robustness \
+  --wmr "$wmr" --force
+# --force: the committed report, its figures and the README's verdict line are this job's outputs
+/usr/bin/python3 tools/report.py "$runs" --wmr "$wmr" --out results/README.md --readme README.md --force \
+  --sweep results/runs/sweep-paper-robustness \
   --factorial results/runs/factorial --sign results/runs/sign \
   --noise results/runs/sweep-noise-delay results/runs/sweep-noise-delay-extended results/runs/sweep-noise-delay-observer \
   --suite results/runs/test-suite ${seed_suites[@]:+--suite-seeds "${seed_suites[@]}"} --suite-cells "${cell_suites[@]}" \
   --robots results/runs/robots
-/usr/bin/python3 tools/report_ahftsmc.py --wmr "$wmr"
+/usr/bin/python3 tools/report_ahftsmc.py --wmr "$wmr" --out results/ahftsmc.md --force
 echo
 echo "Report:  $here/results/README.md (figures in results/figures/, controller detail in results/ahftsmc.md)"
 echo "Runs:    $here/$runs/<scenario>/<plant>/<controller>/{timeseries.csv,metrics.json,scenario.yaml}"

@@ -4,7 +4,7 @@ column per plant, one box per controller. Boxes are over complete runs; each fai
 marked at the top of its controller's column (x), and each plant's column says once which runs
 it leaves out, so a controller that fails is not drawn as a tight box.
 
-    /usr/bin/python3 tools/sweep_plots.py SWEEP_DIR [--out FILE.png] [--wmr build/wmr]
+    /usr/bin/python3 tools/sweep_plots.py SWEEP_DIR [--out FILE.png] [--wmr build/wmr] [--force]
 
 writes FILE.png (150 dpi) and FILE.pdf (default SWEEP_DIR/boxplots.*), two columns wide (one
 for one plant) in tools/plot_style.py's style and checked by tools/figure_check.py (exit 1 on a
@@ -18,6 +18,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import report_lib as L  # noqa: E402
+import tool_output as O  # noqa: E402
 import wmr_list  # noqa: E402
 
 PANELS = (("primary", "primary index [m]"), ("position", "position RMSE [m]"), ("heading", "heading RMSE [rad]"))
@@ -132,22 +133,31 @@ def plot(lines, name, out, styles):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("sweep_dir")
-    ap.add_argument("--out")
+    ap.add_argument("--out", help="the figure, FILE.png beside FILE.pdf (default: boxplots.png in the sweep's folder)")
     wmr_list.add_argument(ap)
+    O.add_force(ap)
     a = ap.parse_args()
+    out = a.out or os.path.join(a.sweep_dir, "boxplots.png")
+    stem = os.path.splitext(out)[0]
+    for f in (stem + ".png", stem + ".pdf"):  # both files the figure writes
+        O.output_file("sweep_plots", f, a.force, a.wmr)
     path = os.path.join(a.sweep_dir, "results.jsonl")
-    if not os.path.exists(path):
-        sys.exit(f"sweep_plots: no {path}")
-    with open(path) as f:
-        lines = [json.loads(x) for x in f if x.strip()]
+    text = O.read_input("sweep_plots", path, "sweep results")
+    lines = []
+    for n, x in enumerate(text.splitlines(), 1):
+        if not x.strip():
+            continue
+        try:
+            lines.append(json.loads(x))
+        except ValueError as e:
+            O.fail("sweep_plots", f"{path}:{n}: not a JSON line ({e}): a torn or edited results.jsonl")
     if not lines:
-        sys.exit(f"sweep_plots: {path} is empty")
+        O.fail("sweep_plots", f"{path} is empty")
     lst = wmr_list.load(a.wmr)
     L.set_controllers(wmr_list.controllers(lst))
-    out = a.out or os.path.join(a.sweep_dir, "boxplots.png")
     import plot_style as S
-    plot(lines, lines[0].get("sweep", "sweep"), out, S.controller_styles(lst))
-    print(f"sweep_plots: wrote {out} and its PDF")
+    plot(lines, lines[0].get("sweep", "sweep"), stem + ".png", S.controller_styles(lst))
+    print(f"sweep_plots: wrote {stem}.png and its PDF")
     S.exit_on_defects("sweep_plots")
 
 

@@ -31,6 +31,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import report_lib  # noqa: E402
+import tool_output as O  # noqa: E402
 import tune_search as S  # noqa: E402
 import wmr_list  # noqa: E402
 
@@ -726,7 +727,8 @@ def tune_only(a, lst, seeds):
     cells = benchmark(lst)
     head = [f"# Benchmark entries tuned by tools/tune.py --controllers {','.join(only)} (seeds "
             f"{','.join(map(str, seeds))}): " + ", ".join(f"{c} {r['best']:.5g} m (seed {r['seed']})" for c, r in bench.items())]
-    write_files({os.path.abspath(a.out): overlay_file(head, {c: cells[c] for c in bench}, bench, lst)})
+    text = overlay_file(head, {c: cells[c] for c in bench}, bench, lst)
+    O.write_text(O.output_file("tune", a.out, a.force, a.wmr), text)  # checked again: it may have appeared
     print(f"tune: wrote {a.out}")
     return 0
 
@@ -738,12 +740,15 @@ def main():
     ap.add_argument("--seeds", default="1,2,3", help="tuning seeds: every cell the first, the benchmark entries all")
     ap.add_argument("--check", action="store_true", help="100 local samples around every committed gain set")
     ap.add_argument("--controllers", help="tune only these controllers' benchmark entries into --out")
-    ap.add_argument("--out", help="with --controllers: the overlay file to write")
+    ap.add_argument("--out", help="with --controllers: the overlay file to write (an existing file needs --force)")
+    O.add_force(ap)
     ap.add_argument("--show", action="store_true", help="print the plan derived from `wmr list`, run nothing")
     ap.add_argument("--journal", help="append each finished search to this file; a rerun resumes from it")
     ap.add_argument("--from-record", action="store_true", help="write the configs from record.json, run nothing")
     ap.add_argument("--scale", type=float, default=1.0, help="multiply the budget per gain (the record says so)")
     a = ap.parse_args()
+    # the workers import the module of the build the binary belongs to
+    os.environ.setdefault("WMR_PYTHON", os.path.join(os.path.dirname(os.path.abspath(a.wmr)), "python"))
     if not a.scale > 0:
         ap.error("--scale must be > 0")
     S.scale_budget(a.scale)
@@ -761,6 +766,7 @@ def main():
     if a.controllers:
         if not a.out:
             ap.error("--controllers needs --out FILE")
+        O.output_file("tune", a.out, a.force, a.wmr)  # refused before any search, as the CLI does
         return tune_only(a, lst, seeds)
     tune_all(a, lst, seeds)
     return 0
