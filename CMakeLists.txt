@@ -60,6 +60,7 @@ add_library(wmr_core STATIC
   src/core/runner.cc
   src/core/scenario_yaml.cc
   src/core/sensors.cc
+  src/core/stages.cc
   src/core/sweep_yaml.cc
   src/core/yaml_archive.cc
   src/core/yaml_text.cc

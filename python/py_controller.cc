@@ -12,6 +12,7 @@
 
 #include "controller_registry.h"
 #include "plant.h"
+#include "stages.h"
 
 namespace wmrpy {
 
@@ -45,8 +46,8 @@ std::vector<std::string> CheckedLogNames(const py::handle& columns, const std::s
     names.push_back(n.cast<std::string>());
   }
   std::set<std::string> seen(wmr::BaseColumns().begin(), wmr::BaseColumns().end());
-  std::set<std::string> runner(wmr::kSensorColumns.begin(), wmr::kSensorColumns.end());
-  runner.insert(wmr::kActuatorColumns.begin(), wmr::kActuatorColumns.end());
+  const std::vector<std::string> stage_cols = wmr::StageColumns();
+  std::set<std::string> runner(stage_cols.begin(), stage_cols.end());
   for (const auto& n : names) {
     if (!GoodName(n)) throw py::value_error(who + ": log column '" + n + "' must be letters, digits, _ - . +");
     if (runner.count(n))

@@ -2,12 +2,14 @@
 // validation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
 #include "actuator.h"
 #include "runner.h"
 #include "sensors.h"
+#include "stages.h"
 #include "test_support.h"
 
 namespace wmr {
@@ -81,6 +83,25 @@ TEST(Noise, TheControllerSeesTheMeasurementAndTheMetricsTheTruth) {
 TEST(Noise, OffLeavesTheColumnsAsTheyWere) {
   const RunResult r = RunAnalytic(Paper("line", {"time.duration=1", "sensors.seed=5", "actuation.delay=0"}));
   for (const char* c : {"x_meas", "omega_meas", "tau_r_act"}) EXPECT_TRUE(r.Column(c).empty()) << c;
+}
+
+TEST(Stages, OnlyTheStagesTheScenarioTurnsOnRunInTheListsOrder) {
+  const Scenario off = Paper("line", {});
+  const Stages none = MakeStages(off, off.time.control_period, off.time.physics_step);
+  EXPECT_TRUE(none.sensing.empty());
+  EXPECT_TRUE(none.actuation.empty());
+  const Scenario on = Paper("line", {"sensors.position_std=0.01", "actuation.delay=0.004"});
+  const Stages both = MakeStages(on, on.time.control_period, on.time.physics_step);
+  ASSERT_EQ(both.sensing.size(), 1u);
+  ASSERT_EQ(both.actuation.size(), 1u);
+  // the run's columns after the plant's are the stages', sensing first
+  const RunResult r = RunAnalytic(Paper("line", {"time.duration=1", "sensors.position_std=0.01", "actuation.delay=0.004"}));
+  std::vector<std::string> tail(r.columns.end() - 8, r.columns.end()), want = both.sensing[0]->Columns();
+  want.insert(want.end(), both.actuation[0]->Columns().begin(), both.actuation[0]->Columns().end());
+  EXPECT_EQ(tail, want);
+  // every stage's columns are reserved
+  const std::vector<std::string> all = StageColumns();
+  for (const auto& c : want) EXPECT_NE(std::find(all.begin(), all.end(), c), all.end()) << c;
 }
 
 TEST(Encoders, SpeedsComeFromWholeTicksOverTheControlPeriod) {

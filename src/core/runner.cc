@@ -8,13 +8,12 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "actuator.h"
 #include "disturbance.h"
 #include "guidance.h"
 #include "mathutil.h"
 #include "observer.h"
 #include "reference.h"
-#include "sensors.h"
+#include "stages.h"
 
 namespace wmr {
 
@@ -146,8 +145,8 @@ class ClosedLoop {
         n_ctrl_(StepRatio(s.time.control_period, dt_)), n_log_(StepRatio(s.time.log_period, dt_)),
         tau_(n_ctrl_ * dt_), reference_(s.reference), disturbance_(s.disturbances), observer_(s.observer),
         metrics_(s.metrics.settling_band), window_(s.metrics.settling_band),
-        window_k_(std::lround(s.metrics.window_start / dt_)), sensing_(s.sensors.On()),
-        sensors_(s.sensors, s.robot, tau_), actuating_(s.actuation.On()), actuator_(s.actuation, dt_) {}
+        window_k_(std::lround(s.metrics.window_start / dt_)), stages_(MakeStages(s, tau_, dt_)),
+        sensing_(!stages_.sensing.empty()) {}
 
   void Start() {
     wall0_ = std::chrono::steady_clock::now();
@@ -211,9 +210,10 @@ class ClosedLoop {
     n_plant_cols_ = plant_cols.size();
     res_.columns.insert(res_.columns.end(), ctrl_cols.begin(), ctrl_cols.end());
     res_.columns.insert(res_.columns.end(), plant_cols.begin(), plant_cols.end());
-    // only when on, so a default log keeps its columns
-    if (sensing_) res_.columns.insert(res_.columns.end(), kSensorColumns.begin(), kSensorColumns.end());
-    if (actuating_) res_.columns.insert(res_.columns.end(), kActuatorColumns.begin(), kActuatorColumns.end());
+    // a stage exists only when on, so a default log keeps its columns
+    for (const auto& st : stages_.sensing) res_.columns.insert(res_.columns.end(), st->Columns().begin(), st->Columns().end());
+    for (const auto& st : stages_.actuation)
+      res_.columns.insert(res_.columns.end(), st->Columns().begin(), st->Columns().end());
     n_cols_ = res_.columns.size();
     // in memory: the whole log reserved up front (bounded: a longer one grows); with a sink, one chunk
     const std::size_t total_rows = static_cast<std::size_t>(n_steps_ / n_log_ + 1);
@@ -238,9 +238,10 @@ class ClosedLoop {
 
   // The rest of step k once its inputs are held; false when the run ends here.
   bool EndStep(long k) {
-    if (actuating_) at_wheels_ = actuator_.Step(applied_);
+    at_wheels_ = applied_;
+    for (const auto& st : stages_.actuation) at_wheels_ = st->Step(at_wheels_, StageCtx());
     if (observe_applied_) {  // the oracle: the torque that acts over this control period (observer.h)
-      observer_.Update(s_.robot, sensing_ ? meas_ : x_, FromWheels(actuating_ ? at_wheels_ : applied_), tau_);
+      observer_.Update(s_.robot, Seen(), FromWheels(at_wheels_), tau_);
       observe_applied_ = false;
     }
     const Vec3 d = disturbance_.At(t_);
@@ -250,7 +251,7 @@ class ClosedLoop {
     if (k == n_steps_) return false;
     metrics_.Add(t_, dt_, e_, applied_, saturated_);
     if (res_.has_window && k >= window_k_) window_.Add(t_, dt_, e_, applied_, saturated_);
-    plant_.Step(actuating_ ? at_wheels_ : applied_, d, dt_);
+    plant_.Step(at_wheels_, d, dt_);
     if (std::string f = plant_.Failure(); !f.empty()) return Fail(f, t_ + dt_);
     return true;
   }
@@ -259,8 +260,12 @@ class ClosedLoop {
   // reference, and the estimate from before this step's update (the observer starts from the
   // first measurement).
   void PrepareControl() {
-    if (sensing_) meas_ = sensors_.Read(x_, plant_.WheelAngles());
-    const State& m = sensing_ ? meas_ : x_;
+    if (sensing_) {
+      meas_ = x_;
+      const StageContext ctx = StageCtx();
+      for (const auto& st : stages_.sensing) meas_ = st->Read(meas_, ctx);
+    }
+    const State& m = Seen();
     if (!observer_started_) observer_.Reset(m);
     observer_started_ = true;
     context_.t = t_;
@@ -286,7 +291,7 @@ class ClosedLoop {
     const Inputs u_applied = FromWheels(applied_);
     controller_.Applied(u_applied);
     if (s_.observer.input == FtdoInput::kApplied) observe_applied_ = true;  // once the actuator has stepped
-    else observer_.Update(s_.robot, sensing_ ? meas_ : x_, u_applied, tau_);
+    else observer_.Update(s_.robot, Seen(), u_applied, tau_);
     return true;
   }
   // False (the run stops, the row dropped) when the controller logs other than its columns.
@@ -309,14 +314,20 @@ class ClosedLoop {
     }
     plant_.ExtraValues(in.step.disturbance, row + n_ctrl_cols_);
     row += n_ctrl_cols_ + n_plant_cols_;
-    if (sensing_)
-      for (const double v : {meas_.x, meas_.y, meas_.theta, meas_.xdot, meas_.ydot, meas_.thetadot}) *row++ = v;
-    if (actuating_) {
-      *row++ = at_wheels_.right;
-      *row++ = at_wheels_.left;
+    for (const auto& st : stages_.sensing) {
+      st->Log(row);
+      row += st->Columns().size();
+    }
+    for (const auto& st : stages_.actuation) {
+      st->Log(row);
+      row += st->Columns().size();
     }
     return true;
   }
+
+  // What the controller and the FTDO see: the sensing stages' last reading, or the truth.
+  const State& Seen() const { return sensing_ ? meas_ : x_; }
+  StageContext StageCtx() const { return {t_, x_, plant_.WheelAngles()}; }
 
   bool Fail(const std::string& why, double t) {
     res_.complete = false;
@@ -361,12 +372,10 @@ class ClosedLoop {
   Vec3 dhat_used_{0, 0, 0};
   bool observer_started_ = false;
   bool observe_applied_ = false;  // observer.input applied: update after the actuator's step
-  const bool sensing_;
-  Sensors sensors_;
+  Stages stages_;         // between controller and plant (stages.h), in order
+  const bool sensing_;    // a sensing stage is on: the controller sees meas_, not the truth
   State meas_;            // what the controller saw last
-  const bool actuating_;
-  Actuator actuator_;
-  WheelTorques at_wheels_;  // after the actuator (actuation.h)
+  WheelTorques at_wheels_;  // after the actuation stages (the held torques without one)
 };
 
 }  // namespace

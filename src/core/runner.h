@@ -8,12 +8,12 @@
 //                                buffer is handed over every kSinkChunk rows, so a long run
 //                                needs constant memory
 // The disturbance is evaluated at the start of each physics step and held over it.
-// Idealisations, off by default: with `sensors:` the controller and the FTDO see a noisy
-// measurement (sensors.h) taken at each control step, while the checks, the metrics and the
-// base columns stay on the true state; with `actuation:` the saturated command reaches the
-// wheels through a delay, a motor lag and a rate limit (actuator.h), and the controller, the
-// observer and the metrics (effort, chattering) keep the command. Columns x_meas .. omega_meas
-// and tau_r_act, tau_l_act follow the plant's only when the feature is on.
+// Idealisations, off by default, are the stages between controller and plant (stages.h), run
+// in order: sensing (`sensors:`: what the controller and the FTDO see, while the checks, the
+// metrics and the base columns stay on the true state) and actuation (`actuation:`: delay,
+// motor lag, rate limit between the saturated command and the wheels, while the controller, the
+// observer and the metrics keep the command). A stage's columns follow the plant's only when it
+// is on.
 #pragma once
 
 #include <limits>
@@ -48,13 +48,8 @@ struct RunResult {
   std::vector<double> Column(const std::string& name) const;
 };
 
-// The base column contract of timeseries.csv (controller and plant columns follow).
+// The base column contract of timeseries.csv (controller, plant and stage columns follow).
 const std::vector<std::string>& BaseColumns();
-// The columns that follow the plant's when `sensors:` (the measurement) or `actuation:` (the
-// torques at the wheels) is on.
-inline const std::vector<std::string> kSensorColumns = {"x_meas", "y_meas", "theta_meas",
-                                                        "vx_meas", "vy_meas", "omega_meas"};
-inline const std::vector<std::string> kActuatorColumns = {"tau_r_act", "tau_l_act"};
 
 // Called once per physics step (before the step), for recorders that need more than the log:
 // the video renderer. It must not change the simulation.

@@ -1,0 +1,87 @@
+#include "stages.h"
+
+#include "actuator.h"
+#include "sensors.h"
+
+namespace wmr {
+
+namespace {
+
+// sensors: noise and encoders on the state the controller sees (sensors.h).
+class NoisySensors final : public SensingStage {
+ public:
+  NoisySensors(const Scenario& s, double control_period) : sensors_(s.sensors, s.robot, control_period) {}
+  static const std::vector<std::string>& Names() {
+    static const std::vector<std::string> n = {"x_meas", "y_meas", "theta_meas", "vx_meas", "vy_meas", "omega_meas"};
+    return n;
+  }
+  const std::vector<std::string>& Columns() const override { return Names(); }
+  State Read(const State& in, const StageContext& ctx) override { return last_ = sensors_.Read(in, ctx.wheel_angles); }
+  void Log(double* out) const override {
+    for (const double v : {last_.x, last_.y, last_.theta, last_.xdot, last_.ydot, last_.thetadot}) *out++ = v;
+  }
+
+ private:
+  Sensors sensors_;
+  State last_;
+};
+
+// actuation: delay, motor lag and rate limit between the command and the wheels (actuator.h).
+class DelayLagRate final : public ActuationStage {
+ public:
+  DelayLagRate(const Scenario& s, double physics_step) : actuator_(s.actuation, physics_step) {}
+  static const std::vector<std::string>& Names() {
+    static const std::vector<std::string> n = {"tau_r_act", "tau_l_act"};
+    return n;
+  }
+  const std::vector<std::string>& Columns() const override { return Names(); }
+  WheelTorques Step(const WheelTorques& in, const StageContext&) override { return last_ = actuator_.Step(in); }
+  void Log(double* out) const override {
+    out[0] = last_.right;
+    out[1] = last_.left;
+  }
+
+ private:
+  Actuator actuator_;
+  WheelTorques last_;
+};
+
+// The one list of stages, in the order the loop runs them: each makes its stage when the
+// scenario turns it on (nullptr otherwise).
+struct StageEntry {
+  const std::vector<std::string>& (*columns)();
+  std::unique_ptr<SensingStage> (*sensing)(const Scenario&, double control_period);
+  std::unique_ptr<ActuationStage> (*actuation)(const Scenario&, double physics_step);
+};
+const StageEntry kStageList[] = {
+    {NoisySensors::Names,
+     [](const Scenario& s, double tau) -> std::unique_ptr<SensingStage> {
+       return s.sensors.On() ? std::make_unique<NoisySensors>(s, tau) : nullptr;
+     },
+     nullptr},
+    {DelayLagRate::Names, nullptr,
+     [](const Scenario& s, double dt) -> std::unique_ptr<ActuationStage> {
+       return s.actuation.On() ? std::make_unique<DelayLagRate>(s, dt) : nullptr;
+     }},
+};
+
+}  // namespace
+
+Stages MakeStages(const Scenario& s, double control_period, double physics_step) {
+  Stages out;
+  for (const auto& e : kStageList) {
+    if (e.sensing)
+      if (auto st = e.sensing(s, control_period)) out.sensing.push_back(std::move(st));
+    if (e.actuation)
+      if (auto st = e.actuation(s, physics_step)) out.actuation.push_back(std::move(st));
+  }
+  return out;
+}
+
+std::vector<std::string> StageColumns() {
+  std::vector<std::string> all;
+  for (const auto& e : kStageList) all.insert(all.end(), e.columns().begin(), e.columns().end());
+  return all;
+}
+
+}  // namespace wmr
