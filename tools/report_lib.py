@@ -7,6 +7,8 @@ import math
 import os
 import re
 
+import yaml
+
 import report_stats as St  # noqa: E402  (it imports this module back: used at call time only)
 
 AXES = ("x", "y", "theta")
@@ -42,99 +44,49 @@ INDICES = (("primary", "primary index", "m"), ("position", "whole-run position R
 SECONDARY = INDICES[1:]
 
 
-# ---------------------------------------------------------------- scenario.yaml (wmr's subset)
+# ---------------------------------------------------------------- scenario.yaml
 
-def _strip_comment(s):
-    q = False
-    for i, ch in enumerate(s):
-        if ch == '"' and (i == 0 or s[i - 1] != "\\"):
-            q = not q
-        elif ch == "#" and not q and (i == 0 or s[i - 1] in " \t"):
-            return s[:i].rstrip()
-    return s.rstrip()
+class Yaml12Loader(yaml.SafeLoader):
+    """YAML 1.2's core schema, as yaml-cpp (and so wmr) reads a scenario: 1e-06 is a number,
+    010 is ten, and yes, on and 2026-12-24 are strings (YAML 1.1, PyYAML's default, differs)."""
 
 
-def _scalar(s):
-    s = s.strip()
-    if s == "" or s in ("~", "null"):
-        return None
-    if s.startswith('"'):
-        return json.loads(s)
-    if s.startswith("'") and s.endswith("'"):
-        return s[1:-1].replace("''", "'")
-    if s.startswith("[") and s.endswith("]"):
-        inner = s[1:-1].strip()
-        return [_scalar(p) for p in inner.split(",")] if inner else []
-    if s in ("true", "false"):
-        return s == "true"
-    low = s.lower()
-    if low in (".inf", "+.inf"):
-        return math.inf
-    if low == "-.inf":
-        return -math.inf
-    if low == ".nan":
-        return math.nan
+def _yaml12_int(loader, node):
+    v = loader.construct_scalar(node)
+    sign, body = (-1, v[1:]) if v[0] == "-" else (1, v[1:] if v[0] == "+" else v)
+    return sign * (int(body, 0) if body[:2] in ("0o", "0x") else int(body, 10))
+
+
+Yaml12Loader.yaml_implicit_resolvers = {}
+for _tag, _re, _first in (
+        ("null", r"^(?:~|null|Null|NULL|)$", ["~", "n", "N", ""]),
+        ("bool", r"^(?:true|True|TRUE|false|False|FALSE)$", list("tTfF")),
+        ("int", r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$", list("-+0123456789")),
+        ("float", r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)"
+                  r"|\.(?:nan|NaN|NAN))$", list("-+0123456789."))):
+    Yaml12Loader.add_implicit_resolver("tag:yaml.org,2002:" + _tag, re.compile(_re), _first)
+Yaml12Loader.add_constructor("tag:yaml.org,2002:int", _yaml12_int)
+
+
+def parse_yaml(text, name="scenario.yaml"):
+    """A scenario as wmr writes it (PyYAML, YAML 1.2's core schema); {} for an empty text.
+    Raises InputError naming `name` and the line of a malformed one."""
     try:
-        return int(s)
-    except ValueError:
-        pass
-    try:
-        return float(s)
-    except ValueError:
-        return s
-
-
-def parse_yaml(text):
-    """Block mappings, block lists ('- '), plain/quoted scalars and flow lists of scalars: the
-    subset wmr's EmitScenario writes."""
-    lines = []
-    for raw in text.splitlines():
-        body = _strip_comment(raw)
-        if not body.strip():
-            continue
-        ind = len(body) - len(body.lstrip(" "))
-        lines.append([ind, body.strip()])
-
-    def block(i, ind):
-        if lines[i][1].startswith("- ") or lines[i][1] == "-":
-            out = []
-            while i < len(lines) and lines[i][0] == ind and (lines[i][1].startswith("- ") or lines[i][1] == "-"):
-                rest = lines[i][1][2:].strip()
-                if re.match(r"^[^\"'\[{][^:]*:(\s|$)", rest):
-                    lines[i] = [ind + 2, rest]
-                    v, i = block(i, ind + 2)
-                elif rest == "":
-                    v, i = block(i + 1, lines[i + 1][0])
-                else:
-                    v, i = _scalar(rest), i + 1
-                out.append(v)
-            return out, i
-        out = {}
-        while i < len(lines) and lines[i][0] == ind:
-            m = re.match(r"^([^:]+?):(?:\s+(.*))?$", lines[i][1])
-            if not m:
-                raise ValueError(f"scenario.yaml: cannot read line {lines[i][1]!r}")
-            key, rest = m.group(1).strip(), (m.group(2) or "").strip()
-            i += 1
-            if rest:
-                out[key] = _scalar(rest)
-            elif i < len(lines) and (lines[i][0] > ind or (lines[i][0] == ind and lines[i][1].startswith("-"))):
-                out[key], i = block(i, lines[i][0])
-            else:
-                out[key] = None
-        return out, i
-
-    if not lines:
-        return {}
-    v, i = block(0, lines[0][0])
-    if i != len(lines):
-        raise ValueError(f"scenario.yaml: unexpected indentation at {lines[i][1]!r}")
-    return v
+        v = yaml.load(text, Loader=Yaml12Loader)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f"{name}:{mark.line + 1}" if mark else name
+        raise InputError(f"{where}: not YAML ({getattr(e, 'problem', None) or e})")
+    return {} if v is None else v
 
 
 def load_yaml(path):
-    with open(path) as f:
-        return parse_yaml(f.read())
+    import tool_output
+    try:
+        with tool_output.open_regular(path) as f:
+            return parse_yaml(f.read(), path)
+    except (OSError, ValueError) as e:
+        raise InputError(f"{path}: cannot read it ({e})")
 
 
 def get(d, dotted, default=KeyError):

@@ -30,7 +30,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libmujoco-dev libmujoco-samples libqhull-dev libtinyxml2-dev libosmesa6-dev libglfw3-dev
   libpng-dev ffmpeg python3 python3-matplotlib python3-numpy python3-scipy python3-statsmodels python3-pandas
-  python3-dev pybind11-dev python3-pybind11 python3-optuna
+  python3-dev pybind11-dev python3-pybind11 python3-optuna python3-yaml
   time
 )
 # the tests only: GoogleTest and Google Benchmark, pytest, a display for the viewer's tests,
