@@ -40,7 +40,7 @@ find_package(Threads REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 # Core: model maths, references, controllers, observer, scenario, metrics, runner.
-# Depends on Eigen and yaml-cpp only, so it builds and tests without MuJoCo or OSMesa.
+# Depends on yaml-cpp only, so it builds and tests without MuJoCo or OSMesa.
 add_library(wmr_core STATIC
   src/core/actuator.cc
   src/core/analytic_plant.cc
@@ -66,7 +66,7 @@ add_library(wmr_core STATIC
   src/core/yaml_text.cc
 )
 target_include_directories(wmr_core PUBLIC src/core src/core/controllers)
-target_link_libraries(wmr_core PUBLIC Eigen3::Eigen yaml-cpp)
+target_link_libraries(wmr_core PUBLIC yaml-cpp)
 
 # MuJoCo-facing parts: the contact-physics plant, the scene a picture shows, video encoding
 # and the loader of the renderer libraries. No GL driver: those come with the libraries.
@@ -101,7 +101,7 @@ find_package(glfw3 QUIET)
 if(glfw3_FOUND)
   add_library(wmr_view_glfw MODULE src/mujoco/view_glfw.cc)
   target_include_directories(wmr_view_glfw PRIVATE src/mujoco src/core src/core/controllers)
-  target_link_libraries(wmr_view_glfw PRIVATE mujoco::mujoco glfw Eigen3::Eigen)
+  target_link_libraries(wmr_view_glfw PRIVATE mujoco::mujoco glfw)
   set_target_properties(wmr_view_glfw PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   add_dependencies(wmr_mujoco wmr_view_glfw)
 else()

@@ -28,6 +28,7 @@ wmr_gtest(core_tests LINK wmr_core SOURCES
   scenario_yaml_test.cc
   terminal_test.cc
 )
+target_link_libraries(core_tests PRIVATE Eigen3::Eigen)  # reference_test's dense check of the spline
 
 add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_smoke.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_conventions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_conventions_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})

@@ -143,9 +143,9 @@ class ClosedLoop {
       : s_(s), plant_(plant), controller_(controller), listener_(listener), sink_(sink),
         dt_(s.time.physics_step), n_steps_(StepRatio(s.time.duration, dt_)),
         n_ctrl_(StepRatio(s.time.control_period, dt_)), n_log_(StepRatio(s.time.log_period, dt_)),
-        tau_(n_ctrl_ * dt_), reference_(s.reference), disturbance_(s.disturbances), observer_(s.observer),
+        control_period_(n_ctrl_ * dt_), reference_(s.reference), disturbance_(s.disturbances), observer_(s.observer),
         metrics_(s.metrics.settling_band), window_(s.metrics.settling_band),
-        window_k_(std::lround(s.metrics.window_start / dt_)), stages_(MakeStages(s, tau_, dt_)),
+        window_k_(std::lround(s.metrics.window_start / dt_)), stages_(MakeStages(s, control_period_, dt_)),
         sensing_(!stages_.sensing.empty()) {}
 
   void Start() {
@@ -241,7 +241,7 @@ class ClosedLoop {
     at_wheels_ = applied_;
     for (const auto& st : stages_.actuation) at_wheels_ = st->Step(at_wheels_, StageCtx());
     if (observe_applied_) {  // the oracle: the torque that acts over this control period (observer.h)
-      observer_.Update(s_.robot, Seen(), FromWheels(at_wheels_), tau_);
+      observer_.Update(s_.robot, Seen(), FromWheels(at_wheels_), control_period_);
       observe_applied_ = false;
     }
     const Vec3 d = disturbance_.At(t_);
@@ -269,7 +269,7 @@ class ClosedLoop {
     if (!observer_started_) observer_.Reset(m);
     observer_started_ = true;
     context_.t = t_;
-    context_.dt = tau_;
+    context_.dt = control_period_;
     context_.state = m;
     context_.ref = LateralGuidance(ref_, m, s_.guidance.lateral_gain);
     dhat_used_ = observer_.Estimate();
@@ -291,7 +291,7 @@ class ClosedLoop {
     const Inputs u_applied = FromWheels(applied_);
     controller_.Applied(u_applied);
     if (s_.observer.input == FtdoInput::kApplied) observe_applied_ = true;  // once the actuator has stepped
-    else observer_.Update(s_.robot, Seen(), u_applied, tau_);
+    else observer_.Update(s_.robot, Seen(), u_applied, control_period_);
     return true;
   }
   // False (the run stops, the row dropped) when the controller logs other than its columns.
@@ -343,7 +343,7 @@ class ClosedLoop {
   RowSink* sink_;
   const double dt_;
   const long n_steps_, n_ctrl_, n_log_;
-  const double tau_;
+  const double control_period_;  // [s] n_ctrl_ physics steps
   const Reference reference_;
   const Disturbance disturbance_;
   Ftdo observer_;
