@@ -24,6 +24,21 @@ pybind11_add_module(wmr_python MODULE NO_EXTRAS
   wmr_module.cc
 )
 set_target_properties(wmr_python PROPERTIES OUTPUT_NAME wmr LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+# The module's parts written in Python are real files (linted, measured by the function-length test),
+# run into its namespace at import: embedded at build time, so that the extension needs nothing
+# beside it (build/python holds only what Python imports).
+set(wmr_embedded ${CMAKE_BINARY_DIR}/embedded_python)
+foreach(part IN ITEMS "wmr_side;kPythonSide" "wmr_env;kPythonEnv")
+  list(GET part 0 file)
+  list(GET part 1 name)
+  add_custom_command(OUTPUT ${wmr_embedded}/${file}.py.h
+    COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/${file}.py -DOUT=${wmr_embedded}/${file}.py.h -DNAME=${name}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_python.cmake
+    DEPENDS ${file}.py embed_python.cmake
+    COMMENT "Embedding python/${file}.py in the module" VERBATIM)
+  target_sources(wmr_python PRIVATE ${wmr_embedded}/${file}.py.h)
+endforeach()
+target_include_directories(wmr_python PRIVATE ${wmr_embedded})
 target_link_libraries(wmr_python PRIVATE wmr_app)
 # which Python the module is built for, so that another one importing it hears which and how
 execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sys; print(sys.base_prefix, end='')"

@@ -1,6 +1,6 @@
 // The Python module `wmr` (docs/python.md): what its parts share. Each part binds itself from
 // wmr_module.cc; the pure-Python classes (Controller, ConfigError, Problem, OutputError) live in
-// python_side.h.
+// wmr_side.py (embedded at build time).
 #pragma once
 
 #include <pybind11/pybind11.h>

@@ -11,10 +11,10 @@
 #include "metrics.h"
 #include "module.h"
 #include "plants.h"
-#include "python_env.h"
-#include "python_side.h"
 #include "safe_output.h"
 #include "scenario_yaml.h"
+#include "wmr_env.py.h"
+#include "wmr_side.py.h"
 
 namespace wmrpy {
 namespace {
@@ -75,6 +75,13 @@ void RegisterErrors(py::module_& m) {
   });
 }
 
+// Runs one of the module's Python files (embedded at build time) into its namespace, compiled under
+// the file's own name so that tracebacks show its lines.
+void ExecPython(const py::module_& m, const char* source, const char* file) {
+  const py::module_ builtins = py::module_::import("builtins");
+  builtins.attr("exec")(builtins.attr("compile")(source, file, "exec"), m.attr("__dict__"));
+}
+
 }  // namespace
 
 void BindBatch(py::module_& m);
@@ -89,7 +96,7 @@ PYBIND11_MODULE(wmr, m) {
   m.doc() = "wmr: sliding-mode controllers of a three-wheeled mobile robot on the analytic and MuJoCo plants "
             "(load_scenario, run, compare, run_many, Controller, Simulation, Env, model). See docs/python.md.";
   m.attr("__version__") = WMR_VERSION;
-  py::exec(wmrpy::kPythonSide, m.attr("__dict__"));
+  wmrpy::ExecPython(m, wmrpy::kPythonSide, wmrpy::kPythonSideFile);  // python/wmr_side.py
   try {
     m.attr("_check_interpreter")(WMR_PYTHON_EXECUTABLE, WMR_PYTHON_VERSION, WMR_PYTHON_BASE, WMR_PYTHON_MODULE_DIR);
   } catch (py::error_already_set& e) {
@@ -121,5 +128,5 @@ PYBIND11_MODULE(wmr, m) {
   m.def("describe", [] { return py::module_::import("json").attr("loads")(wmr::ListJson().dump()); },
         "describe()\n--\n\n`wmr list --json` as a dict: controllers, plants, reference types, every key with unit, "
         "range, default.");
-  py::exec(wmrpy::kPythonEnv, m.attr("__dict__"));
+  wmrpy::ExecPython(m, wmrpy::kPythonEnv, wmrpy::kPythonEnvFile);  // python/wmr_env.py
 }

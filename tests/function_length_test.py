@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""No function in src/ or tools/ longer than LIMIT lines (issue: readable at the function level).
+"""No function in src/, tools/ or the module's Python (python/*.py) longer than LIMIT lines (issue:
+readable at the function level).
 
 C++: a definition is a line at namespace or class-member indent (0 or 2 spaces) that ends in '{'
 and is not a namespace, class, struct, enum or initialiser list; its length runs to the closing
@@ -53,12 +54,19 @@ def py_functions(path):
             for n in ast.walk(tree) if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))]
 
 
+# the folders measured, and the kinds of file in each: python/'s C++ bindings are not (yet) measured,
+# its Python parts (wmr_side.py, wmr_env.py, run into the module at import) are
+MEASURED = {"src": (".cc", ".h", ".py"), "tools": (".cc", ".h", ".py"), "python": (".py",)}
+
+
 def all_functions():
     found = []
-    for top in ("src", "tools"):
+    for top, kinds in MEASURED.items():
         for d, _, files in os.walk(os.path.join(ROOT, top)):
             for f in files:
                 p = os.path.join(d, f)
+                if not f.endswith(kinds):
+                    continue
                 if f.endswith((".cc", ".h")):
                     found += cpp_functions(p)
                 elif f.endswith(".py"):

@@ -1,14 +1,16 @@
-// wmr.Env, written in Python over wmr.Simulation and run into the module's namespace at import:
-// Gymnasium's API (a subclass of gymnasium.Env with its spaces where gymnasium is importable;
-// the same API and a Box of the same interface otherwise).
-#pragma once
-
-namespace wmrpy {
-
-inline constexpr const char* kPythonEnv = R"py(
+# wmr.Env, written in Python over wmr.Simulation (docs/python.md): Gymnasium's API (a subclass of
+# gymnasium.Env with its spaces where gymnasium is importable; the same API and a Box of the same
+# interface otherwise). Run into the namespace of the module `wmr` at import by wmr_module.cc, after
+# the C++ parts are bound (Simulation, primary_index); embedded at build time (embed_python.cmake).
+# No module docstring: it would replace wmr.__doc__.
 import math as _math
+import typing as _typing
 
 import numpy as _np
+
+if _typing.TYPE_CHECKING:  # for linters: the names this file finds in wmr's namespace when it runs
+    from wmr import Simulation, primary_index
+del _typing  # wmr's namespace keeps only the names it had
 
 try:
     import gymnasium as _gym
@@ -204,6 +206,3 @@ class Env(_EnvBase):
 
     def close(self):
         pass
-)py";
-
-}  // namespace wmrpy

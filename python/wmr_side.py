@@ -1,10 +1,8 @@
-// The parts of the module written in Python, run into its namespace at import: plain Python
-// classes (subclassing wmr.Controller needs no super().__init__()) and small helpers.
-#pragma once
-
-namespace wmrpy {
-
-inline constexpr const char* kPythonSide = R"py(
+# The parts of the module `wmr` written in Python (docs/python.md), run into its namespace at import
+# by wmr_module.cc before the C++ parts are bound: plain Python classes (subclassing wmr.Controller
+# needs no super().__init__()) and small helpers the bindings call. Embedded in the extension at
+# build time (embed_python.cmake): the names it defines are wmr's (their __module__ is "wmr").
+# No module docstring: it would replace wmr.__doc__.
 import collections as _collections
 import math as _math
 import numbers as _numbers
@@ -66,7 +64,7 @@ def _check_interpreter(built_exe, built_version, built_base, here):
     if same:
         return
     try:
-        import numpy  # noqa: F401
+        __import__("numpy")  # whether it imports, nothing more
         return
     except ImportError as e:
         raise ImportError(
@@ -147,6 +145,3 @@ def _format_sets(sets):
 
 def _format_traceback(kind, exc, tb):
     return "".join(_traceback.format_exception(kind, exc, tb)).rstrip("\n")
-)py";
-
-}  // namespace wmrpy
