@@ -122,6 +122,29 @@ class Tools(unittest.TestCase):
         self.assertIn("**A partial report**: 2 run(s)", text)
         self.assertIn(f"analytic {gone[0]} (no kanayama)", text)
 
+    def test_malformed_inputs_are_messages_not_tracebacks(self):
+        empty = os.path.join(self.tmp, "empty")
+        os.makedirs(empty)
+        self.refused(tool("report.py", empty, "--out", os.path.join(self.tmp, "r5.md")), "not a `wmr compare` directory")
+        run = os.path.join(self.cmp, "paper-line", "analytic", "kanayama")  # a run directory, not a compare
+        self.refused(tool("report.py", run, "--out", os.path.join(self.tmp, "r6.md")), "not a `wmr compare` directory")
+        cut = os.path.join(self.tmp, "cut")
+        shutil.copytree(self.cmp, cut)
+        ts = os.path.join(cut, "paper-line", "analytic", "kanayama", "timeseries.csv")
+        with open(ts) as f:
+            text = f.read()
+        with open(ts, "w") as f:
+            f.write(text[:len(text) // 2])  # a truncated copy: a row cut in two
+        self.refused(tool("plots.py", cut, "--out", os.path.join(self.tmp, "cutfigs")), "timeseries.csv:")
+        with open(os.path.join(cut, "paper-line", "analytic", "kanayama", "metrics.json"), "w") as f:
+            f.write('{"complete": tr')
+        self.refused(tool("report.py", cut, "--out", os.path.join(self.tmp, "r7.md")), "metrics.json unreadable")
+        torn = os.path.join(self.tmp, "torn-sweep")
+        os.makedirs(torn)
+        with open(os.path.join(torn, "results.jsonl"), "w") as f:
+            f.write('{"controller": "kanayama"}\n{"contr')
+        self.refused(tool("sweep_plots.py", torn), "results.jsonl:2")
+
     def test_fifos_never_hold_a_tool(self):
         fifo = os.path.join(self.tmp, "fifo")
         os.mkfifo(fifo)

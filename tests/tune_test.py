@@ -151,7 +151,12 @@ class Journal(unittest.TestCase):
             path = os.path.join(t, "j.jsonl")
             with open(path, "w") as f:
                 f.write(json.dumps({"key": "a", "result": 1.5}) + "\n" + '{"key": "b", "res')
-            self.assertEqual(T.read_journal(path), {"a": 1.5})
+            self.assertEqual(T.read_journal(path), {"a": (1.5, 1)})
+            # set aside, the journal cut back: the next append starts its own line
+            with open(path + ".torn") as f:
+                self.assertEqual(f.read(), '{"key": "b", "res')
+            T.append_journal(path, "c", {"best": 2.0})
+            self.assertEqual(T.read_journal(path), {"a": (1.5, 1), "c": ({"best": 2.0}, 2)})
             ov = os.path.join(t, "o.yaml")
             with open(ov, "w") as f:
                 f.write("controllers: {hsmc: {c1: 2.0}}\n")
@@ -159,6 +164,61 @@ class Journal(unittest.TestCase):
             with open(ov, "w") as f:
                 f.write("controllers: {hsmc: {c1: 3.0}}\n")
             self.assertNotEqual(T.task_key(T.run_objective, {"overlay": ov, "controller": "hsmc"}), k1)
+
+
+class JournalRefusals(unittest.TestCase):
+    """A malformed or tampered journal entry is refused naming its line (exit 2), never a traceback."""
+
+    def refused(self, text, want):
+        with tempfile.TemporaryDirectory() as t:
+            path = os.path.join(t, "j.jsonl")
+            with open(path, "w") as f:
+                f.write(text)
+            with self.assertRaises(SystemExit) as e, open(os.devnull, "w") as null:
+                stderr, sys.stderr = sys.stderr, null
+                try:
+                    T.read_journal(path)
+                finally:
+                    sys.stderr = stderr
+            self.assertEqual(e.exception.code, 2, want)
+
+    def test_garbage_no_result_a_string_result(self):
+        self.refused("garbage\n", "not JSON")
+        self.refused(json.dumps({"key": "a"}) + "\n", "no result")
+        self.refused(json.dumps({"key": "a", "result": "x"}) + "\n", "a string result")
+        self.refused(json.dumps([1, 2]) + "\n", "not an object")
+
+    def test_a_directory_or_a_fifo_as_journal(self):
+        with tempfile.TemporaryDirectory() as t:
+            fifo = os.path.join(t, "fifo")
+            os.mkfifo(fifo)
+            for path in (t, fifo):
+                with self.assertRaises(SystemExit) as e, open(os.devnull, "w") as null:
+                    stderr, sys.stderr = sys.stderr, null
+                    try:
+                        T.read_journal(path)
+                    finally:
+                        sys.stderr = stderr
+                self.assertEqual(e.exception.code, 2, path)
+
+    def test_a_tampered_study_is_refused(self):
+        task = {"cell": "paper-ftdo", "controller": "kanayama", "seed": 1, "g0": {"kx": 1.0}, "fixed": {}}
+        honest = {"cell": "paper-ftdo", "controller": "kanayama", "seed": 1, "gains": {"kx": 2.0}, "best": 0.25}
+        objective = T.SuiteObjective
+        T.SuiteObjective = lambda c, fixed: (lambda g: (g["kx"] - 1.5) ** 2)  # a contrived, deterministic objective
+        try:
+            T.check_study_entry(task, honest, "j:1")  # its gains score its best: taken
+            for bad in ({**honest, "best": 1e-9}, {**honest, "gains": {"kx": 999.0}}, {**honest, "seed": 2},
+                        {**honest, "gains": {"ky": 2.0}}, {**honest, "gains": {"kx": math.nan}}):
+                with self.assertRaises(SystemExit) as e, open(os.devnull, "w") as null:
+                    stderr, sys.stderr = sys.stderr, null
+                    try:
+                        T.check_study_entry(task, bad, "j:1")
+                    finally:
+                        sys.stderr = stderr
+                self.assertEqual(e.exception.code, 2, bad)
+        finally:
+            T.SuiteObjective = objective
 
 
 class Curves(unittest.TestCase):

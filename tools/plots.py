@@ -45,11 +45,34 @@ T_LABEL = S.quantity("t", "s")
 
 
 def load(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
+    """timeseries.csv as {column: values}; InputError naming the file (and row) when it is not one."""
+    try:
+        with O.open_regular(path, newline="") as f:
+            rows = list(csv.reader(f))
+    except (OSError, ValueError, csv.Error) as e:
+        raise L.InputError(f"{path}: cannot read it ({e})")
+    if len(rows) < 2 or "t" not in rows[0]:
+        raise L.InputError(f"{path}: no header with a t column and rows: not a wmr timeseries.csv (empty or truncated?)")
     head, data = rows[0], rows[1:]
-    arr = np.array(data, dtype=float).reshape(len(data), len(head))
+    for n, r in enumerate(data, 2):
+        if len(r) != len(head):
+            raise L.InputError(f"{path}:{n}: {len(r)} values for {len(head)} columns (a truncated file?)")
+    try:
+        arr = np.array(data, dtype=float).reshape(len(data), len(head))
+    except ValueError as e:
+        raise L.InputError(f"{path}: a value that is not a number ({e})")
     return {h: arr[:, i] for i, h in enumerate(head)}
+
+
+def load_metrics(path):
+    try:
+        with O.open_regular(path) as f:
+            m = json.load(f)
+    except (OSError, ValueError) as e:
+        raise L.InputError(f"{path}: cannot read it ({e}): every run folder holds its metrics.json")
+    if not isinstance(m, dict):
+        raise L.InputError(f"{path}: not a metrics.json object")
+    return m
 
 
 def onset(ts):
@@ -73,8 +96,7 @@ def load_scenario(sc_dir):
             ts = os.path.join(pdir, c, "timeseries.csv")
             if os.path.exists(ts):
                 runs[(plant, c)] = load(ts)
-                with open(os.path.join(pdir, c, "metrics.json")) as f:
-                    metrics[(plant, c)] = json.load(f)
+                metrics[(plant, c)] = load_metrics(os.path.join(pdir, c, "metrics.json"))
                 yp = os.path.join(pdir, c, "scenario.yaml")
                 scns[(plant, c)] = L.load_yaml(yp) if os.path.exists(yp) else {}
     return runs, metrics, scns
@@ -509,8 +531,11 @@ def main():
     a.out = O.output_folder("plots", a.out, a.force, a.wmr)
     lst = wmr_list.load(a.wmr)
     written = []
-    for scenario in scenarios:
-        written += scenario_figures(os.path.join(a.compare_dir, scenario), scenario, a.out, lst)
+    try:
+        for scenario in scenarios:
+            written += scenario_figures(os.path.join(a.compare_dir, scenario), scenario, a.out, lst)
+    except L.InputError as e:
+        O.fail("plots", str(e))
     if not written:
         O.fail("plots", f"no runs found under {a.compare_dir}")
     print(f"plots: wrote {len(written)} figures (PDF and PNG) to {a.out}")

@@ -498,10 +498,7 @@ def build(a):
     styles = plot_style.controller_styles(wmr_list.load(a.wmr))
     sweep = None
     if a.sweep:
-        with open(os.path.join(a.sweep, "sweep.json")) as f:
-            man = json.load(f)
-        with open(os.path.join(a.sweep, "results.jsonl")) as f:
-            sweep = (man, [json.loads(x) for x in f if x.strip()])
+        sweep = L.load_sweep(a.sweep)
     order = [c["name"] for c in L._entries()]
     # the sweep's line names the verdict's best, known once the suite is ranked: a function of it
     extra = ([lambda v: L.sweep_headline(sweep[0], L.sweep_summary(sweep[1]), {p: x["best"] for p, x in v.items()})]
@@ -605,6 +602,8 @@ def main():
     try:
         for d in compare_inputs(a):
             L.load_compare(d)
+        for d in ([a.sweep] if a.sweep else []) + (a.noise or []):
+            L.load_sweep(d)
     except L.InputError as e:
         O.fail("report", str(e))
     a.figures = O.output_folder("report", a.figures, a.force, a.wmr, what="--figures")

@@ -675,6 +675,36 @@ def load_compare(d, partial=None):
     return runs
 
 
+def load_sweep(d):
+    """(sweep.json, results.jsonl's lines) of a `wmr sweep` directory; InputError naming the
+    file and line of anything that is not one (a torn last line included)."""
+    import tool_output
+
+    def text(name):
+        path = os.path.join(d, name)
+        try:
+            with tool_output.open_regular(path) as f:
+                return path, f.read()
+        except (OSError, ValueError) as e:
+            raise InputError(f"{path}: cannot read it ({e}): not a `wmr sweep --out` directory?")
+    path, t = text("sweep.json")
+    try:
+        man = json.loads(t)
+    except ValueError as e:
+        raise InputError(f"{path}: not JSON ({e})")
+    path, t = text("results.jsonl")
+    lines = []
+    for n, x in enumerate(t.splitlines(), 1):
+        if x.strip():
+            try:
+                lines.append(json.loads(x))
+            except ValueError as e:
+                raise InputError(f"{path}:{n}: not a JSON line ({e}): a torn or edited results.jsonl")
+    if not isinstance(man, dict) or not all(isinstance(x, dict) for x in lines):
+        raise InputError(f"{d}: sweep.json or a results.jsonl line is not an object")
+    return man, lines
+
+
 PARTIAL = False  # tools/report.py --partial
 CACHE = False  # tools/report.py: every compare directory read once
 

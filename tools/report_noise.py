@@ -309,11 +309,7 @@ def section(sweeps, fig_dir, fig_rel_dir):
 
 
 def load(sweep_dir):
-    """(sweep.json, results.jsonl lines) of a sweep directory."""
-    import json
-    with open(os.path.join(sweep_dir, "sweep.json")) as f:
-        man = json.load(f)
-    with open(os.path.join(sweep_dir, "results.jsonl")) as f:
-        lines = [json.loads(x) for x in f if x.strip()]
+    """(sweep.json, results.jsonl lines) of a sweep directory (report_lib.load_sweep)."""
+    man, lines = L.load_sweep(sweep_dir)
     factors(man)
     return man, lines

@@ -26,6 +26,7 @@ import math
 import multiprocessing
 import os
 import re
+import stat
 import sys
 import time
 
@@ -124,7 +125,7 @@ _WMR = None
 def wmr_module():
     global _WMR
     if _WMR is None:
-        sys.path.insert(0, os.environ.get("WMR_PYTHON", os.path.join(ROOT, "build", "python")))
+        sys.path.insert(0, os.environ.get("WMR_PYTHON") or os.path.join(ROOT, "build", "python"))
         import wmr
         _WMR = wmr
     return _WMR
@@ -191,15 +192,89 @@ def task_key(fn, task):
                       sort_keys=True)
 
 
+def _journal_bytes(path):
+    """The journal's bytes: a regular file (a FIFO would block), read once; exit 2 otherwise."""
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_NOCTTY)
+    except OSError as e:
+        O.fail("tune", f"--journal {path}: cannot read it: {e.strerror}")
+    try:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            O.fail("tune", f"--journal {path}: not a regular file")
+        chunks = []
+        while True:
+            b = os.read(fd, 1 << 20)
+            if not b:
+                return b"".join(chunks)
+            chunks.append(b)
+    finally:
+        os.close(fd)
+
+
+def set_aside_torn(path, data):
+    """A last line without its newline (a run stopped while appending it) is moved to PATH.torn
+    and the journal cut back to its last whole line, so the next append starts a line of its own;
+    that search runs again. Returns the whole lines."""
+    cut = data.rfind(b"\n") + 1
+    if cut == len(data):
+        return data
+    torn = path + ".torn"
+    O.replace_with(torn, lambda t: open(t, "wb").write(data[cut:]))
+    os.truncate(path, cut)
+    print(f"tune: {path}: its last line was torn ({len(data) - cut} bytes, a run stopped while writing it): set "
+          f"aside in {torn}; that search runs again", flush=True)
+    return data[:cut]
+
+
 def read_journal(path):
+    """{key: (result, line number)} of the journal's lines; a malformed line ends the tuning with
+    its file and line (exit 2): it is not taken, and not silently dropped."""
     done = {}
-    if path and os.path.exists(path):
-        with open(path) as f:
-            for line in f:
-                if line.endswith("\n"):  # a torn last line is run again
-                    j = json.loads(line)
-                    done[j["key"]] = j["result"]
+    if not path or not os.path.lexists(path):
+        return done
+    data = set_aside_torn(path, _journal_bytes(path))
+    for n, line in enumerate(data.decode("utf-8", errors="replace").splitlines(), 1):
+        try:
+            j = json.loads(line)
+        except ValueError as e:
+            O.fail("tune", f"{path}:{n}: not a JSON line ({e}): remove it, or the journal")
+        r = j.get("result") if isinstance(j, dict) else None
+        number = isinstance(r, (int, float)) and not isinstance(r, bool)
+        if not isinstance(j.get("key") if isinstance(j, dict) else None, str) or not (isinstance(r, dict) or number):
+            O.fail("tune", f"{path}:{n}: not a journal entry (an object with a \"key\" string and a \"result\" "
+                           "object or number): remove it, or the journal")
+        done[j["key"]] = (j["result"], n)
     return done
+
+
+def append_journal(path, key, result):
+    """One line, one write to the end of the file (O_APPEND), flushed to disk before the next."""
+    line = (json.dumps({"key": key, "result": result}) + "\n").encode()
+    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_NONBLOCK | os.O_NOCTTY, 0o644)
+    try:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            O.fail("tune", f"--journal {path}: not a regular file")
+        os.write(fd, line)
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def check_study_entry(task, result, where):
+    """A study taken from a journal is what its search found: its cell, controller, seed and gain
+    names are the task's, and its gains score its best on this build (the objective is
+    deterministic), so a tampered or foreign line is refused, naming it."""
+    gains = result.get("gains")
+    same = all(result.get(k) == task[k] for k in ("cell", "controller", "seed"))
+    if not same or not isinstance(gains, dict) or sorted(gains) != sorted(task["g0"]):
+        O.fail("tune", f"{where}: the entry is not the search it is filed under ({task['cell']} {task['controller']} "
+                       f"seed {task['seed']}): remove the line")
+    if not all(isinstance(v, (int, float)) and math.isfinite(v) for v in gains.values()):
+        O.fail("tune", f"{where}: a gain that is not a finite number: remove the line")
+    scored = SuiteObjective(task["controller"], task["fixed"])(gains)
+    if scored != result.get("best"):
+        O.fail("tune", f"{where}: its best {result.get('best')!r} m is not what its gains score on this build "
+                       f"({scored!r} m): a tampered entry, or one of another build: remove the line")
 
 
 FROM_JOURNAL = [0]  # tasks a rerun took from its journal (the record's cost says so)
@@ -210,7 +285,12 @@ def pool_map(fn, tasks, jobs, label, journal=None):
     journal file, each result is appended as it arrives and a rerun takes it from there."""
     keys = [task_key(fn, t) for t in tasks]
     done = read_journal(journal)
-    out = [done.get(k) for k in keys]
+    out = [done[k][0] if k in done else None for k in keys]
+    for i, k in enumerate(keys):
+        if k in done and fn is run_study:
+            if not isinstance(done[k][0], dict):
+                O.fail("tune", f"{journal}:{done[k][1]}: a search's entry that is not an object: remove the line")
+            check_study_entry(tasks[i], done[k][0], f"{journal}:{done[k][1]}")
     todo = [i for i in range(len(tasks)) if out[i] is None]
     # the benchmark entries first, then the longest first
     order = sorted(todo, key=lambda i: (tasks[i].get("priority", 1), -len(tasks[i].get("g0", ()))))
@@ -224,10 +304,7 @@ def pool_map(fn, tasks, jobs, label, journal=None):
             i = futures[fut]
             out[i] = fut.result()
             if journal:
-                with open(journal, "a") as f:
-                    f.write(json.dumps({"key": keys[i], "result": out[i]}) + "\n")
-                    f.flush()
-                    os.fsync(f.fileno())
+                append_journal(journal, keys[i], out[i])
             t = tasks[i]
             print(f"tune: {label} {n}/{len(todo)}: {t.get('cell', '')} {t['controller']}"
                   + (f" seed {t['seed']}" if "seed" in t else "")
@@ -733,6 +810,17 @@ def tune_only(a, lst, seeds):
     return 0
 
 
+def preflight():
+    """The tuning suite loads here first: a bad scenario is its file:line message (exit 2), not a
+    worker's traceback; the module is the one the workers will import."""
+    wmr = wmr_module()
+    for f in SUITE:
+        try:
+            wmr.load_scenario(f)
+        except wmr.ConfigError as e:
+            O.fail("tune", str(e))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     wmr_list.add_argument(ap)
@@ -748,7 +836,8 @@ def main():
     ap.add_argument("--scale", type=float, default=1.0, help="multiply the budget per gain (the record says so)")
     a = ap.parse_args()
     # the workers import the module of the build the binary belongs to
-    os.environ.setdefault("WMR_PYTHON", os.path.join(os.path.dirname(os.path.abspath(a.wmr)), "python"))
+    if not os.environ.get("WMR_PYTHON"):
+        os.environ["WMR_PYTHON"] = os.path.join(os.path.dirname(os.path.abspath(a.wmr)), "python")
     if not a.scale > 0:
         ap.error("--scale must be > 0")
     S.scale_budget(a.scale)
@@ -759,6 +848,7 @@ def main():
     if a.show:
         print(json.dumps(plan(lst), indent=1))
         return 0
+    preflight()
     if a.check:
         return check_only(a, lst)
     if a.from_record:
