@@ -33,6 +33,7 @@ target_link_libraries(core_tests PRIVATE Eigen3::Eigen)  # reference_test's dens
 add_test(NAME cli_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_smoke.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_conventions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_conventions_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 add_test(NAME progress_lines COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/progress_lines_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
+set_tests_properties(progress_lines PROPERTIES SKIP_RETURN_CODE 77)  # no pseudo-terminal: the terminal checks skipped
 # every example with every controller on both plants, full length, final error bounded
 add_test(NAME examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/examples_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 # renders every figure script on short real runs; the defect check catches planted defects
