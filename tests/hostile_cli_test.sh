@@ -64,5 +64,12 @@ rm -rf "$bad"
 refused "initial.theta=1e308" 2 "initial.theta: must be >= -1e+06 and <= 1e+06, got 1e308" \
   "$wmr" run "$line" --set initial.theta=1e308 --out r
 
+# counts are decimal digits, as in a sweep file (CLI11 alone read 010 as 8, 0x10 as 16)
+for d in 010 0x10 +5 1e3; do
+  refused "sweep --draws $d" 2 "--draws: '$d' is not a whole number written in decimal digits" \
+    "$wmr" sweep "$src/configs/sweeps/paper-robustness.yaml" --draws "$d" --out s
+done
+refused "compare -j 010" 2 "'010' is not a whole number" "$wmr" compare "$line" "${short[@]}" -j 010 --out c
+
 echo "hostile_cli: $((n - fail)) passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -572,6 +572,16 @@ CLI::App* AddView(CLI::App& app, ViewArgs& v) {
   return cmd;
 }
 
+// A count on the command line is written as in a sweep file: decimal digits, no sign, no leading
+// zero (CLI11 alone reads 010 as octal 8, 0x10 as 16 and +5 as 5; 1e3 is no count).
+const CLI::Validator kDecimal(
+    [](std::string& v) -> std::string {
+      const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
+      if (digits && (v == "0" || v[0] != '0')) return {};
+      return "'" + v + "' is not a whole number written in decimal digits (e.g. 16)";
+    },
+    "DECIMAL");
+
 constexpr const char* kOverlayHelp =
     "YAML merged over the scenario before --set: maps key by key, scalars and lists replace (repeatable, in order)";
 
@@ -608,7 +618,9 @@ CLI::App* AddCompare(CLI::App& app, wmr::CompareOptions& cmp) {
   AddNames(cmd, "--plants", cmp.plants, "Plants (default: all: " + Join(wmr::PlantNames()) + ")");
   cmd->add_option("-o,--out", cmp.out, "Output directory (default: results/runs/compare)");
   AddNames(cmd, "--video-for", cmp.video_for, "Controllers whose mujoco runs also write video.mp4");
-  cmd->add_option("-j,--jobs", cmp.jobs, "Parallel runs (default: one per core)")->check(CLI::Range(0, wmr::kMaxJobs));
+  cmd->add_option("-j,--jobs", cmp.jobs, "Parallel runs (default: one per core)")
+      ->check(kDecimal)
+      ->check(CLI::Range(0, wmr::kMaxJobs));
   cmd->add_option("--set", cmp.sets, "Override a key in every scenario (repeatable)")->allow_extra_args(false);
   cmd->add_option("--overlay", cmp.overlays, kOverlayHelp)->allow_extra_args(false);
   cmd->add_flag("--force", cmp.force, "Replace an existing output directory");
@@ -621,6 +633,7 @@ CLI::App* AddBench(CLI::App& app, Args& a) {
   cmd->add_flag("--force", a.bench_force, "Replace an existing --json file");
   cmd->add_flag("--quick", a.bench.quick, "Short (about half a minute on 2 cores): every figure produced, none meaningful (smoke test)");
   cmd->add_option("-j,--jobs", a.bench.jobs, "Parallel jobs for the compare speed-up (default: one per core)")
+      ->check(kDecimal)
       ->check(CLI::Range(0, wmr::kMaxJobs));
   return cmd;
 }
@@ -630,11 +643,14 @@ CLI::App* AddSweep(CLI::App& app, Args& a) {
   wmr::SweepOptions& s = a.sweep;
   cmd->add_option("sweep", s.file, "Sweep YAML file (configs/sweeps/)")->required();
   cmd->add_option("--draws", s.draws, "Number of draws, 1 to " + std::to_string(wmr::kMaxDraws) + " (default: the file's)")
+      ->check(kDecimal)
       ->check(CLI::Range(1, wmr::kMaxDraws));
   AddNames(cmd, "--controllers", s.controllers, "Controllers (default: the file's)");
   AddNames(cmd, "--plants", s.plants, "Plants (default: the file's)");
   cmd->add_option("-o,--out", s.out, "Output directory (default: results/runs/sweep-NAME); reused to resume");
-  cmd->add_option("-j,--jobs", s.jobs, "Parallel runs (default: one per core)")->check(CLI::Range(0, wmr::kMaxJobs));
+  cmd->add_option("-j,--jobs", s.jobs, "Parallel runs (default: one per core)")
+      ->check(kDecimal)
+      ->check(CLI::Range(0, wmr::kMaxJobs));
   cmd->add_option("--shard", a.sweep_shard, "Run only draws with index % N == K (K/N)");
   cmd->add_option("--overlay", s.overlays, kOverlayHelp)->allow_extra_args(false);
   return cmd;
