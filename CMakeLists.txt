@@ -52,6 +52,7 @@ add_library(wmr_core STATIC
   src/core/controller_registry.cc
   src/core/disturbance.cc
   src/core/linearise.cc
+  src/core/indices.cc
   src/core/metrics.cc
   src/core/observer.cc
   src/core/progress.cc

@@ -17,6 +17,7 @@
 #include <mutex>
 
 #include "controller_registry.h"
+#include "indices.h"
 #include "numeric_text.h"
 #include "output.h"
 #include "plants.h"
@@ -298,24 +299,22 @@ namespace {
 
 py::object Opt(const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::object(py::none()); }
 
-py::tuple PickleAxis(const wmr::AxisMetrics& a) {
-  return py::make_tuple(a.rmse, a.ise, a.iae, a.max_abs, Opt(a.settling_time));
-}
-
-wmr::AxisMetrics UnpickleAxis(const py::tuple& a) {
+wmr::AxisMetrics UnpickleAxis(const py::handle& h) {
+  const py::tuple a = py::reinterpret_borrow<py::tuple>(h);
   wmr::AxisMetrics m{a[0].cast<double>(), a[1].cast<double>(), a[2].cast<double>(), a[3].cast<double>(), std::nullopt};
   if (!a[4].is_none()) m.settling_time = a[4].cast<double>();
   return m;
 }
 
-py::tuple PickleMetrics(const wmr::Metrics& m) {
-  py::list axes;
-  for (const auto& a : m.axis) axes.append(PickleAxis(a));
-  return py::make_tuple(axes, PickleAxis(m.position), PickleAxis(m.heading), Opt(m.primary), m.control_effort,
-                        m.chattering, m.saturation_fraction, m.steps, m.duration);
+// Metrics as {index name: value} over the registry (indices.h), so an index added there pickles
+// with no change here; an old pickle's 9-tuple still loads.
+py::dict PickleMetrics(const wmr::Metrics& m) {
+  py::dict d;
+  for (const auto& index : wmr::Indices()) d[py::str(index.name)] = Opt(wmr::IndexValue(index, m));
+  return d;
 }
 
-wmr::Metrics UnpickleMetrics(const py::tuple& t) {
+wmr::Metrics UnpickleMetricsTuple(const py::tuple& t) {
   wmr::Metrics m;
   const py::list axes = t[0];
   for (int i = 0; i < 3; ++i) m.axis[i] = UnpickleAxis(axes[i]);
@@ -330,7 +329,22 @@ wmr::Metrics UnpickleMetrics(const py::tuple& t) {
   return m;
 }
 
-// Every field of the run: a Result pickles whole (multiprocessing, caches) and compares equal.
+wmr::Metrics UnpickleMetrics(const py::handle& h) {
+  if (py::isinstance<py::tuple>(h)) return UnpickleMetricsTuple(py::reinterpret_borrow<py::tuple>(h));
+  const py::dict d = py::reinterpret_borrow<py::dict>(h);
+  wmr::Metrics m;
+  for (const auto& index : wmr::Indices()) {
+    const py::str key(index.name);
+    if (!d.contains(key)) continue;  // pickled before the index existed: it keeps its default
+    const py::object v = d[key];
+    wmr::SetIndex(index, m, v.is_none() ? std::nullopt : std::optional<double>(v.cast<double>()));
+  }
+  return m;
+}
+
+// Every field of the run: a Result pickles whole (multiprocessing, caches) and its unpickled copy
+// has the same columns, rows, metrics and outcome (Result defines no ==: two objects never
+// compare equal).
 py::tuple PickleResult(const PyResult& res) {
   const wmr::RunResult& r = *res.r;
   py::list columns;

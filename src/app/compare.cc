@@ -16,6 +16,7 @@
 #include "controller_registry.h"
 #include "encoder.h"
 #include "file_tree.h"
+#include "indices.h"
 #include "numeric_text.h"
 #include "output.h"
 #include "plants.h"
@@ -44,30 +45,25 @@ std::string Short(double v) { return GeneralDouble(v, 4); }
 
 void WriteText(const fs::path& p, const std::string& text) { WriteFileAtomic(p.string(), text); }
 
-// The index columns of the table, in order: the primary index first, then the whole-run
-// position RMSE, then per axis; settling "never" and an unmeasured primary count as +inf when
-// ranking.
-struct Column {
-  std::string name;
-  int axis;
-  int kind;  // 0 settling, 1 rmse, 2 ise, 3 primary, 4 position rmse
-};
-std::vector<Column> Columns() {
-  std::vector<Column> c = {{"primary", 0, 3}, {"rmse_position", 0, 4}};
-  const char* kinds[3] = {"settling", "rmse", "ise"};
-  for (int k = 0; k < 3; ++k)
-    for (int a = 0; a < 3; ++a) c.push_back({std::string(kinds[k]) + "_" + kAxes[a], a, k});
+// The table's index columns: the registry's kTable entries in its order (the primary first).
+// A value unset (settling "never", an unmeasured primary) or from a run that could not start
+// ranks last: +inf, or -inf where higher is better.
+std::vector<const IndexInfo*> Columns() {
+  std::vector<const IndexInfo*> c;
+  for (const auto& index : Indices())
+    if (index.outputs & kTable) c.push_back(&index);
   return c;
 }
 
-double Value(const CompareRun& r, const Column& c) {
-  if (!r.ok) return kInf;
-  const Metrics& all = r.result.metrics;
-  if (c.kind == 3) return all.primary ? *all.primary : kInf;
-  if (c.kind == 4) return all.position.rmse;
-  const AxisMetrics& m = all.axis[c.axis];
-  if (c.kind == 0) return m.settling_time ? *m.settling_time : kInf;
-  return c.kind == 1 ? m.rmse : m.ise;
+double Value(const CompareRun& r, const IndexInfo& c) {
+  const double worst = c.better == Better::kHigher ? -kInf : kInf;
+  if (!r.ok) return worst;
+  return IndexValue(c, r.result.metrics).value_or(worst);
+}
+
+// The better of two values of column `c` (the lower unless higher is better).
+double Best(const IndexInfo& c, double a, double b) {
+  return c.better == Better::kHigher ? std::max(a, b) : std::min(a, b);
 }
 
 std::string Status(const CompareRun& r) {
@@ -326,25 +322,27 @@ CompareResult RunCompare(const CompareOptions& o) {
 
 std::string FormatTableMd(const CompareResult& r) {
   const auto cols = Columns();
-  // best (lowest) value per column within each scenario x plant group
+  // best value per column within each scenario x plant group
   std::map<std::pair<std::string, std::string>, std::vector<double>> best;
   for (const auto& run : r.runs) {
     auto& b = best[{run.scenario, run.PlantLabel()}];
-    if (b.empty()) b.assign(cols.size(), kInf);
+    if (b.empty())
+      for (const IndexInfo* c : cols) b.push_back(c->better == Better::kHigher ? -kInf : kInf);
     if (!run.ok || !run.result.complete) continue;
-    for (std::size_t c = 0; c < cols.size(); ++c) b[c] = std::min(b[c], Value(run, cols[c]));
+    for (std::size_t c = 0; c < cols.size(); ++c) b[c] = Best(*cols[c], b[c], Value(run, *cols[c]));
   }
-  std::string s =
-      "| scenario | plant | controller | " + std::string(kPrimaryIndex.label) + " [" + kPrimaryIndex.unit +
-      "] | position RMSE [m] | settling x [s] | settling y [s] | settling theta [s] | RMSE x [m] | "
-      "RMSE y [m] | RMSE theta [rad] | ISE x [m^2 s] | ISE y [m^2 s] | ISE theta [rad^2 s] | status |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string s = "| scenario | plant | controller |", rule = "|---|---|---|";
+  for (const IndexInfo* c : cols) {
+    s += " " + c->label + (c->unit.empty() ? "" : " [" + c->unit + "]") + " |";
+    rule += "---|";
+  }
+  s += " status |\n" + rule + "---|\n";
   for (const auto& run : r.runs) {
     s += "| " + MdCell(run.scenario) + " | " + run.PlantLabel() + " | " + run.controller + " |";
     const auto& b = best[{run.scenario, run.PlantLabel()}];
     for (std::size_t c = 0; c < cols.size(); ++c) {
-      const double v = Value(run, cols[c]);
-      std::string cell = !run.ok ? "-" : (std::isinf(v) ? (cols[c].kind == 0 ? "never" : "n/a") : Short(v));
+      const double v = Value(run, *cols[c]);
+      std::string cell = !run.ok ? "-" : (std::isinf(v) ? cols[c]->unset : Short(v));
       if (run.ok && run.result.complete && std::isfinite(v) && v == b[c]) cell = "**" + cell + "**";
       s += " " + cell + " |";
     }
@@ -359,12 +357,12 @@ std::string FormatTableMd(const CompareResult& r) {
 
 std::string FormatTableCsv(const CompareResult& r) {
   std::string s = "scenario,plant,controller";
-  for (const auto& c : Columns()) s += "," + c.name;
+  for (const IndexInfo* c : Columns()) s += "," + c->column;
   s += ",complete,status,dir\n";
   for (const auto& run : r.runs) {
     s += CsvField(run.scenario) + "," + run.PlantLabel() + "," + run.controller;
-    for (const auto& c : Columns()) {
-      const double v = Value(run, c);
+    for (const IndexInfo* c : Columns()) {
+      const double v = Value(run, *c);
       s += "," + (run.ok && std::isfinite(v) ? ShortestDouble(v) : std::string());
     }
     s += std::string(",") + (run.ok && run.result.complete ? "true" : "false") + "," + CsvQuote(Status(run)) + "," +

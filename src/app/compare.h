@@ -1,6 +1,7 @@
 // wmr compare: the matrix scenarios x controllers x plants, independent runs in parallel, each
-// into its own run directory, then table.md / table.csv (settling time, RMSE, ISE per axis;
-// best per column marked within each scenario and plant, like the paper's Tables 3-4) and,
+// into its own run directory, then table.md / table.csv (the index registry's table columns,
+// indices.h: the primary index, the whole-run position RMSE, then settling time, RMSE, ISE per
+// axis; best per column marked within each scenario and plant, like the paper's Tables 3-4) and,
 // with both plants, gap.md / gap.csv (RMS difference between the plants' trajectories and
 // the change in each index). Failed runs stay in the table with their reason. A scenario whose
 // robot has a centre-of-mass offset (robot.com_offset) also runs the analytic plant without it

@@ -1,9 +1,11 @@
 #include "listing.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdlib>
 
 #include "controller_registry.h"
+#include "indices.h"
 #include "plants.h"
 
 namespace wmr {
@@ -88,6 +90,40 @@ std::string TextKeys(const std::vector<KeyInfo>& keys, const std::string& indent
   return s;
 }
 
+// The index registry (indices.h): what the report tools read an index's name, label, unit,
+// better side, span, place in metrics.json and table column from.
+nlohmann::json IndicesJson() {
+  auto out = nlohmann::json::array();
+  for (const auto& x : Indices()) {
+    auto path = nlohmann::json::array();
+    for (std::size_t at = 0; at <= x.path.size();) {
+      const std::size_t slash = std::min(x.path.find('/', at), x.path.size());
+      path.push_back(x.path.substr(at, slash - at));
+      at = slash + 1;
+    }
+    const auto has = [&](unsigned output) { return (x.outputs & output) != 0; };
+    out.push_back({{"name", x.name},
+                   {"label", x.label},
+                   {"phrase", x.phrase},
+                   {"unit", x.unit},
+                   {"lower_is_better", x.better == Better::kNone ? nlohmann::json(nullptr)
+                                                                 : nlohmann::json(x.better == Better::kLower)},
+                   {"span", x.span == Span::kSettled ? "settled" : "run"},
+                   {"from", SpanStart(x)},
+                   {"path", path},
+                   {"described", x.described},
+                   {"integer", x.integer},
+                   {"metrics_json", has(kMetricsJson)},
+                   {"window", has(kMetricsJson) && x.span == Span::kRun},
+                   {"results_jsonl", has(kResultsLine)},
+                   {"results_window", has(kResultsWindow)},
+                   {"table_column", has(kTable) ? nlohmann::json(x.column) : nlohmann::json(nullptr)},
+                   {"report", has(kReport)},
+                   {"unset", x.unset}});
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json ListJson() {
@@ -106,6 +142,7 @@ nlohmann::json ListJson() {
   for (const auto& [name, keys] : DisturbanceTypes())
     j["disturbances"].push_back({{"type", name}, {"keys", Keys(keys)}});
   j["scenario"] = Keys(ScenarioKeys());
+  j["indices"] = IndicesJson();
   return j;
 }
 

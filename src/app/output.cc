@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "controller_registry.h"
+#include "indices.h"
 #include "numeric_text.h"
 #include "safe_output.h"
 #include "scenario_yaml.h"
@@ -124,11 +125,18 @@ void CsvFileWriter::MoveKeptInto(RunResult& r) {
   kept_.clear();
 }
 
-nlohmann::json PrimaryJson(const Metrics& m) {
-  return {{"name", kPrimaryIndex.name},
-          {"unit", kPrimaryIndex.unit},
-          {"value", m.primary ? Number(*m.primary) : nlohmann::json(nullptr)},
-          {"from", kPrimaryIndex.from}};
+nlohmann::json IndexJson(const IndexInfo& index, const Metrics& m) {
+  using nlohmann::json;
+  const std::optional<double> v = IndexValue(index, m);
+  const json value = !v ? json(nullptr) : index.integer ? json(static_cast<long>(*v)) : Number(*v);
+  if (!index.described) return value;
+  return {{"name", index.name}, {"unit", index.unit}, {"value", value}, {"from", SpanStart(index)}};
+}
+
+void PutIndices(nlohmann::json& into, const Metrics& m, unsigned output, bool window) {
+  for (const auto& index : Indices())
+    if ((index.outputs & output) && (!window || index.span == Span::kRun))
+      into[nlohmann::json::json_pointer("/" + index.path)] = IndexJson(index, m);
 }
 
 std::string FormatMetricsJson(const Scenario& s, const RunResult& r) {
@@ -145,39 +153,16 @@ std::string FormatMetricsJson(const Scenario& s, const RunResult& r) {
   j["complete"] = r.complete;
   j["failure"] = r.complete ? json(nullptr) : json(r.failure);
   j["failure_time"] = r.complete ? json(nullptr) : json(r.failure_time);
-  auto block = [&](const Metrics& m) {
+  // a block of indices (the run's, the window's), each axis with the scenario's settling band
+  auto block = [&](json& b, const Metrics& m, bool window) {
+    PutIndices(b, m, kMetricsJson, window);
     static const char* axes[3] = {"x", "y", "theta"};
-    json b;
-    for (int i = 0; i < 3; ++i) {
-      const AxisMetrics& a = m.axis[i];
-      b["axes"][axes[i]] = {{"rmse", Number(a.rmse)},
-                            {"ise", Number(a.ise)},
-                            {"iae", Number(a.iae)},
-                            {"max_abs", Number(a.max_abs)},
-                            {"settling_time", a.settling_time ? json(*a.settling_time) : json(nullptr)},
-                            {"settling_band", s.metrics.settling_band[i]}};
-    }
-    auto norm = [](const AxisMetrics& a) {
-      return json{{"rmse", Number(a.rmse)},
-                  {"ise", Number(a.ise)},
-                  {"iae", Number(a.iae)},
-                  {"max_abs", Number(a.max_abs)},
-                  {"settling_time", a.settling_time ? json(*a.settling_time) : json(nullptr)}};
-    };
-    b["position"] = norm(m.position);
-    b["heading"] = norm(m.heading);
-    b["control_effort"] = Number(m.control_effort);
-    b["chattering"] = Number(m.chattering);
-    b["saturation_fraction"] = Number(m.saturation_fraction);
-    b["steps"] = m.steps;
-    b["simulated_time"] = m.duration;
-    return b;
+    for (int i = 0; i < 3; ++i) b["axes"][axes[i]]["settling_band"] = s.metrics.settling_band[i];
   };
-  j.update(block(r.metrics));
-  j["primary"] = PrimaryJson(r.metrics);
+  block(j, r.metrics, false);
   j["second_layer_denominator_min"] = Number(r.second_layer_den_min);
   if (r.has_window) {
-    j["window"] = block(r.window);
+    block(j["window"], r.window, true);
     j["window"]["start"] = r.window_start;
   } else {
     j["window"] = nullptr;

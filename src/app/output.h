@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "indices.h"
 #include "runner.h"
 #include "scenario.h"
 
@@ -21,9 +22,12 @@ std::string FormatCsv(const RunResult& r);
 // metrics.json text. The "timing" object (wall time, real-time factor) is the only part that
 // differs between two runs of the same scenario.
 std::string FormatMetricsJson(const Scenario& s, const RunResult& r);
-// metrics.json's "primary" object: {name, unit, value (null when unmeasured), from} of
-// kPrimaryIndex (metrics.h).
-nlohmann::json PrimaryJson(const Metrics& m);
+// One index's JSON value in `m` (indices.h): a number, null when unset or not finite, an integer
+// for a count; a described index (the primary) as {name, unit, value, from}.
+nlohmann::json IndexJson(const IndexInfo& index, const Metrics& m);
+// Every index that `output` (an IndexOutput bit) carries into `into` at its path; `window`: a
+// window block, which holds the indices of the whole run's span only.
+void PutIndices(nlohmann::json& into, const Metrics& m, unsigned output, bool window);
 
 // Streams timeseries.csv to `path` as Simulate hands over its log (the same bytes FormatCsv
 // gives), so a run's memory does not grow with its length. Columns named in `keep` are also

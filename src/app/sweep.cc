@@ -281,26 +281,14 @@ json Line(const SweepSpec& spec, int draw, const std::string& c, const std::stri
   j["sets"] = sets;
   j["complete"] = r.complete;
   j["failure"] = r.complete ? json(nullptr) : json(r.failure);
-  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
-  for (int i = 0; i < 3; ++i) {
-    const AxisMetrics& a = r.metrics.axis[i];
-    j["axes"][kAxes[i]] = {{"rmse", num(a.rmse)},
-                           {"ise", num(a.ise)},
-                           {"max_abs", num(a.max_abs)},
-                           {"settling_time", a.settling_time ? json(*a.settling_time) : json(nullptr)}};
-  }
+  PutIndices(j, r.metrics, kResultsLine, false);
   if (r.has_window) {  // from the disturbance onset
-    for (int i = 0; i < 3; ++i)
-      j["window"]["axes"][kAxes[i]] = {{"rmse", num(r.window.axis[i].rmse)}, {"ise", num(r.window.axis[i].ise)}};
+    PutIndices(j["window"], r.window, kResultsWindow, true);
     j["window"]["start"] = r.window_start;
   } else {
     j["window"] = nullptr;
   }
-  j["primary"] = PrimaryJson(r.metrics);
-  j["position"] = {{"rmse", num(r.metrics.position.rmse)}};
-  j["chattering"] = num(r.metrics.chattering);
-  j["control_effort"] = num(r.metrics.control_effort);
-  j["saturation_fraction"] = num(r.metrics.saturation_fraction);
+  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   j["second_layer_denominator_min"] = num(r.second_layer_den_min);
   return j;
 }

@@ -12,6 +12,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "bench.h"
 #include "compare.h"
 #include "controller_registry.h"
+#include "indices.h"
 #include "listing.h"
 #include "mujoco_plant.h"
 #include "output.h"
@@ -121,6 +123,34 @@ int CmdValidate(const std::string& config, const std::vector<std::string>& sets,
   }
 }
 
+// The registry's indices (indices.h) on their lines, each line's pieces in their places: an axis
+// line starts with its axis; the first line ends with `first_suffix`; a line with nothing to
+// show (-v only) is left out.
+void PrintIndexLines(const wmr::Metrics& m, bool verbose, const char* first_suffix) {
+  using wmr::TextLine;
+  const std::pair<TextLine, const char*> lines[] = {{TextLine::kX, "x"}, {TextLine::kY, "y"},
+                                                    {TextLine::kTheta, "theta"}, {TextLine::kPosition, nullptr},
+                                                    {TextLine::kPrimary, nullptr}, {TextLine::kActuation, nullptr}};
+  bool first = true;
+  for (const auto& [line, axis] : lines) {
+    std::vector<const wmr::IndexInfo*> on;
+    for (const auto& index : wmr::Indices())
+      if (index.text.line == line && (verbose || !index.text.verbose_only)) on.push_back(&index);
+    if (on.empty()) continue;
+    std::stable_sort(on.begin(), on.end(), [](auto* a, auto* b) { return a->text.at < b->text.at; });
+    std::string text = "  ";
+    if (axis) text += std::string(axis) + std::string(5 - std::min<std::size_t>(5, std::strlen(axis)), ' ') + " ";
+    for (std::size_t i = 0; i < on.size(); ++i) {
+      const std::optional<double> v = wmr::IndexValue(*on[i], m);
+      char piece[160];
+      if (v) std::snprintf(piece, sizeof piece, on[i]->text.format.c_str(), *v * on[i]->text.scale);
+      text += (i ? "  " : "") + (v ? std::string(piece) : on[i]->text.unset);
+    }
+    std::printf("%s%s\n", text.c_str(), first ? first_suffix : "");
+    first = false;
+  }
+}
+
 void PrintRun(const wmr::Scenario& s, const wmr::RunResult& r, const std::string& out, const std::string& video,
               bool verbose) {
   std::printf("%s: %s on %s, %.3g s simulated in %.3g s -> %s\n", s.name.c_str(), s.controller.c_str(),
@@ -131,23 +161,7 @@ void PrintRun(const wmr::Scenario& s, const wmr::RunResult& r, const std::string
     return;
   }
   const char* over = r.complete ? "" : " (incomplete run: indices over the time simulated)";
-  static const char* axes[3] = {"x", "y", "theta"};
-  for (int i = 0; i < 3; ++i) {
-    const auto& m = r.metrics.axis[i];
-    char settling[32] = "never";
-    if (m.settling_time) std::snprintf(settling, sizeof settling, "%.4g s", *m.settling_time);
-    std::printf("  %-5s rmse %.4g  ise %.4g  settling %s", axes[i], m.rmse, m.ise, settling);
-    if (verbose) std::printf("  iae %.4g  max |e| %.4g", m.iae, m.max_abs);
-    std::printf("%s\n", i == 0 ? over : "");
-  }
-  std::printf("  position rmse %.4g m (whole run)\n", r.metrics.position.rmse);
-  if (r.metrics.primary)
-    std::printf("  primary: %s %.4g %s\n", wmr::kPrimaryIndex.label, *r.metrics.primary, wmr::kPrimaryIndex.unit);
-  else
-    std::printf("  primary: %s n/a (the run ended before %g s)\n", wmr::kPrimaryIndex.label, wmr::kPrimaryIndex.from);
-  if (verbose)
-    std::printf("  chattering %.4g N m/s  control effort %.4g N^2 m^2 s  saturated %.3g %% of steps\n", r.metrics.chattering,
-                r.metrics.control_effort, 100 * r.metrics.saturation_fraction);
+  PrintIndexLines(r.metrics, verbose, over);
 }
 
 // Every output check of `wmr run`, before any work. Throws wmr::OutputError.
