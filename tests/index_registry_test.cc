@@ -56,7 +56,9 @@ TEST(IndexRegistry, NamesPathsAndColumnsAreUniqueAndDescribed) {
   for (const auto& x : Indices()) {
     EXPECT_TRUE(names.insert(x.name).second) << "two indices named " << x.name;
     EXPECT_TRUE(paths.insert(x.path).second) << "two indices at " << x.path;
-    if (x.outputs & kTable) EXPECT_TRUE(columns.insert(x.column).second) << "two columns " << x.column;
+    if (x.outputs & kTable) {
+      EXPECT_TRUE(columns.insert(x.column).second) << "two columns " << x.column;
+    }
     EXPECT_FALSE(x.label.empty()) << x.name;
     EXPECT_FALSE(x.phrase.empty()) << x.name;
     EXPECT_TRUE(x.outputs & kMetricsJson) << x.name << ": every index is in metrics.json";
@@ -94,7 +96,9 @@ TEST(IndexRegistry, MetricsJsonHasEveryIndexAndTheWindowItsWholeRunOnes) {
   for (const auto& x : Indices()) {
     ASSERT_TRUE(j.contains(At(x))) << x.name << " missing from metrics.json";
     ExpectValue(Written(j, x), x, r.metrics);
-    if (x.described) EXPECT_EQ(j.at(At(x)).at("name"), x.name);
+    if (x.described) {
+      EXPECT_EQ(j.at(At(x)).at("name"), x.name);
+    }
     EXPECT_EQ(j["window"].contains(At(x)), x.span == Span::kRun) << x.name;
     if (x.span == Span::kRun) ExpectValue(Written(j["window"], x), x, r.window);
   }
@@ -162,7 +166,9 @@ TEST_F(IndexWriters, AResultsLineHasItsIndicesAndItsWindowBlock) {
   for (const auto& x : Indices()) {
     EXPECT_EQ(line.contains(At(x)), (x.outputs & kResultsLine) != 0) << x.name;
     EXPECT_EQ(line["window"].contains(At(x)), (x.outputs & kResultsWindow) != 0) << x.name;
-    if (x.described && (x.outputs & kResultsLine)) EXPECT_EQ(line.at(At(x)).at("name"), x.name);
+    if (x.described && (x.outputs & kResultsLine)) {
+      EXPECT_EQ(line.at(At(x)).at("name"), x.name);
+    }
   }
 }
 

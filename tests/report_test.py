@@ -64,7 +64,31 @@ TODAY = [
 ]
 # The coming fifth controller: no second layer.
 KANAYAMA = controller("kanayama", "#ff7f0e", ["kx"], {"kx": 1.0}, False, second_layer=False)
-LIST = {"controllers": TODAY, "plants": [], "references": [], "scenario": []}
+
+
+def index(name, label, phrase, unit, path, report=True, report_table=False, unset="n/a", described=False,
+          column=None):
+    """A `wmr list --json` index entry (src/core/indices.h): the fields the tools read."""
+    return {"name": name, "label": label, "phrase": phrase, "unit": unit, "path": path, "described": described,
+            "table_column": column, "report": report, "report_table": report_table, "unset": unset}
+
+
+# The indices the report reads, as `wmr list --json` gives them (test_contrived_indices_match_wmr
+# checks them against the binary when it is built).
+INDEX_LIST = [
+    index("position_rmse_settled", "position RMSE from 5 s", "primary index", "m", ["primary"], report_table=True,
+          described=True, column="primary"),
+    index("position_rmse", "position RMSE", "whole-run position RMSE", "m", ["position", "rmse"], report_table=True,
+          column="rmse_position"),
+    index("x_rmse", "RMSE x", "whole-run RMSE x", "m", ["axes", "x", "rmse"], report=False, column="rmse_x"),
+    index("heading_rmse", "heading RMSE", "whole-run heading RMSE", "rad", ["heading", "rmse"], report_table=True),
+    index("position_settling_time", "position settling", "position settling time", "s", ["position", "settling_time"],
+          unset="never"),
+    index("control_effort", "control effort", "control effort", "N^2 m^2 s", ["control_effort"]),
+    index("chattering", "chattering", "chattering", "N m/s", ["chattering"]),
+    index("saturation_fraction", "saturation fraction", "saturation fraction", "", ["saturation_fraction"]),
+]
+LIST = {"controllers": TODAY, "plants": [], "references": [], "scenario": [], "indices": INDEX_LIST}
 
 # The test hook of tools/wmr_list.py: every script's list comes from this file, no binary needed.
 _LIST_FILE = tempfile.NamedTemporaryFile("w", suffix=".json", delete=False)
@@ -143,6 +167,74 @@ controllers:
 
 def scn(sw="tanh", obs="true", ha="false", lg="0.0", eta="1.0"):
     return L.parse_yaml(SCN_TEXT.format(sw=sw, obs=obs, ha=ha, lg=lg, eta=eta))
+
+
+class IndexList(unittest.TestCase):
+    """The report's indices come from `wmr list --json`: one entry there is one more column of
+    the per-scenario tables and one more row of the secondary rankings."""
+
+    NEW = index("lateral_max_settled", "lateral peak from 5 s", "lateral error peak after settling", "m",
+                ["lateral_max_settled"], report_table=True)
+
+    def setUp(self):
+        self.saved = L.INDEX_ENTRIES
+
+    def tearDown(self):
+        L.set_indices(self.saved)
+
+    def test_indices_and_values_follow_the_list(self):
+        self.assertEqual([k for k, _, _ in L.INDICES], ["primary", "position_rmse", "heading_rmse",
+                                                        "position_settling_time", "control_effort", "chattering",
+                                                        "saturation_fraction"])
+        self.assertEqual(L.SECONDARY[0], ("position_rmse", "whole-run position RMSE", "m"))
+        m = metrics(0.3, 0.4, 0.1, primary=0.2)
+        self.assertEqual(L.index(m, "primary"), 0.2)
+        self.assertAlmostEqual(L.index(m, "position_rmse"), 0.5)  # no position block: from the axes
+        self.assertEqual(L.index(m, "heading_rmse"), 0.1)
+        m["axes"]["y"]["settling_time"] = None
+        self.assertEqual(L.index(m, "position_settling_time"), 20.0)  # y never settled: at the run's end
+        self.assertEqual(L.index({k: v for k, v in m.items() if k != "simulated_time"}, "position_settling_time"),
+                         None)  # a sweep line: no end to count from
+        m["position"] = {"rmse": 0.7, "settling_time": None}
+        self.assertEqual(L.index(m, "position_rmse"), 0.7)
+        self.assertEqual(L.index(m, "position_settling_time"), 20.0)  # never settled: at the run's end
+        self.assertEqual(L.heading_of("control_effort"), "control effort [N^2 m^2 s]")
+        self.assertEqual(L.heading_of("saturation_fraction"), "saturation fraction")
+        self.assertEqual(SP.panels(), [("primary", "primary index [m]"), ("position_rmse", "position RMSE [m]"),
+                                       ("heading_rmse", "heading RMSE [rad]")])
+        with self.assertRaises(KeyError):
+            L.index(m, "no_such_index")
+
+    def test_a_new_index_reaches_the_scenario_table_and_the_rankings(self):
+        L.set_indices(INDEX_LIST + [self.NEW])
+        self.assertIn(("lateral_max_settled", "lateral error peak after settling", "m"), L.SECONDARY)
+        runs = {}
+        for c, v in (("ahftsmc", 0.01), ("hsmc", 0.03)):
+            m = metrics(0.1, 0.1, 0.1)
+            m["lateral_max_settled"] = v
+            runs[("paper-line", "analytic", c)] = {"metrics": m, "scn": scn()}
+        rows = [{"plant": "analytic", "controller": c, "status": "ok"} for c in ("ahftsmc", "hsmc")]
+        out = R.scenario_table("paper-line", rows, runs)
+        self.assertIn("| heading RMSE [rad] | lateral peak from 5 s [m] | settling x / y / theta [s] |", out[0])
+        self.assertEqual(out[1], "|---|---|---|" + "---|" * 9)
+        row = next(r for r in out if r.startswith("| analytic | hsmc |"))
+        self.assertIn("| 0.03 |", row)
+        self.assertEqual(row.count("|"), out[0].count("|"))
+        t = RS.tables(runs, "lateral_max_settled")
+        self.assertEqual(t["analytic"]["paper-line"]["ahftsmc"], 0.01)
+
+    def test_contrived_indices_match_wmr(self):
+        wmr = os.path.join(os.path.dirname(HERE), "build", "wmr")
+        if not os.access(wmr, os.X_OK):
+            self.skipTest("build/wmr is not built")
+        import subprocess
+        real = {e["name"]: e for e in json.loads(subprocess.run([wmr, "list", "--json"], check=True,
+                                                                 capture_output=True, text=True).stdout)["indices"]}
+        for e in INDEX_LIST:
+            self.assertIn(e["name"], real)
+            self.assertEqual({k: real[e["name"]][k] for k in e}, e)
+        order = [n for n in real if n in {e["name"] for e in INDEX_LIST}]
+        self.assertEqual(order, [e["name"] for e in INDEX_LIST], "the registry's order")
 
 
 class Yaml(unittest.TestCase):

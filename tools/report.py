@@ -73,26 +73,38 @@ def config_line(runs_sc):
             + L.switching_note(pairs), ""]
 
 
+def table_indices():
+    """The per-scenario tables' own columns before the axes: `wmr list --json`'s report_table
+    indices in its order, the primary (key "primary") first."""
+    return ["primary" if e["described"] else e["name"] for e in L.index_entries() if e["report_table"]]
+
+
+def index_heading(k):
+    """A column's heading: the primary by its role, any other index by its label, with the unit."""
+    return f"primary [{L.unit_of(k)}]" if k == "primary" else L.heading_of(k)
+
+
 def scenario_table(sc, rows, runs):
     """rows: table.csv rows of one scenario; runs: load_compare output."""
-    out = ["| plant | controller | switching | primary [m] | position RMSE [m] | heading RMSE [rad] | "
-           "settling x / y / theta [s] | RMSE x / y / theta | window RMSE x / y / theta | ISE x / y / theta | status |",
-           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    keys = table_indices()
+    out = ["| plant | controller | switching | " + "".join(f"{index_heading(k)} | " for k in keys)
+           + "settling x / y / theta [s] | RMSE x / y / theta | window RMSE x / y / theta | ISE x / y / theta | status |",
+           "|---|---|---|" + "---|" * (len(keys) + 5)]
     if sc in PAPER:
         p = PAPER[sc]
-        out.append(f"| paper (MATLAB), published | {PROPOSED} | not published | not published | not published | "
-                   f"not published | not available | {' / '.join(map(str, p['rmse']))} | not published | "
+        out.append(f"| paper (MATLAB), published | {PROPOSED} | " + "not published | " * (1 + len(keys))
+                   + f"not available | {' / '.join(map(str, p['rmse']))} | not published | "
                    f"{' / '.join(map(str, p['ise']))} | |")
     for r in sorted(rows, key=lambda r: (L.plant_key(r["plant"]), L.order_key(r["controller"]))):
         run = runs.get((sc, r["plant"], r["controller"]))
         m = run["metrics"] if run else None
         sw = L.switching(run["scn"], r["controller"]) if run and run["scn"] else "unknown"
         if m is None:
-            out.append(f"| {r['plant']} | {r['controller']} | {sw} | | | | | | | | {r['status']} |")
+            out.append(f"| {r['plant']} | {r['controller']} | {sw} | " + "| " * (len(keys) + 4) + f"{r['status']} |")
             continue
         ax, w = m["axes"], L.window_axes(m)
         out.append(f"| {r['plant']} | {r['controller']} | {sw} | "
-                   + " | ".join(L.fmt(L.index(m, k)) for k in ("primary", "position", "heading")) + " | "
+                   + " | ".join(L.fmt(L.index(m, k)) for k in keys) + " | "
                    f"{' / '.join(L.fmt(ax[a]['settling_time']) for a in AXES)} | "
                    f"{' / '.join(L.fmt(ax[a]['rmse']) for a in AXES)} | "
                    f"{' / '.join(L.fmt(w[a]['rmse']) for a in AXES) if w else 'n/a'} | "
@@ -218,8 +230,8 @@ def sweep_section(man, base_scn, lines, fig_rel):
         out.append(f"| {k[0]} | {k[1]} | {sw(k[0])} | {s['draws']} | {s['failed']}: {cl['divergence']} / {cl['engine']} / "
                    f"{cl['other']} | {_q(s, 'primary', 'median_all')} / {_q(s, 'primary', 'p95_all')} | "
                    f"{_q(s, 'primary', 'median')} / {_q(s, 'primary', 'p95')} / {_q(s, 'primary', 'worst')} | "
-                   f"{_q(s, 'position', 'median_all')} / {_q(s, 'position', 'p95_all')} | "
-                   f"{_q(s, 'heading', 'median_all')} / {_q(s, 'heading', 'p95_all')} |")
+                   f"{_q(s, 'position_rmse', 'median_all')} / {_q(s, 'position_rmse', 'p95_all')} | "
+                   f"{_q(s, 'heading_rmse', 'median_all')} / {_q(s, 'heading_rmse', 'p95_all')} |")
     fails = [k for k in keys if summ[k]["failed"]]
     out.append("")
     if fails:

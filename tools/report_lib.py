@@ -7,6 +7,7 @@ import os
 import re
 
 import report_stats as St  # noqa: E402  (it imports this module back: used at call time only)
+import wmr_list  # noqa: E402
 
 AXES = ("x", "y", "theta")
 PLANTS = ["analytic", "mujoco"]
@@ -31,14 +32,12 @@ P95 = 0.95
 # run; failures tie with each other.
 TIE_REL = 0.02
 TIE_ABS = {"m": 1e-4, "rad": 1e-4}
-# The benchmark's indices, lower is better: the primary (metrics.json "primary", declared in the
-# C++ metrics with its reason, docs/benchmark.md) and the secondary ones shown beside it.
-# (key, label, unit); their values: index().
-INDICES = (("primary", "primary index", "m"), ("position", "whole-run position RMSE", "m"),
-           ("heading", "whole-run heading RMSE", "rad"), ("settling", "position settling time", "s"),
-           ("effort", "control effort", "N^2 m^2 s"), ("chattering", "chattering", "N m/s"),
-           ("saturation", "saturation fraction", ""))
-SECONDARY = INDICES[1:]
+# The benchmark's indices come from `wmr list --json` (its "indices": the registry of
+# src/core/indices.h), never from a list here: INDICES (key, label, unit) are the report's rankings
+# in the registry's order, the primary (metrics.json "primary", declared in the C++ metrics with
+# its reason, docs/benchmark.md) first under the key "primary", then the secondary ones shown
+# beside it (SECONDARY) under their registry names; their values: index().
+INDEX_ENTRIES = None           # `wmr list --json`'s index entries: set_indices, else the list this process loaded
 
 
 # ---------------------------------------------------------------- scenario.yaml (wmr's subset)
@@ -242,34 +241,81 @@ def primary_info(m):
     return p
 
 
+def set_indices(entries):
+    """The index entries (wmr_list.indices); without this call, those of the list this process loaded."""
+    global INDEX_ENTRIES
+    INDEX_ENTRIES = list(entries)
+
+
+def index_entries():
+    if INDEX_ENTRIES is None:
+        set_indices(wmr_list.indices(wmr_list.loaded()))
+    return INDEX_ENTRIES
+
+
+def index_entry(key):
+    """The registry entry of index `key` ("primary": the primary index, whatever its name)."""
+    es = index_entries()
+    e = next((e for e in es if (e["described"] if key == "primary" else e["name"] == key)), None)
+    if e is None:
+        raise KeyError(f"wmr list: no index {key!r} (have {', '.join(e['name'] for e in es)})")
+    return e
+
+
+def _report_indices():
+    return tuple(("primary" if e["described"] else e["name"], e["phrase"], e["unit"])
+                 for e in index_entries() if e["report"])
+
+
+def __getattr__(name):  # INDICES and SECONDARY follow the list, read when first asked for
+    if name == "INDICES":
+        return _report_indices()
+    if name == "SECONDARY":
+        return _report_indices()[1:]
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def _from_axes(m, name):
+    """What a results.jsonl line (or an older metrics.json) lacks, from its axes: the Euclidean
+    position RMSE is sqrt(rmse_x^2 + rmse_y^2), the heading is theta, the position settles at the
+    later of x and y."""
+    ax = m["axes"]
+    if name == "position_rmse":
+        return None if ax["x"]["rmse"] is None or ax["y"]["rmse"] is None else math.hypot(ax["x"]["rmse"], ax["y"]["rmse"])
+    if name == "heading_rmse":
+        return ax["theta"]["rmse"]
+    if name == "position_settling_time":
+        ts = [ax[a]["settling_time"] for a in ("x", "y")]
+        return None if None in ts else max(ts)
+    raise KeyError(f"index {name!r} is not in this file (an older wmr? rerun it)")
+
+
 def index(m, key):
-    """The value of index `key` (INDICES) in metrics.json or a sweep line. Position RMSE is the
-    Euclidean one (sqrt(rmse_x^2 + rmse_y^2), the same number); settling is the later of x and y,
-    and a run that never settles counts as settling at its end."""
+    """The value of index `key` (a registry name, or "primary") in metrics.json or a sweep line.
+    A settling time of a run that never settles counts as settling at the run's end."""
     if key == "primary":
         return primary_info(m)["value"]
-    ax = m["axes"]
-    if key == "position":
-        pos = m.get("position")
-        if isinstance(pos, dict) and pos.get("rmse") is not None:
-            return pos["rmse"]
-        return None if ax["x"]["rmse"] is None or ax["y"]["rmse"] is None else math.hypot(ax["x"]["rmse"], ax["y"]["rmse"])
-    if key == "heading":
-        h = m.get("heading")
-        return h["rmse"] if isinstance(h, dict) and "rmse" in h else ax["theta"]["rmse"]
-    if key == "settling":
-        end = m.get("simulated_time")
-        ts = [ax[a]["settling_time"] for a in ("x", "y")]
-        return max(end if t is None else t for t in ts) if end is not None or None not in ts else None
-    return m[{"effort": "control_effort", "chattering": "chattering", "saturation": "saturation_fraction"}[key]]
+    e = index_entry(key)
+    v = wmr_list.value(e, m)
+    if v is wmr_list.MISSING:
+        v = _from_axes(m, key)
+    if v is None and e["unset"] == "never":
+        return m.get("simulated_time")
+    return v
 
 
 def unit_of(key):
-    return next(u for k, _, u in INDICES if k == key)
+    return index_entry(key)["unit"]
 
 
 def label_of(key):
-    return next(lb for k, lb, _ in INDICES if k == key)
+    return index_entry(key)["phrase"]
+
+
+def heading_of(key):
+    """A table's or a panel's heading of index `key`: its short label and unit, "label [unit]"."""
+    e = index_entry(key)
+    return e["label"] + (f" [{e['unit']}]" if e["unit"] else "")
 
 
 def window_axes(m):
@@ -504,7 +550,7 @@ def classify_failure(text):
     return "other"
 
 
-SWEEP_INDICES = ("primary", "position", "heading")
+SWEEP_INDICES = ("primary", "position_rmse", "heading_rmse")  # a sweep's summary: the primary and the whole-run RMSEs
 
 
 def line_value(line, key="primary"):
@@ -712,8 +758,8 @@ def factorial_tables(cells):
                 continue
             w = window_axes(m)
             status = "ok" if m.get("complete") else f"failed: {m.get('failure')}"
-            out.append(f"| {k[4]} | {k[2]} | {'on' if k[3] else 'off'} | {sw} | {_idx(m, 'primary')} | {_idx(m, 'position')} | "
-                       f"{_idx(m, 'heading')} | {' / '.join(fmt(w[a]['rmse']) for a in ('x', 'y')) if w else 'n/a'} | "
+            out.append(f"| {k[4]} | {k[2]} | {'on' if k[3] else 'off'} | {sw} | {_idx(m, 'primary')} | {_idx(m, 'position_rmse')} | "
+                       f"{_idx(m, 'heading_rmse')} | {' / '.join(fmt(w[a]['rmse']) for a in ('x', 'y')) if w else 'n/a'} | "
                        f"{fmt(w['theta']['rmse']) if w else 'n/a'} | {status} |")
         out.append("")
     return out
@@ -832,7 +878,7 @@ def sign_table(rows):
         st = "ok" if _ok(b) and _ok(s) else "; ".join(
             f"{n} failed: {r['metrics'].get('failure') if r['metrics'] else 'not run'}" for n, r in (("base", b), ("sign", s)) if not _ok(r))
         out.append(f"| {c} | {sc} | {p} | {switching(b['scn'], c)} / {switching(s['scn'], c)} | "
-                   + " | ".join(cell(lambda m, k=k: _idx(m, k)) for k in ("primary", "position", "heading")) + " | "
+                   + " | ".join(cell(lambda m, k=k: _idx(m, k)) for k in ("primary", "position_rmse", "heading_rmse")) + " | "
                    f"{cell(lambda m: fmt(m['chattering'], 3) if m else 'n/a')} | "
                    f"{cell(lambda m: fmt(m['saturation_fraction'], 3) if m else 'n/a')} | {st} |")
     return out

@@ -362,7 +362,7 @@ def tradeoff(runs, out, styles, title):
     import plot_style as S
     from matplotlib.lines import Line2D
     from matplotlib.ticker import FuncFormatter, NullFormatter
-    panels = (("effort", "control effort [N^2 m^2 s]"), ("chattering", "chattering [N m/s]"))
+    panels = [(k, L.heading_of(k)) for k in ("control_effort", "chattering")]
     fig, axes = S.plt.subplots(1, 2, figsize=(7.16, 3.5))
     names = sorted({c for _, _, c in runs}, key=L.order_key)
     plants = sorted({p for _, p, _ in runs}, key=L.plant_key)

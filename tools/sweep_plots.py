@@ -20,7 +20,13 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import report_lib as L  # noqa: E402
 import wmr_list  # noqa: E402
 
-PANELS = (("primary", "primary index [m]"), ("position", "position RMSE [m]"), ("heading", "heading RMSE [rad]"))
+
+
+def panels():
+    """(index, y label) per panel: the sweep summary's indices (report_lib.SWEEP_INDICES), labelled
+    from `wmr list --json`; the primary by its role ("primary index [m]")."""
+    return [(k, f"{L.label_of(k)} [{L.unit_of(k)}]" if k == "primary" else L.heading_of(k)) for k in L.SWEEP_INDICES]
+
 HEADROOM = 0.16  # of a panel's log height, above the data: the failure marks
 
 
@@ -28,11 +34,11 @@ def box_data(lines):
     """keys (sorted), {panel: [values of complete runs per key]}, {key: (failed, draws)}."""
     groups = L.sweep_groups(lines)
     keys = sorted(groups, key=L.sweep_key)
-    data = {p: [] for p, _ in PANELS}
+    data = {p: [] for p, _ in panels()}
     fails = {}
     for k in keys:
         ok = [groups[k][d] for d in sorted(groups[k]) if groups[k][d]["complete"]]
-        for p, _ in PANELS:
+        for p, _ in panels():
             data[p].append([v for v in (L.index(r, p) for r in ok) if v is not None])  # a run too short for it
         fails[k] = (len(groups[k]) - len(ok), len(groups[k]))
     return keys, data, fails
@@ -106,21 +112,21 @@ def plot(lines, name, out, styles):
     keys, data, fails = box_data(lines)
     # an index no run has a value of (the primary index of runs shorter than its settling
     # allowance) gets no row
-    panels = [(index, ylabel) for index, ylabel in PANELS if any(data[index])]
+    shown = [(index, ylabel) for index, ylabel in panels() if any(data[index])]
     plants = sorted({k[1] for k in keys}, key=L.plant_key)
-    fig, axes = S.figure("two" if len(plants) > 1 else "one", 1.3 * len(panels) + 0.9, len(panels), len(plants),
+    fig, axes = S.figure("two" if len(plants) > 1 else "one", 1.3 * len(shown) + 0.9, len(shown), len(plants),
                          squeeze=False, sharex="col", sharey="row")
     rng = np.random.default_rng(0)  # jitter of the failure markers, fixed
     for j, plant in enumerate(plants):
         cols = [i for i, k in enumerate(keys) if k[1] == plant]
-        for row, (index, ylabel) in enumerate(panels):
+        for row, (index, ylabel) in enumerate(shown):
             ax = axes[row, j]
             note = panel(ax, [keys[i] for i in cols], [data[index][i] for i in cols], fails, styles, rng)
             if row == 0:  # a failed draw fails every index: said once per plant
                 # the count under the plant's name, wrapped to the column's width
                 ax.set_title(S.PLANT_TITLE.get(plant, plant) + "\n" + wrap_note(note), fontsize=S.MIN_PT)
             ax.set_ylabel(ylabel if j == 0 else "")
-    for row, (index, _) in enumerate(panels):  # one scale along a row: plants compared at a glance
+    for row, (index, _) in enumerate(shown):  # one scale along a row: plants compared at a glance
         log_limits(axes[row, 0], data[index])
         S.log_ticks(axes[row, 0], "y")
     n = max((v[1] for v in fails.values()), default=0)

@@ -1,10 +1,13 @@
-"""The one source of the controllers the tools know: `wmr list --json` (names in display order,
-colours, tuned keys, every key with its default), run once per process and cached.
+"""The one source of the controllers and the performance indices the tools know: `wmr list --json`
+(controller names in display order, colours, tuned keys, every key with its default; the index
+registry of src/core/indices.h: names, labels, units, order, where metrics.json holds each), run
+once per process and cached.
 
     import wmr_list
     wmr_list.add_argument(ap)                 # --wmr, default build/wmr under the repository root
     lst = wmr_list.load(a.wmr)                # the parsed JSON
     wmr_list.names(lst), wmr_list.colours(lst), wmr_list.default(entry, "c1"), ...
+    wmr_list.indices(lst), wmr_list.index_entry(lst, "position_rmse"), wmr_list.value(entry, metrics)
 
 Test hook: if the environment variable WMR_LIST_JSON names a file, load() reads that file instead of
 running wmr. Only tests/report_test.py and offline checks set it; the tools never do.
@@ -19,6 +22,7 @@ DEFAULT_WMR = os.path.join(ROOT, "build", "wmr")
 ENV = "WMR_LIST_JSON"
 
 _cache = {}
+_last = []  # the key of the list loaded last: loaded() gives it to code that is not handed one
 
 
 def add_argument(ap):
@@ -43,7 +47,13 @@ def load(wmr=DEFAULT_WMR):
     key = ("file", os.environ[ENV]) if os.environ.get(ENV) else ("wmr", os.path.abspath(wmr))
     if key not in _cache:
         _cache[key] = json.loads(_read(wmr))
+    _last[:] = [key]
     return _cache[key]
+
+
+def loaded():
+    """The list this process loaded last (a script's --wmr), else load() of the default binary."""
+    return _cache[_last[0]] if _last and _last[0] in _cache else load()
 
 
 def controllers(lst):
@@ -87,6 +97,41 @@ def default(c, key):
 def having(lst, key):
     """The controllers that have `key` in their section, in display order."""
     return [c["name"] for c in lst["controllers"] if has_key(c, key)]
+
+
+def indices(lst):
+    """The index entries of `wmr list --json`, in the registry's order (compare's table columns
+    first, the primary index at their head): name, label, phrase, unit, lower_is_better, span,
+    from, path, table_column, report, report_table, ..."""
+    if "indices" not in lst:
+        raise KeyError("wmr list --json has no \"indices\" (a wmr older than the index registry? rebuild it)")
+    return lst["indices"]
+
+
+def index_entry(lst, name):
+    for e in indices(lst):
+        if e["name"] == name:
+            return e
+    raise KeyError(f"wmr list: no index {name!r} (have {', '.join(e['name'] for e in indices(lst))})")
+
+
+def primary(lst):
+    """The benchmark's primary index: the one metrics.json writes with its definition (described)."""
+    return next(e for e in indices(lst) if e["described"])
+
+
+MISSING = object()  # value(): the file has no such entry (an older wmr, or a results.jsonl line)
+
+
+def value(e, m, window=False):
+    """Index entry e's value in metrics.json or a results.jsonl line `m` (its window block with
+    window=True); None when unset; MISSING when the file does not hold it."""
+    node = m.get("window") if window else m
+    for part in e["path"]:
+        if not isinstance(node, dict) or part not in node:
+            return MISSING
+        node = node[part]
+    return node.get("value") if e["described"] and isinstance(node, dict) else node
 
 
 if __name__ == "__main__":

@@ -119,6 +119,7 @@ nlohmann::json IndicesJson() {
                    {"results_window", has(kResultsWindow)},
                    {"table_column", has(kTable) ? nlohmann::json(x.column) : nlohmann::json(nullptr)},
                    {"report", has(kReport)},
+                   {"report_table", has(kReportTable)},
                    {"unset", x.unset}});
   }
   return out;

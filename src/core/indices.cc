@@ -34,7 +34,7 @@ IndexInfo Of(const Block& b, Measure k, unsigned outputs) {
   static const Kind kinds[] = {{"rmse", "RMSE", "rmse %.4g", "", 1, false},
                                {"ise", "ISE", "ise %.4g", "", 2, false},
                                {"iae", "IAE", "iae %.4g", "", 4, true},
-                               {"max_abs", "max |e|", "max |e| %.4g", "", 5, true},
+                               {"max_abs", "max error", "max |e| %.4g", "", 5, true},
                                {"settling_time", "settling", "settling %.4g s", "settling never", 3, false}};
   const Kind& kind = kinds[static_cast<int>(k)];
   const std::string u = b.unit;
@@ -70,7 +70,7 @@ IndexInfo Primary() {
   x.phrase = "primary index";
   x.unit = kPrimaryIndex.unit;
   x.span = Span::kSettled;
-  x.outputs = kMetricsJson | kResultsLine | kTable | kReport;
+  x.outputs = kMetricsJson | kResultsLine | kTable | kReport | kReportTable;
   x.described = true;
   char unset[96];
   std::snprintf(unset, sizeof unset, "primary: %s n/a (the run ended before %g s)", kPrimaryIndex.label,
@@ -99,13 +99,13 @@ std::vector<IndexInfo> MakeIndices() {
   constexpr unsigned kJson = kMetricsJson, kLine = kMetricsJson | kResultsLine;
   std::vector<IndexInfo> v = {Primary()};
   // compare's table: the primary, the whole-run position RMSE, then per axis the paper's indices
-  v.push_back(Of(kPosition, Measure::kRmse, kLine | kTable | kReport));
+  v.push_back(Of(kPosition, Measure::kRmse, kLine | kTable | kReport | kReportTable));
   v.back().text = {TextLine::kPosition, 1, false, "position rmse %.4g m (whole run)", "", 1};
   for (Measure k : {Measure::kSettling, Measure::kRmse, Measure::kIse})
     for (const Block* b : kAxisBlocks)
       v.push_back(Of(*b, k, kLine | kTable | (k == Measure::kSettling ? 0u : unsigned{kResultsWindow})));
   // the rest of the report's rankings, in its order
-  v.push_back(Of(kHeading, Measure::kRmse, kJson | kReport));
+  v.push_back(Of(kHeading, Measure::kRmse, kJson | kReport | kReportTable));
   v.push_back(Of(kPosition, Measure::kSettling, kJson | kReport));
   v.push_back(Scalar("control_effort", "control effort", "N^2 m^2 s", kLine | kReport,
                      {TextLine::kActuation, 2, true, "control effort %.4g N^2 m^2 s", "", 1},
@@ -119,8 +119,7 @@ std::vector<IndexInfo> MakeIndices() {
   // the rest of metrics.json
   for (const Block* b : kAxisBlocks) v.push_back(Of(*b, Measure::kIae, kJson));
   for (const Block* b : kAxisBlocks) v.push_back(Of(*b, Measure::kMaxAbs, kLine));
-  for (Measure k : {Measure::kIse, Measure::kIae, Measure::kMaxAbs, Measure::kSettling})
-    v.push_back(Of(kPosition, k, kJson));
+  for (Measure k : {Measure::kIse, Measure::kIae, Measure::kMaxAbs}) v.push_back(Of(kPosition, k, kJson));
   for (Measure k : {Measure::kIse, Measure::kIae, Measure::kMaxAbs, Measure::kSettling})
     v.push_back(Of(kHeading, k, kJson));
   v.push_back(Scalar("steps", "physics steps", "", kJson, {}, [](Metrics& m) -> IndexField { return &m.steps; }));

@@ -30,6 +30,7 @@ enum IndexOutput : unsigned {
   kResultsWindow = 1u << 2,  // that line's window block
   kTable = 1u << 3,          // compare's table.md and table.csv (a column, in the table's order)
   kReport = 1u << 4,         // the report's rankings (tools/report_lib.py: the primary, then the secondary)
+  kReportTable = 1u << 5,    // a column of the report's per-scenario tables (tools/report.py), before the axes
 };
 
 // Where `wmr run` prints an index: its line, its place in that line and its piece of text.
