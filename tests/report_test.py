@@ -80,7 +80,9 @@ INDEX_LIST = [
           described=True, column="primary"),
     index("position_rmse", "position RMSE", "whole-run position RMSE", "m", ["position", "rmse"], report_table=True,
           column="rmse_position"),
-    index("x_rmse", "RMSE x", "whole-run RMSE x", "m", ["axes", "x", "rmse"], report=False, column="rmse_x"),
+] + [index(f"{a}_{k}", f"{k.upper()} {a}", f"whole-run {k.upper()} {a}", u if k == "rmse" else f"{u}^2 s",
+             ["axes", a, k], report=False, column=f"{k}_{a}")
+       for k in ("rmse", "ise") for a, u in (("x", "m"), ("y", "m"), ("theta", "rad"))] + [
     index("heading_rmse", "heading RMSE", "whole-run heading RMSE", "rad", ["heading", "rmse"], report_table=True),
     index("position_settling_time", "position settling", "position settling time", "s", ["position", "settling_time"],
           unset="never"),

@@ -407,7 +407,7 @@ def index_bars(ax, fx, key, width):
             m = fx["metrics"].get((plant, c))
             if not m:
                 continue
-            vals = [m["axes"][a][key] for a in ("x", "y", "theta")]
+            vals = [wmr_list.value(e, m) for e in axis_indices(key)]
             xs = [i - 0.4 + width * (k + 0.5) for i in range(3)]
             col = fx["styles"].get(c, {}).get("color", "0.5")
             ax.bar(xs, vals, width, color=col, alpha=1.0 if plant == "analytic" else 0.55,
@@ -416,11 +416,16 @@ def index_bars(ax, fx, key, width):
             k += 1
 
 
+def axis_indices(measure):
+    """The index entries of `measure` ("rmse", "ise") of x, y and theta (`wmr list --json`)."""
+    return [L.index_entry(f"{a}_{measure}") for a in ("x", "y", "theta")]
+
+
 def indices_figure(fx):
     fig, axes = S.figure("two", 2.9, 1, 2)
     bar = 0.8 / (len(fx["controllers"]) * len(fx["plants"]))
-    for ax, key, label in zip(axes, ("rmse", "ise"), ("RMSE [m, m, rad]", f"ISE [{S.unit('m^2 s')}, {S.unit('m^2 s')}, "
-                                                                          f"{S.unit('rad^2 s')}]")):
+    for ax, key in zip(axes, ("rmse", "ise")):  # the paper's Fig. 7 and 11
+        label = f"{key.upper()} [{', '.join(S.unit(e['unit']) for e in axis_indices(key))}]"
         index_bars(ax, fx, key, bar)
         ax.set_xticks(range(3))
         ax.set_xticklabels(["$x$", "$y$", r"$\theta$"])

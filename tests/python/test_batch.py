@@ -65,6 +65,23 @@ def test_scenario_and_result_pickle(sine, tmp_path):
     assert pickle.loads(pickle.dumps(failed)).failure == failed.failure
 
 
+def test_result_pickles_its_metrics_by_index_name_and_old_pickles_load(sine):
+    r = wmr.run(sine.with_sets({"time.duration": 6}), controller="hsmc")
+    state = list(r.__getstate__())
+    names = [i["name"] for i in wmr.describe()["indices"]]
+    assert list(state[7]) == names  # every index of the registry, in its order
+
+    def old(m):  # the positional tuple a Result pickled as before the index registry
+        ax = lambda b: tuple(m[f"{b}_{k}"] for k in ("rmse", "ise", "iae", "max_abs", "settling_time"))
+        return ([ax("x"), ax("y"), ax("theta")], ax("position"), ax("heading"), m["position_rmse_settled"],
+                m["control_effort"], m["chattering"], m["saturation_fraction"], int(m["steps"]), m["simulated_time"])
+
+    state[7], state[8] = old(state[7]), old(state[8])
+    back = wmr.Result.__new__(wmr.Result)
+    back.__setstate__(tuple(state))
+    assert back.metrics == r.metrics
+
+
 def in_another_process(scenario):
     import wmr as w  # noqa: F401 (the child imports the module anew)
     return w.run(scenario, controller="hsmc")
