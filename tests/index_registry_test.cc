@@ -57,6 +57,7 @@ TEST(IndexRegistry, NamesPathsAndColumnsAreUniqueAndDescribed) {
     EXPECT_TRUE(names.insert(x.name).second) << "two indices named " << x.name;
     EXPECT_TRUE(paths.insert(x.path).second) << "two indices at " << x.path;
     if (x.outputs & kTable) {
+      EXPECT_FALSE(x.column.empty()) << x.name << ": a table column needs a name";
       EXPECT_TRUE(columns.insert(x.column).second) << "two columns " << x.column;
     }
     EXPECT_FALSE(x.label.empty()) << x.name;

@@ -86,7 +86,7 @@ IndexInfo Scalar(const char* name, const char* label, const char* unit, unsigned
                  std::function<IndexField(Metrics&)> field) {
   IndexInfo x;
   x.name = name;
-  x.path = name;
+  x.path = x.column = name;
   x.label = x.phrase = label;
   x.unit = unit;
   x.outputs = outputs;
