@@ -71,5 +71,15 @@ for d in 010 0x10 +5 1e3; do
 done
 refused "compare -j 010" 2 "'010' is not a whole number" "$wmr" compare "$line" "${short[@]}" -j 010 --out c
 
+refused "compare --controllers ," 2 "--controllers ',': an empty name" "$wmr" compare "$line" "${short[@]}" --controllers , --out c
+refused "compare --controllers hsmc,,kanayama" 2 "an empty name" "$wmr" compare "$line" "${short[@]}" --controllers hsmc,,kanayama --out c
+printf 'name: gap-offset.md\n' > keep-gap.yaml
+refused "validate a scenario named gap-offset.md" 2 "name: must not be 'gap-offset.md'" "$wmr" validate keep-gap.yaml
+# help and version that cannot be written are an I/O error, not a success
+if [ -w /dev/full ]; then
+  "$wmr" --version > /dev/full 2> e; ok "--version into /dev/full: exit 1" "[ $? -eq 1 ] && grep -q 'cannot write the standard output' e"
+  "$wmr" run --help > /dev/full 2> e; ok "run --help into /dev/full: exit 1" "[ $? -eq 1 ]"
+fi
+
 echo "hostile_cli: $((n - fail)) passed, $fail failed"
 [ "$fail" -eq 0 ]

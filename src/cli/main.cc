@@ -726,6 +726,9 @@ std::vector<std::string> JoinLists(int argc, char** argv) {
            (known(argv[i + 1]) || !(EndsWith(argv[i + 1], ".yaml") || EndsWith(argv[i + 1], ".yml") ||
                                     std::filesystem::exists(argv[i + 1], ec))))
       value += std::string(",") + argv[++i];
+    // an empty name between commas (--controllers , or hsmc,,kanayama) names nothing
+    if (value.empty() || value.front() == ',' || value.back() == ',' || value.find(",,") != std::string::npos)
+      throw std::invalid_argument(opt + " '" + value + "': an empty name (names are comma- or space-separated)");
     out.push_back(opt + "=" + value);
   }
   return out;
@@ -779,16 +782,22 @@ int main(int argc, char** argv) {
   for (auto* cmd : {cmd_run, cmd_validate, cmd_compare, cmd_bench, cmd_sweep, cmd_merge, cmd_list, cmd_view})
     AddCommon(cmd, a.common);
   if (!KnownVerb(app, argc, argv)) return kUsage;
-  std::vector<std::string> args = JoinLists(argc, argv);
+  std::vector<std::string> args;
+  try {
+    args = JoinLists(argc, argv);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "wmr: " << e.what() << "\n";
+    return kUsage;
+  }
   std::reverse(args.begin(), args.end());  // CLI11 takes a vector last argument first
   try {
     app.parse(args);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+  } catch (const CLI::CallForHelp& e) {  // printed to stdout, which may be full
+    return OutputWritten(app.exit(e));
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return OutputWritten(app.exit(e));
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return OutputWritten(app.exit(e));
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kUsage;

@@ -71,7 +71,7 @@ std::string NameProblem(const std::string& n) {
   if (n[0] == '.') return "must not start with '.' (it names the output directory)";
   if (n.find("..") != std::string::npos) return "must not contain '..' (it names the output directory)";
   // `wmr compare` writes these beside the scenarios' folders
-  for (const char* file : {"table.md", "table.csv", "gap.md", "gap.csv"})
+  for (const char* file : {"table.md", "table.csv", "gap.md", "gap.csv", "gap-offset.md", "gap-offset.csv"})
     if (n == file) return "must not be '" + n + "': wmr compare writes a file of that name beside the scenarios' folders";
   for (unsigned char c : n)
     if (c < 0x20 || c == 0x7f) return "must not contain control characters";
