@@ -109,6 +109,11 @@ TEST(ScenarioYaml, SetIndexesLists) {
   const Scenario s = ParseScenario("disturbances:\n  - {axis: x, start: 1, type: constant, value: 1}\n", "t.yaml",
                                    {"disturbances.0.start=2.5"});
   EXPECT_DOUBLE_EQ(s.disturbances.at(0).start, 2.5);
+  // an item of a list the scenario does not have: said so, not "expected a list, got a mapping"
+  const auto ps = ProblemsOf("", {"disturbances.0.start=6"});
+  ASSERT_EQ(ps.size(), 1u);
+  EXPECT_NE(ps[0].message.find("'disturbances' is not a list in this scenario, so it has no item 0"), std::string::npos)
+      << ps[0].message;
 }
 
 TEST(ScenarioYaml, MissingFile) {

@@ -236,6 +236,11 @@ void ApplyOverride(YAML::Node& root, const std::string& spec, Ctx& ctx) {
     } else {
       YAML::Node next = cur[part];
       if (!next.IsDefined() || next.IsNull()) {
+        // an index into a list the scenario does not have (no disturbances: at all) names no item
+        const std::string& sub = parts[i + 1];
+        if (sub.find_first_not_of("0123456789") == std::string::npos)
+          return bad(key, "'" + path + "' is not a list in this scenario, so it has no item " + sub +
+                              " (set the whole list: --set '" + path + "=[{...}]')");
         cur[part] = YAML::Node(YAML::NodeType::Map);
         next.reset(cur[part]);
       }
