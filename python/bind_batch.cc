@@ -77,8 +77,25 @@ py::list RunMany(const py::iterable& jobs, int workers, const py::object& progre
   std::vector<Job> list;
   for (const auto& item : jobs) list.push_back(ReadJob(item, list.size()));
   runs->resize(list.size());
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))  // refused before any run, not after the first
+    throw py::type_error("progress must be callable as progress(done, total), or None");
   std::vector<Cell> cells;
-  for (std::size_t k = 0; k < list.size(); ++k) cells.push_back(MakeCell(list[k], (*runs)[k]));  // all before any run
+  for (std::size_t k = 0; k < list.size(); ++k) {  // all before any run; a refusal names its job
+    try {
+      cells.push_back(MakeCell(list[k], (*runs)[k]));
+    } catch (const py::type_error& e) {
+      throw py::type_error("job " + std::to_string(k) + ": " + e.what());
+    } catch (const py::value_error& e) {
+      throw py::value_error("job " + std::to_string(k) + ": " + e.what());
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error("job " + std::to_string(k) + ": " + e.what());
+    } catch (py::error_already_set& e) {
+      if (!e.matches(PyExc_ValueError) && !e.matches(PyExc_TypeError)) throw;
+      const std::string msg = "job " + std::to_string(k) + ": " + py::str(e.value()).cast<std::string>();
+      if (e.matches(PyExc_TypeError)) throw py::type_error(msg);
+      throw py::value_error(msg);
+    }
+  }
   std::size_t n_done = 0;
   const std::function<void(std::size_t)> done = [&](std::size_t) { progress(++n_done, cells.size()); };
   {

@@ -1,6 +1,7 @@
 // wmr.model: the analytic model of a scenario as functions, for design in Python (an LQR, an
 // MPC): the state derivative f(x, u, d) of eq. (5) (AnalyticPlant::Derivative, the very code the
 // analytic plant integrates), its Jacobians (linearise.h) and the reference as functions of t.
+#include <cmath>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
@@ -40,6 +41,17 @@ PyModel MakeModel(const py::object& scenario, const py::object& constraint, bool
   return m;
 }
 
+// v as a numpy array of real numbers: None, complex numbers, strings and objects are a TypeError
+// naming `what` (a float cast would make them NaN, a real part with a warning, or a number).
+py::array RealArray(const py::handle& v, const std::string& what) {
+  const py::array a = py::module_::import("numpy").attr("asarray")(v);
+  const char kind = a.dtype().kind();
+  if (kind != 'i' && kind != 'u' && kind != 'f')
+    throw py::type_error(what + " must be real numbers, got " + py::str(py::handle(v).get_type().attr("__name__")).cast<std::string>() +
+                         (a.ndim() > 0 ? " of " + py::str(a.dtype()).cast<std::string>() : std::string()));
+  return a;
+}
+
 // n numbers from a sequence (or a wmr.State for the state), else TypeError naming `what`.
 template <std::size_t N>
 std::array<double, N> Vector(const py::handle& v, const char* what) {
@@ -50,7 +62,7 @@ std::array<double, N> Vector(const py::handle& v, const char* what) {
     std::copy(q, q + 6, out.begin());
     return out;
   }
-  const py::array_t<double, py::array::forcecast> a = py::array_t<double, py::array::forcecast>::ensure(v);
+  const py::array_t<double, py::array::forcecast> a = py::array_t<double, py::array::forcecast>::ensure(RealArray(v, what));
   if (!a || a.ndim() != 1 || a.shape(0) != static_cast<py::ssize_t>(N))
     throw py::type_error(std::string(what) + " must be " + std::to_string(N) + " numbers");
   for (std::size_t i = 0; i < N; ++i) out[i] = a.at(static_cast<py::ssize_t>(i));
@@ -96,11 +108,15 @@ struct PyReference {
 // `width` values of t: shape (width,) for a number t, (n, width) for a 1-D array of n times.
 template <class Fn>
 py::array OverTimes(const py::handle& t, int width, Fn&& fn) {
-  const auto ts = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(t);
+  const auto ts = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(RealArray(t, "t"));
   if (!ts || ts.ndim() > 1) throw py::type_error("t must be a number or a 1-D array of times [s]");
   const py::ssize_t n = ts.ndim() == 0 ? 1 : ts.shape(0);
   std::vector<double> out(static_cast<std::size_t>(n * width));
   const double* tv = ts.data();
+  // a NaN time would carry into every later heading (the unwrapping is cumulative)
+  for (py::ssize_t i = 0; i < n; ++i)
+    if (!std::isfinite(tv[i])) throw py::value_error("t must be finite times [s], got " + std::to_string(tv[i]) +
+                                                     (n > 1 ? " at index " + std::to_string(i) : std::string()));
   for (py::ssize_t i = 0; i < n; ++i) fn(tv[i], &out[static_cast<std::size_t>(i * width)]);
   if (ts.ndim() == 0) return py::array_t<double>(width, out.data());
   return py::array_t<double>({n, static_cast<py::ssize_t>(width)}, out.data());

@@ -30,8 +30,10 @@ def test_run_many_equals_run(line, sine):
 
 
 def test_run_many_checks_every_job_first(line):
-    with pytest.raises(ValueError, match="unknown plant 'moon'"):
+    with pytest.raises(ValueError, match="job 1: unknown plant 'moon'"):
         wmr.run_many([(line, "analytic", "hsmc"), (line, "moon")])
+    with pytest.raises(TypeError, match="progress must be callable"):  # before any run, not after the first
+        wmr.run_many([line], progress=3)
     with pytest.raises(ValueError, match="job 1: unknown key 'plan'"):
         wmr.run_many([line, {"scenario": line, "plan": "mujoco"}])
     with pytest.raises(wmr.ConfigError):

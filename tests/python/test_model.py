@@ -100,3 +100,17 @@ def test_reference_functions_are_the_runners(sine):
     assert ref.end_time == float("inf") and ref.duration == 20.0
     with pytest.raises(TypeError, match="1-D array"):
         ref.position(np.zeros((2, 2)))
+
+
+def test_inputs_that_are_not_real_numbers_are_refused(sine):
+    # numpy's float cast would take None as NaN, a complex number's real part, "1.0" as 1
+    m, ref = wmr.model.Model(sine), wmr.model.Reference(sine)
+    for x in ([None, 0, 0, 0, 0, 0], [1j, 0, 0, 0, 0, 0], ["1.0", 0, 0, 0, 0, 0]):
+        with pytest.raises(TypeError, match="must be real numbers"):
+            m.f(x, [1, 1])
+    with pytest.raises(TypeError, match="t must be real numbers"):
+        ref.heading("1.0")
+    # a NaN time would make every later heading NaN (the unwrapping is cumulative)
+    with pytest.raises(ValueError, match="finite times .* at index 1"):
+        ref.heading([0, np.nan, 1, 2, 3])
+    assert np.all(np.isfinite(ref.heading([0, 1, 2, 3])))
