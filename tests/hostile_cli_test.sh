@@ -58,6 +58,11 @@ mkdir "$bad" && cp "$src/configs/paper/sine.yaml" "$bad/" &&
 refused "a sweep in a non-UTF-8 folder" 2 "base: the path" \
   "$wmr" sweep "$bad/sweep.yaml" --draws 1 --controllers hsmc --plants analytic --out s
 ok "... says why" "grep -q 'not valid UTF-8' e"
+# a relative model in such a folder: the resolved scenario.yaml could not name it for a replay
+cp "$src/models/wmr3.xml" "$src/models/scene.xml" "$bad/"
+printf 'name: lat\nplant:\n  type: mujoco\n  model: wmr3.xml\n' > "$bad/lat.yaml"
+refused "a model in a non-UTF-8 folder" 2 "plant.model: the path" "$wmr" run "$bad/lat.yaml" "${short[@]}" --out r
+ok "... says why" "grep -q 'is not valid UTF-8 (the run.s scenario.yaml records it' e"
 rm -rf "$bad"
 
 # absurd magnitudes are refused at validation

@@ -129,7 +129,11 @@ void CrossCheck(const Scenario& s, Ctx& ctx) {
   }
   if (s.plant.type != "analytic" && s.plant.type != "mujoco")
     add("plant.type", "unknown plant '" + s.plant.type + "' (valid: analytic, mujoco)");
-  if (s.plant.type == "mujoco" && !s.plant.model.empty()) {
+  if (s.plant.type == "mujoco" && !s.plant.model.empty() && !ValidUtf8(s.plant.model)) {
+    // the resolved scenario.yaml records the absolute path, as UTF-8 text: a replay must find it
+    add("plant.model", "the path '" + s.plant.model + "' is not valid UTF-8 (the run's scenario.yaml records it: "
+                       "rename the folder)");
+  } else if (s.plant.type == "mujoco" && !s.plant.model.empty()) {
     struct stat st;
     if (::stat(s.plant.model.c_str(), &st) != 0 || (S_ISREG(st.st_mode) && ::access(s.plant.model.c_str(), R_OK) != 0))
       add("plant.model", "cannot read the model file '" + s.plant.model + "': " + std::strerror(errno));
