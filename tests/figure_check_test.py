@@ -249,6 +249,23 @@ class Scripts(unittest.TestCase):
         self.assertEqual(len(P.scenario_figures(os.path.join(cmp2, "paper-line"), "paper-line", out, self.lst)), 7)
         self.assertEqual(S.DEFECTS, [])
 
+    def test_ordinary_compares_draw_clean(self):
+        """Two compares a user runs (the README's, at full length; line and sine for 8 s): once a
+        panel's top tick label ran into the legend after the layout grew the panel, and an inset's
+        two x tick labels into each other."""
+        import plots as P
+        for name, sets in (("full", []), ("eight", ["--set", "time.duration=8"])):
+            d = os.path.join(TMP.name, f"ordinary-{name}")
+            subprocess.run([WMR, "compare", os.path.join(ROOT, "configs/paper/line.yaml"),
+                            os.path.join(ROOT, "configs/paper/sine.yaml"), "--controllers", "ahftsmc,hsmc", *sets,
+                            "--quiet", "--out", d], check=True, capture_output=True)
+            out = os.path.join(TMP.name, f"ordinary-{name}-figures")
+            os.makedirs(out)
+            del S.DEFECTS[:]
+            for sc in ("paper-line", "paper-sine"):
+                P.scenario_figures(os.path.join(d, sc), sc, out, self.lst)
+            self.assertEqual(S.DEFECTS, [], name)
+
     def test_noise_inset_left_out(self):
         fig, ax = S.figure("one", 2.0)
         t = np.linspace(0, 10, 1001)

@@ -280,6 +280,12 @@ def finish(fig, handles, labels, title, ncol=None):
     used = max(ax.get_tightbbox(r).y1 for ax in fig.axes) / fig.bbox.height
     if used < top:
         fig.subplots_adjust(top=fig.subplotpars.top + (top - used))
+    # the taller panels may take a tick more, whose label then reaches into the legend: lower them
+    for _ in range(3):
+        used = max(ax.get_tightbbox(r).y1 for ax in fig.axes) / fig.bbox.height
+        if used <= top + 1e-6:
+            break
+        fig.subplots_adjust(top=fig.subplotpars.top - (used - top))
     return leg
 
 
@@ -309,12 +315,17 @@ def log_ticks(ax, axis="y"):
 
 
 def _declutter_insets(fig):
-    """An inset's y tick label that runs into an x tick label at its corner is left out."""
+    """An inset's y tick label that runs into an x tick label at its corner is left out, and of x
+    tick labels that run into each other (a narrow inset) every other one."""
     fig.canvas.draw()
     r = fig.canvas.get_renderer()
     for ax in fig.axes:
         for ins in ax.child_axes:
             xs = [t for t in ins.get_xticklabels() if t.get_visible() and t.get_text()]
+            if any(figure_check.texts_overlap(a, b, r) for a, b in zip(xs, xs[1:])):
+                for t in xs[1::2]:
+                    t.set_visible(False)
+                xs = xs[::2]
             for y in ins.get_yticklabels():
                 if y.get_visible() and y.get_text() and any(figure_check.texts_overlap(y, x, r) for x in xs):
                     y.set_visible(False)
