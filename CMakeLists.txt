@@ -55,6 +55,7 @@ add_library(wmr_core STATIC
   src/core/indices.cc
   src/core/metrics.cc
   src/core/observer.cc
+  src/core/plant_list.cc
   src/core/progress.cc
   src/core/reference.cc
   src/core/regular_file.cc

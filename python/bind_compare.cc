@@ -92,7 +92,7 @@ void BuildCells(const std::vector<ScenarioPtr>& scenarios, const std::vector<std
   for (const auto& sc : scenarios) {
     std::vector<std::pair<std::string, bool>> matrix;  // plant, the paper's model (as the CLI's)
     for (const auto& p : plants) matrix.emplace_back(p, false);
-    if (has("analytic") && has("mujoco") && sc->s.robot.com_offset != 0) matrix.emplace_back("analytic", true);
+    if (has(wmr::kAnalyticPlant) && has(wmr::kMujocoPlant) && sc->s.robot.com_offset != 0) matrix.emplace_back(wmr::kAnalyticPlant, true);
     for (const auto& [p, paper] : matrix)
       for (std::size_t c = 0; c < names.size(); ++c) {
         const bool python = IsPythonController(controllers[c]);
@@ -179,7 +179,7 @@ PyCompare Compare(const py::object& configs, const py::object& controllers, cons
   std::vector<std::string> plant_names;
   for (const auto& p : AsList(plants)) plant_names.push_back(ValidName(py::str(p), wmr::PlantNames(), "plant"));
   if (plant_names.empty()) plant_names = wmr::PlantNames();
-  const bool mujoco = std::find(plant_names.begin(), plant_names.end(), "mujoco") != plant_names.end();
+  const bool mujoco = std::find(plant_names.begin(), plant_names.end(), wmr::kMujocoPlant) != plant_names.end();
   const auto scenarios = LoadAll(AsList(configs), SetsFrom(sets), mujoco);
   py::list laws = AsList(controllers);
   if (laws.empty())

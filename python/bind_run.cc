@@ -144,7 +144,7 @@ struct VideoTarget {
 VideoTarget CheckVideo(const py::object& video, bool force, const wmr::Scenario& s) {
   VideoTarget v;
   if (video.is_none()) return v;
-  if (s.plant.type != "mujoco")
+  if (s.plant.type != wmr::kMujocoPlant)
     throw py::value_error("a video needs the mujoco plant (plant='mujoco'); the scenario's plant is " + s.plant.type);
   static std::atomic<unsigned> counter{0};
   v.typed = PathArg(video, "video");

@@ -184,7 +184,7 @@ void RunMatrix(const CompareOptions& o, const std::vector<Scenario>& scenarios, 
       return;
     }
     if (stopped) return;
-    const bool video = run.plant == "mujoco" &&
+    const bool video = run.plant == wmr::kMujocoPlant &&
                        std::find(o.video_for.begin(), o.video_for.end(), run.controller) != o.video_for.end();
     try {
       RunCell(scenarios[scenario_of[k]], video, staged / run.dir, run);
@@ -215,7 +215,7 @@ std::vector<std::size_t> Matrix(const CompareOptions& o, const std::vector<Scena
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     std::vector<std::pair<std::string, bool>> cells;  // plant, paper model
     for (const auto& p : plants) cells.emplace_back(p, false);
-    if (has("analytic") && has("mujoco") && scenarios[i].robot.com_offset != 0) cells.emplace_back("analytic", true);
+    if (has(wmr::kAnalyticPlant) && has(wmr::kMujocoPlant) && scenarios[i].robot.com_offset != 0) cells.emplace_back(wmr::kAnalyticPlant, true);
     for (const auto& [p, paper] : cells)
       for (const auto& c : controllers) {
         CompareRun run;
@@ -260,7 +260,7 @@ std::pair<std::vector<std::string>, std::vector<std::string>> ControllersAndPlan
     if (std::find(controllers.begin(), controllers.end(), c) == controllers.end())
       throw std::invalid_argument("--video-for " + c + ": that controller does not run here (--controllers " +
                                   Joined(controllers) + ")");
-  if (!o.video_for.empty() && std::find(plants.begin(), plants.end(), "mujoco") == plants.end())
+  if (!o.video_for.empty() && std::find(plants.begin(), plants.end(), wmr::kMujocoPlant) == plants.end())
     throw std::invalid_argument("--video-for: videos are of mujoco runs, and --plants " + Joined(plants) +
                                 " has no mujoco");
   return {controllers, plants};
@@ -274,7 +274,7 @@ CompareResult RunCompare(const CompareOptions& o) {
   std::vector<Scenario> scenarios;
   std::vector<std::string> loaded_from;  // the config of each scenario
   std::vector<Problem> problems;
-  const bool mujoco = std::find(plants.begin(), plants.end(), "mujoco") != plants.end();
+  const bool mujoco = std::find(plants.begin(), plants.end(), wmr::kMujocoPlant) != plants.end();
   for (const auto& path : o.configs) {
     try {
       scenarios.push_back(LoadScenarioFile(path, o.sets, o.overlays));
@@ -402,8 +402,8 @@ std::vector<Gap> Gaps(const CompareResult& r) {
   std::vector<Gap> gaps;
   for (const auto& a : r.runs) {
     // complete runs only: a run cut short would be compared over a different time span
-    if (a.PlantLabel() != "analytic" || !Usable(a)) continue;
-    const CompareRun* m = Partner(r, a, "mujoco");
+    if (a.PlantLabel() != wmr::kAnalyticPlant || !Usable(a)) continue;
+    const CompareRun* m = Partner(r, a, wmr::kMujocoPlant);
     if (!m) continue;
     Gap g{&a, m, {0, 0, 0}};
     RmsGap(a, *m, g.rms);
@@ -423,8 +423,8 @@ std::vector<OffsetGap> OffsetGaps(const CompareResult& r) {
   std::vector<OffsetGap> out;
   for (const auto& p : r.runs) {
     if (!p.paper_model || !Usable(p)) continue;
-    const CompareRun* a = Partner(r, p, "analytic");
-    const CompareRun* m = Partner(r, p, "mujoco");
+    const CompareRun* a = Partner(r, p, wmr::kAnalyticPlant);
+    const CompareRun* m = Partner(r, p, wmr::kMujocoPlant);
     if (!a || !m) continue;
     OffsetGap g{&p, a, m, a->com_offset, {}, {}};
     RmsGap(p, *m, g.paper_rms);

@@ -44,17 +44,10 @@ ModelFacts CheckMujocoModel(const Scenario& s) {
 
 }  // namespace
 
-std::vector<std::string> PlantNames() { return {"analytic", "mujoco"}; }
-
 std::vector<PlantInfo> PlantInfos() {
-  return {{"analytic",
-           "the paper's model, eq. (5), integrated with RK4 (exact or as-printed constraint force; with "
-           "robot.com_offset the Fierro-Lewis coupling of an offset centre of mass)",
-           {"plant.type", "plant.constraint", "robot.com_offset", "robot.from_model", "uncertainty.mass_scale",
-            "uncertainty.inertia_scale"}},
-          {"mujoco", "MuJoCo contact physics: wheels on a floor with friction, a passive caster; any model keeping the contract below",
-           {"plant.type", "plant.model", "plant.names.*", "plant.disturbance_point", "plant.wheel_friction",
-            "plant.caster_rolling", "robot.from_model", "uncertainty.mass_scale", "uncertainty.inertia_scale"}}};
+  std::vector<PlantInfo> out;
+  for (const auto& p : PlantList()) out.push_back({p.name, p.summary, p.keys});
+  return out;
 }
 
 std::vector<std::string> ModelContract() {
@@ -75,12 +68,11 @@ std::vector<std::string> ModelContract() {
           "scenario's radius and half track must match the model and its mass and inertia are imposed on the base"};
 }
 
+// Each listed plant (plant_list.h) is built here.
 std::unique_ptr<Plant> MakePlant(const Scenario& s) {
-  if (s.plant.type == "analytic") return MakeAnalyticPlant(s);
-  std::string valid;
-  for (const auto& n : PlantNames()) valid += (valid.empty() ? "" : ", ") + n;
-  if (s.plant.type == "mujoco") return std::make_unique<MujocoPlant>(s);
-  throw std::invalid_argument("unknown plant '" + s.plant.type + "' (valid: " + valid + ")");
+  if (s.plant.type == kAnalyticPlant) return MakeAnalyticPlant(s);
+  if (s.plant.type == kMujocoPlant) return std::make_unique<MujocoPlant>(s);
+  throw std::invalid_argument("unknown plant '" + s.plant.type + "' (valid: " + PlantNamesText() + ")");
 }
 
 }  // namespace wmr

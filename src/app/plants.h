@@ -1,4 +1,4 @@
-// Plant registry: the analytic plant always; the MuJoCo plant where it is built.
+// The plants of plant_list.h as objects: MakePlant builds each listed one; `wmr list`'s view of them.
 #pragma once
 
 #include <memory>
@@ -6,11 +6,10 @@
 #include <vector>
 
 #include "plant.h"
+#include "plant_list.h"
 #include "scenario.h"
 
 namespace wmr {
-
-std::vector<std::string> PlantNames();
 
 // What `wmr list` prints of a plant: the plant.* keys that apply to it.
 struct PlantInfo {

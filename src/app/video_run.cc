@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "controller_registry.h"
+#include "plant_list.h"
 #include "mujoco_plant.h"
 #include "video.h"
 
@@ -16,11 +17,11 @@ RunResult RunWithVideo(const Scenario& s, const std::string& video_path, bool pr
 
 RunResult RunWithVideo(const Scenario& s, Controller& controller, Controller* ghost_controller,
                        const std::string& video_path, bool progress, RowSink* sink) {
-  if (s.plant.type != "mujoco") throw std::invalid_argument("a video needs the mujoco plant (--plant mujoco)");
+  if (s.plant.type != wmr::kMujocoPlant) throw std::invalid_argument("a video needs the mujoco plant (--plant mujoco)");
   GhostTrack ghost;
   if (s.video.ghost && ghost_controller) {
     Scenario a = s;
-    a.plant.type = "analytic";
+    a.plant.type = wmr::kAnalyticPlant;
     auto plant = MakeAnalyticPlant(a);
     ghost = GhostTrack::From(Simulate(a, *plant, *ghost_controller));
   }

@@ -10,7 +10,7 @@
 
 namespace wmr {
 
-// s.plant.type must be "mujoco". An interrupted run (RequestStop) writes no video. Throws ModelError (configuration), VideoError (rendering or
+// s.plant.type must be a contact plant (plant_list.h). An interrupted run (RequestStop) writes no video. Throws ModelError (configuration), VideoError (rendering or
 // encoding; the run's result is then lost with the video, so callers report exit 1).
 // The log goes to `sink` when given (see Simulate).
 RunResult RunWithVideo(const Scenario& s, const std::string& video_path, bool progress, RowSink* sink = nullptr);

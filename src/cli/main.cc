@@ -235,7 +235,7 @@ int CmdRun(const RunArgs& a, const Common& c) {
     return kUsage;
   }
 
-  if (!a.video.empty() && s.plant.type != "mujoco") {
+  if (!a.video.empty() && s.plant.type != wmr::kMujocoPlant) {
     std::cerr << "wmr run: --video needs the mujoco plant (--plant mujoco); the scenario's plant is "
               << s.plant.type << "\n";
     return kUsage;
@@ -496,10 +496,10 @@ bool ViewScenario(const ViewArgs& a, wmr::ViewOptions& o) {
   } else {
     std::vector<std::string> sets = a.sets;
     if (!a.controller.empty()) sets.push_back("controller=" + a.controller);
-    sets.push_back("plant.type=" + (a.plant.empty() ? std::string("mujoco") : a.plant));
+    sets.push_back("plant.type=" + (a.plant.empty() ? std::string(wmr::kMujocoPlant) : a.plant));
     o.scenario = wmr::LoadScenarioFile(a.target, sets);
   }
-  if (o.scenario.plant.type != "mujoco") {
+  if (o.scenario.plant.type != wmr::kMujocoPlant) {
     const std::string who = a.plant.empty() ? a.target : "--plant " + a.plant;
     std::cerr << "wmr view: the window shows the mujoco plant only; " << who << " chose " << o.scenario.plant.type
               << "\n";

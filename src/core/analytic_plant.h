@@ -23,6 +23,7 @@
 #include <array>
 
 #include "plant.h"
+#include "plant_list.h"
 
 namespace wmr {
 
@@ -47,7 +48,7 @@ AnalyticState ModelDerivative(const RobotParams& robot, double m, double J, Cons
 class AnalyticPlant final : public Plant {
  public:
   AnalyticPlant(const AnalyticPlantParams& p, const State& initial);
-  std::string Name() const override { return "analytic"; }
+  std::string Name() const override { return kAnalyticPlant; }
   State Measure() const override;
   void Step(const WheelTorques& tau, const Vec3& d, double dt) override;
   // v_lat: lateral slip speed w [m/s]; dx_eff, dy_eff: the part of the disturbance that acts

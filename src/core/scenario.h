@@ -75,7 +75,7 @@ struct ModelNames {
 };
 
 struct PlantSpec {
-  std::string type = "analytic";          // analytic | mujoco
+  std::string type = "analytic";          // a name of plant_list.h
   Constraint constraint = Constraint::kExact;  // analytic plant only
   std::string model;                           // mujoco plant: MJCF path; empty = models/scene.xml
   ModelNames names;                            // what the plant looks for in the model

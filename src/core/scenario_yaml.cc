@@ -21,6 +21,7 @@
 #include <sstream>
 
 #include "controller_registry.h"
+#include "plant_list.h"
 #include "yaml_archive.h"
 
 namespace wmr {
@@ -127,13 +128,14 @@ void CrossCheck(const Scenario& s, Ctx& ctx) {
     for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
     add("controller", "unknown controller '" + s.controller + "' (valid: " + valid + ")");
   }
-  if (s.plant.type != "analytic" && s.plant.type != "mujoco")
-    add("plant.type", "unknown plant '" + s.plant.type + "' (valid: analytic, mujoco)");
-  if (s.plant.type == "mujoco" && !s.plant.model.empty() && !ValidUtf8(s.plant.model)) {
+  if (!FindPlant(s.plant.type))
+    add("plant.type", "unknown plant '" + s.plant.type + "' (valid: " + PlantNamesText() + ")");
+  const bool contact = IsContactPlant(s.plant.type);
+  if (contact && !s.plant.model.empty() && !ValidUtf8(s.plant.model)) {
     // the resolved scenario.yaml records the absolute path, as UTF-8 text: a replay must find it
     add("plant.model", "the path '" + s.plant.model + "' is not valid UTF-8 (the run's scenario.yaml records it: "
                        "rename the folder)");
-  } else if (s.plant.type == "mujoco" && !s.plant.model.empty()) {
+  } else if (contact && !s.plant.model.empty()) {
     struct stat st;
     if (::stat(s.plant.model.c_str(), &st) != 0 || (S_ISREG(st.st_mode) && ::access(s.plant.model.c_str(), R_OK) != 0))
       add("plant.model", "cannot read the model file '" + s.plant.model + "': " + std::strerror(errno));
@@ -147,7 +149,7 @@ void CrossCheck(const Scenario& s, Ctx& ctx) {
 // The model itself, once everything it depends on is valid; with robot.from_model its robot
 // replaces the scenario's (a key the file or an override sets must say the same).
 void ApplyModel(Scenario& s, Ctx& ctx) {
-  if ((s.plant.type != "mujoco" && !s.robot.from_model) || !ctx.problems.empty()) return;
+  if ((!IsContactPlant(s.plant.type) && !s.robot.from_model) || !ctx.problems.empty()) return;
   if (!g_model_check) {
     if (s.robot.from_model) ctx.Add("robot.from_model", nullptr, "needs the MuJoCo model check, which this program lacks");
     return;

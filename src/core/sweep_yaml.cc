@@ -4,6 +4,7 @@
 #include <map>
 
 #include "controller_registry.h"
+#include "plant_list.h"
 #include "sweep_spec.h"
 #include "yaml_archive.h"
 
@@ -217,7 +218,7 @@ SweepSpec ParseSweepFile(const std::string& text, const std::string& path) {
     if (std::find(names.begin(), names.end(), c) == names.end())
       ctx.Add("controllers", nullptr, "unknown controller '" + c + "' (valid: " + valid + ")");
   for (const auto& p : sw.plants)
-    if (p != "analytic" && p != "mujoco") ctx.Add("plants", nullptr, "unknown plant '" + p + "' (valid: analytic, mujoco)");
+    if (!FindPlant(p)) ctx.Add("plants", nullptr, "unknown plant '" + p + "' (valid: " + PlantNamesText() + ")");
   // the base is relative to the sweep file
   if (!sw.base.empty() && sw.base[0] != '/') {
     const auto slash = path.find_last_of('/');
