@@ -70,6 +70,7 @@ target_link_libraries(wmr_core PUBLIC Eigen3::Eigen yaml-cpp)
 # MuJoCo-facing parts: the contact-physics plant, the scene a picture shows, video encoding
 # and the loader of the renderer libraries. No GL driver: those come with the libraries.
 add_library(wmr_mujoco STATIC
+  src/mujoco/bare_step.cc
   src/mujoco/encoder.cc
   src/mujoco/ground.cc
   src/mujoco/mj_memory.cc

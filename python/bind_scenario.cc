@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "list.h"  // every controller: Scenario::Serialize
 #include "module.h"
 #include "scenario_yaml.h"
 

@@ -3,7 +3,6 @@
 // Compute, and everything else (disturbances, uncertainty, sensors, delay, lag, saturation, the
 // observer, the log, the checks and the metrics) is the closed run's, so a law driven here gives
 // the columns it gives as a wmr.Controller through wmr.run, bit for bit.
-#include <mujoco/mujoco.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
@@ -164,29 +163,13 @@ py::array DataView(const PySimulation& sim, const double* data, int n) {
   return a;
 }
 
-// World-frame contact force on each wheel [N], rows right and left: the sum over the wheel
-// geom's contacts (mj_contactForce gives it in the contact frame, whose normal points from geom1
-// to geom2, as the force on geom2).
+// MujocoPlant::WheelContactForces: the wheels as plant.names finds them.
 py::array WheelContactForces(const PySimulation& sim) {
-  const auto& plant = Mujoco(sim, "wheel_contact_forces");
-  const mjModel* m = plant.model();
-  const mjData* d = plant.data();
-  const int wheel[2] = {mj_name2id(m, mjOBJ_GEOM, "wheel_r"), mj_name2id(m, mjOBJ_GEOM, "wheel_l")};
+  const auto f = Mujoco(sim, "wheel_contact_forces").WheelContactForces();
   py::array_t<double> out({2, 3});
-  auto f = out.mutable_unchecked<2>();
+  auto o = out.mutable_unchecked<2>();
   for (int w = 0; w < 2; ++w)
-    for (int k = 0; k < 3; ++k) f(w, k) = 0;
-  for (int i = 0; i < d->ncon; ++i) {
-    const mjContact& c = d->contact[i];
-    for (int w = 0; w < 2; ++w) {
-      if (c.geom1 != wheel[w] && c.geom2 != wheel[w]) continue;
-      mjtNum local[6];
-      mj_contactForce(m, d, i, local);
-      const double sign = c.geom2 == wheel[w] ? 1.0 : -1.0;
-      for (int k = 0; k < 3; ++k)
-        f(w, k) += sign * (local[0] * c.frame[k] + local[1] * c.frame[3 + k] + local[2] * c.frame[6 + k]);
-    }
-  }
+    for (int k = 0; k < 3; ++k) o(w, k) = f[w][k];
   return out;
 }
 
@@ -294,15 +277,16 @@ through wmr.run, bit for bit. step() returns the next observation, or None once 
       .def_property_readonly("scenario", [](const PySimulation& s) { return s.scenario; }, "the scenario as run")
       .def_property_readonly("plant", [](const PySimulation& s) { return s.plant->Name(); })
       .def_property_readonly("qpos", [](const PySimulation& s) {
-        const auto& p = Mujoco(s, "qpos");
-        return DataView(s, p.data()->qpos, p.model()->nq);
+        const auto q = Mujoco(s, "qpos").Qpos();
+        return DataView(s, q.data, q.size);
       }, "MuJoCo's qpos (read-only view)")
       .def_property_readonly("qvel", [](const PySimulation& s) {
-        const auto& p = Mujoco(s, "qvel");
-        return DataView(s, p.data()->qvel, p.model()->nv);
+        const auto v = Mujoco(s, "qvel").Qvel();
+        return DataView(s, v.data, v.size);
       }, "MuJoCo's qvel (read-only view)")
       .def_property_readonly("wheel_contact_forces", &WheelContactForces,
-                             "(2, 3) world-frame contact force on the right and the left wheel [N]")
+                             "(2, 3) world-frame contact force on the right and the left driven wheel [N] (every "
+                             "contact of every geom of the wheel joint's body, as plant.names finds it)")
       .def("render", &Render, "render(self)\n--\n\nAn RGB picture (height, width, 3) uint8 of the MuJoCo plant now (the scenario's video: settings).")
       .def("__repr__", [](const PySimulation& s) {
         return "<wmr.Simulation '" + s.scenario->s.name + "' on " + s.plant->Name() + ", t = " +

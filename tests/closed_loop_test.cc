@@ -8,6 +8,7 @@
 
 #include "ahftsmc.h"
 #include "controller_registry.h"
+#include "list.h"  // s.controllers.Get
 #include "runner.h"
 #include "scenario_yaml.h"
 #include "test_support.h"

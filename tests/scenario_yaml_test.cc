@@ -14,6 +14,7 @@
 #include <set>
 
 #include "controller_registry.h"
+#include "list.h"  // s.controllers.Get
 #include "runner.h"
 #include "sweep_spec.h"
 #include "test_support.h"

@@ -1,6 +1,5 @@
 #include "bench.h"
 
-#include <mujoco/mujoco.h>
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -17,6 +16,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "bare_step.h"
 #include "compare.h"
 #include "controller_registry.h"
 #include "file_tree.h"
@@ -273,24 +273,8 @@ InputRecorder RecordInputs(const Scenario& s) {
 // Steps per wall second of bare mj_step from s's initial state, replaying `inputs`: what the
 // plant's control callback applies, without the rest of the loop.
 double BareReplayRate(const Scenario& s, const InputRecorder& inputs, long steps) {
-  MujocoPlant p(s);
-  const mjModel* m = p.model();
-  const UniqueMjData data = p.CopyData();
-  mjData* d = data.get();
-  const int chassis = mj_name2id(m, mjOBJ_BODY, "chassis");
-  const ModelTotals totals = p.Totals();
-  const double mass = totals.mass, inertia = totals.yaw_inertia;
-  const auto t0 = Clock::now();
-  for (long k = 0; k < steps; ++k) {
-    d->ctrl[0] = inputs.tau[k].right;
-    d->ctrl[1] = inputs.tau[k].left;
-    double* f = d->xfrc_applied + 6 * chassis;
-    f[0] = mass * inputs.dist[k][0];
-    f[1] = mass * inputs.dist[k][1];
-    f[5] = inertia * inputs.dist[k][2];
-    mj_step(m, d);
-  }
-  return steps / Seconds(t0, Clock::now());
+  const MujocoPlant p(s);
+  return steps / BareStepSeconds(p, inputs.tau, inputs.dist, steps);
 }
 
 // 3. MuJoCo: the full loop against bare mj_step replaying the same inputs from the same state

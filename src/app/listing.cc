@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "controller_registry.h"
+#include "list.h"  // every controller: Scenario::Serialize
 #include "plants.h"
 
 namespace wmr {

@@ -1,6 +1,5 @@
 #include "view.h"
 
-#include <mujoco/mujoco.h>
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -81,7 +80,7 @@ class ViewSession final : public ViewerHost, public StepListener {
  public:
   explicit ViewSession(const ViewOptions& o)
       : o_(o), s_(o.scenario), plant_(s_), controller_(MakeController(s_)), scene_(s_, plant_.model(), Ghost()),
-        scratch_(mj_makeData(plant_.model()), mj_deleteData) {
+        shown_(plant_.model()) {
     // samples on a grid that holds every video frame time k / fps, at least 100 a second
     const double per_frame = std::ceil(100.0 / s_.video.fps);
     sample_dt_ = 1.0 / (s_.video.fps * per_frame);
@@ -140,15 +139,14 @@ class ViewSession final : public ViewerHost, public StepListener {
   void OnStep(const StepInfo& info) override {
     if (info.t + 1e-9 < next_sample_ * sample_dt_) return;
     Sample smp{SceneSample::From(info), info.applied, {}};
-    const mjData* d = plant_.data();
-    smp.qpos.assign(d->qpos, d->qpos + plant_.model()->nq);
+    const MujocoPlant::Values qpos = plant_.Qpos();
+    smp.qpos.assign(qpos.data, qpos.data + qpos.size);
     std::unique_lock<std::mutex> lock(mu_);
     while (info.t + 1e-9 >= next_sample_ * sample_dt_) ++next_sample_;
     history_.push_back(std::move(smp));
     cv_.wait(lock, [&] { return info.t < until_ || stopping_; });
   }
 
-  const mjModel* Model() const override { return plant_.model(); }
   double Duration() const override { return s_.time.duration; }
   double StepSize() const override { return sample_dt_; }
   RunScene& Scene() override { return scene_; }
@@ -173,8 +171,8 @@ class ViewSession final : public ViewerHost, public StepListener {
     cv_.notify_all();
   }
 
-  mjvScene& Show(double t, std::string* labels, std::string* values) override;
-  void Plot(double t, double window, mjvFigure* errors, mjvFigure* torques) override;
+  void Show(double t, std::string* labels, std::string* values) override;
+  void Plot(double t, double window, std::size_t max_points, PlotLines* lines) override;
   std::string Status() override;
   std::string SaveScreenshot(const unsigned char* rgb, int width, int height) override;
 
@@ -223,7 +221,7 @@ class ViewSession final : public ViewerHost, public StepListener {
   std::unique_ptr<Controller> controller_;
   std::atomic<bool> stop_{false};  // the window asked the run to end (WantsStop)
   RunScene scene_;
-  std::unique_ptr<mjData, void (*)(mjData*)> scratch_;  // the shown pose, apart from the run's data
+  ShownPose shown_;  // the shown pose, apart from the run's data
   double sample_dt_ = 0;
   long next_sample_ = 0, next_frame_ = 0;
   bool replay_ = false;
@@ -240,14 +238,12 @@ class ViewSession final : public ViewerHost, public StepListener {
 };
 
 // The trail as the video draws it (one point per frame time k / fps up to t), then the scene
-// at t in the scratch data (kinematics only: the run's control callback stays out of it).
-mjvScene& ViewSession::Show(double t, std::string* labels, std::string* values) {
+// at t in the shown pose (kinematics only: the run's control callback stays out of it).
+void ViewSession::Show(double t, std::string* labels, std::string* values) {
   std::lock_guard<std::mutex> lock(mu_);
-  const mjModel* m = plant_.model();
   if (history_.empty()) {
-    mj_kinematics(m, scratch_.get());
-    scene_.Build(m, scratch_.get(), SceneSample{}, false);
-    return scene_.scene();
+    shown_.BuildInitial(scene_);
+    return;
   }
   const long frame = static_cast<long>(std::floor(std::min(t, history_.back().at.t) * s_.video.fps + 1e-9));
   if (frame + 1 < next_frame_) {  // scrubbed back
@@ -256,48 +252,39 @@ mjvScene& ViewSession::Show(double t, std::string* labels, std::string* values) 
   }
   for (; next_frame_ <= frame; ++next_frame_) scene_.ExtendTrail(history_[AtOrAfter(next_frame_ / s_.video.fps)].at);
   const Sample& smp = history_[At(t)];
-  std::copy(smp.qpos.begin(), smp.qpos.end(), scratch_->qpos);
-  mj_kinematics(m, scratch_.get());
-  mj_comPos(m, scratch_.get());
-  mj_camlight(m, scratch_.get());
-  mjvCamera& cam = scene_.camera();
-  if (cam.type == mjCAMERA_TRACKING)  // follow rigidly: MuJoCo eases towards the body frame by frame
-    std::copy(scratch_->subtree_com + 3 * cam.trackbodyid, scratch_->subtree_com + 3 * cam.trackbodyid + 3, cam.lookat);
-  scene_.Build(m, scratch_.get(), smp.at, false);
+  shown_.Build(scene_, smp.qpos, smp.at);
   *labels = RunScene::OverlayLabels();
   *values = scene_.OverlayValues(smp.at);
-  return scene_.scene();
 }
 
-// Errors (x, y, theta) and wheel torques over [t - window, t], at most mjMAXLINEPNT points a
+// Errors (x, y, theta) and wheel torques over [t - window, t], at most max_points points a
 // line; the last line of each marks the disturbance window at the top of the other lines' range.
-void ViewSession::Plot(double t, double window, mjvFigure* errors, mjvFigure* torques) {
+void ViewSession::Plot(double t, double window, std::size_t max_points, PlotLines* lines) {
   std::lock_guard<std::mutex> lock(mu_);
-  errors->linepnt[0] = errors->linepnt[1] = errors->linepnt[2] = errors->linepnt[3] = 0;
-  torques->linepnt[0] = torques->linepnt[1] = torques->linepnt[2] = 0;
+  for (auto& l : lines->errors) l.clear();
+  for (auto& l : lines->torques) l.clear();
   if (history_.empty()) return;
   const std::size_t end = At(t) + 1, begin = AtOrAfter(t - window);
   if (end <= begin) return;
-  const std::size_t stride = (end - begin + mjMAXLINEPNT - 1) / mjMAXLINEPNT;
+  const std::size_t stride = (end - begin + max_points - 1) / max_points;
   double emax = 1e-3, tmax = 1e-3;
   for (std::size_t i = begin; i < end; i += stride) {
     const Sample& s = history_[i];
     for (int a = 0; a < 3; ++a) emax = std::max(emax, std::abs(s.at.error[a]));
     tmax = std::max({tmax, std::abs(s.tau.right), std::abs(s.tau.left)});
   }
-  auto put = [](mjvFigure* f, int line, double x, double y) {
-    const int k = f->linepnt[line]++;
-    f->linedata[line][2 * k] = static_cast<float>(x);
-    f->linedata[line][2 * k + 1] = static_cast<float>(y);
+  auto put = [](std::vector<float>& line, double x, double y) {
+    line.push_back(static_cast<float>(x));
+    line.push_back(static_cast<float>(y));
   };
   for (std::size_t i = begin; i < end; i += stride) {
     const Sample& s = history_[i];
     const bool on = std::hypot(s.at.disturbance[0], s.at.disturbance[1]) > 1e-9 || s.at.disturbance[2] != 0;
-    for (int a = 0; a < 3; ++a) put(errors, a, s.at.t, s.at.error[a]);
-    put(errors, 3, s.at.t, on ? emax : 0.0);
-    put(torques, 0, s.at.t, s.tau.right);
-    put(torques, 1, s.at.t, s.tau.left);
-    put(torques, 2, s.at.t, on ? tmax : 0.0);
+    for (int a = 0; a < 3; ++a) put(lines->errors[a], s.at.t, s.at.error[a]);
+    put(lines->errors[3], s.at.t, on ? emax : 0.0);
+    put(lines->torques[0], s.at.t, s.tau.right);
+    put(lines->torques[1], s.at.t, s.tau.left);
+    put(lines->torques[2], s.at.t, on ? tmax : 0.0);
   }
 }
 

@@ -4,7 +4,20 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "list.h"
+
 namespace wmr {
+
+ControllersSpec::ControllersSpec() : p_(std::make_unique<AllControllerParams>()) {}
+ControllersSpec::ControllersSpec(const ControllersSpec& o)
+    : p_(o.p_ ? std::make_unique<AllControllerParams>(*o.p_) : nullptr) {}
+ControllersSpec::ControllersSpec(ControllersSpec&& o) noexcept = default;
+ControllersSpec& ControllersSpec::operator=(const ControllersSpec& o) {
+  if (this != &o) p_ = o.p_ ? std::make_unique<AllControllerParams>(*o.p_) : nullptr;
+  return *this;
+}
+ControllersSpec& ControllersSpec::operator=(ControllersSpec&& o) noexcept = default;
+ControllersSpec::~ControllersSpec() = default;
 
 std::vector<std::string> ControllerNames() {
   std::vector<std::string> names;

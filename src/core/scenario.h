@@ -4,18 +4,48 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include "analytic_plant.h"
 #include "disturbance.h"
-#include "list.h"
 #include "observer.h"
 #include "reference.h"
 #include "types.h"
 
 namespace wmr {
+
+// Every listed controller's parameters, a tuple by controller type (controllers/list.h).
+struct AllControllerParams;
+
+// The controllers: section, held through a pointer so that this header, which nearly every unit
+// includes, names no controller: touching one controller's header then rebuilds its own unit and
+// the few that use every controller (those include list.h, which defines Get and
+// SerializeControllers). A moved-from one may only be assigned or destroyed.
+class ControllersSpec {
+ public:
+  ControllersSpec();  // every controller's defaults
+  ControllersSpec(const ControllersSpec& o);
+  ControllersSpec(ControllersSpec&& o) noexcept;
+  ControllersSpec& operator=(const ControllersSpec& o);
+  ControllersSpec& operator=(ControllersSpec&& o) noexcept;
+  ~ControllersSpec();
+  // s.controllers.Get<Hsmc>().c1
+  template <class C>
+  typename C::Params& Get();
+  template <class C>
+  const typename C::Params& Get() const;
+  AllControllerParams& all() { return *p_; }
+  const AllControllerParams& all() const { return *p_; }
+
+ private:
+  std::unique_ptr<AllControllerParams> p_;
+};
+
+// Visits controllers.NAME for every listed controller, in list order (defined in list.h).
+template <class A>
+void SerializeControllers(A& a, ControllersSpec& c);
 
 // Integer ratio of two periods, or 0 if `period` is not a whole multiple of `step`.
 long StepRatio(double period, double step);
@@ -268,12 +298,7 @@ struct Scenario {
     CheckActuation(a);
     a.Section(WMR_NVP(guidance));
     a.Str(WMR_NVP(controller));
-    a.Map("controllers", [&](auto& sub) {
-      ForEachController([&](auto* tag) {
-        using C = std::remove_pointer_t<decltype(tag)>;
-        sub.Section(C::kName, controllers.Get<C>());
-      });
-    });
+    a.Map("controllers", [&](auto& sub) { SerializeControllers(sub, controllers); });
     a.Section(WMR_NVP(observer));
     a.Section(WMR_NVP(metrics));
     a.Section(WMR_NVP(video));

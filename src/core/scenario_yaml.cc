@@ -21,6 +21,7 @@
 #include <sstream>
 
 #include "controller_registry.h"
+#include "list.h"  // every controller: Scenario::Serialize
 #include "yaml_archive.h"
 
 namespace wmr {

@@ -543,6 +543,29 @@ ModelTotals MujocoPlant::Totals() const {
   return {r.mass, r.yaw_inertia, radius_, half_track_, r.com_offset};
 }
 
+std::array<std::array<double, 3>, 2> MujocoPlant::WheelContactForces() const {
+  const mjModel* m = m_.get();
+  const RobotBodies robot = Robot();
+  std::array<std::array<double, 3>, 2> f{};
+  for (int i = 0; i < d_->ncon; ++i) {
+    const mjContact& c = d_->contact[i];
+    for (int w = 0; w < 2; ++w) {
+      const bool on1 = m->geom_bodyid[c.geom1] == robot.wheels[w], on2 = m->geom_bodyid[c.geom2] == robot.wheels[w];
+      if (!on1 && !on2) continue;
+      // in the contact frame, whose normal points from geom1 to geom2: the force on geom2
+      mjtNum local[6];
+      mj_contactForce(m, d_.get(), i, local);
+      const double sign = on2 ? 1.0 : -1.0;
+      for (int k = 0; k < 3; ++k)
+        f[w][k] += sign * (local[0] * c.frame[k] + local[1] * c.frame[3 + k] + local[2] * c.frame[6 + k]);
+    }
+  }
+  return f;
+}
+
+MujocoPlant::Values MujocoPlant::Qpos() const { return {d_->qpos, m_->nq}; }
+MujocoPlant::Values MujocoPlant::Qvel() const { return {d_->qvel, m_->nv}; }
+
 UniqueMjData MujocoPlant::CopyData() const {
   UniqueMjData copy = MakeData(m_.get());
   mj_copyData(copy.get(), m_.get(), d_.get());

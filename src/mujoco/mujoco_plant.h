@@ -130,6 +130,18 @@ class MujocoPlant final : public Plant {
   std::array<double, 2> WheelAngles() const override;
 
   ModelTotals Totals() const;  // of the per-run (perturbed) model
+  const ModelParts& parts() const { return parts_; }
+  // World-frame contact force on each driven wheel [N], rows right and left, x y z: the sum over
+  // every contact of every geom of the wheel's body (the body of the wheel joint plant.names
+  // names), as the force the other geom exerts on the wheel.
+  std::array<std::array<double, 3>, 2> WheelContactForces() const;
+  // The live data's qpos (nq values) and qvel (nv), read-only, valid while the plant lives.
+  struct Values {
+    const double* data;
+    int size;
+  };
+  Values Qpos() const;
+  Values Qvel() const;
   const mjModel_* model() const { return m_.get(); }
   const mjData_* data() const { return d_.get(); }
   // A copy of the live data, to step apart from the plant (the bench's bare replay).

@@ -282,4 +282,24 @@ std::string RunScene::OverlayValues(const SceneSample& at) const {
   return values;
 }
 
+ShownPose::ShownPose(const mjModel* m) : m_(m), d_(mj_makeData(m), mj_deleteData) {}
+
+ShownPose::~ShownPose() = default;
+
+void ShownPose::BuildInitial(RunScene& scene) {
+  mj_kinematics(m_, d_.get());
+  scene.Build(m_, d_.get(), SceneSample{}, false);
+}
+
+void ShownPose::Build(RunScene& scene, const std::vector<double>& qpos, const SceneSample& at) {
+  std::copy(qpos.begin(), qpos.end(), d_->qpos);
+  mj_kinematics(m_, d_.get());
+  mj_comPos(m_, d_.get());
+  mj_camlight(m_, d_.get());
+  mjvCamera& cam = scene.camera();
+  if (cam.type == mjCAMERA_TRACKING)
+    std::copy(d_->subtree_com + 3 * cam.trackbodyid, d_->subtree_com + 3 * cam.trackbodyid + 3, cam.lookat);
+  scene.Build(m_, d_.get(), at, false);
+}
+
 }  // namespace wmr

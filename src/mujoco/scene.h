@@ -55,6 +55,7 @@ class RunScene {
   // The trails: one point per call (the video adds one a frame); CutTrail drops those after t.
   void ExtendTrail(const SceneSample& at);
   void CutTrail(double t);
+  const mjModel_* model() const { return m_; }
   mjvScene_& scene() { return *scn_; }
   mjvCamera_& camera() { return *cam_; }
   mjvOption_& option() { return *opt_; }
@@ -89,6 +90,25 @@ class RunScene {
   std::unique_ptr<mjvScene_, void (*)(mjvScene_*)> scn_;  // mjv_freeScene
   std::unique_ptr<mjvCamera_> cam_;
   std::unique_ptr<mjvOption_> opt_;
+};
+
+// A pose of the model apart from any run's data, for a picture of a kept sample (the viewer
+// scrubbing back): kinematics only, so no run's control callback sees it.
+class ShownPose {
+ public:
+  explicit ShownPose(const mjModel_* m);  // m must outlive it
+  ~ShownPose();
+  ShownPose(const ShownPose&) = delete;
+  ShownPose& operator=(const ShownPose&) = delete;
+  // The model's own pose (qpos0) with no sample: the picture before a run's first sample.
+  void BuildInitial(RunScene& scene);
+  // The pose qpos (nq values) at `at`; a tracking camera follows the body rigidly (MuJoCo would
+  // ease towards it frame by frame).
+  void Build(RunScene& scene, const std::vector<double>& qpos, const SceneSample& at);
+
+ private:
+  const mjModel_* m_;
+  std::unique_ptr<mjData_, void (*)(mjData_*)> d_;
 };
 
 }  // namespace wmr

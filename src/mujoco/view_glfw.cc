@@ -51,7 +51,7 @@ class Viewer {
  public:
   Viewer(ViewerHost& host, GLFWwindow* w) : host_(host), win_(w), err_(new mjvFigure()), tau_(new mjvFigure()) {
     mjr_defaultContext(&con_);
-    mjr_makeContext(host.Model(), &con_, mjFONTSCALE_100);
+    mjr_makeContext(host.Scene().model(), &con_, mjFONTSCALE_100);
     SetUpFigure(*err_, "errors: x orange, y blue, theta green", {kOrange, kSkyBlue, kGreen});
     SetUpFigure(*tau_, "torques [N m]: right blue, left red", {kBlue, kVermillion});
     glfwSetWindowUserPointer(w, this);
@@ -66,7 +66,7 @@ class Viewer {
     });
     glfwSetScrollCallback(w, [](GLFWwindow* w, double, double dy) {
       auto* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
-      mjv_moveCamera(v->host_.Model(), mjMOUSE_ZOOM, 0, -0.05 * dy, &v->host_.Scene().scene(), &v->host_.Scene().camera());
+      mjv_moveCamera(v->host_.Scene().model(), mjMOUSE_ZOOM, 0, -0.05 * dy, &v->host_.Scene().scene(), &v->host_.Scene().camera());
     });
   }
   ~Viewer() { mjr_freeContext(&con_); }
@@ -76,7 +76,8 @@ class Viewer {
     mjrRect vp{0, 0, 0, 0};
     glfwGetFramebufferSize(win_, &vp.width, &vp.height);
     std::string labels, values;
-    mjvScene& scn = host_.Show(t, &labels, &values);
+    host_.Show(t, &labels, &values);
+    mjvScene& scn = host_.Scene().scene();
     mjr_setBuffer(mjFB_WINDOW, &con_);
     mjr_render(vp, &scn, &con_);
     if (host_.Scene().toggles().overlay) {
@@ -148,7 +149,9 @@ class Viewer {
   }
 
   void DrawPlot(const mjrRect& vp, double t) {
-    host_.Plot(t, kPlotWindow, err_.get(), tau_.get());
+    host_.Plot(t, kPlotWindow, mjMAXLINEPNT, &lines_);
+    Fill(*err_, lines_.errors, 4);
+    Fill(*tau_, lines_.torques, 3);
     for (mjvFigure* f : {err_.get(), tau_.get()}) {  // the last seconds, sliding
       f->range[0][0] = static_cast<float>(std::max(0.0, t - kPlotWindow));
       f->range[0][1] = static_cast<float>(std::max(t, kPlotWindow));
@@ -160,6 +163,14 @@ class Viewer {
     if (w < 200 || h < 80) return;  // a window too small for a readable plot shows the scene alone
     mjr_figure({vp.width - w, bottom + h, w, h}, err_.get(), &con_);
     mjr_figure({vp.width - w, bottom, w, h}, tau_.get(), &con_);
+  }
+
+  // The figure's first n lines from the host's points.
+  static void Fill(mjvFigure& f, const std::vector<float>* lines, int n) {
+    for (int i = 0; i < n; ++i) {
+      f.linepnt[i] = static_cast<int>(lines[i].size() / 2);
+      std::copy(lines[i].begin(), lines[i].end(), f.linedata[i]);
+    }
   }
 
   // [px] of the one-line status overlay above the time bar (mjr_overlay's margins and box)
@@ -243,7 +254,7 @@ class Viewer {
     const int action = button_ == GLFW_MOUSE_BUTTON_RIGHT ? (shift ? mjMOUSE_MOVE_H : mjMOUSE_MOVE_V)
                        : button_ == GLFW_MOUSE_BUTTON_LEFT ? (shift ? mjMOUSE_ROTATE_H : mjMOUSE_ROTATE_V)
                                                            : mjMOUSE_ZOOM;
-    mjv_moveCamera(host_.Model(), action, dx / std::max(h, 1), dy / std::max(h, 1), &host_.Scene().scene(),
+    mjv_moveCamera(host_.Scene().model(), action, dx / std::max(h, 1), dy / std::max(h, 1), &host_.Scene().scene(),
                    &host_.Scene().camera());
   }
 
@@ -251,6 +262,7 @@ class Viewer {
   GLFWwindow* win_;
   mjrContext con_{};
   std::unique_ptr<mjvFigure> err_, tau_;  // large: on the heap
+  PlotLines lines_;                        // the host's, reused frame to frame
   double t_ = 0, x_ = 0, y_ = 0;
   int speed_ = 3, button_ = -1;  // 1x
   bool paused_ = false, help_ = false, plot_ = true, scrubbing_ = false;

@@ -8,32 +8,36 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "scene.h"
 
-struct mjModel_;
-struct mjvScene_;
-struct mjvCamera_;
-struct mjvOption_;
-struct mjvFigure_;
-
 namespace wmr {
 
+// The live plot's lines as mjvFigure's linedata holds them, points (t, value) as x0 y0 x1 y1 ...:
+// errors x, y, theta and the disturbance window; torques right, left and the disturbance window.
+struct PlotLines {
+  std::vector<float> errors[4], torques[3];
+};
+
+// What the window asks of the run. No MuJoCo type in it: the host is wmr's, outside src/mujoco;
+// the model and the scene come with Scene().
 class ViewerHost {
  public:
   virtual ~ViewerHost() = default;
-  virtual const mjModel_* Model() const = 0;
   virtual double Duration() const = 0;  // [s] of the whole run
   virtual double Latest() = 0;          // [s] simulated so far
   virtual bool Done() = 0;              // the run ended (complete or not)
   virtual double StepSize() const = 0;  // [s] of a single step (one kept sample)
   // Lets a live simulation run up to t (infinity: as fast as it goes); a replay ignores it.
   virtual void RunUntil(double t) = 0;
-  // Builds the scene at t (at most Latest()) and the overlay's two columns.
-  virtual mjvScene_& Show(double t, std::string* labels, std::string* values) = 0;
-  // Fills the figures with the last `window` seconds before t: tracking errors, wheel torques.
-  virtual void Plot(double t, double window, mjvFigure_* errors, mjvFigure_* torques) = 0;
-  virtual RunScene& Scene() = 0;  // camera, option, toggles (inline accessors only: no symbols of wmr)
+  // Builds Scene().scene() at t (at most Latest()) and the overlay's two columns.
+  virtual void Show(double t, std::string* labels, std::string* values) = 0;
+  // The lines of the last `window` seconds before t, at most max_points points a line (each
+  // cleared first): tracking errors, wheel torques.
+  virtual void Plot(double t, double window, std::size_t max_points, PlotLines* lines) = 0;
+  // model, scene, camera, option, toggles (inline accessors only: no symbols of wmr)
+  virtual RunScene& Scene() = 0;
   virtual void AimCamera(const std::string& mode) = 0;  // RunScene::AimCamera
   // Ctrl-C or SIGTERM arrived: the window closes.
   virtual bool StopRequested() = 0;

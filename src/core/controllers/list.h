@@ -3,15 +3,19 @@
 // list`, and through `wmr list --json` the tools' names, order, colours and search spaces.
 // Adding a controller: its file pair in this folder, one line below, one line in CMakeLists.txt
 // (docs/ADDING_A_CONTROLLER.md). The order is the display order of tables and figures.
+// Only the units that use every controller include it (scenario.h holds the parameters
+// through a pointer): the registry, the scenario's readers and writers, `wmr list`.
 #pragma once
 
 #include <tuple>
+#include <type_traits>
 
 #include "abhsmc.h"
 #include "ahftsmc.h"
 #include "hfsmac.h"
 #include "hsmc.h"
 #include "kanayama.h"
+#include "scenario.h"
 
 namespace wmr {
 
@@ -20,18 +24,23 @@ struct ControllerList {};
 
 using Controllers = ControllerList<Ahftsmc, Hfsmac, Abhsmc, Hsmc, Kanayama>;
 
-// Every listed controller's parameters, by controller type: s.controllers.Get<Hsmc>().c1.
+// Every listed controller's parameters, by controller type.
 template <class List>
 struct ParamsOf;
 template <class... C>
 struct ParamsOf<ControllerList<C...>> {
   std::tuple<typename C::Params...> params;
-  template <class T>
-  typename T::Params& Get() { return std::get<typename T::Params>(params); }
-  template <class T>
-  const typename T::Params& Get() const { return std::get<typename T::Params>(params); }
 };
-using ControllersSpec = ParamsOf<Controllers>;
+struct AllControllerParams : ParamsOf<Controllers> {};
+
+template <class C>
+typename C::Params& ControllersSpec::Get() {
+  return std::get<typename C::Params>(p_->params);
+}
+template <class C>
+const typename C::Params& ControllersSpec::Get() const {
+  return std::get<typename C::Params>(p_->params);
+}
 
 // Calls f(tag) for every controller in list order, tag a null C* (use decltype to get C).
 template <class F, class... C>
@@ -41,6 +50,14 @@ void ForEachController(ControllerList<C...>, F&& f) {
 template <class F>
 void ForEachController(F&& f) {
   ForEachController(Controllers{}, std::forward<F>(f));
+}
+
+template <class A>
+void SerializeControllers(A& a, ControllersSpec& c) {
+  ForEachController([&](auto* tag) {
+    using C = std::remove_pointer_t<decltype(tag)>;
+    a.Section(C::kName, c.Get<C>());
+  });
 }
 
 }  // namespace wmr
