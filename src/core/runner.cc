@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "actuator.h"
+#include "controller.h"
 #include "disturbance.h"
 #include "guidance.h"
 #include "mathutil.h"

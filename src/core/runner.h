@@ -22,12 +22,16 @@
 #include <string>
 #include <vector>
 
-#include "controller.h"
 #include "metrics.h"
 #include "plant.h"
 #include "scenario.h"
 
 namespace wmr {
+
+// controller.h: a run takes its controller by reference, so this header (which most units
+// include) leaves the controller interface to those that call it.
+class Controller;
+struct ControlContext;
 
 struct RunResult {
   std::string scenario, controller, plant;
