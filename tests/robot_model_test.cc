@@ -249,6 +249,62 @@ TEST_F(OwnRobot, OwnNamesCylinderWheelsAndASwivelCasterRunEveryController) {
   EveryControllerOnBothPlantsToTheEnd(s);
 }
 
+// The vertical force [N] the floor exerts on the robot through the contacts not on a driven
+// wheel (the casters), from MuJoCo's contacts directly.
+double OtherVerticalContactForce(const MujocoPlant& p) {
+  const mjModel* m = p.model();
+  const mjData* d = p.data();
+  const int root = m->body_rootid[p.parts().base];
+  const int wheels[2] = {m->jnt_bodyid[p.parts().wheel[0]], m->jnt_bodyid[p.parts().wheel[1]]};
+  double fz = 0;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
+    const bool robot1 = m->body_rootid[b1] == root, robot2 = m->body_rootid[b2] == root;
+    if (robot1 == robot2 || b1 == wheels[0] || b1 == wheels[1] || b2 == wheels[0] || b2 == wheels[1]) continue;
+    mjtNum local[6];
+    mj_contactForce(m, d, i, local);
+    // the force on geom2 along the frame's axes; on the robot: negated when the robot is geom1
+    const double z = local[0] * c.frame[2] + local[1] * c.frame[5] + local[2] * c.frame[8];
+    fz += robot2 ? z : -z;
+  }
+  return fz;
+}
+
+TEST_F(OwnRobot, WheelContactForcesFindTheWheelsThroughTheNameMap) {
+  // At rest on its floor after 0.5 s, the driven wheels and the casters carry the robot's
+  // weight; the wheels found as plant.names finds them (models whose wheel geoms are not named
+  // wheel_r and wheel_l once read 0 N). Tolerance 1e-6 of the weight: at rest the only other
+  // vertical force is m times the residual vertical acceleration of the settled contacts
+  // (measured 1e-11 of the weight on these four models); a wheel missed is 25 % to 35 % of it.
+  const std::string own = "plant:\n  model: " + SourcePath("tests/models/own_names.xml") +
+                          "\n  names: {base: base_link, wheel_right: right_wheel_joint, wheel_left: left_wheel_joint,"
+                          " actuator_right: right_motor, actuator_left: left_motor, reference_site: \"\"}\n"
+                          "robot: {from_model: true}\n";
+  const std::vector<Scenario> robots = {
+      LoadScenarioFile(SourcePath("configs/examples/robots/kobuki-line.yaml"), {"plant.type=mujoco"}),
+      LoadScenarioFile(SourcePath("configs/examples/robots/turtlebot3_burger-line.yaml"), {"plant.type=mujoco"}),
+      ParseScenario(own, "own.yaml", {"plant.type=mujoco"}), Paper("line", {"plant.type=mujoco"})};
+  for (const Scenario& s : robots) {
+    SCOPED_TRACE(s.plant.model.empty() ? "models/scene.xml" : s.plant.model);
+    MujocoPlant p(s);
+    for (int k = 0; k < 500; ++k) p.Step({0, 0}, {0, 0, 0}, s.time.physics_step);
+    ASSERT_TRUE(p.Failure().empty()) << p.Failure();
+    const auto f = p.WheelContactForces();
+    const double weight = -s.robot.mass * p.model()->opt.gravity[2];
+    EXPECT_NEAR(f[0][2] + f[1][2] + OtherVerticalContactForce(p), weight, 1e-6 * weight);
+    for (const auto& wheel : f) {
+      EXPECT_GT(wheel[2], 0.1 * weight);  // each wheel carries a real share, not a stray contact
+      EXPECT_LT(std::hypot(wheel[0], wheel[1]), 1e-6 * weight);  // at rest: no traction
+    }
+  }
+  // the built-in robot (9 kg): what the lookup by the geom names wheel_r and wheel_l read
+  MujocoPlant p(Paper("line"));
+  for (int k = 0; k < 300; ++k) p.Step({0, 0}, {0, 0, 0}, 1e-3);
+  EXPECT_NEAR(p.WheelContactForces()[0][2], 30.963, 1e-3);
+  EXPECT_NEAR(p.WheelContactForces()[1][2], 30.963, 1e-3);
+}
+
 TEST_F(OwnRobot, FromModelPrintsTheModelsValuesAndReadsThemBack) {
   const std::string yaml = "plant: {type: mujoco}\nrobot: {from_model: true}\n";
   const Scenario s = ParseScenario(yaml, "test.yaml");

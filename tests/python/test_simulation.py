@@ -157,6 +157,28 @@ def test_mujoco_data(line):
         wmr.Simulation(line).qpos
 
 
+@pytest.mark.parametrize("robot", ["kobuki", "turtlebot3_burger"])
+def test_wheel_contact_forces_find_a_zoo_robots_wheels(source, robot):
+    # the wheels as plant.names finds them (their geoms are not named wheel_r, wheel_l: once 0 N)
+    s = wmr.load_scenario(source / "configs" / "examples" / "robots" / f"{robot}-line.yaml")
+    sim = wmr.Simulation(s.with_sets({"time.duration": 1.0}), plant="mujoco")
+    for _ in range(500):
+        sim.step((0.0, 0.0))
+    f = sim.wheel_contact_forces
+    weight = sim.scenario["robot.mass"] * 9.81
+    # at rest the casters carry the rest of the weight: each driven wheel a real share of it
+    # (kobuki 27 %, turtlebot3 31 %), the two alike (a symmetric robot), no traction
+    assert (f[:, 2] > 0.2 * weight).all() and f[:, 2].sum() < weight, f
+    assert abs(f[0, 2] - f[1, 2]) < 1e-6 * weight and (abs(f[:, :2]) < 1e-6 * weight).all(), f
+
+
+def test_wheel_contact_forces_of_the_built_in_robot(line):
+    sim = wmr.Simulation(line.with_sets({"time.duration": 0.5}), plant="mujoco")
+    for _ in range(300):
+        sim.step((0.0, 0.0))
+    assert sim.wheel_contact_forces[:, 2] == pytest.approx([30.963, 30.963], abs=1e-3)
+
+
 def test_a_stepped_run_saved_is_refused_by_the_cli(line, tmp_path, cli):
     sim = wmr.Simulation(line.with_sets({"time.duration": 0.01}), name="mine")
     while not sim.done:
