@@ -77,6 +77,8 @@ add_test(NAME report_robots COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}
 add_test(NAME tune_scripts COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.py)
 set_tests_properties(tune_scripts PROPERTIES ENVIRONMENT "WMR_CLI=$<TARGET_FILE:wmr>")
 add_test(NAME function_length COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/function_length_test.py)
+# MuJoCo stays in src/mujoco/: nothing else under src/, nor python/, includes it or calls it
+add_test(NAME mujoco_room COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mujoco_room_test.py)
 # the cluster recipes of docs/sweeps.md, run as written (tests/recipe_support.sh)
 add_test(NAME parallel_recipe COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 add_test(NAME slurm_recipe COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
