@@ -36,8 +36,6 @@ class ControllersSpec {
   typename C::Params& Get();
   template <class C>
   const typename C::Params& Get() const;
-  AllControllerParams& all() { return *p_; }
-  const AllControllerParams& all() const { return *p_; }
 
  private:
   std::unique_ptr<AllControllerParams> p_;
