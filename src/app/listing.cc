@@ -6,6 +6,7 @@
 
 #include "controller_registry.h"
 #include "indices.h"
+#include "list.h"  // every controller: Scenario::Serialize
 #include "plants.h"
 
 namespace wmr {

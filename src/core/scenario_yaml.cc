@@ -22,6 +22,7 @@
 
 #include "controller_registry.h"
 #include "plant_list.h"
+#include "list.h"  // every controller: Scenario::Serialize
 #include "yaml_archive.h"
 
 namespace wmr {
