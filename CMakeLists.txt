@@ -119,6 +119,7 @@ add_library(wmr_app STATIC
   src/app/listing.cc
   src/app/output.cc
   src/app/plants.cc
+  src/app/python_controllers.cc
   src/app/file_tree.cc
   src/app/safe_output.cc
   src/app/simulation.cc

@@ -16,7 +16,6 @@ pybind11_add_module(wmr_python MODULE NO_EXTRAS
   bind_batch.cc
   bind_compare.cc
   bind_model.cc
-  bind_output.cc
   bind_run.cc
   bind_scenario.cc
   bind_simulation.cc

@@ -4,6 +4,7 @@
 
 #include "cells.h"
 #include "controller_registry.h"
+#include "python_controllers.h"
 #include "plants.h"
 #include "pool.h"
 

@@ -10,6 +10,7 @@
 
 #include "compare.h"
 #include "controller_registry.h"
+#include "python_controllers.h"
 #include "output.h"
 #include "plants.h"
 #include "cells.h"

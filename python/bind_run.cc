@@ -17,6 +17,7 @@
 #include <mutex>
 
 #include "controller_registry.h"
+#include "python_controllers.h"
 #include "indices.h"
 #include "numeric_text.h"
 #include "output.h"

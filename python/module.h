@@ -90,6 +90,5 @@ void BindRun(py::module_& m);
 void BindCompare(py::module_& m);
 void BindSimulation(py::module_& m);
 void BindModel(py::module_& m);
-void BindOutput(py::module_& m);
 
 }  // namespace wmrpy

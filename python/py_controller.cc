@@ -11,6 +11,7 @@
 #include <set>
 
 #include "controller_registry.h"
+#include "python_controllers.h"
 #include "plant.h"
 #include "stages.h"
 

@@ -113,7 +113,6 @@ PYBIND11_MODULE(wmr, m) {
   wmrpy::BindBatch(m);
   wmrpy::BindSimulation(m);
   wmrpy::BindModel(m);
-  wmrpy::BindOutput(m);
   m.def("controllers", &wmr::ControllerNames, "controllers()\n--\n\nThe listed controllers, in display order.");
   m.def("plants", &wmr::PlantNames, "plants()\n--\n\nThe plants.");
   m.def("base_columns", &wmr::BaseColumns, "base_columns()\n--\n\nThe base columns of timeseries.csv, in order.");

@@ -1,7 +1,7 @@
 """The CLI's output and input rules for the Python tools (docs/cli.md, "Outputs and their safety").
 
-The rules are the CLI's own (src/app/safe_output.h), reached through the Python module, so a tool
-refuses exactly what `wmr ... --out` refuses: an existing output is kept unless --force, and then
+The rules are the CLI's own (src/app/safe_output.h), asked of the binary (`wmr check-output`), so a
+tool refuses exactly what `wmr ... --out` refuses: an existing output is kept unless --force, and then
 only a regular file (one output file) or a folder wmr marked as this kind (a folder of figures)
 is written into, replacing only the files the tool writes. Every file is written beside its
 target and renamed into place, so a reader never sees half a file. A malformed or unreadable
@@ -15,6 +15,7 @@ input is a message naming its file, exit 2, never a traceback.
 """
 import os
 import stat
+import subprocess
 import sys
 import tempfile
 
@@ -33,36 +34,29 @@ def add_force(ap):
                     help="replace existing outputs (only a regular file, or a folder of figures a tool wrote)")
 
 
-def module(prog, wmr_bin):
-    """The Python module of the build `wmr_bin` belongs to (its python/ folder), or the one
-    WMR_PYTHON names: never a module of another build beside a new binary."""
-    where = os.environ.get("WMR_PYTHON") or os.path.join(os.path.dirname(os.path.abspath(wmr_bin)), "python")
-    if where not in sys.path:
-        sys.path.insert(0, where)
+def _check_output(prog, wmr_bin, args):
+    """`wmr check-output ARGS`: the CLI's own rules (src/app/safe_output.h). The normalised path,
+    or exit 2 with the CLI's refusal."""
     try:
-        import wmr
-    except ImportError as e:
-        fail(prog, f"the wmr Python module (for the output rules) is not importable from {where}: {e} "
-                   "(build it with tools/setup.sh, or set WMR_PYTHON)")
-    return wmr
+        res = subprocess.run([wmr_bin, "check-output", *args], capture_output=True)
+    except OSError as e:
+        fail(prog, f"{wmr_bin}: cannot run it ({e.strerror}): build wmr (tools/setup.sh) or pass --wmr")
+    if res.returncode == 0:
+        return os.fsdecode(res.stdout.rstrip(b"\n"))
+    fail(prog, os.fsdecode(res.stderr).strip() or f"`{wmr_bin} check-output` failed (exit {res.returncode})")
 
 
 def output_file(prog, path, force, wmr_bin, what="--out"):
     """The normalised target for one output file; exit 2 if the CLI would refuse it."""
-    target, refusal = module(prog, wmr_bin)._output_file(path, force, what)
-    if refusal:
-        fail(prog, refusal)
-    return target
+    return _check_output(prog, wmr_bin, ["--as", what] + (["--force"] if force else []) + ["--", os.fsencode(path)])
 
 
 def output_folder(prog, path, force, wmr_bin, kind=FIGURES, what="--out", create=True):
     """The normalised folder, made with its marker when absent (create False: checked only); exit
     2 if the CLI would refuse it (an existing folder without --force, a folder not wmr's, another
     kind of wmr output)."""
-    target, refusal = module(prog, wmr_bin)._output_folder(path, force, kind, what, create)
-    if refusal:
-        fail(prog, refusal)
-    return target
+    return _check_output(prog, wmr_bin, ["--kind", kind, "--as", what] + (["--force"] if force else [])
+                         + (["--create"] if create else []) + ["--", os.fsencode(path)])
 
 
 def _umask():

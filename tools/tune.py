@@ -837,7 +837,7 @@ def main():
     a = ap.parse_args()
     # the workers import the module of the build the binary belongs to
     if not os.environ.get("WMR_PYTHON"):
-        os.environ["WMR_PYTHON"] = os.path.join(os.path.dirname(os.path.abspath(a.wmr)), "python")
+        os.environ["WMR_PYTHON"] = os.path.join(os.path.dirname(os.path.realpath(a.wmr)), "python")
     if not a.scale > 0:
         ap.error("--scale must be > 0")
     S.scale_budget(a.scale)

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "controller_registry.h"
+#include "python_controllers.h"
 #include "indices.h"
 #include "numeric_text.h"
 #include "safe_output.h"
@@ -145,9 +146,8 @@ std::string FormatMetricsJson(const Scenario& s, const RunResult& r) {
   j["scenario"] = s.name;
   j["controller"] = r.controller;
   if (IsPythonController(s.controller)) {  // the class that ran, as scenario.yaml records it
-    const std::string ref = s.controller.substr(std::char_traits<char>::length(kPythonControllerPrefix));
-    const std::size_t colon = ref.find(':');
-    j["python_controller"] = {{"module", ref.substr(0, colon)}, {"class", ref.substr(colon + 1)}};
+    const auto [module, cls] = PythonControllerClass(s.controller);
+    j["python_controller"] = {{"module", module}, {"class", cls}};
   }
   j["plant"] = r.plant;
   j["complete"] = r.complete;

@@ -251,6 +251,18 @@ void CheckReplaceable(const fs::path& target, bool force, const std::string& typ
                       " output; remove it yourself or choose another path");
 }
 
+fs::path PrepareNamedOutputs(const std::string& typed, bool force, const std::string& kind, const std::string& what,
+                             bool create) {
+  const fs::path target = ResolveOutput(typed, what);
+  CheckReplaceable(target, force, typed, kind);
+  if (!create) return target;
+  std::error_code ec;
+  fs::create_directories(target, ec);
+  if (ec) throw OutputError("cannot create " + typed + ": " + ec.message());
+  if (!IsWmrOutput(target)) WriteMarker(target, kind);
+  return target;
+}
+
 void CheckReplaceableFile(const fs::path& target, bool force, const std::string& typed) {
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(target, ec);

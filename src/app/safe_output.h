@@ -47,6 +47,13 @@ void CheckReplaceable(const std::filesystem::path& target, bool force, const std
 // The same for a single output file (a video, bench JSON): absent, or (force) a regular file.
 void CheckReplaceableFile(const std::filesystem::path& target, bool force, const std::string& typed);
 
+// A folder a tool writes named files into (a folder of figures): absent (then, if create, made
+// with the marker of `kind`), or (force) empty or a folder of wmr's plain files marked `kind`; the
+// files the tool writes replace theirs, the rest stays. Returns the normalised target; throws
+// OutputError as CheckReplaceable does. `what` names the option in messages.
+std::filesystem::path PrepareNamedOutputs(const std::string& typed, bool force, const std::string& kind,
+                                          const std::string& what, bool create);
+
 // True if `dir` is a real directory (not a symlink) that holds wmr's marker.
 bool IsWmrOutput(const std::filesystem::path& dir);
 // The kind written in the marker (run, compare, sweep, merge), or empty.

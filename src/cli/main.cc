@@ -20,6 +20,7 @@
 #include "bench.h"
 #include "compare.h"
 #include "controller_registry.h"
+#include "python_controllers.h"
 #include "indices.h"
 #include "listing.h"
 #include "mujoco_plant.h"
@@ -451,6 +452,12 @@ struct ViewArgs {
   bool force = false;
 };
 
+// wmr check-output: the output contract for the Python tools (tools/tool_output.py).
+struct CheckOutputArgs {
+  std::string path, kind = "file", as = "--out";
+  bool force = false, create = false;
+};
+
 struct Args {
   RunArgs run;
   ViewArgs view;
@@ -467,6 +474,7 @@ struct Args {
   std::string merge_out;
   bool merge_force = false;
   bool list_json = false;
+  CheckOutputArgs check;
   Common common;  // -q / -v: only the one verb that runs sets them
 };
 
@@ -684,6 +692,37 @@ CLI::App* AddList(CLI::App& app, Args& a) {
   return cmd;
 }
 
+// For scripts, not listed: whether PATH may be written as one output file (--kind file) or as a
+// folder of named outputs of a kind (figures), by the rules every verb's --out follows. Prints
+// the normalised path; a refusal is its message and exit 2.
+CLI::App* AddCheckOutput(CLI::App& app, CheckOutputArgs& a) {
+  auto* cmd = app.add_subcommand("check-output", "For scripts: may PATH be written as an output (the rules of --out)?");
+  cmd->group("");  // not among the verbs of --help: tools/tool_output.py's
+  cmd->add_option("path", a.path, "The output path")->required();
+  cmd->add_option("--kind", a.kind, "file, or the kind of a folder of named outputs (figures)");
+  cmd->add_option("--as", a.as, "The option the path was given with, for messages (default --out)");
+  cmd->add_flag("--force", a.force, "An existing output may be replaced (a regular file, or a folder of that kind)");
+  cmd->add_flag("--create", a.create, "Make the folder (with its marker) when absent");
+  return cmd;
+}
+
+int CmdCheckOutput(const CheckOutputArgs& a) {
+  try {
+    std::filesystem::path target;
+    if (a.kind == "file") {
+      target = wmr::ResolveOutput(a.path, a.as);
+      wmr::CheckReplaceableFile(target, a.force, a.path);
+    } else {
+      target = wmr::PrepareNamedOutputs(a.path, a.force, a.kind, a.as, a.create);
+    }
+    std::cout << target.string() << "\n";
+    return kOk;
+  } catch (const wmr::OutputError& e) {
+    std::cerr << e.what() << "\n";
+    return kUsage;
+  }
+}
+
 int CmdList(bool json) {
   if (json) std::cout << wmr::ListJson().dump(2) << "\n";
   else std::cout << wmr::ListText();
@@ -738,7 +777,11 @@ std::vector<std::string> JoinLists(int argc, char** argv) {
 bool KnownVerb(const CLI::App& app, int argc, char** argv) {
   if (argc < 2 || argv[1][0] == '-') return true;
   std::vector<std::string> verbs;
-  for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; })) verbs.push_back(sub->get_name());
+  // check-output, for scripts, is a verb too; an unknown one is answered with the verbs of --help
+  for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    if (sub->get_name() == argv[1]) return true;
+  for (const auto* sub : app.get_subcommands([](const CLI::App* c) { return !c->get_group().empty(); }))
+    verbs.push_back(sub->get_name());
   return KnownNames("wmr", "verb", {argv[1]}, verbs);
 }
 
@@ -779,6 +822,7 @@ int main(int argc, char** argv) {
   auto* cmd_merge = AddMerge(app, a);
   auto* cmd_list = AddList(app, a);
   auto* cmd_view = AddView(app, a.view);
+  auto* cmd_check = AddCheckOutput(app, a.check);
   for (auto* cmd : {cmd_run, cmd_validate, cmd_compare, cmd_bench, cmd_sweep, cmd_merge, cmd_list, cmd_view})
     AddCommon(cmd, a.common);
   if (!KnownVerb(app, argc, argv)) return kUsage;
@@ -819,6 +863,7 @@ int main(int argc, char** argv) {
     if (*cmd_sweep) return CmdSweep(a.sweep, a.sweep_shard, c);
     if (*cmd_merge) return CmdMerge(a.merge_dirs, a.merge_out, a.merge_force, c);
     if (*cmd_list) return CmdList(a.list_json);
+    if (*cmd_check) return CmdCheckOutput(a.check);
     if (*cmd_view) return CmdView(a.view, cmd_view->count("--at") > 0, c.quiet);
     return kUsage;
   };

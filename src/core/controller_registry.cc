@@ -1,6 +1,5 @@
 #include "controller_registry.h"
 
-#include <cctype>
 #include <stdexcept>
 #include <type_traits>
 
@@ -25,26 +24,19 @@ std::vector<std::string> ControllerNames() {
   return names;
 }
 
-bool IsPythonController(const std::string& controller) {
-  return controller.rfind(kPythonControllerPrefix, 0) == 0;
+namespace {
+std::vector<OutsideScheme>& Schemes() {  // filled at static initialisation by the layers that register
+  static std::vector<OutsideScheme> schemes;
+  return schemes;
 }
+}  // namespace
 
-std::string PythonControllerProblem(const std::string& controller) {
-  const std::string ref = controller.substr(std::char_traits<char>::length(kPythonControllerPrefix));
-  const std::size_t colon = ref.find(':');
-  if (colon == std::string::npos || colon == 0 || colon + 1 == ref.size() || ref.size() > 256)
-    return "a Python controller is recorded as python:MODULE:CLASS, got '" + controller + "'";
-  for (const char ch : ref)
-    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '.' && ch != '<' && ch != '>' && ch != ':')
-      return "a Python controller is recorded as python:MODULE:CLASS (letters, digits, _ . < >), got '" + controller + "'";
-  return {};
-}
+void RegisterOutsideScheme(const OutsideScheme& scheme) { Schemes().push_back(scheme); }
 
-std::string DescribePythonController(const std::string& controller) {
-  const std::string ref = controller.substr(std::char_traits<char>::length(kPythonControllerPrefix));
-  const std::size_t colon = ref.find(':');
-  if (colon == std::string::npos) return "the Python controller " + ref;
-  return "the Python controller " + ref.substr(colon + 1) + " (module " + ref.substr(0, colon) + ")";
+const OutsideScheme* OutsideSchemeOf(const std::string& controller) {
+  for (const auto& s : Schemes())
+    if (controller.rfind(s.prefix, 0) == 0) return &s;
+  return nullptr;
 }
 
 std::unique_ptr<Controller> MakeController(const Scenario& s) {
@@ -56,10 +48,10 @@ std::unique_ptr<Controller> MakeController(const Scenario& s) {
   if (made) return made;
   std::string valid;
   for (const auto& n : ControllerNames()) valid += (valid.empty() ? "" : ", ") + n;
-  if (IsPythonController(s.controller))
-    throw std::invalid_argument("the scenario's controller is " + DescribePythonController(s.controller) +
-                                ", which only Python can run (wmr.run(scenario, controller=...)); choose a listed "
-                                "controller to run it here (valid: " + valid + ")");
+  if (const OutsideScheme* o = OutsideSchemeOf(s.controller))
+    throw std::invalid_argument("the scenario's controller is " + o->describe(s.controller) + ", which only " +
+                                o->runner + " can run (" + o->how + "); choose a listed controller to run it here "
+                                "(valid: " + valid + ")");
   throw std::invalid_argument("unknown controller '" + s.controller + "' (valid: " + valid + ")");
 }
 

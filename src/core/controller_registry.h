@@ -17,15 +17,19 @@ std::vector<std::string> ControllerNames();
 // naming the valid controllers when the name is unknown or a Python controller's.
 std::unique_ptr<Controller> MakeController(const Scenario& s);
 
-// A run of a controller written in Python records it as the scenario's controller
-// "python:MODULE:CLASS" (the class's module and qualified name), so that its saved scenario.yaml
-// names what ran; only Python can run it (MakeController and the CLI refuse it, naming the class).
-inline constexpr const char* kPythonControllerPrefix = "python:";
-bool IsPythonController(const std::string& controller);
-// Empty when `controller` is a well-formed "python:MODULE:CLASS", else what is wrong with it.
-std::string PythonControllerProblem(const std::string& controller);
-// "the Python controller CLASS (module MODULE)".
-std::string DescribePythonController(const std::string& controller);
+// A controller outside the list that another layer runs (the Python module's) is named
+// "PREFIX..." by that layer, which registers the scheme: the core then validates, records and
+// refuses such names without knowing the layer (src/app/python_controllers.h registers "python:").
+struct OutsideScheme {
+  std::string prefix;                                // e.g. "python:"
+  std::string (*problem)(const std::string& name);   // empty when the name is well-formed
+  std::string (*describe)(const std::string& name);  // for messages: what it names
+  std::string runner;                                // who runs it ("Python")
+  std::string how;                                   // and how (refusals, scenario.yaml's header)
+};
+void RegisterOutsideScheme(const OutsideScheme& scheme);
+// The scheme `controller` belongs to, or nullptr (a listed name, or an unknown one).
+const OutsideScheme* OutsideSchemeOf(const std::string& controller);
 
 // What `wmr list` prints of a controller: its metadata and every key of its section.
 struct ControllerInfo {

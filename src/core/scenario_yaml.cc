@@ -122,8 +122,8 @@ void CrossCheck(const Scenario& s, Ctx& ctx) {
   }
 
   const auto names = ControllerNames();
-  if (IsPythonController(s.controller)) {
-    if (const std::string why = PythonControllerProblem(s.controller); !why.empty()) add("controller", why);
+  if (const OutsideScheme* o = OutsideSchemeOf(s.controller)) {
+    if (const std::string why = o->problem(s.controller); !why.empty()) add("controller", why);
   } else if (std::find(names.begin(), names.end(), s.controller) == names.end()) {
     std::string valid;
     for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
@@ -375,10 +375,9 @@ std::string EmitScenario(const Scenario& scenario) {
   Writer w(out);
   s.Serialize(w);
   out << YAML::EndMap;
-  if (IsPythonController(s.controller))  // only Python can run it again
-    return "# Fully resolved scenario written by wmr, run with " + DescribePythonController(s.controller) +
-           ": Python runs it again (wmr.run(scenario, controller=...)); `wmr run` with --controller NAME.\n" +
-           out.c_str() + "\n";
+  if (const OutsideScheme* o = OutsideSchemeOf(s.controller))  // only its layer can run it again
+    return "# Fully resolved scenario written by wmr, run with " + o->describe(s.controller) + ": " + o->runner +
+           " runs it again (" + o->how + "); `wmr run` with --controller NAME.\n" + out.c_str() + "\n";
   return std::string("# Fully resolved scenario written by wmr; `wmr run` accepts it back.\n") +
          out.c_str() + "\n";
 }
