@@ -122,6 +122,13 @@ add_library(wmr_app STATIC
   src/app/simulation.cc
   src/app/png_file.cc
   src/app/sweep.cc
+  src/app/sweep_dir.cc
+  src/app/sweep_draws.cc
+  src/app/sweep_manifest.cc
+  src/app/sweep_merge.cc
+  src/app/sweep_results.cc
+  src/app/sweep_runs.cc
+  src/app/sweep_tables.cc
   src/app/video_run.cc
   src/app/view.cc
 )
