@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "regular_file.h"
@@ -49,6 +50,7 @@ LineKey CheckedKey(const json& line, const json& manifest, const ManifestSweep& 
 
 // Calls f(line, n) for each complete line of a results.jsonl in order (n from 1), one line in
 // memory at a time; a torn last line (no newline) is cut off the file when `repair`, else an error.
+// f(line, n, offset, bytes) is also given where the line's text (with its newline) is in the file.
 template <class F>
 void ForEachLine(const fs::path& path, bool repair, F&& f) {
   std::error_code ec;
@@ -85,7 +87,10 @@ void ForEachLine(const fs::path& path, bool repair, F&& f) {
     } catch (const json::exception& e) {
       throw std::runtime_error(path.string() + ":" + std::to_string(n + 1) + ": not a result line: " + e.what());
     }
-    f(j, ++n);
+    if constexpr (std::is_invocable_v<F&, const json&, std::size_t, std::uintmax_t, std::size_t>)
+      f(j, ++n, complete - static_cast<std::uintmax_t>(len), static_cast<std::size_t>(len));
+    else
+      f(j, ++n);
   }
   if (std::ferror(file.get())) throw std::runtime_error("cannot read " + path.string());
 }
