@@ -131,6 +131,42 @@ void NoteSetLines(Ctx& ctx, const YAML::Node& root, SweepSpec& sw) {
   }
 }
 
+// Keys whose values are file paths (a scenario file takes its plant.model against its own folder).
+bool IsPathKey(const std::string& key) { return key == "plant.model"; }
+
+// A relative path named by the file `file`, taken against that file's folder; an absolute or
+// empty one (empty: the default model) as it is.
+std::string AgainstFolderOf(const std::string& file, const std::string& value) {
+  if (value.empty() || value[0] == '/') return value;
+  const auto slash = file.find_last_of('/');
+  return slash == std::string::npos ? value : file.substr(0, slash + 1) + value;
+}
+
+// The paths a sweep file's sets and choice or levels items give path keys, taken against the
+// sweep file's folder as its base is: else they followed the current folder, and a sweep run
+// from elsewhere silently used that folder's files (issue 40). An item whose one value goes to a
+// path key and to another key is refused: the other key would get a path it did not name.
+void ResolvePathValues(Ctx& ctx, SweepSpec& sw) {
+  for (auto& set : sw.sets) {
+    const auto eq = set.find('=');
+    if (eq != std::string::npos && IsPathKey(set.substr(0, eq)))
+      set = set.substr(0, eq + 1) + AgainstFolderOf(sw.file, set.substr(eq + 1));
+  }
+  for (std::size_t v = 0; v < sw.vary.size(); ++v) {
+    VaryItem& item = sw.vary[v];
+    if (item.kind != VaryItem::Kind::kChoice && item.kind != VaryItem::Kind::kLevels) continue;
+    const auto paths = std::count_if(item.keys.begin(), item.keys.end(), IsPathKey);
+    if (paths == 0) continue;
+    if (paths != static_cast<long>(item.keys.size())) {
+      ctx.Add({sw.file, item.line, "vary[" + std::to_string(v) + "]",
+               "one value for a file path (plant.model) and for another key: its values are paths taken "
+               "against the sweep file's folder; vary them in items of their own"});
+      continue;
+    }
+    for (auto& choice : item.choices) choice = AgainstFolderOf(sw.file, choice);
+  }
+}
+
 }  // namespace
 
 std::size_t LevelOf(const SweepSpec& spec, std::size_t item, int index) {
@@ -218,11 +254,9 @@ SweepSpec ParseSweepFile(const std::string& text, const std::string& path) {
       ctx.Add("controllers", nullptr, "unknown controller '" + c + "' (valid: " + valid + ")");
   for (const auto& p : sw.plants)
     if (p != "analytic" && p != "mujoco") ctx.Add("plants", nullptr, "unknown plant '" + p + "' (valid: analytic, mujoco)");
-  // the base is relative to the sweep file
-  if (!sw.base.empty() && sw.base[0] != '/') {
-    const auto slash = path.find_last_of('/');
-    if (slash != std::string::npos) sw.base = path.substr(0, slash + 1) + sw.base;
-  }
+  // the base is relative to the sweep file, and so is every path its sets and vary choose
+  sw.base = AgainstFolderOf(path, sw.base);
+  ResolvePathValues(ctx, sw);
   if (!sw.base.empty()) {
     if (const std::string why = TextProblem(sw.base); !why.empty())  // sweep.json, a JSON file, records it
       ctx.Add("base", nullptr, "the path '" + sw.base + "': " + why + " (sweep.json records it: rename the folder)");
