@@ -199,5 +199,25 @@ line = json.loads(sys.argv[1]); m = json.load(open('$tmp/ov-alone/metrics.json')
 sys.exit(abs(m['simulated_time'] - 6.0) > 1e-6 or line['primary'] != m['primary'] or any(line['axes'][a]['rmse'] != m['axes'][a]['rmse'] for a in ('x','y','theta')))\" '$line'"
 "$wmr" sweep "$sw" --draws 2 --controllers hsmc --plants analytic --overlay "$tmp/ov2.yaml" --out "$tmp/ov" > /dev/null 2> "$tmp/err"
 ok "resume with another overlay refused" "[ $? -eq 2 ]"
+# a relative plant.model a sweep file chooses is taken against the sweep file's folder, as its
+# base is, not the current folder: run from a folder holding another scene.xml (its robot file
+# edited), the sweep still uses the one beside the sweep file (sweep.json's model identities)
+mkdir -p "$tmp/rel/sw" "$tmp/rel/cwd"
+for d in sw cwd; do cp "$src/models/scene.xml" "$src/models/wmr3.xml" "$tmp/rel/$d/"; done
+printf '<!-- another robot of the same name -->\n' >> "$tmp/rel/cwd/wmr3.xml"
+printf 'name: rel\nbase: %s\ncontrollers: [hsmc]\nplants: [mujoco]\ndraws: 2\nsets: [time.duration=0.05]\nvary:\n  - {key: plant.model, choice: [scene.xml, ./scene.xml]}\n' \
+  "$src/configs/paper/sine.yaml" > "$tmp/rel/sw/rel.yaml"
+cp "$tmp/rel/sw/rel.yaml" "$tmp/rel/cwd/rel.yaml"
+models() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['models_fnv1a64'])" "$1/sweep.json"; }
+(cd "$tmp/rel/cwd" && "$wmr" sweep ../sw/rel.yaml --out "$tmp/rel/from-cwd" --quiet)
+(cd "$tmp/rel/sw" && "$wmr" sweep rel.yaml --out "$tmp/rel/from-sw" --quiet)
+(cd "$tmp/rel/cwd" && "$wmr" sweep rel.yaml --out "$tmp/rel/cwd-own" --quiet)
+ok "a relative plant.model choice follows the sweep file, not the current folder" \
+  "[ -s $tmp/rel/from-cwd/sweep.json ] && [ \"\$(models $tmp/rel/from-cwd)\" = \"\$(models $tmp/rel/from-sw)\" ] &&
+   [ \"\$(models $tmp/rel/from-cwd)\" != \"\$(models $tmp/rel/cwd-own)\" ] && grep -q 'plant.model=\.\./sw/' $tmp/rel/from-cwd/results.jsonl"
+printf 'name: mixed\nbase: %s\nplants: [mujoco]\nvary:\n  - {keys: [plant.model, description], choice: [scene.xml]}\n' \
+  "$src/configs/paper/sine.yaml" > "$tmp/rel/sw/mixed.yaml"
+"$wmr" sweep "$tmp/rel/sw/mixed.yaml" --out "$tmp/rel/mixed" > /dev/null 2> "$tmp/err"
+ok "one choice for plant.model and another key is refused" "[ $? -eq 2 ] && grep -q 'mixed.yaml:5: vary.0.: one value for a file path' $tmp/err"
 echo "sweep: $((n - fail)) passed, $fail failed"
 [ "$fail" -eq 0 ]
