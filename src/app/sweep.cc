@@ -27,10 +27,7 @@ using nlohmann::json;
 
 namespace wmr {
 
-
 namespace {
-
-using namespace sweep;
 
 std::string ReadText(const std::string& path) { return ReadConfigFile(path); }
 
@@ -42,7 +39,7 @@ void RefuseDuplicates(const std::vector<std::string>& v, const char* what) {
 
 }  // namespace
 
-using namespace sweep;
+using namespace sweep;  // the parts of a sweep (sweep_*.h)
 
 SweepOutcome RunSweep(const SweepOptions& o) {
   SweepSpec spec = LoadSweepFile(o.file);

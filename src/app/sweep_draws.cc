@@ -20,7 +20,6 @@ using nlohmann::json;
 
 namespace wmr::sweep {
 
-
 namespace {
 
 // SplitMix64: a well-mixed seed for draw `index` of sweep seed `seed`.

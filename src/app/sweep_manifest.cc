@@ -16,7 +16,6 @@ using nlohmann::json;
 
 namespace wmr::sweep {
 
-
 namespace {
 
 const char* const kKinds[] = {"uniform", "normal", "choice", "levels", "draw_index"};

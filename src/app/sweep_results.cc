@@ -13,7 +13,6 @@ using nlohmann::json;
 
 namespace wmr::sweep {
 
-
 namespace {
 
 // Writes the lines of `results` but those numbered in `drop` through a fresh file renamed over it.

@@ -22,7 +22,6 @@ using nlohmann::json;
 
 namespace wmr::sweep {
 
-
 namespace {
 
 class DiscardRows final : public RowSink {

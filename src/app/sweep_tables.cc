@@ -21,7 +21,6 @@ using nlohmann::json;
 
 namespace wmr {
 
-
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
