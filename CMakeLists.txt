@@ -55,6 +55,7 @@ add_library(wmr_core STATIC
   src/core/indices.cc
   src/core/metrics.cc
   src/core/observer.cc
+  src/core/plant_list.cc
   src/core/progress.cc
   src/core/reference.cc
   src/core/regular_file.cc
@@ -72,6 +73,7 @@ target_link_libraries(wmr_core PUBLIC yaml-cpp)
 # MuJoCo-facing parts: the contact-physics plant, the scene a picture shows, video encoding
 # and the loader of the renderer libraries. No GL driver: those come with the libraries.
 add_library(wmr_mujoco STATIC
+  src/mujoco/bare_step.cc
   src/mujoco/encoder.cc
   src/mujoco/ground.cc
   src/mujoco/mj_memory.cc

@@ -58,6 +58,11 @@ mkdir "$bad" && cp "$src/configs/paper/sine.yaml" "$bad/" &&
 refused "a sweep in a non-UTF-8 folder" 2 "base: the path" \
   "$wmr" sweep "$bad/sweep.yaml" --draws 1 --controllers hsmc --plants analytic --out s
 ok "... says why" "grep -q 'not valid UTF-8' e"
+# a relative model in such a folder: the resolved scenario.yaml could not name it for a replay
+cp "$src/models/wmr3.xml" "$src/models/scene.xml" "$bad/"
+printf 'name: lat\nplant:\n  type: mujoco\n  model: wmr3.xml\n' > "$bad/lat.yaml"
+refused "a model in a non-UTF-8 folder" 2 "plant.model: the path" "$wmr" run "$bad/lat.yaml" "${short[@]}" --out r
+ok "... says why" "grep -q 'is not valid UTF-8 (the run.s scenario.yaml records it' e"
 rm -rf "$bad"
 
 # absurd magnitudes are refused at validation
@@ -70,6 +75,16 @@ for d in 010 0x10 +5 1e3; do
     "$wmr" sweep "$src/configs/sweeps/paper-robustness.yaml" --draws "$d" --out s
 done
 refused "compare -j 010" 2 "'010' is not a whole number" "$wmr" compare "$line" "${short[@]}" -j 010 --out c
+
+refused "compare --controllers ," 2 "--controllers ',': an empty name" "$wmr" compare "$line" "${short[@]}" --controllers , --out c
+refused "compare --controllers hsmc,,kanayama" 2 "an empty name" "$wmr" compare "$line" "${short[@]}" --controllers hsmc,,kanayama --out c
+printf 'name: gap-offset.md\n' > keep-gap.yaml
+refused "validate a scenario named gap-offset.md" 2 "name: must not be 'gap-offset.md'" "$wmr" validate keep-gap.yaml
+# help and version that cannot be written are an I/O error, not a success
+if [ -w /dev/full ]; then
+  "$wmr" --version > /dev/full 2> e; ok "--version into /dev/full: exit 1" "[ $? -eq 1 ] && grep -q 'cannot write the standard output' e"
+  "$wmr" run --help > /dev/full 2> e; ok "run --help into /dev/full: exit 1" "[ $? -eq 1 ]"
+fi
 
 echo "hostile_cli: $((n - fail)) passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -235,7 +235,7 @@ int CmdRun(const RunArgs& a, const Common& c) {
     return kUsage;
   }
 
-  if (!a.video.empty() && s.plant.type != "mujoco") {
+  if (!a.video.empty() && s.plant.type != wmr::kMujocoPlant) {
     std::cerr << "wmr run: --video needs the mujoco plant (--plant mujoco); the scenario's plant is "
               << s.plant.type << "\n";
     return kUsage;
@@ -496,10 +496,10 @@ bool ViewScenario(const ViewArgs& a, wmr::ViewOptions& o) {
   } else {
     std::vector<std::string> sets = a.sets;
     if (!a.controller.empty()) sets.push_back("controller=" + a.controller);
-    sets.push_back("plant.type=" + (a.plant.empty() ? std::string("mujoco") : a.plant));
+    sets.push_back("plant.type=" + (a.plant.empty() ? std::string(wmr::kMujocoPlant) : a.plant));
     o.scenario = wmr::LoadScenarioFile(a.target, sets);
   }
-  if (o.scenario.plant.type != "mujoco") {
+  if (o.scenario.plant.type != wmr::kMujocoPlant) {
     const std::string who = a.plant.empty() ? a.target : "--plant " + a.plant;
     std::cerr << "wmr view: the window shows the mujoco plant only; " << who << " chose " << o.scenario.plant.type
               << "\n";
@@ -726,6 +726,9 @@ std::vector<std::string> JoinLists(int argc, char** argv) {
            (known(argv[i + 1]) || !(EndsWith(argv[i + 1], ".yaml") || EndsWith(argv[i + 1], ".yml") ||
                                     std::filesystem::exists(argv[i + 1], ec))))
       value += std::string(",") + argv[++i];
+    // an empty name between commas (--controllers , or hsmc,,kanayama) names nothing
+    if (value.empty() || value.front() == ',' || value.back() == ',' || value.find(",,") != std::string::npos)
+      throw std::invalid_argument(opt + " '" + value + "': an empty name (names are comma- or space-separated)");
     out.push_back(opt + "=" + value);
   }
   return out;
@@ -779,16 +782,22 @@ int main(int argc, char** argv) {
   for (auto* cmd : {cmd_run, cmd_validate, cmd_compare, cmd_bench, cmd_sweep, cmd_merge, cmd_list, cmd_view})
     AddCommon(cmd, a.common);
   if (!KnownVerb(app, argc, argv)) return kUsage;
-  std::vector<std::string> args = JoinLists(argc, argv);
+  std::vector<std::string> args;
+  try {
+    args = JoinLists(argc, argv);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "wmr: " << e.what() << "\n";
+    return kUsage;
+  }
   std::reverse(args.begin(), args.end());  // CLI11 takes a vector last argument first
   try {
     app.parse(args);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+  } catch (const CLI::CallForHelp& e) {  // printed to stdout, which may be full
+    return OutputWritten(app.exit(e));
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return OutputWritten(app.exit(e));
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return OutputWritten(app.exit(e));
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kUsage;

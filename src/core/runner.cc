@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "controller.h"
 #include "disturbance.h"
 #include "guidance.h"
 #include "mathutil.h"

@@ -21,6 +21,8 @@
 #include <sstream>
 
 #include "controller_registry.h"
+#include "plant_list.h"
+#include "list.h"  // every controller: Scenario::Serialize
 #include "yaml_archive.h"
 
 namespace wmr {
@@ -127,9 +129,14 @@ void CrossCheck(const Scenario& s, Ctx& ctx) {
     for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
     add("controller", "unknown controller '" + s.controller + "' (valid: " + valid + ")");
   }
-  if (s.plant.type != "analytic" && s.plant.type != "mujoco")
-    add("plant.type", "unknown plant '" + s.plant.type + "' (valid: analytic, mujoco)");
-  if (s.plant.type == "mujoco" && !s.plant.model.empty()) {
+  if (!FindPlant(s.plant.type))
+    add("plant.type", "unknown plant '" + s.plant.type + "' (valid: " + PlantNamesText() + ")");
+  const bool contact = IsContactPlant(s.plant.type);
+  if (contact && !s.plant.model.empty() && !ValidUtf8(s.plant.model)) {
+    // the resolved scenario.yaml records the absolute path, as UTF-8 text: a replay must find it
+    add("plant.model", "the path '" + s.plant.model + "' is not valid UTF-8 (the run's scenario.yaml records it: "
+                       "rename the folder)");
+  } else if (contact && !s.plant.model.empty()) {
     struct stat st;
     if (::stat(s.plant.model.c_str(), &st) != 0 || (S_ISREG(st.st_mode) && ::access(s.plant.model.c_str(), R_OK) != 0))
       add("plant.model", "cannot read the model file '" + s.plant.model + "': " + std::strerror(errno));
@@ -143,7 +150,7 @@ void CrossCheck(const Scenario& s, Ctx& ctx) {
 // The model itself, once everything it depends on is valid; with robot.from_model its robot
 // replaces the scenario's (a key the file or an override sets must say the same).
 void ApplyModel(Scenario& s, Ctx& ctx) {
-  if ((s.plant.type != "mujoco" && !s.robot.from_model) || !ctx.problems.empty()) return;
+  if ((!IsContactPlant(s.plant.type) && !s.robot.from_model) || !ctx.problems.empty()) return;
   if (!g_model_check) {
     if (s.robot.from_model) ctx.Add("robot.from_model", nullptr, "needs the MuJoCo model check, which this program lacks");
     return;
@@ -236,6 +243,11 @@ void ApplyOverride(YAML::Node& root, const std::string& spec, Ctx& ctx) {
     } else {
       YAML::Node next = cur[part];
       if (!next.IsDefined() || next.IsNull()) {
+        // an index into a list the scenario does not have (no disturbances: at all) names no item
+        const std::string& sub = parts[i + 1];
+        if (sub.find_first_not_of("0123456789") == std::string::npos)
+          return bad(key, "'" + path + "' is not a list in this scenario, so it has no item " + sub +
+                              " (set the whole list: --set '" + path + "=[{...}]')");
         cur[part] = YAML::Node(YAML::NodeType::Map);
         next.reset(cur[part]);
       }
