@@ -42,6 +42,8 @@ py::object Override(const py::object& obj, const char* method) {
 
 std::vector<std::string> CheckedLogNames(const py::handle& columns, const std::string& who) {
   std::vector<std::string> names;
+  if (py::isinstance<py::str>(columns) || py::isinstance<py::bytes>(columns))  // "abc" would be a, b, c
+    throw py::type_error(who + ": log columns must be a list of names, not one string");
   for (const auto& n : columns) {
     if (!py::isinstance<py::str>(n)) throw py::type_error(who + ": log columns must be strings");
     names.push_back(n.cast<std::string>());

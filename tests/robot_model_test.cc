@@ -324,6 +324,25 @@ TEST_F(OwnRobot, FromModelPrintsTheModelsValuesAndReadsThemBack) {
   EXPECT_NEAR(ParseScenario("robot: {from_model: true}\n", "test.yaml").robot.com_offset, s.robot.com_offset, 0);
 }
 
+TEST_F(OwnRobot, ACentreOfMassBesideTheAxlesForwardAxisIsRefusedNotDropped) {
+  // both driven wheels on one side of the chassis (y = 0.035 and 0.365, the reference point their
+  // midpoint y = 0.2): the centre of mass (y = 0.3 kg x 0.4 m / 9 kg) lies 0.187 m to the right of
+  // the forward axis, a term the
+  // analytic model does not have; robot.from_model once dropped it without a word
+  const std::string model = EditedBuiltin(
+      "one-side", {{R"(<body name="wheel_r" pos="0 -0.165 0">)", R"(<body name="wheel_r" pos="0 0.035 0">)"},
+                   {R"(<body name="wheel_l" pos="0 0.165 0">)", R"(<body name="wheel_l" pos="0 0.365 0">)"}});
+  const auto ps = ProblemsOf("plant: {type: mujoco, model: " + model + ", names: {reference_site: ''}}\n"
+                             "robot: {from_model: true}\n");
+  ASSERT_EQ(ps.size(), 1u) << ConfigError(ps).what();
+  EXPECT_EQ(ps[0].key, "robot.from_model");
+  EXPECT_NE(ps[0].message.find("lies 0.187 m to the right of the axle midpoint's forward axis"), std::string::npos)
+      << ps[0].message;
+  // every robot of the zoo keeps its centre on the axis
+  for (const char* r : {"kobuki", "pioneer3dx", "turtlebot3_burger"})
+    EXPECT_NO_THROW(LoadScenarioFile(SourcePath(std::string("configs/examples/robots/") + r + "-line.yaml"))) << r;
+}
+
 TEST_F(OwnRobot, MeshWheelsTakeTheirRadiusFromTheVertices) {
   // the built-in model with 32-gon prism wheels (vertices at radius 0.0975 m): the radius is
   // the farthest vertex from the axis (vertices are floats: 1e-7)

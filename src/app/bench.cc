@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -118,7 +119,9 @@ Process Spawn(const std::vector<std::string>& args) {
     _exit(127);
   }
   Process p;
-  if (pid > 0) waitpid(pid, &p.status, 0);
+  if (pid > 0)
+    while (waitpid(pid, &p.status, 0) < 0 && errno == EINTR) {  // a signal for us is not the child's end
+    }
   p.seconds = Seconds(t0, Clock::now());
   return p;
 }
@@ -135,9 +138,14 @@ std::string FindOnPath(const std::string& name) {
 // A child that must succeed; its exit status otherwise ends the bench.
 Process SpawnOk(const std::vector<std::string>& args) {
   const Process p = Spawn(args);
-  if (p.status != 0) throw std::runtime_error("bench: '" + args[0] + " " + args[1] + "' failed (wait status " +
-                                              std::to_string(p.status) + ")");
-  return p;
+  if (p.status == 0) return p;
+  const std::string what = "'" + args[0] + " " + args[1] + "'";
+  if (StopRequested()) throw std::runtime_error("interrupted while " + what + " ran: nothing measured is kept");
+  throw std::runtime_error(what + " failed (" +
+                           (WIFEXITED(p.status)     ? "exit " + std::to_string(WEXITSTATUS(p.status))
+                            : WIFSIGNALED(p.status) ? "signal " + std::to_string(WTERMSIG(p.status))
+                                                    : "wait status " + std::to_string(p.status)) +
+                           ")");
 }
 
 // A copy of models/scene.xml whose offscreen buffer is exactly WxH without multisampling, so

@@ -2,6 +2,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <utility>
@@ -49,15 +50,27 @@ std::string GroundProblem(mjModel* m, mjData* d, const RobotBodies& r) {
     }
   mj_fwdPosition(m, d);
   bool on[2] = {false, false};
+  double tilt = 0;  // [rad] the steepest floor under a driven wheel (its contact normal from vertical)
   for (int i = 0; i < d->ncon; ++i) {
     const mjContact& c = d->contact[i];
     const int w = GroundedWheel(m, c, r);
-    if (w >= 0 && c.dist <= kGroundGap && std::abs(c.frame[2]) >= std::sqrt(0.5)) on[w] = true;
+    if (w >= 0 && c.dist <= kGroundGap && std::abs(c.frame[2]) >= std::sqrt(0.5)) {
+      on[w] = true;
+      tilt = std::max(tilt, std::acos(std::min(1.0, std::abs(c.frame[2]))));
+    }
   }
   for (const auto& [geom, margin] : margins) m->geom_margin[geom] = margin;
   mj_forward(m, d);
-  if (on[0] && on[1]) return {};
   std::ostringstream o;
+  // planar motion, as the analytic model and the controllers assume: a slope is gravity along the
+  // floor, refused as a tilted gravity is
+  constexpr double kLevel = 0.5 * M_PI / 180;  // [rad]
+  if (on[0] && on[1] && tilt > kLevel) {
+    o << "the floor under the driven wheels is tilted " << tilt * 180 / M_PI
+      << " degrees: the plant is planar and needs a level floor (a slope puts gravity along it)";
+    return o.str();
+  }
+  if (on[0] && on[1]) return {};
   o << "the robot has no floor: at its initial pose " << (on[0] || on[1] ? "only one driven wheel" : "neither driven wheel")
     << " is within " << kGroundGap * 100 << " cm of a geom below it that it can collide with "
     << "(a model of the robot alone, without a floor, lets it fall; models/scene.xml is the robot on its floor)";

@@ -6,6 +6,8 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <iomanip>
+#include <locale>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -150,6 +152,20 @@ RobotParams RobotFromModel(const Scenario& s) {
   if (!problems.empty()) throw ModelError(std::move(problems));
   ReferencePose(m.get(), d.get(), parts);
   const ModelRobot robot = RobotOfModel(m.get(), d.get(), parts);
+  // the analytic model (and the controllers' own) puts the centre of mass on the forward axis
+  // through the axle midpoint: a model whose centre lies beside it is not that robot, and its
+  // lateral offset would be dropped without a word
+  if (std::abs(robot.com_lateral) > kMaxComLateral * parts.half_track) {
+    std::ostringstream side;
+    side.imbue(std::locale::classic());
+    side << std::setprecision(3) << std::abs(robot.com_lateral);
+    throw ModelError("robot.from_model",
+                     "the model's centre of mass lies " + side.str() + " m to the " +
+                         (robot.com_lateral > 0 ? "left" : "right") +
+                         " of the axle midpoint's forward axis (more than " + FormatDouble(100 * kMaxComLateral) +
+                         " % of the half track): the analytic model has no lateral offset; centre the robot "
+                         "(its driven wheels either side of it), or give its parameters without robot.from_model");
+  }
   RobotParams r = s.robot;
   r.mass = robot.mass;
   r.inertia = robot.yaw_inertia;

@@ -74,6 +74,10 @@ class ModelError : public ExternalError {
   std::vector<ModelProblem> problems_;
 };
 
+// robot.from_model refuses a centre of mass beside the forward axis by more than this fraction of
+// the half track (the analytic model has no lateral offset).
+inline constexpr double kMaxComLateral = 0.05;
+
 // The model path the plant loads: plant.model, or the built-in models/scene.xml.
 std::string MujocoModelPath(const Scenario& s);
 

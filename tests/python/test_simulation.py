@@ -195,3 +195,8 @@ def test_a_stepped_run_saved_is_refused_by_the_cli(line, tmp_path, cli):
     p = subprocess.run([cli, "run", tmp_path / "run/scenario.yaml", "--controller", "hsmc", "--out", tmp_path / "h",
                         "--quiet"], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr  # a listed controller on the same scenario
+
+
+def test_log_columns_as_one_string_is_refused(line):
+    with pytest.raises(TypeError, match="a list of names, not one string"):
+        wmr.Simulation(line, log_columns="abc")  # once three columns a, b, c
