@@ -166,6 +166,20 @@ class Journal(unittest.TestCase):
             self.assertNotEqual(T.task_key(T.run_objective, {"overlay": ov, "controller": "hsmc"}), k1)
 
 
+def exit_code(fn, *args):
+    """The exit code fn(*args) ends the tool with (its message on stderr, kept out of the test's
+    output); None if it returns."""
+    with open(os.devnull, "w") as null:
+        stderr, sys.stderr = sys.stderr, null
+        try:
+            fn(*args)
+        except SystemExit as e:
+            return e.code
+        finally:
+            sys.stderr = stderr
+    return None
+
+
 class JournalRefusals(unittest.TestCase):
     """A malformed or tampered journal entry is refused naming its line (exit 2), never a traceback."""
 
@@ -174,13 +188,7 @@ class JournalRefusals(unittest.TestCase):
             path = os.path.join(t, "j.jsonl")
             with open(path, "w") as f:
                 f.write(text)
-            with self.assertRaises(SystemExit) as e, open(os.devnull, "w") as null:
-                stderr, sys.stderr = sys.stderr, null
-                try:
-                    T.read_journal(path)
-                finally:
-                    sys.stderr = stderr
-            self.assertEqual(e.exception.code, 2, want)
+            self.assertEqual(exit_code(T.read_journal, path), 2, want)
 
     def test_garbage_no_result_a_string_result(self):
         self.refused("garbage\n", "not JSON")
@@ -193,13 +201,7 @@ class JournalRefusals(unittest.TestCase):
             fifo = os.path.join(t, "fifo")
             os.mkfifo(fifo)
             for path in (t, fifo):
-                with self.assertRaises(SystemExit) as e, open(os.devnull, "w") as null:
-                    stderr, sys.stderr = sys.stderr, null
-                    try:
-                        T.read_journal(path)
-                    finally:
-                        sys.stderr = stderr
-                self.assertEqual(e.exception.code, 2, path)
+                self.assertEqual(exit_code(T.read_journal, path), 2, path)
 
     def test_a_tampered_study_is_refused(self):
         task = {"cell": "paper-ftdo", "controller": "kanayama", "seed": 1, "g0": {"kx": 1.0}, "fixed": {}}
@@ -207,16 +209,10 @@ class JournalRefusals(unittest.TestCase):
         objective = T.SuiteObjective
         T.SuiteObjective = lambda c, fixed: (lambda g: (g["kx"] - 1.5) ** 2)  # a contrived, deterministic objective
         try:
-            T.check_study_entry(task, honest, "j:1")  # its gains score its best: taken
+            self.assertIsNone(exit_code(T.check_study_entry, task, honest, "j:1"))  # its gains score its best
             for bad in ({**honest, "best": 1e-9}, {**honest, "gains": {"kx": 999.0}}, {**honest, "seed": 2},
                         {**honest, "gains": {"ky": 2.0}}, {**honest, "gains": {"kx": math.nan}}):
-                with self.assertRaises(SystemExit) as e, open(os.devnull, "w") as null:
-                    stderr, sys.stderr = sys.stderr, null
-                    try:
-                        T.check_study_entry(task, bad, "j:1")
-                    finally:
-                        sys.stderr = stderr
-                self.assertEqual(e.exception.code, 2, bad)
+                self.assertEqual(exit_code(T.check_study_entry, task, bad, "j:1"), 2, bad)
         finally:
             T.SuiteObjective = objective
 
