@@ -890,6 +890,35 @@ class CountsOnlyWhatHappened(unittest.TestCase):
                 L.load_compare(d)
             self.assertIn("metrics.json says complete=True, table.csv says false", str(e.exception))
 
+    def test_a_torn_table_a_not_run_row_and_a_controller_missing_on_a_whole_plant(self):
+        with tempfile.TemporaryDirectory() as t:
+            d = self.copy_without(t, [])
+            table = os.path.join(d, "table.csv")
+            with open(table) as f:
+                text = f.read()
+            with open(table, "w") as f:
+                f.write(text[:text.rstrip().rfind(",")])  # the last row cut before its last field
+            with self.assertRaises(L.InputError) as e:
+                L.load_compare(d)
+            self.assertIn("a torn or edited table.csv", str(e.exception))
+            with open(table, "w") as f:  # the compare could not run one: said so, never counted failed
+                f.write(text.replace("test-05,mujoco,kanayama,true,\"ok\"", "test-05,mujoco,kanayama,false,\"not run: x\""))
+            shutil.rmtree(os.path.join(d, "test-05", "mujoco", "kanayama"))
+            with self.assertRaises(L.InputError) as e:
+                L.load_compare(d)
+            self.assertIn("the compare did not run it: not run: x", str(e.exception))
+        # every kanayama run of one plant missing: that plant's scenarios all go, and are said
+        by = {"analytic": {"s1": {"kanayama": 1, "ahftsmc": 2}, "s2": {"kanayama": 1, "ahftsmc": 2}},
+              "mujoco": {"s1": {"ahftsmc": 2}, "s2": {"ahftsmc": 2}}}
+        out = RS.complete_scenarios(by)
+        self.assertEqual(sorted(out), ["analytic"])
+        self.assertEqual([(p, sc) for p, sc, _ in L.DROPPED], [("mujoco", "s1"), ("mujoco", "s2")])
+
+    def test_a_scenario_yaml_that_is_not_a_mapping(self):
+        with self.assertRaises(L.InputError):
+            L.parse_yaml("- a\n- b\n")
+        self.assertEqual(L.parse_yaml(""), {})
+
     def test_not_a_compare_directory(self):
         with tempfile.TemporaryDirectory() as t:
             with self.assertRaises(L.InputError) as e:

@@ -343,6 +343,18 @@ TEST_F(OwnRobot, ACentreOfMassBesideTheAxlesForwardAxisIsRefusedNotDropped) {
     EXPECT_NO_THROW(LoadScenarioFile(SourcePath(std::string("configs/examples/robots/") + r + "-line.yaml"))) << r;
 }
 
+TEST_F(OwnRobot, AKerbBesideAWheelIsNotATiltedFloor) {
+  // a level floor with a 2 cm kerb 5 mm behind the wheels: the wheels touch the kerb's edge too,
+  // at about 41 degrees; the floor under each wheel is its most level contact, and it is level
+  const std::string dir = TempDir("kerb");
+  std::ofstream(dir + "/wmr3.xml") << ReadFile(SourcePath("models/wmr3.xml"));
+  std::ofstream(dir + "/kerb.xml") << R"(<mujoco model="kerb"><include file="wmr3.xml"/><worldbody>
+    <geom name="floor" type="plane" size="20 20 0.1"/>
+    <geom name="kerb" type="box" pos="-0.118 0 0.01" size="0.05 0.5 0.01"/></worldbody></mujoco>)";
+  const auto ps = ProblemsOf("plant: {type: mujoco, model: " + dir + "/kerb.xml}\n");
+  EXPECT_TRUE(ps.empty()) << ConfigError(ps).what();
+}
+
 TEST_F(OwnRobot, MeshWheelsTakeTheirRadiusFromTheVertices) {
   // the built-in model with 32-gon prism wheels (vertices at radius 0.0975 m): the radius is
   // the farthest vertex from the axis (vertices are floats: 1e-7)

@@ -157,6 +157,12 @@ class Journal(unittest.TestCase):
                 self.assertEqual(f.read(), '{"key": "b", "res')
             T.append_journal(path, "c", {"best": 2.0})
             self.assertEqual(T.read_journal(path), {"a": (1.5, 1), "c": ({"best": 2.0}, 2)})
+            # a second torn line goes beside the first, never over it
+            with open(path, "a") as f:
+                f.write('{"key": "d"')
+            T.read_journal(path)
+            with open(path + ".torn") as f, open(path + ".torn2") as g:
+                self.assertEqual((f.read(), g.read()), ('{"key": "b", "res', '{"key": "d"'))
             ov = os.path.join(t, "o.yaml")
             with open(ov, "w") as f:
                 f.write("controllers: {hsmc: {c1: 2.0}}\n")

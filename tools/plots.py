@@ -541,6 +541,8 @@ def main():
             written += scenario_figures(os.path.join(a.compare_dir, scenario), scenario, a.out, lst)
     except L.InputError as e:
         O.fail("plots", str(e))
+    except O.MALFORMED as e:
+        O.malformed("plots", e)
     if not written:
         O.fail("plots", f"no runs found under {a.compare_dir}")
     print(f"plots: wrote {len(written)} figures (PDF and PNG) to {a.out}")

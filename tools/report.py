@@ -291,16 +291,36 @@ def sign_section(rows):
 # ---------------------------------------------------------------- I/O
 
 def read_csv(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
+    """A table wmr wrote; InputError naming the file (and row) when it is not one."""
+    try:
+        with O.open_regular(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except (OSError, ValueError, csv.Error) as e:
+        raise L.InputError(f"{path}: cannot read it ({e})")
+    for n, r in enumerate(rows, 2):
+        if None in r or None in r.values():
+            raise L.InputError(f"{path}:{n}: a row with missing fields (a torn or edited file)")
+    return rows
 
 
 def column(path, name):
     return [float(r[name]) for r in read_csv(path)]
 
 
+SIDESLIP = ("as_printed", "exact", "mujoco")  # the side-slip runs, in --runs/report-sideslip/
+FORCE = [False]  # report.py --force: the side-slip runs may replace earlier ones
+
+
+def check_sideslip_runs(a):
+    """The side-slip runs are outputs too: checked before any work, replaced only with --force."""
+    for k in SIDESLIP:
+        O.output_folder("report", os.path.join(a.runs, "report-sideslip", k), a.force, a.wmr, kind="run",
+                        what="--runs", create=False)
+
+
 def run(wmr, args):
-    res = subprocess.run([wmr, "run"] + args + ["--force", "--quiet"], capture_output=True, text=True)
+    res = subprocess.run([wmr, "run"] + args + (["--force"] if FORCE[0] else []) + ["--quiet"], capture_output=True,
+                         text=True)
     if res.returncode == 2:
         sys.exit(f"report: wmr run {' '.join(args)} failed:\n{res.stderr}")
     return res.returncode
@@ -607,6 +627,8 @@ def main():
     # every output checked before any work, as the CLI does; the inputs read and checked next
     out = O.output_file("report", a.out, a.force, a.wmr)
     O.output_folder("report", a.figures, a.force, a.wmr, what="--figures", create=False)
+    check_sideslip_runs(a)
+    FORCE[0] = a.force
     if a.readme:
         O.output_file("report", a.readme, a.force, a.wmr, what="--readme")
         readme_text(a.readme)
@@ -624,6 +646,8 @@ def main():
         text, sentence = build(a)
     except L.InputError as e:
         O.fail("report", str(e))
+    except O.MALFORMED as e:
+        O.malformed("report", e)
     L.write_atomic(out, text)
     print(f"report: wrote {a.out}")
     if sentence and a.readme:

@@ -76,6 +76,8 @@ def parse_yaml(text, name="scenario.yaml"):
         mark = getattr(e, "problem_mark", None)
         where = f"{name}:{mark.line + 1}" if mark else name
         raise InputError(f"{where}: not YAML ({getattr(e, 'problem', None) or e})")
+    if v is not None and not isinstance(v, dict):
+        raise InputError(f"{name}: not a scenario (a YAML mapping of keys)")
     return {} if v is None else v
 
 
@@ -644,6 +646,10 @@ def _table_rows(d):
         raise InputError(f"{d}: not a `wmr compare` directory: cannot read its table.csv ({e})")
     if not rows or any(c not in rows[0] for c in TABLE_COLUMNS):
         raise InputError(f"{path}: no runs, or not a `wmr compare` table (columns {', '.join(TABLE_COLUMNS)})")
+    for n, r in enumerate(rows, 2):
+        if None in r or any(r.get(c) is None for c in TABLE_COLUMNS):
+            raise InputError(f"{path}:{n}: a row with {len([v for v in r.values() if v is not None])} of its "
+                             f"{len(rows[0])} fields (a torn or edited table.csv)")
     return rows
 
 
@@ -667,8 +673,8 @@ def _load_run(d, row):
     if len(parts) != 3:
         raise InputError(f"{d}/table.csv: run {row['scenario']}/{row['plant']}/{row['controller']}: dir "
                          f"{row['dir']!r} is not scenario/plant/controller")
-    if row["status"].startswith("not run"):
-        return parts, None, row["status"]
+    if row["status"].startswith("not run"):  # the compare could not run it (never the controller's failure)
+        return parts, None, "the compare did not run it: " + row["status"]
     cd = os.path.join(d, *parts)
     try:
         m = _read_json(os.path.join(cd, "metrics.json"))
@@ -676,8 +682,8 @@ def _load_run(d, row):
         return parts, None, "no metrics.json" if os.path.isdir(cd) else "no run folder"
     except (OSError, ValueError) as e:
         return parts, None, f"metrics.json unreadable ({e})"
-    if not isinstance(m, dict) or not isinstance(m.get("complete"), bool):
-        return parts, None, "metrics.json has no 'complete'"
+    if not isinstance(m, dict) or not isinstance(m.get("complete"), bool) or not isinstance(m.get("axes"), dict):
+        return parts, None, "metrics.json is not a run's (no 'complete' or 'axes')"
     if m["complete"] != (row["complete"] == "true"):
         raise InputError(f"{cd}: metrics.json says complete={m['complete']}, table.csv says {row['complete']}: "
                          "the copy is inconsistent")
@@ -746,8 +752,9 @@ def load_sweep(d):
                 lines.append(json.loads(x))
             except ValueError as e:
                 raise InputError(f"{path}:{n}: not a JSON line ({e}): a torn or edited results.jsonl")
-    if not isinstance(man, dict) or not all(isinstance(x, dict) for x in lines):
-        raise InputError(f"{d}: sweep.json or a results.jsonl line is not an object")
+    if not isinstance(man, dict) or not all(isinstance(x, dict) and "controller" in x and "plant" in x for x in lines):
+        raise InputError(f"{d}: sweep.json or a results.jsonl line is not a sweep's (an object with its controller "
+                         "and plant)")
     return man, lines
 
 

@@ -31,14 +31,16 @@ def tables(runs, key):
 def complete_scenarios(by_plant):
     """A scenario lacking a controller's run (a partial report's missing run) would rank it as
     failed there: such scenarios are left out of that plant's table, and said (L.DROPPED)."""
+    every = {c for table in by_plant.values() for v in table.values() for c in v}  # a controller missing on a whole plant too
     for p, table in by_plant.items():
-        every = {c for v in table.values() for c in v}
         for sc in sorted(table):
             lack = sorted(every - set(table[sc]), key=L.order_key)
             if lack:
                 del table[sc]
                 if (p, sc, lack) not in L.DROPPED:
                     L.DROPPED.append((p, sc, lack))
+    for p in [p for p, table in by_plant.items() if not table]:  # nothing left to judge there
+        del by_plant[p]
     return by_plant
 
 

@@ -162,7 +162,12 @@ def main():
     lst = wmr_list.load(a.wmr)
     L.set_controllers(wmr_list.controllers(lst))
     import plot_style as S
-    plot(lines, lines[0].get("sweep", "sweep"), stem + ".png", S.controller_styles(lst))
+    if not all(isinstance(x, dict) and "controller" in x and "plant" in x for x in lines):
+        O.fail("sweep_plots", f"{path}: a line that is not a sweep's run (an object with its controller and plant)")
+    try:
+        plot(lines, lines[0].get("sweep", "sweep"), stem + ".png", S.controller_styles(lst))
+    except O.MALFORMED as e:
+        O.malformed("sweep_plots", e)
     print(f"sweep_plots: wrote {stem}.png and its PDF")
     S.exit_on_defects("sweep_plots")
 

@@ -29,6 +29,18 @@ def fail(prog, msg):
     sys.exit(EXIT_INPUT)
 
 
+# What a malformed input that passed the readers' checks raises in a tool's computation.
+MALFORMED = (KeyError, TypeError, AttributeError, IndexError, ValueError)
+
+
+def malformed(prog, e):
+    """Ends the tool on an input that is not what wmr writes, without a traceback (WMR_DEBUG=1
+    shows it: a tool's own bug is not an input's fault)."""
+    if os.environ.get("WMR_DEBUG"):
+        raise e
+    fail(prog, f"an input is not what wmr writes ({type(e).__name__}: {e}); WMR_DEBUG=1 shows where")
+
+
 def add_force(ap):
     ap.add_argument("--force", action="store_true",
                     help="replace existing outputs (only a regular file, or a folder of figures a tool wrote)")

@@ -26,6 +26,7 @@ import math
 import multiprocessing
 import os
 import re
+import shutil
 import stat
 import sys
 import time
@@ -218,8 +219,12 @@ def set_aside_torn(path, data):
     cut = data.rfind(b"\n") + 1
     if cut == len(data):
         return data
-    torn = path + ".torn"
-    O.replace_with(torn, lambda t: open(t, "wb").write(data[cut:]))
+    n = 1
+    while os.path.lexists(f"{path}.torn{n if n > 1 else ''}"):  # never over an earlier one, or a file of yours
+        n += 1
+    torn = f"{path}.torn{n if n > 1 else ''}"
+    with open(torn, "xb") as f:
+        f.write(data[cut:])
     os.truncate(path, cut)
     print(f"tune: {path}: its last line was torn ({len(data) - cut} bytes, a run stopped while writing it): set "
           f"aside in {torn}; that search runs again", flush=True)
@@ -837,7 +842,9 @@ def main():
     a = ap.parse_args()
     # the workers import the module of the build the binary belongs to
     if not os.environ.get("WMR_PYTHON"):
-        os.environ["WMR_PYTHON"] = os.path.join(os.path.dirname(os.path.realpath(a.wmr)), "python")
+        # the real binary's folder (a bare name is looked up on PATH, as the shell would)
+        binary = shutil.which(a.wmr) if os.sep not in a.wmr else a.wmr
+        os.environ["WMR_PYTHON"] = os.path.join(os.path.dirname(os.path.realpath(binary or a.wmr)), "python")
     if not a.scale > 0:
         ap.error("--scale must be > 0")
     S.scale_budget(a.scale)

@@ -707,6 +707,15 @@ CLI::App* AddCheckOutput(CLI::App& app, CheckOutputArgs& a) {
 }
 
 int CmdCheckOutput(const CheckOutputArgs& a) {
+  // a tool writes one file or a folder of figures; a run (report.py's side-slip runs) is only checked
+  if (a.kind != "file" && a.kind != "figures" && a.kind != "run") {
+    std::cerr << "wmr check-output: --kind is file, figures or run, got '" << a.kind << "'\n";
+    return kUsage;
+  }
+  if (a.create && a.kind != "figures") {
+    std::cerr << "wmr check-output: --create makes a folder of figures only\n";
+    return kUsage;
+  }
   try {
     std::filesystem::path target;
     if (a.kind == "file") {

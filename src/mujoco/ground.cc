@@ -50,15 +50,18 @@ std::string GroundProblem(mjModel* m, mjData* d, const RobotBodies& r) {
     }
   mj_fwdPosition(m, d);
   bool on[2] = {false, false};
-  double tilt = 0;  // [rad] the steepest floor under a driven wheel (its contact normal from vertical)
+  // [rad] per wheel, its most level contact below it (a kerb beside a wheel on a level floor is not
+  // its floor); the floor's tilt is the larger of the two
+  double level[2] = {M_PI, M_PI};
   for (int i = 0; i < d->ncon; ++i) {
     const mjContact& c = d->contact[i];
     const int w = GroundedWheel(m, c, r);
     if (w >= 0 && c.dist <= kGroundGap && std::abs(c.frame[2]) >= std::sqrt(0.5)) {
       on[w] = true;
-      tilt = std::max(tilt, std::acos(std::min(1.0, std::abs(c.frame[2]))));
+      level[w] = std::min(level[w], std::acos(std::min(1.0, std::abs(c.frame[2]))));
     }
   }
+  const double tilt = std::max(level[0], level[1]);
   for (const auto& [geom, margin] : margins) m->geom_margin[geom] = margin;
   mj_forward(m, d);
   std::ostringstream o;
