@@ -21,13 +21,6 @@ namespace fs = std::filesystem;
 namespace wmr {
 namespace {
 
-std::string Read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
 std::vector<std::vector<std::string>> Csv(const std::string& text) {
   std::vector<std::vector<std::string>> rows;
   std::stringstream in(text);
@@ -70,7 +63,7 @@ class Compare : public test::MujocoTest {
 
 TEST_F(Compare, TableIsCompleteAndEqualsMetricsJson) {
   const CompareResult r = RunCompare(Options(2, "par"));
-  const auto rows = Csv(Read(dir_ / "par" / "table.csv"));
+  const auto rows = Csv(test::ReadText(dir_ / "par" / "table.csv"));
   const std::size_t expected = 2 * ControllerNames().size() * PlantNames().size();
   ASSERT_EQ(rows.size(), expected + 1);  // header + every scenario x plant x controller
   const auto& h = rows[0];
@@ -83,7 +76,7 @@ TEST_F(Compare, TableIsCompleteAndEqualsMetricsJson) {
         });
         ASSERT_NE(it, rows.end()) << sc << " " << p << " " << c;
         EXPECT_EQ((*it)[col("complete")], "true") << (*it)[col("status")];
-        const auto j = nlohmann::json::parse(Read(dir_ / "par" / (*it)[col("dir")] / "metrics.json"));
+        const auto j = nlohmann::json::parse(test::ReadText(dir_ / "par" / (*it)[col("dir")] / "metrics.json"));
         for (const char* axis : {"x", "y", "theta"}) {
           // the table is written from the same doubles in the same shortest round-trip form
           EXPECT_EQ(std::stod((*it)[col(std::string("rmse_") + axis)]), j["axes"][axis]["rmse"].get<double>());
@@ -105,10 +98,10 @@ TEST_F(Compare, TableIsCompleteAndEqualsMetricsJson) {
 TEST_F(Compare, ParallelEqualsSerial) {
   RunCompare(Options(1, "serial"));
   RunCompare(Options(2, "parallel"));
-  EXPECT_EQ(Read(dir_ / "serial" / "table.csv"), Read(dir_ / "parallel" / "table.csv"));
-  EXPECT_EQ(Read(dir_ / "serial" / "gap.csv"), Read(dir_ / "parallel" / "gap.csv"));
-  EXPECT_EQ(Read(dir_ / "serial" / "paper-sine" / "mujoco" / "ahftsmc" / "timeseries.csv"),
-            Read(dir_ / "parallel" / "paper-sine" / "mujoco" / "ahftsmc" / "timeseries.csv"));
+  EXPECT_EQ(test::ReadText(dir_ / "serial" / "table.csv"), test::ReadText(dir_ / "parallel" / "table.csv"));
+  EXPECT_EQ(test::ReadText(dir_ / "serial" / "gap.csv"), test::ReadText(dir_ / "parallel" / "gap.csv"));
+  EXPECT_EQ(test::ReadText(dir_ / "serial" / "paper-sine" / "mujoco" / "ahftsmc" / "timeseries.csv"),
+            test::ReadText(dir_ / "parallel" / "paper-sine" / "mujoco" / "ahftsmc" / "timeseries.csv"));
 }
 
 TEST_F(Compare, ExistingOutputIsRefusedAndBadConfigsRunNothing) {
@@ -134,7 +127,7 @@ TEST_F(Compare, AFailedRunStaysInTheTableAndTheOthersFinish) {
   for (const auto& run : r.runs) failed += !(run.ok && run.result.complete);
   EXPECT_GT(failed, 0);
   EXPECT_LT(failed, static_cast<int>(r.runs.size()));
-  EXPECT_NE(Read(dir_ / "fail" / "table.md").find("failed at t ="), std::string::npos);
+  EXPECT_NE(test::ReadText(dir_ / "fail" / "table.md").find("failed at t ="), std::string::npos);
 }
 
 }  // namespace

@@ -25,13 +25,6 @@ using nlohmann::json;
 namespace wmr {
 namespace {
 
-std::string Read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
 json::json_pointer At(const IndexInfo& x) { return json::json_pointer("/" + x.path); }
 
 // The value an index is written with: a number (null when unset), or its object's "value".
@@ -138,7 +131,7 @@ TEST_F(IndexWriters, TheCompareTablesHaveAColumnPerTableIndex) {
   o.jobs = 1;
   o.out = (dir_ / "cmp").string();
   const CompareResult res = RunCompare(o);
-  const std::string md = Read(dir_ / "cmp" / "table.md"), csv = Read(dir_ / "cmp" / "table.csv");
+  const std::string md = test::ReadText(dir_ / "cmp" / "table.md"), csv = test::ReadText(dir_ / "cmp" / "table.csv");
   const std::string md_header = md.substr(0, md.find('\n')), csv_header = csv.substr(0, csv.find('\n'));
   std::string columns = "scenario,plant,controller";
   for (const auto& x : Indices()) {

@@ -26,13 +26,6 @@ using namespace test;  // Paper, SourcePath, TempDir, ProblemsOf, MujocoTest
 
 class OwnRobot : public MujocoTest {};
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // `text` with each `from` replaced by its `to` (each must occur).
 std::string Edit(std::string text, const std::vector<std::pair<std::string, std::string>>& edits) {
   for (const auto& [from, to] : edits) {
@@ -46,8 +39,8 @@ std::string Edit(std::string text, const std::vector<std::pair<std::string, std:
 // models/scene.xml with models/wmr3.xml edited, in a folder of its own; returns the scene's path.
 std::string EditedBuiltin(const std::string& tag, const std::vector<std::pair<std::string, std::string>>& edits) {
   const std::string dir = TempDir(tag);
-  std::ofstream(dir + "/wmr3.xml") << Edit(ReadFile(SourcePath("models/wmr3.xml")), edits);
-  std::ofstream(dir + "/scene.xml") << ReadFile(SourcePath("models/scene.xml"));
+  std::ofstream(dir + "/wmr3.xml") << Edit(ReadText(SourcePath("models/wmr3.xml")), edits);
+  std::ofstream(dir + "/scene.xml") << ReadText(SourcePath("models/scene.xml"));
   return dir + "/scene.xml";
 }
 
@@ -347,7 +340,7 @@ TEST_F(OwnRobot, AKerbBesideAWheelIsNotATiltedFloor) {
   // a level floor with a 2 cm kerb 5 mm behind the wheels: the wheels touch the kerb's edge too,
   // at about 41 degrees; the floor under each wheel is its most level contact, and it is level
   const std::string dir = TempDir("kerb");
-  std::ofstream(dir + "/wmr3.xml") << ReadFile(SourcePath("models/wmr3.xml"));
+  std::ofstream(dir + "/wmr3.xml") << ReadText(SourcePath("models/wmr3.xml"));
   std::ofstream(dir + "/kerb.xml") << R"(<mujoco model="kerb"><include file="wmr3.xml"/><worldbody>
     <geom name="floor" type="plane" size="20 20 0.1"/>
     <geom name="kerb" type="box" pos="-0.118 0 0.01" size="0.05 0.5 0.01"/></worldbody></mujoco>)";
@@ -421,7 +414,7 @@ TEST_F(OwnRobot, CompareSplitsTheGapWhenTheRobotHasAnOffset) {
   o.out = TempDir("offset-compare") + "/out";
   const CompareResult r = RunCompare(o);
   EXPECT_EQ(r.runs.size(), 6u);
-  const std::string csv = ReadFile(o.out + "/gap-offset.csv"), gap = ReadFile(o.out + "/gap.csv");
+  const std::string csv = ReadText(o.out + "/gap-offset.csv"), gap = ReadText(o.out + "/gap.csv");
   std::vector<std::vector<std::string>> rows, gaps;
   for (auto* t : {&csv, &gap}) {
     std::stringstream in(*t);
@@ -454,13 +447,13 @@ TEST_F(OwnRobot, CylinderWheelsScrubInTurns) {
   // geoms (two points 18 mm apart per wheel) the scrub, about friction x load x width = 0.055 N m,
   // holds it below a tenth of that (models/README.md, "Wheel shapes in turns").
   const std::string dir = TempDir("cylinders");
-  std::string xml = ReadFile(SourcePath("models/robots/turtlebot3_burger.xml"));
+  std::string xml = ReadText(SourcePath("models/robots/turtlebot3_burger.xml"));
   for (const char* side : {"right", "left"})
     xml = Edit(xml, {{std::string("<geom name=\"contact_") + side + "\" type=\"sphere\" size=\"0.033\" rgba=\"0 0 0 0\" group=\"3\"/>", ""},
                      {std::string("<geom name=\"tyre_") + side + "\" class=\"visual\" type=\"cylinder\"",
                       std::string("<geom name=\"tyre_") + side + "\" type=\"cylinder\""}});
   std::ofstream(dir + "/turtlebot3_burger.xml") << xml;
-  std::ofstream(dir + "/floor.xml") << ReadFile(SourcePath("models/robots/floor.xml"));
+  std::ofstream(dir + "/floor.xml") << ReadText(SourcePath("models/robots/floor.xml"));
   auto yaw_rate = [](const std::string& model) {
     const Scenario s = LoadScenarioFile(SourcePath("configs/examples/robots/turtlebot3_burger-line.yaml"),
                                         {"plant.model=" + model, "plant.type=mujoco", "disturbances=[]"});

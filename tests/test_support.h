@@ -7,6 +7,8 @@
 #include <stdlib.h>  // mkdtemp
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -19,6 +21,14 @@
 #endif
 
 namespace wmr::test {
+
+// A file's whole text (a test's own output, a model to edit).
+inline std::string ReadText(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
 
 // A file of the source tree: SourcePath("models/scene.xml").
 inline std::string SourcePath(const std::string& relative) { return std::string(WMR_SOURCE_DIR) + "/" + relative; }

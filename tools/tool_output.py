@@ -101,14 +101,15 @@ def write_text(path, text):
     replace_with(path, write)
 
 
-def open_regular(path, newline=None):
-    """A regular file opened for reading text (UTF-8); OSError for a missing one, ValueError for
-    anything else (a FIFO would block, a device never end: checked on the opened file)."""
+def open_regular(path, newline=None, binary=False):
+    """A regular file opened for reading text (UTF-8; bytes with binary); OSError for a missing
+    one, ValueError for anything else (a FIFO would block, a device never end: checked on the
+    opened file)."""
     fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_NOCTTY)
     try:
         if not stat.S_ISREG(os.fstat(fd).st_mode):
             raise ValueError(f"{path} is not a regular file")
-        f = os.fdopen(fd, "r", encoding="utf-8", newline=newline)
+        f = os.fdopen(fd, "rb") if binary else os.fdopen(fd, "r", encoding="utf-8", newline=newline)
     except BaseException:
         os.close(fd)
         raise

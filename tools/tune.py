@@ -196,20 +196,12 @@ def task_key(fn, task):
 def _journal_bytes(path):
     """The journal's bytes: a regular file (a FIFO would block), read once; exit 2 otherwise."""
     try:
-        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_NOCTTY)
+        with O.open_regular(path, binary=True) as f:
+            return f.read()
     except OSError as e:
-        O.fail("tune", f"--journal {path}: cannot read it: {e.strerror}")
-    try:
-        if not stat.S_ISREG(os.fstat(fd).st_mode):
-            O.fail("tune", f"--journal {path}: not a regular file")
-        chunks = []
-        while True:
-            b = os.read(fd, 1 << 20)
-            if not b:
-                return b"".join(chunks)
-            chunks.append(b)
-    finally:
-        os.close(fd)
+        O.fail("tune", f"--journal {path}: cannot read it: {e.strerror or e}")
+    except ValueError:
+        O.fail("tune", f"--journal {path}: not a regular file")
 
 
 def set_aside_torn(path, data):
