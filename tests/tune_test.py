@@ -196,6 +196,17 @@ class JournalRefusals(unittest.TestCase):
                 f.write(text)
             self.assertEqual(exit_code(T.read_journal, path), 2, want)
 
+    def test_a_file_that_is_not_a_journal_is_left_as_it_was(self):
+        for text in ("my thesis, one line", "notes\nmore notes"):  # no newline at the end: not cut back
+            with tempfile.TemporaryDirectory() as t:
+                path = os.path.join(t, "thesis.txt")
+                with open(path, "w") as f:
+                    f.write(text)
+                self.assertEqual(exit_code(T.read_journal, path), 2, text)
+                with open(path) as f:
+                    self.assertEqual(f.read(), text)
+                self.assertEqual(os.listdir(t), ["thesis.txt"])
+
     def test_garbage_no_result_a_string_result(self):
         self.refused("garbage\n", "not JSON")
         self.refused(json.dumps({"key": "a"}) + "\n", "no result")

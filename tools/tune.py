@@ -211,6 +211,9 @@ def set_aside_torn(path, data):
     cut = data.rfind(b"\n") + 1
     if cut == len(data):
         return data
+    if not data[cut:].startswith(b'{"key": '):  # how append_journal begins every line: not a file of yours
+        O.fail("tune", f"--journal {path}: its last line is neither whole nor the start of a journal entry: "
+                       "not a journal (nothing was changed)")
     n = 1
     while os.path.lexists(f"{path}.torn{n if n > 1 else ''}"):  # never over an earlier one, or a file of yours
         n += 1
@@ -229,8 +232,9 @@ def read_journal(path):
     done = {}
     if not path or not os.path.lexists(path):
         return done
-    data = set_aside_torn(path, _journal_bytes(path))
-    for n, line in enumerate(data.decode("utf-8", errors="replace").splitlines(), 1):
+    data = _journal_bytes(path)
+    whole = data[:data.rfind(b"\n") + 1]  # every whole line is checked before anything is set aside
+    for n, line in enumerate(whole.decode("utf-8", errors="replace").splitlines(), 1):
         try:
             j = json.loads(line)
         except ValueError as e:
@@ -241,6 +245,7 @@ def read_journal(path):
             O.fail("tune", f"{path}:{n}: not a journal entry (an object with a \"key\" string and a \"result\" "
                            "object or number): remove it, or the journal")
         done[j["key"]] = (j["result"], n)
+    set_aside_torn(path, data)
     return done
 
 
