@@ -109,3 +109,8 @@ endif()
 
 add_test(NAME render_split COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_split_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR} $<BOOL:${WMR_SANITIZE}>)
 add_test(NAME view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR} $<BOOL:${WMR_SANITIZE}>)
+
+# Checks of Python, packaging and plotting whose C++ side other tests run already: the sanitizer
+# pass (tools/test.sh --sanitize) leaves them out with the Slurm recipe, which keeps CI short.
+set_tests_properties(report_scripts tune_scripts function_length python_lint mujoco_room setup_layers figure_check
+                     PROPERTIES LABELS "not_sanitized")

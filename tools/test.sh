@@ -3,7 +3,8 @@
 #   tools/test.sh              the Release build in build/; the Slurm recipe's test starts a
 #                              throw-away Slurm (munged, slurmctld, slurmd) and needs root
 #   tools/test.sh --no-slurm   the same without Slurm: not installed, not started (ctest -LE slurm)
-#   tools/test.sh --sanitize   the whole suite again under AddressSanitizer + UBSan (build-sanitize/)
+#   tools/test.sh --sanitize   the suite again under AddressSanitizer + UBSan (build-sanitize/), less
+#                              the Slurm recipe and the Python-only checks (label not_sanitized)
 #   tools/test.sh --fuzz [S]   the scenario-loader fuzzer for S seconds (default 60; build-fuzz/)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -25,7 +26,7 @@ case "$mode" in
     export ASAN_OPTIONS="abort_on_error=0:halt_on_error=1:detect_leaks=1"
     export LSAN_OPTIONS="suppressions=$here/tests/lsan.supp:print_suppressions=0"
     export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
-    ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)"
+    ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)" -LE "slurm|not_sanitized"
     ;;
   --fuzz)
     tools/fuzz.sh "${2:-60}"
