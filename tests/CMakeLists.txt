@@ -105,6 +105,8 @@ if(WMR_PYTHON)
   add_test(NAME tools_output COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools_output_test.py ${CMAKE_BINARY_DIR})
   add_test(NAME readme_commands COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands_test.py ${CMAKE_BINARY_DIR})
   set_tests_properties(readme_commands PROPERTIES TIMEOUT 3600)
+  # the generated test suite: its settings give it byte for byte, held out, loadable
+  add_test(NAME generated_suite COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/generate_suite_test.py ${CMAKE_BINARY_DIR})
 endif()
 
 add_test(NAME render_split COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_split_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR} $<BOOL:${WMR_SANITIZE}>)

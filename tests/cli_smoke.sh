@@ -30,11 +30,13 @@ while IFS= read -r f; do
   check "rerun $f" 0 "$wmr" run "$tmp/runs/$base/scenario.yaml" --out "$tmp/runs/$base-again" --quiet
   n=$((n + 1)); cmp -s "$tmp/runs/$base/timeseries.csv" "$tmp/runs/$base-again/timeseries.csv" || {
     echo "FAIL $f: resolved scenario did not reproduce the run"; fail=$((fail + 1)); }
-done < <(find "$src/configs" -name '*.yaml' -not -path '*/sweeps/*' -not -path '*/tuning/*' -not -path '*/conditions/*' | sort)
+done < <(find "$src/configs" -name '*.yaml' -not -path '*/sweeps/*' -not -path '*/tuning/*' -not -path '*/conditions/*' \
+           -not -path '*/suites/generator.yaml' -not -path '*/generated/*' | sort)  # generate_suite_test.py loads those
 
 # the tuning's overlays (cells, benchmark entries, seeds) over every suite and paper scenario,
-# the model checked too
-suites=$(find "$src/configs/suites" "$src/configs/paper" -name '*.yaml' | sort)
+# the model checked too (the generated suite's are checked by tests/generate_suite_test.py)
+suites=$(find "$src/configs/suites" "$src/configs/paper" -name '*.yaml' -not -path '*/generated/*' \
+           -not -path '*/suites/generator.yaml' | sort)
 n=$((n + 1)); [ "$(find "$src/configs/suites/test" -name '*.yaml' | wc -l)" -ge 10 ] || { echo "FAIL fewer than 10 test-suite scenarios"; fail=$((fail + 1)); }
 while IFS= read -r ov; do
   for f in $suites; do check "validate $f --overlay $ov" 0 "$wmr" validate "$f" --overlay "$ov" --set plant.type=mujoco; done

@@ -7,6 +7,8 @@
 #include <cstring>
 
 #include "controller_registry.h"
+#include "failure.h"
+#include "metrics.h"
 #include "scenario_yaml.h"
 #include "test_support.h"
 
@@ -74,6 +76,27 @@ TEST(Runner, StopsAtTheFirstOutOfBoundsState) {
   EXPECT_GT(r.failure_time, 0.0);
   EXPECT_LT(r.failure_time, 2.0);
   EXPECT_NEAR(r.Column("t").back(), r.failure_time - 0.01, 0.0100001);  // rows stop there
+}
+
+TEST(Runner, LostTrackOnlyAfterTheSettlingAllowance) {
+  // The line starts 0.08 m off the path: any bound fails it at once, but lost_track_error
+  // applies from the primary index's start (5 s) only, and 0 leaves it off.
+  const Scenario s = Paper("line", {"limits.lost_track_error=1e-9", "time.duration=8"});
+  const RunResult r = RunAnalytic(s);
+  EXPECT_FALSE(r.complete);
+  EXPECT_EQ(r.reason, FailureReason::kLostTrack);
+  EXPECT_NE(r.failure.find("limits.lost_track_error"), std::string::npos) << r.failure;
+  EXPECT_NEAR(r.failure_time, kPrimaryIndex.from, 1e-9);
+  EXPECT_EQ(ClassifyFailureText(r.failure), FailureReason::kLostTrack);
+  EXPECT_TRUE(RunAnalytic(Paper("line", {"limits.lost_track_error=0", "time.duration=8"})).complete);
+  // a robot far off after the allowance: 0.5 m fails it, the code's default does not
+  const std::vector<std::string> weak = {"robot.torque_limit=0.02", "time.duration=12"};
+  std::vector<std::string> bounded = weak;
+  bounded.push_back("limits.lost_track_error=0.5");
+  EXPECT_TRUE(RunAnalytic(Paper("sine", weak)).complete);
+  const RunResult f = RunAnalytic(Paper("sine", bounded));
+  EXPECT_EQ(f.reason, FailureReason::kLostTrack) << f.failure;
+  EXPECT_GE(f.failure_time, kPrimaryIndex.from);
 }
 
 TEST(Runner, SameScenarioSameBits) {

@@ -518,7 +518,7 @@ def classify_failure(text, reason=None):
         return "airborne"
     if "MuJoCo" in t:
         return "engine"
-    if "max_position_error" in t:
+    if "max_position_error" in t or "lost_track_error" in t:
         return "lost_track"
     if "controller" in t:
         return "controller"

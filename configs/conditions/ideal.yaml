@@ -1,7 +1,8 @@
 # The paper's conditions, said explicitly: the controller and the FTDO see the exact state at
-# every control step, and the torque it commands reaches the wheels at once. Every key below is
-# at its default, so a scenario run with this overlay is bit-identical to one without it unless
-# the scenario itself turned something on (then this turns it off).
+# every control step, and the torque it commands reaches the wheels at once. Every sensing,
+# actuation, plant and motor key below is at its default, so a scenario run with this overlay is
+# bit-identical to one without it unless the scenario itself turned something on (then this turns
+# it off), or the run loses track (limits, at the end: the benchmark's outcome rule).
 # An overlay (configs/README.md#condition-sets):
 #   build/wmr run configs/paper/sine.yaml --overlay configs/conditions/ideal.yaml
 sensors:
@@ -25,3 +26,9 @@ plant:
   wheel_friction: 0        # MuJoCo: the model's own wheel-floor friction (1 in the built-in model)
 robot:
   motor: {enabled: false}  # ideal torque sources: no speed-torque line
+limits:
+  # The benchmark's outcome rule, not a condition: beyond 0.5 m from the path after the settling
+  # allowance (5 s) a run has lost track and fails as lost_track (docs/benchmark.md), in every
+  # condition set alike. About 2.5 body widths: no tracking law that still follows its path is
+  # this far off, and a run that is would otherwise only cost one rank.
+  lost_track_error: 0.5

@@ -50,3 +50,6 @@ robot:
   # "Motors"), else the built-in robot's estimates (wmr validate warns for a robot read from a
   # model without its own).
   motor: {enabled: true}
+limits:
+  # The benchmark's outcome rule, the same in every condition set (ideal.yaml says why).
+  lost_track_error: 0.5

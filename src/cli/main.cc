@@ -773,7 +773,7 @@ CLI::App* AddCheckOutput(CLI::App& app, CheckOutputArgs& a) {
   auto* cmd = app.add_subcommand("check-output", "For scripts: may PATH be written as an output (the rules of --out)?");
   cmd->group("");  // not among the verbs of --help: tools/tool_output.py's
   cmd->add_option("path", a.path, "The output path")->required();
-  cmd->add_option("--kind", a.kind, "file, or the kind of a folder of named outputs (figures)");
+  cmd->add_option("--kind", a.kind, "file, or the kind of a folder of named outputs (figures, suite)");
   cmd->add_option("--as", a.as, "The option the path was given with, for messages (default --out)");
   cmd->add_flag("--force", a.force, "An existing output may be replaced (a regular file, or a folder of that kind)");
   cmd->add_flag("--create", a.create, "Make the folder (with its marker) when absent");
@@ -781,13 +781,14 @@ CLI::App* AddCheckOutput(CLI::App& app, CheckOutputArgs& a) {
 }
 
 int CmdCheckOutput(const CheckOutputArgs& a) {
-  // a tool writes one file or a folder of figures; a run (report.py's side-slip runs) is only checked
-  if (a.kind != "file" && a.kind != "figures" && a.kind != "run") {
-    std::cerr << "wmr check-output: --kind is file, figures or run, got '" << a.kind << "'\n";
+  // a tool writes one file, a folder of figures or of generated scenarios (a suite); a run
+  // (report.py's side-slip runs) is only checked
+  if (a.kind != "file" && a.kind != "figures" && a.kind != "suite" && a.kind != "run") {
+    std::cerr << "wmr check-output: --kind is file, figures, suite or run, got '" << a.kind << "'\n";
     return kUsage;
   }
-  if (a.create && a.kind != "figures") {
-    std::cerr << "wmr check-output: --create makes a folder of figures only\n";
+  if (a.create && a.kind != "figures" && a.kind != "suite") {
+    std::cerr << "wmr check-output: --create makes a folder of figures or of a suite only\n";
     return kUsage;
   }
   try {

@@ -41,7 +41,7 @@ FailureReason ClassifyFailureText(const std::string& f) {
   if (f == "stopped by its listener") return FailureReason::kListener;
   if (Has(f, "lost ground contact")) return FailureReason::kAirborne;  // before reasons, every lift-off or roll-over
   if (Has(f, "MuJoCo")) return FailureReason::kEngine;
-  if (Has(f, "max_position_error")) return FailureReason::kLostTrack;
+  if (Has(f, "max_position_error") || Has(f, "lost_track_error")) return FailureReason::kLostTrack;
   if (Has(f, "controller")) return FailureReason::kController;
   return FailureReason::kDivergence;
 }

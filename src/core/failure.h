@@ -13,7 +13,7 @@ enum class FailureReason {
   kTipOver,     // the chassis tilted beyond limits.max_tilt (rolled or pitched over)
   kAirborne,    // no driven wheel touched the floor for kMaxAirborne while the chassis was level
   kDivergence,  // a non-finite state, or a speed or yaw rate beyond limits.max_speed
-  kLostTrack,   // the position error beyond limits.max_position_error
+  kLostTrack,   // the position error beyond limits.max_position_error, or lost_track_error after 5 s
   kEngine,      // the physics engine's warning or error (MuJoCo)
   kController,  // the controller's fault: a non-finite output, a wrong log, a Python law's exception
   kSignal,      // stopped from outside: a signal

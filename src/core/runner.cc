@@ -116,7 +116,8 @@ std::string Fmt(double v) {
 }
 
 // First bad quantity of the state, or empty; *reason says which kind.
-std::string CheckState(const State& s, const Vec3& e, const LimitsSpec& lim, FailureReason* reason) {
+std::string CheckState(const State& s, const Vec3& e, double t, double dt, const LimitsSpec& lim,
+                       FailureReason* reason) {
   *reason = FailureReason::kDivergence;
   const double q[6] = {s.x, s.y, s.theta, s.xdot, s.ydot, s.thetadot};
   static const char* names[6] = {"x", "y", "theta", "xdot", "ydot", "thetadot"};
@@ -126,6 +127,12 @@ std::string CheckState(const State& s, const Vec3& e, const LimitsSpec& lim, Fai
   if (pe > lim.max_position_error) {
     *reason = FailureReason::kLostTrack;
     return "position error " + Fmt(pe) + " m exceeds limits.max_position_error " + Fmt(lim.max_position_error);
+  }
+  // from the primary index's first sample on (metrics.cc's half-step rule)
+  if (lim.lost_track_error > 0 && pe > lim.lost_track_error && t >= kPrimaryIndex.from - 0.5 * dt) {
+    *reason = FailureReason::kLostTrack;
+    return "position error " + Fmt(pe) + " m exceeds limits.lost_track_error " + Fmt(lim.lost_track_error) +
+           " after the settling allowance (" + Fmt(kPrimaryIndex.from) + " s)";
   }
   const double sp = std::hypot(s.xdot, s.ydot);
   if (sp > lim.max_speed) return "speed " + Fmt(sp) + " m/s exceeds limits.max_speed " + Fmt(lim.max_speed);
@@ -237,7 +244,7 @@ class ClosedLoop {
     if (const int sig = StopRequested()) return Fail(FailureReason::kSignal, kInterruptedBySignal + std::to_string(sig), t_);
     if (listener_ && listener_->WantsStop()) return Fail(FailureReason::kListener, kStoppedByListener, t_);
     FailureReason why;
-    if (std::string bad = CheckState(x_, e_, s_.limits, &why); !bad.empty()) return Fail(why, bad, t_);
+    if (std::string bad = CheckState(x_, e_, t_, dt_, s_.limits, &why); !bad.empty()) return Fail(why, bad, t_);
     return true;
   }
 

@@ -244,6 +244,10 @@ struct MetricsSpec {
 // A run stops as diverged when a state is non-finite or leaves these bounds.
 struct LimitsSpec {
   double max_position_error = 20.0;  // [m] |(ex, ey)|: the robot has lost the path (lost_track)
+  // > 0: |(ex, ey)| beyond this after the settling allowance (the primary index's start, 5 s) is
+  // lost_track too: a robot that far off has stopped tracking, whatever its index would say
+  // (the benchmark's condition sets set 0.5 m); 0 = off
+  double lost_track_error = 0.0;  // [m]
   double max_speed = 100.0;          // [m/s] and [rad/s] (divergence)
   // mujoco plant (failure.h): the chassis' tilt from upright beyond which the robot has tipped
   // over (a robot on a level floor tilts a few degrees at most while its wheels and caster touch)
@@ -257,6 +261,8 @@ struct LimitsSpec {
   template <class A>
   void Serialize(A& a) {
     a.Num(WMR_NVP(max_position_error), Positive(), "m");
+    a.Num(WMR_NVP(lost_track_error), NonNegative(), "m",
+          "position error after the settling allowance (5 s) that is lost_track; 0 = off");
     a.Num(WMR_NVP(max_speed), Positive(), "m/s and rad/s");
     a.Num(WMR_NVP(max_tilt), Between(1, 180), "deg", "mujoco plant: tilt from upright that is a tip-over");
     a.Num(WMR_NVP(max_wheel_slip), NonNegative(), "m/s", "mujoco plant: wheel slip that fails the run; 0 = off");
