@@ -240,7 +240,7 @@ class JournalRefusals(unittest.TestCase):
         task = {"cell": "paper-ftdo", "controller": "kanayama", "seed": 1, "g0": {"kx": 1.0}, "fixed": {}}
         honest = {"cell": "paper-ftdo", "controller": "kanayama", "seed": 1, "gains": {"kx": 2.0}, "best": 0.25}
         objective = T.SuiteObjective
-        T.SuiteObjective = lambda c, fixed: (lambda g: (g["kx"] - 1.5) ** 2)  # a contrived, deterministic objective
+        T.SuiteObjective = lambda c, fixed, **kw: (lambda g: (g["kx"] - 1.5) ** 2)  # a contrived, deterministic objective
         try:
             self.assertIsNone(exit_code(T.check_study_entry, task, honest, "j:1"))  # its gains score its best
             for bad in ({**honest, "best": 1e-9}, {**honest, "gains": {"kx": 999.0}}, {**honest, "seed": 2},

@@ -21,6 +21,7 @@ Python module (build/python), one worker process per job.
 import argparse
 import concurrent.futures
 import glob
+import hashlib
 import json
 import math
 import multiprocessing
@@ -134,13 +135,19 @@ def wmr_module():
 
 class SuiteObjective:
     """Mean over the suite of the primary index of `controller` (analytic plant) with the
-    overlays, the fixed --set overrides and the gains; a failed run scores FAILED."""
+    overlays, the fixed --set overrides and the gains; a failed run scores FAILED. With
+    noise_seeds, every scenario runs once per seed (sensors.seed): the same noise for every
+    evaluation (common random numbers), so the objective stays deterministic. With a log
+    (EvaluationLog), an evaluation done before is read back, so an interrupted search resumes."""
 
-    def __init__(self, controller, fixed=None, overlays=(), suite=None):
+    def __init__(self, controller, fixed=None, overlays=(), suite=None, noise_seeds=None, log=None):
         wmr = wmr_module()
         sets = {k: yaml_value(v) for k, v in (fixed or {}).items()}
-        self.controller, self.failed = controller, 0  # failed: evaluations with a failed run
-        self.base = [wmr.load_scenario(f, sets=sets, overlays=list(overlays)) for f in (suite or SUITE)]
+        self.controller, self.failed, self.log = controller, 0, log  # failed: evaluations with a failed run
+        base = [wmr.load_scenario(f, sets=sets, overlays=list(overlays)) for f in (suite or SUITE)]
+        self.base = [s.with_sets({"sensors.seed": str(n)}) for s in base for n in noise_seeds] if noise_seeds else base
+        # runs of one evaluation on threads (the module releases the GIL): the same mean, sooner
+        self.threads = max(1, int(os.environ.get("TUNE_THREADS", "1") or 1))
 
     def score(self, s):
         r = wmr_module().run(s, plant="analytic", controller=self.controller)
@@ -148,15 +155,97 @@ class SuiteObjective:
         return v if r.complete and v is not None else FAILED
 
     def __call__(self, gains):
+        done = self.log.get(gains) if self.log else None
+        if done is not None:
+            self.failed += done[1]
+            return done[0]
         sets = {f"controllers.{self.controller}.{k}": yaml_value(v) for k, v in gains.items()}
-        scores = [self.score(s.with_sets(sets) if sets else s) for s in self.base]
-        self.failed += any(x == FAILED for x in scores)
-        return sum(scores) / len(scores)
+        runs = [s.with_sets(sets) if sets else s for s in self.base]
+        if self.threads > 1 and len(runs) > 1:
+            with concurrent.futures.ThreadPoolExecutor(self.threads) as ex:
+                scores = list(ex.map(self.score, runs))
+        else:
+            scores = [self.score(s) for s in runs]
+        failed = any(x == FAILED for x in scores)
+        self.failed += failed
+        v = sum(scores) / len(scores)
+        if self.log:
+            self.log.put(gains, v, failed)
+        return v
+
+
+class EvaluationLog:
+    """One search's evaluations, appended to a shared file (TUNE_EVALUATIONS, beside the journal)
+    as they are made: a search stopped part-way (a session's end) runs again from its start, and
+    every evaluation it made before is read back instead of run, so it continues where it stopped
+    (the search is deterministic given its values). Lines of finished searches are dropped."""
+
+    def __init__(self, path, search_key):
+        self.path, self.search = path, hashlib.sha256(search_key.encode()).hexdigest()[:16]
+        self.done = {}
+        for j in read_evaluations(path):
+            if j["search"] == self.search:
+                self.done[json.dumps(j["gains"], sort_keys=True)] = (j["value"], j["failed"])
+
+    def get(self, gains):
+        return self.done.get(json.dumps(gains, sort_keys=True))
+
+    def put(self, gains, value, failed):
+        line = json.dumps({"search": self.search, "gains": gains, "value": value, "failed": bool(failed)})
+        fd = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_NONBLOCK | os.O_NOCTTY, 0o644)
+        try:
+            os.write(fd, (line + "\n").encode())  # one write: whole lines from concurrent workers
+        finally:
+            os.close(fd)
+
+
+def read_evaluations(path):
+    """The whole lines of an evaluations file (a torn last line cut off); a malformed line ends
+    the tuning naming its file and line (exit 2)."""
+    if not path or not os.path.lexists(path):
+        return []
+    data = _journal_bytes(path)
+    cut = data.rfind(b"\n") + 1
+    if cut < len(data):
+        os.truncate(path, cut)  # a line torn by a stop: that evaluation runs again
+    out = []
+    for n, line in enumerate(data[:cut].decode("utf-8", errors="replace").splitlines(), 1):
+        try:
+            j = json.loads(line)
+            ok = isinstance(j, dict) and isinstance(j.get("search"), str) and isinstance(j.get("gains"), dict) \
+                and isinstance(j.get("value"), (int, float)) and isinstance(j.get("failed"), bool)
+        except ValueError:
+            ok = False
+        if not ok:
+            O.fail("tune", f"{path}:{n}: not an evaluation line (search, gains, value, failed): remove it, or the file")
+        out.append(j)
+    return out
+
+
+def drop_evaluations(path, finished_keys):
+    """Rewrites the evaluations file without the lines of finished searches (their studies hold
+    the result)."""
+    if not path or not os.path.lexists(path):
+        return
+    gone = {hashlib.sha256(k.encode()).hexdigest()[:16] for k in finished_keys}
+    rows = read_evaluations(path)
+    keep = [j for j in rows if j["search"] not in gone]
+    if len(keep) < len(rows):
+        O.write_text(path, "".join(json.dumps(j) + "\n" for j in keep))
+
+
+def task_objective(task, log=None):
+    """The suite objective of a search task: its cell's overrides, its conditions overlay and noise
+    seeds (the second protocol's realistic tuning), or neither."""
+    cond = [os.path.join(ROOT, task["conditions"])] if task.get("conditions") else []
+    return SuiteObjective(task["controller"], task["fixed"], overlays=cond, noise_seeds=task.get("noise_seeds"),
+                          log=log)
 
 
 def run_study(task):
     """One (cell, controller, seed): tune_search.tune on the suite objective."""
-    obj = SuiteObjective(task["controller"], task["fixed"])
+    evals = os.environ.get("TUNE_EVALUATIONS")
+    obj = task_objective(task, EvaluationLog(evals, task_key(run_study, task)) if evals else None)
     t0 = time.process_time()
     out = S.tune(obj, task["g0"], task["seed"])
     out.update(cell=task["cell"], controller=task["controller"], seed=task["seed"], keys=len(task["g0"]),
@@ -189,8 +278,10 @@ def task_key(fn, task):
     and versions (a journal line with another key is not reused)."""
     suite = [(os.path.basename(f), read_text(f)) for f in SUITE]
     overlay = read_text(task["overlay"]) if "overlay" in task else None  # the gains it scores
-    return json.dumps([fn.__name__, task, overlay, suite, S.budget(1), S.optuna.__version__, S.scipy.__version__],
-                      sort_keys=True)
+    key = [fn.__name__, task, overlay, suite, S.budget(1), S.optuna.__version__, S.scipy.__version__]
+    if task.get("conditions"):  # the conditions' text (a key of the first protocol's tasks unchanged)
+        key.append(read_text(os.path.join(ROOT, task["conditions"])))
+    return json.dumps(key, sort_keys=True)
 
 
 def _journal_bytes(path):
@@ -273,7 +364,7 @@ def check_study_entry(task, result, where):
                        f"seed {task['seed']}): remove the line")
     if not all(isinstance(v, (int, float)) and math.isfinite(v) for v in gains.values()):
         O.fail("tune", f"{where}: a gain that is not a finite number: remove the line")
-    scored = SuiteObjective(task["controller"], task["fixed"])(gains)
+    scored = task_objective(task)(gains)
     if scored != result.get("best"):
         O.fail("tune", f"{where}: its best {result.get('best')!r} m is not what its gains score on this build "
                        f"({scored!r} m): a tampered entry, or one of another build: remove the line")
@@ -297,6 +388,9 @@ def pool_map(fn, tasks, jobs, label, journal=None):
     # the benchmark entries first, then the longest first
     order = sorted(todo, key=lambda i: (tasks[i].get("priority", 1), -len(tasks[i].get("g0", ()))))
     FROM_JOURNAL[0] += len(tasks) - len(todo)
+    if journal and fn is run_study:  # the searches' evaluations beside the journal (EvaluationLog)
+        os.environ["TUNE_EVALUATIONS"] = journal + ".evaluations"
+        drop_evaluations(journal + ".evaluations", [k for k in keys if k in done])
     if len(todo) < len(tasks):
         print(f"tune: {label}: {len(tasks) - len(todo)} of {len(tasks)} from {journal}", flush=True)
     ctx = multiprocessing.get_context("spawn")
@@ -313,16 +407,20 @@ def pool_map(fn, tasks, jobs, label, journal=None):
                   + (f": {out[i]['best']:.6g} m after {out[i]['evaluations']} evaluations"
                      if isinstance(out[i], dict) and "best" in out[i] else ""),
                   flush=True)
+    if journal and fn is run_study:  # the workers are gone: no append races the rewrite
+        drop_evaluations(journal + ".evaluations", keys)
     return out
 
 
 # ---------------------------------------------------------------------------------------------
 # what runs
 
-def study_tasks(lst, seeds, only=None):
+def study_tasks(lst, seeds, only=None, conditions=None, noise_seeds=None):
     """Every cell with seed 1, the benchmark entries with every seed; `only`: those controllers'
-    benchmark entries alone."""
+    benchmark entries alone, under `conditions` (an overlay, relative to the repository) with the
+    noise seeds if given."""
     sp, bench, tasks = space(lst), benchmark(lst), []
+    extra = {"conditions": conditions, "noise_seeds": noise_seeds} if conditions else {}
     for st, ob in ([] if only else CELLS):
         for c in sp:
             tasks.append({"cell": cell_name(st, ob), "controller": c, "seed": seeds[0], "g0": sp[c],
@@ -332,7 +430,7 @@ def study_tasks(lst, seeds, only=None):
             continue
         for seed in (seeds if only else seeds[1:]):
             tasks.append({"cell": cell_name(st, ob), "controller": c, "seed": seed, "g0": sp[c],
-                          "fixed": cell_sets(wmr_list.entry(lst, c), st, ob), "priority": 0})
+                          "fixed": cell_sets(wmr_list.entry(lst, c), st, ob), "priority": 0, **extra})
     return tasks
 
 
@@ -810,19 +908,40 @@ def check_only(a, lst):
 
 
 def tune_only(a, lst, seeds):
-    """--controllers: their benchmark entries alone, the same procedure; the best over the seeds into
-    --out (an overlay to add after configs/tuning/benchmark.yaml). Nothing committed is touched."""
-    only = [c for c in a.controllers.split(",") if c]
+    """--controllers: their benchmark entries alone, the same procedure, under --conditions with
+    --noise-seeds if given; the best over the seeds into --out (an overlay to add after
+    configs/tuning/benchmark.yaml), the searches and their cost into --record. Nothing committed
+    is touched unless those name it."""
+    only = [c["name"] for c in wmr_list.controllers(lst)] if a.controllers == "all" else \
+        [c for c in a.controllers.split(",") if c]
     for c in only:
         wmr_list.entry(lst, c)  # a clear error for an unknown name
-    studies = pool_map(run_study, study_tasks(lst, seeds, only), a.jobs, "study", a.journal)
+    cond = os.path.relpath(os.path.abspath(a.conditions), ROOT) if a.conditions else None
+    noise = [int(n) for n in a.noise_seeds.split(",")] if a.conditions else None
+    wall0 = time.monotonic()
+    tasks = study_tasks(lst, seeds, only, cond, noise)
+    studies = pool_map(run_study, tasks, a.jobs, "study", a.journal)
     _, bench, _ = committed(studies, lst, seeds)
     cells = benchmark(lst)
-    head = [f"# Benchmark entries tuned by tools/tune.py --controllers {','.join(only)} (seeds "
-            f"{','.join(map(str, seeds))}): " + ", ".join(f"{c} {r['best']:.5g} m (seed {r['seed']})" for c, r in bench.items())]
+    under = f" under {cond}, noise seeds {','.join(map(str, noise))}" if cond else ""
+    head = [f"# Benchmark entries tuned by tools/tune.py --controllers {a.controllers} (seeds "
+            f"{','.join(map(str, seeds))}){under}:",
+            "#   " + ", ".join(f"{c} {r['best']:.5g} m (seed {r['seed']})" for c, r in bench.items())]
     text = overlay_file(head, {c: cells[c] for c in bench}, bench, lst)
     O.write_text(O.output_file("tune", a.out, a.force, a.wmr), text)  # checked again: it may have appeared
-    print(f"tune: wrote {a.out}")
+    if a.record:
+        evaluations = sum(r["evaluations"] for r in studies)
+        runs_per = len(SUITE) * (len(noise) if noise else 1)
+        rec = {"procedure": {"controllers": only, "seeds": seeds, "conditions": cond, "noise_seeds": noise,
+                             "suite": [os.path.basename(f) for f in SUITE], "budget_scale": a.scale,
+                             "budget": {c: S.budget(len(space(lst)[c])) for c in only},
+                             "optuna": optuna_version(), "scipy": scipy_version()},
+               "studies": studies,
+               "cost": {"evaluations": evaluations, "runs": evaluations * runs_per,
+                        "cpu_s": sum(r["cpu_s"] for r in studies), "wall_s": time.monotonic() - wall0,
+                        "jobs": a.jobs, "tasks_from_journal": FROM_JOURNAL[0]}}
+        O.write_text(O.output_file("tune", a.record, a.force, a.wmr, "--record"), json.dumps(rec, indent=1) + "\n")
+    print(f"tune: wrote {a.out}" + (f" and {a.record}" if a.record else ""))
     return 0
 
 
@@ -843,7 +962,11 @@ def main():
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes")
     ap.add_argument("--seeds", default="1,2,3", help="tuning seeds: every cell the first, the benchmark entries all")
     ap.add_argument("--check", action="store_true", help="100 local samples around every committed gain set")
-    ap.add_argument("--controllers", help="tune only these controllers' benchmark entries into --out")
+    ap.add_argument("--controllers", help="tune only these controllers' benchmark entries (or all) into --out")
+    ap.add_argument("--conditions", help="with --controllers: a condition set (overlay) every evaluation runs under")
+    ap.add_argument("--noise-seeds", default="1,2",
+                    help="with --conditions: sensors.seed values, each scenario run once per seed (common random numbers)")
+    ap.add_argument("--record", help="with --controllers: write the searches and their cost as JSON to this file")
     ap.add_argument("--out", help="with --controllers: the overlay file to write (an existing file needs --force)")
     O.add_force(ap)
     ap.add_argument("--show", action="store_true", help="print the plan derived from `wmr list`, run nothing")
@@ -871,10 +994,25 @@ def main():
         return check_only(a, lst)
     if a.from_record:
         return from_record(a, lst)
+    if (a.conditions or a.record) and not a.controllers:
+        ap.error("--conditions and --record go with --controllers")
+    if a.conditions:
+        if not re.fullmatch(r"\d+(,\d+)*", a.noise_seeds or "") or len(set(a.noise_seeds.split(","))) != \
+                len(a.noise_seeds.split(",")):
+            ap.error("--noise-seeds takes distinct integers, e.g. 1,2")
+        try:
+            wmr_module().load_scenario(SUITE[0], overlays=[a.conditions])
+        except wmr_module().ConfigError as e:
+            O.fail("tune", str(e))
+        if os.path.relpath(os.path.abspath(a.conditions), ROOT).startswith(".."):
+            O.fail("tune", f"--conditions {a.conditions}: a condition set of this repository (configs/conditions/), "
+                           "so the journal names it the same on every machine")
     if a.controllers:
         if not a.out:
             ap.error("--controllers needs --out FILE")
         O.output_file("tune", a.out, a.force, a.wmr)  # refused before any search, as the CLI does
+        if a.record:
+            O.output_file("tune", a.record, a.force, a.wmr, "--record")
         return tune_only(a, lst, seeds)
     tune_all(a, lst, seeds)
     return 0
