@@ -7,6 +7,7 @@ outputs as the CLI does.
 """
 import glob
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -63,6 +64,17 @@ class GeneratedSuite(unittest.TestCase):
             self.assertTrue(all(w["start"] >= 5.0 for w in s["disturbances"]), f)
         families = {s.split("-")[2] for s in seen}
         self.assertTrue({"lemniscate", "lane"} <= families, families)  # families the tuning suite has not
+
+    def test_unchanged_since_the_commit_that_froze_it(self):
+        # pre-registration: the settings and the suite are as frozen before the retune (tools/tune.py
+        # names the commit, configs/TUNING.md prints it)
+        frozen = re.search(r'^SUITE_FROZEN_AT = "([0-9a-f]+)"', read(os.path.join(ROOT, "tools", "tune.py")), re.M).group(1)
+        have = subprocess.run(["git", "-C", ROOT, "cat-file", "-e", frozen + "^{commit}"], capture_output=True)
+        if have.returncode != 0:
+            self.skipTest(f"no git history with {frozen} here (an export, or a shallow clone)")
+        r = subprocess.run(["git", "-C", ROOT, "diff", "--stat", frozen, "--", "configs/suites/generator.yaml",
+                            "configs/suites/generated"], capture_output=True, text=True)
+        self.assertEqual((r.returncode, r.stdout), (0, ""), "the frozen suite changed since " + frozen)
 
     def test_bad_settings_and_existing_outputs_are_refused(self):
         with tempfile.TemporaryDirectory() as tmp:

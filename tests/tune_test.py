@@ -30,6 +30,30 @@ def bowl(target, floor=0.1):
     return lambda g: floor + sum(math.log(g[k] / target[k]) ** 2 for k in g)
 
 
+class CheckPower(unittest.TestCase):
+    def test_a_known_ten_percent_loss_is_found_as_at_least_five(self):
+        # The committed benchmark gains of ahftsmc on the real objective (the tuning suite through
+        # the module), one gain detuned until the objective is 1 / 0.9 of the committed one: a known
+        # 10 % loss. The check must find at least 5 % of it.
+        os.environ.setdefault("WMR_PYTHON", os.path.join(os.path.dirname(os.path.abspath(CLI)), "python"))
+        bench = os.path.join(ROOT, "configs", "tuning", "benchmark.yaml")
+        keys = T.space(T.wmr_list.load(CLI))["ahftsmc"]
+        gains = T.read_gains(bench, "ahftsmc", keys)
+        obj = T.SuiteObjective("ahftsmc", overlays=[bench])
+        v0 = obj(gains)
+        lo, hi, k = 0.0, math.log(8.0), "c1"  # log of the factor on c1: bisection to a loss of 10 %
+        for _ in range(30):
+            mid = (lo + hi) / 2
+            v = obj({**gains, k: S.rounded(gains[k] * math.exp(mid))})
+            if abs(1 - v0 / v - 0.10) < 0.01:
+                break
+            lo, hi = (mid, hi) if 1 - v0 / v < 0.10 else (lo, mid)
+        detuned = {**gains, k: S.rounded(gains[k] * math.exp(mid))}
+        self.assertLess(abs(1 - v0 / obj(detuned) - 0.10), 0.01)  # the loss is the known one
+        r = S.check(obj, detuned, "power")
+        self.assertGreaterEqual(r["improvement"], 0.05, r)
+
+
 class BoxEdge(unittest.TestCase):
     def test_an_optimum_beyond_the_box_is_detected_and_the_box_widened(self):
         g0 = {"a": 1.0, "b": 2.0, "c": 0.5}
@@ -120,13 +144,16 @@ class Check(unittest.TestCase):
         f = bowl({"a": 2.0, "b": 0.5})
         at = {"a": 2.0 * 1.5, "b": 0.5}
         r = S.check(f, at, "t")
-        # replay the same stream: the best of the 100 samples, by hand
+        # by hand: every gain alone up and down by each step, then the same stream's 100 samples
+        steps = [f({**at, k: S.rounded(at[k] * m)}) for k in at for s in S.CHECK_STEPS for m in (s, 1 / s)]
         rng = random.Random("check:t")
         vals = [f({k: S.rounded(g * 2.0 ** rng.uniform(-1, 1)) for k, g in at.items()}) for _ in range(S.CHECK_SAMPLES)]
         self.assertEqual(r["objective"], f(at))
-        self.assertEqual(r["best_sample"], min(vals + [f(at)]))
-        self.assertAlmostEqual(r["improvement"], (f(at) - min(vals)) / f(at), places=15)
-        self.assertGreater(r["improvement"], 0.5)  # 1.5x off in one gain: the samples find much better
+        self.assertEqual(r["best_sample"], min(steps + vals + [f(at)]))
+        self.assertAlmostEqual(r["improvement"], (f(at) - min(steps + vals)) / f(at), places=15)
+        self.assertEqual(r["found_by"], "step a x0.6667")  # 1.5x off in one gain: the step back undoes it
+        self.assertGreater(r["improvement"], 0.5)
+        self.assertEqual(r["evaluations"], 1 + 2 * len(S.CHECK_STEPS) * 2 + S.CHECK_SAMPLES)
         self.assertEqual(S.check(f, at, "t"), r)  # deterministic
 
     def test_at_the_optimum_the_check_finds_nothing(self):
@@ -146,17 +173,18 @@ class Check(unittest.TestCase):
         self.assertFalse(s["converged"])
         self.assertTrue(T.check_summary(rows[:1] + rows[2:])["converged"])
 
-    def test_below_the_tie_floor_an_improvement_is_not_seen(self):
-        # 24 % of an objective below the index's 0.1 mm floor: both values floor to it, a tie
+    def test_the_target_applies_below_the_tie_floor_too(self):
+        # 24 % of an objective below the index's 0.1 mm floor: not converged (the check has no
+        # floor); floored, both values are the floor, a tie, reported beside it
         rows = [{"cell": "a", "controller": "x", "objective": 5e-5, "best_sample": 3.8e-5, "improvement": 0.24},
                 {"cell": "b", "controller": "x", "objective": 2e-4, "best_sample": 1e-4 / 2, "improvement": 0.75}]
         s = T.check_summary(rows[:1])
-        self.assertEqual(s["largest"]["x"]["improvement"], 0.0)
-        self.assertEqual(s["largest_raw"]["x"]["improvement"], 0.24)  # reported beside it
-        self.assertTrue(s["converged"])
-        # across the floor only the part above it counts: 2e-4 -> 1e-4 is half
+        self.assertEqual(s["largest"]["x"]["improvement"], 0.24)
+        self.assertEqual(s["largest_floored"]["x"]["improvement"], 0.0)
+        self.assertFalse(s["converged"])
+        # across the floor only the part above it counts when floored: 2e-4 -> 1e-4 is half
         s = T.check_summary(rows)
-        self.assertAlmostEqual(s["largest"]["x"]["improvement"], 0.5)
+        self.assertAlmostEqual(s["largest_floored"]["x"]["improvement"], 0.5)
         self.assertEqual(s["largest"]["x"]["cell"], "b")
         self.assertFalse(s["converged"])
 

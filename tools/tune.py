@@ -47,6 +47,10 @@ FACTORIAL_DIR = os.path.join(ROOT, "configs", "factorial")
 TUNING_DIR = os.path.join(ROOT, "configs", "tuning")
 RECORD = os.path.join(TUNING_DIR, "record.json")
 BENCHMARK = os.path.join(TUNING_DIR, "benchmark.yaml")
+# the second protocol's tuning (docs/benchmark.md): the benchmark entries under realistic conditions
+REALISTIC_DIR = os.path.join(TUNING_DIR, "realistic")
+REALISTIC_BENCHMARK = os.path.join(REALISTIC_DIR, "benchmark.yaml")
+REALISTIC_RECORD = os.path.join(REALISTIC_DIR, "record.json")
 BEGIN = "# --- tuned gains: tools/tune.py writes this block (configs/TUNING.md); do not edit by hand ---"
 END = "# --- end of tuned gains ---"
 FAILED = 20.0  # [m] a failed run's score: limits.max_position_error, above any complete run's index
@@ -256,7 +260,8 @@ def run_study(task):
 def run_check(task):
     """--check of one committed gain set, read back from its overlay file through wmr."""
     gains = read_gains(task["overlay"], task["controller"], task["keys"])
-    obj = SuiteObjective(task["controller"], overlays=[task["overlay"]])
+    cond = [os.path.join(ROOT, task["conditions"])] if task.get("conditions") else []
+    obj = SuiteObjective(task["controller"], overlays=[task["overlay"]] + cond, noise_seeds=task.get("noise_seeds"))
     t0 = time.process_time()
     out = S.check(obj, gains, f"{task['cell']}:{task['controller']}")
     out.update(cell=task["cell"], controller=task["controller"], cpu_s=time.process_time() - t0)
@@ -591,9 +596,25 @@ def committed_sets(lst):
     return out + [("benchmark", BENCHMARK, sp)]
 
 
+def tuned_in(path):
+    """The controllers a record's searches tuned (none without the record)."""
+    return {r["controller"] for r in json.loads(read_text(path))["studies"]} if os.path.exists(path) else set()
+
+
 def check_tasks(lst):
-    return [{"cell": name, "overlay": path, "controller": c, "keys": list(keys)}
-            for name, path, sp in committed_sets(lst) if os.path.exists(path) for c, keys in sp.items()]
+    """Every committed gain set of a tuned controller (one with code defaults has nothing to
+    check); the realistic tuning's benchmark entries under its conditions and noise seeds."""
+    ideal = tuned_in(RECORD)
+    tasks = [{"cell": name, "overlay": path, "controller": c, "keys": list(keys)}
+             for name, path, sp in committed_sets(lst) if os.path.exists(path) for c, keys in sp.items() if c in ideal]
+    if os.path.exists(REALISTIC_RECORD) and os.path.exists(REALISTIC_BENCHMARK):
+        proc = json.loads(read_text(REALISTIC_RECORD))["procedure"]
+        sp = space(lst)
+        for c in sp:
+            if c in tuned_in(REALISTIC_RECORD):
+                tasks.append({"cell": "realistic", "overlay": REALISTIC_BENCHMARK, "controller": c, "keys": list(sp[c]),
+                              "conditions": proc["conditions"], "noise_seeds": proc["noise_seeds"]})
+    return tasks
 
 
 CHECK_FLOOR = report_lib.TIE_ABS["m"]  # the index's tie floor: below it two errors are both zero in practice
@@ -607,9 +628,11 @@ def resolved_improvement(objective, best):
 
 
 def check_summary(results):
-    """The check's rows and, per controller, the largest improvement over the committed sets (with
-    the values floored at the tie floor; the raw one beside it)."""
-    rows = [{k: r[k] for k in ("cell", "controller", "objective", "best_sample", "improvement")} for r in results]
+    """The check's rows and, per controller, the largest improvement over the committed sets (the
+    target applies to it, unfloored: a check that floors cannot see an objective below its floor);
+    with both values floored at the tie floor beside it."""
+    rows = [{k: r.get(k, "-") for k in ("cell", "controller", "objective", "best_sample", "improvement", "found_by")}
+            for r in results]
     for r in rows:
         r["resolved_improvement"] = resolved_improvement(r["objective"], r["best_sample"])
     def largest_by(key):
@@ -618,10 +641,10 @@ def check_summary(results):
             if r["controller"] not in out or r[key] > out[r["controller"]]["improvement"]:
                 out[r["controller"]] = {"improvement": r[key], "cell": r["cell"]}
         return out
-    largest, raw = largest_by("resolved_improvement"), largest_by("improvement")
-    return {"samples": S.CHECK_SAMPLES, "factor": S.CHECK_FACTOR, "target": CHECK_TARGET, "floor": CHECK_FLOOR,
-            "rows": rows, "largest": largest, "largest_raw": raw,
-            "converged": all(v["improvement"] <= CHECK_TARGET for v in largest.values())}
+    largest, floored = largest_by("improvement"), largest_by("resolved_improvement")
+    return {"samples": S.CHECK_SAMPLES, "factor": S.CHECK_FACTOR, "steps": list(S.CHECK_STEPS),
+            "target": CHECK_TARGET, "floor": CHECK_FLOOR, "rows": rows, "largest": largest,
+            "largest_floored": floored, "converged": all(v["improvement"] <= CHECK_TARGET for v in largest.values())}
 
 
 def previous_objectives(lst, jobs, journal=None):
@@ -677,12 +700,13 @@ def consistency(record):
 
 
 def print_check(check):
-    print(f"tune --check: {check['samples']} samples per committed gain set, each gain x{check['factor']:g}^u, "
-          f"u uniform in [-1, 1]; largest improvement of the objective per controller (target: at most "
-          f"{100 * check['target']:g} %):")
-    print(f"  (both values floored at the index's tie floor, {check['floor']:g} m; unfloored in brackets)")
+    steps = ", ".join(f"x/{f:g}" for f in check["steps"])
+    print(f"tune --check: per committed gain set, every gain alone stepped by {steps}, then {check['samples']} "
+          f"samples, each gain x{check['factor']:g}^u, u uniform in [-1, 1]; largest improvement of the objective per "
+          f"controller (target: at most {100 * check['target']:g} %):")
+    print(f"  (in brackets: both values floored at the index's tie floor, {check['floor']:g} m)")
     for c, v in check["largest"].items():
-        r = check["largest_raw"][c]
+        r = check["largest_floored"][c]
         print(f"  {c:10s} {100 * v['improvement']:6.2f} %  ({v['cell']})   [{100 * r['improvement']:.2f} %, {r['cell']}]")
     print("tune --check: " + ("converged" if check["converged"] else "NOT converged: raise the budget and retune"))
 
@@ -807,23 +831,27 @@ def verdict_lines(rec):
 
 def check_lines(rec):
     ch = rec["check"]
+    steps = ch.get("steps")
+    how = (f"every gain alone stepped up and down by {', '.join(f'x{f:g}' for f in steps)}, then "
+           if steps else "")
     L = ["## Convergence check (`tools/tune.py --check`)", "",
-         f"{ch['samples']} samples per committed gain set (every cell and the benchmark entries), each gain",
+         f"Per committed gain set (every cell and the benchmark entries): {how}{ch['samples']} samples, each gain",
          f"multiplied by {ch['factor']:g}^u with u uniform in [-1, 1] independently, the same objective. The largest",
-         f"relative improvement found, per controller (target: at most {pct(ch['target'])}), with both values floored",
-         f"at {ch['floor']:g} m (where the report floors both values of a ratio; two values within it tie);",
-         "the unfloored improvement beside it:", "",
-         "| controller | largest improvement | in | unfloored | in |", "|---|---|---|---|---|"]
+         f"relative improvement found, per controller (target: at most {pct(ch['target'])}), unfloored; beside it",
+         f"with both values floored at {ch['floor']:g} m (where the report floors both values of a ratio):", "",
+         "| controller | largest improvement | in | found by | floored at the tie floor | in |",
+         "|---|---|---|---|---|---|"]
     where = lambda v: v["cell"] if v["improvement"] > 0 else "-"  # a zero is reached in every cell
+    found = {(r["cell"], r["controller"]): r.get("found_by", "-") for r in ch["rows"]}
+    floored = ch.get("largest_floored") or ch.get("largest_raw")
     for c, v in ch["largest"].items():
-        r = ch["largest_raw"][c]
-        L.append(f"| {c} | {pct(v['improvement'])} | {where(v)} | {pct(r['improvement'])} | {where(r)} |")
-    hidden = [c for c, v in ch["largest"].items() if v["improvement"] <= ch["target"] < ch["largest_raw"][c]["improvement"]]
-    L += ["", "Converged by this target: " + ("yes" if ch["converged"] else "**no**") +
-          (f"; for {', '.join(hidden)} only below the floor: the unfloored improvement beyond the target is "
-           "on objectives under 0.1 mm, which the check does not resolve." if hidden else "."),
-          "The check probes random steps of up to x/2 around the committed gains: a converged neighbourhood, not a "
-          "global optimum (the improvement over a search's last 20 %, above, says how far the search still moved).", ""]
+        r = floored[c]
+        by = found.get((v["cell"], c), "-") if v["improvement"] > 0 else "-"
+        L.append(f"| {c} | {pct(v['improvement'])} | {where(v)} | {by} | {pct(r['improvement'])} | {where(r)} |")
+    L += ["", "Converged by this target: " + ("yes" if ch["converged"] else "**no**") + ".",
+          "The check probes steps and random points of up to x/2 around the committed gains: a converged "
+          "neighbourhood, not a global optimum (the improvement over a search's last 20 %, above, says how far the "
+          "search still moved).", ""]
     return L
 
 
@@ -840,6 +868,65 @@ def gains_lines(rec, lst):
     return L + [""]
 
 
+# the commit that froze the generated test suite (configs/suites/generator.yaml and generated/)
+# before the realistic tuning began; tests/generate_suite_test.py checks they have not changed since
+SUITE_FROZEN_AT = "95406a1"
+REALISTIC_COMMAND = ("/usr/bin/python3 tools/tune.py --controllers all --conditions configs/conditions/realistic.yaml "
+                     "--noise-seeds 1,2 --seeds 1 --out configs/tuning/realistic/benchmark.yaml "
+                     "--record configs/tuning/realistic/record.json --journal configs/tuning/realistic/journal.jsonl")
+
+
+def realistic_lines(rec, lst):
+    """configs/TUNING.md's section on the second protocol's tuning, from its record."""
+    p, cost = rec["procedure"], rec["cost"]
+    n_runs = len(p["suite"]) * len(p["noise_seeds"])
+    L = ["## The second protocol: the benchmark entries tuned under realistic conditions", "",
+         "The verdict of the second protocol ([docs/benchmark.md](../docs/benchmark.md)) is judged under",
+         f"`{p['conditions']}`; every controller's benchmark entry was tuned again under it, by the search",
+         "above, once:", "", "    " + REALISTIC_COMMAND, "",
+         "- Pre-registered: the generated test suite (`configs/suites/generated/`, from",
+         f"  `configs/suites/generator.yaml`) was frozen in commit {SUITE_FROZEN_AT}, before this tuning began; its",
+         "  results were not looked at until the tuning was final.",
+         f"- Objective: the mean primary index over the {len(p['suite'])} tuning scenarios, each run once per noise seed "
+         f"({', '.join(map(str, p['noise_seeds']))}):",
+         f"  {n_runs} runs an evaluation, the same sensor noise for every evaluation (common random numbers), so",
+         "  the objective is deterministic. A failed run scores 20 m; the conditions set lost_track at",
+         "  0.5 m after the 5 s allowance.",
+         f"- Seeds: {', '.join(map(str, p['seeds']))} for every controller. The first protocol tuned its benchmark entries with",
+         "  seeds 1, 2, 3; this one with one seed, for all eight alike: mpc's evaluation costs about a hundred",
+         "  times another's, and three seeds would not fit these machines.",
+         f"- Budget: the search's (scale {p['budget_scale']:g}); cost: {cost['evaluations']} evaluations "
+         f"({cost['runs']} runs of 20 s), {cost['cpu_s']:.0f} s of CPU in the searches, {cost['wall_s']:.0f} s wall"
+         + (f" in the last invocation ({cost['tasks_from_journal']} searches from the journal)" if
+            cost.get("tasks_from_journal") else "") + ".", "",
+         "| controller | searched gains n | objective, defaults | objective, tuned | evaluations | box widened "
+         "| on an edge at the end | improvement over the last 20 % | CPU s |", "|---|---|---|---|---|---|---|---|---|"]
+    by = {r["controller"]: r for r in rec["studies"]}
+    for c in space(lst):
+        r = by.get(c)
+        if r is None:
+            continue
+        widened = "; ".join(f"{k} {side}" for b in r["boxes"][:-1] for k, side in b["edges"]) or "no"
+        edge = ", ".join(f"{k} {side}" for k, side in r["edge_final"]) or "no"
+        L.append(f"| {c} | {r['keys']} | {r['default']:.5g} | {r['best']:.5g} | {r['evaluations']} | {widened} | "
+                 f"{edge} | {pct(r['improvement_last_20pct'])} | {r['cpu_s']:.0f} |")
+    missing = [c for c in space(lst) if c not in by]
+    if missing:
+        L += ["", "Not tuned yet: " + ", ".join(missing) + " (its search resumes from the journal's evaluations; until it "
+              "ends the entry runs with its code defaults)."]
+    ch = rec.get("check")
+    if ch:
+        L += ["", "Convergence check, the same as above under these conditions:", "",
+              "| controller | largest improvement | found by | floored at the tie floor |", "|---|---|---|---|"]
+        found = {r["controller"]: r.get("found_by", "-") for r in ch["rows"]}
+        for c, v in ch["largest"].items():
+            L.append(f"| {c} | {pct(v['improvement'])} | {found.get(c, '-') if v['improvement'] > 0 else '-'} | "
+                     f"{pct(ch['largest_floored'][c]['improvement'])} |")
+        L += ["", "Converged by the 2 % target: " + ("yes" if ch["converged"] else "**no**") + "."]
+    L += ["", "Tuned gains: `configs/tuning/realistic/benchmark.yaml`.", ""]
+    return L
+
+
 def tuning_md(rec, lst):
     L = ["# How the controllers' gains were tuned", "",
          "Generated by `/usr/bin/python3 tools/tune.py` from `configs/tuning/record.json` (not part of",
@@ -848,6 +935,8 @@ def tuning_md(rec, lst):
          "`tools/tune.py --check` repeats the convergence check below.", ""]
     L += procedure_lines(rec, lst) + cell_lines(rec) + seed_lines(rec) + verdict_lines(rec) + check_lines(rec)
     L += gains_lines(rec, lst)
+    if os.path.exists(REALISTIC_RECORD):
+        L += realistic_lines(json.loads(read_text(REALISTIC_RECORD)), lst)
     return "\n".join(L)
 
 
@@ -869,7 +958,7 @@ def tune_all(a, lst, seeds):
     write_files(texts)
     checks = pool_map(run_check, check_tasks(lst), a.jobs, "check", a.journal)
     check = check_summary(checks)
-    evaluations = sum(r["evaluations"] for r in studies) + len(checks) * (S.CHECK_SAMPLES + 1)
+    evaluations = sum(r["evaluations"] for r in studies) + sum(r.get("evaluations", S.CHECK_SAMPLES + 1) for r in checks)
     # CPU: the workers' own, per search and check (a resumed tuning counts what its journal kept)
     cost = {"wall_s": time.monotonic() - wall0, "cpu_s": sum(r["cpu_s"] for r in studies + checks),
             "jobs": a.jobs, "evaluations": evaluations, "runs": evaluations * len(SUITE),
@@ -898,13 +987,32 @@ def from_record(a, lst):
 
 
 def check_only(a, lst):
-    check = check_summary(pool_map(run_check, check_tasks(lst), a.jobs, "check"))
-    print_check(check)
-    if os.path.exists(RECORD):
-        same = json.loads(read_text(RECORD)).get("check") == json.loads(json.dumps(check))
-        print("tune --check: " + ("the same as configs/tuning/record.json" if same else
-                                  "DIFFERS from configs/tuning/record.json (gains edited, or another build?)"))
-    return 0 if check["converged"] else 1
+    """--check: the ideal tuning's committed sets and the realistic tuning's, each summarised on its
+    own; with --force the summaries go into their records and configs/TUNING.md."""
+    results = pool_map(run_check, check_tasks(lst), a.jobs, "check")
+    ideal = check_summary([r for r in results if r["cell"] != "realistic"])
+    real = [r for r in results if r["cell"] == "realistic"]
+    print_check(ideal)
+    real_check = check_summary(real) if real else None
+    if real_check:
+        print("tune --check: the realistic tuning (configs/tuning/realistic/):")
+        print_check(real_check)
+    for path, check in ((RECORD, ideal), (REALISTIC_RECORD, real_check)):
+        if check is None or not os.path.exists(path):
+            continue
+        rec = json.loads(read_text(path))
+        same = rec.get("check") == json.loads(json.dumps(check))
+        rel = os.path.relpath(path, ROOT)
+        if a.force and not same:
+            rec["check"] = check
+            write_files({path: json.dumps(rec, indent=1) + "\n"})
+            print(f"tune --check: wrote it into {rel}")
+        else:
+            print("tune --check: " + (f"the same as {rel}" if same else
+                                       f"DIFFERS from {rel} (gains edited, or another build? --force records it)"))
+    if a.force:
+        write_files({os.path.join(ROOT, "configs", "TUNING.md"): tuning_md(json.loads(read_text(RECORD)), lst)})
+    return 0 if ideal["converged"] and (real_check is None or real_check["converged"]) else 1
 
 
 def tune_only(a, lst, seeds):

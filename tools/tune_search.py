@@ -35,6 +35,7 @@ POLISH_ROUNDS = 8    # at most; rounds alternate steps of x/2 and x/1.25
 POLISH_STOP = 0.002  # a round at x/2 that improves less than 0.2 % ends the polish
 CHECK_SAMPLES = 100
 CHECK_FACTOR = 2.0
+CHECK_STEPS = (1.1, 1.25, 1.5, 2.0)  # --check's coordinate steps, each up and down on every gain
 _BASE = (TPE_PER_KEY, NM_PER_KEY, POLISH_PER_KEY)
 
 
@@ -203,17 +204,27 @@ def tune(objective, g0, seed):
             "boxes": boxes, "widenings": len(boxes) - 1, "edge_final": boxes[-1]["edges"]}
 
 
-def check(objective, gains, tag, samples=CHECK_SAMPLES, factor=CHECK_FACTOR):
-    """`--check` for one committed gain set: `samples` points, each gain times factor**u with u
-    uniform in [-1, 1], independently (x/2 .. x2 for factor 2), from random.Random(tag). Returns the
-    committed value, the best sample and the relative improvement (0 when no sample is better)."""
-    rng = random.Random(f"check:{tag}")
+def check(objective, gains, tag, samples=CHECK_SAMPLES, factor=CHECK_FACTOR, steps=CHECK_STEPS):
+    """`--check` for one committed gain set: first every gain alone stepped up and down by each
+    factor of `steps` (a loss in one gain is found by the step that undoes it), then `samples`
+    points, each gain times factor**u with u uniform in [-1, 1], independently (x/2 .. x2 for
+    factor 2), from random.Random(tag). Returns the committed value, the best point and the
+    relative improvement (0 when none is better)."""
     v0 = float(objective(dict(gains)))
-    best, best_gains = v0, dict(gains)
+    best, best_gains, found_by = v0, dict(gains), "-"
+    for k in gains:
+        for f in steps:
+            for m in (f, 1.0 / f):
+                cand = dict(gains)
+                cand[k] = rounded(gains[k] * m)
+                v = float(objective(cand))
+                if v < best:
+                    best, best_gains, found_by = v, cand, f"step {k} x{m:.4g}"
+    rng = random.Random(f"check:{tag}")
     for _ in range(samples):
         cand = {k: rounded(g * factor ** rng.uniform(-1, 1)) for k, g in gains.items()}
         v = float(objective(cand))
         if v < best:
-            best, best_gains = v, cand
+            best, best_gains, found_by = v, cand, "random sample"
     return {"objective": v0, "best_sample": best, "improvement": (v0 - best) / v0 if v0 > 0 else 0.0,
-            "best_gains": best_gains}
+            "best_gains": best_gains, "found_by": found_by, "evaluations": 1 + 2 * len(steps) * len(gains) + samples}
