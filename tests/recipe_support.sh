@@ -17,6 +17,7 @@ setup_workspace() {
   mkdir -p "$tmp/ws/build"
   ln -s "$wmr" "$tmp/ws/build/wmr"
   ln -s "$src/tools" "$tmp/ws/tools"
+  ln -s "$src/configs" "$tmp/ws/configs"  # tools/tune.py's tuning suite
   cat > "$tmp/ws/small.yaml" <<YAML
 name: small
 base: $src/configs/paper/sine.yaml

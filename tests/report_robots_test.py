@@ -85,7 +85,7 @@ def main():
         subprocess.run([wmr, "compare", *cfg, "--plants", "analytic,mujoco", "--controllers", ",".join(ORDER),
                         "--set", "time.duration=7", "--out", d], check=True, capture_output=True)
         lines = R.section(d, ORDER)
-        assert lines[0] == "## Robots", lines[:2]
+        assert lines[0] == "## Robots, with default gains", lines[:2]
         check_ranking(lines, d)
         check_gaps(lines, d)
         assert any("explains a median" in ln and ln.startswith("- pioneer3dx") for ln in lines), lines

@@ -121,5 +121,27 @@ ls "$tmp"/ws/slurm-*_4294967294.out > /dev/null 2>&1 && { echo "FAIL a log named
 [ "$(ls -d "$tmp/ws"/sweep/shard-* 2> /dev/null | wc -l)" -eq 4 ] || { echo "FAIL not 4 shard directories"; fail=1; }
 [ -d "$tmp/ws/sweep/merged" ] && { same_as_unsharded "$tmp/ws/sweep/merged" || fail=1; }
 [ -d "$tmp/ws/sweep/merged" ] || { echo "FAIL no sweep/merged"; fail=1; }
+# the tuning recipe: two array tasks and the finishing job, the gains byte-equal to one machine's
+tune_cmds="$(awk -v head="    # Slurm tuning:" 'index($0, head) == 1 { on = 1; next } on && /^$/ { exit }
+  on { sub(/^    /, ""); if ($0 !~ /^#/ && $0 !~ /^args=/) print }' "$src/docs/sweeps.md")"
+[ -n "$tune_cmds" ] || die "no '# Slurm tuning:' recipe in docs/sweeps.md"
+tiny="--controllers kanayama,pid --seeds 1 --scale 0.03"
+(cd "$tmp/ws" && args="$tiny --out gains.yaml" n=2 bash -euo pipefail -c "$tune_cmds") > "$tmp/tune-submit.out" 2>&1 ||
+  { cat "$tmp/tune-submit.out"; die "the tuning recipe failed"; }
+for _ in $(seq 3000); do
+  [ -z "$(squeue -h -o %i 2> /dev/null)" ] && break
+  sleep 0.2
+done
+[ -z "$(squeue -h -o %i)" ] || { squeue; die "tuning jobs still queued after 600 s"; }
+states="$(scontrol -o show job | grep 'JobName=wmr-tune ' | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p' | sort | uniq -c | xargs)"
+[ "$states" = "3 COMPLETED" ] || { echo "FAIL tuning jobs ended: $states (want 3 COMPLETED)"; cat "$tmp"/ws/slurm-wmr-tune-*.out; fail=1; }
+[ -s "$tmp/ws/tune.jsonl.task-0" ] && [ -s "$tmp/ws/tune.jsonl.task-1" ] ||
+  { echo "FAIL the array tasks wrote no journals of their own:"; ls "$tmp/ws"; fail=1; }
+ls "$tmp"/ws/slurm-wmr-tune-finish-*.out > /dev/null 2>&1 || { echo "FAIL no slurm-wmr-tune-finish-JOB.out"; fail=1; }
+# shellcheck disable=SC2086  # $tiny is the recipe's word list
+(cd "$tmp/ws" && /usr/bin/python3 tools/tune.py --wmr build/wmr $tiny --out local.yaml > "$tmp/tune-local.out" 2>&1) ||
+  { cat "$tmp/tune-local.out"; fail=1; }
+cmp -s "$tmp/ws/gains.yaml" "$tmp/ws/local.yaml" ||
+  { echo "FAIL the array's gains differ from one machine's:"; diff "$tmp/ws/gains.yaml" "$tmp/ws/local.yaml"; fail=1; }
 echo "slurm: $([ $fail -eq 0 ] && echo passed || echo failed) ($cpus CPUs on $host)"
 exit $fail

@@ -30,6 +30,24 @@ def bowl(target, floor=0.1):
     return lambda g: floor + sum(math.log(g[k] / target[k]) ** 2 for k in g)
 
 
+class CoordinatePolish(unittest.TestCase):
+    def test_after_it_no_single_step_of_the_check_improves(self):
+        f = S.Counted(bowl({"a": 2.0, "b": 0.5, "c": 3.0}))
+        start = {"a": 2.0 * 1.5, "b": 0.5, "c": 3.0 / 1.9}
+        g, v, rounds = S.coordinate_polish(f, start, f(start))
+        self.assertLess(v, f(start))
+        self.assertGreater(rounds, 1)
+        r = S.check(f, g, "t", samples=0)
+        self.assertLessEqual(r["improvement"], S.POLISH_STOP)  # the check's steps find nothing to take
+
+    def test_the_first_protocol_search_has_no_polish(self):
+        f = bowl({"a": 2.0, "b": 0.5})
+        one = S.tune(f, {"a": 1.0, "b": 1.0}, 1, procedure=1)
+        self.assertEqual((one["procedure"], one["coordinate_rounds"]), (1, 0))
+        self.assertNotIn("coordinate_rounds", S.budget(2, 1))
+        self.assertIn("coordinate_rounds", S.budget(2, 2))
+
+
 class CheckPower(unittest.TestCase):
     def test_a_known_ten_percent_loss_is_found_as_at_least_five(self):
         # The committed benchmark gains of ahftsmc on the real objective (the tuning suite through

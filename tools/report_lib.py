@@ -27,12 +27,14 @@ EXACT_PAIRS = 16               # Wilcoxon p exact (all 2^n sign flips) up to thi
 P95 = 0.95
 # Ties, declared once: two values of one index tie when they differ by at most TIE_REL of the
 # larger or by at most their unit's floor TIE_ABS. 2 %: the tuning's convergence target
-# (configs/TUNING.md: 100 further local samples improve no controller's objective by more than
-# 2 %), so a smaller difference is within what more tuning could move. The floors, 0.1 mm and
+# (configs/TUNING.md: no local step or sample around a converged gain set improves its objective
+# by more), so a smaller difference is within what more tuning could move. The floors, 0.1 mm and
 # 0.1 mrad: below a wheel odometer's resolution and a tenth of the analytic model's RMS gap to
 # contact physics on the paper's scenarios, so two errors below them are both zero in practice
 # (3.1e-15 against 1.3e-10 rad is a tie, not a win). A failed run ranks below every complete
 # run; failures tie with each other.
+# The second protocol's verdict floors the primary index at its runs' own metrics.tie_floor, which
+# their condition set declares (tools/report_protocol.py); 1e-4 m is the first protocol's.
 TIE_REL = 0.02
 TIE_ABS = {"m": 1e-4, "rad": 1e-4}
 # The benchmark's indices come from `wmr list --json` (its "indices": the registry of

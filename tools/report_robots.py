@@ -293,7 +293,8 @@ def headline(compare_dir, order=None):
                 firsts.append(f"{name} {' = '.join(top)}")
         if firsts:
             parts.append(f"on {p}: " + ", ".join(firsts))
-    return (f"Robots ({len(zoo)}, each on its own scenarios, ranked by its index): first " + "; ".join(parts) + ".")
+    return (f"Robots ({len(zoo)}, each on its own scenarios, every controller with its code's default gains, tuned "
+            "for no robot; ranked by its index): first " + "; ".join(parts) + ".")
 
 
 def section(compare_dir, order=None):
@@ -303,9 +304,11 @@ def section(compare_dir, order=None):
         return []
     zoo = robots(runs)
     order = present(runs, order)
-    out = ["## Robots", "",
+    out = ["## Robots, with default gains", "",
            f"{len(zoo)} robots ({', '.join(zoo)}), every controller on both plants, on each robot's scenarios "
-           "(configs/examples/robots/: the paper's two, scaled to the robot's top speed); the robot's values are "
+           "(configs/examples/robots/: the paper's two, scaled to the robot's top speed), **every controller with "
+           "its code's default gains**: tuned for none of these robots, so this ranks the defaults, not the "
+           "controllers (the verdict's gains were tuned for the built-in robot). The robot's values are "
            "the model's (robot.from_model), read from the runs' scenario.yaml:", ""]
     out += robot_table(compare_dir, zoo, runs) + [""]
     out += ranking_section(zoo, runs, order) + [""]

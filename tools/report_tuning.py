@@ -79,11 +79,15 @@ def seed_verdict(record):
 
 def check_lines(record):
     ch = record["check"]
-    L = [f"Convergence check (`tools/tune.py --check`): {ch['samples']} further samples around every committed "
-         f"gain set, each gain times {ch['factor']:g}^u with u uniform in [-1, 1], the same objective; the largest "
-         f"improvement per controller (target: at most {pct(ch['target'])}):", "",
-         "| controller | largest improvement | in |", "|---|---|---|"]
-    L += [f"| {c} | {pct(v['improvement'])} | {v['cell']} |" for c, v in ch["largest"].items()]
+    steps = ch.get("steps")
+    how = f"every gain alone stepped up and down by {', '.join(f'x{f:g}' for f in steps)}, then " if steps else ""
+    L = [f"Convergence check (`tools/tune.py --check`), around every committed gain set: {how}{ch['samples']} "
+         f"samples, each gain times {ch['factor']:g}^u with u uniform in [-1, 1], the same objective; the largest "
+         f"improvement per controller, unfloored (target: at most {pct(ch['target'])}):", "",
+         "| controller | largest improvement | in | found by |", "|---|---|---|---|"]
+    found = {(r["cell"], r["controller"]): r.get("found_by", "-") for r in ch.get("rows", [])}
+    L += [f"| {c} | {pct(v['improvement'])} | {v['cell'] if v['improvement'] > 0 else '-'} | "
+          f"{found.get((v['cell'], c), '-') if v['improvement'] > 0 else '-'} |" for c, v in ch["largest"].items()]
     L += ["", "The tuning is " + ("converged by this target." if ch["converged"] else
                                   "**not converged** by this target.")]
     return L

@@ -8,12 +8,27 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 tools/setup.sh
 # a sweep resumes into its directory; the main job starts it afresh
-rm -rf results/runs/sweep-paper-robustness results/runs/sweep-noise-delay results/runs/sweep-noise-delay-extended \
+rm -rf results/runs/generated-realistic results/runs/generated-ideal results/runs/sweep-paper-robustness results/runs/sweep-noise-delay results/runs/sweep-noise-delay-extended \
   results/runs/sweep-noise-delay-observer results/runs/test-suite-seed* results/runs/test-suite-cell-*
 wmr="${BUILD_DIR:-build}/wmr"
 runs=results/runs/paper
 
-# the verdict: the held-out test suite, every controller with its benchmark gains (docs/benchmark.md),
+# the second protocol's verdict (docs/benchmark.md): the generated suite under the realistic conditions with
+# the gains tuned under them, and the same suite in the ideal world with the first protocol's gains; run
+# once the realistic tuning has every controller (configs/TUNING.md), until then the report says what waits
+verdict_args=()
+if pending="$(/usr/bin/python3 tools/tune.py --wmr "$wmr" --realistic-pending)"; then
+  "$wmr" compare configs/suites/generated/*.yaml --overlay configs/tuning/realistic/benchmark.yaml \
+    --overlay configs/conditions/realistic.yaml --plants analytic,mujoco --out results/runs/generated-realistic \
+    --force > /dev/null || [ $? -eq 1 ]  # a failed run is a result
+  "$wmr" compare configs/suites/generated/*.yaml --overlay configs/tuning/benchmark.yaml \
+    --overlay configs/conditions/ideal.yaml --plants analytic,mujoco --out results/runs/generated-ideal \
+    --force > /dev/null || [ $? -eq 1 ]
+  verdict_args=(--verdict results/runs/generated-realistic --verdict-ideal results/runs/generated-ideal)
+else
+  verdict_args=(--verdict-pending "$pending")
+fi
+# the first protocol's verdict: the held-out test suite, every controller with its benchmark gains (docs/benchmark.md),
 # then the same suite with each tuning seed's own gains (is the verdict the same for every seed?)
 "$wmr" compare configs/suites/test/*.yaml --overlay configs/tuning/benchmark.yaml --plants analytic,mujoco \
   --out results/runs/test-suite --force > /dev/null || [ $? -eq 1 ]  # a failed run is a result
@@ -63,7 +78,7 @@ done
   --factorial results/runs/factorial --sign results/runs/sign \
   --noise results/runs/sweep-noise-delay results/runs/sweep-noise-delay-extended results/runs/sweep-noise-delay-observer \
   --suite results/runs/test-suite ${seed_suites[@]:+--suite-seeds "${seed_suites[@]}"} --suite-cells "${cell_suites[@]}" \
-  --robots results/runs/robots
+  --robots results/runs/robots "${verdict_args[@]}"
 /usr/bin/python3 tools/report_ahftsmc.py --wmr "$wmr" --out results/ahftsmc.md --force
 echo
 echo "Report:  $here/results/README.md (figures in results/figures/, controller detail in results/ahftsmc.md)"

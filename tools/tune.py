@@ -119,7 +119,7 @@ def plan(lst):
     return {"space": space(lst), "published": published(lst), "benchmark": benchmark(lst),
             "cell_sets": {f"{st}/{ob}": {c["name"]: cell_sets(c, st, ob) for c in wmr_list.controllers(lst)}
                           for st, ob in CELLS},
-            "budget": {c: S.budget(len(sp)) for c, sp in space(lst).items()}}
+            "budget": {c: S.budget(len(sp), 1) for c, sp in space(lst).items()}}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -251,9 +251,12 @@ def run_study(task):
     evals = os.environ.get("TUNE_EVALUATIONS")
     obj = task_objective(task, EvaluationLog(evals, task_key(run_study, task)) if evals else None)
     t0 = time.process_time()
-    out = S.tune(obj, task["g0"], task["seed"])
+    # the first protocol's searches as they were (procedure 1); the second protocol's with the
+    # coordinate polish
+    procedure = S.PROCEDURE if task.get("conditions") else 1
+    out = S.tune(obj, task["g0"], task["seed"], procedure)
     out.update(cell=task["cell"], controller=task["controller"], seed=task["seed"], keys=len(task["g0"]),
-               budget=S.budget(len(task["g0"])), cpu_s=time.process_time() - t0, failed_evaluations=obj.failed)
+               budget=S.budget(len(task["g0"]), procedure), cpu_s=time.process_time() - t0, failed_evaluations=obj.failed)
     return out
 
 
@@ -283,10 +286,29 @@ def task_key(fn, task):
     and versions (a journal line with another key is not reused)."""
     suite = [(os.path.basename(f), read_text(f)) for f in SUITE]
     overlay = read_text(task["overlay"]) if "overlay" in task else None  # the gains it scores
-    key = [fn.__name__, task, overlay, suite, S.budget(1), S.optuna.__version__, S.scipy.__version__]
-    if task.get("conditions"):  # the conditions' text (a key of the first protocol's tasks unchanged)
-        key.append(read_text(os.path.join(ROOT, task["conditions"])))
+    key = [fn.__name__, task, overlay, suite, S.budget(1, 1), S.optuna.__version__, S.scipy.__version__]
+    if task.get("conditions"):  # the second protocol's: what the conditions set, the search's version
+        key += [conditions_key(task["conditions"]), S.PROCEDURE, S.budget(1)]
     return json.dumps(key, sort_keys=True)
+
+
+REPORT_ONLY = {"metrics.tie_floor"}  # condition keys no run reads (the report's): not in a task's key
+
+
+def conditions_key(rel):
+    """The values a condition set gives, flattened and sorted, less the report-only keys: its
+    comments and the report's tie floor can change without invalidating a journal."""
+    import yaml
+
+    def flat(d, prefix=""):
+        for k, v in d.items():
+            if isinstance(v, dict):
+                yield from flat(v, f"{prefix}{k}.")
+            else:
+                yield f"{prefix}{k}", v
+    with open(os.path.join(ROOT, rel)) as f:
+        values = yaml.safe_load(f) or {}
+    return sorted([k, repr(v)] for k, v in flat(values) if k not in REPORT_ONLY)
 
 
 def _journal_bytes(path):
@@ -378,26 +400,54 @@ def check_study_entry(task, result, where):
 FROM_JOURNAL = [0]  # tasks a rerun took from its journal (the record's cost says so)
 
 
+SHARD = [None]  # --task K/N: (K, N), this process runs the searches i with i % N == K
+
+
+def task_journals(journal):
+    """The journal and the array tasks' own (JOURNAL.task-K, tools/slurm/tune.sbatch): every
+    finished search of any of them counts as done."""
+    d, base = os.path.split(os.path.abspath(journal))
+    tasks = sorted((f for f in (os.listdir(d) if os.path.isdir(d) else [])
+                    if re.fullmatch(re.escape(base) + r"\.task-\d+", f)), key=lambda f: int(f.rsplit("-", 1)[1]))
+    return [journal] + [os.path.join(d, f) for f in tasks]
+
+
+def read_journals(journal):
+    """{key: (result, where)} over the journal and the array tasks' journals (the first entry of
+    a key kept: a search is deterministic, a second is the same result)."""
+    done = {}
+    for path in (task_journals(journal) if journal else []):
+        for k, (r, n) in read_journal(path).items():
+            done.setdefault(k, (r, f"{path}:{n}"))
+    return done
+
+
 def pool_map(fn, tasks, jobs, label, journal=None):
     """fn over tasks in worker processes; results in task order, progress on stdout. With a
-    journal file, each result is appended as it arrives and a rerun takes it from there."""
+    journal file, each result is appended as it arrives and a rerun takes it from there; with
+    --task K/N (an array task) only its share runs, appended to JOURNAL.task-K, the others None."""
     keys = [task_key(fn, t) for t in tasks]
-    done = read_journal(journal)
+    done = read_journals(journal)
     out = [done[k][0] if k in done else None for k in keys]
     for i, k in enumerate(keys):
         if k in done and fn is run_study:
             if not isinstance(done[k][0], dict):
-                O.fail("tune", f"{journal}:{done[k][1]}: a search's entry that is not an object: remove the line")
-            check_study_entry(tasks[i], done[k][0], f"{journal}:{done[k][1]}")
-    todo = [i for i in range(len(tasks)) if out[i] is None]
+                O.fail("tune", f"{done[k][1]}: a search's entry that is not an object: remove the line")
+            check_study_entry(tasks[i], done[k][0], done[k][1])
+    shard = SHARD[0] if fn is run_study else None
+    todo = [i for i in range(len(tasks)) if out[i] is None and (shard is None or i % shard[1] == shard[0])]
+    if journal and shard:
+        journal = f"{journal}.task-{shard[0]}"
     # the benchmark entries first, then the longest first
     order = sorted(todo, key=lambda i: (tasks[i].get("priority", 1), -len(tasks[i].get("g0", ()))))
-    FROM_JOURNAL[0] += len(tasks) - len(todo)
+    FROM_JOURNAL[0] += sum(1 for x in out if x is not None)
     if journal and fn is run_study:  # the searches' evaluations beside the journal (EvaluationLog)
         os.environ["TUNE_EVALUATIONS"] = journal + ".evaluations"
         drop_evaluations(journal + ".evaluations", [k for k in keys if k in done])
-    if len(todo) < len(tasks):
-        print(f"tune: {label}: {len(tasks) - len(todo)} of {len(tasks)} from {journal}", flush=True)
+    if any(x is not None for x in out):
+        print(f"tune: {label}: {sum(1 for x in out if x is not None)} of {len(tasks)} from the journal", flush=True)
+    if shard:
+        print(f"tune: task {shard[0]}/{shard[1]}: {len(todo)} of {len(tasks)} searches here, into {journal}", flush=True)
     ctx = multiprocessing.get_context("spawn")
     with concurrent.futures.ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=ctx) as pool:
         futures = {pool.submit(fn, tasks[i]): i for i in order}
@@ -764,7 +814,7 @@ def procedure_lines(rec, lst):
     tuned = {r["controller"] for r in rec["studies"]}
     for c, sp in space(lst).items():
         if c in tuned:
-            L.append(f"| {c} | {len(sp)} | {S.budget(len(sp))['at_most']} |")
+            L.append(f"| {c} | {len(sp)} | {S.budget(len(sp), 1)['at_most']} |")
     untuned = [c for c in space(lst) if c not in tuned]
     if untuned:
         L += ["", "Not in this tuning (listed after it): " + ", ".join(untuned) + "; they run with their code "
@@ -1029,6 +1079,11 @@ def tune_only(a, lst, seeds):
     wall0 = time.monotonic()
     tasks = study_tasks(lst, seeds, only, cond, noise)
     studies = pool_map(run_study, tasks, a.jobs, "study", a.journal)
+    if SHARD[0]:  # an array task: its searches are in its journal; the finishing run writes the files
+        return 0
+    missing = [t["controller"] for t, r in zip(tasks, studies) if r is None]
+    if missing:
+        O.fail("tune", f"no result for {', '.join(missing)}")
     _, bench, _ = committed(studies, lst, seeds)
     cells = benchmark(lst)
     under = f" under {cond}, noise seeds {','.join(map(str, noise))}" if cond else ""
@@ -1075,10 +1130,15 @@ def main():
     ap.add_argument("--noise-seeds", default="1,2",
                     help="with --conditions: sensors.seed values, each scenario run once per seed (common random numbers)")
     ap.add_argument("--record", help="with --controllers: write the searches and their cost as JSON to this file")
+    ap.add_argument("--realistic-pending", action="store_true",
+                    help="print the controllers the realistic tuning (configs/tuning/realistic/) has not tuned yet, "
+                         "exit 1 if any (tools/run.sh asks before the second protocol's verdict)")
     ap.add_argument("--out", help="with --controllers: the overlay file to write (an existing file needs --force)")
     O.add_force(ap)
     ap.add_argument("--show", action="store_true", help="print the plan derived from `wmr list`, run nothing")
     ap.add_argument("--journal", help="append each finished search to this file; a rerun resumes from it")
+    ap.add_argument("--task", help="K/N: an array task (tools/slurm/tune.sbatch): with --controllers and --journal, run "
+                                   "the searches i with i %% N == K into JOURNAL.task-K and write nothing else")
     ap.add_argument("--from-record", action="store_true", help="write the configs from record.json, run nothing")
     ap.add_argument("--scale", type=float, default=1.0, help="multiply the budget per gain (the record says so)")
     a = ap.parse_args()
@@ -1097,6 +1157,11 @@ def main():
     if a.show:
         print(json.dumps(plan(lst), indent=1))
         return 0
+    if a.realistic_pending:
+        done = tuned_in(REALISTIC_RECORD) if os.path.exists(REALISTIC_BENCHMARK) else set()
+        pending = [c for c in space(lst) if c not in done]
+        print(",".join(pending))
+        return 1 if pending else 0
     preflight()
     if a.check:
         return check_only(a, lst)
@@ -1104,6 +1169,13 @@ def main():
         return from_record(a, lst)
     if (a.conditions or a.record) and not a.controllers:
         ap.error("--conditions and --record go with --controllers")
+    if a.task:
+        m = re.fullmatch(r"(\d+)/(\d+)", a.task)
+        if not m or not int(m.group(2)) > int(m.group(1)):
+            ap.error("--task takes K/N with 0 <= K < N, e.g. 3/8")
+        if not (a.controllers and a.journal):
+            ap.error("--task needs --controllers and --journal (the journal is where the tasks meet)")
+        SHARD[0] = (int(m.group(1)), int(m.group(2)))
     if a.conditions:
         if not re.fullmatch(r"\d+(,\d+)*", a.noise_seeds or "") or len(set(a.noise_seeds.split(","))) != \
                 len(a.noise_seeds.split(",")):
@@ -1118,6 +1190,8 @@ def main():
     if a.controllers:
         if not a.out:
             ap.error("--controllers needs --out FILE")
+        if a.task:  # an array task writes only its journal: the finishing run checks and writes --out
+            return tune_only(a, lst, seeds)
         O.output_file("tune", a.out, a.force, a.wmr)  # refused before any search, as the CLI does
         if a.record:
             O.output_file("tune", a.record, a.force, a.wmr, "--record")

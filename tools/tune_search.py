@@ -8,7 +8,10 @@ tests/tune_test.py contrived ones). For one controller in one cell and one seed:
    samples), in rounds, until a round at x/2 improves by less than POLISH_STOP;
 3. if a gain of the result lies within EDGE_MARGIN of the box's log-width from a bound, that side
    of the box is widened by WIDEN and the whole search runs again from the result (at most
-   MAX_WIDENINGS times; the record says which bound, when, and if an edge remains).
+   MAX_WIDENINGS times; the record says which bound, when, and if an edge remains);
+4. a coordinate polish (procedure 2 on): every gain alone stepped up and down by each of
+   CHECK_STEPS, the best step taken, in rounds until no step improves by POLISH_STOP (at most
+   COORD_ROUNDS rounds): what `--check`'s steps probe, so a loss in one gain is not left behind.
 
 The budget grows with the number n of searched gains (`budget(n)`). Every value requested counts
 as an evaluation (a repeat is answered from a cache). Gains are rounded to SIG significant digits
@@ -36,6 +39,10 @@ POLISH_STOP = 0.002  # a round at x/2 that improves less than 0.2 % ends the pol
 CHECK_SAMPLES = 100
 CHECK_FACTOR = 2.0
 CHECK_STEPS = (1.1, 1.25, 1.5, 2.0)  # --check's coordinate steps, each up and down on every gain
+COORD_ROUNDS = 10    # the coordinate polish's rounds, at most
+# The search's version: 1 the first protocol's (steps 1-3), 2 with the coordinate polish (step 4).
+# It is in every task's journal key (tools/tune.py), so a result of one is never taken for the other.
+PROCEDURE = 2
 _BASE = (TPE_PER_KEY, NM_PER_KEY, POLISH_PER_KEY)
 
 
@@ -47,11 +54,15 @@ def scale_budget(factor):
     TPE_PER_KEY, NM_PER_KEY, POLISH_PER_KEY = (max(1, round(n * factor)) for n in _BASE)
 
 
-def budget(n_keys):
-    """Evaluations per search (one box) for n_keys searched gains."""
-    return {"tpe": TPE_PER_KEY * n_keys, "nelder_mead": NM_PER_KEY * n_keys,
-            "polish_per_round": POLISH_PER_KEY * n_keys, "polish_rounds": POLISH_ROUNDS,
-            "at_most": (TPE_PER_KEY + NM_PER_KEY + POLISH_PER_KEY * POLISH_ROUNDS) * n_keys}
+def budget(n_keys, procedure=None):
+    """Evaluations per search (one box) for n_keys searched gains; from procedure 2 on, the
+    coordinate polish's at the end besides (once per search, not per box)."""
+    b = {"tpe": TPE_PER_KEY * n_keys, "nelder_mead": NM_PER_KEY * n_keys,
+         "polish_per_round": POLISH_PER_KEY * n_keys, "polish_rounds": POLISH_ROUNDS,
+         "at_most": (TPE_PER_KEY + NM_PER_KEY + POLISH_PER_KEY * POLISH_ROUNDS) * n_keys}
+    if (PROCEDURE if procedure is None else procedure) >= 2:
+        b.update(coordinate_per_round=2 * len(CHECK_STEPS) * n_keys, coordinate_rounds=COORD_ROUNDS)
+    return b
 
 
 if os.environ.get("TUNE_BUDGET_SCALE"):
@@ -181,9 +192,32 @@ def improvement_last(values, fraction=0.2):
     return (before - final) / before if before > 0 else 0.0
 
 
-def tune(objective, g0, seed):
+def coordinate_polish(f, best, best_v):
+    """Step 4: rounds of every gain alone times and over each CHECK_STEPS factor, the best step
+    taken, until none improves by POLISH_STOP. Returns (gains, value, rounds)."""
+    for r in range(COORD_ROUNDS):
+        cand_best, cand_v = None, best_v
+        for k in best:
+            for step in CHECK_STEPS:
+                for m in (step, 1.0 / step):
+                    cand = dict(best)
+                    cand[k] = rounded(best[k] * m)
+                    v = f(cand)
+                    if v < cand_v:
+                        cand_best, cand_v = cand, v
+        if cand_best is None or not (best_v - cand_v > POLISH_STOP * best_v):
+            if cand_best is not None:  # a step below the stop still improves: take it, and end
+                best, best_v = cand_best, cand_v
+            return best, best_v, r + 1
+        best, best_v = cand_best, cand_v
+    return best, best_v, COORD_ROUNDS
+
+
+def tune(objective, g0, seed, procedure=None):
     """The whole procedure for one controller, cell and seed; objective(gains) -> value (lower is
-    better; a failure a large finite value)."""
+    better; a failure a large finite value). procedure 1: steps 1-3 (the first protocol's), 2:
+    with the coordinate polish."""
+    procedure = PROCEDURE if procedure is None else procedure
     f = Counted(objective)
     box = {k: (g / BOX0, g * BOX0) for k, g in g0.items()}
     default = f({k: rounded(g) for k, g in g0.items()})
@@ -199,7 +233,11 @@ def tune(objective, g0, seed):
             lo, hi = box[k]
             box[k] = (lo / WIDEN, hi) if side == "lo" else (lo, hi * WIDEN)
         starts = [gains]
-    return {"gains": gains, "best": v, "default": default, "evaluations": len(f.values),
+    rounds = 0
+    if procedure >= 2:
+        gains, v, rounds = coordinate_polish(f, gains, v)
+    return {"gains": gains, "best": v, "default": default, "evaluations": len(f.values), "procedure": procedure,
+            "coordinate_rounds": rounds,
             "curve": best_so_far(f.values), "improvement_last_20pct": improvement_last(f.values),
             "boxes": boxes, "widenings": len(boxes) - 1, "edge_final": boxes[-1]["edges"]}
 

@@ -2,7 +2,8 @@
 # every control step, and the torque it commands reaches the wheels at once. Every sensing,
 # actuation, plant and motor key below is at its default, so a scenario run with this overlay is
 # bit-identical to one without it unless the scenario itself turned something on (then this turns
-# it off), or the run loses track (limits, at the end: the benchmark's outcome rule).
+# it off), or the run loses track (limits, at the end: the benchmark's outcome rule); metrics is
+# the report's tie floor, which no run reads.
 # An overlay (configs/README.md#condition-sets):
 #   build/wmr run configs/paper/sine.yaml --overlay configs/conditions/ideal.yaml
 sensors:
@@ -32,3 +33,8 @@ limits:
   # condition set alike. About 2.5 body widths: no tracking law that still follows its path is
   # this far off, and a run that is would otherwise only cost one rank.
   lost_track_error: 0.5
+metrics:
+  # The report's tie floor here (the benchmark's, not a condition): 0.1 mm, below a wheel
+  # odometer's resolution and a tenth of the analytic model's RMS gap to contact physics on the
+  # paper's scenarios; two errors below it are both zero in practice.
+  tie_floor: 0.0001

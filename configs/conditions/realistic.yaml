@@ -53,3 +53,10 @@ robot:
 limits:
   # The benchmark's outcome rule, the same in every condition set (ideal.yaml says why).
   lost_track_error: 0.5
+metrics:
+  # The report's tie floor under these conditions: 1 mm. Measured: one noise draw to the next
+  # (sensors.seed 1 to 10) moves a controller's primary index on a tuning scenario by a standard
+  # deviation of 0.16 to 3.0 mm (kanayama, ahftsmc, lqr, pid with the first protocol's benchmark
+  # gains, the five tuning scenarios, analytic plant); a difference below 1 mm is one the sensing
+  # cannot tell from another noise draw.
+  tie_floor: 0.001

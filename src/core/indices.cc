@@ -116,6 +116,8 @@ std::vector<IndexInfo> MakeIndices() {
   v.push_back(Scalar("saturation_fraction", "saturation fraction", "", kLine | kReport,
                      {TextLine::kActuation, 3, true, "saturated %.3g %% of steps", "", 100},
                      [](Metrics& m) -> IndexField { return &m.saturation_fraction; }));
+  v.push_back(Scalar("saturation_fraction_settled", "saturation fraction from 5 s", "", kJson, {},
+                     [](Metrics& m) -> IndexField { return &m.saturation_fraction_settled; }));
   // the rest of metrics.json
   for (const Block* b : kAxisBlocks) v.push_back(Of(*b, Measure::kIae, kJson));
   for (const Block* b : kAxisBlocks) v.push_back(Of(*b, Measure::kMaxAbs, kLine));

@@ -22,6 +22,8 @@ void MetricsAccumulator::Add(double t, double dt, const Vec3& e, const WheelTorq
   if (t >= kPrimaryIndex.from - 0.5 * dt) {  // half a step: t is k * dt in floating point
     primary_ise_ += p2 * dt;
     primary_time_ += dt;
+    ++primary_n_;
+    primary_sat_ += saturated ? 1 : 0;
   }
   effort_ += (tau.right * tau.right + tau.left * tau.left) * dt;
   if (n_ > 0) tv_ += std::abs(tau.right - last_tau_.right) + std::abs(tau.left - last_tau_.left);
@@ -52,6 +54,7 @@ Metrics MetricsAccumulator::Finish() const {
   m.control_effort = effort_;
   m.chattering = time_ > 0 ? tv_ / time_ : 0.0;
   m.saturation_fraction = n_ > 0 ? static_cast<double>(sat_) / n_ : 0.0;
+  m.saturation_fraction_settled = primary_n_ > 0 ? static_cast<double>(primary_sat_) / primary_n_ : 0.0;
   m.steps = n_;
   m.duration = time_;
   return m;

@@ -5,7 +5,7 @@
 //                   unset (null) if the last sample is outside the band.
 //   control_effort = sum (tau_r^2 + tau_l^2) dt                 [N^2 m^2 s]
 //   chattering     = (total variation of tau_r + that of tau_l) / T   [N m / s]
-//   saturation_fraction = fraction of steps with either wheel at its limit
+//   saturation_fraction = fraction of steps with either wheel at its limit (_settled: from 5 s)
 //   position: the same of the Euclidean error |(ex, ey)| [m]; its settling time is the later of
 //             x's and y's; heading: theta's [rad]. Metres and radians are never summed.
 // Heading errors are wrapped to (-pi, pi] before they enter.
@@ -48,6 +48,9 @@ struct Metrics {
   double control_effort = 0;
   double chattering = 0;
   double saturation_fraction = 0;
+  // the same over the primary index's span (from the settling allowance on): a controller that
+  // drives its wheels at their limit while it tracks, not only while it starts up
+  double saturation_fraction_settled = 0;
   long steps = 0;
   double duration = 0;  // [s] simulated
 };
@@ -66,6 +69,7 @@ class MetricsAccumulator {
   bool last_outside_[3] = {false, false, false};
   double pos_ise_ = 0, pos_iae_ = 0, pos_max_ = 0;
   double primary_ise_ = 0, primary_time_ = 0;
+  long primary_n_ = 0, primary_sat_ = 0;
   double effort_ = 0, tv_ = 0, time_ = 0;
   WheelTorques last_tau_;
   long n_ = 0, sat_ = 0;

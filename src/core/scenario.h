@@ -229,6 +229,10 @@ struct MetricsSpec {
   // > 0: the indices are also computed over [window_start, end] (e.g. from the disturbance
   // onset, to measure rejection apart from the start-up transient)
   double window_start = 0.0;  // [s]
+  // Two primary-index values closer than this tie in the report (and its ratios floor both at
+  // it): the smallest difference the conditions can support. Not used by a run; declared with
+  // its reason by each condition set (configs/conditions/), so it travels with the runs.
+  double tie_floor = 1e-4;  // [m]
 
   template <class A>
   void Serialize(A& a) {
@@ -238,6 +242,8 @@ struct MetricsSpec {
       b.Num("theta", settling_band[2], Positive(), "rad");
     });
     a.Num(WMR_NVP(window_start), NonNegative(), "s", "0 = no window; none if the run ends first");
+    a.Num(WMR_NVP(tie_floor), Between(1e-9, 1), "m",
+          "the report: primary-index values closer than this tie (the conditions' resolution)");
   }
 };
 
