@@ -134,7 +134,8 @@ def wins_needed(n, family, alpha=None):
     alpha = L.ALPHA if alpha is None else alpha
     for k in range(n + 1):
         scores = [-(i + 1.0) for i in range(n - k)] + [float(n - k + i + 1) for i in range(k)]
-        if St.wilcoxon_p(scores) < alpha / family:
+        # resolved in the winning side's favour (the signed rank sum positive), not the other's
+        if sum(scores) > 0 and St.wilcoxon_p(scores) < alpha / family:
             return k
     return None
 
@@ -265,10 +266,10 @@ def section(real_runs, ideal_runs, fig_rel):
                 "- Saturation: not in these runs' metrics.")
     head.append(f"- Power: with {n} scenarios and {fam} pairs, " +
                 (f"a pair resolves only when one side wins at least {k} of {n} scenarios" if k is not None else
-                 "no pair can resolve, whatever its wins") + (f", and in {POWER * 100:.0f} % of suites like this one (log ratios spread "
-                f"{sd:.2g} from scenario to scenario, the median over the pairs) once its median ratio is x{r_min:.2f}"
-                if r_min else "") + ". A verdict depends on the field: adding a controller adds pairs to the "
-                "correction.")
+                 "no pair can resolve, whatever its wins") + (f", and its Holm p reaches 0.05 in {POWER * 100:.0f} % of "
+                f"suites like this one (log ratios spread {sd:.2g} from scenario to scenario, the median over the "
+                f"pairs) once its median ratio is x{r_min:.2f}" if r_min else "") + ". A verdict depends on the "
+                "field: adding a controller adds pairs to the correction.")
     sentence = ("On the generated test suite (" + str(n) + " scenarios nobody tuned for) under realistic sensing "
                 "and actuation, the best controller by the primary index is "
                 + " and ".join(f"{x['best']} on the {RS.S_PLANT.get(p, p)}" for p, x in v.items())
