@@ -34,7 +34,7 @@ def realistic_scn():
 
 class Power(unittest.TestCase):
     def test_wins_needed_matches_the_first_protocols_audit(self):
-        # 12 scenarios, Holm over 20 pairs: a pair resolved only when one side won 10 of 12
+        # 12 scenarios, Holm over 20 pairs: a pair resolved only when one side won 10 of 12 (the audit)
         self.assertEqual(P.wins_needed(12, 20), 10)
         self.assertLessEqual(P.wins_needed(48, 1), P.wins_needed(48, 56))  # more pairs, more wins needed
         self.assertIsNone(P.wins_needed(5, 6))  # too few scenarios: nothing can resolve

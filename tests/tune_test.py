@@ -30,6 +30,44 @@ def bowl(target, floor=0.1):
     return lambda g: floor + sum(math.log(g[k] / target[k]) ** 2 for k in g)
 
 
+class EvaluationLogResume(unittest.TestCase):
+    def test_a_search_stopped_part_way_resumes_to_the_uninterrupted_result(self):
+        # the real objective on one short tuning scenario under the realistic conditions (one
+        # noise seed); a stop after 60 evaluations, then the same search again with the log
+        os.environ.setdefault("WMR_PYTHON", os.path.join(os.path.dirname(os.path.abspath(CLI)), "python"))
+        suite = [sorted(glob.glob(os.path.join(ROOT, "configs", "suites", "tuning", "*.yaml")))[0]]
+        cond = [os.path.join(ROOT, "configs", "conditions", "realistic.yaml")]
+        g0 = T.space(T.wmr_list.load(CLI))["pid"]
+        make = lambda log=None: T.SuiteObjective("pid", {"time.duration": 7}, overlays=cond, suite=suite,
+                                                 noise_seeds=[1], log=log)
+        scale = S.TPE_PER_KEY, S.NM_PER_KEY, S.POLISH_PER_KEY
+        S.scale_budget(0.1)
+        try:
+            whole = S.tune(make(), g0, 1, procedure=2)
+            with tempfile.TemporaryDirectory() as tmp:
+                path = os.path.join(tmp, "j.evaluations")
+
+                class Stop(Exception):
+                    pass
+                first, calls = make(T.EvaluationLog(path, "search")), [0]
+
+                def stopping(g):
+                    calls[0] += 1
+                    if calls[0] > 60:
+                        raise Stop
+                    return first(g)
+                with self.assertRaises(Stop):
+                    S.tune(stopping, g0, 1, procedure=2)
+                log = T.EvaluationLog(path, "search")
+                again = S.tune(make(log), g0, 1, procedure=2)
+                self.assertGreaterEqual(log.hits, 59)  # the stopped session's evaluations read back
+                self.assertEqual((again["gains"], again["best"]), (whole["gains"], whole["best"]))
+                self.assertEqual(T.EvaluationLog(path, "another search").done, {})  # keyed by its search
+        finally:
+            S.TPE_PER_KEY, S.NM_PER_KEY, S.POLISH_PER_KEY = scale
+            os.environ.pop("TUNE_BUDGET_SCALE", None)
+
+
 class CoordinatePolish(unittest.TestCase):
     def test_after_it_no_single_step_of_the_check_improves(self):
         f = S.Counted(bowl({"a": 2.0, "b": 0.5, "c": 3.0}))

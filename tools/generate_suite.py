@@ -289,6 +289,14 @@ def load_settings(path):
     bad = [k for k in cfg["disturbances"].get("kinds", []) if k not in KINDS]
     if bad or not cfg["disturbances"].get("kinds"):
         O.fail(PROG, f"{path}: key disturbances.kinds: one or more of {', '.join(KINDS)}")
+    for k, v in cfg["families"].items():
+        if not isinstance(v, int) or isinstance(v, bool) or v < 0:
+            O.fail(PROG, f"{path}: key families.{k}: a whole number of scenarios, got {v!r}")
+    w = cfg["disturbances"].get("windows")
+    if not (isinstance(w, list) and len(w) == 2 and all(isinstance(x, int) for x in w) and 1 <= w[0] <= w[1]
+            <= len(set(cfg["disturbances"]["kinds"]))):
+        O.fail(PROG, f"{path}: key disturbances.windows: [fewest, most] windows a scenario, 1 <= fewest <= most <= "
+                     "the number of kinds (a second window is of another kind)")
     return cfg
 
 
@@ -313,7 +321,12 @@ def main():
     a = ap.parse_args()
     cfg = load_settings(a.settings)
     rel = os.path.relpath(os.path.abspath(a.settings), ROOT)
-    files = generate(cfg, rel if not rel.startswith("..") else os.path.basename(a.settings))
+    try:
+        files = generate(cfg, rel if not rel.startswith("..") else os.path.basename(a.settings))
+    except KeyError as e:
+        O.fail(PROG, f"{a.settings}: a key is missing: {e.args[0]} (configs/suites/generator.yaml has every key)")
+    except (TypeError, ValueError) as e:
+        O.fail(PROG, f"{a.settings}: a value is not what the key takes ({e}); see configs/suites/generator.yaml")
     out = O.output_folder(PROG, a.out, a.force, a.wmr, kind="suite")
     for old in sorted(os.listdir(out)):  # a previous generation's scenarios (ours by their header) go
         p = os.path.join(out, old)

@@ -25,6 +25,12 @@ POWER_SUITES = 400   # simulated suites per ratio (seeded: the statement is repr
 SATURATED = 0.2      # issue's bound: a controller saturating more than this after 5 s is bang-bang
 
 
+def lost_track_of(runs):
+    """The runs' limits.lost_track_error (0: off), or None when they differ."""
+    v = {(r["scn"] or {}).get("limits", {}).get("lost_track_error", 0) for r in runs.values()}
+    return v.pop() if len(v) == 1 else None
+
+
 def tie_floor_of(runs):
     """The runs' metrics.tie_floor (every run of a verdict must declare the same)."""
     floors = {(r["scn"] or {}).get("metrics", {}).get("tie_floor") for r in runs.values()}
@@ -112,7 +118,8 @@ def summaries(runs):
         e["runs"] += 1
         if m.get("complete"):
             e["values"].append((L.index(m, "primary"), sc))
-            e["sat"].append(m.get("saturation_fraction_settled", m.get("saturation_fraction")))
+            if m.get("saturation_fraction_settled") is not None:  # older runs have none: not the whole run's instead
+                e["sat"].append(m["saturation_fraction_settled"])
         else:
             why = L.classify_failure(m.get("failure"), m.get("failure_reason"))
             e["failures"][why] = e["failures"].get(why, 0) + 1
@@ -129,13 +136,14 @@ def summaries(runs):
 
 def wins_needed(n, family, alpha=None):
     """The fewest scenarios of n one side must win for its pair to resolve at the strictest step
-    of Holm's correction over `family` pairs (p < alpha / family), the wins the largest
-    differences and the losses the smallest (the best case for so many wins)."""
+    of Holm's correction over `family` pairs (p < alpha / family), in the best case for so few
+    wins: every other scenario a tie (Pratt's ties add to neither side; a loss would only raise
+    the number). None when no number of wins resolves."""
     alpha = L.ALPHA if alpha is None else alpha
-    for k in range(n + 1):
-        scores = [-(i + 1.0) for i in range(n - k)] + [float(n - k + i + 1) for i in range(k)]
-        # resolved in the winning side's favour (the signed rank sum positive), not the other's
-        if sum(scores) > 0 and St.wilcoxon_p(scores) < alpha / family:
+    if family < 1:
+        return None
+    for k in range(1, n + 1):
+        if St.wilcoxon_p([0.0] * (n - k) + [1.0 + i for i in range(k)]) < alpha / family:
             return k
     return None
 
@@ -243,19 +251,22 @@ def section(real_runs, ideal_runs, fig_rel):
     fam = n_pairs(v)
     k = wins_needed(n, fam)
     sd = spread(v)
-    r_min = smallest_resolved_ratio(n, fam, sd) if sd else None
+    r_min = smallest_resolved_ratio(n, fam, sd) if sd and fam else None
     fails = all_failures(sums)
     head = ["## Verdict", "",
             f"On the generated test suite ({n} scenarios drawn from pre-registered settings, none in the tuning suite; "
-            f"`configs/suites/generated/`), under **{cond or 'the runs conditions'}** ({conditions_words(real_runs)}), "
+            f"`configs/suites/generated/`), under **{cond or 'conditions no set of configs/conditions/ matches'}** "
+            f"({conditions_words(real_runs)}), "
             "both plants, every controller with the gains tuned under those conditions "
             "(`configs/tuning/realistic/benchmark.yaml`), ranked by the primary index (position RMSE from 5 s); "
             f"a failed run ranks last. Values within {L.pct(L.TIE_REL)} or **{L.fmt(f)} m** (the tie floor these "
             "conditions declare, `metrics.tie_floor`) tie; pairs are Wilcoxon-tested and Holm-corrected over all "
             f"{fam} pairs of controllers on both plants.", ""]
     head += [f"- {best_line(p, x, sums)}." for p, x in v.items()]
-    head.append("- Failed runs: " + (failure_words(fails) if fails else "none") + " (a run farther than 0.5 m from "
-                "its path after 5 s has lost the track; per controller below).")
+    lt = lost_track_of(real_runs)
+    head.append("- Failed runs: " + (failure_words(fails) if fails else "none") +
+                (f" (a run farther than {L.fmt(lt)} m from its path after 5 s has lost the track; per controller below)."
+                 if lt else " (per controller below)."))
     sat = {c: s["saturation"] for cs in sums.values() for c, s in cs.items() if s["saturation"] is not None}
     bang = sorted({c for cs in sums.values() for c, s in cs.items() if (s["saturation"] or 0) > SATURATED},
                   key=L.order_key)
@@ -265,13 +276,13 @@ def section(real_runs, ideal_runs, fig_rel):
                 + (f"Above {SATURATED:g}: {', '.join(bang)}." if bang else f"None above {SATURATED:g}.") if sat else
                 "- Saturation: not in these runs' metrics.")
     head.append(f"- Power: with {n} scenarios and {fam} pairs, " +
-                (f"a pair resolves only when one side wins at least {k} of {n} scenarios" if k is not None else
-                 "no pair can resolve, whatever its wins") + (f", and its Holm p reaches 0.05 in {POWER * 100:.0f} % of "
+                (f"a pair resolves only when one side wins at least {k} of {n} scenarios (the rest tied, at Holm's "
+                 "strictest step)" if k is not None else "no pair can resolve, whatever its wins") + (f", and its Holm p reaches 0.05 in {POWER * 100:.0f} % of "
                 f"suites like this one (log ratios spread {sd:.2g} from scenario to scenario, the median over the "
                 f"pairs) once its median ratio is x{r_min:.2f}" if r_min else "") + ". A verdict depends on the "
                 "field: adding a controller adds pairs to the correction.")
-    sentence = ("On the generated test suite (" + str(n) + " scenarios nobody tuned for) under realistic sensing "
-                "and actuation, the best controller by the primary index is "
+    sentence = ("On the generated test suite (" + str(n) + " scenarios nobody tuned for) under "
+                + (f"`{cond}`" if cond else "its runs' conditions") + ", the best controller by the primary index is "
                 + " and ".join(f"{x['best']} on the {RS.S_PLANT.get(p, p)}" for p, x in v.items())
                 + f" (tie floor {L.fmt(f)} m; [the verdict](results/README.md#verdict)).")
     ideal_lines = []
@@ -285,14 +296,14 @@ def section(real_runs, ideal_runs, fig_rel):
     head += ideal_lines + ["", f"![Scorecard of the verdict: primary index relative to the best, per generated "
                                 f"scenario and plant]({fig_rel}/scorecard-realistic.png)", ""]
     body = ["## The verdict's suite, controller by controller", "",
-            f"The generated suite under {cond}: every controller's median and worst scenario, its failures by "
+            f"The generated suite under {cond or 'these conditions'}: every controller's median and worst scenario, its failures by "
             "reason and how much of the time after 5 s a wheel was at its torque limit.", ""]
     body += controller_table(sums, v)
     body += ["### Each controller against the best", ""] + RS.tests_table(v)
     body += ["### Every pair", ""] + RS.pairs_table(v)
     if ideal_runs:
         body += ["### The same suite in the ideal world", "",
-                 f"Under {ci} with the first protocol's gains (`configs/tuning/benchmark.yaml`).", ""]
+                 f"Under {ci or 'these conditions'} with the first protocol's gains (`configs/tuning/benchmark.yaml`).", ""]
         body += controller_table(si, vi)
     return head, body, sentence, (by, f)
 

@@ -17,7 +17,10 @@ runs=results/runs/paper
 # the gains tuned under them, and the same suite in the ideal world with the first protocol's gains; run
 # once the realistic tuning has every controller (configs/TUNING.md), until then the report says what waits
 verdict_args=()
-if pending="$(/usr/bin/python3 tools/tune.py --wmr "$wmr" --realistic-pending)"; then
+rc=0
+pending="$(/usr/bin/python3 tools/tune.py --wmr "$wmr" --realistic-pending)" || rc=$?
+[ "$rc" -eq 0 ] || [ "$rc" -eq 3 ] || exit "$rc"  # 3: controllers pending; anything else an error
+if [ "$rc" -eq 0 ]; then
   "$wmr" compare configs/suites/generated/*.yaml --overlay configs/tuning/realistic/benchmark.yaml \
     --overlay configs/conditions/realistic.yaml --plants analytic,mujoco --out results/runs/generated-realistic \
     --force > /dev/null || [ $? -eq 1 ]  # a failed run is a result

@@ -191,8 +191,12 @@ class EvaluationLog:
             if j["search"] == self.search:
                 self.done[json.dumps(j["gains"], sort_keys=True)] = (j["value"], j["failed"])
 
+    hits = 0
+
     def get(self, gains):
-        return self.done.get(json.dumps(gains, sort_keys=True))
+        v = self.done.get(json.dumps(gains, sort_keys=True))
+        self.hits += v is not None
+        return v
 
     def put(self, gains, value, failed):
         line = json.dumps({"search": self.search, "gains": gains, "value": value, "failed": bool(failed)})
@@ -203,14 +207,15 @@ class EvaluationLog:
             os.close(fd)
 
 
-def read_evaluations(path):
-    """The whole lines of an evaluations file (a torn last line cut off); a malformed line ends
-    the tuning naming its file and line (exit 2)."""
+def read_evaluations(path, trim=False):
+    """The whole lines of an evaluations file (a torn last line left out, and with trim cut off:
+    only the parent, before its workers append); a malformed line ends the tuning naming its file
+    and line (exit 2)."""
     if not path or not os.path.lexists(path):
         return []
     data = _journal_bytes(path)
     cut = data.rfind(b"\n") + 1
-    if cut < len(data):
+    if trim and cut < len(data):
         os.truncate(path, cut)  # a line torn by a stop: that evaluation runs again
     out = []
     for n, line in enumerate(data[:cut].decode("utf-8", errors="replace").splitlines(), 1):
@@ -232,7 +237,7 @@ def drop_evaluations(path, finished_keys):
     if not path or not os.path.lexists(path):
         return
     gone = {hashlib.sha256(k.encode()).hexdigest()[:16] for k in finished_keys}
-    rows = read_evaluations(path)
+    rows = read_evaluations(path, trim=True)
     keep = [j for j in rows if j["search"] not in gone]
     if len(keep) < len(rows):
         O.write_text(path, "".join(json.dumps(j) + "\n" for j in keep))
@@ -255,6 +260,14 @@ def run_study(task):
     # coordinate polish
     procedure = S.PROCEDURE if task.get("conditions") else 1
     out = S.tune(obj, task["g0"], task["seed"], procedure)
+    if obj.log and obj.log.hits:  # values of an earlier session: its best must score so on this build
+        if task_objective(task)(out["gains"]) != out["best"]:
+            print(f"tune: {task['controller']}: the logged evaluations are not this build's: searching afresh",
+                  flush=True)
+            obj = task_objective(task)
+            out = S.tune(obj, task["g0"], task["seed"], procedure)
+        else:
+            out["resumed_evaluations"] = obj.log.hits  # cpu_s counts this session's alone
     out.update(cell=task["cell"], controller=task["controller"], seed=task["seed"], keys=len(task["g0"]),
                budget=S.budget(len(task["g0"]), procedure), cpu_s=time.process_time() - t0, failed_evaluations=obj.failed)
     return out
@@ -289,6 +302,8 @@ def task_key(fn, task):
     key = [fn.__name__, task, overlay, suite, S.budget(1, 1), S.optuna.__version__, S.scipy.__version__]
     if task.get("conditions"):  # the second protocol's: what the conditions set, the search's version
         key += [conditions_key(task["conditions"]), S.PROCEDURE, S.budget(1)]
+    if fn is run_check:  # a check of other steps or samples is another check
+        key += [list(S.CHECK_STEPS), S.CHECK_SAMPLES, S.CHECK_FACTOR]
     return json.dumps(key, sort_keys=True)
 
 
@@ -344,7 +359,7 @@ def set_aside_torn(path, data):
     return data[:cut]
 
 
-def read_journal(path):
+def read_journal(path, owner=True):
     """{key: (result, line number)} of the journal's lines; a malformed line ends the tuning with
     its file and line (exit 2): it is not taken, and not silently dropped."""
     done = {}
@@ -363,7 +378,8 @@ def read_journal(path):
             O.fail("tune", f"{path}:{n}: not a journal entry (an object with a \"key\" string and a \"result\" "
                            "object or number): remove it, or the journal")
         done[j["key"]] = (j["result"], n)
-    set_aside_torn(path, data)
+    if owner:  # another array task's journal: its torn last line is its own to set aside
+        set_aside_torn(path, data)
     return done
 
 
@@ -416,8 +432,9 @@ def read_journals(journal):
     """{key: (result, where)} over the journal and the array tasks' journals (the first entry of
     a key kept: a search is deterministic, a second is the same result)."""
     done = {}
+    own = f"{journal}.task-{SHARD[0][0]}" if journal and SHARD[0] else journal
     for path in (task_journals(journal) if journal else []):
-        for k, (r, n) in read_journal(path).items():
+        for k, (r, n) in read_journal(path, owner=(path == own or not SHARD[0])).items():
             done.setdefault(k, (r, f"{path}:{n}"))
     return done
 
@@ -456,6 +473,9 @@ def pool_map(fn, tasks, jobs, label, journal=None):
             out[i] = fut.result()
             if journal:
                 append_journal(journal, keys[i], out[i])
+                if fn is run_study:  # its evaluations are done with; a line another worker appends
+                    # meanwhile may be lost to the rewrite, and is then only evaluated again
+                    drop_evaluations(journal + ".evaluations", [keys[i]])
             t = tasks[i]
             print(f"tune: {label} {n}/{len(todo)}: {t.get('cell', '')} {t['controller']}"
                   + (f" seed {t['seed']}" if "seed" in t else "")
@@ -651,13 +671,14 @@ def tuned_in(path):
     return {r["controller"] for r in json.loads(read_text(path))["studies"]} if os.path.exists(path) else set()
 
 
-def check_tasks(lst):
-    """Every committed gain set of a tuned controller (one with code defaults has nothing to
-    check); the realistic tuning's benchmark entries under its conditions and noise seeds."""
-    ideal = tuned_in(RECORD)
+def check_tasks(lst, ideal=None, realistic=True):
+    """Every committed gain set of a tuned controller (`ideal`, default: those record.json tuned;
+    one with code defaults has nothing to check); with `realistic`, the realistic tuning's
+    benchmark entries under its conditions and noise seeds."""
+    ideal = tuned_in(RECORD) if ideal is None else set(ideal)
     tasks = [{"cell": name, "overlay": path, "controller": c, "keys": list(keys)}
              for name, path, sp in committed_sets(lst) if os.path.exists(path) for c, keys in sp.items() if c in ideal]
-    if os.path.exists(REALISTIC_RECORD) and os.path.exists(REALISTIC_BENCHMARK):
+    if realistic and os.path.exists(REALISTIC_RECORD) and os.path.exists(REALISTIC_BENCHMARK):
         proc = json.loads(read_text(REALISTIC_RECORD))["procedure"]
         sp = space(lst)
         for c in sp:
@@ -670,21 +691,23 @@ def check_tasks(lst):
 CHECK_FLOOR = report_lib.TIE_ABS["m"]  # the index's tie floor: below it two errors are both zero in practice
 
 
-def resolved_improvement(objective, best):
+def resolved_improvement(objective, best, floor=None):
     """The relative improvement with both values floored at CHECK_FLOOR, as the report's ratios: a
     gain below the index's resolution is no improvement the benchmark can see."""
-    a, b = max(objective, CHECK_FLOOR), max(best, CHECK_FLOOR)
+    floor = CHECK_FLOOR if floor is None else floor
+    a, b = max(objective, floor), max(best, floor)
     return (a - b) / a
 
 
-def check_summary(results):
+def check_summary(results, floor=None):
     """The check's rows and, per controller, the largest improvement over the committed sets (the
     target applies to it, unfloored: a check that floors cannot see an objective below its floor);
     with both values floored at the tie floor beside it."""
     rows = [{k: r.get(k, "-") for k in ("cell", "controller", "objective", "best_sample", "improvement", "found_by")}
             for r in results]
+    floor = CHECK_FLOOR if floor is None else floor
     for r in rows:
-        r["resolved_improvement"] = resolved_improvement(r["objective"], r["best_sample"])
+        r["resolved_improvement"] = resolved_improvement(r["objective"], r["best_sample"], floor)
     def largest_by(key):
         out = {}
         for r in rows:
@@ -693,7 +716,7 @@ def check_summary(results):
         return out
     largest, floored = largest_by("improvement"), largest_by("resolved_improvement")
     return {"samples": S.CHECK_SAMPLES, "factor": S.CHECK_FACTOR, "steps": list(S.CHECK_STEPS),
-            "target": CHECK_TARGET, "floor": CHECK_FLOOR, "rows": rows, "largest": largest,
+            "target": CHECK_TARGET, "floor": floor, "rows": rows, "largest": largest,
             "largest_floored": floored, "converged": all(v["improvement"] <= CHECK_TARGET for v in largest.values())}
 
 
@@ -1006,7 +1029,8 @@ def tune_all(a, lst, seeds):
             if old_file not in texts:
                 os.remove(old_file)
     write_files(texts)
-    checks = pool_map(run_check, check_tasks(lst), a.jobs, "check", a.journal)
+    checks = pool_map(run_check, check_tasks(lst, {r["controller"] for r in studies}, realistic=False), a.jobs,
+                      "check", a.journal)
     check = check_summary(checks)
     evaluations = sum(r["evaluations"] for r in studies) + sum(r.get("evaluations", S.CHECK_SAMPLES + 1) for r in checks)
     # CPU: the workers' own, per search and check (a resumed tuning counts what its journal kept)
@@ -1043,7 +1067,13 @@ def check_only(a, lst):
     ideal = check_summary([r for r in results if r["cell"] != "realistic"])
     real = [r for r in results if r["cell"] == "realistic"]
     print_check(ideal)
-    real_check = check_summary(real) if real else None
+    real_check = None
+    if real:  # floored at the tie floor its conditions declare
+        import yaml
+        proc = json.loads(read_text(REALISTIC_RECORD))["procedure"]
+        with open(os.path.join(ROOT, proc["conditions"])) as f:
+            tie = (yaml.safe_load(f) or {}).get("metrics", {}).get("tie_floor", CHECK_FLOOR)
+        real_check = check_summary(real, tie)
     if real_check:
         print("tune --check: the realistic tuning (configs/tuning/realistic/):")
         print_check(real_check)
@@ -1097,7 +1127,8 @@ def tune_only(a, lst, seeds):
         runs_per = len(SUITE) * (len(noise) if noise else 1)
         rec = {"procedure": {"controllers": only, "seeds": seeds, "conditions": cond, "noise_seeds": noise,
                              "suite": [os.path.basename(f) for f in SUITE], "budget_scale": a.scale,
-                             "budget": {c: S.budget(len(space(lst)[c])) for c in only},
+                             "budget": {c: S.budget(len(space(lst)[c]), S.PROCEDURE if cond else 1) for c in only},
+                             "procedure": S.PROCEDURE if cond else 1,
                              "optuna": optuna_version(), "scipy": scipy_version()},
                "studies": studies,
                "cost": {"evaluations": evaluations, "runs": evaluations * runs_per,
@@ -1119,6 +1150,32 @@ def preflight():
             O.fail("tune", str(e))
 
 
+def check_protocol_args(ap, a):
+    """The second protocol's and the array tasks' options, before anything runs."""
+    if (a.conditions or a.record) and not a.controllers:
+        ap.error("--conditions and --record go with --controllers")
+    if not re.fullmatch(r"\d*", os.environ.get("TUNE_THREADS", "")):
+        ap.error(f"TUNE_THREADS={os.environ['TUNE_THREADS']!r}: a whole number of threads an evaluation runs on")
+    if a.task:
+        m = re.fullmatch(r"(\d+)/(\d+)", a.task)
+        if not m or not int(m.group(2)) > int(m.group(1)):
+            ap.error("--task takes K/N with 0 <= K < N, e.g. 3/8")
+        if not (a.controllers and a.journal):
+            ap.error("--task needs --controllers and --journal (the journal is where the tasks meet)")
+        SHARD[0] = (int(m.group(1)), int(m.group(2)))
+    if a.conditions:
+        if not re.fullmatch(r"\d+(,\d+)*", a.noise_seeds or "") or len({int(n) for n in a.noise_seeds.split(",")}) != \
+                len(a.noise_seeds.split(",")):
+            ap.error("--noise-seeds takes distinct integers, e.g. 1,2")
+        try:
+            wmr_module().load_scenario(SUITE[0], overlays=[a.conditions])
+        except wmr_module().ConfigError as e:
+            O.fail("tune", str(e))
+        if os.path.relpath(os.path.abspath(a.conditions), ROOT).startswith(".."):
+            O.fail("tune", f"--conditions {a.conditions}: a condition set of this repository (configs/conditions/), "
+                           "so the journal names it the same on every machine")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     wmr_list.add_argument(ap)
@@ -1132,7 +1189,7 @@ def main():
     ap.add_argument("--record", help="with --controllers: write the searches and their cost as JSON to this file")
     ap.add_argument("--realistic-pending", action="store_true",
                     help="print the controllers the realistic tuning (configs/tuning/realistic/) has not tuned yet, "
-                         "exit 1 if any (tools/run.sh asks before the second protocol's verdict)")
+                         "exit 3 if any (tools/run.sh asks before the second protocol's verdict)")
     ap.add_argument("--out", help="with --controllers: the overlay file to write (an existing file needs --force)")
     O.add_force(ap)
     ap.add_argument("--show", action="store_true", help="print the plan derived from `wmr list`, run nothing")
@@ -1161,32 +1218,13 @@ def main():
         done = tuned_in(REALISTIC_RECORD) if os.path.exists(REALISTIC_BENCHMARK) else set()
         pending = [c for c in space(lst) if c not in done]
         print(",".join(pending))
-        return 1 if pending else 0
+        return 3 if pending else 0
     preflight()
     if a.check:
         return check_only(a, lst)
     if a.from_record:
         return from_record(a, lst)
-    if (a.conditions or a.record) and not a.controllers:
-        ap.error("--conditions and --record go with --controllers")
-    if a.task:
-        m = re.fullmatch(r"(\d+)/(\d+)", a.task)
-        if not m or not int(m.group(2)) > int(m.group(1)):
-            ap.error("--task takes K/N with 0 <= K < N, e.g. 3/8")
-        if not (a.controllers and a.journal):
-            ap.error("--task needs --controllers and --journal (the journal is where the tasks meet)")
-        SHARD[0] = (int(m.group(1)), int(m.group(2)))
-    if a.conditions:
-        if not re.fullmatch(r"\d+(,\d+)*", a.noise_seeds or "") or len(set(a.noise_seeds.split(","))) != \
-                len(a.noise_seeds.split(",")):
-            ap.error("--noise-seeds takes distinct integers, e.g. 1,2")
-        try:
-            wmr_module().load_scenario(SUITE[0], overlays=[a.conditions])
-        except wmr_module().ConfigError as e:
-            O.fail("tune", str(e))
-        if os.path.relpath(os.path.abspath(a.conditions), ROOT).startswith(".."):
-            O.fail("tune", f"--conditions {a.conditions}: a condition set of this repository (configs/conditions/), "
-                           "so the journal names it the same on every machine")
+    check_protocol_args(ap, a)
     if a.controllers:
         if not a.out:
             ap.error("--controllers needs --out FILE")

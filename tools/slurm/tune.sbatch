@@ -18,8 +18,10 @@
 #
 # Limits: a search of the first protocol costs 100 to 600 s of one CPU, of the second (realistic
 # conditions, two noise seeds) twice that, and mpc's about a hundred times more (configs/TUNING.md
-# gives each); 8 hours holds any one search but mpc's, which resumes from its evaluations when
-# the task is resubmitted. A task's process takes about 120 MB plus 110 MB per worker.
+# gives each); 8 hours holds any one search but mpc's: its task ends at the limit, the finishing
+# job (afterok) does not start, and `TUNE_TASKS=N sbatch --array=K tools/slurm/tune.sbatch ...`
+# resubmits that task alone, resuming from its evaluations, before the finishing job is submitted
+# again. A task's process takes about 120 MB plus 110 MB per worker.
 #SBATCH --job-name=wmr-tune
 #SBATCH --output=slurm-%x-%A_%a.out
 #SBATCH --time=08:00:00
@@ -31,9 +33,11 @@ if [ "${1:-}" = "--finish" ]; then
   exec /usr/bin/python3 tools/tune.py --wmr "$wmr" --jobs "${SLURM_CPUS_PER_TASK:-1}" "$@"
 fi
 : "${SLURM_ARRAY_TASK_ID:?run as a job array: sbatch --array=0-N-1 (or --finish after it)}"
-n="${SLURM_ARRAY_TASK_COUNT:?}"
-if [ "${SLURM_ARRAY_TASK_MIN:-0}" != 0 ] || [ "${SLURM_ARRAY_TASK_MAX:-}" != $((n - 1)) ]; then
-  echo "tune.sbatch: the array must be 0-$((n - 1)) (got ${SLURM_ARRAY_TASK_MIN:-?}-${SLURM_ARRAY_TASK_MAX:-?})" >&2
+# TUNE_TASKS=N: a task of an N-task tuning resubmitted alone (sbatch --array=K), e.g. after its
+# time limit; it resumes where it stopped
+n="${TUNE_TASKS:-${SLURM_ARRAY_TASK_COUNT:?}}"
+if [ -z "${TUNE_TASKS:-}" ] && { [ "${SLURM_ARRAY_TASK_MIN:-0}" != 0 ] || [ "${SLURM_ARRAY_TASK_MAX:-}" != $((n - 1)) ]; }; then
+  echo "tune.sbatch: the array must be 0-$((n - 1)) (got ${SLURM_ARRAY_TASK_MIN:-?}-${SLURM_ARRAY_TASK_MAX:-?}); a task resubmitted alone needs TUNE_TASKS=N" >&2
   exit 2
 fi
 exec /usr/bin/python3 tools/tune.py --wmr "$wmr" --jobs "${SLURM_CPUS_PER_TASK:-1}" --task "$SLURM_ARRAY_TASK_ID/$n" "$@"
