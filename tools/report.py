@@ -217,7 +217,9 @@ def sweep_section(man, base_scn, lines, fig_rel):
     # the failure classes that occur anywhere in the sweep (at least one column)
     shown = [c for c in L.FAILURE_CLASSES if any(summ[k]["classes"][c] for k in summ)] or ["divergence"]
     out = [f"## Robustness: a Monte Carlo sweep (`{man['sweep']}`)", "",
-           f"Base `{man['base']}`, {man['draws']} draws (seed {man['seed']}), controllers "
+           f"Base `{man['base']}`" + (f" with the overlays {', '.join(f'`{p}`' for p in man['overlays'])} (their gains)"
+                                      if man.get("overlays") else " with its own gains") +
+           f", {man['draws']} draws (seed {man['seed']}), controllers "
            f"{', '.join(man['controllers'])}, plants {', '.join(man['plants'])}, fixed sets {man['sets'] or 'none'}; "
            f"drawn (sweep.json): {describe_vary(man['vary'])}. " + L.switching_note([(c, base_scn) for c in man["controllers"]],
                                                                    "the sweep's resolved base scenario, its hash checked against sweep.json")
@@ -362,7 +364,9 @@ def sweep_base(wmr, man):
     base = man["base"]
     if not os.path.isabs(base) and not os.path.exists(base):
         base = os.path.join(ROOT, base)  # sweep.json's base is relative to where the sweep ran
-    cmd = [wmr, "validate", base, "--print"] + [a for s in man["sets"] for a in ("--set", s)]
+    overlays = [p if os.path.isabs(p) or os.path.exists(p) else os.path.join(ROOT, p) for p in man.get("overlays", [])]
+    cmd = [wmr, "validate", base, "--print"] + [a for s in man["sets"] for a in ("--set", s)] + \
+        [a for p in overlays for a in ("--overlay", p)]
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0:
         sys.exit(f"report: {' '.join(cmd)} failed:\n{res.stderr}")

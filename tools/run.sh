@@ -65,7 +65,9 @@ read -r -a sign_sets <<< "$(/usr/bin/python3 tools/wmr_list.py --wmr "$wmr" --se
 "$wmr" compare configs/examples/robots/*.yaml --plants analytic,mujoco --out results/runs/robots --force > /dev/null \
   || [ $? -eq 1 ]
 # a sweep's failed runs are results too (exit 1, counted in the report)
-"$wmr" sweep configs/sweeps/paper-robustness.yaml --out results/runs/sweep-paper-robustness || [ $? -eq 1 ]
+# with the first protocol's benchmark gains, the verdict's (not the base scenario's own)
+"$wmr" sweep configs/sweeps/paper-robustness.yaml --overlay configs/tuning/benchmark.yaml \
+  --out results/runs/sweep-paper-robustness || [ $? -eq 1 ]
 # sensor noise x actuation delay x sign/tanh, every controller, and the observer fed the applied
 # torque under delay (the report's "noise and delay")
 for nd in noise-delay noise-delay-extended noise-delay-observer; do

@@ -77,7 +77,7 @@ SweepOutcome RunSweep(const SweepOptions& o) {
     return out;
   }
 
-  const json manifest = Manifest(spec, base_resolved, base_values, models.Identities(), o.shard, o.shards);
+  const json manifest = Manifest(spec, base_resolved, base_values, models.Identities(), o.shard, o.shards, o.overlays);
   const DirLock lock = OpenSweepDir(dir, out.out, manifest);
 
   const fs::path results = dir / "results.jsonl";

@@ -95,12 +95,15 @@ std::size_t IndexIn(const json& list, const json& name) {
 }
 
 json Manifest(const SweepSpec& spec, const std::string& base_resolved, const BaseValues& base,
-              const std::vector<std::string>& models, int shard, int shards) {
-  return {{"sweep", spec.name},         {"seed", spec.seed},       {"draws", spec.draws},
-          {"base", spec.base},          {"base_scenario_fnv1a64", Fnv1a64().Add(base_resolved).Hex()},
-          {"sets", spec.sets},          {"vary", VaryJson(spec.vary, base)},
-          {"models_fnv1a64", models},
-          {"controllers", spec.controllers}, {"plants", spec.plants}, {"shard", shard}, {"shards", shards}};
+              const std::vector<std::string>& models, int shard, int shards,
+              const std::vector<std::string>& overlays) {
+  json m = {{"sweep", spec.name},         {"seed", spec.seed},       {"draws", spec.draws},
+            {"base", spec.base},          {"base_scenario_fnv1a64", Fnv1a64().Add(base_resolved).Hex()},
+            {"sets", spec.sets},          {"vary", VaryJson(spec.vary, base)},
+            {"models_fnv1a64", models},
+            {"controllers", spec.controllers}, {"plants", spec.plants}, {"shard", shard}, {"shards", shards}};
+  if (!overlays.empty()) m["overlays"] = overlays;
+  return m;
 }
 
 ManifestSweep SweepOfManifest(const json& m, const std::string& where) {

@@ -22,8 +22,11 @@ std::size_t IndexIn(const json& list, const json& name);
 
 // Everything that decides a sweep's lines: resume and merge refuse a directory whose sweep.json
 // differs in any of it. `models`: ModelIdentity of each model file the sweep's MuJoCo runs read.
+// overlays: the --overlay files the base was read with, recorded when there are any (so the
+// report resolves the same base; a sweep without them keeps the manifest it always had)
 json Manifest(const SweepSpec& spec, const std::string& base_resolved, const BaseValues& base,
-              const std::vector<std::string>& models, int shard, int shards);
+              const std::vector<std::string>& models, int shard, int shards,
+              const std::vector<std::string>& overlays = {});
 
 // The sweep a manifest describes, as far as its lines go (draws, seed, sets, vary, lists).
 struct ManifestSweep {
