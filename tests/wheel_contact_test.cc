@@ -144,5 +144,21 @@ TEST_F(WheelContact, TheRunCarriesThePlantsReason) {
   EXPECT_STREQ(FailureReasonName(r.reason), "wheel_slip");
 }
 
+// A nose-dive is not a flight. Kanayama's first-protocol gains on waypoints-loop drive both wheels
+// backwards at full torque while they slide; the chassis, pitched back 13 degrees, swings down
+// at 4.8 rad/s, lands on its caster and rocks the driven wheels 2 mm off the floor for 0.1 s.
+// The caster is on the floor throughout: that is a tip-over, named so, never "left the floor".
+TEST_F(WheelContact, RockingOntoTheCasterIsATipOverNotAFlight) {
+  const Scenario s = LoadScenarioFile(SourcePath("configs/suites/test/waypoints-loop.yaml"),
+                                      {"plant.type=mujoco", "controller=kanayama", "time.duration=1.5"},
+                                      {SourcePath("configs/tuning/benchmark.yaml")});
+  wmr::MujocoPlant p(s);
+  auto c = MakeController(s);
+  const RunResult r = Simulate(s, p, *c);
+  ASSERT_FALSE(r.complete);
+  EXPECT_EQ(r.reason, FailureReason::kTipOver) << r.failure;
+  EXPECT_NE(r.failure.find("pitched onto its caster"), std::string::npos) << r.failure;
+}
+
 }  // namespace
 }  // namespace wmr

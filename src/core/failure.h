@@ -10,8 +10,8 @@ namespace wmr {
 enum class FailureReason {
   kNone,        // complete
   kWheelSlip,   // a driven wheel slipped faster than limits.max_wheel_slip for limits.wheel_slip_time
-  kTipOver,     // the chassis tilted beyond limits.max_tilt (rolled or pitched over)
-  kAirborne,    // no driven wheel touched the floor for kMaxAirborne while the chassis was level
+  kTipOver,     // the chassis tilted beyond limits.max_tilt (rolled or pitched over), or rocked onto its caster
+  kAirborne,    // no part of the robot touched the floor for kMaxAirborne (on its caster: kTipOver)
   kDivergence,  // a non-finite state, or a speed or yaw rate beyond limits.max_speed
   kLostTrack,   // the position error beyond limits.max_position_error, or lost_track_error after 5 s
   kEngine,      // the physics engine's warning or error (MuJoCo)

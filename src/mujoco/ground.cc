@@ -85,4 +85,13 @@ bool WheelOnGround(const mjModel* m, const mjData* d, const RobotBodies& r) {
   return false;
 }
 
+bool OtherPartOnGround(const mjModel* m, const mjData* d, const RobotBodies& r) {
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    for (const auto& [part, other] : {std::pair{c.geom1, c.geom2}, std::pair{c.geom2, c.geom1}})
+      if (OfRobot(m, part, r) && !IsWheel(m, part, r) && !OfRobot(m, other, r)) return true;
+  }
+  return false;
+}
+
 }  // namespace wmr

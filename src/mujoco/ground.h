@@ -37,4 +37,7 @@ int GroundedWheel(const mjModel_* m, const mjContact_& c, const RobotBodies& rob
 // True if a contact of the last step joins a driven wheel to a geom outside the robot.
 bool WheelOnGround(const mjModel_* m, const mjData_* d, const RobotBodies& robot);
 
+// True if one joins another part of the robot (its caster, its chassis) to a geom outside it.
+bool OtherPartOnGround(const mjModel_* m, const mjData_* d, const RobotBodies& robot);
+
 }  // namespace wmr

@@ -722,7 +722,8 @@ std::array<double, 2> MujocoPlant::LongitudinalSlip() const {
 }
 
 // t: the time at the start of the step just taken. A tilted robot has tipped over, whether or
-// not its wheels still touch; a level one without a driven wheel on the floor has lifted off.
+// not its wheels still touch; one without a driven wheel on the floor has pitched onto its caster
+// (tip_over) while another part touches, else lifted off.
 bool MujocoPlant::CheckContact(double t) {
   const double now = d_->time;
   if (const double tilt = Tilt(); tilt > max_tilt_) {
@@ -736,9 +737,17 @@ bool MujocoPlant::CheckContact(double t) {
   } else if (airborne_from_ < 0) {
     airborne_from_ = t;
   } else if (now - airborne_from_ > kMaxAirborne) {
-    Fail(FailureReason::kAirborne, "the robot left the floor: no driven wheel touched it from t = " +
-                                       Num(airborne_from_) + " s to t = " + Num(now) + " s, the chassis level (tilt " +
-                                       Deg(Tilt()) + " degrees)");
+    // still on its caster (or chassis): it rocked over onto it, the driven wheels lifted (a
+    // nose-dive after a wheelie, at full torque), which is a tip-over, not a flight
+    if (OtherPartOnGround(m_.get(), d_.get(), Robot())) {
+      Fail(FailureReason::kTipOver, "the robot pitched onto its caster: no driven wheel touched the floor from t = " +
+                                        Num(airborne_from_) + " s to t = " + Num(now) + " s, its other parts on it " +
+                                        "(tilt " + Deg(Tilt()) + " degrees)");
+    } else {
+      Fail(FailureReason::kAirborne, "the robot left the floor: no part of it touched the floor from t = " +
+                                         Num(airborne_from_) + " s to t = " + Num(now) + " s (tilt " + Deg(Tilt()) +
+                                         " degrees)");
+    }
     return false;
   }
   if (max_slip_ <= 0) return true;
