@@ -418,6 +418,10 @@ class Sweep(unittest.TestCase):
                          "`b.yaml`: hfsmac fails 4 of 10 draws on analytic; best by the median primary index hfsmac "
                          "on analytic; failed draws: hfsmac 4/10 on analytic.")
         self.assertNotIn("verdict's best", L.sweep_headline(man, L.sweep_summary(lines), {"analytic": "ahftsmc"}))
+        # a sweep run with overlays names theirs as the gains
+        with_ov = dict(man, overlays=["configs/tuning/benchmark.yaml"])
+        self.assertIn("with the gains of `benchmark.yaml`: hfsmac fails",
+                      L.sweep_headline(with_ov, L.sweep_summary(lines), {"analytic": "hfsmac"}))
 
 
     def test_failures_counted_by_their_reason_and_old_lost_ground_contact_as_airborne(self):

@@ -630,8 +630,8 @@ def sweep_headline(man, summary, bests=None):
         top = min(ks, key=lambda k: (summary[k]["indices"]["primary"]["median_all"], order_key(k[0])))
         parts.append(f"{top[0]} on {p}")
         fails += [f"{k[0]} {summary[k]['failed']}/{summary[k]['draws']} on {p}" for k in ks if summary[k]["failed"]]
-    lead = (f"the verdict's best, with the gains of `{os.path.basename(man['base'])}`: {'; '.join(own)}; "
-            if own else "")
+    gains = ", ".join(f"`{os.path.basename(p)}`" for p in man.get("overlays", [])) or f"`{os.path.basename(man['base'])}`"
+    lead = f"the verdict's best, with the gains of {gains}: {'; '.join(own)}; " if own else ""
     return (f"Robustness sweep `{man['sweep']}` ({man['draws']} draws around `{os.path.basename(man['base'])}`): "
             f"{lead}best by the median primary index {', '.join(parts)}; failed draws: {', '.join(fails) or 'none'}.")
 

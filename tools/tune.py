@@ -1150,6 +1150,16 @@ def preflight():
             O.fail("tune", str(e))
 
 
+REALISTIC_JOURNAL = os.path.join(REALISTIC_DIR, "journal.jsonl")
+
+
+def journal_done(lst):
+    """The controllers whose realistic search (REALISTIC_COMMAND's) its journal holds."""
+    tasks = study_tasks(lst, [1], list(space(lst)), "configs/conditions/realistic.yaml", [1, 2])
+    done = read_journals(REALISTIC_JOURNAL) if os.path.exists(REALISTIC_JOURNAL) else {}
+    return {t["controller"] for t in tasks if task_key(run_study, t) in done}
+
+
 def check_protocol_args(ap, a):
     """The second protocol's and the array tasks' options, before anything runs."""
     if (a.conditions or a.record) and not a.controllers:
@@ -1214,8 +1224,8 @@ def main():
     if a.show:
         print(json.dumps(plan(lst), indent=1))
         return 0
-    if a.realistic_pending:
-        done = tuned_in(REALISTIC_RECORD) if os.path.exists(REALISTIC_BENCHMARK) else set()
+    if a.realistic_pending:  # the record once written, else the searches its journal has finished
+        done = tuned_in(REALISTIC_RECORD) if os.path.exists(REALISTIC_BENCHMARK) else journal_done(lst)
         pending = [c for c in space(lst) if c not in done]
         print(",".join(pending))
         return 3 if pending else 0
