@@ -1010,7 +1010,29 @@ def tuning_md(rec, lst):
     L += gains_lines(rec, lst)
     if os.path.exists(REALISTIC_RECORD):
         L += realistic_lines(json.loads(read_text(REALISTIC_RECORD)), lst)
+    elif os.path.exists(REALISTIC_JOURNAL):
+        L += realistic_progress_lines(lst)
     return "\n".join(L)
+
+
+def realistic_progress_lines(lst):
+    """TUNING.md's section on the realistic retune while it runs: its command and the searches its
+    journal holds (the record, and the full section, come when the last one ends)."""
+    tasks = study_tasks(lst, [1], list(space(lst)), "configs/conditions/realistic.yaml", [1, 2])
+    done = read_journals(REALISTIC_JOURNAL)
+    L = ["## The second protocol: the benchmark entries tuned under realistic conditions (in progress)", "",
+         "Every controller's benchmark entry is being tuned again under `configs/conditions/realistic.yaml`, by the",
+         "search above with a coordinate polish at its end (procedure 2), the noise drawn from the same two seeds",
+         "for every evaluation, one tuning seed for all eight:", "", "    " + REALISTIC_COMMAND, "",
+         f"The generated test suite was frozen in commit {SUITE_FROZEN_AT}, before this tuning began; its results are",
+         "not looked at until the tuning is final. The journal (`configs/tuning/realistic/`) resumes it, a search",
+         "stopped part-way too. Finished so far:", "",
+         "| controller | objective, defaults [m] | objective, tuned [m] | evaluations |", "|---|---|---|---|"]
+    for t in tasks:
+        r = done.get(task_key(run_study, t), (None,))[0]
+        L.append(f"| {t['controller']} | " + (f"{r['default']:.5g} | {r['best']:.5g} | {r['evaluations']} |" if r else
+                                             "not yet | | |"))
+    return L + [""]
 
 
 # ---------------------------------------------------------------------------------------------
