@@ -108,6 +108,15 @@ def get(d, dotted, default=KeyError):
 
 # ---------------------------------------------------------------- formatting
 
+def flat_items(d, prefix=""):
+    """(dotted key, value) of every leaf of a nested mapping: a scenario's keys as --set names them."""
+    for k, v in d.items():
+        if isinstance(v, dict):
+            yield from flat_items(v, f"{prefix}{k}.")
+        else:
+            yield f"{prefix}{k}", v
+
+
 def fmt(v, digits=4):
     if v is None:
         return "never"

@@ -52,14 +52,6 @@ def floor(value):
         L.TIE_ABS["m"] = old
 
 
-def _flat(d, prefix=""):
-    for k, v in d.items():
-        if isinstance(v, dict):
-            yield from _flat(v, f"{prefix}{k}.")
-        else:
-            yield f"{prefix}{k}", v
-
-
 def conditions_of(runs):
     """The condition set (configs/conditions/NAME.yaml) every run's resolved scenario matches in
     every key the set gives, or None."""
@@ -67,10 +59,10 @@ def conditions_of(runs):
         if not f.endswith(".yaml"):
             continue
         with open(os.path.join(CONDITIONS, f)) as fh:
-            want = dict(_flat(yaml.safe_load(fh) or {}))
+            want = dict(L.flat_items(yaml.safe_load(fh) or {}))
         ok = True
         for r in runs.values():
-            have = dict(_flat(r["scn"] or {}))
+            have = dict(L.flat_items(r["scn"] or {}))
             if any(k not in have or not _same(have[k], v) for k, v in want.items()):
                 ok = False
                 break

@@ -315,15 +315,9 @@ def conditions_key(rel):
     comments and the report's tie floor can change without invalidating a journal."""
     import yaml
 
-    def flat(d, prefix=""):
-        for k, v in d.items():
-            if isinstance(v, dict):
-                yield from flat(v, f"{prefix}{k}.")
-            else:
-                yield f"{prefix}{k}", v
     with open(os.path.join(ROOT, rel)) as f:
         values = yaml.safe_load(f) or {}
-    return sorted([k, repr(v)] for k, v in flat(values) if k not in REPORT_ONLY)
+    return sorted([k, repr(v)] for k, v in report_lib.flat_items(values) if k not in REPORT_ONLY)
 
 
 def _journal_bytes(path):
