@@ -68,6 +68,26 @@ class EvaluationLogResume(unittest.TestCase):
             os.environ.pop("TUNE_BUDGET_SCALE", None)
 
 
+class WorkerProcesses(unittest.TestCase):
+    def test_an_evaluation_on_worker_processes_equals_the_one_in_process(self):
+        # TUNE_PROCESSES: the runs of one evaluation loaded and run in other processes (mpc's
+        # solver locks a process); the mean must be the same to the bit, gains applied the same
+        os.environ.setdefault("WMR_PYTHON", os.path.join(os.path.dirname(os.path.abspath(CLI)), "python"))
+        suite = sorted(glob.glob(os.path.join(ROOT, "configs", "suites", "tuning", "*.yaml")))[:2]
+        cond = [os.path.join(ROOT, "configs", "conditions", "realistic.yaml")]
+        gains = {"lookahead": 0.4}
+        values = []
+        for n in ("1", "2"):
+            os.environ["TUNE_PROCESSES"] = n
+            try:
+                obj = T.SuiteObjective("pid", {"time.duration": 7}, overlays=cond, suite=suite, noise_seeds=[1, 2])
+                values.append((obj({}), obj(gains)))
+            finally:
+                os.environ.pop("TUNE_PROCESSES")
+        self.assertEqual(values[0], values[1])
+        self.assertNotEqual(values[0][0], values[0][1])  # the gain reached the runs
+
+
 class CoordinatePolish(unittest.TestCase):
     def test_after_it_no_single_step_of_the_check_improves(self):
         f = S.Counted(bowl({"a": 2.0, "b": 0.5, "c": 3.0}))

@@ -11,7 +11,9 @@ each controller's published observer use) with every seed of --seeds, the best c
 Writes configs/tuning/ (cells/, benchmark.yaml, seeds/, record.json), the factorial scenario files
 (configs/factorial/), the tuned-gains blocks of configs/paper/*.yaml (the as-published cells) and
 configs/TUNING.md. Deterministic: the same seeds give the same gains. Runs in process through the
-Python module (build/python), one worker process per job.
+Python module (build/python), one worker process per job. Within a search, the runs of one
+evaluation go on TUNE_THREADS threads or on TUNE_PROCESSES worker processes (the same values; mpc
+needs processes, its Ipopt solves take one lock a process).
 
     /usr/bin/python3 tools/tune.py [--jobs 2] [--seeds 1,2,3]       # the whole tuning
     /usr/bin/python3 tools/tune.py --check                          # 100 local samples per committed gain set
@@ -19,6 +21,7 @@ Python module (build/python), one worker process per job.
     /usr/bin/python3 tools/tune.py --show                           # the plan from `wmr list`, nothing run
 """
 import argparse
+import atexit
 import concurrent.futures
 import glob
 import hashlib
@@ -150,13 +153,15 @@ class SuiteObjective:
         self.controller, self.failed, self.log = controller, 0, log  # failed: evaluations with a failed run
         base = [wmr.load_scenario(f, sets=sets, overlays=list(overlays)) for f in (suite or SUITE)]
         self.base = [s.with_sets({"sensors.seed": str(n)}) for s in base for n in noise_seeds] if noise_seeds else base
-        # runs of one evaluation on threads (the module releases the GIL): the same mean, sooner
+        # what a worker process loads the same runs from: (file, sets, overlays, noise seed or None)
+        self.specs = [(f, sets, list(overlays), n) for f in (suite or SUITE) for n in (noise_seeds or [None])]
+        # runs of one evaluation on threads (the module releases the GIL) or on worker processes
+        # (mpc's Ipopt solves take one lock a process: threads would wait): the same mean, sooner
         self.threads = max(1, int(os.environ.get("TUNE_THREADS", "1") or 1))
+        self.processes = max(1, int(os.environ.get("TUNE_PROCESSES", "1") or 1))
 
     def score(self, s):
-        r = wmr_module().run(s, plant="analytic", controller=self.controller)
-        v = r.metrics["primary"]["value"]
-        return v if r.complete and v is not None else FAILED
+        return _score(s, self.controller)
 
     def __call__(self, gains):
         done = self.log.get(gains) if self.log else None
@@ -165,7 +170,10 @@ class SuiteObjective:
             return done[0]
         sets = {f"controllers.{self.controller}.{k}": yaml_value(v) for k, v in gains.items()}
         runs = [s.with_sets(sets) if sets else s for s in self.base]
-        if self.threads > 1 and len(runs) > 1:
+        if self.processes > 1 and len(runs) > 1:
+            pool = _run_pool(self.processes)
+            scores = list(pool.map(_score_spec, self.specs, [self.controller] * len(runs), [sets] * len(runs)))
+        elif self.threads > 1 and len(runs) > 1:
             with concurrent.futures.ThreadPoolExecutor(self.threads) as ex:
                 scores = list(ex.map(self.score, runs))
         else:
@@ -176,6 +184,35 @@ class SuiteObjective:
         if self.log:
             self.log.put(gains, v, failed)
         return v
+
+
+_POOL = None
+_LOADED = {}
+
+
+def _run_pool(n):
+    """One pool of n worker processes for the whole search (a worker loads the module once)."""
+    global _POOL
+    if _POOL is None:
+        _POOL = concurrent.futures.ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"))
+        atexit.register(_POOL.shutdown)
+    return _POOL
+
+
+def _score_spec(spec, controller, gain_sets):
+    """A worker process's run: the scenario loaded as SuiteObjective loads it, then scored alike."""
+    f, sets, overlays, seed = spec
+    key = json.dumps([f, sets, overlays, seed], sort_keys=True)
+    if key not in _LOADED:
+        s = wmr_module().load_scenario(f, sets=sets, overlays=overlays)
+        _LOADED[key] = s.with_sets({"sensors.seed": str(seed)}) if seed is not None else s
+    return _score(_LOADED[key].with_sets(gain_sets) if gain_sets else _LOADED[key], controller)
+
+
+def _score(s, controller):
+    r = wmr_module().run(s, plant="analytic", controller=controller)
+    v = r.metrics["primary"]["value"]
+    return v if r.complete and v is not None else FAILED
 
 
 class EvaluationLog:
@@ -1180,8 +1217,9 @@ def check_protocol_args(ap, a):
     """The second protocol's and the array tasks' options, before anything runs."""
     if (a.conditions or a.record) and not a.controllers:
         ap.error("--conditions and --record go with --controllers")
-    if not re.fullmatch(r"\d*", os.environ.get("TUNE_THREADS", "")):
-        ap.error(f"TUNE_THREADS={os.environ['TUNE_THREADS']!r}: a whole number of threads an evaluation runs on")
+    for var, what in (("TUNE_THREADS", "threads"), ("TUNE_PROCESSES", "worker processes")):
+        if not re.fullmatch(r"\d*", os.environ.get(var, "")):
+            ap.error(f"{var}={os.environ[var]!r}: a whole number of {what} an evaluation runs on")
     if a.task:
         m = re.fullmatch(r"(\d+)/(\d+)", a.task)
         if not m or not int(m.group(2)) > int(m.group(1)):
