@@ -7,7 +7,7 @@ src="$(cd "$1" && pwd)"
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
 fail=0; n=0
 ok() { n=$((n + 1)); if ! eval "$2"; then echo "FAIL $1"; fail=$((fail + 1)); fi; }
-test_only=(libgtest-dev googletest libbenchmark-dev python3-pytest xvfb clang valgrind parallel slurm-wlm munge)
+test_only=(libgtest-dev googletest libbenchmark-dev python3-pytest xvfb clang valgrind parallel chromium slurm-wlm munge)
 "$src/tools/setup.sh" --list > "$tmp/main"
 "$src/tools/setup.sh" --tests --list > "$tmp/tests"
 "$src/tools/setup.sh" --tests --no-slurm --list > "$tmp/noslurm"

@@ -31,6 +31,7 @@ import report_noise  # noqa: E402
 import report_robots  # noqa: E402
 import report_protocol  # noqa: E402
 import report_suite  # noqa: E402
+import leaderboard  # noqa: E402
 import tool_output as O  # noqa: E402
 import wmr_list  # noqa: E402
 
@@ -586,6 +587,40 @@ def build(a):
     return "\n".join(out).rstrip("\n") + "\n", sentence
 
 
+def leaderboard_page(a, sentence):
+    """The leaderboard page's HTML from the inputs build() read (tools/leaderboard.py)."""
+    fields = []
+    if a.verdict:
+        fields.append(leaderboard.field("generated suite, realistic conditions (the verdict)", "generated, realistic",
+                                        L.load_compare(a.verdict)))
+        if a.verdict_ideal:
+            fields.append(leaderboard.field("generated suite, ideal conditions", "generated, ideal", L.load_compare(a.verdict_ideal),
+                                            "The paper's world, beside the verdict: the first protocol's gains."))
+    if a.suite:
+        fields.append(leaderboard.field("held-out test suite, ideal conditions (first protocol)", "test suite, ideal (first)",
+                                        L.load_compare(a.suite),
+                                        "The first protocol's verdict: 12 scenarios, gains tuned without noise or delay."))
+    if not fields:
+        raise L.InputError("--page needs the runs of a verdict (--suite or --verdict)")
+    verdict = [sentence] if sentence else []
+    for fd in fields:
+        verdict.append(f"**{fd['label']}**: " + "; ".join(
+            f"best on the {report_suite.S_PLANT.get(p, p)} **{x['best']}** (mean rank {x['ranks'][x['best']]:.3g} of {len(x['ranks'])}"
+            + (f", shared with {', '.join(x['shared'])}" if x["shared"] else "") + ")" for p, x in fd["v"].items()) + ".")
+    page_dir = os.path.dirname(os.path.abspath(a.page))
+    paper = {"label": "the paper's two scenarios (configs/paper/, each with its own tuned gains)",
+             "runs": L.load_compare(a.compare_dir)}
+    figs = [("scorecard-realistic.png", "Generated suite, realistic conditions: primary index over the scenario's best"),
+            ("scorecard.png", "Held-out test suite (first protocol): primary index over the scenario's best"),
+            ("tradeoff.png", "Held-out test suite: primary index against effort and chattering"),
+            ("robustness-boxplots.png", "Robustness sweep (200 draws of the paper's sine scenario)")]
+    return leaderboard.page(fields, verdict, ROOT, page_dir,  # the sentence links from the README
+                            os.path.relpath(a.figures, page_dir).replace(os.sep, "/"),
+                            plot_style.controller_styles(wmr_list.load(a.wmr)),
+                            os.path.relpath(os.path.abspath(a.out), page_dir).replace(os.sep, "/"),
+                            extra_fields=[paper], figures=figs)
+
+
 def noise_section(a, rel_fig):
     sweeps = []
     for d in a.noise:
@@ -645,6 +680,7 @@ def parse_args():
     ap.add_argument("--robots", help="a `wmr compare` directory of the zoo (configs/examples/robots/): the robots section")
     ap.add_argument("--suite-cells", nargs="+", help="the test suite run in each factorial cell (DIR ending <structure>-<ftdo|noftdo>)")
     ap.add_argument("--readme", help="also rewrite the verdict line of this README (between its markers)")
+    ap.add_argument("--page", help="also write the leaderboard page (HTML, tools/leaderboard.py), e.g. results/index.html")
     ap.add_argument("--partial", action="store_true",
                     help="report although listed runs are missing (an incomplete copy): the page names them, "
                          "and the verdict leaves out the scenarios they belong to")
@@ -663,6 +699,8 @@ def main():
     O.output_folder("report", a.figures, a.force, a.wmr, what="--figures", create=False)
     check_sideslip_runs(a)
     FORCE[0] = a.force
+    if a.page:
+        O.output_file("report", a.page, a.force, a.wmr, what="--page")
     if a.readme:
         O.output_file("report", a.readme, a.force, a.wmr, what="--readme")
         readme_text(a.readme)
@@ -682,8 +720,17 @@ def main():
         O.fail("report", str(e))
     except O.MALFORMED as e:
         O.malformed("report", e)
+    try:
+        html_page = leaderboard_page(a, sentence) if a.page else None
+    except L.InputError as e:
+        O.fail("report", str(e))
+    except O.MALFORMED as e:
+        O.malformed("report", e)
     L.write_atomic(out, text)
     print(f"report: wrote {a.out}")
+    if html_page is not None:
+        L.write_atomic(a.page, html_page)
+        print(f"report: wrote {a.page}")
     if sentence and a.readme:
         update_readme(a.readme, sentence)
     plot_style.exit_on_defects("report")

@@ -37,11 +37,11 @@ packages=(
 )
 # the tests only: GoogleTest and Google Benchmark, pytest, a display for the viewer's tests,
 # the fuzzer's clang, valgrind, GNU parallel for the recipe test, the notebook's kernel, a
-# second locale for the Python module's number formatting
+# second locale for the Python module's number formatting, a browser for the leaderboard page's
 test_packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev python3-pytest
   python3-nbclient python3-ipykernel locales
-  xvfb xauth clang valgrind parallel
+  xvfb xauth clang valgrind parallel chromium
 )
 # the Slurm recipe's test: a throw-away single-node Slurm
 slurm_packages=(slurm-wlm munge)
