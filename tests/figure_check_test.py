@@ -9,7 +9,6 @@ failed draws, and checks: no defect (tools/figure_check.py), text of at least 7 
 PDF and PNG for each, PNG at 150 dpi, and the same bytes when drawn again; the README's
 two-controller compare draws clean too. The check itself is tested on planted defects.
 """
-import json
 import os
 import struct
 import subprocess

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""The module's parts written in Python (python/*.py, run into `wmr` at import) compile and, where
+"""The Python files (the module's parts in python/*.py, run into `wmr` at import; the tools and the
+tests in tools/*.py and tests/*.py) compile and, where
 pyflakes is installed (python3-pyflakes; not a dependency), pass it: no unused imports, no undefined
 names. Without pyflakes only the compilation is checked, and the test says so.
 
@@ -15,7 +16,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def main():
-    files = sorted(glob.glob(os.path.join(ROOT, "python", "*.py")))
+    files = sorted(f for d in ("python", "tools", "tests") for f in glob.glob(os.path.join(ROOT, d, "*.py")))
     if not files:
         print("python_lint: no python/*.py files", file=sys.stderr)
         return 1

@@ -4,12 +4,10 @@ controller list comes from a file through tools/wmr_list.py's test hook, WMR_LIS
     /usr/bin/python3 tests/report_test.py      exit 1 on any failure; last line "N passed, M failed"
 """
 import atexit
-import copy
 import json
 import math
 import os
 import random
-import re
 import shutil
 import sys
 import tempfile
@@ -552,6 +550,16 @@ class ControllerList(unittest.TestCase):
 
     def tearDown(self):
         L.set_controllers(self.saved)
+
+    def test_a_controller_the_list_does_not_know_gets_its_own_style(self):
+        import plot_style
+        styles = plot_style.controller_styles(wmr_list.load("/nonexistent/wmr"))
+        listed = {k: dict(v) for k, v in styles.items()}
+        a, b = plot_style.style_of(styles, "my_python_a"), plot_style.style_of(styles, "my_python_b")
+        for k in ("color", "ls", "marker"):
+            seen = [v[k] for v in listed.values()] + [a[k]]
+            self.assertNotIn(b[k], seen, k)  # two Python controllers apart from each other and the list
+        self.assertIs(plot_style.style_of(styles, "my_python_a"), a)  # asked again: the same
 
     def test_hook_and_cache(self):
         lst = wmr_list.load("/nonexistent/wmr")  # the hook: no binary is run

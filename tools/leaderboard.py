@@ -20,6 +20,7 @@ import statistics
 import report_lib as L
 import report_protocol as RP
 import report_suite as RS
+import plot_style as S
 
 E = html.escape
 NO_VALUE = "\u2013"  # what a cell without a value shows
@@ -177,7 +178,7 @@ def bars(values, styles):
             continue
         r = v / best if best > 0 else 1.0
         bw = 4 + (w - 4) * (math.log(r) / span if span > 0 else 0)
-        colour = styles.get(c, {}).get("color", "#888888")
+        colour = S.style_of(styles, c)["color"]
         out.append(f'<rect x="80" y="{y + 1}" width="{bw:.1f}" height="{row - 4}" fill="{E(colour)}"></rect>'
                    f'<text x="{80 + bw + 4:.1f}" y="{y + 10}">x{L.fmt(r, 3)}</text>')
     return "".join(out) + "</svg>"
@@ -215,7 +216,7 @@ def paths_svg(paths, styles, size=300):
            f'<polyline points="{" ".join(xy(q) for q in ref)}" fill="none" stroke="#000" stroke-dasharray="4 3" '
            f'stroke-width="1"><title>reference</title></polyline>']
     for c, (_, path) in paths.items():
-        colour = styles.get(c, {}).get("color", "#888888")
+        colour = S.style_of(styles, c)["color"]
         out.append(f'<polyline points="{" ".join(xy(q) for q in path)}" fill="none" stroke="{E(colour)}" '
                    f'stroke-width="1.2"><title>{E(c)}</title></polyline>')
     return "".join(out) + "</svg>"
@@ -345,7 +346,7 @@ def page(fields, verdict_md, links_from, page_dir, figures_rel, styles, report_r
         out.append(f"<h3>{E(fd['label'])}</h3>")
         for sc in sorted({k[0] for k in fd["runs"]}):
             out.append(scenario_block(fd, i, sc, styles, figures_rel, page_dir))
-    out += ["</section>", f'<footer><p>Written by <code>tools/report.py --page</code> from the runs; links marked '
-            f'<code>data-local</code> point into the runs folder, which <code>tools/run.sh</code> makes.</p></footer>',
+    out += ["</section>", '<footer><p>Written by <code>tools/report.py --page</code> from the runs; links marked '
+            '<code>data-local</code> point into the runs folder, which <code>tools/run.sh</code> makes.</p></footer>',
             f"<script>{SCRIPT}</script>", "</body></html>"]
     return "\n".join(out) + "\n"

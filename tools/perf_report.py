@@ -12,7 +12,6 @@ import platform
 import re
 import shutil
 import subprocess
-import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -167,7 +166,7 @@ def mujoco_target(get, prof):
     if prof and prof["simulate"] and prof["mj_step"] and prof["controller"]:
         L.extend(loop_profile(prof, r))
     if r2 and r2["value"] is not None:
-        w(f"  The paper scenarios run the controller and observer at every 1 ms physics step; at a 2 ms control")
+        w("  The paper scenarios run the controller and observer at every 1 ms physics step; at a 2 ms control")
         if r2["value"] > r["value"]:
             w(f"  period the same loop reaches {r2['value']:.3f}. The gap is the control law's own arithmetic at the")
             w("  paper's rate, not overhead around it (no allocation, I/O or formatting per step: `alloc_tests`).")
@@ -214,7 +213,7 @@ def loop_profile(prof, r):
     w(f"  together; they take {law + obs}, {law + obs - room} too many: {fn} in their own calls into the mathematical library")
     w(f"  ({listed}) and {arith} in their own arithmetic.")
     if not r["met"] and law + obs - room > cut:
-        w(f"  A rewrite that changes only the last bits of the results (one log and two exp for an axis's two powers,")
+        w("  A rewrite that changes only the last bits of the results (one log and two exp for an axis's two powers,")
         w(f"  sech^2 from the tanh already computed) reaches `pow` and `cosh`, {cut} per step: even if it removed them")
         w(f"  entirely, {law + obs - room - cut} too many would remain, the functions each value needs once (`tanh`, `cbrt`,")
         w(f"  `sincos`, `hypot`, `drem`: {kept}) and the laws' arithmetic. Reaching 0.95 would take cheaper versions of those")
@@ -251,7 +250,7 @@ def whole_process_profile(wh, wall_ratio):
     w(f"  robot rests on the floor with no control input, ours drives the sine (mj_collision {o['collision'] / n:.0f} per step")
     w(f"  against {t['collision'] / n:.0f}; our mj_step also runs the control callback). The rest is ours: the law, the")
     w("  observer, the log, validation and output.")
-    w(f"  In instructions, a process doing nothing but our run's mj_step after testspeed's own start-up would reach")
+    w("  In instructions, a process doing nothing but our run's mj_step after testspeed's own start-up would reach")
     w(f"  {ceiling:.3f}; for 0.90 everything else (the law, the observer, the reference, the log, validation and output)")
     if room < o["law"] + o["observer"]:
         w(f"  would have to fit in {M(room)}, while the law and the FTDO alone take {M(o['law'] + o['observer'])}: with the")
@@ -296,7 +295,7 @@ def other_targets(get, bench, prof):
         ts, wr, an = get("whole process, mujoco-testspeed"), get("whole process, wmr run sine mujoco"), get("whole process, wmr run sine analytic")
         w(f"- **Whole process, mujoco-testspeed / `wmr run`: {wp['value']:.3f}** (target 0.90, {'met' if wp['met'] else 'missed'}):")
         w(f"  {ts['value']:.3f} s for MuJoCo's sample ({ts['note']}) against {wr['value']:.3f} s for the")
-        w(f"  sine scenario on MuJoCo with ahftsmc, both timed from outside as a user times them, model load, start-up")
+        w("  sine scenario on MuJoCo with ahftsmc, both timed from outside as a user times them, model load, start-up")
         w(f"  and (ours) the written run directory included. The analytic run ({an['note']}) takes {an['value']:.3f} s.")
         L.extend(whole_process_profile(prof and prof.get("whole"), wp["value"]))
     m1, m10, mr = get("peak RSS, wmr run sine mujoco"), get("peak RSS, wmr run sine mujoco, 10x"), get("peak RSS, 10x")

@@ -92,9 +92,26 @@ def controller_styles(lst):
     return out
 
 
+# colours for controllers `wmr list` does not know (a Python controller): Paul Tol's muted
+# scheme, each one used at most once beside the listed controllers' kColor
+EXTRA_COLOURS = ("#332288", "#88CCEE", "#44AA99", "#117733", "#999933", "#DDCC77", "#CC6677", "#882255", "#AA4499")
+
+
+def style_of(styles, c):
+    """Controller c's plot keywords; a controller the list does not know gets its own, the first
+    time it is asked for (an unused colour, the next dash pattern and marker), kept in styles."""
+    if c not in styles:
+        k = sum(1 for n in styles if n != L.REFERENCE)
+        used = {str(s.get("color", "")).lower() for s in styles.values()}
+        free = [x for x in EXTRA_COLOURS if x.lower() not in used]
+        colour = free[0] if free else f"C{k % 10}"
+        styles[c] = {"color": colour, "ls": dash(k), "lw": 0.9, "marker": MARKERS[k % len(MARKERS)], "zorder": 4}
+    return styles[c]
+
+
 def line(styles, c, i=0, label=None):
     """Keywords for ax.plot of controller c; i staggers the markers between controllers."""
-    s = dict(styles.get(c, {"color": "0.5", "ls": "-", "lw": 1.0, "marker": "o", "zorder": 3}))
+    s = dict(style_of(styles, c))
     s.update(markevery=(0.03 + 0.025 * i, 0.16), markersize=3.0, markerfacecolor="white", markeredgewidth=0.7,
              label=c if label is None else label)
     return s

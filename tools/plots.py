@@ -28,7 +28,6 @@ import json
 import os
 import sys
 
-import matplotlib.ticker
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))

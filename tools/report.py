@@ -166,7 +166,7 @@ def gap_section(gaps, runs):
     winners = sorted(set(smallest.values()), key=L.order_key)
     counts = ", ".join(f"{c} in {sum(1 for v in smallest.values() if v == c)} of {len(smallest)}" for c in winners)
     obs = L.observer_users([(c, r["scn"]) for (_, _, c), r in runs.items() if r["scn"]])
-    out.append(f"- Smallest position gap per scenario: " + ", ".join(f"{sc}: {c}" for sc, c in smallest.items())
+    out.append("- Smallest position gap per scenario: " + ", ".join(f"{sc}: {c}" for sc, c in smallest.items())
                + f" ({counts} scenarios). Controllers using the FTDO in these runs: {', '.join(obs) if obs else 'none'};"
                " whether the observer causes a smaller gap needs the same controller with it on and off "
                "(the factorial section, `--factorial`).")

@@ -98,7 +98,7 @@ def ftdo_discussion(abl, obs_worst_nominal, obs_gain, mass_scale, t_after):
             if on and off:
                 parts.append(f"{sc}/{st}: " + ", ".join(
                     f"{a} {L.change_phrase(L.ratio(on[a]['rmse'], off[a]['rmse']), 'it')}" for a in ("x", "y")))
-    return (f"- **FTDO on against off** (adaptation on), window RMSE from the disturbance onset, on / off: "
+    return ("- **FTDO on against off** (adaptation on), window RMSE from the disturbance onset, on / off: "
             + "; ".join(parts) + f". The estimate follows the disturbance that acts (`dhat_*` against `dx_eff`, "
             f"`dy_eff` in timeseries.csv) within {obs_worst_nominal:.2g} m/s^2 after t = {t_after:g} s on the sine "
             f"scenario without parametric error; with mass scale {L.fmt(mass_scale)} its least-squares gain on the acting "

@@ -325,7 +325,6 @@ def scorecard(by_plant, unit, out, title):
     from matplotlib.patches import Rectangle
     plants = sorted(by_plant, key=L.plant_key)
     mats = [score_matrix(by_plant[p], unit) for p in plants]
-    n_sc = max(len(m[1]) for m in mats)
     n_c = max(len(m[0]) for m in mats)
     fig, axes = S.plt.subplots(len(plants), 1, figsize=(7.16, 1.5 + len(plants) * (0.3 * n_c + 0.35)), squeeze=False,
                                sharex=True, layout="constrained")
@@ -385,7 +384,7 @@ def tradeoff(runs, out, styles, title):
     ok = lambda r: bool(r["metrics"] and r["metrics"].get("complete"))
     for ax, (key, xlabel) in zip(axes, panels):
         for c in names:
-            kw = styles.get(c, {"color": "0.5", "marker": "o"})
+            kw = S.style_of(styles, c)
             for p in plants:
                 pts = [(L.index(r["metrics"], key), L.index(r["metrics"], "primary")) for (_, pp, cc), r in runs.items()
                        if cc == c and pp == p and ok(r)]
@@ -409,7 +408,7 @@ def tradeoff(runs, out, styles, title):
         ax.set_ylabel("primary index [m], log scale")
     handles, labels = [], []
     for c in names:
-        kw = styles.get(c, {"color": "0.5", "marker": "o"})
+        kw = S.style_of(styles, c)
         fails = sum(1 for (_, _, cc), r in runs.items() if cc == c and not ok(r))
         handles.append(Line2D([], [], ls="", marker=kw["marker"], color=kw["color"], markersize=6))
         labels.append(c + (f" ({fails} failed)" if fails else ""))

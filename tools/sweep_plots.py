@@ -86,13 +86,14 @@ def log_limits(ax, vals):
 
 def panel(ax, keys, vals, fails, styles, rng):
     """One index on one plant: a box per controller; returns the panel's failure note."""
+    import plot_style as S
     filled = [i for i, v in enumerate(vals) if v]
     box = {"boxes": []} if not filled else ax.boxplot([vals[i] for i in filled], positions=[i + 1 for i in filled], patch_artist=True, widths=0.6,
                      flierprops={"markersize": 2, "markeredgewidth": 0.5}, boxprops={"lw": 0.6},
                      whiskerprops={"lw": 0.6}, capprops={"lw": 0.6},
                      medianprops={"color": "k", "lw": 0.9})  # black: a coloured median would vanish in its box
     for patch, i in zip(box["boxes"], filled):
-        patch.set_facecolor(styles.get(keys[i][0], {}).get("color", "0.7"))
+        patch.set_facecolor(S.style_of(styles, keys[i][0])["color"])
         if keys[i][1] != "analytic":
             patch.set_alpha(0.55)
             patch.set_hatch("////")
