@@ -123,6 +123,39 @@ class Check(unittest.TestCase):
         self.assertEqual(F.check(fig7), [])  # the defect is below 6 pt; the presets' own floor is 7
         self.assertTrue(any("6.5 pt" in d for d in F.check(fig7, min_pt=7)))
 
+    def test_pdf_text_measured_as_printed_scripts_included(self):
+        with tempfile.TemporaryDirectory() as d:
+            fig, ax = S.figure("one", 2.4)
+            ax.plot([1, 10, 100], [1, 2, 3])
+            ax.set_xscale("log")  # matplotlib's 10^n tick labels: exponents at 7/8 of 7 pt
+            ax.set_xlabel("$e_x$ [m]", fontsize=8)  # its subscript at 7/8 of 8 pt: 7 pt
+            fig.tight_layout()
+            p = os.path.join(d, "f.pdf")
+            fig.savefig(p)
+            plt.close(fig)
+            sizes = F.pdf_text_sizes(p)
+            self.assertIn(8.0, sizes)
+            self.assertIn(7.0, sizes)
+            self.assertTrue(any(6.1 <= k < 6.2 for k in sizes), sizes)
+            found = F.pdf_small_text(p, 7)
+            self.assertEqual(len(found), 1, found)
+            self.assertIn("of 6.1", found[0])
+            fig, ax = S.figure("one", 2.4)  # the same with plot_style's tick labels: nothing small
+            ax.plot([1, 10, 100], [1, 2, 3])
+            ax.set_xscale("log")
+            ax.set_xlabel("$e_x$ [m]", fontsize=8)
+            S.plain_log_ticks(fig)
+            fig.tight_layout()
+            fig.savefig(p)
+            plt.close(fig)
+            self.assertEqual(F.pdf_small_text(p, 7), [])
+            wide, ax = plt.subplots(figsize=(14.32, 3))  # printed at 7.16 in: 8 pt text at 4 pt
+            ax.plot([0, 1], [0, 1])
+            ax.set_xlabel("t [s]", fontsize=8)
+            wide.savefig(p)
+            plt.close(wide)
+            self.assertIn(4.0, F.pdf_text_sizes(p))
+
     def test_cut_off_text_found(self):
         fig, ax = S.figure("one", 2.4)
         ax.plot([0, 1], [0, 1])
@@ -218,7 +251,7 @@ class Scripts(unittest.TestCase):
             F.check = check
         self.assertEqual(S.DEFECTS, [])
         self.assertEqual(strict, [])
-        self.assertEqual(len(a), 15)
+        self.assertEqual(len(a), 17)  # 8 figures of each scenario (indices in two widths), the sweep's
         for png in a:
             self.assertTrue(os.path.getsize(png[:-4] + ".pdf") > 0, png)
             self.assertGreaterEqual(png_dpi(png), 150, png)
@@ -245,7 +278,7 @@ class Scripts(unittest.TestCase):
         out = os.path.join(TMP.name, "two")
         os.makedirs(out)
         del S.DEFECTS[:]
-        self.assertEqual(len(P.scenario_figures(os.path.join(cmp2, "paper-line"), "paper-line", out, self.lst)), 7)
+        self.assertEqual(len(P.scenario_figures(os.path.join(cmp2, "paper-line"), "paper-line", out, self.lst)), 8)
         self.assertEqual(S.DEFECTS, [])
 
     def test_ordinary_compares_draw_clean(self):

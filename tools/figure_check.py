@@ -21,6 +21,9 @@
 tools/plot_style.save() runs it on every figure it writes.
 """
 import copy
+import math
+import re
+import zlib
 
 import numpy as np
 
@@ -318,6 +321,69 @@ def _swatches(fig):
             else:
                 out.append(f"legend entry '{label}' ({_described(s)}) matches no curve, bar or band of the figure")
     return out
+
+
+_PDF_TOKEN = re.compile(rb"\((?:\\.|[^\\()])*\)|<[0-9A-Fa-f\s]*>|\[|\]|/[^\s/\[\]()<>]+|[-+]?(?:\d+\.?\d*|\.\d+)|[A-Za-z'\"*]+")
+
+
+def pdf_text_sizes(path):
+    """{size in pt at the final size: glyph runs drawn at it} of a PDF figure as written: every
+    text-showing operator's font size (Tf) times the scale of its text and transformation matrices,
+    the page scaled down to PAGE_WIDTH when wider. Sub- and superscripts and tick exponents are
+    runs of their own, so they are measured as printed."""
+    with open(path, "rb") as f:
+        data = f.read()
+    box = re.search(rb"/MediaBox \[\s*([-\d.]+)\s+([-\d.]+)\s+([-\d.]+)\s+([-\d.]+)\s*\]", data)
+    width_in = (float(box.group(3)) - float(box.group(1))) / 72.0 if box else PAGE_WIDTH
+    page = min(1.0, PAGE_WIDTH / width_in)
+    sizes = {}
+    for m in re.finditer(rb"<<([^>]*?)>>\s*stream\r?\n", data, re.S):
+        end = data.find(b"endstream", m.end())
+        raw = data[m.end():end]
+        try:
+            body = zlib.decompress(raw) if b"FlateDecode" in m.group(1) else raw
+        except zlib.error:
+            continue
+        if b"Tf" not in body:
+            continue
+        _stream_sizes(body, page, sizes)
+    return sizes
+
+
+def _stream_sizes(body, page, sizes):
+    ctm, stack, tm, size, nums = np.eye(3), [], np.eye(3), None, []
+    for tok in _PDF_TOKEN.findall(body):
+        c = tok[:1]
+        if c.isdigit() or c in b"+-.":
+            nums.append(float(tok))
+            continue
+        if tok == b"q":
+            stack.append(ctm.copy())
+        elif tok == b"Q":
+            ctm = stack.pop() if stack else np.eye(3)
+        elif tok == b"cm" and len(nums) >= 6:
+            a, b, cc, d, e, f = nums[-6:]
+            ctm = np.array([[a, b, 0], [cc, d, 0], [e, f, 1]]) @ ctm
+        elif tok == b"BT":
+            tm = np.eye(3)
+        elif tok == b"Tm" and len(nums) >= 6:
+            a, b, cc, d, e, f = nums[-6:]
+            tm = np.array([[a, b, 0], [cc, d, 0], [e, f, 1]])
+        elif tok == b"Tf" and nums:
+            size = nums[-1]
+        elif tok in (b"Tj", b"TJ", b"'", b'"') and size is not None:
+            scale = math.sqrt(abs(np.linalg.det((tm @ ctm)[:2, :2])))
+            pt = round(size * scale * page, 2)
+            sizes[pt] = sizes.get(pt, 0) + 1
+        if not (c.isdigit() or c in b"+-."):
+            if c not in b"(<[]/":
+                nums = []
+
+
+def pdf_small_text(path, min_pt):
+    """The PDF's text below min_pt as printed, one sentence per size found."""
+    return [f"{n} glyph run(s) of {pt:g} pt in the PDF as printed (at least {min_pt:g}; sub- and superscripts "
+            "and tick exponents included)" for pt, n in sorted(pdf_text_sizes(path).items()) if pt < min_pt - 1e-6]
 
 
 def check(fig, min_pt=MIN_PT):

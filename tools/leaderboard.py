@@ -265,7 +265,7 @@ def scenario_block(fd, i, sc, styles, figures_rel, page_dir):
                      + paths_svg(paths, styles))
     figs = sorted(f for f in os.listdir(os.path.join(page_dir, figures_rel))
                   if f.startswith(sc + "-") and f.endswith(".png")) if os.path.isdir(os.path.join(page_dir, figures_rel)) else []
-    parts += [figure(f"{figures_rel}/{f}", f[len(sc) + 1:-4], page_dir) for f in figs]
+    parts += [figure(f"{figures_rel}/{f}", f[len(sc) + 1:-4], page_dir) for f in figs if not f.endswith("-1col.png")]
     for (s, p, c), r in sorted(runs.items()):
         video = os.path.join(r["dir"], "video.mp4")
         if os.path.exists(video):

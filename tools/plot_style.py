@@ -19,6 +19,7 @@ import textwrap
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.ticker  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -49,6 +50,12 @@ plt.rcParams.update({"font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8, "
                      "xtick.major.size": 2.5, "ytick.major.size": 2.5, "xtick.minor.size": 1.5,
                      "ytick.minor.size": 1.5, "axes.titlepad": 3, "axes.labelpad": 2, "legend.handlelength": 2.6,
                      "mathtext.fontset": "dejavusans"})
+# Sub- and superscripts at 7/8 of their text (matplotlib's 0.7 prints an 8 pt label's subscript at
+# 5.6 pt): 8 pt text, the smallest that has any, then keeps them at MIN_PT as printed. A matplotlib
+# without the constant leaves them smaller, and the PDF check (figure_check.pdf_small_text) says so.
+import matplotlib._mathtext as _mathtext  # noqa: E402
+if hasattr(_mathtext, "SHRINK_FACTOR"):
+    _mathtext.SHRINK_FACTOR = MIN_PT / 8.0
 # units as mathtext, so "m/s^2" prints as m s^-2 with a real superscript
 UNITS = {"m": "m", "rad": "rad", "s": "s", "N m": r"N$\,$m", "m/s": r"m$\,$s$^{-1}$", "rad/s": r"rad$\,$s$^{-1}$",
          "m/s^2": r"m$\,$s$^{-2}$", "rad/s^2": r"rad$\,$s$^{-2}$", "N m/s": r"N$\,$m$\,$s$^{-1}$",
@@ -283,9 +290,31 @@ def _title(fig, title, r):
         width = int(width * 0.9)
 
 
+def _plain(v, _pos=None):
+    """A log axis's tick label in full-size characters: 0.001 to 1000 as decimals, else 1e-05."""
+    if v <= 0:
+        return ""
+    e = int(np.floor(np.log10(v) + 1e-9))
+    return f"{v:.3g}" if -3 <= e <= 3 else f"{v:.0e}".replace("e-0", "e-").replace("e+0", "e").replace("e+", "e")
+
+
+def plain_log_ticks(fig):
+    """Every log axis left with matplotlib's 10^n labels (their exponents print at 0.7 of the tick
+    text) labelled in full-size characters instead (_plain); axes labelled otherwise are kept."""
+    for ax in fig.axes:
+        for a in (ax.xaxis, ax.yaxis):
+            if a.get_scale() != "log":
+                continue
+            if isinstance(a.get_major_formatter(), matplotlib.ticker.LogFormatterSciNotation):
+                a.set_major_formatter(matplotlib.ticker.FuncFormatter(_plain))
+            if isinstance(a.get_minor_formatter(), matplotlib.ticker.LogFormatterSciNotation):
+                a.set_minor_formatter(matplotlib.ticker.NullFormatter())
+
+
 def finish(fig, handles, labels, title, ncol=None):
     """Title (wrapped to the width) and one legend above the panels, outside the data, in as many
     columns as fit the width (at most ncol); then the layout."""
+    plain_log_ticks(fig)
     r = fig.canvas.get_renderer()  # extents need a renderer, not a full draw
     below = _title(fig, title, r)
     ncol = min(ncol or len(labels), len(labels))
@@ -358,14 +387,18 @@ def _declutter_insets(fig):
 def save(fig, out_dir, stem):
     """stem.pdf (vector) and stem.png (DPI), with no date or version in either file, so the same data
     give the same bytes; the figure is checked first and its defects collected in DEFECTS."""
+    plain_log_ticks(fig)
     _declutter_insets(fig)
-    DEFECTS.extend(f"{stem}: {d}" for d in figure_check.check(fig))
+    DEFECTS.extend(f"{stem}: {d}" for d in figure_check.check(fig, MIN_PT))
     png = os.path.join(out_dir, stem + ".png")
     # each file beside its target, then renamed: a reader never sees half a figure
     tool_output.replace_with(png, lambda t: fig.savefig(t, format="png", dpi=DPI, metadata={"Software": None}), ".png")
-    tool_output.replace_with(os.path.join(out_dir, stem + ".pdf"), lambda t: fig.savefig(
+    pdf = os.path.join(out_dir, stem + ".pdf")
+    tool_output.replace_with(pdf, lambda t: fig.savefig(
         t, format="pdf", metadata={"Creator": None, "Producer": None, "CreationDate": None, "ModDate": None}), ".pdf")
     plt.close(fig)
+    # the text as printed, measured in the file: sub- and superscripts are sizes of their own
+    DEFECTS.extend(f"{stem}.pdf: {d}" for d in figure_check.pdf_small_text(pdf, MIN_PT))
     return png
 
 

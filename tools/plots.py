@@ -13,7 +13,8 @@ plant where the figure has time on its axis:
                          coincide over most of the run, also each one minus the best
                          controller's (lowest primary index) from before the disturbance onset on
   <scenario>-observer    FTDO estimate against the injected and the acting disturbance (Fig. 6b, 10b)
-  <scenario>-indices     RMSE and ISE bar charts per axis (Fig. 7, 11)
+  <scenario>-indices     the primary index, and RMSE and ISE per axis (Fig. 7, 11), a failed run
+                         marked; also <scenario>-indices-1col, one column wide
   <scenario>-plant-gap   MuJoCo minus analytic tracking error of every controller
 each as .pdf (vector) and .png (150 dpi), two journal columns wide (7.16 in; the plant gap one
 column, 3.5 in) with text of at least 7 pt as printed. Disturbance windows are shaded; an onset
@@ -33,6 +34,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plot_style as S  # noqa: E402  (before pyplot: it selects the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.transforms  # noqa: E402
 import report_lib as L  # noqa: E402
 import tool_output as O  # noqa: E402
 import wmr_list  # noqa: E402
@@ -421,47 +423,95 @@ def observer_figure(fx):
     return S.save(fig, fx["out"], f"{fx['scenario']}-observer")
 
 
-def index_bars(ax, fx, key, width):
-    """One bar group per axis: every controller on every plant (MuJoCo hatched, lighter)."""
-    k = 0
+def index_bars(ax, fx, entries, width):
+    """One bar group per index entry: every controller on every plant (MuJoCo hatched, lighter); a
+    failed run has no bar (its value is of the part it ran) but a cross at the panel's foot.
+    Returns whether a run failed."""
+    k, failed = 0, False
+    vals_all = [wmr_list.value(e, m) for m in fx["metrics"].values() if m and m.get("complete") for e in entries]
+    pos = [v for v in vals_all if v is not None and v > 0]
+    if pos and max(pos) / min(pos) > 30:  # values decades apart: a log axis, so the small stay visible
+        ax.set_yscale("log")
+    foot = matplotlib.transforms.blended_transform_factory(ax.transData, ax.transAxes)
     for plant in fx["plants"]:
         for c in fx["controllers"]:
             m = fx["metrics"].get((plant, c))
             if not m:
                 continue
-            vals = [wmr_list.value(e, m) for e in axis_indices(key)]
-            xs = [i - 0.4 + width * (k + 0.5) for i in range(3)]
-            col = fx["styles"].get(c, {}).get("color", "0.5")
-            ax.bar(xs, vals, width, color=col, alpha=1.0 if plant == "analytic" else 0.55,
-                   hatch=None if plant == "analytic" else "////", edgecolor="white" if plant == "analytic" else "k",
-                   lw=0.3, label=f"{c} ({plant})")
+            xs = [i - 0.4 + width * (k + 0.5) for i in range(len(entries))]
+            style = S.style_of(fx["styles"], c)
+            if m.get("complete"):
+                vals = [wmr_list.value(e, m) for e in entries]
+                ax.bar(xs, vals, width, color=style["color"], alpha=1.0 if plant == "analytic" else 0.55,
+                       hatch=None if plant == "analytic" else "////", edgecolor="white" if plant == "analytic" else "k",
+                       lw=0.3, label=f"{c} ({plant})")
+            else:
+                failed = True
+                ax.plot(xs, [0.04] * len(xs), ls="none", marker="x", color="k", ms=4, mew=0.8, transform=foot)
+                ax.bar([], [], width, color=style["color"], alpha=1.0 if plant == "analytic" else 0.55,
+                       hatch=None if plant == "analytic" else "////", edgecolor="white" if plant == "analytic" else "k",
+                       lw=0.3, label=f"{c} ({plant})")
             k += 1
+    if ax.get_yscale() != "log":
+        ax.set_ylim(bottom=0)
+    return failed
 
 
-def axis_indices(measure):
-    """The index entries of `measure` ("rmse", "ise") of x, y and theta (`wmr list --json`)."""
-    return [L.index_entry(f"{a}_{measure}") for a in ("x", "y", "theta")]
+def axis_indices(measure, axes=("x", "y", "theta")):
+    """The index entries of `measure` ("rmse", "ise") of the given axes (`wmr list --json`)."""
+    return [L.index_entry(f"{a}_{measure}") for a in axes]
 
 
-def indices_figure(fx):
-    fig, axes = S.figure("two", 2.9, 1, 2)
+# the indices figure's panels: (title, index entries, tick labels); the primary index first
+def index_panels():
+    prim = L.index_entry("primary")
+    return [(f"primary: {prim['label']}", [prim], [""]),
+            ("RMSE $x$, $y$", axis_indices("rmse", ("x", "y")), ["$x$", "$y$"]),
+            (r"RMSE $\theta$", axis_indices("rmse", ("theta",)), [r"$\theta$"]),
+            ("ISE $x$, $y$", axis_indices("ise", ("x", "y")), ["$x$", "$y$"]),
+            (r"ISE $\theta$", axis_indices("ise", ("theta",)), [r"$\theta$"])]
+
+
+def indices_layout(width):
+    """The five panels at the width: two columns: the primary index tall on the left, RMSE above
+    ISE beside it; one column: the primary across the top, then RMSE and ISE rows."""
+    if width == "two":
+        fig = plt.figure(figsize=(S.TWO_COLUMN, 3.6))
+        gs = fig.add_gridspec(2, 3, width_ratios=(1.2, 1.3, 0.8))
+        cells = [gs[:, 0], gs[0, 1], gs[0, 2], gs[1, 1], gs[1, 2]]
+    else:
+        fig = plt.figure(figsize=(S.ONE_COLUMN, 5.4))
+        gs = fig.add_gridspec(3, 2, width_ratios=(1.3, 0.8))
+        cells = [gs[0, :], gs[1, 0], gs[1, 1], gs[2, 0], gs[2, 1]]
+    return fig, [fig.add_subplot(c) for c in cells]
+
+
+def indices_figure(fx, width="two"):
+    """The primary index and the paper's RMSE and ISE per axis (Fig. 7 / 11), each panel in one
+    unit; a failed run marked, not drawn."""
+    fig, axes = indices_layout(width)
     bar = 0.8 / (len(fx["controllers"]) * len(fx["plants"]))
-    for ax, key in zip(axes, ("rmse", "ise")):  # the paper's Fig. 7 and 11
-        label = f"{key.upper()} [{', '.join(S.unit(e['unit']) for e in axis_indices(key))}]"
-        index_bars(ax, fx, key, bar)
-        ax.set_xticks(range(3))
-        ax.set_xticklabels(["$x$", "$y$", r"$\theta$"])
-        ax.set_ylabel(label)
+    failed = False
+    for ax, (title, entries, ticks) in zip(axes, index_panels()):
+        failed |= index_bars(ax, fx, entries, bar)
+        ax.set_xticks(range(len(entries)))
+        ax.set_xticklabels(ticks)
+        ax.set_ylabel(f"[{S.unit(entries[0]['unit'])}]")
         ax.grid(alpha=0.3, axis="y")
         ax.grid(False, axis="x")
-        ax.set_title(key.upper())
-    h, lab = axes[0].get_legend_handles_labels()
-    # the legend fills by column: one column per controller, one row per plant
-    key = {f"{c} ({p})": (i, j) for i, c in enumerate(fx["controllers"]) for j, p in enumerate(fx["plants"])}
-    pairs = sorted(zip(h, lab), key=lambda hl: key.get(hl[1], (99, 99)))
-    S.finish(fig, [x for x, _ in pairs], [y for _, y in pairs], f"{fx['scenario']}: performance indices (MuJoCo hatched)",
-             ncol=len(fx["controllers"]))
-    return S.save(fig, fx["out"], f"{fx['scenario']}-indices")
+        ax.set_title(title)
+    axes[0].set_xticks([])
+    # one entry per controller, its first plant's bar (the title says how the other is drawn)
+    first = {}
+    for h, lab in zip(*axes[0].get_legend_handles_labels()):
+        first.setdefault(lab.rsplit(" (", 1)[0], h)
+    pairs = [(first[c], c) for c in fx["controllers"] if c in first]
+    if failed:
+        pairs.append((plt.Line2D([], [], ls="none", marker="x", color="k", ms=4, mew=0.8), "failed run (no bar)"))
+    other = [S.PLANT_TITLE.get(p, p) for p in fx["plants"][1:]]
+    S.finish(fig, [x for x, _ in pairs], [y for _, y in pairs],
+             f"{fx['scenario']}: performance indices" + (f" ({' and '.join(other)} hatched, lighter)" if other else ""))
+    return S.save(fig, fx["out"], f"{fx['scenario']}-indices" + ("" if width == "two" else "-1col"))
 
 
 def plant_gap_figure(fx):
@@ -511,7 +561,7 @@ def scenario_figures(sc_dir, scenario, out, lst):
         return []
     plants = fx["plants"]
     written = [trajectory_figure(fx), time_figure(fx, "states"), time_figure(fx, "errors"),
-               inputs_figure(fx), observer_figure(fx), indices_figure(fx)]
+               inputs_figure(fx), observer_figure(fx), indices_figure(fx), indices_figure(fx, "one")]
     if "analytic" in plants and "mujoco" in plants:
         written.append(plant_gap_figure(fx))
     return written

@@ -49,7 +49,7 @@ PAPER = {"paper-line": {"rmse": (0.151, 0.095, 0.059), "ise": (0.456, 0.180, 0.1
 FIGS = (("trajectory", "2D path and distance to the reference (Fig. 4b / 8b)"), ("states", "x, y, theta (Fig. 5a / 9a)"),
         ("errors", "tracking errors (Fig. 5b / 9b)"), ("inputs", "wheel torques, both plants (Fig. 6a / 10a)"),
         ("observer", "FTDO estimate against the disturbance, both plants (Fig. 6b / 10b)"),
-        ("indices", "RMSE and ISE (Fig. 7 / 11)"), ("plant-gap", "MuJoCo minus analytic tracking error"))
+        ("indices", "the primary index, RMSE and ISE per axis (Fig. 7 / 11)"), ("plant-gap", "MuJoCo minus analytic tracking error"))
 
 
 # ---------------------------------------------------------------- pure sections
@@ -501,7 +501,9 @@ def paper_parts(a, runs, table, rel_fig):
         out += scenario_table(sc, rows, runs)
         for fig, caption in FIGS:
             if os.path.exists(os.path.join(a.figures, f"{sc}-{fig}.png")):
-                out += [f"![{sc} {caption}]({rel_fig}/{sc}-{fig}.png)", f"([PDF]({rel_fig}/{sc}-{fig}.pdf))", ""]
+                one = os.path.exists(os.path.join(a.figures, f"{sc}-{fig}-1col.pdf"))
+                out += [f"![{sc} {caption}]({rel_fig}/{sc}-{fig}.png)", f"([PDF]({rel_fig}/{sc}-{fig}.pdf)"
+                        + (f", [one column]({rel_fig}/{sc}-{fig}-1col.pdf))" if one else ")"), ""]
     out += comparison_section(runs)
     gap_path = os.path.join(a.compare_dir, "gap.csv")
     if os.path.exists(gap_path):
