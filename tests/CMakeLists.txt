@@ -84,6 +84,8 @@ add_test(NAME report_robots COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}
 add_test(NAME tune_scripts COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.py)
 add_test(NAME report_protocol COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_protocol_test.py)
 add_test(NAME leaderboard COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/leaderboard_test.py)
+add_test(NAME evaluate COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/evaluate_test.py)
+set_tests_properties(evaluate PROPERTIES ENVIRONMENT "WMR_CLI=$<TARGET_FILE:wmr>")
 set_tests_properties(leaderboard PROPERTIES ENVIRONMENT "WMR_CLI=$<TARGET_FILE:wmr>")
 set_tests_properties(tune_scripts PROPERTIES ENVIRONMENT "WMR_CLI=$<TARGET_FILE:wmr>")
 add_test(NAME function_length COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/function_length_test.py)
@@ -117,5 +119,5 @@ add_test(NAME view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FIL
 
 # Checks of Python, packaging and plotting whose C++ side other tests run already: the sanitizer
 # pass (tools/test.sh --sanitize) leaves them out with the Slurm recipe, which keeps CI short.
-set_tests_properties(report_scripts report_protocol leaderboard tune_scripts function_length python_lint mujoco_room setup_layers figure_check
+set_tests_properties(report_scripts report_protocol leaderboard evaluate tune_scripts function_length python_lint mujoco_room setup_layers figure_check
                      PROPERTIES LABELS "not_sanitized")

@@ -57,7 +57,7 @@ def judge(runs):
     where every run declares one, else the report's default."""
     try:
         v, _, f, _ = RP.judge(runs)
-        return v, f, "declared by the conditions (metrics.tie_floor)"
+        return v, f, "the runs' metrics.tie_floor"
     except L.InputError:
         v = RS.verdicts(RS.tables(runs, "primary"), "m")
         return v, L.TIE_ABS["m"], "the report's default (these runs declare none)"

@@ -160,24 +160,27 @@ class SuiteObjective:
         self.threads = max(1, int(os.environ.get("TUNE_THREADS", "1") or 1))
         self.processes = max(1, int(os.environ.get("TUNE_PROCESSES", "1") or 1))
 
-    def score(self, s):
-        return _score(s, self.controller)
+    def score(self, s, gains=None):
+        return _score(s, self.controller, gains)
 
     def __call__(self, gains):
         done = self.log.get(gains) if self.log else None
         if done is not None:
             self.failed += done[1]
             return done[0]
-        sets = {f"controllers.{self.controller}.{k}": yaml_value(v) for k, v in gains.items()}
+        # a listed controller's gains are scenario keys; a Python controller's, its attributes
+        py = is_python(self.controller)
+        sets = {} if py else {f"controllers.{self.controller}.{k}": yaml_value(v) for k, v in gains.items()}
         runs = [s.with_sets(sets) if sets else s for s in self.base]
         if self.processes > 1 and len(runs) > 1:
             pool = _run_pool(self.processes)
-            scores = list(pool.map(_score_spec, self.specs, [self.controller] * len(runs), [sets] * len(runs)))
-        elif self.threads > 1 and len(runs) > 1:
+            n = len(runs)
+            scores = list(pool.map(_score_spec, self.specs, [self.controller] * n, [sets] * n, [gains if py else None] * n))
+        elif self.threads > 1 and len(runs) > 1 and not py:  # a Python law holds the GIL: threads would wait
             with concurrent.futures.ThreadPoolExecutor(self.threads) as ex:
                 scores = list(ex.map(self.score, runs))
         else:
-            scores = [self.score(s) for s in runs]
+            scores = [self.score(s, gains if py else None) for s in runs]
         failed = any(x == FAILED for x in scores)
         self.failed += failed
         v = sum(scores) / len(scores)
@@ -195,24 +198,95 @@ def _run_pool(n):
     global _POOL
     if _POOL is None:
         _POOL = concurrent.futures.ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"))
-        atexit.register(_POOL.shutdown)
+        atexit.register(_close_pool)
     return _POOL
 
 
-def _score_spec(spec, controller, gain_sets):
+def _close_pool():
+    """Ends the runs' worker processes. A search's own worker (pool_map) calls it when the search
+    is done: a process of a pool does not run atexit, and waits for its children at its end."""
+    global _POOL
+    if _POOL is not None:
+        _POOL.shutdown()
+        _POOL = None
+
+
+def _score_spec(spec, controller, gain_sets, py_gains=None):
     """A worker process's run: the scenario loaded as SuiteObjective loads it, then scored alike."""
     f, sets, overlays, seed = spec
     key = json.dumps([f, sets, overlays, seed], sort_keys=True)
     if key not in _LOADED:
         s = wmr_module().load_scenario(f, sets=sets, overlays=overlays)
         _LOADED[key] = s.with_sets({"sensors.seed": str(seed)}) if seed is not None else s
-    return _score(_LOADED[key].with_sets(gain_sets) if gain_sets else _LOADED[key], controller)
+    return _score(_LOADED[key].with_sets(gain_sets) if gain_sets else _LOADED[key], controller, py_gains)
 
 
-def _score(s, controller):
-    r = wmr_module().run(s, plant="analytic", controller=controller)
+def _score(s, controller, py_gains=None):
+    law = python_instance(controller, py_gains or {}) if is_python(controller) else controller
+    r = wmr_module().run(s, plant="analytic", controller=law)
     v = r.metrics["primary"]["value"]
     return v if r.complete and v is not None else FAILED
+
+
+# ---------------------------------------------------------------------------------------------
+# a controller written in Python: "python:MODULE:CLASS", MODULE a dotted name or a .py file
+
+PY_PREFIX = "python:"
+
+
+def is_python(controller):
+    return isinstance(controller, str) and controller.startswith(PY_PREFIX)
+
+
+_PY_CLASSES = {}
+
+
+def python_class(controller):
+    """The wmr.Controller subclass a "python:MODULE:CLASS" names; ValueError saying what is wrong.
+    Its searched gains are its class attribute `tuned` ({name: code default}, each a positive
+    number the search box is centred on, as a listed controller's kTuned keys)."""
+    if controller in _PY_CLASSES:
+        return _PY_CLASSES[controller]
+    import importlib
+    import importlib.util
+    spec = controller[len(PY_PREFIX):]
+    mod_name, sep, cls_name = spec.rpartition(":")
+    if not sep or not mod_name or not cls_name:
+        raise ValueError(f"{spec!r}: a Python controller is MODULE:CLASS (a module or a .py file, then the class)")
+    wmr = wmr_module()
+    try:
+        if mod_name.endswith(".py"):
+            path = os.path.abspath(mod_name)
+            if not os.path.isfile(path):
+                raise ValueError(f"{mod_name}: no such file")
+            name = "wmr_entrant_" + hashlib.sha256(path.encode()).hexdigest()[:8]
+            u = importlib.util.spec_from_file_location(name, path)
+            mod = importlib.util.module_from_spec(u)
+            sys.modules[name] = mod  # a worker process imports it again by the same name
+            u.loader.exec_module(mod)
+        else:
+            mod = importlib.import_module(mod_name)
+    except ImportError as e:
+        raise ValueError(f"{mod_name}: cannot import it ({e})")
+    cls = getattr(mod, cls_name, None)
+    if not (isinstance(cls, type) and issubclass(cls, wmr.Controller)):
+        raise ValueError(f"{spec}: {cls_name!r} is not a wmr.Controller subclass in {mod_name}")
+    tuned = getattr(cls, "tuned", None)
+    if not isinstance(tuned, dict) or not tuned or not all(
+            isinstance(k, str) and isinstance(v, (int, float)) and not isinstance(v, bool) and v > 0
+            for k, v in tuned.items()):
+        raise ValueError(f"{spec}: the class declares no `tuned` dict of its searched gains ({{name: code default > 0}}), "
+                         "which the search box is centred on")
+    _PY_CLASSES[controller] = cls
+    return cls
+
+
+def python_instance(controller, gains):
+    """The Python controller with `gains` as its attributes (the rest its class's defaults)."""
+    law = python_class(controller)()
+    for k, v in gains.items():
+        setattr(law, k, v)
+    return law
 
 
 class EvaluationLog:
@@ -290,6 +364,13 @@ def task_objective(task, log=None):
 
 def run_study(task):
     """One (cell, controller, seed): tune_search.tune on the suite objective."""
+    try:
+        return _study(task)
+    finally:
+        _close_pool()
+
+
+def _study(task):
     evals = os.environ.get("TUNE_EVALUATIONS")
     obj = task_objective(task, EvaluationLog(evals, task_key(run_study, task)) if evals else None)
     t0 = time.process_time()
@@ -312,6 +393,13 @@ def run_study(task):
 
 def run_check(task):
     """--check of one committed gain set, read back from its overlay file through wmr."""
+    try:
+        return _check(task)
+    finally:
+        _close_pool()
+
+
+def _check(task):
     gains = read_gains(task["overlay"], task["controller"], task["keys"])
     cond = [os.path.join(ROOT, task["conditions"])] if task.get("conditions") else []
     obj = SuiteObjective(task["controller"], overlays=[task["overlay"]] + cond, noise_seeds=task.get("noise_seeds"))

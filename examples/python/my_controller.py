@@ -8,6 +8,7 @@ lateral error (the robot cannot move sideways). It runs through the same runner 
 laws, on the analytic model and on MuJoCo, and takes part in wmr.compare like any of them.
 
     PYTHONPATH=build/python /usr/bin/python3 examples/python/my_controller.py [--out DIR]
+    /usr/bin/python3 tools/evaluate.py examples/python/my_controller.py:PdFeedforward --out DIR   # its verdict
 """
 import argparse
 import math
@@ -27,6 +28,8 @@ class PdFeedforward(wmr.Controller):
     kp, kd = 4.0, 4.0               # position [1/s^2], [1/s]
     kp_theta, kd_theta = 30.0, 10.0  # heading [1/s^2], [1/s]
     k_lateral = 3.0                  # [1/m] heading correction per metre of lateral error
+    # the gains tools/evaluate.py searches (the box centred on these code defaults), set as attributes
+    tuned = {"kp": kp, "kd": kd, "kp_theta": kp_theta, "kd_theta": kd_theta, "k_lateral": k_lateral}
 
     def reset(self, scenario):
         robot = scenario["robot"]

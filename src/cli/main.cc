@@ -773,7 +773,7 @@ CLI::App* AddCheckOutput(CLI::App& app, CheckOutputArgs& a) {
   auto* cmd = app.add_subcommand("check-output", "For scripts: may PATH be written as an output (the rules of --out)?");
   cmd->group("");  // not among the verbs of --help: tools/tool_output.py's
   cmd->add_option("path", a.path, "The output path")->required();
-  cmd->add_option("--kind", a.kind, "file, or the kind of a folder of named outputs (figures, suite)");
+  cmd->add_option("--kind", a.kind, "file, or the kind of a folder of named outputs (figures, suite, evaluation)");
   cmd->add_option("--as", a.as, "The option the path was given with, for messages (default --out)");
   cmd->add_flag("--force", a.force, "An existing output may be replaced (a regular file, or a folder of that kind)");
   cmd->add_flag("--create", a.create, "Make the folder (with its marker) when absent");
@@ -781,14 +781,14 @@ CLI::App* AddCheckOutput(CLI::App& app, CheckOutputArgs& a) {
 }
 
 int CmdCheckOutput(const CheckOutputArgs& a) {
-  // a tool writes one file, a folder of figures or of generated scenarios (a suite); a run
-  // (report.py's side-slip runs) is only checked
-  if (a.kind != "file" && a.kind != "figures" && a.kind != "suite" && a.kind != "run") {
-    std::cerr << "wmr check-output: --kind is file, figures, suite or run, got '" << a.kind << "'\n";
+  // a tool writes one file, a folder of figures, of generated scenarios (a suite) or of one
+  // entrant's evaluation (tools/evaluate.py); a run (report.py's side-slip runs) is only checked
+  if (a.kind != "file" && a.kind != "figures" && a.kind != "suite" && a.kind != "evaluation" && a.kind != "run") {
+    std::cerr << "wmr check-output: --kind is file, figures, suite, evaluation or run, got '" << a.kind << "'\n";
     return kUsage;
   }
-  if (a.create && a.kind != "figures" && a.kind != "suite") {
-    std::cerr << "wmr check-output: --create makes a folder of figures or of a suite only\n";
+  if (a.create && a.kind != "figures" && a.kind != "suite" && a.kind != "evaluation") {
+    std::cerr << "wmr check-output: --create makes a folder of figures, of a suite or of an evaluation only\n";
     return kUsage;
   }
   try {

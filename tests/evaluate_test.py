@@ -1,0 +1,126 @@
+#!/usr/bin/python3
+"""tools/evaluate.py's rules (docs/benchmark.md, "Your controller on the test suite"): a trial
+writes its report, page and runs into --out and nothing else (git status and the runs folder
+unchanged); an existing --out is refused without --force or --resume, a folder not wmr's even
+with them; bad controllers, fields and gains files are clear errors, exit 2, before any work.
+The tuned end-to-end trials (C++ and Python) are docs/benchmark.md's commands, which
+tests/readme_commands_test.py runs.
+
+    /usr/bin/python3 tests/evaluate_test.py      (WMR_CLI: the wmr binary, default build/wmr)
+"""
+import os
+import shutil
+import subprocess
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+CLI = os.environ.get("WMR_CLI", os.path.join(ROOT, "build", "wmr"))
+PY_LAW = os.path.join(ROOT, "examples", "python", "my_controller.py")
+
+
+def evaluate(*args):
+    return subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tools", "evaluate.py"), *args, "--wmr", CLI],
+                          capture_output=True, text=True, cwd=ROOT)
+
+
+def snapshot():
+    """git status and every file under results/ with its size and time: what a run may not change."""
+    st = subprocess.run(["git", "status", "--porcelain", "--untracked-files=all"], capture_output=True, text=True,
+                        cwd=ROOT)
+    files = {}
+    for d, _, fs in os.walk(os.path.join(ROOT, "results")):
+        for f in fs:
+            p = os.path.join(d, f)
+            s = os.lstat(p)
+            files[p] = (s.st_size, s.st_mtime_ns)
+    return st.stdout if st.returncode == 0 else None, files
+
+
+class Evaluate(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="wmr-eval-")
+        cls.gains = os.path.join(cls.tmp, "py-gains.yaml")
+        with open(cls.gains, "w") as f:
+            f.write("kp: 4.0\nkd: 4.0\nkp_theta: 30.0\nkd_theta: 10.0\nk_lateral: 3.0\n")
+        cls.bad_overlay = os.path.join(cls.tmp, "bad.yaml")
+        with open(cls.bad_overlay, "w") as f:
+            f.write("controllers:\n  pid: {no_such_gain: 1.0}\n")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_a_trial_writes_its_folder_and_nothing_else(self):
+        before = snapshot()
+        out = os.path.join(self.tmp, "listed")
+        r = evaluate("pid", "--out", out, "--gains", os.path.join(ROOT, "configs", "tuning", "benchmark.yaml"),
+                     "--scenarios", "2", "--field", "kanayama", "--draws", "1", "--jobs", "2")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(snapshot(), before)
+        with open(os.path.join(out, "README.md")) as f:
+            text = f.read()
+        self.assertIn("given (benchmark.yaml), not tuned", text)
+        self.assertIn("A trial, not the benchmark's verdict", text)
+        self.assertIn("| analytic | 1 |", text)  # the sweep's table: one draw on each plant
+        with open(os.path.join(out, "index.html")) as f:
+            page = f.read()
+        self.assertIn(">pid</td>", page)
+        self.assertIn(">kanayama</td>", page)
+        # an existing evaluation: refused, replaced with --force, continued with --resume
+        again = evaluate("pid", "--out", out, "--gains", os.path.join(ROOT, "configs", "tuning", "benchmark.yaml"),
+                         "--scenarios", "2", "--field", "kanayama", "--draws", "1")
+        self.assertEqual(again.returncode, 2, again.stderr)
+        self.assertIn("exists", again.stderr)
+        for flag in ("--force", "--resume"):
+            r = evaluate("pid", "--out", out, "--gains", os.path.join(ROOT, "configs", "tuning", "benchmark.yaml"),
+                         "--scenarios", "2", "--field", "kanayama", "--draws", "1", flag)
+            self.assertEqual(r.returncode, 0, f"{flag}: {r.stderr}")
+
+    def test_a_python_class_with_given_gains(self):
+        out = os.path.join(self.tmp, "python")
+        r = evaluate(f"{PY_LAW}:PdFeedforward", "--out", out, "--gains", self.gains, "--scenarios", "2",
+                     "--field", "kanayama", "--jobs", "2")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(out, "README.md")) as f:
+            text = f.read()
+        self.assertIn("# pd_ff: its verdict", text)
+        self.assertIn("Robustness sweep: not run", text)  # said, not left out silently
+        self.assertTrue(os.path.isdir(os.path.join(out, "runs", "held-out-entrant", "test-circle-large-cw", "mujoco",
+                                                   "pd_ff")))
+
+    def test_a_folder_not_wmrs_is_never_written(self):
+        mine = os.path.join(self.tmp, "mine")
+        os.makedirs(mine)
+        with open(os.path.join(mine, "notes.txt"), "w") as f:
+            f.write("keep me\n")
+        for flag in ((), ("--force",), ("--resume",)):
+            r = evaluate("pid", "--out", mine, "--gains", os.path.join(ROOT, "configs", "tuning", "benchmark.yaml"),
+                         "--scenarios", "2", "--field", "kanayama", *flag)
+            self.assertEqual(r.returncode, 2, f"{flag}: {r.stderr}")
+            self.assertEqual(os.listdir(mine), ["notes.txt"])
+
+    def test_bad_input_is_a_clear_error_before_any_work(self):
+        out = os.path.join(self.tmp, "never")
+        cases = [(("nosuch",), "not a listed controller"),
+                 ((f"{PY_LAW}:Missing",), "is not a wmr.Controller subclass"),
+                 (("/nonexistent/law.py:X",), "no such file"),
+                 (("pid", "--field", "kanayama,bogus"), "--field: 'bogus'"),
+                 (("pid", "--gains", os.path.join(self.tmp, "absent.yaml")), "absent.yaml"),
+                 (("pid", "--resume"), "nothing to resume"),
+                 (("pid", "--gains", self.bad_overlay), "no_such_gain"),
+                 (("pid", "--robot", self.bad_overlay), "no_such_gain"),
+                 ((f"{PY_LAW}:PdFeedforward", "--gains", self.bad_overlay), "a map of the class's tuned gains"),
+                 (("pid", "--scale", "0"), "--scale")]
+        for args, words in cases:
+            r = evaluate(*args, "--out", out)
+            self.assertEqual(r.returncode, 2, f"{args}: {r.stderr}")
+            self.assertIn(words, r.stderr, args)
+            self.assertNotIn("Traceback", r.stderr, args)
+            self.assertFalse(os.path.exists(out), args)
+
+
+if __name__ == "__main__":
+    unittest.main()

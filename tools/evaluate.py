@@ -1,0 +1,359 @@
+#!/usr/bin/python3
+"""Your controller's verdict in one command: tuned by the benchmark's procedure and budget on the
+tuning suite, run on the held-out suite on both plants under the benchmark's conditions beside the
+committed entries, its robustness sweep, and a report and leaderboard page of its own in --out.
+
+    /usr/bin/python3 tools/evaluate.py CONTROLLER --out DIR [--gains FILE] [--robot OVERLAY]
+        [--scale F] [--jobs N] [--field a,b] [--scenarios N] [--draws N] [--resume | --force]
+
+CONTROLLER is a name `wmr list` shows (a built-in, or a C++ controller added as
+docs/ADDING_A_CONTROLLER.md says), or a Python class MODULE:CLASS (a module on the path or a .py
+file) subclassing wmr.Controller, whose searched gains are its class attribute `tuned`
+({name: code default > 0}) and are set as its attributes. The protocol is the one in force: the
+second (the generated suite under configs/conditions/realistic.yaml) once its retune is complete,
+else the first (configs/suites/test/, the ideal conditions); the tuning repeats that protocol's
+(its seeds, noise seeds and search procedure, tools/tune.py). --gains skips the tuning (the page
+says the gains were given). --scale, --field, --scenarios and --draws make a smaller trial (the
+page names each). Nothing outside --out is written: the committed results and the README are not
+touched. --out follows the CLI's output rules: a new folder, or --force (replaced) or --resume
+(an interrupted evaluation continued: its tuning resumes from its log).
+"""
+import argparse
+import glob
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import report_lib as L  # noqa: E402
+import tool_output as O  # noqa: E402
+import wmr_list  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PY = sys.executable or "/usr/bin/python3"
+KIND = "evaluation"
+SWEEP = os.path.join(ROOT, "configs", "sweeps", "paper-robustness.yaml")
+
+
+def parse_args():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("controller", help="a listed controller's name, or a Python class MODULE:CLASS")
+    ap.add_argument("--out", required=True, help="the evaluation's folder (its report, page, runs and gains)")
+    wmr_list.add_argument(ap)
+    ap.add_argument("--gains", help="given gains instead of the tuning: a YAML overlay (a listed controller) or a "
+                                    "YAML map {gain: value} (a Python one)")
+    ap.add_argument("--robot", help="an overlay with your robot (its model and name map): the held-out runs of the "
+                                    "entrant and of the field run on it")
+    ap.add_argument("--scale", type=float, default=1.0, help="the tuning budget times this (default 1: the benchmark's)")
+    ap.add_argument("--jobs", type=int, default=0, help="parallel runs (default: one per core)")
+    ap.add_argument("--field", help="the committed entries to judge beside it (default: every listed controller)")
+    ap.add_argument("--scenarios", type=int, help="only the first N scenarios of the held-out suite (a trial)")
+    ap.add_argument("--draws", type=int, help="draws of the robustness sweep (default: the sweep file's)")
+    g = ap.add_mutually_exclusive_group()
+    g.add_argument("--force", action="store_true", help="replace an existing evaluation folder")
+    g.add_argument("--resume", action="store_true", help="continue an interrupted evaluation in its folder")
+    a = ap.parse_args()
+    if not a.scale > 0 or a.scale > 100:
+        ap.error("--scale: a factor in (0, 100]")
+    if a.scenarios is not None and a.scenarios < 2:
+        ap.error("--scenarios: at least 2 (a pair's test needs two scenarios)")
+    if a.draws is not None and a.draws < 1:
+        ap.error("--draws: at least 1")
+    if a.jobs < 0:
+        ap.error("--jobs: 0 (one per core) or more")
+    return a
+
+
+def wmr_cmd(a, *args, check=True):
+    """Runs the CLI; a failed run is a result (exit 1), bad input (exit 2) ends the evaluation."""
+    r = subprocess.run([a.wmr, *args], capture_output=True, text=True)
+    if r.returncode not in (0, 1) and check:
+        O.fail("evaluate", f"wmr {args[0]} failed (exit {r.returncode}):\n{r.stderr.strip()}")
+    return r
+
+
+def prepare_out(a):
+    """The evaluation folder, by the CLI's rules: new; --force: ours, replaced; --resume: ours, kept."""
+    if a.resume:
+        if not os.path.isdir(a.out):
+            O.fail("evaluate", f"--resume: {a.out} is not an evaluation folder (there is nothing to resume)")
+        return O.output_folder("evaluate", a.out, True, a.wmr, kind=KIND, create=False)
+    target = O.output_folder("evaluate", a.out, a.force, a.wmr, kind=KIND, create=False)
+    if a.force and os.path.lexists(target):
+        shutil.rmtree(target)  # check-output confirmed it is wmr's evaluation folder
+    return O.output_folder("evaluate", a.out, False, a.wmr, kind=KIND)
+
+
+def protocol(a):
+    """The protocol in force: its suite, conditions, the field's gains and the tuning's procedure."""
+    pending = subprocess.run([PY, os.path.join(ROOT, "tools", "tune.py"), "--wmr", a.wmr, "--realistic-pending"],
+                             capture_output=True, text=True)
+    if pending.returncode not in (0, 3):
+        O.fail("evaluate", f"tools/tune.py --realistic-pending failed: {pending.stderr.strip()}")
+    if pending.returncode == 0:
+        rec = json.load(open(os.path.join(ROOT, "configs", "tuning", "realistic", "record.json")))["procedure"]
+        return {"name": "second", "suite": sorted(glob.glob(os.path.join(ROOT, "configs", "suites", "generated", "*.yaml"))),
+                "conditions": os.path.join(ROOT, rec["conditions"]), "noise_seeds": rec["noise_seeds"],
+                "seeds": rec["seeds"], "field_gains": os.path.join(ROOT, "configs", "tuning", "realistic", "benchmark.yaml"),
+                "words": "the second protocol: the generated suite under configs/conditions/realistic.yaml"}
+    rec = json.load(open(os.path.join(ROOT, "configs", "tuning", "record.json")))["procedure"]
+    return {"name": "first", "suite": sorted(glob.glob(os.path.join(ROOT, "configs", "suites", "test", "*.yaml"))),
+            "conditions": None, "noise_seeds": None, "seeds": rec["seeds"],
+            "field_gains": os.path.join(ROOT, "configs", "tuning", "benchmark.yaml"),
+            "words": "the first protocol: the held-out test suite in the ideal world (the second's retune is not "
+                     f"complete: {pending.stdout.strip() or 'pending'})"}
+
+
+def entrant(a, lst):
+    """(run name, kind, tool name): a listed controller, or a Python class ("python:MODULE:CLASS")."""
+    import tune as T
+    if ":" in a.controller:
+        spec = T.PY_PREFIX + a.controller
+        try:
+            cls = T.python_class(spec)
+        except ValueError as e:
+            O.fail("evaluate", str(e))
+        name = getattr(cls, "name", None) or cls.__name__
+        if name in wmr_list.names(lst):
+            O.fail("evaluate", f"{a.controller}: its name {name!r} is a listed controller's (set the class's `name`)")
+        return name, "python", spec
+    if a.controller not in wmr_list.names(lst):
+        O.fail("evaluate", f"{a.controller!r}: not a listed controller ({', '.join(wmr_list.names(lst))}) nor "
+                           "MODULE:CLASS")
+    return a.controller, "listed", a.controller
+
+
+def tune_entrant(a, out, prot, kind, spec, lst):
+    """The entrant's gains file (DIR/gains.yaml) by the protocol's tuning, or the given one; and
+    how they came about, for the page."""
+    gains = os.path.join(out, "gains.yaml")
+    if a.gains:
+        O.write_text(gains, a.gains_text)
+        return gains, f"given ({os.path.basename(a.gains)}), not tuned by the benchmark's procedure"
+    tuning = os.path.join(out, "tuning")
+    os.makedirs(tuning, exist_ok=True)
+    how = (f"tuned by the benchmark's procedure (tools/tune.py, seeds {','.join(map(str, prot['seeds']))}"
+           + (f", noise seeds {','.join(map(str, prot['noise_seeds']))} under {os.path.relpath(prot['conditions'], ROOT)}"
+              if prot["conditions"] else "") + (f", budget x{a.scale:g}" if a.scale != 1 else ", the full budget") + ")")
+    if kind == "listed":
+        cmd = [PY, os.path.join(ROOT, "tools", "tune.py"), "--wmr", a.wmr, "--controllers", spec, "--seeds",
+               ",".join(map(str, prot["seeds"])), "--out", gains, "--record", os.path.join(tuning, "record.json"),
+               "--journal", os.path.join(tuning, "journal.jsonl"), "--jobs", "1", "--scale", repr(a.scale), "--force"]
+        if prot["conditions"]:
+            cmd += ["--conditions", prot["conditions"], "--noise-seeds", ",".join(map(str, prot["noise_seeds"]))]
+        env = dict(os.environ, TUNE_PROCESSES=os.environ.get("TUNE_PROCESSES", str(a.jobs or os.cpu_count() or 1)))
+        r = subprocess.run(cmd, env=env)
+        if r.returncode != 0:
+            O.fail("evaluate", f"the tuning (tools/tune.py) failed, exit {r.returncode}; --resume continues it")
+        return gains, how
+    return tune_python(a, gains, tuning, prot, spec), how
+
+
+def tune_python(a, gains, tuning, prot, spec):
+    """A Python controller's search: tools/tune.py's run_study on the same task a listed one gets
+    (the benchmark cell's fixed keys, the protocol's conditions and noise seeds), best over the seeds."""
+    import tune as T
+    import tune_search as S
+    if a.scale != 1:
+        S.scale_budget(a.scale)
+    os.environ["TUNE_EVALUATIONS"] = os.path.join(tuning, "evaluations.jsonl")  # --resume reads it back
+    os.environ.setdefault("TUNE_PROCESSES", str(a.jobs or os.cpu_count() or 1))  # a Python law holds its GIL
+    g0 = dict(T.python_class(spec).tuned)
+    extra = {"conditions": os.path.relpath(prot["conditions"], ROOT), "noise_seeds": prot["noise_seeds"]} \
+        if prot["conditions"] else {}
+    studies = []
+    for seed in prot["seeds"]:
+        task = {"cell": T.cell_name("extended", "noftdo"), "controller": spec, "seed": seed, "g0": g0,
+                "fixed": {"guidance.lateral_gain": T.STRUCTURES["extended"]["lateral_gain"]}, "priority": 0, **extra}
+        studies.append(T.run_study(task))
+    best = min(studies, key=lambda r: r["best"])
+    O.write_text(gains, "".join(f"{k}: {v!r}\n" for k, v in sorted(best["gains"].items())))
+    O.write_text(os.path.join(tuning, "record.json"), json.dumps({"studies": studies}, indent=1, default=str) + "\n")
+    return gains
+
+
+def read_gains(a, kind, spec):
+    """--gains' text, checked: YAML; for a Python controller a map of its `tuned` gains to numbers."""
+    text = O.read_input("evaluate", a.gains, "--gains")
+    try:
+        g = L.parse_yaml(text, a.gains)
+    except ValueError as e:
+        O.fail("evaluate", f"{a.gains}: {e}")
+    if kind == "python":
+        import tune as T
+        tuned = T.python_class(spec).tuned
+        if not isinstance(g, dict) or not all(k in tuned and isinstance(v, (int, float)) and not isinstance(v, bool)
+                                             for k, v in g.items()):
+            O.fail("evaluate", f"{a.gains}: a map of the class's tuned gains ({', '.join(tuned)}) to numbers")
+    return text
+
+
+def python_law(spec, gains_file):
+    import tune as T
+    g = L.load_yaml(gains_file) or {}
+    return T.python_instance(spec, {k: float(v) for k, v in g.items()})
+
+
+def held_out(a, out, prot, kind, spec, name, gains, field):
+    """The compare directories of the entrant and of the field on the held-out suite, both plants."""
+    suite = prot["suite"][:a.scenarios] if a.scenarios else prot["suite"]
+    over = [o for o in (prot["conditions"], a.robot) if o]
+    runs = os.path.join(out, "runs")
+    os.makedirs(runs, exist_ok=True)
+    ent, fld = os.path.join(runs, "held-out-entrant"), os.path.join(runs, "held-out-field")
+    jobs = ["--jobs", str(a.jobs)] if a.jobs else []
+    if kind == "listed":
+        wmr_cmd(a, "compare", *suite, "--controllers", name, "--overlay", prot["field_gains"], "--overlay", gains,
+                *sum((["--overlay", o] for o in over), []), "--plants", "analytic,mujoco", "--out", ent, "--force", "-q",
+                *jobs)
+    else:
+        import tune as T
+        wmr = T.wmr_module()
+        scen = [wmr.load_scenario(f, overlays=[prot["field_gains"]] + over) for f in suite]  # the field's guidance
+        wmr.compare(scen, controllers=[python_law(spec, gains)], plants=["analytic", "mujoco"], jobs=a.jobs, out=ent,
+                    force=True)
+    if field:
+        wmr_cmd(a, "compare", *suite, "--controllers", ",".join(field), "--overlay", prot["field_gains"],
+                *sum((["--overlay", o] for o in over), []), "--plants", "analytic,mujoco", "--out", fld, "--force", "-q",
+                *jobs)
+    return ent, (fld if field else None), suite
+
+
+def sweep(a, out, kind, name, gains):
+    """The robustness sweep of the entrant (listed controllers: the sweep verb runs those)."""
+    if kind != "listed":
+        return None, "not run: `wmr sweep` draws and runs listed controllers only; a Python controller's sweep is not built yet"
+    d = os.path.join(out, "runs", "sweep")
+    args = ["sweep", SWEEP, "--controllers", name, "--overlay", gains, "--out", d, "-q"]
+    if a.draws:
+        args += ["--draws", str(a.draws)]
+    if a.jobs:
+        args += ["--jobs", str(a.jobs)]
+    if a.robot:
+        args += ["--overlay", a.robot]
+    wmr_cmd(a, *args)
+    return d, None
+
+
+def entrant_lines(name, v, sums, n_field):
+    """Where the entrant ranks per plant, its pairs against each, its failures."""
+    import report_protocol as RP
+    import report_stats as St
+    out = []
+    for p, x in v.items():
+        order = sorted(x["ranks"], key=lambda c: (x["ranks"][c], L.order_key(c)))
+        s = sums[p].get(name, {})
+        res = {"better": [], "worse": [], "same": [], "open": []}
+        for (c1, c2), r in x["pairs"].items():
+            if name not in (c1, c2):
+                continue
+            other, verdict = (c2, St.verdict(r)) if c1 == name else (c1, St.verdict(r))
+            # the pair's ratio is c1 over c2: "higher" says c1's index is higher (worse)
+            mine_worse = (verdict == "higher") == (c1 == name)
+            res["open" if verdict not in ("higher", "lower", "same") else "same" if verdict == "same" else
+                "worse" if mine_worse else "better"].append(other)
+        out.append(f"- **{p}**: {name} ranks {order.index(name) + 1} of {len(order)} (mean rank "
+                   f"{x['ranks'][name]:.3g}; best: {x['best']}); median {L.fmt(s.get('median'), 3)} m, worst "
+                   f"{L.fmt(s.get('worst'), 3)} m ({s.get('worst_scenario')}); failed runs: "
+                   + (RP.failure_words(s["failures"]) if s.get("failures") else "none") + ". Resolved better than: "
+                   + (", ".join(res["better"]) or "none") + "; resolved worse than: " + (", ".join(res["worse"]) or "none")
+                   + "; no difference shown: " + (", ".join(res["same"]) or "none") + "; not resolved: "
+                   + (", ".join(res["open"]) or "none") + ".")
+    return out
+
+
+def sweep_lines(d, why):
+    if d is None:
+        return [f"Robustness sweep: {why}.", ""]
+    man, lines = L.load_sweep(d)
+    out = [f"Robustness sweep (`{os.path.relpath(SWEEP, ROOT)}`, {man.get('draws', '?')} draws, the entrant's "
+           "gains): primary index over the draws, a failed draw ranked worst.", "",
+           "| plant | draws | failed (by reason) | median [m] | p95 [m] |", "|---|---|---|---|---|"]
+    for (c, p), x in sorted(L.sweep_summary(lines).items(), key=lambda kv: L.plant_key(kv[0][1])):
+        reasons = ", ".join(f"{n} {L.FAILURE_LABELS.get(k, k)}" for k, n in x["classes"].items() if n)
+        i = x["indices"]["primary"]
+        out.append(f"| {p} | {x['draws']} | {x['failed']}{' (' + reasons + ')' if reasons else ''} | "
+                   f"{L.fnum(i['median_all'], 3)} | {L.fnum(i['p95_all'], 3)} |")
+    return out + [""]
+
+
+def report(a, out, prot, name, how, ent, fld, suite, sw, sw_why, field):
+    """DIR/README.md and DIR/index.html: the entrant beside the field, judged as the benchmark judges."""
+    import leaderboard as LB
+    import plot_style
+    import report_protocol as RP
+    import report_suite as RS
+    L.set_controllers(wmr_list.controllers(wmr_list.load(a.wmr)))
+    runs = dict(L.load_compare(fld)) if fld else {}
+    runs.update(L.load_compare(ent))
+    fd = LB.field(f"{name} beside the field", "held-out", runs)
+    v, sums = fd["v"], RP.summaries(runs)
+    n, fam = fd["scenarios"], fd["pairs"]
+    k = RP.wins_needed(n, fam)
+    trial = [w for w in (f"the first {a.scenarios} scenarios of the suite only" if a.scenarios else None,
+                         f"a field of {', '.join(field)}" if a.field else None,
+                         f"the tuning budget x{a.scale:g}" if a.scale != 1 and not a.gains else None,
+                         f"{a.draws} sweep draws" if a.draws else None) if w]
+    head = [f"# {name}: its verdict", "",
+            f"Judged by {prot['words']}: {n} scenarios, both plants, beside the committed entries "
+            f"({', '.join(field) or 'none'}) with their gains (`{os.path.relpath(prot['field_gains'], ROOT)}`)"
+            + (f", on the robot of `{a.robot}`" if a.robot else "") + ". Its gains: " + how + ".", ""]
+    if trial:
+        head += ["**A trial, not the benchmark's verdict**: " + "; ".join(trial) + ".", ""]
+    head += ["## Where it ranks", ""] + entrant_lines(name, v, sums, len(field)) + [""]
+    head += [f"What this verdict depends on: the field (Holm's correction runs over the {fam} pairs of these "
+             f"{len(fd['controllers'])} controllers on {len(v)} plants; another field gives other corrected p), the "
+             f"conditions ({fd['conditions'] or fd['conditions_words']}) and the tie floor ({L.fmt(fd['floor'])} m, "
+             f"{fd['floor_from']}). Power: with {n} scenarios and {fam} pairs, "
+             + (f"a pair resolves only when one side wins at least {k} of {n} (the rest tied)." if k else
+                "no pair can resolve, whatever its wins: too few scenarios for so many pairs."), ""]
+    head += sweep_lines(sw, sw_why)
+    head += ["## Every controller", ""] + RP.controller_table(sums, v) + ["### Every pair", ""] + RS.pairs_table(v)
+    figs = os.path.join(out, "figures")
+    O.output_folder("evaluate", figs, True, a.wmr)
+    with RP.floor(fd["floor"]):
+        RS.scorecard(RS.tables(runs, "primary"), "m", os.path.join(figs, "scorecard.png"),
+                     f"{name} beside the field: primary index / the scenario's best")
+    head += ["", "![Scorecard](figures/scorecard.png)", ""]
+    O.write_text(os.path.join(out, "README.md"), "\n".join(head) + "\n")
+    banner = ["**A trial, not the benchmark's verdict**: " + "; ".join(trial) + "."] if trial else []
+    page = LB.page([fd], banner + [f"**{name}**, {how}; judged by {prot['words']}."] + [x[2:] for x in entrant_lines(
+        name, v, sums, len(field))], out, out, "figures", plot_style.controller_styles(wmr_list.load(a.wmr)),
+        "README.md", figures=[("scorecard.png", "primary index over the scenario's best")])
+    O.write_text(os.path.join(out, "index.html"), page)
+    plot_style.exit_on_defects("evaluate")
+
+
+def main():
+    a = parse_args()
+    lst = wmr_list.load(a.wmr)
+    name, kind, spec = entrant(a, lst)
+    field = [c for c in (a.field.split(",") if a.field else wmr_list.names(lst)) if c and c != name]
+    for c in field:
+        if c not in wmr_list.names(lst):
+            O.fail("evaluate", f"--field: {c!r} is not a listed controller")
+    if a.robot:
+        O.read_input("evaluate", a.robot, "--robot")
+    a.gains_text = read_gains(a, kind, spec) if a.gains else None
+    prot = protocol(a)
+    # the overlays as the held-out runs take them, checked by the CLI on the suite's first scenario
+    over = [prot["field_gains"]] + ([a.gains] if a.gains and kind == "listed" else []) + \
+        [o for o in (prot["conditions"], a.robot) if o]
+    r = wmr_cmd(a, "validate", prot["suite"][0], *sum((["--overlay", o] for o in over), []), "-q", check=False)
+    if r.returncode != 0:
+        O.fail("evaluate", f"the overlays do not make a valid scenario:\n{r.stderr.strip()}")
+    out = prepare_out(a)  # every input checked before the folder is made
+    gains, how = tune_entrant(a, out, prot, kind, spec, lst)
+    ent, fld, suite = held_out(a, out, prot, kind, spec, name, gains, field)
+    sw, why = sweep(a, out, kind, name, gains)
+    try:
+        report(a, out, prot, name, how, ent, fld, suite, sw, why, field)
+    except L.InputError as e:
+        O.fail("evaluate", str(e))
+    print(f"evaluate: wrote {os.path.join(a.out, 'README.md')} and {os.path.join(a.out, 'index.html')}")
+
+
+if __name__ == "__main__":
+    main()
