@@ -251,7 +251,7 @@ class Scripts(unittest.TestCase):
             F.check = check
         self.assertEqual(S.DEFECTS, [])
         self.assertEqual(strict, [])
-        self.assertEqual(len(a), 17)  # 8 figures of each scenario (indices in two widths), the sweep's
+        self.assertEqual(len(a), 27)  # 13 figures of each scenario (8 two columns wide, 5 one), the sweep's
         for png in a:
             self.assertTrue(os.path.getsize(png[:-4] + ".pdf") > 0, png)
             self.assertGreaterEqual(png_dpi(png), 150, png)
@@ -278,7 +278,7 @@ class Scripts(unittest.TestCase):
         out = os.path.join(TMP.name, "two")
         os.makedirs(out)
         del S.DEFECTS[:]
-        self.assertEqual(len(P.scenario_figures(os.path.join(cmp2, "paper-line"), "paper-line", out, self.lst)), 8)
+        self.assertEqual(len(P.scenario_figures(os.path.join(cmp2, "paper-line"), "paper-line", out, self.lst)), 13)
         self.assertEqual(S.DEFECTS, [])
 
     def test_ordinary_compares_draw_clean(self):

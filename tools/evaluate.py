@@ -328,6 +328,10 @@ def report(a, out, prot, name, how, ent, fld, suite, sw, sw_why, field):
 
 def main():
     a = parse_args()
+    # the module of the build the binary belongs to (a Python controller's runs), as tools/tune.py does
+    if not os.environ.get("WMR_PYTHON"):
+        binary = shutil.which(a.wmr) if os.sep not in a.wmr else a.wmr
+        os.environ["WMR_PYTHON"] = os.path.join(os.path.dirname(os.path.realpath(binary or a.wmr)), "python")
     lst = wmr_list.load(a.wmr)
     name, kind, spec = entrant(a, lst)
     field = [c for c in (a.field.split(",") if a.field else wmr_list.names(lst)) if c and c != name]

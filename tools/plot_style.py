@@ -369,7 +369,7 @@ def log_ticks(ax, axis="y"):
 
 def _declutter_insets(fig):
     """An inset's y tick label that runs into an x tick label at its corner is left out, and of x
-    tick labels that run into each other (a narrow inset) every other one."""
+    (or y) tick labels that run into each other (a narrow or a short inset) every other one."""
     fig.canvas.draw()
     r = fig.canvas.get_renderer()
     for ax in fig.axes:
@@ -379,6 +379,10 @@ def _declutter_insets(fig):
                 for t in xs[1::2]:
                     t.set_visible(False)
                 xs = xs[::2]
+            ys = [t for t in ins.get_yticklabels() if t.get_visible() and t.get_text()]
+            if any(figure_check.texts_overlap(a, b, r) for a, b in zip(ys, ys[1:])):  # a short inset
+                for t in ys[1::2]:
+                    t.set_visible(False)
             for y in ins.get_yticklabels():
                 if y.get_visible() and y.get_text() and any(figure_check.texts_overlap(y, x, r) for x in xs):
                     y.set_visible(False)

@@ -17,7 +17,8 @@ plant where the figure has time on its axis:
                          marked; also <scenario>-indices-1col, one column wide
   <scenario>-plant-gap   MuJoCo minus analytic tracking error of every controller
 each as .pdf (vector) and .png (150 dpi), two journal columns wide (7.16 in; the plant gap one
-column, 3.5 in) with text of at least 7 pt as printed. Disturbance windows are shaded; an onset
+column, 3.5 in) with text of at least 7 pt as printed (measured in the PDF); with two plants also
+one column wide, <figure>-1col, for the last plant (MuJoCo) alone (the indices figure: both). Disturbance windows are shaded; an onset
 inset is left out where the data there differ only by rounding. Style (palette, dashes,
 markers, the proposed controller emphasised): tools/plot_style.py; every figure passes
 tools/figure_check.py or the script exits 1 naming the defects. Controllers' order and colours:
@@ -232,7 +233,7 @@ def trajectory_figure(fx):
     h, lab = handles_of(fx, [S.REFERENCE_KW])
     at = f" (inset: at the disturbance onset, t = {fx['t0']:g} s, reference point +)" if fx["t0"] is not None else ""
     S.finish(fig, h, lab, f"{fx['scenario']}: path{at}; below, distance to the reference point")
-    return S.save(fig, fx["out"], f"{fx['scenario']}-trajectory")
+    return S.save(fig, fx["out"], f"{fx['scenario']}-trajectory{fx.get('suffix', '')}")
 
 
 def same_rows(axes):
@@ -287,12 +288,14 @@ def time_figure(fx, kind):
     same_rows(axes)
     # states move along the reference: a short window keeps the offsets between them visible
     span = fx["span"] / 8 if kind == "states" else fx["span"]
-    for ax, series, kws in insets if fx["t0"] is not None else []:
+    # an onset at the run's end (a shortened run) has nothing after it to zoom on
+    onset = fx["t0"] is not None and fx["t0"] + span < fx["duration"]
+    for ax, series, kws in insets if onset else []:
         S.onset_inset(ax, series, kws, fx["t0"], span)
     h, lab = handles_of(fx, [S.REFERENCE_KW] if kind == "states" else [])
     what = "position and heading" if kind == "states" else "tracking errors"
-    S.finish(fig, h, lab, f"{fx['scenario']}: {what} (inset: the disturbance onset)")
-    return S.save(fig, fx["out"], f"{fx['scenario']}-{kind}")
+    S.finish(fig, h, lab, f"{fx['scenario']}: {what}" + (" (inset: the disturbance onset)" if onset else ""))
+    return S.save(fig, fx["out"], f"{fx['scenario']}-{kind}{fx.get('suffix', '')}")
 
 
 TORQUES = (("tau_r", r"\tau_r"), ("tau_l", r"\tau_l"))
@@ -370,7 +373,7 @@ def inputs_figure(fx):
     below = f"; below, from t = {t_from:g} s, minus the best controller's (lowest primary index)" if diff else ""
     band = (f"; a chattering torque: its range per {CHATTER_BIN:g} s (band) and mean (line)" if banded else "")
     S.finish(fig, h, lab, f"{fx['scenario']}: applied wheel torques{band}{below}")
-    return S.save(fig, fx["out"], f"{fx['scenario']}-inputs")
+    return S.save(fig, fx["out"], f"{fx['scenario']}-inputs{fx.get('suffix', '')}")
 
 
 INJECTED_KW = {"color": "0.6", "lw": 2.0, "label": "injected $d$", "zorder": 2}
@@ -420,7 +423,7 @@ def observer_figure(fx):
     if fx["windows"]:
         h.append(S.window_handle())
     S.finish(fig, h, [x.get_label() for x in h], f"{fx['scenario']}: FTDO estimate ({', '.join(sorted(set(names)))})")
-    return S.save(fig, fx["out"], f"{fx['scenario']}-observer")
+    return S.save(fig, fx["out"], f"{fx['scenario']}-observer{fx.get('suffix', '')}")
 
 
 def index_bars(ax, fx, entries, width):
@@ -564,6 +567,10 @@ def scenario_figures(sc_dir, scenario, out, lst):
                inputs_figure(fx), observer_figure(fx), indices_figure(fx), indices_figure(fx, "one")]
     if "analytic" in plants and "mujoco" in plants:
         written.append(plant_gap_figure(fx))
+    if len(plants) > 1:  # one column wide (3.5 in): the same figures for the last plant (MuJoCo's) alone
+        one = dict(fx, plants=plants[-1:], main_plant=plants[-1], suffix="-1col")
+        written += [trajectory_figure(one), time_figure(one, "states"), time_figure(one, "errors"),
+                    inputs_figure(one), observer_figure(one)]
     return written
 
 
