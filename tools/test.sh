@@ -3,11 +3,9 @@
 #   tools/test.sh              the Release build in build/; the Slurm recipe's test starts a
 #                              throw-away Slurm (munged, slurmctld, slurmd) and needs root
 #   tools/test.sh --no-slurm   the same without Slurm: not installed, not started (ctest -LE slurm)
-#   tools/test.sh --sanitize   the suite again under AddressSanitizer + UBSan (build-sanitize/, clang,
-#                              the fuzzers built there too), less the Slurm recipe and the
-#                              Python-only checks (label not_sanitized)
-#   tools/test.sh --fuzz [S]   the scenario and sweep fuzzers for S seconds each (default 60), in the
-#                              same build-sanitize/ (built there if --sanitize has not)
+#   tools/test.sh --sanitize   the suite again under AddressSanitizer + UBSan (build-sanitize/), less
+#                              the Slurm recipe and the Python-only checks (label not_sanitized)
+#   tools/test.sh --fuzz [S]   the scenario-loader fuzzer for S seconds (default 60; build-fuzz/)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
@@ -24,8 +22,7 @@ case "$mode" in
   --sanitize)
     # MuJoCo, Mesa and the other system libraries are not instrumented; leaks they keep for
     # the process lifetime are suppressed in tests/lsan.supp, errors in our code are not.
-    # one clang build for both passes: the fuzzers' instrumentation (WMR_FUZZ) beside the sanitizers
-    BUILD_DIR=build-sanitize BUILD_TYPE=RelWithDebInfo CMAKE_ARGS="$(tools/fuzz.sh --cmake-args)" tools/setup.sh --tests
+    BUILD_DIR=build-sanitize BUILD_TYPE=RelWithDebInfo CMAKE_ARGS="-DWMR_SANITIZE=ON" tools/setup.sh --tests
     export ASAN_OPTIONS="abort_on_error=0:halt_on_error=1:detect_leaks=1"
     export LSAN_OPTIONS="suppressions=$here/tests/lsan.supp:print_suppressions=0"
     export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
