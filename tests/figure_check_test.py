@@ -156,6 +156,19 @@ class Check(unittest.TestCase):
             plt.close(wide)
             self.assertIn(4.0, F.pdf_text_sizes(p))
 
+    def test_a_path_leaving_its_panel_found(self):
+        fig, ax = S.figure("one", 3.0)
+        t = np.linspace(0, 2 * np.pi, 200)
+        ax.plot(np.sin(2 * t), np.sin(t), label="eight")
+        ax.set_aspect("equal", adjustable="datalim")
+        fig.tight_layout()
+        self.assertEqual([d for d in F.check(fig) if "leaves the panel" in d], [])
+        ax.set_aspect("equal", adjustable="box")
+        ax.set_ylim(-0.8, 0.8)  # the lobes' tops cut off
+        found = F.check(fig)
+        self.assertTrue(any("'eight' leaves the panel" in d for d in found), found)
+        plt.close(fig)
+
     def test_cut_off_text_found(self):
         fig, ax = S.figure("one", 2.4)
         ax.plot([0, 1], [0, 1])

@@ -13,7 +13,8 @@
   outline), into axis labels or titles, and text under a legend or an inset; text cut off by
   the figure's edge;
 - a legend entry whose swatch differs from its curve (colour, dash pattern, marker), or that
-  matches no curve, bar or band of the figure.
+  matches no curve, bar or band of the figure;
+- a path (a panel of equal aspect, x against y) that leaves its panel: a trajectory cut off.
 
     import figure_check; problems = figure_check.check(fig)     # [] when clean
     figure_check.check(fig, min_pt=7)                            # a stricter text size
@@ -80,6 +81,23 @@ def _bars(ax):
 
 def _collections(ax):
     return [c for c in ax.collections if c.get_visible() and len(c.get_offsets()) + len(c.get_paths()) > 0]
+
+
+def _clipped_paths(ax):
+    """A path panel (equal aspect: x against y) whose line leaves its limits: a trajectory cut off.
+    Time panels may clip an outlier on purpose (robust limits), a zoom inset clips by design."""
+    if ax.get_aspect() not in (1.0, "equal"):
+        return []
+    (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
+    tol_x, tol_y = 1e-6 * (x1 - x0), 1e-6 * (y1 - y0)
+    out = []
+    for ln in _data_lines(ax):
+        xy = np.asarray(ln.get_xydata(), float)
+        xy = xy[np.all(np.isfinite(xy), axis=1)]
+        if len(xy) and (xy[:, 0].min() < x0 - tol_x or xy[:, 0].max() > x1 + tol_x or
+                        xy[:, 1].min() < y0 - tol_y or xy[:, 1].max() > y1 + tol_y):
+            out.append(f"{_name(ax)}: the path of '{ln.get_label()}' leaves the panel (cut off at its limits)")
+    return out
 
 
 def _empty(ax):
@@ -394,10 +412,13 @@ def check(fig, min_pt=MIN_PT):
     img = np.asarray(fig.canvas.buffer_rgba())[..., :3]
     axes = _axes(fig)
     out = []
+    insets = {c for ax in fig.axes for c in ax.child_axes}
     for ax in axes:
         if _empty(ax):
             out.append(f"{_name(ax)} is empty")
             continue
+        if ax not in insets:
+            out += _clipped_paths(ax)
         out += _blocks(ax, img)
         out += _inset_hides(ax)
     legends = [ax.get_legend() for ax in axes if ax.get_legend()] + list(fig.legends)

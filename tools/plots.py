@@ -224,7 +224,7 @@ def trajectory_figure(fx):
                 ex.plot(r["t"], d, **S.line(fx["styles"], c, i))
                 dist.append(d)
         ax.set(title=S.PLANT_TITLE.get(plant, plant), xlabel=S.quantity("x", "m"), ylabel=S.quantity("y", "m"))
-        ax.set_aspect("equal", adjustable="datalim")
+        path_limits(ax)
         if fx["t0"] is not None:
             path_inset(ax, fx, plant, ref)
         S.shade_windows(ex, fx["windows"])
@@ -234,6 +234,21 @@ def trajectory_figure(fx):
     at = f" (inset: at the disturbance onset, t = {fx['t0']:g} s, reference point +)" if fx["t0"] is not None else ""
     S.finish(fig, h, lab, f"{fx['scenario']}: path{at}; below, distance to the reference point")
     return S.save(fig, fx["out"], f"{fx['scenario']}-trajectory{fx.get('suffix', '')}")
+
+
+def path_limits(ax, pad=0.04, thinnest=0.2):
+    """Every path whole in its panel at equal scales: limits from the drawn lines (each axis at
+    least `thinnest` of the other's span), the panel's box shaped to them. (Limits adjusted to the
+    box instead cut paths off when the layout later reshapes the box.)"""
+    xy = np.concatenate([np.asarray(ln.get_xydata(), float) for ln in ax.get_lines()])
+    xy = xy[np.all(np.isfinite(xy), axis=1)]
+    lo, hi = xy.min(axis=0), xy.max(axis=0)
+    span = max(float((hi - lo).max()), 1e-3)
+    half = np.maximum((hi - lo) / 2, thinnest * span / 2) + pad * span
+    mid = (lo + hi) / 2
+    ax.set_xlim(mid[0] - half[0], mid[0] + half[0])
+    ax.set_ylim(mid[1] - half[1], mid[1] + half[1])
+    ax.set_aspect("equal", adjustable="box")
 
 
 def same_rows(axes):
