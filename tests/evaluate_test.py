@@ -57,7 +57,7 @@ class Evaluate(unittest.TestCase):
         before = snapshot()
         out = os.path.join(self.tmp, "listed")
         r = evaluate("pid", "--out", out, "--gains", os.path.join(ROOT, "configs", "tuning", "benchmark.yaml"),
-                     "--scenarios", "2", "--field", "kanayama", "--draws", "1", "--jobs", "2")
+                     "--scenarios", "7", "--field", "kanayama", "--draws", "1", "--jobs", "2")
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(snapshot(), before)
         with open(os.path.join(out, "README.md")) as f:
@@ -65,6 +65,8 @@ class Evaluate(unittest.TestCase):
         self.assertIn("given (benchmark.yaml), not tuned", text)
         self.assertIn("A trial, not the benchmark's verdict", text)
         self.assertIn("| analytic | 1 |", text)  # the sweep's table: one draw on each plant
+        # 7 scenarios, 2 pairs: the exact Wilcoxon p of 7 wins of 7 is 1/64, below 0.05 / 2; of 6, 1/32 is not
+        self.assertIn("a pair resolves only when one side wins at least 7 of 7", text)
         with open(os.path.join(out, "index.html")) as f:
             page = f.read()
         self.assertIn(">pid</td>", page)

@@ -2,7 +2,8 @@
 """The leaderboard page (tools/leaderboard.py through tools/report.py --page) on real runs: a tiny
 compare of the paper's two scenarios (three controllers, both plants, one video), its page opened
 in headless Chromium: the table sorts when a header is clicked, every link and source resolves, a
-screenshot shows the page with its table.
+screenshot shows the page with its table. The committed results/index.html's links resolve too
+(those into the runs folder, which tools/run.sh makes, are marked so).
 
     /usr/bin/python3 tests/leaderboard_test.py      (WMR_CLI: the wmr binary, default build/wmr)
 """
@@ -140,6 +141,20 @@ class Page(unittest.TestCase):
         self.assertGreater(dark, 0.005, "the screenshot is blank")
         header = (np.abs(img - np.array([0xdd, 0xe6, 0xf0])).sum(axis=2) <= 6).mean()  # the table's header colour
         self.assertGreater(header, 0.005, "the leaderboard's table is not in the first screen")
+
+
+class CommittedPage(unittest.TestCase):
+    def test_its_links_resolve_but_those_into_the_runs_tools_run_sh_makes(self):
+        page = os.path.join(ROOT, "results", "index.html")
+        links = links_of(page)
+        self.assertTrue(links)
+        for tag, h, local in links:
+            if h.startswith("#"):
+                continue
+            if local:
+                self.assertTrue(h.startswith("runs/"), f"<{tag}> {h} is marked local but is not in the runs folder")
+                continue
+            self.assertTrue(os.path.exists(os.path.join(ROOT, "results", h.split("#")[0])), f"<{tag}> {h} does not resolve")
 
 
 if __name__ == "__main__":

@@ -292,6 +292,8 @@ def report(a, out, prot, name, how, ent, fld, suite, sw, sw_why, field):
     v, sums = fd["v"], RP.summaries(runs)
     n, fam = fd["scenarios"], fd["pairs"]
     k = RP.wins_needed(n, fam)
+    sd = RP.spread(v)
+    r_min = RP.smallest_resolved_ratio(n, fam, sd) if sd and fam and k else None
     trial = [w for w in (f"the first {a.scenarios} scenarios of the suite only" if a.scenarios else None,
                          f"a field of {', '.join(field)}" if a.field else None,
                          f"the tuning budget x{a.scale:g}" if a.scale != 1 and not a.gains else None,
@@ -307,8 +309,10 @@ def report(a, out, prot, name, how, ent, fld, suite, sw, sw_why, field):
              f"{len(fd['controllers'])} controllers on {len(v)} plants; another field gives other corrected p), the "
              f"conditions ({fd['conditions'] or fd['conditions_words']}) and the tie floor ({L.fmt(fd['floor'])} m, "
              f"{fd['floor_from']}). Power: with {n} scenarios and {fam} pairs, "
-             + (f"a pair resolves only when one side wins at least {k} of {n} (the rest tied)." if k else
-                "no pair can resolve, whatever its wins: too few scenarios for so many pairs."), ""]
+             + (f"a pair resolves only when one side wins at least {k} of {n} (the rest tied)" if k else
+                "no pair can resolve, whatever its wins: too few scenarios for so many pairs")
+             + (f"; with the runs' spread of log ratios ({sd:.2g}) a median ratio of x{r_min:.2f} resolves in "
+                f"{RP.POWER * 100:.0f} % of such suites." if r_min else "."), ""]
     head += sweep_lines(sw, sw_why)
     head += ["## Every controller", ""] + RP.controller_table(sums, v) + ["### Every pair", ""] + RS.pairs_table(v)
     figs = os.path.join(out, "figures")

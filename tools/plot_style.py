@@ -295,7 +295,9 @@ def _plain(v, _pos=None):
     if v <= 0:
         return ""
     e = int(np.floor(np.log10(v) + 1e-9))
-    return f"{v:.3g}" if -3 <= e <= 3 else f"{v:.0e}".replace("e-0", "e-").replace("e+0", "e").replace("e+", "e")
+    if -3 <= e <= 3:
+        return f"{v:.6f}".rstrip("0").rstrip(".")
+    return f"{v:.0e}".replace("e-0", "e-").replace("e+0", "e").replace("e+", "e")
 
 
 def plain_log_ticks(fig):

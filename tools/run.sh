@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: set up (packages, build), then run the benchmark (the held-out test suite, the
 # paper's comparison on both plants, the sweeps) and regenerate the committed report
-# (results/README.md, results/ahftsmc.md, results/figures/) and the README's verdict line.
+# (results/README.md, the leaderboard page results/index.html, results/ahftsmc.md, results/figures/) and the
+# README's verdict line.
 # Usage: tools/run.sh
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -78,7 +79,7 @@ done
 /usr/bin/python3 tools/sweep_plots.py results/runs/sweep-paper-robustness --out results/figures/robustness-boxplots.png \
   --wmr "$wmr" --force
 # --force: the committed report, its figures and the README's verdict line are this job's outputs
-/usr/bin/python3 tools/report.py "$runs" --wmr "$wmr" --out results/README.md --readme README.md --force \
+/usr/bin/python3 tools/report.py "$runs" --wmr "$wmr" --out results/README.md --readme README.md --page results/index.html --force \
   --sweep results/runs/sweep-paper-robustness \
   --factorial results/runs/factorial --sign results/runs/sign \
   --noise results/runs/sweep-noise-delay results/runs/sweep-noise-delay-extended results/runs/sweep-noise-delay-observer \
@@ -87,5 +88,6 @@ done
 /usr/bin/python3 tools/report_ahftsmc.py --wmr "$wmr" --out results/ahftsmc.md --force
 echo
 echo "Report:  $here/results/README.md (figures in results/figures/, controller detail in results/ahftsmc.md)"
+echo "Page:    $here/results/index.html (the leaderboard: open it in a browser, no server needed)"
 echo "Runs:    $here/$runs/<scenario>/<plant>/<controller>/{timeseries.csv,metrics.json,scenario.yaml}"
 echo "Video:   $here/$runs/paper-sine/mujoco/ahftsmc/video.mp4 (and paper-line; analytic ghost drawn translucent)"
