@@ -117,6 +117,9 @@ endif()
 add_test(NAME render_split COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_split_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR} $<BOOL:${WMR_SANITIZE}>)
 add_test(NAME view COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR} $<BOOL:${WMR_SANITIZE}>)
 
+# Measurements that mean nothing under the sanitizers (a benchmark's timings, a run's peak memory:
+# ASan's own) are left out of that pass too.
+set_tests_properties(bench_quick memory_bounded PROPERTIES LABELS "not_sanitized")
 # Checks of Python, packaging and plotting whose C++ side other tests run already: the sanitizer
 # pass (tools/test.sh --sanitize) leaves them out with the Slurm recipe, which keeps CI short.
 set_tests_properties(report_scripts report_protocol leaderboard evaluate tune_scripts function_length python_lint mujoco_room setup_layers figure_check

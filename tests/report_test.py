@@ -671,7 +671,7 @@ class ControllerList(unittest.TestCase):
             out = os.path.join(t, "figures")
             os.makedirs(out)
             written = P.scenario_figures(os.path.join(t, "sc"), "sc", out, lst)
-            self.assertEqual(len(written), 7)
+            self.assertEqual(len(written), 13)  # 8 two columns wide, 5 one
             runs, _, scns = P.load_scenario(os.path.join(t, "sc"))
             fx = {"runs": runs, "scns": scns, "main_plant": "analytic", "controllers": P.order({"hsmc", "abhsmc"},
                                                                                               wmr_list.names(lst))}

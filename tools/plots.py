@@ -459,7 +459,7 @@ def index_bars(ax, fx, entries, width):
             xs = [i - 0.4 + width * (k + 0.5) for i in range(len(entries))]
             style = S.style_of(fx["styles"], c)
             if m.get("complete"):
-                vals = [wmr_list.value(e, m) for e in entries]
+                vals = [np.nan if v is None else v for v in (wmr_list.value(e, m) for e in entries)]  # n/a: no bar
                 ax.bar(xs, vals, width, color=style["color"], alpha=1.0 if plant == "analytic" else 0.55,
                        hatch=None if plant == "analytic" else "////", edgecolor="white" if plant == "analytic" else "k",
                        lw=0.3, label=f"{c} ({plant})")
@@ -481,18 +481,25 @@ def axis_indices(measure, axes=("x", "y", "theta")):
 
 
 # the indices figure's panels: (title, index entries, tick labels); the primary index first
-def index_panels():
+def index_panels(fx):
+    """The primary index's panel only where a run has one (a run shorter than its window has none)."""
     prim = L.index_entry("primary")
-    return [(f"primary: {prim['label']}", [prim], [""]),
+    has = any(m and m.get("complete") and wmr_list.value(prim, m) is not None for m in fx["metrics"].values())
+    return ([(f"primary: {prim['label']}", [prim], [""])] if has else []) + [
             ("RMSE $x$, $y$", axis_indices("rmse", ("x", "y")), ["$x$", "$y$"]),
             (r"RMSE $\theta$", axis_indices("rmse", ("theta",)), [r"$\theta$"]),
             ("ISE $x$, $y$", axis_indices("ise", ("x", "y")), ["$x$", "$y$"]),
             (r"ISE $\theta$", axis_indices("ise", ("theta",)), [r"$\theta$"])]
 
 
-def indices_layout(width):
+def indices_layout(width, n=5):
     """The five panels at the width: two columns: the primary index tall on the left, RMSE above
-    ISE beside it; one column: the primary across the top, then RMSE and ISE rows."""
+    ISE beside it; one column: the primary across the top, then RMSE and ISE rows. Without the
+    primary (n = 4): RMSE above ISE."""
+    if n == 4:
+        fig = plt.figure(figsize=(S.WIDTHS[width], 3.6 if width == "two" else 4.0))
+        gs = fig.add_gridspec(2, 2, width_ratios=(1.3, 0.8))
+        return fig, [fig.add_subplot(gs[i, j]) for i in range(2) for j in range(2)]
     if width == "two":
         fig = plt.figure(figsize=(S.TWO_COLUMN, 3.6))
         gs = fig.add_gridspec(2, 3, width_ratios=(1.2, 1.3, 0.8))
@@ -507,10 +514,11 @@ def indices_layout(width):
 def indices_figure(fx, width="two"):
     """The primary index and the paper's RMSE and ISE per axis (Fig. 7 / 11), each panel in one
     unit; a failed run marked, not drawn."""
-    fig, axes = indices_layout(width)
+    panels = index_panels(fx)
+    fig, axes = indices_layout(width, len(panels))
     bar = 0.8 / (len(fx["controllers"]) * len(fx["plants"]))
     failed = False
-    for ax, (title, entries, ticks) in zip(axes, index_panels()):
+    for ax, (title, entries, ticks) in zip(axes, panels):
         failed |= index_bars(ax, fx, entries, bar)
         ax.set_xticks(range(len(entries)))
         ax.set_xticklabels(ticks)
@@ -518,7 +526,8 @@ def indices_figure(fx, width="two"):
         ax.grid(alpha=0.3, axis="y")
         ax.grid(False, axis="x")
         ax.set_title(title)
-    axes[0].set_xticks([])
+    if len(panels) == 5:
+        axes[0].set_xticks([])
     # one entry per controller, its first plant's bar (the title says how the other is drawn)
     first = {}
     for h, lab in zip(*axes[0].get_legend_handles_labels()):
