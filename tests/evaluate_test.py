@@ -45,6 +45,9 @@ class Evaluate(unittest.TestCase):
         cls.gains = os.path.join(cls.tmp, "py-gains.yaml")
         with open(cls.gains, "w") as f:
             f.write("kp: 4.0\nkd: 4.0\nkp_theta: 30.0\nkd_theta: 10.0\nk_lateral: 3.0\n")
+        cls.pid_gains = os.path.join(cls.tmp, "pid-gains.yaml")
+        with open(cls.pid_gains, "w") as f:
+            f.write("controllers:\n  pid: {lookahead: 0.3, kp: 1.2}\n")
         cls.bad_overlay = os.path.join(cls.tmp, "bad.yaml")
         with open(cls.bad_overlay, "w") as f:
             f.write("controllers:\n  pid: {no_such_gain: 1.0}\n")
@@ -56,13 +59,13 @@ class Evaluate(unittest.TestCase):
     def test_a_trial_writes_its_folder_and_nothing_else(self):
         before = snapshot()
         out = os.path.join(self.tmp, "listed")
-        r = evaluate("pid", "--out", out, "--gains", os.path.join(ROOT, "configs", "tuning", "benchmark.yaml"),
+        r = evaluate("pid", "--out", out, "--gains", self.pid_gains,
                      "--scenarios", "7", "--field", "kanayama", "--draws", "1", "--jobs", "2")
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(snapshot(), before)
         with open(os.path.join(out, "README.md")) as f:
             text = f.read()
-        self.assertIn("given (benchmark.yaml), not tuned", text)
+        self.assertIn("given (pid-gains.yaml), not tuned", text)
         self.assertIn("A trial, not the benchmark's verdict", text)
         self.assertIn("| analytic | 1 |", text)  # the sweep's table: one draw on each plant
         # 7 scenarios, 2 pairs: the exact Wilcoxon p of 7 wins of 7 is 1/64, below 0.05 / 2; of 6, 1/32 is not
@@ -72,12 +75,12 @@ class Evaluate(unittest.TestCase):
         self.assertIn(">pid</td>", page)
         self.assertIn(">kanayama</td>", page)
         # an existing evaluation: refused, replaced with --force, continued with --resume
-        again = evaluate("pid", "--out", out, "--gains", os.path.join(ROOT, "configs", "tuning", "benchmark.yaml"),
+        again = evaluate("pid", "--out", out, "--gains", self.pid_gains,
                          "--scenarios", "2", "--field", "kanayama", "--draws", "1")
         self.assertEqual(again.returncode, 2, again.stderr)
         self.assertIn("exists", again.stderr)
         for flag in ("--force", "--resume"):
-            r = evaluate("pid", "--out", out, "--gains", os.path.join(ROOT, "configs", "tuning", "benchmark.yaml"),
+            r = evaluate("pid", "--out", out, "--gains", self.pid_gains,
                          "--scenarios", "2", "--field", "kanayama", "--draws", "1", flag)
             self.assertEqual(r.returncode, 0, f"{flag}: {r.stderr}")
 
@@ -93,13 +96,26 @@ class Evaluate(unittest.TestCase):
         self.assertTrue(os.path.isdir(os.path.join(out, "runs", "held-out-entrant", "test-circle-large-cw", "mujoco",
                                                    "pd_ff")))
 
+    def test_an_input_inside_the_folder_it_replaces_is_refused(self):
+        out = os.path.join(self.tmp, "holds-input")
+        r = evaluate("pid", "--out", out, "--gains", self.pid_gains, "--scenarios", "2", "--field", "kanayama",
+                     "--draws", "1")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        inside = os.path.join(out, "my-gains.yaml")
+        shutil.copy(self.pid_gains, inside)
+        for flag in ("--force", "--resume"):
+            r = evaluate("pid", "--out", out, "--gains", inside, "--scenarios", "2", "--field", "kanayama", flag)
+            self.assertEqual(r.returncode, 2, f"{flag}: {r.stderr}")
+            self.assertIn("lies inside --out", r.stderr)
+            self.assertTrue(os.path.exists(inside))
+
     def test_a_folder_not_wmrs_is_never_written(self):
         mine = os.path.join(self.tmp, "mine")
         os.makedirs(mine)
         with open(os.path.join(mine, "notes.txt"), "w") as f:
             f.write("keep me\n")
         for flag in ((), ("--force",), ("--resume",)):
-            r = evaluate("pid", "--out", mine, "--gains", os.path.join(ROOT, "configs", "tuning", "benchmark.yaml"),
+            r = evaluate("pid", "--out", mine, "--gains", self.pid_gains,
                          "--scenarios", "2", "--field", "kanayama", *flag)
             self.assertEqual(r.returncode, 2, f"{flag}: {r.stderr}")
             self.assertEqual(os.listdir(mine), ["notes.txt"])
@@ -115,6 +131,7 @@ class Evaluate(unittest.TestCase):
                  (("pid", "--gains", self.bad_overlay), "no_such_gain"),
                  (("pid", "--robot", self.bad_overlay), "no_such_gain"),
                  ((f"{PY_LAW}:PdFeedforward", "--gains", self.bad_overlay), "a map of the class's tuned gains"),
+                 (("pid", "--gains", os.path.join(ROOT, "configs", "tuning", "benchmark.yaml")), "other keys (guidance)"),
                  (("pid", "--scale", "0"), "--scale")]
         for args, words in cases:
             r = evaluate(*args, "--out", out)

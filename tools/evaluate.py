@@ -22,6 +22,7 @@ import argparse
 import glob
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -74,13 +75,26 @@ def wmr_cmd(a, *args, check=True):
     return r
 
 
+def inputs_outside(a, target):
+    """An input inside the folder --force would replace (or --resume write into) is refused."""
+    root = os.path.realpath(target)
+    files = [(a.controller.rpartition(":")[0], "the controller's file")] if ":" in a.controller else []
+    files += [(a.gains, "--gains"), (a.robot, "--robot")]
+    for f, what in files:
+        if f and os.path.exists(f) and os.path.commonpath([root, os.path.realpath(f)]) == root:
+            O.fail("evaluate", f"{what} {f} lies inside --out {a.out}: move it out first (the folder is replaced or written)")
+
+
 def prepare_out(a):
     """The evaluation folder, by the CLI's rules: new; --force: ours, replaced; --resume: ours, kept."""
     if a.resume:
         if not os.path.isdir(a.out):
             O.fail("evaluate", f"--resume: {a.out} is not an evaluation folder (there is nothing to resume)")
-        return O.output_folder("evaluate", a.out, True, a.wmr, kind=KIND, create=False)
+        target = O.output_folder("evaluate", a.out, True, a.wmr, kind=KIND, create=False)
+        inputs_outside(a, target)
+        return O.output_folder("evaluate", a.out, True, a.wmr, kind=KIND)  # an empty folder gets its marker
     target = O.output_folder("evaluate", a.out, a.force, a.wmr, kind=KIND, create=False)
+    inputs_outside(a, target)
     if a.force and os.path.lexists(target):
         shutil.rmtree(target)  # check-output confirmed it is wmr's evaluation folder
     return O.output_folder("evaluate", a.out, False, a.wmr, kind=KIND)
@@ -92,13 +106,19 @@ def protocol(a):
                              capture_output=True, text=True)
     if pending.returncode not in (0, 3):
         O.fail("evaluate", f"tools/tune.py --realistic-pending failed: {pending.stderr.strip()}")
+    realistic = [os.path.join(ROOT, "configs", "tuning", "realistic", f) for f in ("record.json", "benchmark.yaml")]
+    if pending.returncode == 0 and not all(os.path.exists(f) for f in realistic):
+        O.fail("evaluate", "the realistic retune's journal is complete but its gains and record are not written: run "
+                           "its tools/tune.py command once more (configs/TUNING.md), which writes them from the journal")
     if pending.returncode == 0:
-        rec = json.load(open(os.path.join(ROOT, "configs", "tuning", "realistic", "record.json")))["procedure"]
+        with open(realistic[0]) as f:
+            rec = json.load(f)["procedure"]
         return {"name": "second", "suite": sorted(glob.glob(os.path.join(ROOT, "configs", "suites", "generated", "*.yaml"))),
                 "conditions": os.path.join(ROOT, rec["conditions"]), "noise_seeds": rec["noise_seeds"],
                 "seeds": rec["seeds"], "field_gains": os.path.join(ROOT, "configs", "tuning", "realistic", "benchmark.yaml"),
                 "words": "the second protocol: the generated suite under configs/conditions/realistic.yaml"}
-    rec = json.load(open(os.path.join(ROOT, "configs", "tuning", "record.json")))["procedure"]
+    with open(os.path.join(ROOT, "configs", "tuning", "record.json")) as f:
+        rec = json.load(f)["procedure"]
     return {"name": "first", "suite": sorted(glob.glob(os.path.join(ROOT, "configs", "suites", "test", "*.yaml"))),
             "conditions": None, "noise_seeds": None, "seeds": rec["seeds"],
             "field_gains": os.path.join(ROOT, "configs", "tuning", "benchmark.yaml"),
@@ -115,7 +135,12 @@ def entrant(a, lst):
             cls = T.python_class(spec)
         except ValueError as e:
             O.fail("evaluate", str(e))
-        name = getattr(cls, "name", None) or cls.__name__
+        try:
+            name = getattr(cls(), "name", None) or cls.__name__  # as the runner reads it: from an instance
+        except Exception as e:  # the user's constructor: its message, not a traceback
+            O.fail("evaluate", f"{a.controller}: the class cannot be made without arguments ({type(e).__name__}: {e})")
+        if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9_.+-]+", name):
+            O.fail("evaluate", f"{a.controller}: its name {name!r} is not letters, digits and _ . + - (a run folder's name)")
         if name in wmr_list.names(lst):
             O.fail("evaluate", f"{a.controller}: its name {name!r} is a listed controller's (set the class's `name`)")
         return name, "python", spec
@@ -181,6 +206,11 @@ def read_gains(a, kind, spec):
         g = L.parse_yaml(text, a.gains)
     except ValueError as e:
         O.fail("evaluate", f"{a.gains}: {e}")
+    if kind == "listed":  # its own gains only: any other key would judge it under other conditions than the field
+        if not isinstance(g, dict) or set(g) - {"controllers"} or not isinstance(g.get("controllers"), dict) \
+                or spec not in g["controllers"]:
+            O.fail("evaluate", f"{a.gains}: an overlay of {spec}'s gains alone (controllers: {{{spec}: {{...}}}}); "
+                               f"other keys ({', '.join(sorted(set(g or {}) - {'controllers'})) or 'none'}) are the field's")
     if kind == "python":
         import tune as T
         tuned = T.python_class(spec).tuned
@@ -360,6 +390,8 @@ def main():
         report(a, out, prot, name, how, ent, fld, suite, sw, why, field)
     except L.InputError as e:
         O.fail("evaluate", str(e))
+    except O.MALFORMED as e:
+        O.malformed("evaluate", e)
     print(f"evaluate: wrote {os.path.join(a.out, 'README.md')} and {os.path.join(a.out, 'index.html')}")
 
 

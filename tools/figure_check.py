@@ -362,14 +362,14 @@ def pdf_text_sizes(path):
             body = zlib.decompress(raw) if b"FlateDecode" in m.group(1) else raw
         except zlib.error:
             continue
-        if b"Tf" not in body:
-            continue
+        if b"Tf" not in body or re.search(rb"/Length1|/Subtype\s*/Image", m.group(1)):
+            continue  # an embedded font program or an image is not a page's content
         _stream_sizes(body, page, sizes)
     return sizes
 
 
 def _stream_sizes(body, page, sizes):
-    ctm, stack, tm, size, nums = np.eye(3), [], np.eye(3), None, []
+    ctm, stack, tm, size, nums, in_text = np.eye(3), [], np.eye(3), None, [], False
     for tok in _PDF_TOKEN.findall(body):
         c = tok[:1]
         if c.isdigit() or c in b"+-.":
@@ -383,13 +383,15 @@ def _stream_sizes(body, page, sizes):
             a, b, cc, d, e, f = nums[-6:]
             ctm = np.array([[a, b, 0], [cc, d, 0], [e, f, 1]]) @ ctm
         elif tok == b"BT":
-            tm = np.eye(3)
+            tm, in_text = np.eye(3), True
+        elif tok == b"ET":
+            in_text = False
         elif tok == b"Tm" and len(nums) >= 6:
             a, b, cc, d, e, f = nums[-6:]
             tm = np.array([[a, b, 0], [cc, d, 0], [e, f, 1]])
         elif tok == b"Tf" and nums:
             size = nums[-1]
-        elif tok in (b"Tj", b"TJ", b"'", b'"') and size is not None:
+        elif tok in (b"Tj", b"TJ", b"'", b'"') and size is not None and in_text:
             scale = math.sqrt(abs(np.linalg.det((tm @ ctm)[:2, :2])))
             pt = round(size * scale * page, 2)
             sizes[pt] = sizes.get(pt, 0) + 1

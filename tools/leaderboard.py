@@ -45,8 +45,10 @@ def inline(md, links_from, page_dir):
 
 
 def rebase(link, links_from, page_dir):
-    if re.match(r"[a-z]+:|#", link):
+    if link.startswith("#") or re.match(r"(https?|mailto):", link, re.I):
         return link
+    if re.match(r"[A-Za-z][A-Za-z0-9+.-]*:", link):  # javascript:, data:, file: ... never a link on the page
+        return "#"
     path, _, frag = link.partition("#")
     rel = os.path.relpath(os.path.join(links_from, path), page_dir).replace(os.sep, "/")
     return rel + ("#" + frag if frag else "")
@@ -55,12 +57,11 @@ def rebase(link, links_from, page_dir):
 def judge(runs):
     """(verdicts, the tie floor, where it comes from): the runs' declared floor (metrics.tie_floor)
     where every run declares one, else the report's default."""
-    try:
-        v, _, f, _ = RP.judge(runs)
+    if any((r["scn"] or {}).get("metrics", {}).get("tie_floor") is not None for r in runs.values()):
+        v, _, f, _ = RP.judge(runs)  # every run must then declare the same: mixed floors are an InputError
         return v, f, "the runs' metrics.tie_floor"
-    except L.InputError:
-        v = RS.verdicts(RS.tables(runs, "primary"), "m")
-        return v, L.TIE_ABS["m"], "the report's default (these runs declare none)"
+    v = RS.verdicts(RS.tables(runs, "primary"), "m")
+    return v, L.TIE_ABS["m"], "the report's default (these runs declare none)"
 
 
 def field(label, short, runs, note=""):
@@ -100,7 +101,7 @@ def num(v, scale=1.0, digits=3):
     return (f"{x:.0f}" if abs(x) >= 10 ** digits else L.fmt(x, digits)), repr(float(v))
 
 
-COLUMNS = (("suite", "suite and conditions", "text"), ("plant", "plant", "text"), ("controller", "controller", "text"),
+COLUMNS = (("suite", "suite and conditions", "num"), ("plant", "plant", "text"), ("controller", "controller", "text"),
            ("rank", "mean rank", "num"), ("median", "median [mm]", "num"), ("worst", "worst [mm]", "num"),
            ("worst_scenario", "worst scenario", "text"), ("failed", "failed runs", "num"),
            ("effort", "effort, median", "num"), ("chattering", "chattering, median", "num"),
@@ -121,7 +122,7 @@ def board(fields):
                     text, sv = fd["short"], str(i)
                 elif t == "text":
                     text = r[k] or NO_VALUE
-                    sv = text
+                    sv = r[k] or ""  # a missing one sorts last
                 elif k in ("median", "worst"):
                     text, sv = num(r[k], 1000.0)
                 elif k == "rank":
@@ -162,7 +163,7 @@ def figure(src, caption, page_dir):
 def bars(values, styles):
     """Inline SVG: each controller's primary index over the scenario's best (log scale, failed runs
     marked); values: [(controller, value or None, failure words)]."""
-    ok = [v for _, v, _ in values if v is not None and v > 0]
+    ok = [v for _, v, _ in values if v is not None and math.isfinite(v) and v > 0]
     if not ok:
         return ""
     best, w, row = min(ok), 360, 14
@@ -175,6 +176,9 @@ def bars(values, styles):
         out.append(f'<text x="0" y="{y + 10}">{E(c)}</text>')
         if v is None:
             out.append(f'<text x="80" y="{y + 10}" class="fail">failed: {E(why)}</text>')
+            continue
+        if not (math.isfinite(v) and v > 0):
+            out.append(f'<text x="80" y="{y + 10}">{E(num(v, 1000.0)[0])} mm</text>')
             continue
         r = v / best if best > 0 else 1.0
         bw = 4 + (w - 4) * (math.log(r) / span if span > 0 else 0)
@@ -263,9 +267,10 @@ def scenario_block(fd, i, sc, styles, figures_rel, page_dir):
     if paths:
         parts.append(f"<p>Paths on the {E(contact)} plant (reference dashed; hover a line for its controller):</p>"
                      + paths_svg(paths, styles))
+    kinds = r"(trajectory|states|errors|inputs|observer|indices|plant-gap)"  # tools/plots.py's, two columns wide
     figs = sorted(f for f in os.listdir(os.path.join(page_dir, figures_rel))
-                  if f.startswith(sc + "-") and f.endswith(".png")) if os.path.isdir(os.path.join(page_dir, figures_rel)) else []
-    parts += [figure(f"{figures_rel}/{f}", f[len(sc) + 1:-4], page_dir) for f in figs if not f.endswith("-1col.png")]
+                  if re.fullmatch(re.escape(sc) + "-" + kinds + r"\.png", f)) if os.path.isdir(os.path.join(page_dir, figures_rel)) else []
+    parts += [figure(f"{figures_rel}/{f}", f[len(sc) + 1:-4], page_dir) for f in figs]
     for (s, p, c), r in sorted(runs.items()):
         video = os.path.join(r["dir"], "video.mp4")
         if os.path.exists(video):

@@ -291,7 +291,7 @@ def _title(fig, title, r):
 
 
 def _plain(v, _pos=None):
-    """A log axis's tick label in full-size characters: 0.001 to 1000 as decimals, else 1e-05."""
+    """A log axis's tick label in full-size characters: 0.001 to 1000 as decimals, else 1e-5."""
     if v <= 0:
         return ""
     e = int(np.floor(np.log10(v) + 1e-9))
@@ -300,17 +300,27 @@ def _plain(v, _pos=None):
     return f"{v:.0e}".replace("e-0", "e-").replace("e+0", "e").replace("e+", "e")
 
 
+class _PlainLog(matplotlib.ticker.LogFormatter):
+    """matplotlib's choice of which log ticks to label (minor ones too where the range is short),
+    each written by _plain."""
+
+    def _num_to_string(self, x, vmin, vmax):
+        return _plain(x)
+
+
 def plain_log_ticks(fig):
     """Every log axis left with matplotlib's 10^n labels (their exponents print at 0.7 of the tick
-    text) labelled in full-size characters instead (_plain); axes labelled otherwise are kept."""
+    text) labelled in full-size characters instead (_plain), the same ticks labelled; axes
+    labelled otherwise are kept."""
     for ax in fig.axes:
         for a in (ax.xaxis, ax.yaxis):
             if a.get_scale() != "log":
                 continue
-            if isinstance(a.get_major_formatter(), matplotlib.ticker.LogFormatterSciNotation):
-                a.set_major_formatter(matplotlib.ticker.FuncFormatter(_plain))
-            if isinstance(a.get_minor_formatter(), matplotlib.ticker.LogFormatterSciNotation):
-                a.set_minor_formatter(matplotlib.ticker.NullFormatter())
+            for get, put in ((a.get_major_formatter, a.set_major_formatter), (a.get_minor_formatter, a.set_minor_formatter)):
+                old = get()
+                if isinstance(old, matplotlib.ticker.LogFormatterSciNotation):
+                    put(_PlainLog(base=old._base, labelOnlyBase=old.labelOnlyBase, minor_thresholds=old.minor_thresholds,
+                                  linthresh=old._linthresh))
 
 
 def finish(fig, handles, labels, title, ncol=None):

@@ -253,7 +253,10 @@ def python_class(controller):
     mod_name, sep, cls_name = spec.rpartition(":")
     if not sep or not mod_name or not cls_name:
         raise ValueError(f"{spec!r}: a Python controller is MODULE:CLASS (a module or a .py file, then the class)")
-    wmr = wmr_module()
+    try:
+        wmr = wmr_module()
+    except ImportError as e:
+        raise ValueError(f"cannot import the wmr module ({e}): build it (tools/setup.sh) or set WMR_PYTHON")
     try:
         if mod_name.endswith(".py"):
             path = os.path.abspath(mod_name)
@@ -266,8 +269,10 @@ def python_class(controller):
             u.loader.exec_module(mod)
         else:
             mod = importlib.import_module(mod_name)
-    except ImportError as e:
-        raise ValueError(f"{mod_name}: cannot import it ({e})")
+    except ValueError:
+        raise
+    except Exception as e:  # anything the user's module raises while it loads: its message, not a traceback
+        raise ValueError(f"{mod_name}: cannot import it ({type(e).__name__}: {e})")
     cls = getattr(mod, cls_name, None)
     if not (isinstance(cls, type) and issubclass(cls, wmr.Controller)):
         raise ValueError(f"{spec}: {cls_name!r} is not a wmr.Controller subclass in {mod_name}")
