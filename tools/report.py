@@ -424,11 +424,27 @@ def suite_parts(a, runs, rel_fig, styles, extra=()):
                            "Held-out test suite: primary index / the scenario's best")
     head = report_suite.summary_lines(v, label, n_comp, report_suite.seeds_sentence(v, seeds, why),
                                       paper_verdict_line(runs), f"{rel_fig}/scorecard.png",
-                                      [report_suite.secondary_summary(suite, v)] + [x(v) if callable(x) else x for x in extra])
+                                      untuned_lines(suite) + [report_suite.secondary_summary(suite, v)]
+                                      + [x(v) if callable(x) else x for x in extra])
     report_suite.tradeoff(suite, os.path.join(a.figures, "tradeoff.png"), styles,
                           "Held-out test suite: primary index against effort and chattering")
     body = suite_section(a, suite, by, v, seeds, why, rel_fig)
     return head, body, report_suite.readme_sentence(v, "results/README.md#verdict")
+
+
+def untuned_lines(suite):
+    """The suite's controllers the tuning record has no search for: they ran with their code's
+    default gains, which a verdict beside tuned ones must say."""
+    if not os.path.exists(TUNING_RECORD):
+        return []
+    with open(TUNING_RECORD) as f:
+        tuned = {s["controller"] for s in json.load(f).get("studies", [])}
+    left = sorted({c for (_, _, c) in suite} - tuned, key=L.order_key)
+    if not left:
+        return []
+    return [f"Untuned: {', '.join(left)} ran with their code's default gains: the tuning record "
+            f"({os.path.relpath(TUNING_RECORD, ROOT)}) has no search for them (they came after this protocol's "
+            "tuning; the second protocol's retune tunes every controller). Their places compare defaults with tuned gains."]
 
 
 def suite_section(a, suite, by, v, seeds, why, rel_fig):
