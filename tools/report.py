@@ -615,9 +615,10 @@ def leaderboard_page(a, sentence):
             fields.append(leaderboard.field("generated suite, ideal conditions", "generated, ideal", L.load_compare(a.verdict_ideal),
                                             "The paper's world, beside the verdict: the first protocol's gains."))
     if a.suite:
+        suite = L.load_compare(a.suite)
         fields.append(leaderboard.field("held-out test suite, ideal conditions (first protocol)", "test suite, ideal (first)",
-                                        L.load_compare(a.suite),
-                                        "The first protocol's verdict: 12 scenarios, gains tuned without noise or delay."))
+                                        suite, " ".join(["The first protocol's verdict: 12 scenarios, gains tuned without "
+                                                         "noise or delay."] + untuned_lines(suite))))
     if not fields:
         raise L.InputError("--page needs the runs of a verdict (--suite or --verdict)")
     verdict = [sentence] if sentence else []
