@@ -43,6 +43,8 @@ set_tests_properties(progress_lines PROPERTIES SKIP_RETURN_CODE 77)  # no pseudo
 add_test(NAME examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/examples_test.sh $<TARGET_FILE:wmr> ${PROJECT_SOURCE_DIR})
 # renders every figure script on short real runs; the defect check catches planted defects
 add_test(NAME figure_check COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/figure_check_test.py $<TARGET_FILE:wmr>)
+# the committed figures: each wider than one column has its <stem>-1col.pdf, text >= 7 pt
+add_test(NAME one_column_figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/one_column_figures_test.py)
 
 wmr_gtest(mujoco_tests LINK wmr_mujoco SOURCES mujoco_plant_test.cc floor_test.cc model_files_test.cc lqr_pid_mujoco_test.cc mpc_mujoco_test.cc motor_mujoco_test.cc)
 wmr_gtest(encoder_tests LINK wmr_mujoco SOURCES encoder_test.cc)
@@ -123,4 +125,4 @@ set_tests_properties(bench_quick memory_bounded PROPERTIES LABELS "not_sanitized
 # Checks of Python, packaging and plotting whose C++ side other tests run already: the sanitizer
 # pass (tools/test.sh --sanitize) leaves them out with the Slurm recipe, which keeps CI short.
 set_tests_properties(report_scripts report_protocol leaderboard evaluate tune_scripts function_length python_lint mujoco_room setup_layers figure_check
-                     PROPERTIES LABELS "not_sanitized")
+                     one_column_figures PROPERTIES LABELS "not_sanitized")

@@ -96,6 +96,53 @@ class Evaluate(unittest.TestCase):
         self.assertTrue(os.path.isdir(os.path.join(out, "runs", "held-out-entrant", "test-circle-large-cw", "mujoco",
                                                    "pd_ff")))
 
+    def test_publish_copies_an_evaluation_and_lists_it(self):
+        """--publish's copy and list, on a trial's folder marked full (a full evaluation takes an hour)."""
+        import json
+        import sys
+        sys.path.insert(0, os.path.join(ROOT, "tools"))
+        import evaluate as E
+        import leaderboard as LB
+        out = os.path.join(self.tmp, "to-publish")
+        r = evaluate("pid", "--out", out, "--gains", self.pid_gains, "--scenarios", "2", "--field", "kanayama",
+                     "--draws", "1")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        entrants = os.path.join(self.tmp, "results", "entrants")
+        with self.assertRaises(SystemExit):  # a trial is never published
+            E.publish(out, "pid", entrants)
+        self.assertFalse(os.path.exists(os.path.join(entrants, "pid")))
+        with open(os.path.join(out, E.ENTRY)) as f:
+            entry = json.load(f)
+        self.assertEqual(sorted(entry["standing"]), ["analytic", "mujoco"])
+        self.assertEqual(entry["standing"]["mujoco"]["of"], 2)
+        entry["trial"] = []
+        with open(os.path.join(out, E.ENTRY), "w") as f:
+            json.dump(entry, f)
+        target = E.publish(out, "pid", entrants)
+        for item in ("README.md", "index.html", "gains.yaml", E.ENTRY, "figures/scorecard.png"):
+            self.assertTrue(os.path.isfile(os.path.join(target, item)), item)
+        self.assertFalse(os.path.exists(os.path.join(target, "runs")))  # the runs stay in the evaluation
+        with open(os.path.join(entrants, "README.md")) as f:
+            listed = f.read()
+        self.assertIn("[pid](pid/README.md)", listed)
+        self.assertIn("analytic: rank ", listed)
+        # the page's section links each entrant's page, from the page's folder
+        html = "\n".join(LB.entrants_html(entrants, os.path.dirname(entrants)))
+        self.assertIn('href="entrants/pid/index.html"', html)
+        # published already: refused before any work without --force, replaced with it
+        args = type("A", (), {"scale": 1.0, "gains": self.pid_gains, "field": None, "scenarios": None,
+                              "draws": None, "robot": None, "force": False})()
+        with self.assertRaises(SystemExit):
+            E.check_publish(args, "pid", entrants)
+        args.force = True
+        E.check_publish(args, "pid", entrants)
+        E.publish(out, "pid", entrants)
+        self.assertEqual(sorted(f for f in os.listdir(entrants)), ["README.md", "pid"])  # no staging left
+        # a folder of that name that is not an entrant is never replaced
+        os.makedirs(os.path.join(entrants, "other"))
+        with self.assertRaises(SystemExit):
+            E.check_publish(args, "other", entrants)
+
     def test_an_input_inside_the_folder_it_replaces_is_refused(self):
         out = os.path.join(self.tmp, "holds-input")
         r = evaluate("pid", "--out", out, "--gains", self.pid_gains, "--scenarios", "2", "--field", "kanayama",
@@ -132,7 +179,9 @@ class Evaluate(unittest.TestCase):
                  (("pid", "--robot", self.bad_overlay), "no_such_gain"),
                  ((f"{PY_LAW}:PdFeedforward", "--gains", self.bad_overlay), "a map of the class's tuned gains"),
                  (("pid", "--gains", os.path.join(ROOT, "configs", "tuning", "benchmark.yaml")), "other keys (guidance)"),
-                 (("pid", "--scale", "0"), "--scale")]
+                 (("pid", "--scale", "0"), "--scale"),
+                 (("pid", "--scenarios", "2", "--publish"), "--publish: --scenarios make a trial"),
+                 (("pid", "--robot", self.pid_gains, "--publish"), "--publish: --robot make a trial")]
         for args, words in cases:
             r = evaluate(*args, "--out", out)
             self.assertEqual(r.returncode, 2, f"{args}: {r.stderr}")

@@ -964,12 +964,19 @@ class Suite(unittest.TestCase):
             suite_dir(os.path.join(t, "s"), self.values())
             runs = L.load_compare(os.path.join(t, "s"))
             styles = PS.controller_styles(LIST)
-            RS.scorecard(RS.tables(runs, "primary"), "m", os.path.join(t, "scorecard.png"), "scorecard")
-            RS.tradeoff(runs, os.path.join(t, "tradeoff.png"), styles, "trade-off")
+            for width in ("two", "one"):
+                RS.scorecard(RS.tables(runs, "primary"), "m", os.path.join(t, "scorecard.png"), "scorecard", width)
+                RS.tradeoff(runs, os.path.join(t, "tradeoff.png"), styles, "trade-off", width)
             lines = NoiseDelay.lines(NoiseDelay(), lambda n, d, sw: 0.01 * (1 + 10 * d), {(0, 0.02, "sign", 1)})
             RN.sweep_lines(NoiseDelay.MAN, scn(), lines, os.path.join(t, "nd.png"), "nd.png")
             self.assertTrue(all(os.path.exists(os.path.join(t, f)) for f in
-                                ("scorecard.png", "scorecard.pdf", "tradeoff.png", "nd.png", "nd.pdf")))
+                                ("scorecard.png", "scorecard.pdf", "tradeoff.png", "nd.png", "nd.pdf",
+                                 "scorecard-1col.pdf", "tradeoff-1col.pdf", "nd-1col.pdf")))
+            # many scenarios (the generated suite's 48) run down the page at both widths
+            many = RS.tables(runs, "primary")
+            many = {p: {f"gen-{i:02d}": v for i, v in enumerate(list(tab.values()) * 4)} for p, tab in many.items()}
+            for width in ("two", "one"):
+                RS.scorecard(many, "m", os.path.join(t, "many.png"), "many", width)
         self.assertEqual(PS.DEFECTS[before:], [])
 
     def values(self, n=12):

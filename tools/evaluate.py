@@ -4,7 +4,7 @@ tuning suite, run on the held-out suite on both plants under the benchmark's con
 committed entries, its robustness sweep, and a report and leaderboard page of its own in --out.
 
     /usr/bin/python3 tools/evaluate.py CONTROLLER --out DIR [--gains FILE] [--robot OVERLAY]
-        [--scale F] [--jobs N] [--field a,b] [--scenarios N] [--draws N] [--resume | --force]
+        [--scale F] [--jobs N] [--field a,b] [--scenarios N] [--draws N] [--resume | --force] [--publish]
 
 CONTROLLER is a name `wmr list` shows (a built-in, or a C++ controller added as
 docs/ADDING_A_CONTROLLER.md says), or a Python class MODULE:CLASS (a module on the path or a .py
@@ -14,8 +14,9 @@ second (the generated suite under configs/conditions/realistic.yaml) once its re
 else the first (configs/suites/test/, the ideal conditions); the tuning repeats that protocol's
 (its seeds, noise seeds and search procedure, tools/tune.py). --gains skips the tuning (the page
 says the gains were given). --scale, --field, --scenarios and --draws make a smaller trial (the
-page names each). Nothing outside --out is written: the committed results and the README are not
-touched. --out follows the CLI's output rules: a new folder, or --force (replaced) or --resume
+page names each). Nothing outside --out is written (the committed results and the README are not
+touched) unless --publish: a full evaluation is then copied into results/entrants/NAME/ and
+listed in results/entrants/README.md (docs/benchmark.md). --out follows the CLI's output rules: a new folder, or --force (replaced) or --resume
 (an interrupted evaluation continued: its tuning resumes from its log).
 """
 import argparse
@@ -35,6 +36,9 @@ import wmr_list  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PY = sys.executable or "/usr/bin/python3"
 KIND = "evaluation"
+ENTRY = "entry.json"  # the evaluation's standing, read by --publish and the leaderboard's entrants
+ENTRANTS = os.path.join(ROOT, "results", "entrants")
+PUBLISHED = ("README.md", "index.html", ENTRY, "gains.yaml", "figures", os.path.join("tuning", "record.json"))
 SWEEP = os.path.join(ROOT, "configs", "sweeps", "paper-robustness.yaml")
 
 
@@ -55,6 +59,10 @@ def parse_args():
     g = ap.add_mutually_exclusive_group()
     g.add_argument("--force", action="store_true", help="replace an existing evaluation folder")
     g.add_argument("--resume", action="store_true", help="continue an interrupted evaluation in its folder")
+    ap.add_argument("--publish", action="store_true",
+                    help="also copy the report, page, figures and gains into results/entrants/NAME/ and list it in "
+                         "results/entrants/README.md (the leaderboard page lists it on tools/run.sh's next run); "
+                         "a trial is not published; an entrant already published is replaced with --force only")
     a = ap.parse_args()
     if not a.scale > 0 or a.scale > 100:
         ap.error("--scale: a factor in (0, 100]")
@@ -267,11 +275,10 @@ def sweep(a, out, kind, name, gains):
     return d, None
 
 
-def entrant_lines(name, v, sums, n_field):
-    """Where the entrant ranks per plant, its pairs against each, its failures."""
-    import report_protocol as RP
+def standing(name, v, sums):
+    """{plant: where the entrant ranks, its median and worst, failures, and its pairs by outcome}."""
     import report_stats as St
-    out = []
+    out = {}
     for p, x in v.items():
         order = sorted(x["ranks"], key=lambda c: (x["ranks"][c], L.order_key(c)))
         s = sums[p].get(name, {})
@@ -284,14 +291,21 @@ def entrant_lines(name, v, sums, n_field):
             mine_worse = (verdict == "higher") == (c1 == name)
             res["open" if verdict not in ("higher", "lower", "same") else "same" if verdict == "same" else
                 "worse" if mine_worse else "better"].append(other)
-        out.append(f"- **{p}**: {name} ranks {order.index(name) + 1} of {len(order)} (mean rank "
-                   f"{x['ranks'][name]:.3g}; best: {x['best']}); median {L.fmt(s.get('median'), 3)} m, worst "
-                   f"{L.fmt(s.get('worst'), 3)} m ({s.get('worst_scenario')}); failed runs: "
-                   + (RP.failure_words(s["failures"]) if s.get("failures") else "none") + ". Resolved better than: "
-                   + (", ".join(res["better"]) or "none") + "; resolved worse than: " + (", ".join(res["worse"]) or "none")
-                   + "; no difference shown: " + (", ".join(res["same"]) or "none") + "; not resolved: "
-                   + (", ".join(res["open"]) or "none") + ".")
+        out[p] = {"rank": order.index(name) + 1, "of": len(order), "mean_rank": x["ranks"][name], "best": x["best"],
+                  "median": s.get("median"), "worst": s.get("worst"), "worst_scenario": s.get("worst_scenario"),
+                  "failures": dict(s.get("failures") or {}), "saturation": s.get("saturation"), **res}
     return out
+
+
+def entrant_lines(name, st):
+    """Where the entrant ranks per plant, its pairs against each, its failures."""
+    import report_protocol as RP
+    return [f"- **{p}**: {name} ranks {x['rank']} of {x['of']} (mean rank {x['mean_rank']:.3g}; best: {x['best']}); "
+            f"median {L.fmt(x['median'], 3)} m, worst {L.fmt(x['worst'], 3)} m ({x['worst_scenario']}); failed runs: "
+            + (RP.failure_words(x["failures"]) if x["failures"] else "none") + ". Resolved better than: "
+            + (", ".join(x["better"]) or "none") + "; resolved worse than: " + (", ".join(x["worse"]) or "none")
+            + "; no difference shown: " + (", ".join(x["same"]) or "none") + "; not resolved: "
+            + (", ".join(x["open"]) or "none") + "." for p, x in st.items()]
 
 
 def sweep_lines(d, why):
@@ -309,7 +323,7 @@ def sweep_lines(d, why):
     return out + [""]
 
 
-def report(a, out, prot, name, how, ent, fld, suite, sw, sw_why, field):
+def report(a, out, prot, name, kind, how, ent, fld, suite, sw, sw_why, field):
     """DIR/README.md and DIR/index.html: the entrant beside the field, judged as the benchmark judges."""
     import leaderboard as LB
     import plot_style
@@ -334,7 +348,8 @@ def report(a, out, prot, name, how, ent, fld, suite, sw, sw_why, field):
             + (f", on the robot of `{a.robot}`" if a.robot else "") + ". Its gains: " + how + ".", ""]
     if trial:
         head += ["**A trial, not the benchmark's verdict**: " + "; ".join(trial) + ".", ""]
-    head += ["## Where it ranks", ""] + entrant_lines(name, v, sums, len(field)) + [""]
+    st = standing(name, v, sums)
+    head += ["## Where it ranks", ""] + entrant_lines(name, st) + [""]
     head += [f"What this verdict depends on: the field (Holm's correction runs over the {fam} pairs of these "
              f"{len(fd['controllers'])} controllers on {len(v)} plants; another field gives other corrected p), the "
              f"conditions ({fd['conditions'] or fd['conditions_words']}) and the tie floor ({L.fmt(fd['floor'])} m, "
@@ -348,16 +363,92 @@ def report(a, out, prot, name, how, ent, fld, suite, sw, sw_why, field):
     figs = os.path.join(out, "figures")
     O.output_folder("evaluate", figs, True, a.wmr)
     with RP.floor(fd["floor"]):
-        RS.scorecard(RS.tables(runs, "primary"), "m", os.path.join(figs, "scorecard.png"),
-                     f"{name} beside the field: primary index / the scenario's best")
+        for width in ("two", "one"):  # scorecard.png and, one column wide, scorecard-1col.png
+            RS.scorecard(RS.tables(runs, "primary"), "m", os.path.join(figs, "scorecard.png"),
+                         f"{name} beside the field: primary index / the scenario's best", width)
     head += ["", "![Scorecard](figures/scorecard.png)", ""]
     O.write_text(os.path.join(out, "README.md"), "\n".join(head) + "\n")
     banner = ["**A trial, not the benchmark's verdict**: " + "; ".join(trial) + "."] if trial else []
-    page = LB.page([fd], banner + [f"**{name}**, {how}; judged by {prot['words']}."] + [x[2:] for x in entrant_lines(
-        name, v, sums, len(field))], out, out, "figures", plot_style.controller_styles(wmr_list.load(a.wmr)),
+    page = LB.page([fd], banner + [f"**{name}**, {how}; judged by {prot['words']}."] + [x[2:] for x in entrant_lines(name, st)], out, out, "figures", plot_style.controller_styles(wmr_list.load(a.wmr)),
         "README.md", figures=[("scorecard.png", "primary index over the scenario's best")])
     O.write_text(os.path.join(out, "index.html"), page)
     plot_style.exit_on_defects("evaluate")
+    sweep_sum = {p: {"draws": x["draws"], "failed": x["failed"], "median": x["indices"]["primary"]["median_all"],
+                     "p95": x["indices"]["primary"]["p95_all"]}
+                 for (c, p), x in L.sweep_summary(L.load_sweep(sw)[1]).items()} if sw else None
+    entry = {"name": name, "controller": a.controller, "kind": kind, "protocol": prot["name"], "judged_by": prot["words"],
+             "gains": how, "given_gains": bool(a.gains), "robot": a.robot, "trial": trial, "scenarios": n,
+             "field": field, "pairs": fam, "floor": fd["floor"], "conditions": fd["conditions"] or fd["conditions_words"],
+             "standing": st, "sweep": sweep_sum, "sweep_not_run": sw_why, "commit": commit()}
+    O.write_text(os.path.join(out, ENTRY), json.dumps(entry, indent=1, sort_keys=True, default=str) + "\n")
+
+
+def commit():
+    """The repository's commit the evaluation ran at ("+changes" when the work tree differs), if known."""
+    try:
+        head = subprocess.run(["git", "-C", ROOT, "rev-parse", "HEAD"], capture_output=True, text=True, check=True)
+        dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, check=True)
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    return head.stdout.strip() + ("+changes" if dirty.stdout.strip() else "")
+
+
+def trial_cuts(a):
+    """The options that make a trial rather than the benchmark's verdict (the page names each)."""
+    return [w for w, on in (("--scale", a.scale != 1 and not a.gains), ("--field", a.field), ("--scenarios", a.scenarios is not None),
+                            ("--draws", a.draws is not None), ("--robot", a.robot)) if on]
+
+
+def check_publish(a, name, entrants=None):
+    """--publish's refusals, before anything runs: a trial, or an entrant of that name already there."""
+    entrants = entrants or ENTRANTS
+    cuts = trial_cuts(a)
+    if cuts:
+        O.fail("evaluate", f"--publish: {', '.join(cuts)} make a trial, which is not published (the leaderboard "
+                           "holds full evaluations on the benchmark's robot)")
+    target = os.path.join(entrants, name)
+    if os.path.lexists(target):
+        if not os.path.isfile(os.path.join(target, ENTRY)):
+            O.fail("evaluate", f"--publish: {target} exists and is not a published entrant (no {ENTRY}): not touched")
+        if not a.force:
+            O.fail("evaluate", f"--publish: {name} is published already ({target}); --force replaces it")
+
+
+def publish(out, name, entrants=None):
+    """DIR's report, page, figures and gains into ENTRANTS/NAME (staged beside it, then swapped in:
+    a reader never sees half an entrant) and ENTRANTS/README.md rewritten from every entrant."""
+    import leaderboard as LB
+    import tempfile
+    entrants = entrants or ENTRANTS
+    with open(os.path.join(out, ENTRY)) as f:
+        e = json.load(f)
+        if e.get("trial") or e.get("robot"):
+            O.fail("evaluate", f"--publish: {out} is a trial, which is not published")
+    os.makedirs(entrants, exist_ok=True)
+    stage = tempfile.mkdtemp(prefix=f".{name}.", dir=entrants)
+    try:
+        for item in PUBLISHED:
+            src = os.path.join(out, item)
+            if os.path.isdir(src):
+                shutil.copytree(src, os.path.join(stage, item))
+            elif os.path.isfile(src):
+                os.makedirs(os.path.dirname(os.path.join(stage, item)), exist_ok=True)
+                shutil.copy2(src, os.path.join(stage, item))
+        target = os.path.join(entrants, name)
+        old = None
+        if os.path.lexists(target):
+            old = tempfile.mkdtemp(prefix=f".{name}.old.", dir=entrants)
+            os.rename(target, os.path.join(old, name))
+        os.rename(stage, target)
+        stage = None
+        if old:
+            shutil.rmtree(old)
+    finally:
+        if stage:
+            shutil.rmtree(stage, ignore_errors=True)
+    O.write_text(os.path.join(entrants, "README.md"), LB.entrants_markdown(entrants))
+    return target
 
 
 def main():
@@ -382,17 +473,23 @@ def main():
     r = wmr_cmd(a, "validate", prot["suite"][0], *sum((["--overlay", o] for o in over), []), "-q", check=False)
     if r.returncode != 0:
         O.fail("evaluate", f"the overlays do not make a valid scenario:\n{r.stderr.strip()}")
+    if a.publish:
+        check_publish(a, name)
     out = prepare_out(a)  # every input checked before the folder is made
     gains, how = tune_entrant(a, out, prot, kind, spec, lst)
     ent, fld, suite = held_out(a, out, prot, kind, spec, name, gains, field)
     sw, why = sweep(a, out, kind, name, gains)
     try:
-        report(a, out, prot, name, how, ent, fld, suite, sw, why, field)
+        report(a, out, prot, name, kind, how, ent, fld, suite, sw, why, field)
     except L.InputError as e:
         O.fail("evaluate", str(e))
     except O.MALFORMED as e:
         O.malformed("evaluate", e)
     print(f"evaluate: wrote {os.path.join(a.out, 'README.md')} and {os.path.join(a.out, 'index.html')}")
+    if a.publish:
+        target = publish(out, name)
+        print(f"evaluate: published {os.path.relpath(target, ROOT)} (listed in results/entrants/README.md; the "
+              "leaderboard page lists it on tools/run.sh's next run)")
 
 
 if __name__ == "__main__":

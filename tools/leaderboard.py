@@ -327,7 +327,68 @@ SCRIPT = """
 """
 
 
-def page(fields, verdict_md, links_from, page_dir, figures_rel, styles, report_rel, extra_fields=(), figures=()):
+def entrant_rows(entrants_dir):
+    """The published entrants (tools/evaluate.py --publish): [(folder name, entry.json's record)],
+    by name; a folder without a readable record is an error naming it."""
+    import json
+    rows = []
+    if not os.path.isdir(entrants_dir):
+        return rows
+    for d in sorted(os.listdir(entrants_dir)):
+        f = os.path.join(entrants_dir, d, "entry.json")
+        if d.startswith(".") or not os.path.isdir(os.path.join(entrants_dir, d)):
+            continue
+        try:
+            with open(f) as fh:
+                e = json.load(fh)
+            e["standing"].items()
+        except (OSError, ValueError, KeyError, AttributeError, TypeError) as ex:
+            raise L.InputError(f"{f}: not a published entrant's record ({type(ex).__name__}: {ex})")
+        rows.append((d, e))
+    return rows
+
+
+def _standing_words(x):
+    fails = sum((x.get("failures") or {}).values())
+    return (f"rank {x['rank']} of {x['of']}, median {num(x['median'], 1000.0)[0]} mm, worst "
+            f"{num(x['worst'], 1000.0)[0]} mm, {fails} failed")
+
+
+def entrants_markdown(entrants_dir):
+    """results/entrants/README.md: every published entrant, its protocol, gains and standing per plant."""
+    out = ["# Published entrants", "",
+           "Controllers evaluated by `tools/evaluate.py --publish` beside the committed field (each folder holds its "
+           "report, page, figures and gains). The benchmark's own verdict (results/README.md) is of the committed "
+           "field; an entrant's rank is from its own evaluation, beside that field at its commit.", "",
+           "| entrant | protocol | gains | " + " | ".join(["standing per plant"]) + " | commit |", "|---|---|---|---|---|"]
+    for d, e in entrant_rows(entrants_dir):
+        st = "; ".join(f"{p}: {_standing_words(x)}" for p, x in e["standing"].items())
+        out.append(f"| [{e.get('name', d)}]({d}/README.md) ([page]({d}/index.html)) | {e.get('protocol', '?')} | "
+                   f"{'given' if e.get('given_gains') else 'tuned'} | {st} | {(e.get('commit') or 'unknown')[:12]} |")
+    return "\n".join(out) + "\n"
+
+
+def entrants_html(entrants_dir, page_dir):
+    """The page's section of published entrants (none: nothing)."""
+    rows = entrant_rows(entrants_dir)
+    if not rows:
+        return []
+    rel = os.path.relpath(entrants_dir, page_dir).replace(os.sep, "/")
+    body = []
+    for d, e in rows:
+        st = "; ".join(f"{p}: {_standing_words(x)}" for p, x in e["standing"].items())
+        body.append(f'<tr><td><a href="{E(rel)}/{E(d)}/index.html">{E(e.get("name", d))}</a></td>'
+                    f'<td>{E(str(e.get("protocol", "?")))}</td><td>{"given" if e.get("given_gains") else "tuned"}</td>'
+                    f"<td>{E(st)}</td></tr>")
+    return ['<section id="entrants"><h2>Published entrants</h2>',
+            "<p>Controllers evaluated with <code>tools/evaluate.py --publish</code>, each beside the committed field at "
+            f'its commit (<a href="{E(rel)}/README.md">the list</a>); not part of the verdict above.</p>',
+            "<table><thead><tr><th>entrant</th><th>protocol</th><th>gains</th><th>standing per plant</th></tr></thead>"
+            "<tbody>", *body, "</tbody></table>", "</section>"]
+
+
+def page(fields, verdict_md, links_from, page_dir, figures_rel, styles, report_rel, extra_fields=(), figures=(),
+         entrants=()):
     """The page's HTML. fields: the verdict's suites (the table); extra_fields: further suites shown
     scenario by scenario only (the paper's two); figures: [(file in figures_rel, caption)]."""
     out = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
@@ -342,7 +403,7 @@ def page(fields, verdict_md, links_from, page_dir, figures_rel, styles, report_r
             "<p>One row per suite, plant and controller; click a column's header to sort by it (again to reverse). "
             "Median and worst over the scenarios the controller completed; a failed run is counted, never averaged. "
             "Bold: the best of its suite and plant by mean rank.</p>", board(fields), "</section>",
-            '<section id="depends"><h2>What the verdict depends on</h2>', depends(fields), "</section>"]
+            '<section id="depends"><h2>What the verdict depends on</h2>', depends(fields), "</section>", *entrants]
     figs = [figure(f"{figures_rel}/{f}", caption, page_dir) for f, caption in figures]
     if any(figs):
         out += ['<section id="figures"><h2>Scorecards</h2>'] + [f for f in figs if f] + ["</section>"]

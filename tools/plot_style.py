@@ -74,7 +74,7 @@ def unit(u):
 
 
 def quantity(symbol, u=None):
-    """An axis label: the symbol in mathtext ("e_x", r"\hat d_x") and its unit in brackets."""
+    r"""An axis label: the symbol in mathtext ("e_x", r"\hat d_x") and its unit in brackets."""
     return f"${symbol}$" + (f" [{unit(u)}]" if u else "")
 
 
@@ -287,6 +287,18 @@ def _title(fig, title, r):
         t = fig.suptitle(textwrap.fill(title, width), y=0.995, va="top")
         if t.get_window_extent(r).width <= 0.98 * fig.bbox.width or width <= 20 or len(words) < 2:
             return t.get_window_extent(r).y0 / fig.bbox.height
+        width = int(width * 0.9)
+
+
+def wrapped_title(fig, title):
+    """The suptitle wrapped to the figure's width, for a figure laid out without finish(): at
+    matplotlib's own position, which a constrained layout makes room for (it leaves a placed one)."""
+    r = fig.canvas.get_renderer()
+    width = len(title)
+    while True:
+        t = fig.suptitle(textwrap.fill(title, width))
+        if t.get_window_extent(r).width <= 0.98 * fig.bbox.width or width <= 20:
+            return t
         width = int(width * 0.9)
 
 

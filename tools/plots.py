@@ -18,9 +18,10 @@ plant where the figure has time on its axis:
   <scenario>-plant-gap   MuJoCo minus analytic tracking error of every controller
 each as .pdf (vector) and .png (150 dpi), two journal columns wide (7.16 in; the plant gap one
 column, 3.5 in) with text of at least 7 pt as printed (measured in the PDF); with two plants also
-one column wide, <figure>-1col, for the last plant (MuJoCo) alone (the indices figure: both). Disturbance windows are shaded; an onset
-inset is left out where the data there differ only by rounding. Style (palette, dashes,
-markers, the proposed controller emphasised): tools/plot_style.py; every figure passes
+one column wide, <figure>-1col, for the last plant (MuJoCo) alone (the indices figure: both); the
+report's summary figures have theirs too (tools/report.py, tools/sweep_plots.py). Disturbance
+windows are shaded; an onset inset is left out where the data there differ only by rounding.
+Style (palette, dashes, markers, the proposed controller emphasised): tools/plot_style.py; every figure passes
 tools/figure_check.py or the script exits 1 naming the defects. Controllers' order and colours:
 `wmr list --json` (tools/wmr_list.py).
 """

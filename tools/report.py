@@ -13,6 +13,11 @@ numbers are the paper's own.
         [--suite SUITE_DIR] [--suite-seeds SUITE_DIR_seedN ...] [--suite-cells SUITE_DIR_CELL ...]
         [--robots ROBOTS_COMPARE_DIR]
 The outputs follow the CLI's contract (tools/tool_output.py): an existing one needs --force.
+Its summary figures (scorecard, scorecard-realistic, tradeoff, tuning-convergence, the noise heat
+maps), each as .pdf and .png two journal columns wide (7.16 in), are also drawn one column wide
+(3.5 in), <figure>-1col: the scorecards for the last plant (MuJoCo) alone with the scenarios down
+the page, the trade-off's panels one above the other, the tuning curves and the heat maps two
+panels a row.
 """
 import argparse
 import csv
@@ -420,14 +425,16 @@ def suite_parts(a, runs, rel_fig, styles, extra=()):
     v = report_suite.verdicts(by, "m")
     seeds, why = seeds_part(a)
     n_comp = sum(len(x["pairs"]) for x in v.values())
-    report_suite.scorecard(by, "m", os.path.join(a.figures, "scorecard.png"),
-                           "Held-out test suite: primary index / the scenario's best")
+    for width in ("two", "one"):  # scorecard.png and, one column wide, scorecard-1col.png
+        report_suite.scorecard(by, "m", os.path.join(a.figures, "scorecard.png"),
+                               "Held-out test suite: primary index / the scenario's best", width)
     head = report_suite.summary_lines(v, label, n_comp, report_suite.seeds_sentence(v, seeds, why),
                                       paper_verdict_line(runs), f"{rel_fig}/scorecard.png",
                                       untuned_lines(suite) + [report_suite.secondary_summary(suite, v)]
                                       + [x(v) if callable(x) else x for x in extra])
-    report_suite.tradeoff(suite, os.path.join(a.figures, "tradeoff.png"), styles,
-                          "Held-out test suite: primary index against effort and chattering")
+    for width in ("two", "one"):
+        report_suite.tradeoff(suite, os.path.join(a.figures, "tradeoff.png"), styles,
+                              "Held-out test suite: primary index against effort and chattering", width)
     body = suite_section(a, suite, by, v, seeds, why, rel_fig)
     return head, body, report_suite.readme_sentence(v, "results/README.md#verdict")
 
@@ -472,7 +479,8 @@ def suite_section(a, suite, by, v, seeds, why, rel_fig):
             f"{L.pct(L.TIE_REL)} of the larger value or the unit's floor).", ""]
     out += report_suite.secondary_lines(suite, v)
     out += [f"![Primary index against control effort and chattering]({rel_fig}/tradeoff.png)",
-            f"([PDF]({rel_fig}/tradeoff.pdf))", "", "### The verdict for each tuning seed", ""]
+            f"([PDF]({rel_fig}/tradeoff.pdf), [one column]({rel_fig}/tradeoff-1col.pdf))", "",
+            "### The verdict for each tuning seed", ""]
     if seeds:
         plants = sorted({p for s in seeds.values() for p in s}, key=L.plant_key)
         out += ["| gains | " + " | ".join(f"best on {p}" for p in plants) + " |", "|---|" + "---|" * len(plants),
@@ -494,7 +502,8 @@ def tuning_part(a, rel_fig):
         return ["## Tuning", "", "No tools/report_tuning.py to summarise the tuning record.", ""]
     with open(TUNING_RECORD) as f:
         record = json.load(f)
-    report_tuning.draw(record, a.figures, wmr_list.load(a.wmr))
+    for width in ("two", "one"):
+        report_tuning.draw(record, a.figures, wmr_list.load(a.wmr), width)
     return report_tuning.section(record, rel_fig)
 
 
@@ -569,8 +578,9 @@ def build(a):
         real = L.load_compare(a.verdict)
         ideal = L.load_compare(a.verdict_ideal) if a.verdict_ideal else None
         head2, body2, sentence, byf = report_protocol.section(real, ideal, rel_fig)
-        report_protocol.scorecard(byf, os.path.join(a.figures, "scorecard-realistic.png"),
-                                  "Generated suite, realistic conditions: primary index / the scenario's best")
+        for width in ("two", "one"):
+            report_protocol.scorecard(byf, os.path.join(a.figures, "scorecard-realistic.png"),
+                                      "Generated suite, realistic conditions: primary index / the scenario's best", width)
         first = ["## The first protocol's verdict", "",
                  "The first protocol judged the 12 scenarios of `configs/suites/test/` under the ideal conditions with "
                  "gains tuned under them; its verdict, as it was computed:", ""] + head[2:]
@@ -637,7 +647,8 @@ def leaderboard_page(a, sentence):
                             os.path.relpath(a.figures, page_dir).replace(os.sep, "/"),
                             plot_style.controller_styles(wmr_list.load(a.wmr)),
                             os.path.relpath(os.path.abspath(a.out), page_dir).replace(os.sep, "/"),
-                            extra_fields=[paper], figures=figs)
+                            extra_fields=[paper], figures=figs,
+                            entrants=leaderboard.entrants_html(os.path.join(page_dir, "entrants"), page_dir))
 
 
 def noise_section(a, rel_fig):

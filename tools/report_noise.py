@@ -4,7 +4,8 @@ factorial, the paper's sign switching beside tanh), and the observer ablation (t
 applied torque instead of the commanded one). Per cell: the median of the primary index over
 every run (a failure ranks worst), its n and failures; per controller: a model of log(primary)
 with the interaction, and a main-effect statement only where no level of the other factor
-reverses the effect. Called by tools/report.py (`--noise DIR ...`); pure except for the figures.
+reverses the effect. Called by tools/report.py (`--noise DIR ...`); pure except for the figures
+(each heat map two columns wide and, as <stem>-1col, one column wide).
 Statistics: tools/report_stats.py; thresholds: tools/report_lib.py."""
 import math
 import os
@@ -178,45 +179,65 @@ def sign_statements(des):
     return out
 
 
-def heatmap(named, out, order=None):
+def heat_layout(n, cell_rows, width):
+    """(columns, rows, figure size) of n panels: two columns wide, up to 5 in a row (4 when more);
+    one column, 2 in a row, each cell row 0.24 in tall (a two-line cell's text with room)."""
+    if width == "two":
+        ncol = n if n <= 5 else 4
+        nrow = math.ceil(n / ncol)
+        return ncol, nrow, (7.16, 0.7 + (1.9 if ncol == 4 else 1.6) * nrow)
+    ncol = min(n, 2)
+    nrow = math.ceil(n / ncol)
+    return ncol, nrow, (3.5, 1.2 + nrow * (max(0.24 * cell_rows, 0.7) + 0.45))
+
+
+def _heat_panel(ax, rows, norm, cmap, order):
+    """One (controller, switching) panel: the cells' colours and texts; (first levels, delays)."""
+    import numpy as np
+    cm = St.cells(rows)
+    fl = St.level_order({a for a, _ in cm}, order)
+    dl = sorted({d for _, d in cm})
+    grid = np.full((len(fl), len(dl)), np.nan)
+    for i, a in enumerate(fl):
+        for j, d in enumerate(dl):
+            c = cm.get((a, d))
+            if c and math.isfinite(c["median"]):
+                grid[i, j] = max(1e3 * c["median"], norm.vmin)
+    im = ax.pcolormesh(np.arange(len(dl) + 1) - 0.5, np.arange(len(fl) + 1) - 0.5, np.ma.masked_invalid(grid),
+                       cmap=cmap, norm=norm)
+    for i, a in enumerate(fl):
+        for j, d in enumerate(dl):
+            c = cm.get((a, d))
+            if c is None:
+                continue
+            mm = 1e3 * c["median"]
+            txt = ("failed" if math.isinf(mm) else (f"{mm:.0f}" if mm >= 100 else f"{mm:.2g}" if mm >= 0.01 else "<0.01")) + \
+                (f"\n{c['failed']} f" if c["failed"] else "")
+            light = math.isfinite(mm) and norm(max(mm, norm.vmin)) > 0.6
+            ax.text(j, i, txt, ha="center", va="center", fontsize=7, color="black" if light else "white")
+    return im, fl, dl
+
+
+def heatmap(named, out, order=None, width="two"):
     """named: [(title, des, first_label)]; one figure per call: a panel per (controller,
     switching), first factor down, delay across, coloured by the cell's median primary index
-    (log, shared scale), the value and failures written in each cell."""
-    import numpy as np
+    (log, shared scale), the value and failures written in each cell. Two columns wide (out);
+    width "one": 3.5 in, two panels a row, the scale below (<stem>-1col beside out)."""
+    import textwrap
     import plot_style as S
     from matplotlib.colors import LogNorm
     panels = [(t, k, des[k], fl) for t, des, fl in named for k in sorted(des, key=design_key)]
     # in mm: a cell holds "0.39" or "1100", not "0.00039"
     vals = [1e3 * c["median"] for _, _, rows, _ in panels for c in St.cells(rows).values() if math.isfinite(c["median"])]
     norm = LogNorm(max(min(vals), 1e-3), max(vals)) if vals else None
-    ncol = len(panels) if len(panels) <= 5 else 4
-    nrow = math.ceil(len(panels) / ncol)
-    fig, axes = S.plt.subplots(nrow, ncol, figsize=(7.16, 0.7 + (1.9 if ncol == 4 else 1.6) * nrow), squeeze=False, sharex=True, sharey=True,
+    cell_rows = max((len({a for a, _ in St.cells(rows)}) for _, _, rows, _ in panels), default=1)
+    ncol, nrow, size = heat_layout(len(panels), cell_rows, width)
+    fig, axes = S.plt.subplots(nrow, ncol, figsize=size, squeeze=False, sharex=True, sharey=True,
                                layout="constrained")
     cmap = S.plt.get_cmap("viridis").copy()
     im = None
     for ax, (title, k, rows, fl_label) in zip(axes.ravel(), panels):
-        cm = St.cells(rows)
-        fl = St.level_order({a for a, _ in cm}, order)
-        dl = sorted({d for _, d in cm})
-        grid = np.full((len(fl), len(dl)), np.nan)
-        for i, a in enumerate(fl):
-            for j, d in enumerate(dl):
-                c = cm.get((a, d))
-                if c and math.isfinite(c["median"]):
-                    grid[i, j] = max(1e3 * c["median"], norm.vmin)
-        im = ax.pcolormesh(np.arange(len(dl) + 1) - 0.5, np.arange(len(fl) + 1) - 0.5, np.ma.masked_invalid(grid),
-                           cmap=cmap, norm=norm)
-        for i, a in enumerate(fl):
-            for j, d in enumerate(dl):
-                c = cm.get((a, d))
-                if c is None:
-                    continue
-                mm = 1e3 * c["median"]
-                txt = ("failed" if math.isinf(mm) else (f"{mm:.0f}" if mm >= 100 else f"{mm:.2g}" if mm >= 0.01 else "<0.01")) + \
-                    (f"\n{c['failed']} f" if c["failed"] else "")
-                light = math.isfinite(mm) and norm(max(mm, norm.vmin)) > 0.6
-                ax.text(j, i, txt, ha="center", va="center", fontsize=7, color="black" if light else "white")
+        im, fl, dl = _heat_panel(ax, rows, norm, cmap, order)
         ax.set_xticks(range(len(dl)))
         ax.set_xticklabels([L.fmt(d) for d in dl], fontsize=7)
         ax.set_yticks(range(len(fl)))
@@ -224,7 +245,8 @@ def heatmap(named, out, order=None):
         if ax in axes[-1]:
             ax.set_xlabel("delay [s]", fontsize=7)
         if ax is axes[ax.get_subplotspec().rowspan.start][0]:
-            ax.set_ylabel(fl_label, fontsize=7)
+            # one column: the label wrapped to a short panel's height
+            ax.set_ylabel(fl_label if width == "two" else textwrap.fill(fl_label, 20), fontsize=7)
         ax.grid(False)
         ax.set_title(f"{k[0]} ({k[1] if len(k[1]) < 8 else 'own law'})", fontsize=8)
     for ax in axes.ravel()[len(panels):]:
@@ -236,11 +258,18 @@ def heatmap(named, out, order=None):
                 above.xaxis.set_tick_params(labelbottom=True)
                 above.set_xlabel("delay [s]", fontsize=7)
     if im is not None:
-        cb = fig.colorbar(im, ax=axes.ravel().tolist(), fraction=0.02, pad=0.01)
+        cb = fig.colorbar(im, ax=axes.ravel().tolist(), **({"fraction": 0.02, "pad": 0.01} if width == "two" else
+                                                            {"location": "bottom", "fraction": 0.03, "pad": 0.01,
+                                                             "aspect": 30, "shrink": 0.8}))
         cb.set_label("median primary index [mm], log", fontsize=7)
         cb.ax.tick_params(labelsize=7)
-    fig.suptitle((named[0][0] if len(named) == 1 else "noise and delay") + " [mm]\n'<0.01': below 0.01 mm; 'n f': n runs failed", fontsize=9)
-    S.save(fig, os.path.dirname(out) or ".", os.path.splitext(os.path.basename(out))[0])
+    head = (named[0][0] if len(named) == 1 else "noise and delay") + " [mm]"
+    note = "'<0.01': below 0.01 mm; 'n f': n runs failed"
+    if width == "two":
+        fig.suptitle(head + "\n" + note, fontsize=9)
+    else:
+        S.wrapped_title(fig, f"{head}; {note}".replace(" mm", "\u00a0mm"))  # a unit stays by its number
+    S.save(fig, os.path.dirname(out) or ".", os.path.splitext(os.path.basename(out))[0] + ("-1col" if width == "one" else ""))
 
 
 NOISE_LABEL = "noise std (each channel in its unit)"
@@ -281,10 +310,12 @@ def sweep_lines(man, base_scn, lines, fig_path, fig_rel):
     order = [v for v in listed(man, factors(man)[0]) if isinstance(v, str)]
     out += statements(des, first_label, ablation, order) + sign_statements(des) + [""]
     if fig_path:
-        heatmap([(f"{man['sweep']} ({structure(base_scn)} structure): median primary index per cell", des, first_label)],
-                fig_path, order)
+        for width in ("two", "one"):
+            heatmap([(f"{man['sweep']} ({structure(base_scn)} structure): median primary index per cell", des, first_label)],
+                    fig_path, order, width)
+        rel = os.path.splitext(fig_rel)[0]
         out += [f"![{man['sweep']}: median primary index per cell]({fig_rel})",
-                f"([PDF]({os.path.splitext(fig_rel)[0]}.pdf))", ""]
+                f"([PDF]({rel}.pdf), [one column]({rel}-1col.pdf))", ""]
     return out
 
 

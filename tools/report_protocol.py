@@ -300,7 +300,8 @@ def section(real_runs, ideal_runs, fig_rel):
     return head, body, sentence, (by, f)
 
 
-def scorecard(by_floor, out, title):
+def scorecard(by_floor, out, title, width="two"):
+    """report_suite.scorecard at the verdict's floor; width "one": <stem>-1col, MuJoCo alone."""
     by, f = by_floor
     with floor(f):
-        RS.scorecard(by, "m", out, title)
+        RS.scorecard(by, "m", out, title, width)

@@ -2,8 +2,9 @@
 with the benchmark gains, configs/tuning/benchmark.yaml): per plant the best controller by the
 primary index, its ratio to each other controller with a CI and a Holm-corrected p, in how many
 scenarios it is best; the secondary indices beside it and whether they rank otherwise; the
-scorecard and trade-off figures; and the same verdict for each tuning seed's gains. Called by
-tools/report.py; pure except for the figures it draws. Statistics: tools/report_stats.py."""
+scorecard and trade-off figures (two columns wide, and one as <stem>-1col); and the same verdict
+for each tuning seed's gains. Called by tools/report.py; pure except for the figures it draws.
+Statistics: tools/report_stats.py."""
 import math
 import os
 import re
@@ -294,6 +295,10 @@ def secondary_summary(runs, v):
 # ---------------------------------------------------------------- figures
 
 SCORE_CAP = 10.0  # the scorecard's colour scale ends at 10x the best (a larger ratio is drawn as 10x, labelled)
+# more scenarios than this: a cell of a 7.16 in row is too narrow for its label, so the scenarios
+# run down the page at two columns too (the plants side by side)
+WIDE_SCENARIOS = 16
+FAILED_MARK = "\u00d7"  # a one-column cell is too narrow for "failed"
 
 
 def score_matrix(table, unit):
@@ -315,16 +320,45 @@ def score_matrix(table, unit):
     return names, scs, ratios, best
 
 
-def scorecard(by_plant, unit, out, title):
-    """Controllers x test scenarios, one panel per plant, coloured by the primary index relative to
-    the scenario's best (log scale, 1 to SCORE_CAP), the ratio written in each cell, the best (and
-    tied) framed, failures marked."""
+def _score_grid(ratios):
+    import numpy as np
+    return np.array([[np.nan if r is None else min(max(r, 1.0), SCORE_CAP) for r in row] for row in ratios])
+
+
+def _score_label(r):
+    return f"{r:.3g}" if r < 2 else (f"{r:.2g}" if r < SCORE_CAP else f">{SCORE_CAP:g}")
+
+
+def _score_cells(ax, ratios, best, at, failed):
+    """Each cell's ratio (or "best", or `failed` on dark grey) and the best framed; at(i, j): the
+    cell's (x, y) for controller i and scenario j."""
+    from matplotlib.patches import Rectangle
+    for i, row in enumerate(ratios):
+        for j, r in enumerate(row):
+            x, y = at(i, j)
+            if r is None:
+                ax.add_patch(Rectangle((x - 0.5, y - 0.5), 1, 1, color="0.25", lw=0))
+                ax.text(x, y, failed, ha="center", va="center", fontsize=7, color="white")
+                continue
+            ax.text(x, y, "best" if best[i][j] else _score_label(r),
+                    ha="center", va="center", fontsize=7, color="white" if r > 4 else "black")
+            if best[i][j]:
+                ax.add_patch(Rectangle((x - 0.45, y - 0.45), 0.9, 0.9, fill=False, ec="k", lw=1.2))
+
+
+def _score_colorbar(fig, im, axes, **kw):
+    cb = fig.colorbar(im, ax=axes, **kw)
+    cb.set_ticks([1, 2, 4, SCORE_CAP], labels=["1", "2", "4", f">={SCORE_CAP:g}"])
+    cb.minorticks_off()
+    cb.set_label("primary index / best in the scenario", fontsize=7)
+    cb.ax.tick_params(labelsize=7)
+
+
+def _scorecard_rows(plants, mats, title):
+    """Two columns wide: a panel per plant, a row per controller, a column per scenario."""
     import numpy as np
     import plot_style as S
     from matplotlib.colors import LogNorm
-    from matplotlib.patches import Rectangle
-    plants = sorted(by_plant, key=L.plant_key)
-    mats = [score_matrix(by_plant[p], unit) for p in plants]
     n_c = max(len(m[0]) for m in mats)
     fig, axes = S.plt.subplots(len(plants), 1, figsize=(7.16, 1.5 + len(plants) * (0.3 * n_c + 0.35)), squeeze=False,
                                sharex=True, layout="constrained")
@@ -332,23 +366,11 @@ def scorecard(by_plant, unit, out, title):
     norm = LogNorm(1.0, SCORE_CAP)
     im = None
     for ax, p, (names, scs, ratios, best) in zip(axes[:, 0], plants, mats):
-        grid = np.array([[np.nan if r is None else min(max(r, 1.0), SCORE_CAP) for r in row] for row in ratios])
-        im = ax.pcolormesh(np.arange(len(scs) + 1) - 0.5, np.arange(len(names) + 1) - 0.5, np.ma.masked_invalid(grid),
-                           cmap=cmap, norm=norm)
+        im = ax.pcolormesh(np.arange(len(scs) + 1) - 0.5, np.arange(len(names) + 1) - 0.5,
+                           np.ma.masked_invalid(_score_grid(ratios)), cmap=cmap, norm=norm)
         ax.set_xlim(-0.5, len(scs) - 0.5)
         ax.set_ylim(len(names) - 0.5, -0.5)  # first controller on top
-        for i, row in enumerate(ratios):
-            for j, r in enumerate(row):
-                if r is None:
-                    ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, color="0.25", lw=0))
-                    ax.text(j, i, "failed", ha="center", va="center", fontsize=7, color="white")
-                    continue
-                dark = r > 4
-                label = f"{r:.3g}" if r < 2 else (f"{r:.2g}" if r < SCORE_CAP else f">{SCORE_CAP:g}")
-                ax.text(j, i, "best" if best[i][j] else label,
-                        ha="center", va="center", fontsize=7, color="white" if dark else "black")
-                if best[i][j]:
-                    ax.add_patch(Rectangle((j - 0.45, i - 0.45), 0.9, 0.9, fill=False, ec="k", lw=1.2))
+        _score_cells(ax, ratios, best, lambda i, j: (j, i), "failed")
         ax.set_xticks(range(len(scs)))
         ax.set_xticklabels(scs, rotation=35, ha="right", rotation_mode="anchor", fontsize=7)
         ax.tick_params(axis="x", labelbottom=ax is axes[-1, 0])
@@ -356,13 +378,63 @@ def scorecard(by_plant, unit, out, title):
         ax.set_yticklabels(names, fontsize=7)
         ax.grid(False)
         ax.set_title(S.PLANT_TITLE.get(p, p))
-    cb = fig.colorbar(im, ax=axes[:, 0].tolist(), fraction=0.03, pad=0.01)
-    cb.set_ticks([1, 2, 4, SCORE_CAP], labels=["1", "2", "4", f">={SCORE_CAP:g}"])
-    cb.minorticks_off()
-    cb.set_label("primary index / best in the scenario", fontsize=7)
-    cb.ax.tick_params(labelsize=7)
+    _score_colorbar(fig, im, axes[:, 0].tolist(), fraction=0.03, pad=0.01)
     fig.suptitle(title + "; framed: best or tied within tolerance", fontsize=9)
-    S.save(fig, os.path.dirname(out) or ".", os.path.splitext(os.path.basename(out))[0])
+    return fig
+
+
+def _scorecard_columns(width, plants, mats, title):
+    """A panel per plant side by side, a row per scenario, a column per controller (named above);
+    the colour scale under them. One column wide: the cells too narrow for "failed" (a mark)."""
+    import numpy as np
+    import plot_style as S
+    from matplotlib.colors import LogNorm
+    n_s = max(len(m[1]) for m in mats)
+    row = 0.2 if n_s <= WIDE_SCENARIOS else 0.15  # in: a 7 pt label with room above and below
+    fig, axes = S.plt.subplots(1, len(plants), figsize=(S.WIDTHS[width], 1.6 + row * n_s), squeeze=False,
+                               layout="constrained")
+    failed = FAILED_MARK if width == "one" else "failed"
+    same = all(m[1] == mats[0][1] for m in mats)  # one list of scenarios: named once, on the left
+    norm = LogNorm(1.0, SCORE_CAP)
+    im = None
+    for k, (ax, p, (names, scs, ratios, best)) in enumerate(zip(axes[0], plants, mats)):
+        im = ax.pcolormesh(np.arange(len(names) + 1) - 0.5, np.arange(len(scs) + 1) - 0.5,
+                           np.ma.masked_invalid(_score_grid(ratios).T), cmap=S.plt.get_cmap("YlOrRd").copy(), norm=norm)
+        ax.set_xlim(-0.5, len(names) - 0.5)
+        ax.set_ylim(len(scs) - 0.5, -0.5)  # first scenario on top
+        _score_cells(ax, ratios, best, lambda i, j: (i, j), failed)
+        ax.xaxis.tick_top()
+        ax.set_xticks(range(len(names)))
+        ax.set_xticklabels(names, rotation=90, fontsize=7)
+        ax.set_yticks(range(len(scs)))
+        ax.set_yticklabels(scs if k == 0 or not same else [], fontsize=7)
+        ax.tick_params(length=0)
+        ax.grid(False)
+        ax.set_title(S.PLANT_TITLE.get(p, p))
+    _score_colorbar(fig, im, axes[0].tolist(), location="bottom", fraction=0.04, pad=0.01, aspect=30, shrink=0.7)
+    marks = any(r is None for m in mats for row in m[2] for r in row) and failed == FAILED_MARK
+    S.wrapped_title(fig, title + "; framed: best or tied within tolerance" + (f"; {FAILED_MARK}: failed" if marks else ""))
+    return fig
+
+
+def scorecard(by_plant, unit, out, title, width="two"):
+    """Controllers x test scenarios, one panel per plant, coloured by the primary index relative to
+    the scenario's best (log scale, 1 to SCORE_CAP), the ratio written in each cell, the best (and
+    tied) framed, failures marked. Two columns wide (out); width "one": 3.5 in, the last plant
+    (MuJoCo) alone with the scenarios down the page (<stem>-1col beside out). More than
+    WIDE_SCENARIOS scenarios run down the page at two columns too."""
+    import plot_style as S
+    plants = sorted(by_plant, key=L.plant_key)
+    if width == "one":
+        plants = plants[-1:]
+        title += f", {S.PLANT_TITLE.get(plants[0], plants[0])} alone"
+    mats = [score_matrix(by_plant[p], unit) for p in plants]
+    if width == "two" and max(len(m[1]) for m in mats) <= WIDE_SCENARIOS:
+        fig = _scorecard_rows(plants, mats, title)
+    else:
+        fig = _scorecard_columns(width, plants, mats, title)
+    stem = os.path.splitext(os.path.basename(out))[0] + ("-1col" if width == "one" else "")
+    S.save(fig, os.path.dirname(out) or ".", stem)
 
 
 def _gmean(v):
@@ -370,15 +442,16 @@ def _gmean(v):
     return math.exp(sum(math.log(x) for x in v) / len(v)) if v else None
 
 
-def tradeoff(runs, out, styles, title):
+def tradeoff(runs, out, styles, title, width="two"):
     """Primary index against control effort and against chattering: every run of the suite (small,
     filled on the analytic plant, open on MuJoCo) and each controller's geometric mean over the
-    scenarios (large); failed runs are left out of the points and counted in the legend."""
+    scenarios (large); failed runs are left out of the points and counted in the legend. Side by
+    side, two columns wide (out); width "one": one above the other, 3.5 in (<stem>-1col)."""
     import plot_style as S
     from matplotlib.lines import Line2D
     from matplotlib.ticker import FuncFormatter, NullFormatter
     panels = [(k, L.heading_of(k)) for k in ("control_effort", "chattering")]
-    fig, axes = S.plt.subplots(1, 2, figsize=(7.16, 3.5))
+    fig, axes = S.plt.subplots(1, 2, figsize=(7.16, 3.5)) if width == "two" else S.figure("one", 6.2, 2, 1)
     names = sorted({c for _, _, c in runs}, key=L.order_key)
     plants = sorted({p for _, p, _ in runs}, key=L.plant_key)
     ok = lambda r: bool(r["metrics"] and r["metrics"].get("complete"))
@@ -414,7 +487,7 @@ def tradeoff(runs, out, styles, title):
         labels.append(c + (f" ({fails} failed)" if fails else ""))
     filled = "; filled: analytic, open: MuJoCo" if len(plants) > 1 else ""
     S.finish(fig, handles, labels, title + f" (large: geometric mean{filled})", ncol=min(len(labels), 5))
-    S.save(fig, os.path.dirname(out) or ".", os.path.splitext(os.path.basename(out))[0])
+    S.save(fig, os.path.dirname(out) or ".", os.path.splitext(os.path.basename(out))[0] + ("-1col" if width == "one" else ""))
 
 
 # ---------------------------------------------------------------- the factorial cells on the suite

@@ -4,6 +4,7 @@
     import report_tuning as RT
     lines = RT.section(record, "figures")        # markdown: the convergence figure, seed spread, check
     RT.draw(record, "results/figures", lst)      # tuning-convergence.{pdf,png}
+    RT.draw(record, "results/figures", lst, "one")  # tuning-convergence-1col: 3.5 in wide
 
 `draw` plots, per benchmark entry, the best-so-far objective against the evaluations for every
 tuning seed (a widened box marked where its search began again). Deterministic: the same record
@@ -128,8 +129,9 @@ def _panel(ax, c, by_seed, colour):
     return ymin
 
 
-def draw(record, out_dir, lst=None):
-    """tuning-convergence.{pdf,png} in out_dir; returns the PNG's path."""
+def draw(record, out_dir, lst=None, width="two"):
+    """tuning-convergence.{pdf,png} in out_dir, up to 3 panels a row at 7.0 in; width "one": 2 a
+    row at 3.5 in, tuning-convergence-1col; returns the PNG's path."""
     import matplotlib.pyplot as plt
     from matplotlib.lines import Line2D
     runs = benchmark_runs(record)
@@ -137,9 +139,10 @@ def draw(record, out_dir, lst=None):
     # are then drawn exactly as the curves are
     colours = {}
     n = len(runs)
-    cols = min(n, 3)
+    cols = min(n, 3 if width == "two" else 2)
     rows = int(math.ceil(n / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(7.0, 2.3 * rows + 0.6), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(7.0, 2.3 * rows + 0.6) if width == "two" else
+                             (PS.ONE_COLUMN, 1.9 * rows + 0.8), squeeze=False)
     for ax, (c, by_seed) in zip(axes.flat, runs.items()):
         _panel(ax, c, by_seed, colours.get(c, "0.2"))
     for ax in axes[:, 0]:
@@ -153,7 +156,7 @@ def draw(record, out_dir, lst=None):
     PS.finish(fig, handles, labels, "Tuning: best-so-far objective (primary index over the tuning suite)" +
               ("; dotted: box widened, search again" if widened else ""))
     os.makedirs(out_dir, exist_ok=True)
-    return PS.save(fig, out_dir, STEM)
+    return PS.save(fig, out_dir, STEM + ("-1col" if width == "one" else ""))
 
 
 def main():
@@ -169,7 +172,9 @@ def main():
     if a.out:
         import tool_output
         import wmr_list
-        draw(record, tool_output.output_folder("report_tuning", a.out, a.force, a.wmr), wmr_list.load(a.wmr))
+        out = tool_output.output_folder("report_tuning", a.out, a.force, a.wmr)
+        for width in ("two", "one"):
+            draw(record, out, wmr_list.load(a.wmr), width)
         PS.exit_on_defects("report_tuning")
 
 

@@ -8,7 +8,8 @@ it leaves out, so a controller that fails is not drawn as a tight box.
 
 writes FILE.png (150 dpi) and FILE.pdf (default SWEEP_DIR/boxplots.*), two columns wide (one
 for one plant) in tools/plot_style.py's style and checked by tools/figure_check.py (exit 1 on a
-defect). Controllers' order and colours: `wmr list --json` (tools/wmr_list.py).
+defect); with two plants also one column wide, FILE-1col.png and .pdf, for the last plant
+(MuJoCo) alone. Controllers' order and colours: `wmr list --json` (tools/wmr_list.py).
 """
 import argparse
 import json
@@ -106,11 +107,17 @@ def panel(ax, keys, vals, fails, styles, rng):
     return failure_note(ax, keys, fails, rng)
 
 
-def plot(lines, name, out, styles):
+def plot(lines, name, out, styles, width="two"):
     """styles: plot_style.controller_styles(); a controller without one is grey. out: the PNG
-    path (its PDF beside it)."""
+    path (its PDF beside it). Two columns wide for two plants (one for one); width "one": the last
+    plant (MuJoCo) alone, 3.5 in, as <stem>-1col beside out."""
     import plot_style as S
     import numpy as np
+    alone = ""
+    if width == "one":
+        last = max({x["plant"] for x in lines}, key=L.plant_key)
+        lines = [x for x in lines if x["plant"] == last]
+        alone = f" ({S.PLANT_TITLE.get(last, last)} alone)"
     keys, data, fails = box_data(lines)
     # an index no run has a value of (the primary index of runs shorter than its settling
     # allowance) gets no row
@@ -133,8 +140,8 @@ def plot(lines, name, out, styles):
         S.log_ticks(axes[row, 0], "y")
     n = max((v[1] for v in fails.values()), default=0)
     hatched = ", MuJoCo hatched" if any(p != "analytic" for p in plants) else ""
-    S.finish(fig, [], [], f"{name}: {n} draws per controller and plant, log scales; boxes over complete runs{hatched}")
-    S.save(fig, os.path.dirname(os.path.abspath(out)), os.path.splitext(os.path.basename(out))[0])
+    S.finish(fig, [], [], f"{name}{alone}: {n} draws per controller and plant, log scales; boxes over complete runs{hatched}")
+    S.save(fig, os.path.dirname(os.path.abspath(out)), os.path.splitext(os.path.basename(out))[0] + ("-1col" if alone else ""))
 
 
 def main():
@@ -165,11 +172,16 @@ def main():
     import plot_style as S
     if not all(isinstance(x, dict) and "controller" in x and "plant" in x for x in lines):
         O.fail("sweep_plots", f"{path}: a line that is not a sweep's run (an object with its controller and plant)")
+    widths = ["two", "one"] if len({str(x["plant"]) for x in lines}) > 1 else ["two"]
+    if len(widths) > 1:  # known once the lines are read: checked before anything is drawn
+        for f in (stem + "-1col.png", stem + "-1col.pdf"):
+            O.output_file("sweep_plots", f, a.force, a.wmr)
     try:
-        plot(lines, lines[0].get("sweep", "sweep"), stem + ".png", S.controller_styles(lst))
+        for w in widths:
+            plot(lines, lines[0].get("sweep", "sweep"), stem + ".png", S.controller_styles(lst), w)
     except O.MALFORMED as e:
         O.malformed("sweep_plots", e)
-    print(f"sweep_plots: wrote {stem}.png and its PDF")
+    print(f"sweep_plots: wrote {stem}.png and its PDF" + (f", and {stem}-1col.png (one column)" if len(widths) > 1 else ""))
     S.exit_on_defects("sweep_plots")
 
 

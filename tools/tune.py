@@ -1209,10 +1209,14 @@ def from_record(a, lst):
 def check_only(a, lst):
     """--check: the ideal tuning's committed sets and the realistic tuning's, each summarised on its
     own; with --force the summaries go into their records and configs/TUNING.md."""
-    results = pool_map(run_check, check_tasks(lst), a.jobs, "check")
-    ideal = check_summary([r for r in results if r["cell"] != "realistic"])
+    tasks = check_tasks(lst, ideal=() if a.check == "realistic" else None, realistic=a.check != "ideal")
+    results = pool_map(run_check, tasks, a.jobs, "check")
+    ideal = check_summary([r for r in results if r["cell"] != "realistic"]) if a.check != "realistic" else None
+    if a.check == "realistic" and not any(r["cell"] == "realistic" for r in results):
+        O.fail("tune", "--check realistic: the realistic tuning's gains and record are not written yet")
     real = [r for r in results if r["cell"] == "realistic"]
-    print_check(ideal)
+    if ideal:
+        print_check(ideal)
     real_check = None
     if real:  # floored at the tie floor its conditions declare
         import yaml
@@ -1238,7 +1242,7 @@ def check_only(a, lst):
                                        f"DIFFERS from {rel} (gains edited, or another build? --force records it)"))
     if a.force:
         write_files({os.path.join(ROOT, "configs", "TUNING.md"): tuning_md(json.loads(read_text(RECORD)), lst)})
-    return 0 if ideal["converged"] and (real_check is None or real_check["converged"]) else 1
+    return 0 if (ideal is None or ideal["converged"]) and (real_check is None or real_check["converged"]) else 1
 
 
 def tune_only(a, lst, seeds):
@@ -1338,7 +1342,9 @@ def main():
     wmr_list.add_argument(ap)
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes")
     ap.add_argument("--seeds", default="1,2,3", help="tuning seeds: every cell the first, the benchmark entries all")
-    ap.add_argument("--check", action="store_true", help="100 local samples around every committed gain set")
+    ap.add_argument("--check", nargs="?", const="all", choices=("all", "ideal", "realistic"),
+                    help="single-gain steps and 100 local samples around every committed gain set (ideal: the first "
+                         "protocol's sets only; realistic: the realistic retune's only; the other's record is kept)")
     ap.add_argument("--controllers", help="tune only these controllers' benchmark entries (or all) into --out")
     ap.add_argument("--conditions", help="with --controllers: a condition set (overlay) every evaluation runs under")
     ap.add_argument("--noise-seeds", default="1,2",
