@@ -15,6 +15,7 @@ set_target_properties(wmr_core wmr_mujoco wmr_app PROPERTIES POSITION_INDEPENDEN
 pybind11_add_module(wmr_python MODULE NO_EXTRAS
   bind_batch.cc
   bind_compare.cc
+  bind_sweep.cc
   bind_model.cc
   bind_run.cc
   bind_scenario.cc

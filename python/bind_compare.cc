@@ -22,6 +22,12 @@ namespace fs = std::filesystem;
 
 namespace wmrpy {
 
+std::string ValidName(const std::string& name, const std::vector<std::string>& valid, const char* what) {
+  if (std::find(valid.begin(), valid.end(), name) == valid.end())
+    throw py::value_error(std::string("unknown ") + what + " '" + name + "'");
+  return name;
+}
+
 namespace {
 
 struct PyCompare {
@@ -61,12 +67,6 @@ std::vector<ScenarioPtr> LoadAll(const py::list& configs, const std::vector<std:
   }
   if (!problems.empty()) throw wmr::ConfigError(problems);
   return out;
-}
-
-std::string ValidName(const std::string& name, const std::vector<std::string>& valid, const char* what) {
-  if (std::find(valid.begin(), valid.end(), name) == valid.end())
-    throw py::value_error(std::string("unknown ") + what + " '" + name + "'");
-  return name;
 }
 
 // The paper's model beside a robot with an offset (the CLI's analytic-d0): the robot as loaded,

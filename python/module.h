@@ -88,6 +88,9 @@ void BindScenario(py::module_& m);
 void BindController(py::module_& m);
 void BindRun(py::module_& m);
 void BindCompare(py::module_& m);
+void BindSweep(py::module_& m);
+// `name` if `valid` holds it, else ValueError ("unknown WHAT 'name'").
+std::string ValidName(const std::string& name, const std::vector<std::string>& valid, const char* what);
 void BindSimulation(py::module_& m);
 void BindModel(py::module_& m);
 

@@ -110,6 +110,7 @@ PYBIND11_MODULE(wmr, m) {
   wmrpy::BindController(m);
   wmrpy::BindRun(m);
   wmrpy::BindCompare(m);
+  wmrpy::BindSweep(m);
   wmrpy::BindBatch(m);
   wmrpy::BindSimulation(m);
   wmrpy::BindModel(m);

@@ -87,12 +87,12 @@ class Evaluate(unittest.TestCase):
     def test_a_python_class_with_given_gains(self):
         out = os.path.join(self.tmp, "python")
         r = evaluate(f"{PY_LAW}:PdFeedforward", "--out", out, "--gains", self.gains, "--scenarios", "2",
-                     "--field", "kanayama", "--jobs", "2")
+                     "--field", "kanayama", "--jobs", "2", "--draws", "1")
         self.assertEqual(r.returncode, 0, r.stderr)
         with open(os.path.join(out, "README.md")) as f:
             text = f.read()
         self.assertIn("# pd_ff: its verdict", text)
-        self.assertIn("Robustness sweep: not run", text)  # said, not left out silently
+        self.assertIn("| mujoco | 1 |", text)  # its sweep (wmr.sweep): one draw on each plant
         self.assertTrue(os.path.isdir(os.path.join(out, "runs", "held-out-entrant", "test-circle-large-cw", "mujoco",
                                                    "pd_ff")))
 

@@ -259,20 +259,23 @@ def held_out(a, out, prot, kind, spec, name, gains, field):
     return ent, (fld if field else None), suite
 
 
-def sweep(a, out, kind, name, gains):
-    """The robustness sweep of the entrant (listed controllers: the sweep verb runs those)."""
-    if kind != "listed":
-        return None, "not run: `wmr sweep` draws and runs listed controllers only; a Python controller's sweep is not built yet"
+def sweep(a, out, prot, kind, spec, name, gains):
+    """The robustness sweep of the entrant under the protocol's conditions: `wmr sweep` for a listed
+    controller, wmr.sweep (the same draws and lines) for a Python one."""
     d = os.path.join(out, "runs", "sweep")
-    args = ["sweep", SWEEP, "--controllers", name, "--overlay", gains, "--out", d, "-q"]
+    over = [o for o in (prot["conditions"], a.robot) if o]
+    if kind != "listed":
+        import tune as T
+        T.wmr_module().sweep(SWEEP, [python_law(spec, gains)], draws=a.draws or 0, overlays=over, out=d, force=True)
+        return d
+    args = ["sweep", SWEEP, "--controllers", name, "--overlay", gains, *sum((["--overlay", o] for o in over), []),
+            "--out", d, "-q"]
     if a.draws:
         args += ["--draws", str(a.draws)]
     if a.jobs:
         args += ["--jobs", str(a.jobs)]
-    if a.robot:
-        args += ["--overlay", a.robot]
     wmr_cmd(a, *args)
-    return d, None
+    return d
 
 
 def standing(name, v, sums):
@@ -308,12 +311,11 @@ def entrant_lines(name, st):
             + (", ".join(x["open"]) or "none") + "." for p, x in st.items()]
 
 
-def sweep_lines(d, why):
-    if d is None:
-        return [f"Robustness sweep: {why}.", ""]
+def sweep_lines(d, prot):
     man, lines = L.load_sweep(d)
     out = [f"Robustness sweep (`{os.path.relpath(SWEEP, ROOT)}`, {man.get('draws', '?')} draws, the entrant's "
-           "gains): primary index over the draws, a failed draw ranked worst.", "",
+           "gains" + (f", under `{os.path.relpath(prot['conditions'], ROOT)}`" if prot["conditions"] else "")
+           + "): primary index over the draws, a failed draw ranked worst.", "",
            "| plant | draws | failed (by reason) | median [m] | p95 [m] |", "|---|---|---|---|---|"]
     for (c, p), x in sorted(L.sweep_summary(lines).items(), key=lambda kv: L.plant_key(kv[0][1])):
         reasons = ", ".join(f"{n} {L.FAILURE_LABELS.get(k, k)}" for k, n in x["classes"].items() if n)
@@ -323,7 +325,7 @@ def sweep_lines(d, why):
     return out + [""]
 
 
-def report(a, out, prot, name, kind, how, ent, fld, suite, sw, sw_why, field):
+def report(a, out, prot, name, kind, how, ent, fld, suite, sw, field):
     """DIR/README.md and DIR/index.html: the entrant beside the field, judged as the benchmark judges."""
     import leaderboard as LB
     import plot_style
@@ -358,7 +360,7 @@ def report(a, out, prot, name, kind, how, ent, fld, suite, sw, sw_why, field):
                 "no pair can resolve, whatever its wins: too few scenarios for so many pairs")
              + (f"; with the runs' spread of log ratios ({sd:.2g}) a median ratio of x{r_min:.2f} resolves in "
                 f"{RP.POWER * 100:.0f} % of such suites." if r_min else "."), ""]
-    head += sweep_lines(sw, sw_why)
+    head += sweep_lines(sw, prot)
     head += ["## Every controller", ""] + RP.controller_table(sums, v) + ["### Every pair", ""] + RS.pairs_table(v)
     figs = os.path.join(out, "figures")
     O.output_folder("evaluate", figs, True, a.wmr)
@@ -375,11 +377,11 @@ def report(a, out, prot, name, kind, how, ent, fld, suite, sw, sw_why, field):
     plot_style.exit_on_defects("evaluate")
     sweep_sum = {p: {"draws": x["draws"], "failed": x["failed"], "median": x["indices"]["primary"]["median_all"],
                      "p95": x["indices"]["primary"]["p95_all"]}
-                 for (c, p), x in L.sweep_summary(L.load_sweep(sw)[1]).items()} if sw else None
+                 for (c, p), x in L.sweep_summary(L.load_sweep(sw)[1]).items()}
     entry = {"name": name, "controller": a.controller, "kind": kind, "protocol": prot["name"], "judged_by": prot["words"],
              "gains": how, "given_gains": bool(a.gains), "robot": a.robot, "trial": trial, "scenarios": n,
              "field": field, "pairs": fam, "floor": fd["floor"], "conditions": fd["conditions"] or fd["conditions_words"],
-             "standing": st, "sweep": sweep_sum, "sweep_not_run": sw_why, "commit": commit()}
+             "standing": st, "sweep": sweep_sum, "commit": commit()}
     O.write_text(os.path.join(out, ENTRY), json.dumps(entry, indent=1, sort_keys=True, default=str) + "\n")
 
 
@@ -478,9 +480,9 @@ def main():
     out = prepare_out(a)  # every input checked before the folder is made
     gains, how = tune_entrant(a, out, prot, kind, spec, lst)
     ent, fld, suite = held_out(a, out, prot, kind, spec, name, gains, field)
-    sw, why = sweep(a, out, kind, name, gains)
+    sw = sweep(a, out, prot, kind, spec, name, gains)
     try:
-        report(a, out, prot, name, kind, how, ent, fld, suite, sw, why, field)
+        report(a, out, prot, name, kind, how, ent, fld, suite, sw, field)
     except L.InputError as e:
         O.fail("evaluate", str(e))
     except O.MALFORMED as e:

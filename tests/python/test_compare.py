@@ -1,4 +1,5 @@
 # compare(): the CLI's matrix and tables; Python controllers take part, one instance per run.
+import json
 import subprocess
 
 import pytest
@@ -56,3 +57,22 @@ def test_failed_and_unstartable_runs_stay_in_the_table(line):
     assert "| paper-line | analytic | broken |" in c.table()
     with pytest.raises(ValueError, match="named twice"):
         wmr.compare([line], controllers=["hsmc", "hsmc"])
+
+
+def test_sweep_writes_the_clis_lines_and_takes_python_laws(cli, source, tmp_path):
+    sweep = source / "configs/sweeps/paper-robustness.yaml"
+    subprocess.run([cli, "sweep", sweep, "--controllers", "hsmc", "--draws", "2", "--plants", "analytic",
+                    "--out", tmp_path / "cli", "-q"], check=True, capture_output=True)
+    wmr.sweep(sweep, ["hsmc"], plants=["analytic"], draws=2, out=tmp_path / "py")
+    for f in ("sweep.json", "table.md", "table.csv"):
+        assert (tmp_path / "py" / f).read_bytes() == (tmp_path / "cli" / f).read_bytes(), f
+    lines = lambda d: sorted((d / "results.jsonl").read_text().splitlines())  # the CLI's in the order runs end
+    assert lines(tmp_path / "py") == lines(tmp_path / "cli")
+    wmr.sweep(sweep, ["hsmc", PyHsmc()], plants=["analytic"], draws=2, out=tmp_path / "mixed")
+    mine = [json.loads(x) for x in lines(tmp_path / "mixed") if '"pyhsmc"' in x]
+    assert [m["draw"] for m in sorted(mine, key=lambda m: m["draw"])] == [0, 1] and all(m["complete"] for m in mine)
+    with pytest.raises(wmr.OutputError):  # the output rules: an existing directory needs force
+        wmr.sweep(sweep, ["hsmc"], plants=["analytic"], draws=1, out=tmp_path / "py")
+    with pytest.raises(ValueError, match="named twice"):
+        wmr.sweep(sweep, ["hsmc", "hsmc"], draws=1, out=tmp_path / "twice")
+    assert not (tmp_path / "twice").exists()
