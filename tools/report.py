@@ -213,8 +213,9 @@ def _q(s, key, q):
     return "failed" if v == math.inf else L.fnum(v)
 
 
-def sweep_section(man, base_scn, lines, fig_rel):
-    """man: sweep.json; base_scn: the resolved base scenario (hash checked by the caller)."""
+def sweep_section(man, base_scn, lines, fig_rel, title=None):
+    """man: sweep.json; base_scn: the resolved base scenario (hash checked by the caller); title:
+    the section's heading (default: the sweep's name)."""
     summ = L.sweep_summary(lines)
     ref = PROPOSED
     paired = L.paired_differences(lines, ref)
@@ -222,8 +223,11 @@ def sweep_section(man, base_scn, lines, fig_rel):
     varied_ctrl = sorted({k for v in man["vary"] for k in v["keys"] if k.startswith("controllers.")})
     # the failure classes that occur anywhere in the sweep (at least one column)
     shown = [c for c in L.FAILURE_CLASSES if any(summ[k]["classes"][c] for k in summ)] or ["divergence"]
-    out = [f"## Robustness: a Monte Carlo sweep (`{man['sweep']}`)", "",
-           f"Base `{man['base']}`" + (f" with the overlays {', '.join(f'`{p}`' for p in man['overlays'])} (their gains)"
+    conditions = [p for p in man.get("overlays", []) if "conditions" in os.path.normpath(p).split(os.sep)]
+    out = [title or f"## Robustness: a Monte Carlo sweep (`{man['sweep']}`)", "",
+           f"Base `{man['base']}`" + (f" with the overlays {', '.join(f'`{p}`' for p in man['overlays'])} (their gains"
+                                      + (", and the sensing and actuation of " + ", ".join(f"`{p}`" for p in conditions)
+                                         if conditions else "") + ")"
                                       if man.get("overlays") else " with its own gains") +
            f", {man['draws']} draws (seed {man['seed']}), controllers "
            f"{', '.join(man['controllers'])}, plants {', '.join(man['plants'])}, fixed sets {man['sets'] or 'none'}; "
@@ -610,6 +614,12 @@ def build(a):
         fig = os.path.join(a.figures, "robustness-boxplots.png")
         out += sweep_section(man, sweep_base(a.wmr, man), lines,
                              f"{rel_fig}/robustness-boxplots.png" if os.path.exists(fig) else None)
+    if a.sweep_realistic:
+        man, lines = L.load_sweep(a.sweep_realistic)
+        fig = os.path.join(a.figures, "robustness-boxplots-realistic.png")
+        out += sweep_section(man, sweep_base(a.wmr, man), lines,
+                             f"{rel_fig}/robustness-boxplots-realistic.png" if os.path.exists(fig) else None,
+                             f"## Robustness under the realistic conditions (`{man['sweep']}`, the verdict's gains)")
     if a.noise:
         out += noise_section(a, rel_fig)
     return "\n".join(out).rstrip("\n") + "\n", sentence
@@ -642,6 +652,7 @@ def leaderboard_page(a, sentence):
     figs = [("scorecard-realistic.png", "Generated suite, realistic conditions: primary index over the scenario's best"),
             ("scorecard.png", "Held-out test suite (first protocol): primary index over the scenario's best"),
             ("tradeoff.png", "Held-out test suite: primary index against effort and chattering"),
+            ("robustness-boxplots-realistic.png", "Robustness sweep under the realistic conditions, the verdict's gains"),
             ("robustness-boxplots.png", "Robustness sweep (200 draws of the paper's sine scenario)")]
     return leaderboard.page(fields, verdict, ROOT, page_dir,  # the sentence links from the README
                             os.path.relpath(a.figures, page_dir).replace(os.sep, "/"),
@@ -697,6 +708,8 @@ def parse_args():
     ap.add_argument("--figures", help="the folder of its figures (default: figures/ beside --out)")
     ap.add_argument("--runs", help="where the side-slip runs go (default: runs/ beside --out)")
     ap.add_argument("--sweep", help="a `wmr sweep` directory to summarise (robustness section)")
+    ap.add_argument("--sweep-realistic", help="the robustness sweep with the realistic tuning's gains under the realistic "
+                                              "conditions (its own section)")
     ap.add_argument("--factorial", help="a `wmr compare` directory of the controller x FTDO x structure factorial")
     ap.add_argument("--sign", help="a `wmr compare` directory of the paper's scenarios with sign switching")
     ap.add_argument("--noise", nargs="+", help="`wmr sweep` directories of configs/sweeps/noise-delay*.yaml")
@@ -738,7 +751,7 @@ def main():
     try:
         for d in compare_inputs(a):
             L.load_compare(d)
-        for d in ([a.sweep] if a.sweep else []) + (a.noise or []):
+        for d in ([a.sweep] if a.sweep else []) + ([a.sweep_realistic] if a.sweep_realistic else []) + (a.noise or []):
             L.load_sweep(d)
     except L.InputError as e:
         O.fail("report", str(e))

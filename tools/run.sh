@@ -9,7 +9,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 tools/setup.sh
 # a sweep resumes into its directory; the main job starts it afresh
-rm -rf results/runs/generated-realistic results/runs/generated-ideal results/runs/sweep-paper-robustness results/runs/sweep-noise-delay results/runs/sweep-noise-delay-extended \
+rm -rf results/runs/generated-realistic results/runs/generated-ideal results/runs/sweep-paper-robustness results/runs/sweep-paper-robustness-realistic results/runs/sweep-noise-delay results/runs/sweep-noise-delay-extended \
   results/runs/sweep-noise-delay-observer results/runs/test-suite-seed* results/runs/test-suite-cell-*
 wmr="${BUILD_DIR:-build}/wmr"
 runs=results/runs/paper
@@ -28,7 +28,11 @@ if [ "$rc" -eq 0 ]; then
   "$wmr" compare configs/suites/generated/*.yaml --overlay configs/tuning/benchmark.yaml \
     --overlay configs/conditions/ideal.yaml --plants analytic,mujoco --out results/runs/generated-ideal \
     --force > /dev/null || [ $? -eq 1 ]
-  verdict_args=(--verdict results/runs/generated-realistic --verdict-ideal results/runs/generated-ideal)
+  # the robustness sweep with the verdict's gains under the verdict's conditions
+  "$wmr" sweep configs/sweeps/paper-robustness.yaml --overlay configs/tuning/realistic/benchmark.yaml \
+    --overlay configs/conditions/realistic.yaml --out results/runs/sweep-paper-robustness-realistic > /dev/null || [ $? -eq 1 ]
+  verdict_args=(--verdict results/runs/generated-realistic --verdict-ideal results/runs/generated-ideal
+                --sweep-realistic results/runs/sweep-paper-robustness-realistic)
 else
   verdict_args=(--verdict-pending "$pending")
 fi
@@ -78,6 +82,10 @@ done
 /usr/bin/python3 tools/plots.py "$runs" --out results/figures --wmr "$wmr" --force
 /usr/bin/python3 tools/sweep_plots.py results/runs/sweep-paper-robustness --out results/figures/robustness-boxplots.png \
   --wmr "$wmr" --force
+if [ -d results/runs/sweep-paper-robustness-realistic ]; then
+  /usr/bin/python3 tools/sweep_plots.py results/runs/sweep-paper-robustness-realistic \
+    --out results/figures/robustness-boxplots-realistic.png --wmr "$wmr" --force
+fi
 # --force: the committed report, its figures and the README's verdict line are this job's outputs
 /usr/bin/python3 tools/report.py "$runs" --wmr "$wmr" --out results/README.md --readme README.md --page results/index.html --force \
   --sweep results/runs/sweep-paper-robustness \
