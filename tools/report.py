@@ -607,6 +607,11 @@ def build(a):
             "they were tuned: [configs/TUNING.md](../configs/TUNING.md). The proposed",
             "controller in depth: [ahftsmc.md](ahftsmc.md). The robot model: [models/README.md](../models/README.md).", ""]
     out += suite_body + tuning_part(a, rel_fig) + paper_parts(a, runs, table, rel_fig)
+    slips = ([("generated suite, realistic conditions (the verdict)", L.load_compare(a.verdict))] if a.verdict else []) + \
+        ([("generated suite, ideal conditions", L.load_compare(a.verdict_ideal))] if a.verdict_ideal else []) + \
+        ([("held-out test suite, ideal conditions (first protocol)", L.load_compare(a.suite))] if a.suite else [])
+    if slips:
+        out += report_protocol.slip_lines(slips)
     if a.robots:
         out += report_robots.section(a.robots, order)
     if sweep:

@@ -305,3 +305,47 @@ def scorecard(by_floor, out, title, width="two"):
     by, f = by_floor
     with floor(f):
         RS.scorecard(by, "m", out, title, width)
+
+
+SLIP_FAST = 1.0  # m/s: a wheel's contact slipping faster than this has left traction by far (walking pace)
+
+
+def slip_peaks(runs):
+    """{(scenario, controller): the run's largest |slip_r|, |slip_l| [m/s]} of the MuJoCo runs (their
+    timeseries.csv; the analytic plant does not slip), failed runs included up to their end."""
+    import numpy as np
+    out = {}
+    for (sc, p, c), r in runs.items():
+        f = os.path.join(r["dir"], "timeseries.csv")
+        if p != "mujoco" or not os.path.exists(f):
+            continue
+        with open(f) as fh:
+            head = fh.readline().strip().split(",")
+        if "slip_r" not in head:
+            continue
+        a = np.loadtxt(f, delimiter=",", skiprows=1, usecols=(head.index("slip_r"), head.index("slip_l")), ndmin=2)
+        out[(sc, c)] = float(np.abs(a).max()) if a.size else 0.0
+    return out
+
+
+def slip_lines(items):
+    """items: [(label, runs)]: per suite, how many MuJoCo runs had a wheel slipping faster than
+    SLIP_FAST and the peaks per controller (median and largest over its scenarios)."""
+    out = ["## Wheel slip on MuJoCo", "",
+           f"The largest slip speed of either driven wheel's contact over each MuJoCo run (`slip_r`, `slip_l` in its "
+           f"timeseries.csv), counted against {L.fmt(SLIP_FAST)} m/s. With ideal torque sources nothing bounds a sliding "
+           "wheel's spin; with the motors' speed-torque line (the realistic conditions) no torque drives a wheel beyond "
+           "the motor's no-load speed (docs/scenarios.md, \"The wheel motors\"; models/README.md, Traction).", ""]
+    for label, runs in items:
+        pk = slip_peaks(runs)
+        if not pk:
+            continue
+        vals = sorted(pk.values())
+        fast = sum(v > SLIP_FAST for v in vals)
+        cs = sorted({c for _, c in pk}, key=L.order_key)
+        per = "; ".join(f"{c} {L.fmt(statistics.median(v for (s, cc), v in pk.items() if cc == c), 2)} / "
+                        f"{L.fmt(max(v for (s, cc), v in pk.items() if cc == c), 2)}" for c in cs)
+        out += [f"- **{label}**: {fast} of {len(vals)} runs above {L.fmt(SLIP_FAST)} m/s; peak over the runs median "
+                f"{L.fmt(statistics.median(vals), 2)} m/s, largest {L.fmt(vals[-1], 3)} m/s. Per controller, median / "
+                f"largest peak [m/s]: {per}."]
+    return out + [""]
