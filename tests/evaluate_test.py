@@ -109,7 +109,7 @@ class Evaluate(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         entrants = os.path.join(self.tmp, "results", "entrants")
         with self.assertRaises(SystemExit):  # a trial is never published
-            E.publish(out, "pid", entrants)
+            E.publish(out, "pid", False, entrants)
         self.assertFalse(os.path.exists(os.path.join(entrants, "pid")))
         with open(os.path.join(out, E.ENTRY)) as f:
             entry = json.load(f)
@@ -118,7 +118,9 @@ class Evaluate(unittest.TestCase):
         entry["trial"] = []
         with open(os.path.join(out, E.ENTRY), "w") as f:
             json.dump(entry, f)
-        target = E.publish(out, "pid", entrants)
+        os.makedirs(os.path.join(entrants, "other"))  # someone's folder: neither listed nor touched
+        target = E.publish(out, "pid", False, entrants)
+        self.assertEqual(os.stat(target).st_mode & 0o777, os.stat(entrants).st_mode & 0o777)  # not a 0700 staging mode
         for item in ("README.md", "index.html", "gains.yaml", E.ENTRY, "figures/scorecard.png"):
             self.assertTrue(os.path.isfile(os.path.join(target, item)), item)
         self.assertFalse(os.path.exists(os.path.join(target, "runs")))  # the runs stay in the evaluation
@@ -131,17 +133,24 @@ class Evaluate(unittest.TestCase):
         self.assertIn('href="entrants/pid/index.html"', html)
         # published already: refused before any work without --force, replaced with it
         args = type("A", (), {"scale": 1.0, "gains": self.pid_gains, "field": None, "scenarios": None,
-                              "draws": None, "robot": None, "force": False})()
+                              "draws": None, "robot": None, "force": False, "out": out})()
         with self.assertRaises(SystemExit):
             E.check_publish(args, "pid", entrants)
+        with self.assertRaises(SystemExit):  # at publish time too: the evaluation took its time
+            E.publish(out, "pid", False, entrants)
         args.force = True
         E.check_publish(args, "pid", entrants)
-        E.publish(out, "pid", entrants)
-        self.assertEqual(sorted(f for f in os.listdir(entrants)), ["README.md", "pid"])  # no staging left
-        # a folder of that name that is not an entrant is never replaced
-        os.makedirs(os.path.join(entrants, "other"))
+        E.publish(out, "pid", True, entrants)
+        self.assertEqual(sorted(f for f in os.listdir(entrants)), ["README.md", "other", "pid"])  # no staging left
+        self.assertNotIn("other", LB.entrants_markdown(entrants))
+        # a folder of that name that is not an entrant is never replaced, even with --force
         with self.assertRaises(SystemExit):
             E.check_publish(args, "other", entrants)
+        # the evaluation itself inside the entrants' folder: refused (publishing would remove its runs)
+        args.out = os.path.join(entrants, "pid")
+        with self.assertRaises(SystemExit):
+            E.check_publish(args, "pid", entrants)
+        self.assertTrue(os.path.isdir(os.path.join(out, "runs")))
 
     def test_an_input_inside_the_folder_it_replaces_is_refused(self):
         out = os.path.join(self.tmp, "holds-input")

@@ -22,6 +22,7 @@ listed in results/entrants/README.md (docs/benchmark.md). --out follows the CLI'
 import argparse
 import glob
 import json
+import math
 import os
 import re
 import shutil
@@ -147,8 +148,9 @@ def entrant(a, lst):
             name = getattr(cls(), "name", None) or cls.__name__  # as the runner reads it: from an instance
         except Exception as e:  # the user's constructor: its message, not a traceback
             O.fail("evaluate", f"{a.controller}: the class cannot be made without arguments ({type(e).__name__}: {e})")
-        if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9_.+-]+", name):
-            O.fail("evaluate", f"{a.controller}: its name {name!r} is not letters, digits and _ . + - (a run folder's name)")
+        if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,63}", name):
+            O.fail("evaluate", f"{a.controller}: its name {name!r} is not 1 to 64 letters, digits and _ . + - starting "
+                               "with a letter or digit (a run folder's name)")
         if name in wmr_list.names(lst):
             O.fail("evaluate", f"{a.controller}: its name {name!r} is a listed controller's (set the class's `name`)")
         return name, "python", spec
@@ -264,11 +266,13 @@ def sweep(a, out, prot, kind, spec, name, gains):
     controller, wmr.sweep (the same draws and lines) for a Python one."""
     d = os.path.join(out, "runs", "sweep")
     over = [o for o in (prot["conditions"], a.robot) if o]
-    if kind != "listed":
+    if kind != "listed":  # the field's overlay first: its guidance and structure, as the held-out runs
         import tune as T
-        T.wmr_module().sweep(SWEEP, [python_law(spec, gains)], draws=a.draws or 0, overlays=over, out=d, force=True)
+        T.wmr_module().sweep(SWEEP, [python_law(spec, gains)], draws=a.draws or 0, overlays=[prot["field_gains"]] + over,
+                             out=d, force=True)
         return d
-    args = ["sweep", SWEEP, "--controllers", name, "--overlay", gains, *sum((["--overlay", o] for o in over), []),
+    args = ["sweep", SWEEP, "--controllers", name, "--overlay", prot["field_gains"], "--overlay", gains,
+            *sum((["--overlay", o] for o in over), []),
             "--out", d, "-q"]
     if a.draws:
         args += ["--draws", str(a.draws)]
@@ -375,14 +379,15 @@ def report(a, out, prot, name, kind, how, ent, fld, suite, sw, field):
         "README.md", figures=[("scorecard.png", "primary index over the scenario's best")])
     O.write_text(os.path.join(out, "index.html"), page)
     plot_style.exit_on_defects("evaluate")
-    sweep_sum = {p: {"draws": x["draws"], "failed": x["failed"], "median": x["indices"]["primary"]["median_all"],
-                     "p95": x["indices"]["primary"]["p95_all"]}
+    fin = lambda v: v if v is not None and math.isfinite(v) else None  # a failure decides it: JSON has no inf
+    sweep_sum = {p: {"draws": x["draws"], "failed": x["failed"], "median": fin(x["indices"]["primary"]["median_all"]),
+                     "p95": fin(x["indices"]["primary"]["p95_all"])}
                  for (c, p), x in L.sweep_summary(L.load_sweep(sw)[1]).items()}
     entry = {"name": name, "controller": a.controller, "kind": kind, "protocol": prot["name"], "judged_by": prot["words"],
              "gains": how, "given_gains": bool(a.gains), "robot": a.robot, "trial": trial, "scenarios": n,
              "field": field, "pairs": fam, "floor": fd["floor"], "conditions": fd["conditions"] or fd["conditions_words"],
              "standing": st, "sweep": sweep_sum, "commit": commit()}
-    O.write_text(os.path.join(out, ENTRY), json.dumps(entry, indent=1, sort_keys=True, default=str) + "\n")
+    O.write_text(os.path.join(out, ENTRY), json.dumps(entry, indent=1, sort_keys=True, default=str, allow_nan=False) + "\n")
 
 
 def commit():
@@ -409,17 +414,22 @@ def check_publish(a, name, entrants=None):
     if cuts:
         O.fail("evaluate", f"--publish: {', '.join(cuts)} make a trial, which is not published (the leaderboard "
                            "holds full evaluations on the benchmark's robot)")
+    root = os.path.realpath(entrants)
+    if os.path.commonpath([root, os.path.realpath(a.out)]) == root:
+        O.fail("evaluate", f"--publish: --out {a.out} lies inside {entrants}, where the evaluation is published: "
+                           "evaluate elsewhere")
     target = os.path.join(entrants, name)
     if os.path.lexists(target):
-        if not os.path.isfile(os.path.join(target, ENTRY)):
+        if os.path.islink(target) or not os.path.isfile(os.path.join(target, ENTRY)):
             O.fail("evaluate", f"--publish: {target} exists and is not a published entrant (no {ENTRY}): not touched")
         if not a.force:
             O.fail("evaluate", f"--publish: {name} is published already ({target}); --force replaces it")
 
 
-def publish(out, name, entrants=None):
+def publish(out, name, force, entrants=None):
     """DIR's report, page, figures and gains into ENTRANTS/NAME (staged beside it, then swapped in:
-    a reader never sees half an entrant) and ENTRANTS/README.md rewritten from every entrant."""
+    a reader never sees half an entrant) and ENTRANTS/README.md rewritten from every entrant. The
+    refusals are checked again now: the evaluation took its time."""
     import leaderboard as LB
     import tempfile
     entrants = entrants or ENTRANTS
@@ -427,8 +437,13 @@ def publish(out, name, entrants=None):
         e = json.load(f)
         if e.get("trial") or e.get("robot"):
             O.fail("evaluate", f"--publish: {out} is a trial, which is not published")
+    check_publish(argparse.Namespace(scale=1, gains=None, field=None, scenarios=None, draws=None, robot=None,
+                                     force=force, out=out), name, entrants)
     os.makedirs(entrants, exist_ok=True)
     stage = tempfile.mkdtemp(prefix=f".{name}.", dir=entrants)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(stage, 0o777 & ~umask)  # a published folder reads like its neighbours, not 0700
     try:
         for item in PUBLISHED:
             src = os.path.join(out, item)
@@ -489,7 +504,10 @@ def main():
         O.malformed("evaluate", e)
     print(f"evaluate: wrote {os.path.join(a.out, 'README.md')} and {os.path.join(a.out, 'index.html')}")
     if a.publish:
-        target = publish(out, name)
+        try:
+            target = publish(out, name, a.force)
+        except L.InputError as e:
+            O.fail("evaluate", f"--publish: {e}")
         print(f"evaluate: published {os.path.relpath(target, ROOT)} (listed in results/entrants/README.md; the "
               "leaderboard page lists it on tools/run.sh's next run)")
 

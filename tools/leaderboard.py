@@ -329,14 +329,15 @@ SCRIPT = """
 
 def entrant_rows(entrants_dir):
     """The published entrants (tools/evaluate.py --publish): [(folder name, entry.json's record)],
-    by name; a folder without a readable record is an error naming it."""
+    by name; a folder without entry.json is not one, an unreadable record an error naming it."""
     import json
     rows = []
     if not os.path.isdir(entrants_dir):
         return rows
     for d in sorted(os.listdir(entrants_dir)):
         f = os.path.join(entrants_dir, d, "entry.json")
-        if d.startswith(".") or not os.path.isdir(os.path.join(entrants_dir, d)):
+        # staging, a file, or a folder of someone else's: not an entrant, left as it is
+        if d.startswith(".") or not os.path.isdir(os.path.join(entrants_dir, d)) or not os.path.isfile(f):
             continue
         try:
             with open(f) as fh:

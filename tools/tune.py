@@ -16,7 +16,7 @@ evaluation go on TUNE_THREADS threads or on TUNE_PROCESSES worker processes (the
 needs processes, its Ipopt solves take one lock a process).
 
     /usr/bin/python3 tools/tune.py [--jobs 2] [--seeds 1,2,3]       # the whole tuning
-    /usr/bin/python3 tools/tune.py --check                          # 100 local samples per committed gain set
+    /usr/bin/python3 tools/tune.py --check [ideal|realistic]        # single-gain steps, 100 local samples a set
     /usr/bin/python3 tools/tune.py --controllers my --out my.yaml   # your controller, the same procedure
     /usr/bin/python3 tools/tune.py --show                           # the plan from `wmr list`, nothing run
 """

@@ -61,9 +61,9 @@ def test_failed_and_unstartable_runs_stay_in_the_table(line):
 
 def test_sweep_writes_the_clis_lines_and_takes_python_laws(cli, source, tmp_path):
     sweep = source / "configs/sweeps/paper-robustness.yaml"
-    subprocess.run([cli, "sweep", sweep, "--controllers", "hsmc", "--draws", "2", "--plants", "analytic",
-                    "--out", tmp_path / "cli", "-q"], check=True, capture_output=True)
-    wmr.sweep(sweep, ["hsmc"], plants=["analytic"], draws=2, out=tmp_path / "py")
+    subprocess.run([cli, "sweep", sweep, "--controllers", "hsmc", "--draws", "2", "--out", tmp_path / "cli", "-q"],
+                   capture_output=True)  # exit 1 when a run fails: a result
+    assert wmr.sweep(sweep, "hsmc", draws=2, out=tmp_path / "py") == str(tmp_path / "py")  # one name: a list of one
     for f in ("sweep.json", "table.md", "table.csv"):
         assert (tmp_path / "py" / f).read_bytes() == (tmp_path / "cli" / f).read_bytes(), f
     lines = lambda d: sorted((d / "results.jsonl").read_text().splitlines())  # the CLI's in the order runs end
@@ -76,3 +76,13 @@ def test_sweep_writes_the_clis_lines_and_takes_python_laws(cli, source, tmp_path
     with pytest.raises(ValueError, match="named twice"):
         wmr.sweep(sweep, ["hsmc", "hsmc"], draws=1, out=tmp_path / "twice")
     assert not (tmp_path / "twice").exists()
+
+    class Clash(PyHsmc):  # a log column the plant has: refused as compare refuses it
+        def log_columns(self):
+            return ["slip_r"]
+
+        def log_values(self):
+            return [0.0]
+    with pytest.raises(ValueError, match="slip_r"):
+        wmr.sweep(sweep, [Clash()], plants="mujoco", draws=1, out=tmp_path / "clash")
+    assert not (tmp_path / "clash").exists()
