@@ -41,8 +41,8 @@ double MaxAbsFrom(const std::vector<double>& t, const std::vector<double>& v, do
 // from rest makes even the default floor slip for a few hundredths of a second, so the slip is
 // measured after 0.5 s.
 TEST_F(Floor, LowFrictionMakesTheWheelsSlipAndHighFrictionDoesNot) {
-  // On ice (0.05) the spinning wheels end the run once the robot hops off the floor
-  // (configs/examples/low_friction.yaml): it must have run past 1 s, which the slip is read over.
+  // On ice (0.05), with this test's ideal torque sources, the spinning wheels may end the run once
+  // the robot hops off the floor: it must have run past 1 s, which the slip is read over.
   auto slip = [](const char* mu) {
     const RunResult r =
         RunMujoco(PaperUntuned("line", "ahftsmc", {"time.duration=3", std::string("plant.wheel_friction=") + mu}));
