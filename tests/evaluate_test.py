@@ -83,6 +83,10 @@ class Evaluate(unittest.TestCase):
             r = evaluate("pid", "--out", out, "--gains", self.pid_gains,
                          "--scenarios", "2", "--field", "kanayama", "--draws", "1", flag)
             self.assertEqual(r.returncode, 0, f"{flag}: {r.stderr}")
+            # --force set the old one aside and removed it once the new one was done: nothing left beside it
+            self.assertEqual([f for f in os.listdir(self.tmp) if f.startswith(".")], [], flag)
+            with open(os.path.join(out, "README.md")) as f:
+                self.assertIn("the first 2 scenarios of the suite only", f.read())
 
     def test_a_python_class_with_given_gains(self):
         out = os.path.join(self.tmp, "python")

@@ -105,7 +105,12 @@ def prepare_out(a):
     target = O.output_folder("evaluate", a.out, a.force, a.wmr, kind=KIND, create=False)
     inputs_outside(a, target)
     if a.force and os.path.lexists(target):
-        shutil.rmtree(target)  # check-output confirmed it is wmr's evaluation folder
+        # the old evaluation is set aside whole, not removed, until the new one is done (main): the
+        # new one is made in place, so the paths its runs record are its own
+        import tempfile
+        keep = tempfile.mkdtemp(prefix=f".{os.path.basename(target)}.old-", dir=os.path.dirname(target))
+        os.rename(target, os.path.join(keep, "evaluation"))
+        a.kept = keep
     return O.output_folder("evaluate", a.out, False, a.wmr, kind=KIND)
 
 
@@ -492,16 +497,26 @@ def main():
         O.fail("evaluate", f"the overlays do not make a valid scenario:\n{r.stderr.strip()}")
     if a.publish:
         check_publish(a, name)
+    a.kept = None
     out = prepare_out(a)  # every input checked before the folder is made
-    gains, how = tune_entrant(a, out, prot, kind, spec, lst)
-    ent, fld, suite = held_out(a, out, prot, kind, spec, name, gains, field)
-    sw = sweep(a, out, prot, kind, spec, name, gains)
     try:
-        report(a, out, prot, name, kind, how, ent, fld, suite, sw, field)
-    except L.InputError as e:
-        O.fail("evaluate", str(e))
-    except O.MALFORMED as e:
-        O.malformed("evaluate", e)
+        gains, how = tune_entrant(a, out, prot, kind, spec, lst)
+        ent, fld, suite = held_out(a, out, prot, kind, spec, name, gains, field)
+        sw = sweep(a, out, prot, kind, spec, name, gains)
+        try:
+            report(a, out, prot, name, kind, how, ent, fld, suite, sw, field)
+        except L.InputError as e:
+            O.fail("evaluate", str(e))
+        except O.MALFORMED as e:
+            O.malformed("evaluate", e)
+    except BaseException:
+        if a.kept:  # --force: the unfinished new one goes, the old one comes back whole
+            shutil.rmtree(out, ignore_errors=True)
+            os.rename(os.path.join(a.kept, "evaluation"), out)
+            os.rmdir(a.kept)
+        raise
+    if a.kept:
+        shutil.rmtree(a.kept)
     print(f"evaluate: wrote {os.path.join(a.out, 'README.md')} and {os.path.join(a.out, 'index.html')}")
     if a.publish:
         try:
