@@ -528,4 +528,9 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except KeyboardInterrupt:  # the folder is as main left it: an earlier one back (--force), or resumable
+        print("evaluate: interrupted (with --force the earlier evaluation is back in place; otherwise --resume "
+              "continues this one)", file=sys.stderr)
+        sys.exit(130)
