@@ -8,6 +8,7 @@ tests/readme_commands_test.py runs.
 
     /usr/bin/python3 tests/evaluate_test.py      (WMR_CLI: the wmr binary, default build/wmr)
 """
+import glob
 import os
 import shutil
 import subprocess
@@ -97,8 +98,8 @@ class Evaluate(unittest.TestCase):
             text = f.read()
         self.assertIn("# pd_ff: its verdict", text)
         self.assertIn("| mujoco | 1 |", text)  # its sweep (wmr.sweep): one draw on each plant
-        self.assertTrue(os.path.isdir(os.path.join(out, "runs", "held-out-entrant", "test-circle-large-cw", "mujoco",
-                                                   "pd_ff")))
+        # the suite's first scenarios, whichever protocol is in force
+        self.assertEqual(len(glob.glob(os.path.join(out, "runs", "held-out-entrant", "*", "mujoco", "pd_ff"))), 2)
 
     def test_publish_copies_an_evaluation_and_lists_it(self):
         """--publish's copy and list, on a trial's folder marked full (a full evaluation takes an hour)."""
