@@ -22,6 +22,14 @@ namespace fs = std::filesystem;
 
 namespace wmrpy {
 
+py::list AsList(const py::object& v) {
+  if (v.is_none()) return py::list();
+  if (py::isinstance<py::str>(v) || py::isinstance<py::bytes>(v) || py::isinstance<PyScenario>(v) ||
+      py::hasattr(v, "__fspath__") || IsPythonController(v))
+    return py::list(py::make_tuple(v));
+  return py::list(v);
+}
+
 std::string ValidName(const std::string& name, const std::vector<std::string>& valid, const char* what) {
   if (std::find(valid.begin(), valid.end(), name) == valid.end())
     throw py::value_error(std::string("unknown ") + what + " '" + name + "'");
@@ -35,14 +43,6 @@ struct PyCompare {
   std::vector<ScenarioPtr> as_run;  // per run, in r->runs' order
   py::list runs;                    // wmr.Result per run
 };
-
-py::list AsList(const py::object& v) {
-  if (v.is_none()) return py::list();
-  if (py::isinstance<py::str>(v) || py::isinstance<PyScenario>(v) || py::hasattr(v, "__fspath__") ||
-      IsPythonController(v))
-    return py::list(py::make_tuple(v));
-  return py::list(v);
-}
 
 // Every config loaded (and checked against the MuJoCo model when that plant runs) before any
 // run; all problems at once, as RunCompare.

@@ -67,14 +67,6 @@ std::vector<Cell> DrawCells(int draw, const ScenarioPtr& base, const std::vector
   return cells;
 }
 
-// A single name, law or path as a list of one, as compare takes them; None as empty.
-py::list AsList(const py::object& v) {
-  if (v.is_none()) return py::list();
-  if (py::isinstance<py::str>(v) || py::isinstance<py::bytes>(v) || py::hasattr(v, "__fspath__") || IsPythonController(v))
-    return py::list(py::make_tuple(v));
-  return py::list(v);
-}
-
 // A run as its line sees it: one that could not start (or whose Python law raised) has failed.
 wmr::RunResult Outcome(const wmr::CompareRun& run) {
   if (run.ok) return run.result;

@@ -89,6 +89,8 @@ void BindController(py::module_& m);
 void BindRun(py::module_& m);
 void BindCompare(py::module_& m);
 void BindSweep(py::module_& m);
+// One name, path, scenario or law as a list of one, None as empty, anything else as its items.
+py::list AsList(const py::object& v);
 // `name` if `valid` holds it, else ValueError ("unknown WHAT 'name'").
 std::string ValidName(const std::string& name, const std::vector<std::string>& valid, const char* what);
 void BindSimulation(py::module_& m);

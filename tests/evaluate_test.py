@@ -151,6 +151,19 @@ class Evaluate(unittest.TestCase):
         # a folder of that name that is not an entrant is never replaced, even with --force
         with self.assertRaises(SystemExit):
             E.check_publish(args, "other", entrants)
+        # a list there that this tool did not write, or a file in place of the folder: never touched
+        foreign = os.path.join(self.tmp, "foreign")
+        os.makedirs(foreign)
+        with open(os.path.join(foreign, "README.md"), "w") as f:
+            f.write("my notes\n")
+        with self.assertRaises(SystemExit):
+            E.check_publish(args, "pid", foreign)
+        with open(os.path.join(self.tmp, "a-file"), "w") as f:
+            f.write("x\n")
+        with self.assertRaises(SystemExit):
+            E.check_publish(args, "pid", os.path.join(self.tmp, "a-file"))
+        with open(os.path.join(foreign, "README.md")) as f:
+            self.assertEqual(f.read(), "my notes\n")
         # the evaluation itself inside the entrants' folder: refused (publishing would remove its runs)
         args.out = os.path.join(entrants, "pid")
         with self.assertRaises(SystemExit):

@@ -39,6 +39,7 @@ PY = sys.executable or "/usr/bin/python3"
 KIND = "evaluation"
 ENTRY = "entry.json"  # the evaluation's standing, read by --publish and the leaderboard's entrants
 ENTRANTS = os.path.join(ROOT, "results", "entrants")
+ENTRANTS_HEAD = "# Published entrants"  # the first line of ENTRANTS/README.md (leaderboard.entrants_markdown)
 PUBLISHED = ("README.md", "index.html", ENTRY, "gains.yaml", "figures", os.path.join("tuning", "record.json"))
 SWEEP = os.path.join(ROOT, "configs", "sweeps", "paper-robustness.yaml")
 
@@ -419,6 +420,17 @@ def check_publish(a, name, entrants=None):
     if cuts:
         O.fail("evaluate", f"--publish: {', '.join(cuts)} make a trial, which is not published (the leaderboard "
                            "holds full evaluations on the benchmark's robot)")
+    if os.path.lexists(entrants) and not os.path.isdir(entrants):
+        O.fail("evaluate", f"--publish: {entrants} exists and is not a folder: not touched")
+    listing = os.path.join(entrants, "README.md")
+    if os.path.lexists(listing):
+        try:
+            with O.open_regular(listing) as f:
+                ours = f.readline().rstrip("\n") == ENTRANTS_HEAD
+        except (OSError, ValueError):
+            ours = False
+        if not ours:
+            O.fail("evaluate", f"--publish: {listing} is not the entrants' list this tool writes: not touched")
     root = os.path.realpath(entrants)
     if os.path.commonpath([root, os.path.realpath(a.out)]) == root:
         O.fail("evaluate", f"--publish: --out {a.out} lies inside {entrants}, where the evaluation is published: "
@@ -446,9 +458,7 @@ def publish(out, name, force, entrants=None):
                                      force=force, out=out), name, entrants)
     os.makedirs(entrants, exist_ok=True)
     stage = tempfile.mkdtemp(prefix=f".{name}.", dir=entrants)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(stage, 0o777 & ~umask)  # a published folder reads like its neighbours, not 0700
+    os.chmod(stage, 0o777 & ~O._umask())  # a published folder reads like its neighbours, not 0700
     try:
         for item in PUBLISHED:
             src = os.path.join(out, item)

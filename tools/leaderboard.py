@@ -357,7 +357,7 @@ def _standing_words(x):
 
 def entrants_markdown(entrants_dir):
     """results/entrants/README.md: every published entrant, its protocol, gains and standing per plant."""
-    out = ["# Published entrants", "",
+    out = ["# Published entrants", "",  # evaluate.ENTRANTS_HEAD: --publish rewrites only a list that starts so
            "Controllers evaluated by `tools/evaluate.py --publish` beside the committed field (each folder holds its "
            "report, page, figures and gains). The benchmark's own verdict (results/README.md) is of the committed "
            "field; an entrant's rank is from its own evaluation, beside that field at its commit.", "",

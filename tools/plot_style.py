@@ -277,29 +277,28 @@ def zoom_inset(ax, series, styles_kw, xlim, ylim, size):
     return ins
 
 
+def _fit_suptitle(fig, title, r, **kw):
+    """The suptitle wrapped until it fits the figure's width (kw: its placement)."""
+    words = title.split()
+    width = len(title)
+    while True:
+        t = fig.suptitle(textwrap.fill(title, width), **kw)
+        if t.get_window_extent(r).width <= 0.98 * fig.bbox.width or width <= 20 or len(words) < 2:
+            return t
+        width = int(width * 0.9)
+
+
 def _title(fig, title, r):
     """The suptitle at the top, wrapped to the figure's width; its lower edge (figure fraction)."""
     if not title:
         return 1.0
-    words = title.split()
-    width = len(title)
-    while True:
-        t = fig.suptitle(textwrap.fill(title, width), y=0.995, va="top")
-        if t.get_window_extent(r).width <= 0.98 * fig.bbox.width or width <= 20 or len(words) < 2:
-            return t.get_window_extent(r).y0 / fig.bbox.height
-        width = int(width * 0.9)
+    return _fit_suptitle(fig, title, r, y=0.995, va="top").get_window_extent(r).y0 / fig.bbox.height
 
 
 def wrapped_title(fig, title):
     """The suptitle wrapped to the figure's width, for a figure laid out without finish(): at
     matplotlib's own position, which a constrained layout makes room for (it leaves a placed one)."""
-    r = fig.canvas.get_renderer()
-    width = len(title)
-    while True:
-        t = fig.suptitle(textwrap.fill(title, width))
-        if t.get_window_extent(r).width <= 0.98 * fig.bbox.width or width <= 20:
-            return t
-        width = int(width * 0.9)
+    return _fit_suptitle(fig, title, fig.canvas.get_renderer())
 
 
 def _plain(v, _pos=None):
